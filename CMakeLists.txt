@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.20)
+project(obsverify VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(OBSVERIFY_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
+option(OBSVERIFY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(OBSVERIFY_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(OBSVERIFY_BUILD_BENCH "Build the Google Benchmark suite" ON)
+
+# Every target of the project gets the same warnings; third-party headers are SYSTEM.
+add_library(obsverify_warnings INTERFACE)
+target_compile_options(obsverify_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                       $<$<BOOL:${OBSVERIFY_WERROR}>:-Werror>)
+if(OBSVERIFY_SANITIZE)
+  target_compile_options(obsverify_warnings INTERFACE -fsanitize=address,undefined
+                         -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  target_link_options(obsverify_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Boost 1.70 REQUIRED)
+find_package(SUNDIALS 6 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(Threads REQUIRED)
+
+# The binary lives at build/obsverify (DESIGN §6); scripts depend on that path.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# One-way dependencies: models <- solvers <- studies <- verify <- cli.
+add_subdirectory(models)
+add_subdirectory(solvers)
+add_subdirectory(studies)
+add_subdirectory(verify)
+add_subdirectory(cli)
+
+if(OBSVERIFY_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(OBSVERIFY_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

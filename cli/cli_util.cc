@@ -1,0 +1,50 @@
+#include "cli/cli_util.h"
+
+#include <charconv>
+#include <cmath>
+#include <iostream>
+
+namespace obsverify::cli {
+
+double ParseNumber(std::string_view option, std::string_view text) {
+  double value = 0;
+  const char* first = text.data();
+  const char* last = text.data() + text.size();
+  if (!text.empty() && *first == '+') ++first;
+  const auto [ptr, ec] = std::from_chars(first, last, value);
+  if (text.empty() || ec != std::errc() || ptr != last || !std::isfinite(value)) {
+    throw UsageError(std::string(option) + ": '" + std::string(text) + "' is not a finite number");
+  }
+  return value;
+}
+
+template <std::size_t N>
+std::array<double, N> ParseList(std::string_view option, const std::string& text) {
+  std::array<double, N> out{};
+  std::size_t count = 0, start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    const std::string_view item =
+        std::string_view(text).substr(start, comma == std::string::npos ? std::string::npos
+                                                                         : comma - start);
+    if (count >= N) {
+      throw UsageError(std::string(option) + " expects " + std::to_string(N) +
+                       " comma-separated numbers, got more: '" + text + "'");
+    }
+    out[count++] = ParseNumber(option, item);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (count != N) {
+    throw UsageError(std::string(option) + " expects " + std::to_string(N) +
+                     " comma-separated numbers, got " + std::to_string(count) + ": '" + text +
+                     "'");
+  }
+  return out;
+}
+
+template std::array<double, 2> ParseList<2>(std::string_view, const std::string&);
+
+void PrintJson(const nlohmann::json& j) { std::cout << j.dump(2) << '\n'; }
+
+}  // namespace obsverify::cli

@@ -1,0 +1,18 @@
+// Each subcommand registers its options on the CLI11 app and sets the action to run after a
+// successful parse. Actions return the exit code and throw UsageError for bad input.
+#pragma once
+
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace obsverify::cli {
+
+using Action = std::function<int()>;
+
+void RegisterSimulate(CLI::App& app, Action* action);
+void RegisterPoles(CLI::App& app, Action* action);
+void RegisterGains(CLI::App& app, Action* action);
+void RegisterReproduce(CLI::App& app, Action* action);
+
+}  // namespace obsverify::cli

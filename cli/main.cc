@@ -1,0 +1,53 @@
+// obsverify: numerical verification of observer-based control studies (DESIGN §6).
+#include <exception>
+#include <iostream>
+#include <string>
+
+#include "cli/cli_util.h"
+#include "cli/commands.h"
+
+namespace {
+
+std::string OneLine(std::string s) {
+  for (char& c : s)
+    if (c == '\n' || c == '\r') c = ' ';
+  while (!s.empty() && s.back() == ' ') s.pop_back();
+  return s;
+}
+
+int Fail(const std::string& what) {
+  std::cerr << "obsverify: error: " << OneLine(what) << '\n';
+  return obsverify::cli::kExitUsage;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace obsverify::cli;
+  CLI::App app{"obsverify: numerical verification of observer-based control studies"};
+  app.require_subcommand(1);
+  app.set_help_all_flag("--help-all", "Show every subcommand's options");
+  Action action;
+  RegisterSimulate(app, &action);
+  RegisterPoles(app, &action);
+  RegisterGains(app, &action);
+  RegisterReproduce(app, &action);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);  // the help of the subcommand asked about, exit 0
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    // CLI::App::exit would print the whole help on some errors; the contract is one line.
+    return Fail(e.what());
+  }
+  try {
+    return action ? action() : Fail("no subcommand given");
+  } catch (const UsageError& e) {
+    return Fail(e.what());
+  } catch (const std::exception& e) {
+    std::cerr << "obsverify: internal error: " << OneLine(e.what()) << '\n';
+    return 1;
+  }
+}

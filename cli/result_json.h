@@ -1,0 +1,18 @@
+// JSON forms of configurations and results, shared by the subcommands.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "models/loop_config.h"
+#include "solvers/simulation_options.h"
+#include "solvers/simulation_result.h"
+
+namespace obsverify::cli {
+
+nlohmann::json ConfigJson(const LoopConfig& c, const SimulationOptions& o);
+// Keys of the contract: ise, itae, isc, steps, status; plus the configuration, the solver
+// statistics and, for a diverged run, diverged_at (metrics are then null, never garbage).
+nlohmann::json SimulationJson(const LoopConfig& c, const SimulationOptions& o,
+                              const SimulationResult& r);
+
+}  // namespace obsverify::cli

@@ -1,0 +1,90 @@
+// Immersion-and-invariance adaptive observer, DESIGN §1.5.
+//
+// Structure from the paper: xh2 = x2I + (k1/J) x1 (eq. iiobs). The realisation below gives the
+// error equation of the paper (eq. iierr) exactly,
+//   xt2' = -(th1 + k1)/J xt2 - phi(xh2)' tht / J - th2/J (tanh(vt xh2) - tanh(vt x2)),
+// with phi(v) = [v, tanh(vt v)] (eq. regressor), xt2 = xh2 - x2, tht = thh - th, together with
+// the gradient law thh' = Gamma phi(xh2) xt2, implemented without velocity measurement by the
+// I&I construction thh = thI + beta(x1, x2I):
+//   x2I'  = (u - mlg sin x1 - thh1 xh2 - thh2 tanh(vt xh2)) / J - (k1/J) xh2
+//   beta1 = -g1 (x2I x1 + k1 x1^2 / (2J))
+//   beta2 = -g2 J/(k1 vt) (lncosh(vt xh2) - lncosh(vt x2I))
+//   thI'  = Gamma phi(xh2) xh2 - dbeta/dx2I x2I'
+// Derivation: thh' = thI' + dbeta/dx1 x2 + dbeta/dx2I x2I', and dbeta1/dx1 = -g1 xh2,
+// dbeta2/dx1 = -g2 tanh(vt xh2), i.e. dbeta/dx1 = -Gamma phi(xh2); hence
+// thh' = Gamma phi(xh2) (xh2 - x2) = Gamma phi(xh2) xt2. (Checked numerically in the tests.)
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <span>
+
+#include "models/control_law.h"
+#include "models/plant.h"
+
+namespace obsverify {
+
+// log(cosh z) without overflow: |z| + log1p(exp(-2|z|)) - log 2.
+inline double LogCosh(double z) {
+  const double a = std::abs(z);
+  return a + std::log1p(std::exp(-2.0 * a)) - 0.69314718055994530942;
+}
+
+class IiObserver {
+ public:
+  static constexpr int kStates = 3;  // (x2I, thI1, thI2)
+
+  struct Params {
+    double k1 = 1;
+    std::array<double, 2> gamma{0.03, 1.0};  // Gamma = diag(g1, g2)
+  };
+
+  IiObserver(const PlantParams& plant, const Params& params) : plant_(plant), params_(params) {}
+
+  const Params& params() const { return params_; }
+
+  double VelocityEstimate(double x1, double x2i) const {
+    return x2i + (params_.k1 / plant_.J) * x1;
+  }
+
+  std::array<double, 2> Beta(double x1, double x2i) const {
+    const double k1 = params_.k1, g1 = params_.gamma[0], g2 = params_.gamma[1];
+    const double xh2 = VelocityEstimate(x1, x2i);
+    return {-g1 * (x2i * x1 + k1 * x1 * x1 / (2.0 * plant_.J)),
+            -g2 * plant_.J / (k1 * plant_.vt) *
+                (LogCosh(plant_.vt * xh2) - LogCosh(plant_.vt * x2i))};
+  }
+
+  // Start with xh2(0) = xh2_0 (0 = x2(0) by default) and thh(0) = thh_0.
+  std::array<double, kStates> InitialState(double x1_0, double xh2_0,
+                                           const std::array<double, 2>& thh_0) const {
+    const double x2i = xh2_0 - (params_.k1 / plant_.J) * x1_0;
+    const auto beta = Beta(x1_0, x2i);
+    return {x2i, thh_0[0] - beta[0], thh_0[1] - beta[1]};
+  }
+
+  ObserverEstimate Estimate(double x1, std::span<const double, kStates> z) const {
+    const auto beta = Beta(x1, z[0]);
+    return {VelocityEstimate(x1, z[0]), z[1] + beta[0], z[2] + beta[1]};
+  }
+
+  void Derivatives(double x1, double sin_x1, double u, std::span<const double, kStates> z,
+                   const ObserverEstimate& est, std::span<double, kStates> dz) const {
+    const double k1 = params_.k1, g1 = params_.gamma[0], g2 = params_.gamma[1];
+    const double J = plant_.J, x2i = z[0], xh2 = est.v;
+    const double tanh_xh2 = std::tanh(plant_.vt * xh2);
+    const double x2i_dot =
+        Acceleration(plant_, sin_x1, xh2, u, est.thh1, est.thh2) - (k1 / J) * xh2;
+    const double dbeta1_dx2i = -g1 * x1;
+    const double dbeta2_dx2i = -g2 * (J / k1) * (tanh_xh2 - std::tanh(plant_.vt * x2i));
+    dz[0] = x2i_dot;
+    dz[1] = g1 * xh2 * xh2 - dbeta1_dx2i * x2i_dot;
+    dz[2] = g2 * tanh_xh2 * xh2 - dbeta2_dx2i * x2i_dot;
+  }
+
+ private:
+  PlantParams plant_;
+  Params params_;
+};
+
+}  // namespace obsverify

@@ -1,0 +1,38 @@
+// Plant models of DESIGN §1.1 (pendulum, paper eq. plant) and §1.6 (hardware rig, paper eq.
+// hw_plant). Both are the same second-order structure
+//   J q'' + a1 q' + a2 tanh(vt q') + mlg sin(q) = u,   |u| <= u_max,
+// so one parameter struct serves both; the rig has mlg = 0 and a duty limit of 1.
+#pragma once
+
+#include <cmath>
+
+namespace obsverify {
+
+struct PlantParams {
+  double J = 0.7013;     // inertia
+  double th1 = 5.317;    // viscous friction (b on the rig)
+  double th2 = 11.6403;  // Coulomb friction (c on the rig)
+  double mlg = 14.11;    // gravity torque amplitude (0 on the rig)
+  double vt = 330;       // tanh sharpness (vartheta)
+  double u_max = 200;    // actuator saturation
+
+  // Paper Table 1 parameters of the pendular device (tracking experiment, vt = 330).
+  static constexpr PlantParams Pendulum() { return {}; }
+  // Identified Pololu 37D rig (paper section "Experimental validation"), u = duty.
+  static constexpr PlantParams Rig() { return {0.0287, 0.1102, 0.1584, 0.0, 20.0, 1.0}; }
+};
+
+// q'' of eq. (plant) with friction parameters (a1, a2): the plant uses the true (th1, th2),
+// the observers their estimate. Both call this one function so that, with an exact prior and
+// an exact start, the STA observer reproduces the plant bit for bit (DESIGN §1.4).
+// sin(q) is passed in because the closed loop needs it three times per evaluation.
+inline double Acceleration(const PlantParams& p, double sin_q, double qdot, double u, double a1,
+                           double a2) {
+  return (u - a1 * qdot - a2 * std::tanh(p.vt * qdot) - p.mlg * sin_q) / p.J;
+}
+
+inline double Saturate(double u, double u_max) {
+  return u > u_max ? u_max : (u < -u_max ? -u_max : u);
+}
+
+}  // namespace obsverify

@@ -1,0 +1,2 @@
+add_library(obsverify_solvers simulate.cc simulation_options.cc solver_registry.cc)
+target_link_libraries(obsverify_solvers PUBLIC obsverify_models)

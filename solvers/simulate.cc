@@ -1,0 +1,39 @@
+#include "solvers/simulate.h"
+
+#include <cmath>
+#include <string>
+
+#include "solvers/fixed_step_integrator.h"
+#include "solvers/fixed_step_simulator.h"
+
+namespace obsverify {
+
+LoopConfig ResolveConfig(const LoopConfig& config, const SimulationOptions& options) {
+  LoopConfig c = config;
+  if (std::isnan(c.layer_h)) c.layer_h = options.dt;
+  return c;
+}
+
+SimulationResult Simulate(const LoopConfig& config, const SimulationOptions& options,
+                          const Recording* recording) {
+  SimulationResult failed;
+  failed.status = SimulationStatus::kFailed;
+  std::string error;
+  if (!options.IsValid(&error)) {
+    failed.message = error;
+    return failed;
+  }
+  const LoopConfig c = ResolveConfig(config, options);
+  if (!c.IsValid(&error)) {
+    failed.message = error;
+    return failed;
+  }
+  return VisitClosedLoop(c, [&](const auto& loop) -> SimulationResult {
+    if (options.solver == "euler") return SimulateFixedStep<EulerIntegrator>(loop, options, recording);
+    SimulationResult r = failed;
+    r.message = "solver '" + options.solver + "' is not available";
+    return r;
+  });
+}
+
+}  // namespace obsverify

@@ -1,0 +1,27 @@
+// How to integrate one closed loop: solver by scheme name, step or tolerances, horizon and
+// metric window. Validates itself before anything runs.
+#pragma once
+
+#include <limits>
+#include <string>
+
+namespace obsverify {
+
+struct SimulationOptions {
+  std::string solver = "euler";
+  double dt = std::numeric_limits<double>::quiet_NaN();  // fixed step h (fixed-step solvers)
+  double T = 60;       // horizon
+  double t_from = 0;   // metric window start
+  double rtol = 1e-8;  // adaptive solvers
+  double atol = 1e-10;
+  // A state whose magnitude exceeds this (or is not finite) ends the run as "diverged".
+  double divergence_bound = 1e6;
+
+  bool IsValid(std::string* error) const;
+};
+
+// Number of steps of size h that fit exactly in [0, t]; -1 if t is not on the grid
+// (to a relative 1e-9, so that 60 / 1e-3 counts as 60000).
+long GridSteps(double t, double h);
+
+}  // namespace obsverify

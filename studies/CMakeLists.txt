@@ -1,0 +1,2 @@
+add_library(obsverify_studies pole_analysis.cc gain_ratio.cc)
+target_link_libraries(obsverify_studies PUBLIC obsverify_solvers)
