@@ -24,9 +24,8 @@ std::array<double, N> ParseList(std::string_view option, const std::string& text
   std::size_t count = 0, start = 0;
   while (true) {
     const std::size_t comma = text.find(',', start);
-    const std::string_view item =
-        std::string_view(text).substr(start, comma == std::string::npos ? std::string::npos
-                                                                         : comma - start);
+    const std::string_view item = std::string_view(text).substr(
+        start, comma == std::string::npos ? std::string::npos : comma - start);
     if (count >= N) {
       throw UsageError(std::string(option) + " expects " + std::to_string(N) +
                        " comma-separated numbers, got more: '" + text + "'");
@@ -37,8 +36,7 @@ std::array<double, N> ParseList(std::string_view option, const std::string& text
   }
   if (count != N) {
     throw UsageError(std::string(option) + " expects " + std::to_string(N) +
-                     " comma-separated numbers, got " + std::to_string(count) + ": '" + text +
-                     "'");
+                     " comma-separated numbers, got " + std::to_string(count) + ": '" + text + "'");
   }
   return out;
 }

@@ -2,9 +2,8 @@
 // successful parse. Actions return the exit code and throw UsageError for bad input.
 #pragma once
 
-#include <functional>
-
 #include <CLI/CLI.hpp>
+#include <functional>
 
 namespace obsverify::cli {
 

@@ -1,7 +1,7 @@
 // obsverify gains: a published STA gain pair against the Levant–Moreno prescription.
-#include <memory>
-
 #include <fmt/format.h>
+
+#include <memory>
 
 #include "cli/cli_util.h"
 #include "cli/commands.h"

@@ -1,8 +1,8 @@
 // obsverify poles: the pole analysis of paper section 3 (DESIGN §3).
+#include <fmt/format.h>
+
 #include <cmath>
 #include <memory>
-
-#include <fmt/format.h>
 
 #include "cli/cli_util.h"
 #include "cli/commands.h"

@@ -1,10 +1,10 @@
 // obsverify reproduce: for now the paper's Panel A and Panel B rows (Table 6), ours beside the
 // published ones. The full report (every table, plots) comes with the studies issue.
+#include <fmt/format.h>
+
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "cli/cli_util.h"
 #include "cli/commands.h"
@@ -26,14 +26,38 @@ std::vector<PanelRow> PanelRows() {
   const std::array<double, 2> wrong_prior{0.01, 0.01};
   return {
       {"A  I&I", Scheme::kIi, 1600, 1100, 0, 0, std::nullopt, {0.00690, 0.0558, 2285}},
-      {"A  STA+b.l. L=15", Scheme::kStaBoundaryLayer, 1600, 1100, 15, 0, std::nullopt,
+      {"A  STA+b.l. L=15",
+       Scheme::kStaBoundaryLayer,
+       1600,
+       1100,
+       15,
+       0,
+       std::nullopt,
        {0.02985, 0.1422, 2082}},
-      {"A  STA+sign L=15", Scheme::kStaSign, 1600, 1100, 15, 0, std::nullopt,
+      {"A  STA+sign L=15",
+       Scheme::kStaSign,
+       1600,
+       1100,
+       15,
+       0,
+       std::nullopt,
        {0.03022, 5.1414, 2179}},
       {"B  I&I (1600,400)", Scheme::kIi, 1600, 400, 0, 0, std::nullopt, {0.00398, 0.0230, 2131}},
-      {"B  STA+b.l. (6400,160) L=40", Scheme::kStaBoundaryLayer, 6400, 160, 40, 2, wrong_prior,
+      {"B  STA+b.l. (6400,160) L=40",
+       Scheme::kStaBoundaryLayer,
+       6400,
+       160,
+       40,
+       2,
+       wrong_prior,
        {0.00249, 0.0676, 2361}},
-      {"B  STA+sign (6400,160) L=40", Scheme::kStaSign, 6400, 160, 40, 2, wrong_prior,
+      {"B  STA+sign (6400,160) L=40",
+       Scheme::kStaSign,
+       6400,
+       160,
+       40,
+       2,
+       wrong_prior,
        {0.00209, 0.3621, 3436}},
   };
 }
@@ -42,7 +66,8 @@ std::vector<PanelRow> PanelRows() {
 
 void RegisterReproduce(CLI::App& app, Action* action) {
   auto out = std::make_shared<std::string>("reports/out");
-  CLI::App* sub = app.add_subcommand("reproduce", "Recompute the paper's tables beside the published values");
+  CLI::App* sub =
+      app.add_subcommand("reproduce", "Recompute the paper's tables beside the published values");
   sub->add_option("--out", *out, "Report folder [reports/out]");
   sub->callback([action] {
     *action = [] {
@@ -60,8 +85,8 @@ void RegisterReproduce(CLI::App& app, Action* action) {
         o.dt = 1e-3;
         const SimulationResult r = Simulate(c, o);
         fmt::print("{:<30} {:>10.5f} {:>10.5f} {:>9.4f} {:>9.4f} {:>8.0f} {:>8.0f}  {}\n",
-                   row.label, row.published.ise, r.metrics.ise, row.published.itae,
-                   r.metrics.itae, row.published.isc, r.metrics.isc, StatusName(r.status));
+                   row.label, row.published.ise, r.metrics.ise, row.published.itae, r.metrics.itae,
+                   row.published.isc, r.metrics.isc, StatusName(r.status));
       }
       return 0;
     };

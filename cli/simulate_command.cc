@@ -1,11 +1,11 @@
 // obsverify simulate: one closed loop, one solver, its metrics (DESIGN §6).
+#include <fmt/format.h>
+
 #include <cmath>
 #include <iostream>
 #include <memory>
 #include <optional>
 #include <string>
-
-#include <fmt/format.h>
 
 #include "cli/cli_util.h"
 #include "cli/commands.h"
@@ -34,7 +34,8 @@ void Note(const std::string& what) { std::cerr << "obsverify: note: " << what <<
 std::pair<LoopConfig, SimulationOptions> Build(const SimulateArgs& a) {
   LoopConfig c;
   const auto scheme = ParseScheme(a.scheme);
-  if (!scheme) throw UsageError("--scheme: unknown scheme '" + a.scheme + "' (ii, sta-sign, sta-bl)");
+  if (!scheme)
+    throw UsageError("--scheme: unknown scheme '" + a.scheme + "' (ii, sta-sign, sta-bl)");
   c.scheme = *scheme;
   if (a.plant == "rig") {
     c.plant = PlantParams::Rig();
@@ -44,7 +45,8 @@ std::pair<LoopConfig, SimulationOptions> Build(const SimulateArgs& a) {
   }
   if (!a.reference.empty()) {
     const auto ref = ParseReferenceKind(a.reference);
-    if (!ref) throw UsageError("--reference: unknown reference '" + a.reference + "' (paper, multisine)");
+    if (!ref)
+      throw UsageError("--reference: unknown reference '" + a.reference + "' (paper, multisine)");
     c.reference = *ref;
   }
   c.gains = {a.kp, a.kv};
@@ -84,8 +86,8 @@ std::pair<LoopConfig, SimulationOptions> Build(const SimulateArgs& a) {
 }
 
 void PrintTable(const LoopConfig& c, const SimulationOptions& o, const SimulationResult& r) {
-  fmt::print("scheme {}  solver {}  kp {:g}  kv {:g}", SchemeName(c.scheme), o.solver,
-             c.gains.kp, c.gains.kv);
+  fmt::print("scheme {}  solver {}  kp {:g}  kv {:g}", SchemeName(c.scheme), o.solver, c.gains.kp,
+             c.gains.kv);
   if (IsSta(c.scheme)) fmt::print("  L {:g}", c.L);
   if (!std::isnan(o.dt)) fmt::print("  h {:g} s", o.dt);
   fmt::print("  window [{:g}, {:g}] s\n", o.t_from, o.T);
@@ -94,7 +96,8 @@ void PrintTable(const LoopConfig& c, const SimulationOptions& o, const Simulatio
   fmt::print("  {:<8}{:>14.7g}\n", "ITAE", r.metrics.itae);
   fmt::print("  {:<8}{:>14.7g}\n", "ISC", r.metrics.isc);
   fmt::print("  status {}", StatusName(r.status));
-  if (r.status == SimulationStatus::kDiverged) fmt::print(" at t = {:g} s ({})", r.diverged_at, r.message);
+  if (r.status == SimulationStatus::kDiverged)
+    fmt::print(" at t = {:g} s ({})", r.diverged_at, r.message);
   fmt::print("  steps {}  rhs evaluations {}\n", r.stats.steps, r.stats.rhs_evals);
 }
 

@@ -20,8 +20,8 @@ struct ObserverEstimate {
   double thh2 = 0;
 };
 
-inline double CertaintyEquivalentControl(const PlantParams& p, const ControlGains& g,
-                                         double x1, double sin_x1, const ObserverEstimate& est,
+inline double CertaintyEquivalentControl(const PlantParams& p, const ControlGains& g, double x1,
+                                         double sin_x1, const ObserverEstimate& est,
                                          const ReferenceSample& r) {
   const double e1 = x1 - r.xd;
   return est.thh1 * est.v + est.thh2 * std::tanh(p.vt * est.v) + p.mlg * sin_x1 +

@@ -50,9 +50,9 @@ class IiObserver {
   std::array<double, 2> Beta(double x1, double x2i) const {
     const double k1 = params_.k1, g1 = params_.gamma[0], g2 = params_.gamma[1];
     const double xh2 = VelocityEstimate(x1, x2i);
-    return {-g1 * (x2i * x1 + k1 * x1 * x1 / (2.0 * plant_.J)),
-            -g2 * plant_.J / (k1 * plant_.vt) *
-                (LogCosh(plant_.vt * xh2) - LogCosh(plant_.vt * x2i))};
+    return {
+        -g1 * (x2i * x1 + k1 * x1 * x1 / (2.0 * plant_.J)),
+        -g2 * plant_.J / (k1 * plant_.vt) * (LogCosh(plant_.vt * xh2) - LogCosh(plant_.vt * x2i))};
   }
 
   // Start with xh2(0) = xh2_0 (0 = x2(0) by default) and thh(0) = thh_0.

@@ -1,6 +1,6 @@
 // Super-twisting observer, DESIGN §1.4 (paper's STA differentiator with the Levant–Moreno gains):
 //   eo   = xh1 - x1
-//   xh1' = xh2 - kps sqrt(|eo|) sign(eo)
+//   xh1' = xh2 - kps sqrt(|eo|) sign(eo)           (sign in both variants)
 //   xh2' = (u - mlg sin x1 - thb1 xh2 - thb2 tanh(vt xh2)) / J - kis sigma(eo)
 //   kps = 1.5 sqrt(L), kis = 1.1 L                                   (paper eq. levant)
 //   sigma = sign with sign(0) = 0 ("STA + sgn"), or tanh(eo / (nu h)) ("STA + b.l.").
@@ -32,7 +32,7 @@ class StaObserver {
   struct Params {
     double L = 15;
     Switching switching = Switching::kSign;
-    double layer_width = 5e-3;  // nu * h for the boundary layer
+    double layer_width = 5e-3;                    // nu * h for the boundary layer
     std::array<double, 2> prior{5.317, 11.6403};  // thb
   };
 
@@ -47,8 +47,7 @@ class StaObserver {
   double kis() const { return kis_; }
 
   double Sigma(double eo) const {
-    return params_.switching == Switching::kSign ? Sign(eo)
-                                                 : std::tanh(eo / params_.layer_width);
+    return params_.switching == Switching::kSign ? Sign(eo) : std::tanh(eo / params_.layer_width);
   }
 
   // Initial observer state: xh1(0) = x1(0), xh2(0) given.
@@ -63,9 +62,11 @@ class StaObserver {
   void Derivatives(double x1, double sin_x1, double u, std::span<const double, kStates> z,
                    const ObserverEstimate& /*est*/, std::span<double, kStates> dz) const {
     const double eo = z[0] - x1;
-    const double s = Sigma(eo);
-    dz[0] = z[1] - kps_ * std::sqrt(std::abs(eo)) * s;
-    dz[1] = Acceleration(plant_, sin_x1, z[1], u, params_.prior[0], params_.prior[1]) - kis_ * s;
+    // The square-root term always switches with sign(eo); only the integral term carries
+    // sigma (paper's STA equations, DESIGN §1.4).
+    dz[0] = z[1] - kps_ * std::sqrt(std::abs(eo)) * Sign(eo);
+    dz[1] = Acceleration(plant_, sin_x1, z[1], u, params_.prior[0], params_.prior[1]) -
+            kis_ * Sigma(eo);
   }
 
   // Output error eo, the switching surface of the sign STA.

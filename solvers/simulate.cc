@@ -29,7 +29,8 @@ SimulationResult Simulate(const LoopConfig& config, const SimulationOptions& opt
     return failed;
   }
   return VisitClosedLoop(c, [&](const auto& loop) -> SimulationResult {
-    if (options.solver == "euler") return SimulateFixedStep<EulerIntegrator>(loop, options, recording);
+    if (options.solver == "euler")
+      return SimulateFixedStep<EulerIntegrator>(loop, options, recording);
     SimulationResult r = failed;
     r.message = "solver '" + options.solver + "' is not available";
     return r;

@@ -21,7 +21,8 @@ bool SimulationOptions::IsValid(std::string* error) const {
   const SolverInfo* info = FindSolver(solver);
   if (info == nullptr) {
     std::string names;
-    for (const SolverInfo& s : Solvers()) names += (names.empty() ? "" : ", ") + std::string(s.name);
+    for (const SolverInfo& s : Solvers())
+      names += (names.empty() ? "" : ", ") + std::string(s.name);
     return fail("unknown solver '" + solver + "' (known: " + names + ")");
   }
   if (!(std::isfinite(T) && T > 0)) return fail("--T must be > 0");

@@ -10,9 +10,9 @@ namespace obsverify {
 struct SimulationOptions {
   std::string solver = "euler";
   double dt = std::numeric_limits<double>::quiet_NaN();  // fixed step h (fixed-step solvers)
-  double T = 60;       // horizon
-  double t_from = 0;   // metric window start
-  double rtol = 1e-8;  // adaptive solvers
+  double T = 60;                                         // horizon
+  double t_from = 0;                                     // metric window start
+  double rtol = 1e-8;                                    // adaptive solvers
   double atol = 1e-10;
   // A state whose magnitude exceeds this (or is not finite) ends the run as "diverged".
   double divergence_bound = 1e6;

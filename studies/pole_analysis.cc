@@ -43,7 +43,8 @@ PoleAnalysis AnalysePoles(const PoleAnalysisInput& in) {
     const double m1 = -p1, m2 = -p2;
     a.ise_nom_modal = a.c1 * a.c1 / (2 * m1) + 2 * a.c1 * a.c2 / (m1 + m2) + a.c2 * a.c2 / (2 * m2);
   }
-  a.ise_nom = e0 * e0 * (1.0 / (2 * kv) + kv / (2 * kp)) + e0 * de0 / kp + de0 * de0 / (2 * kp * kv);
+  a.ise_nom =
+      e0 * e0 * (1.0 / (2 * kv) + kv / (2 * kp)) + e0 * de0 / kp + de0 * de0 / (2 * kp * kv);
   a.ise_dominant = e0 * e0 / (2.0 * std::abs(a.p1.real()));
   auto h_max = [](std::complex<double> p) { return -2.0 * p.real() / std::norm(p); };
   a.euler_h_max_p1 = h_max(a.p1);

@@ -15,9 +15,9 @@ struct PoleAnalysis {
   std::complex<double> p1;  // slow (dominant) root of s^2 + kv s + kp
   std::complex<double> p2;  // fast root
   bool real = true;
-  double zeta = 0;    // kv / (2 sqrt(kp))
-  double omega_n = 0; // sqrt(kp)
-  double spread = 1;  // |p2| / |p1|
+  double zeta = 0;     // kv / (2 sqrt(kp))
+  double omega_n = 0;  // sqrt(kp)
+  double spread = 1;   // |p2| / |p1|
   // ISE of the nominal response. Paper eq. (isenom) from the modal amplitudes C1, C2 of
   // e1 = C1 e^{p1 t} + C2 e^{p2 t} (distinct real poles only) ...
   std::optional<double> ise_nom_modal;

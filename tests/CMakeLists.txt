@@ -1,1 +1,20 @@
-# tests
+# One GoogleTest executable per area; ctest runs them all (gtest_discover_tests lists every
+# test case, so ctest's summary counts cases rather than executables).
+include(GoogleTest)
+
+function(obsverify_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE obsverify_cli_lib GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    OBSVERIFY_BINARY="$<TARGET_FILE:obsverify>"
+    OBSVERIFY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(${name} obsverify)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+
+
+
+
+obsverify_add_test(independent_test independent_test.cc)
+

@@ -49,12 +49,12 @@ enum class PlainScheme { kStaSign, kStaBoundaryLayer, kIi };
 struct PlainConfig {
   PlainScheme scheme = PlainScheme::kStaSign;
   double kp = 1600, kv = 1100, h = 1e-3, T = 60, t_from = 0;
-  double L = 15, nu = 5;  // STA gains kps=1.5*sqrt(L), kis=1.1*L; b.l.
-                          // sigma=tanh(eo/(nu*h))
-  double xh2_0 = 0;       // STA initial velocity estimate (xh1(0)=x1(0)=0)
+  double L = 15, nu = 5;                    // STA gains kps=1.5*sqrt(L), kis=1.1*L; b.l.
+                                            // sigma=tanh(eo/(nu*h))
+  double xh2_0 = 0;                         // STA initial velocity estimate (xh1(0)=x1(0)=0)
   double prior1 = 5.317, prior2 = 11.6403;  // STA prior thb
   double k1 = 1, g1 = 0.03, g2 = 1;         // I&I gains
-  double thh0_1 = 0, thh0_2 = 0;  // I&I initial parameter estimate thh(0)
+  double thh0_1 = 0, thh0_2 = 0;            // I&I initial parameter estimate thh(0)
 };
 
 struct PlainResult {
@@ -130,17 +130,15 @@ inline double Accel(double u, double x1, double v, double a1, double a2) {
 // Certainty-equivalent control law (DESIGN 1.3), saturated to [-u_max, u_max]:
 //   u = thh1*v + thh2*tanh(vt*v) + mlg*sin(x1) + J*(xd'' - kp*e1 - kv*(v -
 //   xd')).
-inline double Control(double kp, double kv, double x1, double v, double thh1,
-                      double thh2, const Reference& r) {
+inline double Control(double kp, double kv, double x1, double v, double thh1, double thh2,
+                      const Reference& r) {
   const double e1 = x1 - r.xd;
   const double u = thh1 * v + thh2 * std::tanh(kVt * v) + kMlg * std::sin(x1) +
                    kJ * (r.ddxd - kp * e1 - kv * (v - r.dxd));
   return std::clamp(u, -kUMax, kUMax);  // NaN passes through (caught later).
 }
 
-inline bool Bad(double z) {
-  return !std::isfinite(z) || std::fabs(z) > kStateLimit;
-}
+inline bool Bad(double z) { return !std::isfinite(z) || std::fabs(z) > kStateLimit; }
 
 // Composite trapezoidal rule over the grid, fed one grid point at a time.
 struct Trapezoid {

@@ -18,8 +18,8 @@ using obsverify::independent::RunPlain;
 
 bool Report(const char* name, const PlainConfig& c) {
   const PlainResult r = RunPlain(c);
-  std::printf("%-32s ise=%.10g itae=%.10g isc=%.10g steps=%ld%s\n", name, r.ise,
-              r.itae, r.isc, r.steps, r.diverged ? " DIVERGED" : "");
+  std::printf("%-32s ise=%.10g itae=%.10g isc=%.10g steps=%ld%s\n", name, r.ise, r.itae, r.isc,
+              r.steps, r.diverged ? " DIVERGED" : "");
   return !r.diverged;
 }
 
