@@ -13,5 +13,9 @@ void RegisterSimulate(CLI::App& app, Action* action);
 void RegisterPoles(CLI::App& app, Action* action);
 void RegisterGains(CLI::App& app, Action* action);
 void RegisterReproduce(CLI::App& app, Action* action);
+void RegisterStudy(CLI::App& app, Action* action);
+void RegisterConverge(CLI::App& app, Action* action);
+void RegisterRoundoff(CLI::App& app, Action* action);
+void RegisterVerify(CLI::App& app, Action* action);
 
 }  // namespace obsverify::cli

@@ -32,6 +32,10 @@ int main(int argc, char** argv) {
   RegisterPoles(app, &action);
   RegisterGains(app, &action);
   RegisterReproduce(app, &action);
+  RegisterStudy(app, &action);
+  RegisterConverge(app, &action);
+  RegisterRoundoff(app, &action);
+  RegisterVerify(app, &action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

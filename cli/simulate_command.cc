@@ -9,6 +9,7 @@
 
 #include "cli/cli_util.h"
 #include "cli/commands.h"
+#include "cli/loop_options.h"
 #include "cli/result_json.h"
 #include "solvers/simulate.h"
 #include "solvers/solver_registry.h"
@@ -16,74 +17,9 @@
 namespace obsverify::cli {
 namespace {
 
-struct SimulateArgs {
-  std::string scheme;
-  double kp = std::nan(""), kv = std::nan("");
-  std::optional<double> dt, L, nu, k1;
-  double T = 60, from = 0, xh2_0 = 0;
-  std::optional<std::string> prior, thh_0, gamma;
-  std::string solver = "euler";
-  std::optional<double> rtol, atol;
-  std::string plant = "pendulum", reference;
+struct SimulateArgs : LoopArgs {
   bool json = false;
 };
-
-void Note(const std::string& what) { std::cerr << "obsverify: note: " << what << '\n'; }
-
-// Turns the parsed arguments into the two plain configuration structs, or throws UsageError.
-std::pair<LoopConfig, SimulationOptions> Build(const SimulateArgs& a) {
-  LoopConfig c;
-  const auto scheme = ParseScheme(a.scheme);
-  if (!scheme)
-    throw UsageError("--scheme: unknown scheme '" + a.scheme + "' (ii, sta-sign, sta-bl)");
-  c.scheme = *scheme;
-  if (a.plant == "rig") {
-    c.plant = PlantParams::Rig();
-    c.reference = ReferenceKind::kMultisine;
-  } else if (a.plant != "pendulum") {
-    throw UsageError("--plant: unknown plant '" + a.plant + "' (pendulum, rig)");
-  }
-  if (!a.reference.empty()) {
-    const auto ref = ParseReferenceKind(a.reference);
-    if (!ref)
-      throw UsageError("--reference: unknown reference '" + a.reference + "' (paper, multisine)");
-    c.reference = *ref;
-  }
-  c.gains = {a.kp, a.kv};
-  c.xh2_0 = a.xh2_0;
-  if (IsSta(c.scheme)) {
-    if (!a.L) throw UsageError("--L is required for --scheme " + a.scheme);
-    c.L = *a.L;
-    if (a.nu) {
-      if (c.scheme != Scheme::kStaBoundaryLayer) Note("--nu is used by --scheme sta-bl only");
-      c.nu = *a.nu;
-    }
-    if (a.prior) c.prior = ParseList<2>("--prior", *a.prior);
-    if (a.thh_0) Note("--thh-0 is used by --scheme ii only");
-    if (a.k1) Note("--k1 is used by --scheme ii only");
-    if (a.gamma) Note("--gamma is used by --scheme ii only");
-  } else {
-    if (a.L) Note("--L is used by the STA schemes only");
-    if (a.nu) Note("--nu is used by --scheme sta-bl only");
-    if (a.prior) Note("--prior is used by the STA schemes only (the I&I start is --thh-0)");
-    if (a.thh_0) c.thh_0 = ParseList<2>("--thh-0", *a.thh_0);
-    if (a.k1) c.k1 = *a.k1;
-    if (a.gamma) c.gamma = ParseList<2>("--gamma", *a.gamma);
-  }
-
-  SimulationOptions o;
-  o.solver = a.solver;
-  if (a.dt) o.dt = *a.dt;
-  o.T = a.T;
-  o.t_from = a.from;
-  if (a.rtol) o.rtol = *a.rtol;
-  if (a.atol) o.atol = *a.atol;
-  std::string error;
-  if (!o.IsValid(&error)) throw UsageError(error);
-  const LoopConfig resolved = ResolveConfig(c, o);
-  if (!resolved.IsValid(&error)) throw UsageError(error);
-  return {resolved, o};
-}
 
 void PrintTable(const LoopConfig& c, const SimulationOptions& o, const SimulationResult& r) {
   fmt::print("scheme {}  solver {}  kp {:g}  kv {:g}", SchemeName(c.scheme), o.solver, c.gains.kp,
@@ -106,28 +42,11 @@ void PrintTable(const LoopConfig& c, const SimulationOptions& o, const Simulatio
 void RegisterSimulate(CLI::App& app, Action* action) {
   auto args = std::make_shared<SimulateArgs>();
   CLI::App* sub = app.add_subcommand("simulate", "Simulate one closed loop and print its metrics");
-  sub->add_option("--scheme", args->scheme, "Observer: ii | sta-sign | sta-bl")->required();
-  sub->add_option("--kp", args->kp, "Proportional gain of the tracking law")->required();
-  sub->add_option("--kv", args->kv, "Derivative gain of the tracking law")->required();
-  sub->add_option("--dt", args->dt, "Step h in seconds (fixed-step solvers; sets the b.l. width)");
-  sub->add_option("--L", args->L, "STA gain bound: kps = 1.5 sqrt(L), kis = 1.1 L");
-  sub->add_option("--nu", args->nu, "Boundary-layer factor: sigma = tanh(eo / (nu h)) [5]");
-  sub->add_option("--T", args->T, "Horizon in seconds [60]");
-  sub->add_option("--from", args->from, "Metric window start in seconds [0]");
-  sub->add_option("--xh2-0", args->xh2_0, "Initial velocity estimate xh2(0) [0]");
-  sub->add_option("--prior", args->prior, "STA friction prior a,b [th1,th2]");
-  sub->add_option("--thh-0", args->thh_0, "I&I initial parameter estimate a,b [0,0]");
-  sub->add_option("--k1", args->k1, "I&I gain k1 [1]");
-  sub->add_option("--gamma", args->gamma, "I&I adaptation gains g1,g2 [0.03,1]");
-  sub->add_option("--solver", args->solver, "Integrator [euler]");
-  sub->add_option("--rtol", args->rtol, "Relative tolerance (adaptive solvers)");
-  sub->add_option("--atol", args->atol, "Absolute tolerance (adaptive solvers)");
-  sub->add_option("--plant", args->plant, "pendulum (paper) | rig (hardware model) [pendulum]");
-  sub->add_option("--reference", args->reference, "paper | multisine [plant's]");
+  AddLoopOptions(sub, args.get());
   sub->add_flag("--json", args->json, "Print one JSON object instead of a table");
   sub->callback([args, action] {
     *action = [args]() {
-      const auto [config, options] = Build(*args);
+      const auto [config, options] = BuildLoop(*args);
       const SimulationResult r = Simulate(config, options);
       if (r.status == SimulationStatus::kFailed) throw UsageError(r.message);
       if (args->json) {

@@ -1,3 +1,3 @@
-# Claims and verdicts (issue: studies, claims and the report). Empty until then.
-add_library(obsverify_verify INTERFACE)
-target_link_libraries(obsverify_verify INTERFACE obsverify_studies)
+# Claims and verdicts: loads data/claims.toml, measures every claim from the studies' runs.
+add_library(obsverify_verify verdict.cc claims_file.cc verifier.cc)
+target_link_libraries(obsverify_verify PUBLIC obsverify_studies)

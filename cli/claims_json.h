@@ -1,0 +1,14 @@
+// JSON of the claims with their verdicts: {"claims": [{"id", "where", "quantity", "published",
+// "measured", "verdict", "note", ...}], "summary": {...}}.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "verify/verifier.h"
+
+namespace obsverify::cli {
+
+nlohmann::json ClaimJson(const ClaimResult& r);
+nlohmann::json ClaimsJson(const Verification& v);
+
+}  // namespace obsverify::cli

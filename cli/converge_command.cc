@@ -1,0 +1,66 @@
+// obsverify converge: one configuration over a ladder of steps (studies/convergence.h).
+#include <fmt/format.h>
+
+#include <memory>
+
+#include "cli/cli_util.h"
+#include "cli/commands.h"
+#include "cli/convergence_json.h"
+#include "cli/loop_options.h"
+
+namespace obsverify::cli {
+
+std::vector<double> ParseSteps(std::string_view option, const std::string& text) {
+  std::vector<double> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    out.push_back(ParseNumber(
+        option, std::string_view(text).substr(
+                    start, comma == std::string::npos ? std::string::npos : comma - start)));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+void RegisterConverge(CLI::App& app, Action* action) {
+  struct Args : LoopArgs {
+    std::string dts = "1e-3,5e-4,2.5e-4,1.25e-4";
+    std::string reference_solver = "cvode-bdf";
+    int threads = 0;
+    bool json = false;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* sub = app.add_subcommand(
+      "converge", "Step convergence of one configuration: order, Richardson, GCI, reference");
+  AddLoopOptions(sub, args.get(), /*with_dt=*/false, "--trajectory");
+  sub->add_option("--dts", args->dts, "Ladder of steps h, comma-separated [1e-3,...,1.25e-4]");
+  sub->add_option("--reference", args->reference_solver,
+                  "Continuous-time reference solver, or 'none' [cvode-bdf]");
+  sub->add_option("--threads", args->threads, "Worker threads [hardware concurrency]");
+  sub->add_flag("--json", args->json, "Print one JSON object instead of a table");
+  sub->callback([args, action] {
+    *action = [args]() {
+      if (args->threads < 0) throw UsageError("--threads must be >= 0");
+      LoopArgs loop = *args;
+      loop.dt.reset();
+      auto [config, options] = BuildLoop(loop, /*require_step=*/false);
+      ConvergenceOptions co;
+      co.dts = ParseSteps("--dts", args->dts);
+      co.reference_solver = args->reference_solver == "none" ? "" : args->reference_solver;
+      co.threads = args->threads;
+      std::string error;
+      if (!ValidateConvergence(config, options, co, &error)) throw UsageError(error);
+      const ConvergenceReport r = RunConvergence(config, options, co);
+      if (args->json) {
+        PrintJson(ConvergenceJson(r));
+      } else {
+        fmt::print("{}", ConvergenceText(r));
+      }
+      return 0;
+    };
+  });
+}
+
+}  // namespace obsverify::cli

@@ -1,0 +1,31 @@
+// Plots through gnuplot (Debian gnuplot-nox, svg terminal). A plot is data files plus a script;
+// gnuplot runs once per plot. Missing gnuplot is not an error of the report: the plot is then
+// listed as not rendered, with the reason.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace obsverify::cli {
+
+struct PlotSeries {
+  std::string title;
+  std::vector<double> x, y;
+  std::string style = "lines";  // gnuplot "with" clause
+};
+
+struct Plot {
+  std::string file;  // base name, e.g. "convergence_ise" -> plots/convergence_ise.svg
+  std::string title, xlabel, ylabel;
+  bool logx = false, logy = false;
+  std::vector<PlotSeries> series;
+  std::string extra;  // extra gnuplot commands (set key ..., reference lines)
+  int width = 900, height = 420;
+};
+
+bool GnuplotAvailable();
+
+// Writes dir/<file>.dat* and renders dir/<file>.svg; returns "" or the reason it failed.
+std::string RenderPlot(const Plot& plot, const std::string& dir);
+
+}  // namespace obsverify::cli

@@ -1,0 +1,98 @@
+#include "cli/loop_options.h"
+
+#include <cmath>
+#include <iostream>
+
+#include "cli/cli_util.h"
+#include "solvers/simulate.h"
+
+namespace obsverify::cli {
+namespace {
+
+void Note(const std::string& what) { std::cerr << "obsverify: note: " << what << '\n'; }
+
+}  // namespace
+
+std::pair<LoopConfig, SimulationOptions> BuildLoop(const LoopArgs& a, bool require_step) {
+  LoopConfig c;
+  const auto scheme = ParseScheme(a.scheme);
+  if (!scheme)
+    throw UsageError("--scheme: unknown scheme '" + a.scheme + "' (ii, sta-sign, sta-bl)");
+  c.scheme = *scheme;
+  if (a.plant == "rig") {
+    c.plant = PlantParams::Rig();
+    c.reference = ReferenceKind::kMultisine;
+  } else if (a.plant != "pendulum") {
+    throw UsageError("--plant: unknown plant '" + a.plant + "' (pendulum, rig)");
+  }
+  if (!a.reference.empty()) {
+    const auto ref = ParseReferenceKind(a.reference);
+    if (!ref)
+      throw UsageError("unknown reference trajectory '" + a.reference + "' (paper, multisine)");
+    c.reference = *ref;
+  }
+  c.gains = {a.kp, a.kv};
+  c.xh2_0 = a.xh2_0;
+  if (IsSta(c.scheme)) {
+    if (!a.L) throw UsageError("--L is required for --scheme " + a.scheme);
+    c.L = *a.L;
+    if (a.nu) {
+      if (c.scheme != Scheme::kStaBoundaryLayer) Note("--nu is used by --scheme sta-bl only");
+      c.nu = *a.nu;
+    }
+    if (a.prior) c.prior = ParseList<2>("--prior", *a.prior);
+    if (a.thh_0) Note("--thh-0 is used by --scheme ii only");
+    if (a.k1) Note("--k1 is used by --scheme ii only");
+    if (a.gamma) Note("--gamma is used by --scheme ii only");
+  } else {
+    if (a.L) Note("--L is used by the STA schemes only");
+    if (a.nu) Note("--nu is used by --scheme sta-bl only");
+    if (a.prior) Note("--prior is used by the STA schemes only (the I&I start is --thh-0)");
+    if (a.thh_0) c.thh_0 = ParseList<2>("--thh-0", *a.thh_0);
+    if (a.k1) c.k1 = *a.k1;
+    if (a.gamma) c.gamma = ParseList<2>("--gamma", *a.gamma);
+  }
+
+  SimulationOptions o;
+  o.solver = a.solver;
+  if (a.dt) o.dt = *a.dt;
+  o.T = a.T;
+  o.t_from = a.from;
+  if (a.rtol) o.rtol = *a.rtol;
+  if (a.atol) o.atol = *a.atol;
+  // Without a step of its own, the command validates the whole configuration once per step
+  // it runs (the grid and the boundary-layer width depend on the step).
+  if (!require_step && std::isnan(o.dt)) return {c, o};
+  std::string error;
+  if (!o.IsValid(&error)) throw UsageError(error);
+  const LoopConfig resolved = ResolveConfig(c, o);
+  if (!resolved.IsValid(&error)) throw UsageError(error);
+  return {resolved, o};
+}
+
+void AddLoopOptions(CLI::App* sub, LoopArgs* args, bool with_dt,
+                    const std::string& trajectory_flag) {
+  sub->add_option("--scheme", args->scheme, "Observer: ii | sta-sign | sta-bl")->required();
+  sub->add_option("--kp", args->kp, "Proportional gain of the tracking law")->required();
+  sub->add_option("--kv", args->kv, "Derivative gain of the tracking law")->required();
+  if (with_dt)
+    sub->add_option("--dt", args->dt,
+                    "Step h in seconds (fixed-step solvers; sets the b.l. width)");
+  sub->add_option("--L", args->L, "STA gain bound: kps = 1.5 sqrt(L), kis = 1.1 L");
+  sub->add_option("--nu", args->nu, "Boundary-layer factor: sigma = tanh(eo / (nu h)) [5]");
+  sub->add_option("--T", args->T, "Horizon in seconds [60]");
+  sub->add_option("--from", args->from, "Metric window start in seconds [0]");
+  sub->add_option("--xh2-0", args->xh2_0, "Initial velocity estimate xh2(0) [0]");
+  sub->add_option("--prior", args->prior, "STA friction prior a,b [th1,th2]");
+  sub->add_option("--thh-0", args->thh_0, "I&I initial parameter estimate a,b [0,0]");
+  sub->add_option("--k1", args->k1, "I&I gain k1 [1]");
+  sub->add_option("--gamma", args->gamma, "I&I adaptation gains g1,g2 [0.03,1]");
+  sub->add_option("--solver", args->solver, "Integrator [euler]");
+  sub->add_option("--rtol", args->rtol, "Relative tolerance (adaptive solvers)");
+  sub->add_option("--atol", args->atol, "Absolute tolerance (adaptive solvers)");
+  sub->add_option("--plant", args->plant, "pendulum (paper) | rig (hardware model) [pendulum]");
+  sub->add_option(trajectory_flag, args->reference,
+                  "Reference trajectory: paper | multisine [plant's]");
+}
+
+}  // namespace obsverify::cli

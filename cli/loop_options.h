@@ -1,0 +1,38 @@
+// The options that describe one closed loop and how to integrate it, shared by every command
+// that runs a single configuration (simulate, converge, roundoff): one parser, one set of
+// error messages.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <optional>
+#include <string>
+#include <utility>
+
+#include "models/loop_config.h"
+#include "solvers/simulation_options.h"
+
+namespace obsverify::cli {
+
+struct LoopArgs {
+  std::string scheme;
+  double kp = std::nan(""), kv = std::nan("");
+  std::optional<double> dt, L, nu, k1;
+  double T = 60, from = 0, xh2_0 = 0;
+  std::optional<std::string> prior, thh_0, gamma;
+  std::string solver = "euler";
+  std::optional<double> rtol, atol;
+  std::string plant = "pendulum", reference;
+};
+
+// Registers --scheme --kp --kv [--dt] --L --nu --T --from --xh2-0 --prior --thh-0 --k1 --gamma
+// --solver --rtol --atol --plant --reference on `sub`. With with_dt = false, --dt is left to
+// the command (converge takes a ladder instead). The reference-trajectory option is named
+// trajectory_flag (converge uses --reference for its reference solver, so --trajectory).
+void AddLoopOptions(CLI::App* sub, LoopArgs* args, bool with_dt = true,
+                    const std::string& trajectory_flag = "--reference");
+
+// The two plain configuration structs, validated; throws UsageError. With require_step =
+// false a fixed-step solver may come without --dt (the command supplies the steps).
+std::pair<LoopConfig, SimulationOptions> BuildLoop(const LoopArgs& a, bool require_step = true);
+
+}  // namespace obsverify::cli

@@ -1,0 +1,84 @@
+// obsverify roundoff: the round-off sensitivity ensemble of one configuration
+// (studies/roundoff.h): is this figure a property of the configuration or of the arithmetic?
+#include <fmt/format.h>
+
+#include <memory>
+
+#include "cli/cli_util.h"
+#include "cli/commands.h"
+#include "cli/loop_options.h"
+#include "cli/result_json.h"
+#include "cli/study_json.h"
+#include "solvers/simulate.h"
+#include "studies/parallel_for.h"
+#include "studies/roundoff.h"
+
+namespace obsverify::cli {
+
+void RegisterRoundoff(CLI::App& app, Action* action) {
+  struct Args : LoopArgs {
+    int members = 16;
+    double scale = 1.0;
+    int threads = 0;
+    bool json = false;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* sub = app.add_subcommand(
+      "roundoff", "Round-off ensemble: move xh2(0) by +-k eps max(|xh2(0)|, scale), k = 1..N/2");
+  AddLoopOptions(sub, args.get());
+  sub->add_option("--members", args->members, "Ensemble size, even [16]");
+  sub->add_option("--scale", args->scale, "Scale s of the perturbation k eps s, rad/s [1]");
+  sub->add_option("--threads", args->threads, "Worker threads [hardware concurrency]");
+  sub->add_flag("--json", args->json, "Print one JSON object instead of a table");
+  sub->callback([args, action] {
+    *action = [args]() {
+      if (args->threads < 0) throw UsageError("--threads must be >= 0");
+      if (args->members < 2 || args->members % 2 != 0 || args->members > 10000)
+        throw UsageError("--members must be an even number in [2, 10000]");
+      if (!(std::isfinite(args->scale) && args->scale > 0)) throw UsageError("--scale must be > 0");
+      const auto [config, options] = BuildLoop(*args);
+      const RoundoffOptions ro{args->members, args->scale};
+      const std::vector<LoopConfig> members = RoundoffMembers(config, ro);
+      std::vector<SimulationResult> results(members.size() + 1);
+      ParallelFor(static_cast<long>(results.size()), args->threads, [&](long i) {
+        results[i] = Simulate(i == 0 ? config : members[i - 1], options);
+      });
+      if (results[0].status == SimulationStatus::kFailed) throw UsageError(results[0].message);
+      const EnsembleSummary e = SummariseEnsemble(results[0], std::span(results).subspan(1));
+      if (args->json) {
+        nlohmann::json j = EnsembleJson(e);
+        j["config"] = ConfigJson(config, options);
+        j["status"] = std::string(StatusName(results[0].status));
+        nlohmann::json m = nlohmann::json::array();
+        for (std::size_t i = 1; i < results.size(); ++i) {
+          m.push_back({{"delta", RoundoffPerturbation(config, ro, static_cast<int>(i - 1))},
+                       {"status", std::string(StatusName(results[i].status))},
+                       {"ise", NumberOrNull(results[i].metrics.ise)},
+                       {"itae", NumberOrNull(results[i].metrics.itae)},
+                       {"isc", NumberOrNull(results[i].metrics.isc)}});
+        }
+        j["runs"] = m;
+        PrintJson(j);
+        return 0;
+      }
+      fmt::print("round-off ensemble: {} members, xh2(0) + k eps s, s = {:g}, k = +-1..{}\n",
+                 e.members, std::max(std::abs(config.xh2_0), ro.scale), e.members / 2);
+      fmt::print("  {:<5} {:>14} {:>14} {:>14} {:>14} {:>10}  {}\n", "", "unperturbed", "median",
+                 "min", "max", "spread", "");
+      const std::pair<const char*, const Spread*> rows[] = {
+          {"ISE", &e.ise}, {"ITAE", &e.itae}, {"ISC", &e.isc}};
+      for (const auto& [name, s] : rows) {
+        fmt::print("  {:<5} {:>14.8g} {:>14.8g} {:>14.8g} {:>14.8g} {:>10.2e}  {}\n", name, s->base,
+                   s->median, s->min, s->max, s->spread,
+                   s->base_inside ? "" : "unperturbed outside the ensemble");
+      }
+      fmt::print("  {}{}\n",
+                 e.sensitive ? "round-off sensitive: this figure is a property of the arithmetic"
+                             : "not round-off sensitive",
+                 e.failed > 0 ? fmt::format(" ({} members failed)", e.failed) : "");
+      return 0;
+    };
+  });
+}
+
+}  // namespace obsverify::cli

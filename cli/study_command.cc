@@ -1,0 +1,49 @@
+// obsverify study FILE...: runs study files (data/studies/*.toml or a user's own, format in
+// docs/study_format.md) and prints each run beside the published values.
+#include <fmt/format.h>
+
+#include <memory>
+#include <vector>
+
+#include "cli/cli_util.h"
+#include "cli/commands.h"
+#include "cli/study_json.h"
+#include "studies/study_file.h"
+#include "studies/study_runner.h"
+
+namespace obsverify::cli {
+
+void RegisterStudy(CLI::App& app, Action* action) {
+  struct Args {
+    std::vector<std::string> files;
+    int threads = 0;
+    bool json = false;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* sub = app.add_subcommand("study", "Run study files and compare with the paper");
+  sub->add_option("files", args->files, "Study files (TOML)")->required();
+  sub->add_option("--threads", args->threads, "Worker threads [hardware concurrency]");
+  sub->add_flag("--json", args->json, "Print one JSON object instead of tables");
+  sub->callback([args, action] {
+    *action = [args]() {
+      if (args->threads < 0) throw UsageError("--threads must be >= 0");
+      std::vector<Study> studies;
+      try {
+        for (const std::string& f : args->files) studies.push_back(LoadStudy(f));
+      } catch (const DataFileError& e) {
+        throw UsageError(e.what());
+      }
+      const StudySet set = StudySet::Run(studies, {args->threads, StderrIsTerminal()});
+      if (args->json) {
+        nlohmann::json all = nlohmann::json::array();
+        for (const StudyResults& s : set.results()) all.push_back(StudyResultsJson(s));
+        PrintJson({{"studies", all}});
+        return 0;
+      }
+      for (const StudyResults& s : set.results()) fmt::print("{}\n", StudyText(s));
+      return 0;
+    };
+  });
+}
+
+}  // namespace obsverify::cli

@@ -1,0 +1,60 @@
+// Strict reading of the project's TOML data files (studies, claims): every error names the
+// file and line, unknown keys are errors (a typo must not silently fall back to a default).
+#pragma once
+
+#include <toml++/toml.h>
+
+#include <initializer_list>
+#include <optional>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace obsverify {
+
+// A malformed data file; what() is one line "path:line: problem".
+class DataFileError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class TomlReader {
+ public:
+  // Parses the file; throws DataFileError on an unreadable file or a syntax error.
+  explicit TomlReader(std::string path);
+
+  const std::string& path() const { return path_; }
+  const toml::table& root() const { return root_; }
+
+  [[noreturn]] void Fail(const toml::node* at, const std::string& what) const;
+  [[noreturn]] void Fail(const toml::source_region& at, const std::string& what) const;
+
+  // Unknown keys in `t` are an error naming `context` and the allowed keys.
+  void AllowOnly(const toml::table& t, std::span<const std::string_view> keys,
+                 std::string_view context) const;
+  void AllowOnly(const toml::table& t, std::initializer_list<std::string_view> keys,
+                 std::string_view context) const {
+    AllowOnly(t, std::span<const std::string_view>(keys.begin(), keys.size()), context);
+  }
+
+  const toml::table* Table(const toml::table& t, std::string_view key, std::string_view ctx,
+                           bool required) const;
+  std::optional<std::string> String(const toml::table& t, std::string_view key,
+                                    std::string_view ctx, bool required = false) const;
+  std::optional<double> Number(const toml::table& t, std::string_view key, std::string_view ctx,
+                               bool required = false) const;
+  std::optional<int> Integer(const toml::table& t, std::string_view key,
+                             std::string_view ctx) const;
+  std::optional<std::pair<double, double>> Pair(const toml::table& t, std::string_view key,
+                                                std::string_view ctx) const;
+  // [[name]] array of tables; empty when absent.
+  std::vector<const toml::table*> Tables(const toml::table& t, std::string_view key) const;
+
+ private:
+  std::string path_;
+  toml::table root_;
+};
+
+}  // namespace obsverify

@@ -1,0 +1,33 @@
+// A claim: one checkable statement of the paper (DESIGN §4; format in docs/study_format.md).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "studies/measure.h"
+#include "studies/published_value.h"
+#include "verify/verdict.h"
+
+namespace obsverify {
+
+// What we expect before measuring. `kReproduce` claims are the ones `verify --strict` holds
+// us to; the others carry the reason we expect them not to reproduce (or cannot check them).
+enum class Expectation { kReproduce, kDiffer, kNotCheckable };
+std::string_view ExpectationName(Expectation e);
+
+struct Claim {
+  std::string id;
+  std::string where;     // "Table 2", "Section 3"
+  std::string quantity;  // what the number is
+  PublishedValue published;
+  Tolerance tolerance;  // kDefault unless the file gives one, with a reason
+  Measure measure;      // empty for a claim we cannot measure
+  Expectation expect = Expectation::kReproduce;
+  std::string reason;  // why it is not expected to reproduce / not checkable
+  std::string note;
+  // Of the form consistency: the claim compares the paper with itself (its measure uses
+  // published values only) rather than with our computation.
+  bool internal = false;
+};
+
+}  // namespace obsverify

@@ -1,0 +1,95 @@
+#include "verify/claims_file.h"
+
+#include <set>
+
+#include "studies/study_file.h"
+#include "studies/toml_reader.h"
+
+namespace obsverify {
+
+std::string_view ExpectationName(Expectation e) {
+  switch (e) {
+    case Expectation::kReproduce:
+      return "reproduce";
+    case Expectation::kDiffer:
+      return "differ";
+    case Expectation::kNotCheckable:
+      break;
+  }
+  return "not-checkable";
+}
+
+std::vector<Claim> LoadClaims(const std::string& path) {
+  const TomlReader r(path);
+  r.AllowOnly(r.root(), {"claim"}, "top level");
+  std::vector<Claim> claims;
+  std::set<std::string> ids;
+  for (const toml::table* t : r.Tables(r.root(), "claim")) {
+    Claim c;
+    c.id = *r.String(*t, "id", "[[claim]]", true);
+    const std::string ctx = "claim '" + c.id + "'";
+    if (!ids.insert(c.id).second) r.Fail(t->get("id"), ctx + ": duplicate id");
+    if (c.id.find('/') != std::string::npos || c.id.find('{') != std::string::npos)
+      r.Fail(t->get("id"), ctx + ": an id may not contain '/' or braces");
+    r.AllowOnly(*t,
+                {"id", "where", "quantity", "published", "tolerance", "tolerance_reason", "ref",
+                 "formula", "args", "expr", "expect", "reason", "note"},
+                ctx);
+    c.where = *r.String(*t, "where", ctx, true);
+    c.quantity = *r.String(*t, "quantity", ctx, true);
+    const toml::node* pub = t->get("published");
+    if (pub == nullptr) r.Fail(t, ctx + ": missing key 'published'");
+    c.published = ReadPublishedFromToml(r, *pub, ctx);
+    if (const toml::node* tol = t->get("tolerance")) {
+      std::string error;
+      std::optional<Tolerance> parsed;
+      if (tol->is_string()) {
+        parsed = ParseTolerance(*tol->value<std::string_view>(), &error);
+      } else if (tol->is_number()) {
+        parsed = ParseTolerance(std::to_string(*tol->value<double>()), &error);
+      } else {
+        error = "tolerance must be \"<p>%\" or a number";
+      }
+      if (!parsed) r.Fail(tol, ctx + ": " + error);
+      c.tolerance = *parsed;
+      c.tolerance.reason = r.String(*t, "tolerance_reason", ctx).value_or("");
+      if (c.tolerance.reason.empty())
+        r.Fail(tol, ctx + ": a tolerance other than the default needs a 'tolerance_reason'");
+    } else if (t->get("tolerance_reason") != nullptr) {
+      r.Fail(t->get("tolerance_reason"), ctx + ": 'tolerance_reason' without a 'tolerance'");
+    }
+    c.measure = ReadMeasureFromToml(r, *t, ctx, false);
+    const std::string expect = r.String(*t, "expect", ctx).value_or("reproduce");
+    if (expect == "reproduce") {
+      c.expect = Expectation::kReproduce;
+    } else if (expect == "differ") {
+      c.expect = Expectation::kDiffer;
+    } else if (expect == "not-checkable") {
+      c.expect = Expectation::kNotCheckable;
+    } else {
+      r.Fail(
+          t->get("expect"),
+          ctx + ": expect must be 'reproduce', 'differ' or 'not-checkable', not '" + expect + "'");
+    }
+    c.reason = r.String(*t, "reason", ctx).value_or("");
+    c.note = r.String(*t, "note", ctx).value_or("");
+    if (c.expect != Expectation::kReproduce && c.reason.empty())
+      r.Fail(t, ctx + ": expect = '" + expect + "' needs a 'reason'");
+    if (c.expect == Expectation::kNotCheckable && !c.measure.empty())
+      r.Fail(t, ctx + ": a not-checkable claim has no measure (ref, formula or expr)");
+    if (c.expect != Expectation::kNotCheckable && c.measure.empty())
+      r.Fail(t, ctx + ": needs a measure (ref, formula or expr) or expect = 'not-checkable'");
+    if (c.measure.kind == Measure::Kind::kExpression) {
+      std::vector<ExpressionReference> refs;
+      CheckExpression(c.measure.text, &refs, nullptr);
+      c.internal = !refs.empty();
+      for (const ExpressionReference& e : refs)
+        c.internal &= e.kind == ExpressionReference::Kind::kPublished;
+    }
+    claims.push_back(std::move(c));
+  }
+  if (claims.empty()) r.Fail(&r.root(), "no [[claim]] entries");
+  return claims;
+}
+
+}  // namespace obsverify

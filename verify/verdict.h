@@ -1,0 +1,46 @@
+// The tolerance rule and the verdict of one published number against one measured number.
+//
+// Default tolerance (issue 4): the larger of 1% of the published value and one unit in its last
+// printed digit, so "0.00690" allows 6.9e-5 and "2285" allows 22.85. A claim may set another
+// tolerance only with a written reason (verify/claim.h).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "studies/published_value.h"
+
+namespace obsverify {
+
+struct Tolerance {
+  enum class Kind { kDefault, kRelative, kAbsolute };
+  Kind kind = Kind::kDefault;
+  double value = 0;  // kRelative: fraction (0.02 = 2%); kAbsolute: in the quantity's unit
+  std::string reason;
+  std::string Describe() const;
+};
+
+// Parses "2%", "0.5%" (relative) or a plain number (absolute); nullopt on anything else.
+std::optional<Tolerance> ParseTolerance(std::string_view text, std::string* error);
+
+// The allowed |measured - published| for a kValue published number.
+double AllowedDeviation(const PublishedValue& published, const Tolerance& tolerance);
+
+enum class Verdict { kReproduced, kDiffers, kNotCheckable };
+std::string_view VerdictName(Verdict v);  // "reproduced", "differs", "not-checkable"
+
+struct Judgement {
+  Verdict verdict = Verdict::kNotCheckable;
+  std::optional<double> measured;
+  std::optional<double> ratio;      // measured / published (kValue, published != 0)
+  std::optional<double> deviation;  // measured - published (kValue)
+  double allowed = 0;               // tolerance applied (kValue)
+};
+
+// Not checkable when nothing was measured; otherwise reproduced when within the tolerance
+// (kValue), below / above the bound (kBelow / kAbove) or inside the range (kRange).
+Judgement Judge(const PublishedValue& published, const Tolerance& tolerance,
+                std::optional<double> measured);
+
+}  // namespace obsverify

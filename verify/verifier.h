@@ -1,0 +1,52 @@
+// Measures every claim: loads the studies and the claims, runs the studies (in parallel), and
+// judges each claim against what was measured. Verdicts are computed here, from our runs;
+// nothing in the data files states a verdict.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "studies/study.h"
+#include "studies/study_runner.h"
+#include "verify/claim.h"
+#include "verify/verdict.h"
+
+namespace obsverify {
+
+struct ClaimResult {
+  const Claim* claim = nullptr;
+  Judgement judgement;
+  std::string note;  // reason, measurement problem, round-off ensemble, ...
+  // True when the claim was expected to reproduce and did not (what --strict fails on).
+  bool unexpected() const;
+};
+
+struct VerificationSummary {
+  int total = 0, reproduced = 0, differs = 0, not_checkable = 0, unexpected = 0;
+};
+
+class Verification {
+ public:
+  // data_dir holds studies/*.toml and claims.toml. Throws DataFileError on a malformed file.
+  static std::unique_ptr<Verification> Run(const std::string& data_dir,
+                                           const RunnerOptions& options);
+
+  const std::vector<Study>& studies() const { return studies_; }
+  const StudySet& study_set() const { return set_; }
+  const std::vector<Claim>& claims() const { return claims_; }
+  const std::vector<ClaimResult>& results() const { return results_; }
+  VerificationSummary Summary() const;
+
+ private:
+  Verification() = default;
+  std::vector<Study> studies_;
+  StudySet set_;
+  std::vector<Claim> claims_;
+  std::vector<ClaimResult> results_;
+};
+
+// Judges one claim against a set of study results (exposed for tests).
+ClaimResult JudgeClaim(const Claim& claim, const StudySet& set, const std::vector<Claim>& all);
+
+}  // namespace obsverify
