@@ -19,7 +19,7 @@ std::string RenderPlot(const Plot& plot, const std::string& dir) {
   std::string script = fmt::format(
       "set terminal svg size {},{} dynamic enhanced font 'Helvetica,12' background rgb "
       "'white'\nset output '{}/{}.svg'\nset title \"{}\" noenhanced\nset xlabel \"{}\"\n"
-      "set ylabel \"{}\"\nset grid\nset key outside right top noenhanced\n",
+      "set ylabel \"{}\"\nset grid\nset key inside right top box opaque noenhanced\n",
       plot.width, plot.height, dir, plot.file, plot.title, plot.xlabel, plot.ylabel);
   if (plot.logx) script += "set logscale x\nset format x '%g'\n";
   if (plot.logy) script += "set logscale y\nset format y '%.0e'\n";

@@ -18,3 +18,8 @@ endfunction()
 
 obsverify_add_test(independent_test independent_test.cc)
 
+
+# Studies, claims and the report (issue 4).
+obsverify_add_test(studies_test studies_test.cc)
+obsverify_add_test(study_file_test study_file_test.cc)
+obsverify_add_test(cli_studies_test cli_studies_test.cc)

@@ -1,0 +1,162 @@
+// The study commands end to end through the binary: verify's JSON shape and exit codes,
+// converge's JSON keys, reproduce's files.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "tests/run_binary.h"
+
+namespace obsverify {
+namespace {
+
+namespace fs = std::filesystem;
+using test_support::RunObsverify;
+
+TEST(VerifyCommand, JsonHasEveryClaimWithAVerdict) {
+  const auto r = RunObsverify({"verify", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j.contains("claims"));
+  ASSERT_GE(j["claims"].size(), 40u);
+  int reproduced = 0, differs = 0, not_checkable = 0;
+  for (const auto& c : j["claims"]) {
+    for (const char* k : {"id", "where", "quantity", "published", "measured", "verdict", "note"})
+      ASSERT_TRUE(c.contains(k)) << k << " in " << c.dump();
+    const std::string v = c["verdict"];
+    reproduced += v == "reproduced";
+    differs += v == "differs";
+    not_checkable += v == "not-checkable";
+    ASSERT_TRUE(v == "reproduced" || v == "differs" || v == "not-checkable") << v;
+    if (v == "not-checkable") {
+      EXPECT_FALSE(c["note"].get<std::string>().empty()) << c["id"];
+    }
+    if (v != "not-checkable") {
+      EXPECT_TRUE(c["measured"].is_number()) << c["id"];
+    }
+    if (v == "differs" && c["ratio"].is_number()) {
+      EXPECT_NE(c["ratio"].get<double>(), 1.0) << c["id"];
+    }
+  }
+  EXPECT_EQ(j["summary"]["total"], j["claims"].size());
+  EXPECT_EQ(reproduced + differs + not_checkable, static_cast<int>(j["claims"].size()));
+  EXPECT_GT(reproduced, 0);
+  // What the issue names: the arithmetic reproduces, the I&I figures do not.
+  for (const auto& c : j["claims"]) {
+    const std::string id = c["id"];
+    if (id == "s3.p1" || id == "s6.levant_ratio" || id == "t4.5.excess" || id == "t2.sta.kv100") {
+      EXPECT_EQ(c["verdict"], "reproduced") << id;
+    }
+    if (id == "t6.A_ii.ise") {
+      EXPECT_EQ(c["verdict"], "differs") << id;
+    }
+  }
+}
+
+TEST(VerifyCommand, StrictFailsOnlyOnUnexpectedDifferences) {
+  const fs::path dir = fs::temp_directory_path() / "obsverify_strict_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "studies");
+  std::ofstream(dir / "studies" / "s.toml") << R"([study]
+id = "s"
+[[derived]]
+id = "z"
+formula = "poles.zeta"
+args = { kp = 1600, kv = 1100 }
+)";
+  auto claims = [&](const char* published, const char* expect) {
+    std::ofstream(dir / "claims.toml")
+        << "[[claim]]\nid = \"z\"\nwhere = \"Section 3\"\n"
+        << "quantity = \"zeta\"\npublished = \"" << published << "\"\nref = \"s/z\"\nexpect = \""
+        << expect << "\"\nreason = \"test\"\n";
+  };
+  claims("13.7", "reproduce");
+  EXPECT_EQ(RunObsverify({"verify", "--strict", "--data", dir.string()}).exit_code, 0);
+  claims("20", "reproduce");
+  EXPECT_EQ(RunObsverify({"verify", "--data", dir.string()}).exit_code, 0);
+  EXPECT_EQ(RunObsverify({"verify", "--strict", "--data", dir.string()}).exit_code, 1);
+  claims("20", "differ");
+  EXPECT_EQ(RunObsverify({"verify", "--strict", "--data", dir.string()}).exit_code, 0);
+  // A claim quoting a number the study disagrees with is a malformed data set.
+  std::ofstream(dir / "studies" / "s.toml", std::ios::app) << "published = \"13.9\"\n";
+  claims("13.7", "reproduce");
+  const auto bad = RunObsverify({"verify", "--data", dir.string()});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("quotes"), std::string::npos) << bad.err;
+}
+
+TEST(ConvergeCommand, JsonKeysAndReferenceNote) {
+  const auto r = RunObsverify({"converge", "--scheme", "ii", "--kp", "1600", "--kv", "1100", "--T",
+                               "2", "--dts", "2e-4,1e-4,5e-5", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* k : {"rows", "observed_order", "richardson", "gci", "reference"})
+    ASSERT_TRUE(j.contains(k)) << k;
+  ASSERT_EQ(j["rows"].size(), 3u);
+  EXPECT_GT(j["rows"][0]["h"].get<double>(), j["rows"][2]["h"].get<double>());
+  EXPECT_TRUE(j["observed_order"]["ise"]["p"].is_number());
+  EXPECT_EQ(j["reference"]["solver"], "cvode-bdf");
+  if (!j["reference"]["available"].get<bool>()) {
+    EXPECT_NE(j["reference"]["note"].get<std::string>().find("not available"), std::string::npos);
+  }
+  for (auto bad : std::vector<std::vector<std::string>>{
+           {"converge", "--scheme", "ii", "--kp", "1600", "--kv", "1100", "--dts", "1e-3,x"},
+           {"converge", "--scheme", "ii", "--kp", "1600", "--kv", "1100", "--dts", "-1e-3"},
+           {"converge", "--scheme", "ii", "--kp", "1600", "--kv", "1100", "--threads", "-2"}}) {
+    const auto e = RunObsverify(bad);
+    EXPECT_EQ(e.exit_code, 2) << bad.back();
+    EXPECT_TRUE(e.out.empty());
+  }
+}
+
+TEST(RoundoffCommand, Json) {
+  const auto r =
+      RunObsverify({"roundoff", "--scheme", "sta-sign", "--kp", "2500", "--kv", "100", "--L", "20",
+                    "--dt", "1e-3", "--T", "3", "--members", "4", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["members"], 4);
+  EXPECT_EQ(j["runs"].size(), 4u);
+  EXPECT_TRUE(j["sensitive"].get<bool>());
+  EXPECT_EQ(RunObsverify({"roundoff", "--scheme", "sta-sign", "--kp", "2500", "--kv", "100", "--L",
+                          "20", "--dt", "1e-3", "--members", "3"})
+                .exit_code,
+            2);
+}
+
+TEST(ReproduceCommand, WritesTheReport) {
+  const fs::path out = fs::temp_directory_path() / "obsverify_reproduce_test" / "report";
+  fs::remove_all(out.parent_path());
+  const auto r = RunObsverify({"reproduce", "--out", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("report.html"), std::string::npos) << r.out;
+  for (const char* f : {"report.html", "report.md", "tables/claims.json", "tables/claims.csv",
+                        "tables/table2.json", "tables/table2_runs.csv", "tables/roundoff.csv"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  int svg = 0, csv = 0;
+  for (const auto& e : fs::directory_iterator(out / "plots")) svg += e.path().extension() == ".svg";
+  for (const auto& e : fs::directory_iterator(out / "tables"))
+    csv += e.path().extension() == ".csv";
+  EXPECT_GE(svg, 4);
+  EXPECT_GE(csv, 7);
+  std::ifstream html(out / "report.html");
+  const std::string text((std::istreambuf_iterator<char>(html)), {});
+  EXPECT_GE(std::count(text.begin(), text.end(), '<'), 100);
+  size_t tables = 0;
+  for (size_t p = text.find("<table"); p != std::string::npos; p = text.find("<table", p + 1))
+    ++tables;
+  EXPECT_GE(tables, 7u);
+  EXPECT_NE(text.find("plots/convergence_ise.svg"), std::string::npos);
+  EXPECT_FALSE(fs::exists(out.string() + ".partial-" + std::to_string(::getpid())));
+  // It refuses to replace a folder that is not a report, and leaves it alone.
+  const fs::path foreign = out.parent_path() / "foreign";
+  fs::create_directories(foreign);
+  std::ofstream(foreign / "precious.txt") << "keep";
+  const auto refused = RunObsverify({"reproduce", "--out", foreign.string()});
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_TRUE(fs::exists(foreign / "precious.txt"));
+}
+
+}  // namespace
+}  // namespace obsverify

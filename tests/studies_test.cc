@@ -1,0 +1,267 @@
+// The study machinery: published values and the tolerance rule, expressions and formulas, the
+// parallel runner's bit-identity, the convergence estimates and the round-off ensemble.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "solvers/simulate.h"
+#include "studies/convergence.h"
+#include "studies/expression.h"
+#include "studies/formulas.h"
+#include "studies/published_value.h"
+#include "studies/roundoff.h"
+#include "studies/study_runner.h"
+#include "verify/verdict.h"
+
+namespace obsverify {
+namespace {
+
+PublishedValue P(const char* text) {
+  std::string error;
+  auto p = ParsePublished(text, &error);
+  EXPECT_TRUE(p) << error;
+  return *p;
+}
+
+TEST(PublishedValue, KeepsThePrintedPrecision) {
+  EXPECT_DOUBLE_EQ(P("0.00690").last_digit_unit, 1e-5);
+  EXPECT_DOUBLE_EQ(P("2285").last_digit_unit, 1);
+  EXPECT_DOUBLE_EQ(P("-1098.5").last_digit_unit, 0.1);
+  EXPECT_DOUBLE_EQ(P("2.5e-3").last_digit_unit, 1e-4);
+  EXPECT_EQ(P("<0.01").kind, PublishedValue::Kind::kBelow);
+  EXPECT_EQ(P("4..6").kind, PublishedValue::Kind::kRange);
+  std::string error;
+  EXPECT_FALSE(ParsePublished("abc", &error));
+  EXPECT_FALSE(ParsePublished("6..4", &error));
+  EXPECT_FALSE(ParsePublished("", &error));
+}
+
+TEST(Verdict, DefaultToleranceIsOnePercentOrOneLastDigit) {
+  // 1% dominates: 2285 allows 22.85.
+  EXPECT_DOUBLE_EQ(AllowedDeviation(P("2285"), {}), 22.85);
+  // The last digit dominates: 0.031 allows 0.001 (1% would be 0.00031).
+  EXPECT_DOUBLE_EQ(AllowedDeviation(P("0.031"), {}), 0.001);
+  EXPECT_EQ(Judge(P("2285"), {}, 2307.8).verdict, Verdict::kReproduced);
+  EXPECT_EQ(Judge(P("2285"), {}, 2308.0).verdict, Verdict::kDiffers);
+  EXPECT_EQ(Judge(P("0.031"), {}, 0.0319).verdict, Verdict::kReproduced);
+  EXPECT_EQ(Judge(P("0.031"), {}, 0.0321).verdict, Verdict::kDiffers);
+  // "0.00000" means zero to five decimals.
+  EXPECT_EQ(Judge(P("0.00000"), {}, 4e-6).verdict, Verdict::kReproduced);
+  EXPECT_EQ(Judge(P("0.00000"), {}, 7.6e-5).verdict, Verdict::kDiffers);
+}
+
+TEST(Verdict, RatioBoundsRangesAndNothingMeasured) {
+  const Judgement j = Judge(P("3651"), {}, 2139.0);
+  EXPECT_EQ(j.verdict, Verdict::kDiffers);
+  EXPECT_NEAR(*j.ratio, 2139.0 / 3651.0, 1e-15);
+  EXPECT_EQ(Judge(P("<1"), {}, 0.99).verdict, Verdict::kReproduced);
+  EXPECT_EQ(Judge(P("<1"), {}, 1.0).verdict, Verdict::kDiffers);
+  EXPECT_EQ(Judge(P("4..6"), {}, 6).verdict, Verdict::kReproduced);
+  EXPECT_EQ(Judge(P("4..6"), {}, 16).verdict, Verdict::kDiffers);
+  EXPECT_EQ(Judge(P("1.0"), {}, std::nullopt).verdict, Verdict::kNotCheckable);
+  EXPECT_EQ(Judge(P("1.0"), {}, std::nan("")).verdict, Verdict::kNotCheckable);
+}
+
+TEST(Verdict, ExplicitTolerances) {
+  std::string error;
+  const auto rel = ParseTolerance("5%", &error);
+  ASSERT_TRUE(rel);
+  EXPECT_EQ(Judge(P("120"), *rel, 122.1).verdict, Verdict::kReproduced);
+  EXPECT_EQ(Judge(P("120"), {}, 122.1).verdict, Verdict::kDiffers);
+  const auto abs = ParseTolerance("0.5", &error);
+  ASSERT_TRUE(abs);
+  EXPECT_DOUBLE_EQ(AllowedDeviation(P("10"), *abs), 0.5);
+  EXPECT_FALSE(ParseTolerance("-1%", &error));
+  EXPECT_FALSE(ParseTolerance("x", &error));
+}
+
+TEST(Expression, ArithmeticFunctionsConstantsAndReferences) {
+  const ReferenceResolver resolve = [](const ExpressionReference& r,
+                                       std::string* why) -> std::optional<double> {
+    if (r.kind == ExpressionReference::Kind::kMeasured && r.name == "s/a.ise") return 2.0;
+    if (r.kind == ExpressionReference::Kind::kPublished && r.name == "c") return 8.0;
+    if (why) *why = "unknown " + r.name;
+    return std::nullopt;
+  };
+  std::string error;
+  EXPECT_DOUBLE_EQ(*EvaluateExpression("1 + 2 * 3 ^ 2", resolve, &error), 19);
+  EXPECT_DOUBLE_EQ(*EvaluateExpression("2 ^ 3 ^ 2", resolve, &error), 512);  // right-assoc.
+  EXPECT_DOUBLE_EQ(*EvaluateExpression("-[s/a.ise] + {c} / 4", resolve, &error), 0);
+  EXPECT_DOUBLE_EQ(*EvaluateExpression("max(1, min(5, 3))", resolve, &error), 3);
+  EXPECT_NEAR(*EvaluateExpression("rig.J / rig.b", resolve, &error), 0.0287 / 0.1102, 1e-15);
+  EXPECT_NEAR(*EvaluateExpression("(pendulum.mlg * sin(0.3))^2 * 58", resolve, &error),
+              std::pow(14.11 * std::sin(0.3), 2) * 58, 1e-9);
+  EXPECT_FALSE(EvaluateExpression("[s/b.ise]", resolve, &error));
+  EXPECT_NE(error.find("unknown s/b.ise"), std::string::npos);
+  EXPECT_FALSE(EvaluateExpression("1 +", resolve, &error));
+  EXPECT_FALSE(EvaluateExpression("foo(1)", resolve, &error));
+  EXPECT_FALSE(EvaluateExpression("log(-1)", resolve, &error));  // not finite
+  std::vector<ExpressionReference> refs;
+  EXPECT_TRUE(CheckExpression("[a/b.c] + {d}", &refs, &error));
+  EXPECT_EQ(refs.size(), 2u);
+}
+
+TEST(Formulas, UseTheStudyCode) {
+  std::string error;
+  EXPECT_NEAR(*EvaluateFormula("poles.p1", {{"kp", 1600}, {"kv", 1100}}, &error), -1.45647, 1e-5);
+  EXPECT_NEAR(*EvaluateFormula("gains.excess", {{"alpha1", 100}, {"alpha2", 1500}}, &error),
+              150 / (1.5 / std::sqrt(1.1)), 1e-9);
+  EXPECT_NEAR(*EvaluateFormula("poles.kv_for_slow_pole", {{"kp", 1600}, {"a", 10}}, &error), 170,
+              1e-12);
+  EXPECT_FALSE(EvaluateFormula("poles.p1", {{"kp", 1600}}, &error));  // missing kv
+  EXPECT_FALSE(EvaluateFormula("poles.p1", {{"kp", 1600}, {"kv", 1}, {"x", 1}}, &error));
+  // Complex poles: the modal ISE is not defined.
+  EXPECT_FALSE(EvaluateFormula("poles.ise_nom_modal", {{"kp", 4000}, {"kv", 60}}, &error));
+}
+
+// A small study with every kind of job: both STA variants, the I&I, an ensemble.
+std::vector<Study> SmallStudies() {
+  Study s;
+  s.id = "s";
+  auto add = [&](const char* id, Scheme scheme, double kp, double kv, int members) {
+    StudyRun r;
+    r.id = id;
+    r.config.scheme = scheme;
+    r.config.gains = {kp, kv};
+    r.config.L = 25;
+    r.config.xh2_0 = 0.5;
+    r.options.dt = 5e-4;
+    r.options.T = 3;
+    r.roundoff.members = members;
+    s.runs.push_back(r);
+  };
+  add("ii", Scheme::kIi, 1600, 400, 0);
+  add("bl", Scheme::kStaBoundaryLayer, 6400, 160, 0);
+  add("sign", Scheme::kStaSign, 6400, 160, 4);
+  add("ii2", Scheme::kIi, 2500, 100, 2);
+  add("bl2", Scheme::kStaBoundaryLayer, 2500, 100, 0);
+  return {s};
+}
+
+bool BitEqual(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+TEST(StudyRunner, ResultsAreBitIdenticalForAnyThreadCount) {
+  const std::vector<Study> studies = SmallStudies();
+  const StudySet one = StudySet::Run(studies, {1, false});
+  for (int threads : {2, 3, 7}) {
+    const StudySet many = StudySet::Run(studies, {threads, false});
+    const auto& a = one.results()[0].runs;
+    const auto& b = many.results()[0].runs;
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ASSERT_TRUE(a[i].result.ok()) << a[i].result.message;
+      EXPECT_TRUE(BitEqual(a[i].result.metrics.ise, b[i].result.metrics.ise)) << threads;
+      EXPECT_TRUE(BitEqual(a[i].result.metrics.itae, b[i].result.metrics.itae)) << threads;
+      EXPECT_TRUE(BitEqual(a[i].result.metrics.isc, b[i].result.metrics.isc)) << threads;
+      EXPECT_EQ(a[i].saturated_samples, b[i].saturated_samples);
+      ASSERT_EQ(a[i].ensemble.has_value(), b[i].ensemble.has_value());
+      if (a[i].ensemble) {
+        EXPECT_TRUE(BitEqual(a[i].ensemble->isc.median, b[i].ensemble->isc.median));
+        EXPECT_TRUE(BitEqual(a[i].ensemble->ise.max, b[i].ensemble->ise.max));
+      }
+    }
+  }
+  // And equal to a plain serial Simulate() of the same configuration.
+  const StudyRun& r = studies[0].runs[1];
+  const SimulationResult direct = Simulate(r.config, r.options);
+  EXPECT_TRUE(BitEqual(direct.metrics.isc, one.results()[0].runs[1].result.metrics.isc));
+}
+
+TEST(StudyRunner, ResolvesReferences) {
+  const std::vector<Study> studies = SmallStudies();
+  const StudySet set = StudySet::Run(studies, {0, false});
+  std::string why;
+  EXPECT_TRUE(set.Measured("s/bl.ise", &why)) << why;
+  EXPECT_TRUE(set.Measured("s/sign.isc.median", &why)) << why;
+  EXPECT_FALSE(set.Measured("s/bl.isc.median", &why));  // no ensemble on that run
+  EXPECT_FALSE(set.Measured("s/nope.ise", &why));
+  EXPECT_FALSE(set.Measured("t/bl.ise", &why));
+  EXPECT_FALSE(set.Measured("s/bl", &why));
+}
+
+TEST(Convergence, ObservedOrderOfKnownSequences) {
+  // f(h) = 1 + h: order 1; f(h) = 1 + h^2: order 2, with a constant and a varying ratio.
+  auto f1 = [](double h) { return 1 + h; };
+  auto f2 = [](double h) { return 1 + 3 * h * h; };
+  EXPECT_NEAR(*ObservedOrder(f1(0.25), f1(0.5), f1(1), 2, 2).p, 1, 1e-12);
+  EXPECT_NEAR(*ObservedOrder(f2(0.25), f2(0.5), f2(1), 2, 2).p, 2, 1e-9);
+  EXPECT_NEAR(*ObservedOrder(f2(0.1), f2(0.3), f2(0.6), 3, 2).p, 2, 1e-6);
+  const OrderEstimate osc = ObservedOrder(1.0, 1.1, 0.9, 2, 2);
+  EXPECT_TRUE(osc.oscillatory);
+  EXPECT_FALSE(ObservedOrder(1, 1, 1, 2, 2).p);
+}
+
+TEST(Convergence, EulerIsFirstOrderOnTheSmoothIiLoop) {
+  // The I&I loop is smooth (no sign), and with h below the friction term's Euler limit
+  // (0.365 ms) Euler must show its order 1.
+  LoopConfig c;
+  c.scheme = Scheme::kIi;
+  c.gains = {1600, 1100};
+  SimulationOptions o;
+  o.T = 5;
+  ConvergenceOptions co;
+  co.dts = {2e-4, 1e-4, 5e-5, 2.5e-5};
+  std::string error;
+  ASSERT_TRUE(ValidateConvergence(c, o, co, &error)) << error;
+  const ConvergenceReport r = RunConvergence(c, o, co);
+  ASSERT_EQ(r.rows.size(), 4u);
+  for (int m : {0, 1, 2}) {
+    ASSERT_TRUE(r.metrics[m].order.p) << kMetricNames[m] << ": " << r.metrics[m].order.note;
+    EXPECT_NEAR(*r.metrics[m].order.p, 1.0, 0.1) << kMetricNames[m];
+    ASSERT_TRUE(r.metrics[m].richardson);
+    ASSERT_TRUE(r.metrics[m].gci);
+    // The extrapolate lies beyond the finest value, on the side the ladder moves to.
+    const double f1 = MetricValue(r.rows[3].result.metrics, m);
+    const double f2 = MetricValue(r.rows[2].result.metrics, m);
+    EXPECT_GT((*r.metrics[m].richardson - f1) * (f1 - f2), 0);
+  }
+  // Without the CVODE solver (issue 3) the reference degrades with a note, never silently.
+  if (!r.reference.available) {
+    EXPECT_FALSE(r.reference.note.empty());
+  }
+}
+
+TEST(Convergence, RejectsBadLadders) {
+  LoopConfig c;
+  c.scheme = Scheme::kIi;
+  SimulationOptions o;
+  std::string error;
+  EXPECT_FALSE(ValidateConvergence(c, o, {{}, "", 1.25, 0}, &error));
+  EXPECT_FALSE(ValidateConvergence(c, o, {{1e-3, 1e-3}, "", 1.25, 0}, &error));
+  EXPECT_FALSE(ValidateConvergence(c, o, {{1e-3, -1}, "", 1.25, 0}, &error));
+  EXPECT_FALSE(ValidateConvergence(c, o, {{7e-3}, "", 1.25, 0}, &error));  // not on the grid
+}
+
+TEST(Roundoff, SignStaOnItsSurfaceIsSensitiveBoundaryLayerOffItIsNot) {
+  SimulationOptions o;
+  o.dt = 1e-3;
+  o.T = 5;
+  LoopConfig sign;
+  sign.scheme = Scheme::kStaSign;
+  sign.gains = {2500, 100};
+  sign.L = 20;
+  const RoundoffOptions ro{4, 1.0};
+  auto run = [&](const LoopConfig& c) {
+    const SimulationResult base = Simulate(c, o);
+    std::vector<SimulationResult> members;
+    for (const LoopConfig& m : RoundoffMembers(c, ro)) members.push_back(Simulate(m, o));
+    return SummariseEnsemble(base, members);
+  };
+  const EnsembleSummary s = run(sign);
+  EXPECT_TRUE(s.sensitive);
+  EXPECT_FALSE(s.isc.base_inside);  // the exact start does not chatter, every member does
+  EXPECT_GT(s.isc.min, 1.2 * s.isc.base);
+  LoopConfig bl = sign;
+  bl.scheme = Scheme::kStaBoundaryLayer;
+  bl.xh2_0 = 2;
+  const EnsembleSummary b = run(bl);
+  EXPECT_FALSE(b.sensitive);
+  EXPECT_LT(b.isc.spread, 1e-9);
+  // The perturbation is k eps max(|xh2(0)|, scale): +1, -1, +2, -2, ...
+  EXPECT_EQ(RoundoffPerturbation(bl, ro, 0), 2 * std::numeric_limits<double>::epsilon());
+  EXPECT_EQ(RoundoffPerturbation(bl, ro, 3), -4 * std::numeric_limits<double>::epsilon());
+}
+
+}  // namespace
+}  // namespace obsverify

@@ -1,0 +1,192 @@
+// Study and claim files: the repository's files load; malformed files are refused with one
+// line naming the file and the line, by the library and by the command line (exit 2).
+#include "studies/study_file.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "tests/run_binary.h"
+#include "verify/claims_file.h"
+
+namespace obsverify {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Write(const std::string& name, const std::string& text) {
+  const fs::path dir = fs::temp_directory_path() / "obsverify_study_file_test";
+  fs::create_directories(dir);
+  const fs::path p = dir / name;
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+constexpr const char* kGood = R"(
+[study]
+id = "mine"
+title = "a user's own study"
+
+[defaults]
+scheme = "sta-bl"
+kp = 2000
+kv = 90
+dt = 2e-4
+T = 2
+L = 30
+
+[[run]]
+id = "a"
+published = { ise = "0.0100" }
+
+[[run]]
+id = "b"
+scheme = "ii"
+roundoff_members = 2
+
+[[derived]]
+id = "zeta"
+formula = "poles.zeta"
+args = { kp = 2000, kv = 90 }
+published = "1.01"
+
+[[derived]]
+id = "ratio"
+expr = "[mine/a.ise] / [mine/b.ise.median]"
+)";
+
+TEST(StudyFile, RepositoryStudiesLoad) {
+  const auto studies = LoadStudies(OBSVERIFY_SOURCE_DIR "/data/studies");
+  ASSERT_GE(studies.size(), 9u);
+  std::set<std::string> ids;
+  for (const Study& s : studies) ids.insert(s.id);
+  for (const char* id : {"table1", "table2", "table3", "table4", "table5", "table6", "kp_eff",
+                         "poles", "convergence"})
+    EXPECT_TRUE(ids.contains(id)) << id;
+}
+
+TEST(StudyFile, UserStudyLoadsWithDefaultsAndOverrides) {
+  const Study s = LoadStudy(Write("good.toml", kGood));
+  EXPECT_EQ(s.id, "mine");
+  ASSERT_EQ(s.runs.size(), 2u);
+  EXPECT_EQ(s.runs[0].config.scheme, Scheme::kStaBoundaryLayer);
+  EXPECT_EQ(s.runs[0].config.gains.kp, 2000);
+  EXPECT_EQ(s.runs[0].options.dt, 2e-4);
+  EXPECT_EQ(s.runs[1].config.scheme, Scheme::kIi);
+  EXPECT_EQ(s.runs[1].roundoff.members, 2);
+  EXPECT_EQ(s.runs[0].published.at("ise").text, "0.0100");
+  EXPECT_DOUBLE_EQ(s.runs[0].published.at("ise").last_digit_unit, 1e-4);
+  ASSERT_EQ(s.derived.size(), 2u);
+}
+
+struct Malformed {
+  const char* name;
+  std::string text;
+  const char* expect;  // a piece of the one-line message
+  friend void PrintTo(const Malformed& m, std::ostream* os) { *os << m.name; }
+};
+
+class MalformedStudy : public ::testing::TestWithParam<Malformed> {};
+
+TEST_P(MalformedStudy, IsRefusedWithFileAndLine) {
+  const Malformed& m = GetParam();
+  const std::string path = Write(std::string(m.name) + ".toml", m.text);
+  try {
+    LoadStudy(path);
+    FAIL() << "loaded a malformed file";
+  } catch (const DataFileError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(path), std::string::npos) << what;
+    EXPECT_NE(what.find(m.expect), std::string::npos) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+  }
+  // The command line: one line on stderr, nothing on stdout, exit 2.
+  const test_support::CommandResult r = test_support::RunObsverify({"study", path});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find(m.expect), std::string::npos) << r.err;
+}
+
+const std::string kHead = "[study]\nid = \"x\"\n";
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, MalformedStudy,
+    ::testing::Values(
+        Malformed{"syntax", kHead + "[[run]\nid = \"a\"\n", "TOML syntax error"},
+        Malformed{"no_study", "[[run]]\nid = \"a\"\n", "missing table 'study'"},
+        Malformed{"unknown_key", kHead + "[[run]]\nid = \"a\"\nkpp = 3\n", "unknown key 'kpp'"},
+        Malformed{"bad_scheme", kHead + "[[run]]\nid = \"a\"\nscheme = \"smc\"\n",
+                  "unknown scheme 'smc'"},
+        Malformed{"number_published", kHead + "[[run]]\nid = \"a\"\npublished = { ise = 0.1 }\n",
+                  "strings exactly as printed"},
+        Malformed{"bad_metric", kHead + "[[run]]\nid = \"a\"\npublished = { isx = \"1\" }\n",
+                  "unknown metric 'isx'"},
+        Malformed{"duplicate", kHead + "[[run]]\nid = \"a\"\n[[run]]\nid = \"a\"\n",
+                  "duplicate id"},
+        Malformed{"bad_dt", kHead + "[[run]]\nid = \"a\"\ndt = -1e-3\n", "--dt must be > 0"},
+        Malformed{"string_kp", kHead + "[[run]]\nid = \"a\"\nkp = \"1600\"\n",
+                  "'kp' must be a number"},
+        Malformed{"bad_formula", kHead + "[[derived]]\nid = \"d\"\nformula = \"poles.zzz\"\n",
+                  "unknown formula"},
+        Malformed{"bad_expr", kHead + "[[derived]]\nid = \"d\"\nexpr = \"1 + * 2\"\n",
+                  "expression"},
+        Malformed{"odd_members", kHead + "[[run]]\nid = \"a\"\nroundoff_members = 3\n",
+                  "even number"},
+        Malformed{"empty", kHead, "no [[run]]"}),
+    [](const auto& param_info) { return std::string(param_info.param.name); });
+
+TEST(StudyFile, MissingFileIsOneLine) {
+  const test_support::CommandResult r =
+      test_support::RunObsverify({"study", "/nonexistent/x.toml"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("cannot read"), std::string::npos) << r.err;
+}
+
+TEST(ClaimsFile, HasAtLeastFortyClaimsWithValidFields) {
+  const std::vector<Claim> claims = LoadClaims(OBSVERIFY_SOURCE_DIR "/data/claims.toml");
+  EXPECT_GE(claims.size(), 40u);
+  std::set<std::string> ids;
+  int arithmetic = 0, internal = 0, not_checkable = 0;
+  for (const Claim& c : claims) {
+    EXPECT_TRUE(ids.insert(c.id).second) << c.id;
+    EXPECT_FALSE(c.where.empty()) << c.id;
+    EXPECT_FALSE(c.quantity.empty()) << c.id;
+    EXPECT_FALSE(c.published.text.empty()) << c.id;
+    if (c.tolerance.kind != Tolerance::Kind::kDefault) {
+      EXPECT_FALSE(c.tolerance.reason.empty());
+    }
+    if (c.expect != Expectation::kReproduce) {
+      EXPECT_FALSE(c.reason.empty()) << c.id;
+    }
+    EXPECT_EQ(c.expect == Expectation::kNotCheckable, c.measure.empty()) << c.id;
+    arithmetic += c.measure.kind == Measure::Kind::kFormula;
+    internal += c.internal;
+    not_checkable += c.expect == Expectation::kNotCheckable;
+  }
+  EXPECT_GE(arithmetic, 20);
+  EXPECT_GE(internal, 10);
+  EXPECT_GE(not_checkable, 10);
+}
+
+TEST(ClaimsFile, ToleranceNeedsAReason) {
+  const std::string path = Write("claims_bad.toml", R"([[claim]]
+id = "c"
+where = "Table 1"
+quantity = "q"
+published = "1.0"
+tolerance = "5%"
+formula = "gains.levant_ratio"
+)");
+  try {
+    LoadClaims(path);
+    FAIL();
+  } catch (const DataFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("tolerance_reason"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace obsverify
