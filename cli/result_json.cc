@@ -23,6 +23,7 @@ nlohmann::json ConfigJson(const LoopConfig& c, const SimulationOptions& o) {
   j["reference"] = std::string(ReferenceKindName(c.reference));
   if (IsSta(c.scheme)) {
     j["L"] = c.L;
+    j["eo_0"] = c.eo_0;
     const StaObserver obs = MakeStaObserver(c);
     j["kps"] = obs.kps();
     j["kis"] = obs.kis();

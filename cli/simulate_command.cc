@@ -21,6 +21,7 @@ struct SimulateArgs {
   double kp = std::nan(""), kv = std::nan("");
   std::optional<double> dt, L, nu, k1;
   double T = 60, from = 0, xh2_0 = 0;
+  std::optional<double> eo_0;
   std::optional<std::string> prior, thh_0, gamma;
   std::string solver = "euler";
   std::optional<double> rtol, atol;
@@ -59,6 +60,7 @@ std::pair<LoopConfig, SimulationOptions> Build(const SimulateArgs& a) {
       c.nu = *a.nu;
     }
     if (a.prior) c.prior = ParseList<2>("--prior", *a.prior);
+    if (a.eo_0) c.eo_0 = *a.eo_0;
     if (a.thh_0) Note("--thh-0 is used by --scheme ii only");
     if (a.k1) Note("--k1 is used by --scheme ii only");
     if (a.gamma) Note("--gamma is used by --scheme ii only");
@@ -66,6 +68,7 @@ std::pair<LoopConfig, SimulationOptions> Build(const SimulateArgs& a) {
     if (a.L) Note("--L is used by the STA schemes only");
     if (a.nu) Note("--nu is used by --scheme sta-bl only");
     if (a.prior) Note("--prior is used by the STA schemes only (the I&I start is --thh-0)");
+    if (a.eo_0) Note("--eo-0 is used by the STA schemes only");
     if (a.thh_0) c.thh_0 = ParseList<2>("--thh-0", *a.thh_0);
     if (a.k1) c.k1 = *a.k1;
     if (a.gamma) c.gamma = ParseList<2>("--gamma", *a.gamma);
@@ -115,6 +118,7 @@ void RegisterSimulate(CLI::App& app, Action* action) {
   sub->add_option("--T", args->T, "Horizon in seconds [60]");
   sub->add_option("--from", args->from, "Metric window start in seconds [0]");
   sub->add_option("--xh2-0", args->xh2_0, "Initial velocity estimate xh2(0) [0]");
+  sub->add_option("--eo-0", args->eo_0, "STA initial output error xh1(0) - x1(0) [0]");
   sub->add_option("--prior", args->prior, "STA friction prior a,b [th1,th2]");
   sub->add_option("--thh-0", args->thh_0, "I&I initial parameter estimate a,b [0,0]");
   sub->add_option("--k1", args->k1, "I&I gain k1 [1]");

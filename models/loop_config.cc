@@ -42,7 +42,7 @@ bool LoopConfig::IsValid(std::string* error) const {
     return Fail(error, "plant parameters must be finite");
   if (!(Finite(gains.kp) && Finite(gains.kv)))
     return Fail(error, "--kp and --kv must be finite numbers");
-  if (!Finite(x0[0]) || !Finite(x0[1]) || !Finite(xh2_0))
+  if (!Finite(x0[0]) || !Finite(x0[1]) || !Finite(xh2_0) || !Finite(eo_0))
     return Fail(error, "initial states must be finite");
   if (IsSta(scheme)) {
     if (!(Finite(L) && L > 0)) return Fail(error, "--L must be > 0 (observer gain bound)");
@@ -83,7 +83,7 @@ IiObserver MakeIiObserver(const LoopConfig& c) {
 
 ClosedLoop<StaObserver> MakeStaLoop(const LoopConfig& c) {
   const StaObserver obs = MakeStaObserver(c);
-  const auto z0 = obs.InitialState(c.x0[0], c.xh2_0);
+  const auto z0 = obs.InitialState(c.x0[0] + c.eo_0, c.xh2_0);
   return ClosedLoop<StaObserver>(c.plant, c.gains, Reference(c.reference), obs,
                                  {c.x0[0], c.x0[1], z0[0], z0[1]});
 }

@@ -34,6 +34,10 @@ struct LoopConfig {
   std::optional<std::array<double, 2>> prior;  // thb; default the plant's (th1, th2)
   // Both observers: initial velocity estimate xh2(0).
   double xh2_0 = 0;
+  // STA: initial output error eo(0) = xh1(0) - x1(0). A perturbation of a few ulps breaks the
+  // exact invariance of the sign STA the way round-off does in an implementation whose plant
+  // and observer are not evaluated identically (the round-off study uses it).
+  double eo_0 = 0;
   // I&I (DESIGN §1.5).
   std::array<double, 2> thh_0{0.0, 0.0};
   double k1 = 1;

@@ -50,9 +50,9 @@ class StaObserver {
     return params_.switching == Switching::kSign ? Sign(eo) : std::tanh(eo / params_.layer_width);
   }
 
-  // Initial observer state: xh1(0) = x1(0), xh2(0) given.
-  std::array<double, kStates> InitialState(double x1_0, double xh2_0) const {
-    return {x1_0, xh2_0};
+  // Initial observer state (xh1(0), xh2(0)); the exact start is xh1(0) = x1(0).
+  std::array<double, kStates> InitialState(double xh1_0, double xh2_0) const {
+    return {xh1_0, xh2_0};
   }
 
   ObserverEstimate Estimate(double /*x1*/, std::span<const double, kStates> z) const {
