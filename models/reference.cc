@@ -8,7 +8,7 @@ namespace {
 // Paper eq. (ref). With E = exp(-2t^3), S = sin 7t, C = cos 7t:
 //   E' = -6t^2 E,  (ES)'  = E (7C - 6t^2 S),
 //   (ES)'' = E [(36t^4 - 12t - 49) S - 84 t^2 C],
-// so xd' = -0.3 (ES)' and xd'' = -0.3 (ES)''; xd(0) = 0, xd'(0) = -2.1, xd''(0) = 0.
+// so xd' = -0.3 (ES)' and xd'' = -0.3 (ES)''; xd(0) = 0.3, xd'(0) = -2.1, xd''(0) = 0.
 ReferenceSample PaperReference(double t) {
   const double t2 = t * t;
   const double e = std::exp(-2.0 * t2 * t);

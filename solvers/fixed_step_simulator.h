@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "solvers/simulation_options.h"
@@ -58,8 +59,10 @@ SimulationResult RunFixedStep(const System& system, const SimulationOptions& opt
       result.status = SimulationStatus::kDiverged;
       result.diverged_at = static_cast<double>(k + 1) * h;
       result.t_end = result.diverged_at;
-      result.message = "state left the bound |x| <= " + std::to_string(opt.divergence_bound) +
-                       " (or became non-finite)";
+      char bound[32];
+      std::snprintf(bound, sizeof bound, "%g", opt.divergence_bound);
+      result.message =
+          std::string("a state left the bound |x| <= ") + bound + " or became non-finite";
       result.stats = integrator.statistics();
       const double nan = std::numeric_limits<double>::quiet_NaN();
       result.metrics = {nan, nan, nan};

@@ -12,9 +12,9 @@ function(obsverify_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
-
-
-
-
+obsverify_add_test(models_test models_test.cc)
+obsverify_add_test(euler_test euler_test.cc)
+obsverify_add_test(studies_test studies_test.cc)
+obsverify_add_test(published_sta_test published_sta_test.cc)
 obsverify_add_test(independent_test independent_test.cc)
-
+obsverify_add_test(cli_test cli_test.cc)

@@ -1,0 +1,127 @@
+// The command-line contract (DESIGN §6): JSON keys, and bad input -> one line on stderr,
+// nothing on stdout, exit status 2.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace {
+
+struct CliRun {
+  int status = -1;
+  std::string out, err;
+};
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+CliRun RunCli(const std::string& args) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string name = std::string(info->test_suite_name()) + "_" + info->name();
+  for (char& ch : name)
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  const std::string base = ::testing::TempDir() + "obsverify_cli_" + name;
+  const std::string cmd = std::string(OBSVERIFY_BINARY) + " " + args + " >" + base + ".out 2>" +
+                          base + ".err </dev/null";
+  const int raw = std::system(cmd.c_str());
+  CliRun r;
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  r.out = Slurp(base + ".out");
+  r.err = Slurp(base + ".err");
+  return r;
+}
+
+long Lines(const std::string& s) { return std::count(s.begin(), s.end(), '\n'); }
+
+TEST(CliTest, SimulateJsonHasTheContractKeys) {
+  const CliRun r =
+      RunCli("simulate --scheme sta-bl --kp 1600 --kv 1100 --dt 1e-3 --L 15 --T 5 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key : {"ise", "itae", "isc", "steps", "status"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["status"], "ok");
+  EXPECT_EQ(j["steps"], 5000);
+  EXPECT_GT(j["ise"].get<double>(), 0);
+}
+
+TEST(CliTest, SimulateTableByDefault) {
+  const CliRun r = RunCli("simulate --scheme ii --kp 1600 --kv 1100 --dt 1e-3 --T 1");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("ISE"), std::string::npos);
+  EXPECT_TRUE(r.err.empty());
+}
+
+TEST(CliTest, DivergedRunSaysSo) {
+  const CliRun r =
+      RunCli("simulate --scheme ii --kp 1600 --kv 1100 --dt 1e-3 --T 1 --k1 1e4 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "diverged");
+  EXPECT_TRUE(j["ise"].is_null());
+  EXPECT_GT(j["diverged_at"].get<double>(), 0);
+}
+
+TEST(CliTest, PolesAndGainsJson) {
+  CliRun r = RunCli("poles --kp 1600 --kv 1100 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  for (const char* key : {"p1", "p2", "zeta", "spread", "ise_nom", "ise_dominant", "euler_h_max_p1",
+                          "euler_h_max_p2", "euler_h_max_friction"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_NEAR(j["p1"].get<double>(), -1.4565, 0.0001);  // paper prints -1.455 (truncated)
+  r = RunCli("gains --alpha1 100 --alpha2 1500 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  for (const char* key : {"implied_L", "required_kp", "ratio", "excess"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_NEAR(j["excess"].get<double>(), 105, 0.5);
+}
+
+class BadInputTest : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(BadInputTest, OneLineOnStderrNothingOnStdoutExit2) {
+  const CliRun r = RunCli(GetParam());
+  EXPECT_EQ(r.status, 2) << GetParam();
+  EXPECT_TRUE(r.out.empty()) << GetParam() << " printed: " << r.out;
+  EXPECT_EQ(Lines(r.err), 1) << GetParam() << " said: " << r.err;
+  EXPECT_EQ(r.err.rfind("obsverify: error: ", 0), 0u) << r.err;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Contract, BadInputTest,
+    ::testing::Values(
+        "", "frobnicate", "simulate --scheme ii --kp 1600 --kv 1100 --dt 1e-3 --bogus 1",
+        "simulate --scheme pid --kp 1600 --kv 1100 --dt 1e-3",
+        "simulate --scheme ii --kp abc --kv 1100 --dt 1e-3",
+        "simulate --scheme ii --kp 1600 --kv 1100 --dt 1e-3x",
+        "simulate --scheme ii --kp nan --kv 1100 --dt 1e-3",
+        "simulate --scheme sta-sign --kp 1600 --kv 1100 --dt 1e-3 --L 15 --prior 1,2,3",
+        "simulate --scheme sta-sign --kp 1600 --kv 1100 --dt 1e-3 --L 15 --prior 1",
+        "simulate --scheme sta-sign --kp 1600 --kv 1100 --dt 1e-3 --L 15 --prior 1,x",
+        "simulate --scheme ii --kp 1600 --kv 1100 --dt 1e-3 --thh-0 1,2,3",
+        "simulate --scheme ii --kp 1600 --kv 1100 --dt 1e-3 --gamma 1",
+        "simulate --scheme ii --kp 1600 --kv 1100 --dt 0",
+        "simulate --scheme ii --kp 1600 --kv 1100 --dt -1e-3",
+        "simulate --scheme ii --kp 1600 --kv 1100 --dt 7e-3",
+        "simulate --scheme ii --kp 1600 --kv 1100", "simulate --scheme ii --kv 1100 --dt 1e-3",
+        "simulate --kp 1600 --kv 1100 --dt 1e-3",
+        "simulate --scheme sta-sign --kp 1600 --kv 1100 --dt 1e-3",
+        "simulate --scheme sta-sign --kp 1600 --kv 1100 --dt 1e-3 --L -4",
+        "simulate --scheme sta-bl --kp 1600 --kv 1100 --dt 1e-3 --L 15 --nu 0",
+        "simulate --scheme ii --kp 1600 --kv 1100 --dt 1e-3 --T 0",
+        "simulate --scheme ii --kp 1600 --kv 1100 --dt 1e-3 --from 70",
+        "simulate --scheme ii --kp 1600 --kv 1100 --dt 1e-3 --solver magic", "poles --kp 1600",
+        "poles --kp 1600 --kv 0", "poles --kp x --kv 1", "gains --alpha1 0 --alpha2 10",
+        "gains --alpha1 10"));
+
+}  // namespace
