@@ -65,16 +65,17 @@ class IiObserver {
 
   ObserverEstimate Estimate(double x1, std::span<const double, kStates> z) const {
     const auto beta = Beta(x1, z[0]);
-    return {VelocityEstimate(x1, z[0]), z[1] + beta[0], z[2] + beta[1]};
+    const double v = VelocityEstimate(x1, z[0]);
+    return {v, z[1] + beta[0], z[2] + beta[1], std::tanh(plant_.vt * v)};
   }
 
   void Derivatives(double x1, double sin_x1, double u, std::span<const double, kStates> z,
                    const ObserverEstimate& est, std::span<double, kStates> dz) const {
     const double k1 = params_.k1, g1 = params_.gamma[0], g2 = params_.gamma[1];
     const double J = plant_.J, x2i = z[0], xh2 = est.v;
-    const double tanh_xh2 = std::tanh(plant_.vt * xh2);
+    const double tanh_xh2 = est.tanh_v;
     const double x2i_dot =
-        Acceleration(plant_, sin_x1, xh2, u, est.thh1, est.thh2) - (k1 / J) * xh2;
+        Acceleration(plant_, sin_x1, xh2, tanh_xh2, u, est.thh1, est.thh2) - (k1 / J) * xh2;
     const double dbeta1_dx2i = -g1 * x1;
     const double dbeta2_dx2i = -g2 * (J / k1) * (tanh_xh2 - std::tanh(plant_.vt * x2i));
     dz[0] = x2i_dot;

@@ -25,10 +25,15 @@ struct PlantParams {
 // q'' of eq. (plant) with friction parameters (a1, a2): the plant uses the true (th1, th2),
 // the observers their estimate. Both call this one function so that, with an exact prior and
 // an exact start, the STA observer reproduces the plant bit for bit (DESIGN §1.4).
-// sin(q) is passed in because the closed loop needs it three times per evaluation.
+// sin(q) and tanh(vt q') are passed in because the closed loop needs them more than once per
+// evaluation (plant, observer, control law) and the compiler may not merge libm calls.
+inline double Acceleration(const PlantParams& p, double sin_q, double qdot, double tanh_vt_qdot,
+                           double u, double a1, double a2) {
+  return (u - a1 * qdot - a2 * tanh_vt_qdot - p.mlg * sin_q) / p.J;
+}
 inline double Acceleration(const PlantParams& p, double sin_q, double qdot, double u, double a1,
                            double a2) {
-  return (u - a1 * qdot - a2 * std::tanh(p.vt * qdot) - p.mlg * sin_q) / p.J;
+  return Acceleration(p, sin_q, qdot, std::tanh(p.vt * qdot), u, a1, a2);
 }
 
 inline double Saturate(double u, double u_max) {

@@ -56,16 +56,16 @@ class StaObserver {
   }
 
   ObserverEstimate Estimate(double /*x1*/, std::span<const double, kStates> z) const {
-    return {z[1], params_.prior[0], params_.prior[1]};
+    return {z[1], params_.prior[0], params_.prior[1], std::tanh(plant_.vt * z[1])};
   }
 
   void Derivatives(double x1, double sin_x1, double u, std::span<const double, kStates> z,
-                   const ObserverEstimate& /*est*/, std::span<double, kStates> dz) const {
+                   const ObserverEstimate& est, std::span<double, kStates> dz) const {
     const double eo = z[0] - x1;
     // The square-root term always switches with sign(eo); only the integral term carries
     // sigma (paper's STA equations, DESIGN §1.4).
     dz[0] = z[1] - kps_ * std::sqrt(std::abs(eo)) * Sign(eo);
-    dz[1] = Acceleration(plant_, sin_x1, z[1], u, params_.prior[0], params_.prior[1]) -
+    dz[1] = Acceleration(plant_, sin_x1, z[1], est.tanh_v, u, params_.prior[0], params_.prior[1]) -
             kis_ * Sigma(eo);
   }
 

@@ -71,7 +71,7 @@ TEST(StaObserverTest, DerivativesByHand) {
   EXPECT_DOUBLE_EQ(sign.kis(), 17.6);
   const std::array<double, 2> z{0.29, 0.5};  // eo = 0.29 - 0.25 = 0.04, sqrt = 0.2
   std::array<double, 2> dz{};
-  sign.Derivatives(0.25, std::sin(0.25), 3.0, z, {}, dz);
+  sign.Derivatives(0.25, std::sin(0.25), 3.0, z, sign.Estimate(0.25, z), dz);
   EXPECT_NEAR(dz[0], 0.5 - 6 * 0.2, 1e-15);
   const double acc = (3.0 - kMlg * std::sin(0.25) - 1.0 * 0.5 - 2.0 * std::tanh(kVt * 0.5)) / kJ;
   EXPECT_NEAR(dz[1], acc - 17.6, 1e-12);
@@ -79,7 +79,7 @@ TEST(StaObserverTest, DerivativesByHand) {
   p.switching = Switching::kBoundaryLayer;
   p.layer_width = 0.08;  // sigma = tanh(0.04 / 0.08) = tanh(0.5)
   const StaObserver bl(PlantParams::Pendulum(), p);
-  bl.Derivatives(0.25, std::sin(0.25), 3.0, z, {}, dz);
+  bl.Derivatives(0.25, std::sin(0.25), 3.0, z, bl.Estimate(0.25, z), dz);
   EXPECT_NEAR(dz[0], 0.5 - 6 * 0.2, 1e-15);  // the root term keeps sign(eo)
   EXPECT_NEAR(dz[1], acc - 17.6 * std::tanh(0.5), 1e-12);
   EXPECT_EQ(Sign(0.0), 0.0);
