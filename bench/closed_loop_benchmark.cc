@@ -1,0 +1,152 @@
+// Cost of the closed loop: every registered solver on every scheme, and the plain hand-written
+// loop of the same equations (tests/independent/plain_closed_loop.h) as the baseline, so the
+// ratio of our layers to the bare arithmetic is measured side by side in one run.
+//
+//   build/obsverify-bench --benchmark_filter='Euler|Plain'   # the 1.3x budget of issue 2/6
+//
+// Counters: steps, rhs_evals, rejected (per run), time_per_step and max_rss_kB.
+#include <benchmark/benchmark.h>
+#include <fmt/format.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <string>
+
+#include "solvers/simulate.h"
+#include "solvers/solver_registry.h"
+#include "tests/independent/plain_closed_loop.h"
+
+namespace obsverify {
+namespace {
+
+using independent::PlainConfig;
+using independent::PlainScheme;
+
+constexpr double kFixedStep = 1e-4;  // 600k steps over 60 s
+
+LoopConfig Config(Scheme scheme) {
+  LoopConfig c;
+  c.scheme = scheme;
+  c.L = 15;
+  return c;
+}
+
+PlainScheme ToPlain(Scheme s) {
+  return s == Scheme::kIi
+             ? PlainScheme::kIi
+             : (s == Scheme::kStaSign ? PlainScheme::kStaSign : PlainScheme::kStaBoundaryLayer);
+}
+
+void SetCounters(benchmark::State& state, const SolverStatistics& s) {
+  state.counters["steps"] = static_cast<double>(s.steps);
+  state.counters["rhs_evals"] = static_cast<double>(s.rhs_evals);
+  state.counters["rejected"] = static_cast<double>(s.rejected_steps);
+  // Seconds per step (printed with an SI prefix, e.g. 70n = 70 ns).
+  state.counters["time_per_step"] = benchmark::Counter(
+      static_cast<double>(s.steps),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+long MaxRssKb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss;
+}
+
+// The baseline: one plain for-loop of DESIGN §1–2, no model or solver layers.
+void BM_PlainLoop(benchmark::State& state, Scheme scheme, double h, double T) {
+  PlainConfig c;
+  c.scheme = ToPlain(scheme);
+  c.h = h;
+  c.T = T;
+  c.L = 15;
+  long steps = 0;
+  for (auto _ : state) {
+    const auto r = independent::RunPlain(c);
+    benchmark::DoNotOptimize(r.ise);
+    steps = r.steps;
+  }
+  SolverStatistics s;
+  s.steps = steps;
+  s.rhs_evals = steps;
+  SetCounters(state, s);
+}
+
+// A whole 60 s run through LoopConfig -> Simulate -> the registered solver.
+void BM_Solver(benchmark::State& state, Scheme scheme, std::string solver, double h, double T) {
+  const LoopConfig c = Config(scheme);
+  SimulationOptions o;
+  o.solver = solver;
+  o.T = T;
+  if (FindSolver(solver)->fixed_step || scheme == Scheme::kStaBoundaryLayer) o.dt = h;
+  SimulationResult r;
+  for (auto _ : state) {
+    r = Simulate(c, o);
+    benchmark::DoNotOptimize(r.metrics.ise);
+  }
+  if (!r.ok()) state.SkipWithError(r.message.c_str());
+  SetCounters(state, r.stats);
+  state.counters["max_rss_kB"] = static_cast<double>(MaxRssKb());
+}
+
+// The `simulate` command as a whole process (start-up, parsing, output included) for a
+// 6-million-step Euler run, h = 10 us over 60 s. Compare with PlainLoop at the same h.
+void BM_SimulateProcess(benchmark::State& state, Scheme scheme) {
+  const std::string cmd = std::string(OBSVERIFY_BINARY) + " simulate --scheme " +
+                          std::string(SchemeName(scheme)) +
+                          " --kp 1600 --kv 1100 --L 15 --dt 1e-5 --json >/dev/null";
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const int rc = std::system(cmd.c_str());
+    const auto t1 = std::chrono::steady_clock::now();
+    if (!WIFEXITED(rc) || WEXITSTATUS(rc) != 0) state.SkipWithError("simulate failed");
+    state.SetIterationTime(std::chrono::duration<double>(t1 - t0).count());
+  }
+  SolverStatistics s;
+  s.steps = 6'000'000;
+  SetCounters(state, s);
+}
+
+const Scheme kSchemes[] = {Scheme::kIi, Scheme::kStaSign, Scheme::kStaBoundaryLayer};
+
+// Registered at start-up from the solver registry, so a new solver is benchmarked without
+// touching this file.
+const bool kRegistered = [] {
+  for (Scheme scheme : kSchemes) {
+    const std::string name(SchemeName(scheme));
+    benchmark::RegisterBenchmark(("PlainLoop/" + name).c_str(), BM_PlainLoop, scheme, kFixedStep,
+                                 60.0)
+        ->Unit(benchmark::kMillisecond);
+    for (const SolverInfo& s : Solvers()) {
+      const double h = s.name == "sampled" ? 1e-3 : kFixedStep;
+      benchmark::RegisterBenchmark(("Solver/" + std::string(s.name) + "/" + name).c_str(),
+                                   BM_Solver, scheme, std::string(s.name), h, 60.0)
+          ->Unit(benchmark::kMillisecond);
+    }
+    // 6-million-step runs: the plain loop and the whole simulate process.
+    benchmark::RegisterBenchmark(("PlainLoop6M/" + name).c_str(), BM_PlainLoop, scheme, 1e-5, 60.0)
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(3);
+    benchmark::RegisterBenchmark(("SimulateProcess6M/" + name).c_str(), BM_SimulateProcess, scheme)
+        ->Unit(benchmark::kMillisecond)
+        ->UseManualTime()
+        ->Iterations(3);
+    // Growth: cost against horizon T and against 1/h (expected linear, memory flat).
+    for (double T : {7.5, 15.0, 30.0, 60.0})
+      benchmark::RegisterBenchmark(fmt::format("EulerHorizon/{}/T={:g}", name, T).c_str(),
+                                   BM_Solver, scheme, std::string("euler"), kFixedStep, T)
+          ->Unit(benchmark::kMillisecond);
+    for (double h : {4e-4, 2e-4, 1e-4, 5e-5})
+      benchmark::RegisterBenchmark(fmt::format("EulerStep/{}/h={:g}", name, h).c_str(), BM_Solver,
+                                   scheme, std::string("euler"), h, 60.0)
+          ->Unit(benchmark::kMillisecond);
+  }
+  return true;
+}();
+
+}  // namespace
+}  // namespace obsverify
+
+BENCHMARK_MAIN();
