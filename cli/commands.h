@@ -13,5 +13,6 @@ void RegisterSimulate(CLI::App& app, Action* action);
 void RegisterPoles(CLI::App& app, Action* action);
 void RegisterGains(CLI::App& app, Action* action);
 void RegisterReproduce(CLI::App& app, Action* action);
+void RegisterWorkPrecision(CLI::App& app, Action* action);
 
 }  // namespace obsverify::cli

@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   RegisterPoles(app, &action);
   RegisterGains(app, &action);
   RegisterReproduce(app, &action);
+  RegisterWorkPrecision(app, &action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

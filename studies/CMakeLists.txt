@@ -1,2 +1,2 @@
-add_library(obsverify_studies pole_analysis.cc gain_ratio.cc)
+add_library(obsverify_studies pole_analysis.cc gain_ratio.cc work_precision.cc)
 target_link_libraries(obsverify_studies PUBLIC obsverify_solvers)

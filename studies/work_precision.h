@@ -1,0 +1,52 @@
+// Work–precision study (in the manner of DiffEqDevTools' work–precision diagrams): every
+// solver over a ladder of step sizes (fixed-step) or tolerances (adaptive) on one closed
+// loop, error of each metric against a tight reference, median wall time and RHS evaluations.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "models/loop_config.h"
+#include "solvers/simulation_options.h"
+#include "solvers/simulation_result.h"
+
+namespace obsverify {
+
+struct WorkPrecisionOptions {
+  LoopConfig config;  // its layer_h is held fixed, so every solver integrates the same ODE
+  double T = 60;
+  std::vector<std::string> solvers;  // empty: every registered solver
+  std::vector<double> dts{1e-3, 5e-4, 2.5e-4, 1.25e-4, 6.25e-5};
+  std::vector<double> rtols{1e-4, 1e-5, 1e-6, 1e-7, 1e-8};
+  double atol_per_rtol = 1e-2;  // atol = rtol * this
+  int repeats = 3;              // timing: median over repeats
+  std::string reference_solver = "cvode-bdf";
+  double reference_rtol = 1e-11;
+  // When the reference solver is not available: Euler at this step (documented fallback).
+  double fallback_reference_dt = 1e-5;
+  bool IsValid(std::string* error) const;
+};
+
+struct WorkPrecisionPoint {
+  std::string solver;
+  double dt = 0;    // fixed-step solvers (and the sampling period of `sampled`)
+  double rtol = 0;  // adaptive solvers
+  SimulationStatus status = SimulationStatus::kNotRun;
+  std::string message;
+  Metrics metrics;
+  double ise_error = 0;  // |ISE - ISE_ref| / ISE_ref
+  double isc_error = 0;
+  double median_seconds = 0;
+  SolverStatistics stats;
+};
+
+struct WorkPrecisionResult {
+  std::string reference;  // how the reference was computed
+  Metrics reference_metrics;
+  std::vector<WorkPrecisionPoint> points;
+};
+
+// Runs sequentially: timings of concurrent runs on a shared two-core machine would be noise.
+WorkPrecisionResult RunWorkPrecision(const WorkPrecisionOptions& options);
+
+}  // namespace obsverify
