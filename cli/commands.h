@@ -17,5 +17,6 @@ void RegisterStudy(CLI::App& app, Action* action);
 void RegisterConverge(CLI::App& app, Action* action);
 void RegisterRoundoff(CLI::App& app, Action* action);
 void RegisterVerify(CLI::App& app, Action* action);
+void RegisterWorkPrecision(CLI::App& app, Action* action);
 
 }  // namespace obsverify::cli

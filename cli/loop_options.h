@@ -18,13 +18,14 @@ struct LoopArgs {
   double kp = std::nan(""), kv = std::nan("");
   std::optional<double> dt, L, nu, k1;
   double T = 60, from = 0, xh2_0 = 0;
+  std::optional<double> eo_0;
   std::optional<std::string> prior, thh_0, gamma;
   std::string solver = "euler";
   std::optional<double> rtol, atol;
   std::string plant = "pendulum", reference;
 };
 
-// Registers --scheme --kp --kv [--dt] --L --nu --T --from --xh2-0 --prior --thh-0 --k1 --gamma
+// Registers --scheme --kp --kv [--dt] --L --nu --T --from --xh2-0 --eo-0 --prior --thh-0 --k1 --gamma
 // --solver --rtol --atol --plant --reference on `sub`. With with_dt = false, --dt is left to
 // the command (converge takes a ladder instead). The reference-trajectory option is named
 // trajectory_flag (converge uses --reference for its reference solver, so --trajectory).

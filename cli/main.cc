@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   RegisterConverge(app, &action);
   RegisterRoundoff(app, &action);
   RegisterVerify(app, &action);
+  RegisterWorkPrecision(app, &action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

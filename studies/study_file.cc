@@ -12,26 +12,12 @@ namespace obsverify {
 namespace {
 
 // Keys a run (or [defaults]) may set; docs/study_format.md lists them with their meaning.
-constexpr std::array<std::string_view, 20> kConfigKeys = {"scheme",
-                                                          "kp",
-                                                          "kv",
-                                                          "dt",
-                                                          "T",
-                                                          "from",
-                                                          "L",
-                                                          "nu",
-                                                          "xh2_0",
-                                                          "prior",
-                                                          "thh_0",
-                                                          "k1",
-                                                          "gamma",
-                                                          "solver",
-                                                          "rtol",
-                                                          "atol",
-                                                          "plant",
-                                                          "reference",
-                                                          "roundoff_members",
-                                                          "roundoff_scale"};
+// clang-format off
+constexpr std::array<std::string_view, 21> kConfigKeys = {
+    "scheme", "kp", "kv", "dt", "T", "from", "L", "nu", "xh2_0", "eo_0", "prior", "thh_0", "k1",
+    "gamma", "solver", "rtol", "atol", "plant", "reference", "roundoff_members",
+    "roundoff_scale"};
+// clang-format on
 
 bool ValidId(std::string_view id) {
   if (id.empty()) return false;
@@ -72,6 +58,7 @@ void ApplyConfig(const TomlReader& r, const toml::table& t, std::string_view ctx
   if (auto v = r.Number(t, "L", ctx)) c->L = *v;
   if (auto v = r.Number(t, "nu", ctx)) c->nu = *v;
   if (auto v = r.Number(t, "xh2_0", ctx)) c->xh2_0 = *v;
+  if (auto v = r.Number(t, "eo_0", ctx)) c->eo_0 = *v;
   if (auto v = r.Number(t, "k1", ctx)) c->k1 = *v;
   if (auto p = r.Pair(t, "prior", ctx)) c->prior = std::array<double, 2>{p->first, p->second};
   if (auto p = r.Pair(t, "thh_0", ctx)) c->thh_0 = {p->first, p->second};
