@@ -18,17 +18,19 @@ std::string RenderPlot(const Plot& plot, const std::string& dir) {
   if (!GnuplotAvailable()) return "gnuplot not found (install gnuplot-nox)";
   std::string script = fmt::format(
       "set terminal svg size {},{} dynamic enhanced font 'Helvetica,12' background rgb "
-      "'white'\nset output '{}/{}.svg'\nset title \"{}\" noenhanced\nset xlabel \"{}\"\n"
+      "'white'\nset output '{}.svg'\nset title \"{}\" noenhanced\nset xlabel \"{}\"\n"
       "set ylabel \"{}\"\nset grid\nset key inside right top box opaque noenhanced\n",
-      plot.width, plot.height, dir, plot.file, plot.title, plot.xlabel, plot.ylabel);
+      plot.width, plot.height, plot.file, plot.title, plot.xlabel, plot.ylabel);
   if (plot.logx) script += "set logscale x\nset format x '%g'\n";
   if (plot.logy) script += "set logscale y\nset format y '%.0e'\n";
   script += plot.extra + "\nplot ";
   bool any = false;
   for (std::size_t i = 0; i < plot.series.size(); ++i) {
     const PlotSeries& s = plot.series[i];
-    const std::string data = fmt::format("{}/{}.{}.dat", dir, plot.file, i);
-    std::ofstream out(data);
+    // Relative names: the script runs in `dir`, so it still works after the report folder
+    // is moved into place (or anywhere else).
+    const std::string data = fmt::format("{}.{}.dat", plot.file, i);
+    std::ofstream out(dir + "/" + data);
     std::size_t points = 0;
     for (std::size_t k = 0; k < s.x.size() && k < s.y.size(); ++k) {
       if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) continue;
@@ -50,7 +52,8 @@ std::string RenderPlot(const Plot& plot, const std::string& dir) {
     out << script;
     if (!out) return "cannot write " + script_file;
   }
-  const std::string cmd = fmt::format("gnuplot '{}' 2>'{}/{}.log'", script_file, dir, plot.file);
+  const std::string cmd =
+      fmt::format("cd '{}' && gnuplot '{}.gp' 2>'{}.log'", dir, plot.file, plot.file);
   if (std::system(cmd.c_str()) != 0)
     return fmt::format("gnuplot failed (see {}/{}.log)", dir, plot.file);
   return "";

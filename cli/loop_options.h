@@ -25,7 +25,8 @@ struct LoopArgs {
   std::string plant = "pendulum", reference;
 };
 
-// Registers --scheme --kp --kv [--dt] --L --nu --T --from --xh2-0 --eo-0 --prior --thh-0 --k1 --gamma
+// Registers --scheme --kp --kv [--dt] --L --nu --T --from --xh2-0 --eo-0 --prior --thh-0 --k1
+// --gamma
 // --solver --rtol --atol --plant --reference on `sub`. With with_dt = false, --dt is left to
 // the command (converge takes a ladder instead). The reference-trajectory option is named
 // trajectory_flag (converge uses --reference for its reference solver, so --trajectory).

@@ -125,35 +125,119 @@ TEST(RoundoffCommand, Json) {
             2);
 }
 
+// A small data set of the same shape as data/ (the Panel runs shortened to 3 s) keeps this
+// test fast; the full reproduction is `make reproduce`.
+fs::path MiniDataSet() {
+  const fs::path dir = fs::temp_directory_path() / "obsverify_reproduce_data";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "studies");
+  for (const char* f : {"section3_poles.toml", "table4_gains.toml"})
+    fs::copy_file(fs::path(OBSVERIFY_SOURCE_DIR) / "data/studies" / f, dir / "studies" / f);
+  std::ofstream(dir / "studies" / "table6.toml") << R"([study]
+id = "table6"
+where = "Table 6"
+title = "Panels A and B, shortened"
+[defaults]
+dt = 1e-3
+T = 3
+[[run]]
+id = "A_ii"
+scheme = "ii"
+published = { ise = "0.00690" }
+[[run]]
+id = "A_bl"
+scheme = "sta-bl"
+L = 15
+published = { ise = "0.02985" }
+[[run]]
+id = "A_sign"
+scheme = "sta-sign"
+L = 15
+roundoff_members = 2
+published = { isc = "2179" }
+[[run]]
+id = "B_ii"
+scheme = "ii"
+kv = 400
+[[run]]
+id = "B_bl"
+scheme = "sta-bl"
+kp = 6400
+kv = 160
+L = 40
+xh2_0 = 2
+prior = [0.01, 0.01]
+[[run]]
+id = "B_sign"
+scheme = "sta-sign"
+kp = 6400
+kv = 160
+L = 40
+xh2_0 = 2
+prior = [0.01, 0.01]
+[[convergence]]
+id = "ii"
+scheme = "ii"
+T = 2
+dts = [4e-4, 2e-4, 1e-4]
+)";
+  std::ofstream(dir / "claims.toml") << R"([[claim]]
+id = "p1"
+where = "Section 3"
+quantity = "slow pole"
+published = "-1.455"
+ref = "poles/p1"
+[[claim]]
+id = "ii"
+where = "Table 6"
+quantity = "I&I ISE"
+published = "0.00690"
+ref = "table6/A_ii.ise"
+expect = "differ"
+reason = "unpublished Proposition 1"
+[[claim]]
+id = "hw"
+where = "Table 7"
+quantity = "hardware ISE"
+published = "0.00118"
+expect = "not-checkable"
+reason = "needs the rig logs"
+)";
+  return dir;
+}
+
 TEST(ReproduceCommand, WritesTheReport) {
   const fs::path out = fs::temp_directory_path() / "obsverify_reproduce_test" / "report";
   fs::remove_all(out.parent_path());
-  const auto r = RunObsverify({"reproduce", "--out", out.string()});
+  const fs::path data = MiniDataSet();
+  const auto r = RunObsverify({"reproduce", "--out", out.string(), "--data", data.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("report.html"), std::string::npos) << r.out;
   for (const char* f : {"report.html", "report.md", "tables/claims.json", "tables/claims.csv",
-                        "tables/table2.json", "tables/table2_runs.csv", "tables/roundoff.csv"})
+                        "tables/table6.json", "tables/table6_runs.csv", "tables/roundoff.csv",
+                        "tables/convergence_ii.json", "tables/spectrum_bands.csv"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   int svg = 0, csv = 0;
   for (const auto& e : fs::directory_iterator(out / "plots")) svg += e.path().extension() == ".svg";
   for (const auto& e : fs::directory_iterator(out / "tables"))
     csv += e.path().extension() == ".csv";
   EXPECT_GE(svg, 4);
-  EXPECT_GE(csv, 7);
+  EXPECT_GE(csv, 6);
   std::ifstream html(out / "report.html");
   const std::string text((std::istreambuf_iterator<char>(html)), {});
   EXPECT_GE(std::count(text.begin(), text.end(), '<'), 100);
   size_t tables = 0;
   for (size_t p = text.find("<table"); p != std::string::npos; p = text.find("<table", p + 1))
     ++tables;
-  EXPECT_GE(tables, 7u);
+  EXPECT_GE(tables, 8u);
   EXPECT_NE(text.find("plots/convergence_ise.svg"), std::string::npos);
   EXPECT_FALSE(fs::exists(out.string() + ".partial-" + std::to_string(::getpid())));
   // It refuses to replace a folder that is not a report, and leaves it alone.
   const fs::path foreign = out.parent_path() / "foreign";
   fs::create_directories(foreign);
   std::ofstream(foreign / "precious.txt") << "keep";
-  const auto refused = RunObsverify({"reproduce", "--out", foreign.string()});
+  const auto refused =
+      RunObsverify({"reproduce", "--out", foreign.string(), "--data", data.string()});
   EXPECT_EQ(refused.exit_code, 2);
   EXPECT_TRUE(fs::exists(foreign / "precious.txt"));
 }
