@@ -13,5 +13,9 @@ void RegisterSimulate(CLI::App& app, Action* action);
 void RegisterPoles(CLI::App& app, Action* action);
 void RegisterGains(CLI::App& app, Action* action);
 void RegisterReproduce(CLI::App& app, Action* action);
+// Rig logs (cli/rig_commands.cc).
+void RegisterRigSynth(CLI::App& app, Action* action);
+void RegisterIdentify(CLI::App& app, Action* action);
+void RegisterReplay(CLI::App& app, Action* action);
 
 }  // namespace obsverify::cli

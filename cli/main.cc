@@ -32,6 +32,9 @@ int main(int argc, char** argv) {
   RegisterPoles(app, &action);
   RegisterGains(app, &action);
   RegisterReproduce(app, &action);
+  RegisterRigSynth(app, &action);
+  RegisterIdentify(app, &action);
+  RegisterReplay(app, &action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
