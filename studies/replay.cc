@@ -162,7 +162,9 @@ ReplayRun RunFiniteDifference(const Context& ctx) {
   std::vector<double> v(n, 0.0), u(n);
   for (std::size_t k = 0; k < n; ++k) {
     if (k > 0) v[k] = (ctx.y[k] - ctx.y[k - 1]) / dt;
-    u[k] = Control(ctx, k, {v[k], ctx.resolved.prior[0], ctx.resolved.prior[1]});
+    const ObserverEstimate est{v[k], ctx.resolved.prior[0], ctx.resolved.prior[1],
+                               std::tanh(ctx.resolved.model.vt * v[k])};
+    u[k] = Control(ctx, k, est);
   }
   run.status = SimulationStatus::kOk;
   run.message = "ok";
