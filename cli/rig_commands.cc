@@ -125,7 +125,7 @@ RigSynthOptions BuildSynth(const SynthArgs& a) {
 // ---------------------------------------------------------------------------------------------
 struct ReplayArgs {
   std::string file;
-  std::optional<double> J, b, c, vt, kp, kv, L, nu, k1, rtol, atol;
+  std::optional<double> J, b, c, vt, kp, kv, L, nu, k1, rtol, atol, v0;
   std::optional<std::string> gamma, thh_0, prior, observers, solvers;
   double spectrum_from = 2;
   bool json = false;
@@ -334,6 +334,7 @@ void RegisterReplay(CLI::App& app, Action* action) {
   sub->add_option("--solvers", a->solvers, "Comma list [every replay solver]");
   sub->add_option("--rtol", a->rtol, "Relative tolerance (adaptive solvers)");
   sub->add_option("--atol", a->atol, "Absolute tolerance (adaptive solvers)");
+  sub->add_option("--v0", a->v0, "Model start velocity [smoothed derivative at t_0]");
   sub->add_option("--spectrum-from", a->spectrum_from, "Spectrum window start in s [2]");
   sub->add_flag("--json", a->json, "Print one JSON object instead of a table");
   sub->callback([a, action] {
@@ -356,6 +357,7 @@ void RegisterReplay(CLI::App& app, Action* action) {
       if (a->rtol) o.rtol = *a->rtol;
       if (a->atol) o.atol = *a->atol;
       o.spectrum_from = a->spectrum_from;
+      o.initial_velocity = a->v0;
       std::string error;
       if (!o.IsValid(&error)) throw UsageError(error);
       const RigLog log = ReadLogOrThrow(a->file);

@@ -181,7 +181,7 @@ ReplayRun RunModel(const Context& ctx, const std::string& solver) {
   const std::size_t n = ctx.log.size();
   const std::size_t m = static_cast<std::size_t>(ctx.log.meta.latency_samples());
   HeldInputRigModel model(ctx.resolved.model);
-  HeldInputRigModel::State x{ctx.y[0], ctx.w[0]};
+  HeldInputRigModel::State x{ctx.y[0], ctx.options.initial_velocity.value_or(ctx.w[0])};
   std::vector<double> v(n);
   double se = 0, emax = 0;
   for (std::size_t k = 0; k < n; ++k) {
@@ -230,6 +230,7 @@ bool ReplayOptions::IsValid(std::string* error) const {
   if (!positive(nu)) return fail("--nu must be > 0");
   if (!positive(k1)) return fail("--k1 must be > 0");
   if (!(std::isfinite(spectrum_from))) return fail("--spectrum-from must be finite");
+  if (!finite(initial_velocity)) return fail("--v0 must be finite");
   if (!(std::isfinite(rtol) && rtol > 0 && std::isfinite(atol) && atol > 0))
     return fail("--rtol and --atol must be > 0");
   for (const std::string& o : observers)

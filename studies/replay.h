@@ -12,7 +12,8 @@
 //
 // Model runs ("model"): the tanh rig model J q'' + b q' + c tanh(vt q') = u with the input held
 // between samples and delayed by the log's latency, from the logged position and smoothed
-// velocity at t_0, with each solver; its position is compared with the log.
+// velocity at t_0 (or ReplayOptions::initial_velocity), with each solver; its position is
+// compared with the log.
 //
 // Every run reports the log's ISE, ITAE, ISC (the same for all runs: they are the log's), the
 // agreement of its velocity with an offline smoothed derivative of the log, and the energy of
@@ -41,7 +42,11 @@ struct ReplayOptions {
   std::optional<std::array<double, 2>> gamma, thh_0, prior;
   std::vector<std::string> observers{"sta-sign", "sta-bl", "ii", "fd"};
   std::vector<std::string> solvers;  // empty: every solver ReplaySolvers() lists
-  double spectrum_from = 2;          // s, as the paper's spectrum figure
+  // Model runs start from the logged position and this velocity; default the smoothed
+  // derivative at t_0 (one-sided there, so only approximate; a log known to start at rest
+  // should say 0).
+  std::optional<double> initial_velocity;
+  double spectrum_from = 2;  // s, as the paper's spectrum figure
   SmoothingOptions smoothing{0.05, 3};
   double rtol = 1e-8, atol = 1e-10;  // adaptive solvers
 

@@ -1,0 +1,147 @@
+// Replay of rig logs through every observer and solver, and the rig model under the recorded
+// input.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "studies/replay.h"
+#include "studies/rig_metrics.h"
+#include "studies/rig_synth.h"
+#include "tests/rig_test_util.h"
+
+namespace obsverify {
+namespace {
+
+RigSynthOptions Tracking(Scheme scheme, std::uint64_t seed) {
+  RigSynthOptions o;
+  o.scheme = scheme;
+  o.seed = seed;
+  o.T = 3;
+  return o;
+}
+
+const ReplayRun* Find(const ReplayResult& r, const std::string& observer,
+                      const std::string& solver) {
+  for (const ReplayRun& run : r.runs)
+    if (run.observer == observer && run.solver == solver) return &run;
+  return nullptr;
+}
+
+// The observer a log was made with, replayed as the rig runs it (Euler at the log rate),
+// recomputes the logged duty exactly: same observer, same law, same inputs, same step.
+TEST(ReplayTest, TheLoggedObserverRecomputesTheLoggedDuty) {
+  for (Scheme scheme : {Scheme::kStaSign, Scheme::kStaBoundaryLayer, Scheme::kIi}) {
+    const RigLog log = ParseRigLog(FormatRigLog(SynthesiseRigLog(Tracking(scheme, 2))), "tracking");
+    ReplayOptions o;
+    o.observers = {std::string(SchemeName(scheme))};
+    const ReplayResult r = Replay(log, o);
+    const ReplayRun* euler = Find(r, std::string(SchemeName(scheme)), "euler");
+    ASSERT_NE(euler, nullptr);
+    ASSERT_EQ(euler->status, SimulationStatus::kOk) << euler->message;
+    ASSERT_TRUE(euler->control_rms_vs_log.has_value());
+    EXPECT_EQ(*euler->control_rms_vs_log, 0.0) << SchemeName(scheme);
+    // An accurate integration of the same observer is a different controller.
+    const ReplayRun* rk4 = Find(r, std::string(SchemeName(scheme)), "rk4");
+    ASSERT_NE(rk4, nullptr);
+    EXPECT_GT(*rk4->control_rms_vs_log, 0.0);
+  }
+}
+
+TEST(ReplayTest, EveryObserverOverEverySolver) {
+  const RigLog log = SynthesiseRigLog(Tracking(Scheme::kStaSign, 3));
+  const ReplayResult r = Replay(log, {});
+  const std::vector<std::string> solvers = ReplaySolvers();
+  for (const char* observer : {"sta-sign", "sta-bl", "ii"})
+    for (const std::string& solver : solvers) {
+      const ReplayRun* run = Find(r, observer, solver);
+      ASSERT_NE(run, nullptr) << observer << " " << solver;
+      EXPECT_EQ(run->status, SimulationStatus::kOk) << run->message;
+      EXPECT_GT(run->stats.steps, 0);
+      ASSERT_TRUE(run->bands.has_value());
+      EXPECT_EQ(run->bands->bands.size(), 3u);
+    }
+  for (const std::string& solver : solvers) {
+    const ReplayRun* run = Find(r, "model", solver);
+    ASSERT_NE(run, nullptr) << solver;
+    EXPECT_TRUE(run->position_rms_error.has_value());
+  }
+  EXPECT_NE(Find(r, "fd", "none"), nullptr);
+  EXPECT_EQ(r.runs.size(), 3 * solvers.size() + 1 + solvers.size());
+  // The log's own metrics, as the synthesiser computed them.
+  const auto m = LogTrackingMetrics(log);
+  ASSERT_TRUE(r.log_metrics.has_value());
+  EXPECT_EQ(r.log_metrics->ise, m->ise);
+}
+
+// On a log of the ideal plant with an almost exact encoder and no disturbance, the model IS
+// the plant: an accurate solver reproduces the logged position closely, and Euler at the log
+// rate (first order) less closely.
+TEST(ReplayTest, ModelOfTheIdealPlantFollowsTheLog) {
+  RigSynthOptions o = Tracking(Scheme::kStaBoundaryLayer, 4);
+  o.plant = RigPlantParams::Ideal(o.plant.J, o.plant.b, o.plant.c, o.vt);
+  o.disturbance_std = 0;
+  o.counts_per_rev = 1e12;
+  const RigLog log = SynthesiseRigLog(o);
+  ReplayOptions at_rest;
+  at_rest.initial_velocity = 0;  // the synthesised rig starts at rest
+  const ReplayResult r = Replay(log, at_rest);
+  const ReplayRun* rk4 = Find(r, "model", "rk4");
+  const ReplayRun* euler = Find(r, "model", "euler");
+  ASSERT_NE(rk4, nullptr);
+  ASSERT_NE(euler, nullptr);
+  // RK4 at 2 ms against the synthesiser's RK4 at 0.1 ms: far below one encoder quantum of the
+  // paper's rig (7.5e-4 rad) over 3 s.
+  EXPECT_LT(*rk4->position_max_error, 1e-5);
+  EXPECT_GT(*euler->position_rms_error, 10 * *rk4->position_rms_error);
+  // With the exact plant model and no quantisation, the STA (b.l.) velocity estimate agrees
+  // with the smoothed derivative far better than the quantum of a plain difference on the
+  // paper's encoder (0.375 rad/s).
+  EXPECT_LT(Find(r, "sta-bl", "euler")->velocity_rms_error, 0.05);
+}
+
+TEST(ReplayTest, IdentificationLogHasNoReference) {
+  RigSynthOptions o;
+  o.experiment = RigExperiment::kIdentification;
+  o.levels = 2;
+  o.hold = 0.6;
+  o.phase_b_duration = 0.5;
+  const ReplayResult r = Replay(SynthesiseRigLog(o), {});
+  EXPECT_FALSE(r.log_metrics.has_value());
+  const ReplayRun* run = Find(r, "ii", "euler");
+  ASSERT_NE(run, nullptr);
+  EXPECT_FALSE(run->control_rms_vs_log.has_value());
+  EXPECT_FALSE(run->bands.has_value());
+  EXPECT_TRUE(Find(r, "model", "euler")->bands.has_value());
+}
+
+TEST(ReplayTest, CommandLineJsonHasRuns) {
+  const std::string path = testing_rig::TempPath("run.csv");
+  WriteRigLog(SynthesiseRigLog(Tracking(Scheme::kIi, 5)), path);
+  const testing_rig::CliRun r = testing_rig::RunCli("replay " + path + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j.contains("runs"));
+  std::set<std::string> observers;
+  for (const auto& run : j["runs"]) {
+    for (const char* key : {"observer", "solver", "ise", "itae", "isc", "velocity_rms_error",
+                            "position_rms_error", "spectrum", "status"})
+      EXPECT_TRUE(run.contains(key)) << key;
+    observers.insert(run["observer"].get<std::string>());
+    EXPECT_GT(run["ise"].get<double>(), 0);
+  }
+  EXPECT_EQ(observers, (std::set<std::string>{"sta-sign", "sta-bl", "ii", "fd", "model"}));
+
+  const testing_rig::CliRun table = testing_rig::RunCli("replay " + path, "table");
+  ASSERT_EQ(table.status, 0) << table.err;
+  EXPECT_NE(table.out.find("sta-sign"), std::string::npos);
+
+  for (const std::string args : {" --solvers warp", " --observers pid", " --J -1"}) {
+    const testing_rig::CliRun bad = testing_rig::RunCli("replay " + path + args, "bad");
+    EXPECT_EQ(bad.status, 2) << args;
+    EXPECT_TRUE(bad.out.empty()) << args;
+  }
+}
+
+}  // namespace
+}  // namespace obsverify
