@@ -70,7 +70,8 @@ struct SynthArgs {
   std::uint64_t seed = 1;
   bool ideal = false;
   std::optional<double> counts_per_rev, disturbance, asymmetry, stribeck_ratio, backlash_deg;
-  std::optional<int> latency_samples, substeps;
+  std::optional<int> latency_samples, substeps, levels;
+  std::optional<double> hold, phase_b_duration;
   bool json = false;
 };
 
@@ -102,6 +103,9 @@ RigSynthOptions BuildSynth(const SynthArgs& a) {
   if (a.disturbance) o.disturbance_std = *a.disturbance;
   if (a.latency_samples) o.latency_samples = *a.latency_samples;
   if (a.substeps) o.substeps = *a.substeps;
+  if (a.levels) o.levels = *a.levels;
+  if (a.hold) o.hold = *a.hold;
+  if (a.phase_b_duration) o.phase_b_duration = *a.phase_b_duration;
   o.seed = a.seed;
   if (a.scheme) {
     const auto s = ParseScheme(*a.scheme);
@@ -188,6 +192,10 @@ void RegisterRigSynth(CLI::App& app, Action* action) {
   sub->add_option("--stribeck-ratio", a->stribeck_ratio, "Static / Coulomb friction [1.4]");
   sub->add_option("--backlash-deg", a->backlash_deg, "Gearbox backlash, total, degrees [1]");
   sub->add_option("--substeps", a->substeps, "RK4 plant steps per sample [20]");
+  sub->add_option("--levels", a->levels, "Identification: duty levels of Phase A [6]");
+  sub->add_option("--hold", a->hold, "Identification: s per level and direction [max(2, 12 J/b)]");
+  sub->add_option("--phase-b-duration", a->phase_b_duration,
+                  "Identification: s per Phase B sinusoid (0.5, 1, 2 Hz) [4]");
   sub->add_flag("--json", a->json, "Print one JSON object instead of a table");
   sub->callback([a, action] {
     *action = [a]() {

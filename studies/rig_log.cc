@@ -1,11 +1,16 @@
 #include "studies/rig_log.h"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <cctype>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -39,7 +44,10 @@ enum class NumberStatus { kOk, kNotNumber, kNotFinite };
 NumberStatus ParseDouble(std::string_view s, double* out) {
   const char* first = s.data();
   const char* last = s.data() + s.size();
-  if (first != last && *first == '+') ++first;
+  if (first != last && *first == '+') {
+    ++first;
+    if (first != last && *first == '-') return NumberStatus::kNotNumber;
+  }
   if (first == last) return NumberStatus::kNotNumber;
   const auto [ptr, ec] = std::from_chars(first, last, *out);
   if (ec == std::errc::result_out_of_range) return NumberStatus::kNotFinite;
@@ -51,7 +59,10 @@ NumberStatus ParseDouble(std::string_view s, double* out) {
 bool ParseInt(std::string_view s, std::int64_t* out) {
   const char* first = s.data();
   const char* last = s.data() + s.size();
-  if (first != last && *first == '+') ++first;
+  if (first != last && *first == '+') {
+    ++first;
+    if (first != last && *first == '-') return false;
+  }
   if (first == last) return false;
   const auto [ptr, ec] = std::from_chars(first, last, *out);
   return ec == std::errc() && ptr == last;
@@ -121,6 +132,44 @@ class MetaParser {
   const RigLogMetaEntry& e_;
 };
 
+enum class Kind : unsigned char { kTime, kCounts, kExtra };
+
+// Sizes a column of n values. A large one is first offered transparent huge pages, before it
+// is touched: one page fault per 2 MB instead of per 4 kB (the faults are most of the cost of
+// an hour-long log on a virtual machine; madvise is a no-op where THP is off).
+template <class T>
+void SizeColumn(std::vector<T>& v, std::size_t n) {
+  v.reserve(n);
+  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
+  const std::uintptr_t begin = reinterpret_cast<std::uintptr_t>(v.data());
+  const std::uintptr_t first = (begin + kHuge - 1) & ~(kHuge - 1);
+  const std::uintptr_t last = (begin + n * sizeof(T)) & ~(kHuge - 1);
+  if (last > first) ::madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
+  v.resize(n);
+}
+
+// Fast path of a cell: a number starting at p (an optional '+'), finite; returns where it
+// ends, or nullptr (the slow path then says what is wrong).
+const char* FinitePrefix(const char* p, const char* end, double* out) {
+  if (p < end && *p == '+') {
+    ++p;
+    if (p < end && *p == '-') return nullptr;
+  }
+  const auto [ptr, ec] = std::from_chars(p, end, *out);
+  if (ec != std::errc() || !std::isfinite(*out)) return nullptr;
+  return ptr;
+}
+
+const char* IntPrefix(const char* p, const char* end, std::int64_t* out) {
+  if (p < end && *p == '+') {
+    ++p;
+    if (p < end && *p == '-') return nullptr;
+  }
+  const auto [ptr, ec] = std::from_chars(p, end, *out);
+  if (ec != std::errc()) return nullptr;
+  return ptr;
+}
+
 // Splits one row at the commas into at most cells.size() cells; returns the number of cells.
 std::size_t SplitRow(std::string_view line, std::string_view* cells, std::size_t max_cells) {
   std::size_t n = 0;
@@ -135,6 +184,34 @@ std::size_t SplitRow(std::string_view line, std::string_view* cells, std::size_t
     p = comma + 1;
   }
   return n;
+}
+
+// The slow path for a row the fast path refused: which cell, and why.
+[[noreturn]] void RowError(std::string_view name, long line_no, std::string_view line,
+                           const std::vector<std::string>& columns, int i_counts) {
+  const std::size_t ncol = columns.size();
+  std::vector<std::string_view> cells(ncol);
+  const std::size_t n = SplitRow(line, cells.data(), ncol);
+  if (n != ncol) Fail(name, line_no, fmt::format("{} cells, the header has {} columns", n, ncol));
+  for (std::size_t c = 0; c < ncol; ++c) {
+    const std::string_view cell = cells[c];
+    double x = 0;
+    const NumberStatus s = ParseDouble(cell, &x);
+    if (static_cast<int>(c) == i_counts) {
+      std::int64_t k = 0;
+      if (ParseInt(cell, &k)) continue;
+      Fail(name, line_no,
+           s == NumberStatus::kOk
+               ? fmt::format("column 'counts': '{}' is not an integer encoder count", cell)
+               : fmt::format("column 'counts': '{}' is not {}", cell,
+                             s == NumberStatus::kNotFinite ? "finite" : "a number"));
+    }
+    if (s != NumberStatus::kOk)
+      Fail(name, line_no,
+           fmt::format("column '{}': '{}' is not {}", columns[c], cell,
+                       s == NumberStatus::kNotFinite ? "finite" : "a number"));
+  }
+  Fail(name, line_no, "malformed row");
 }
 
 }  // namespace
@@ -313,15 +390,41 @@ RigLog ParseRigLog(std::string_view text, std::string_view name) {
   for (std::size_t e = 0; e < extra_index.size(); ++e)
     extra_of_column[extra_index[e]] = static_cast<int>(e);
 
-  // Rows. Reserve from the size of what is left (a row is rarely shorter than ~16 bytes).
-  const std::size_t estimate = (text.size() - std::min(pos, text.size())) / 24 + 1;
-  log.t.reserve(estimate);
-  log.counts.reserve(estimate);
-  log.duty.reserve(estimate);
-  if (i_ref >= 0) log.ref.reserve(estimate);
-
+  // Rows. One memchr pass counts them, so every column is sized once; the cells are then
+  // parsed in place (from_chars stops at the comma) and only a row that fails the fast path is
+  // split again, by RowError, to say exactly what is wrong with it.
+  std::size_t max_rows = 1;
+  for (const char* p = text.data() + std::min(pos, text.size()); p < text.data() + text.size();
+       ++max_rows) {
+    p = static_cast<const char*>(std::memchr(p, '\n', text.data() + text.size() - p));
+    if (p == nullptr) break;
+    ++p;
+  }
   const std::size_t ncol = columns.size();
-  std::vector<std::string_view> cells(ncol);
+  std::vector<Kind> kind(ncol, Kind::kExtra);
+  std::vector<double*> dest(ncol, nullptr);
+  SizeColumn(log.t, max_rows);
+  SizeColumn(log.counts, max_rows);
+  SizeColumn(log.duty, max_rows);
+  if (i_ref >= 0) SizeColumn(log.ref, max_rows);
+  for (RigLogColumn& c : log.extra) SizeColumn(c.values, max_rows);
+  for (std::size_t c = 0; c < ncol; ++c) {
+    const int ci = static_cast<int>(c);
+    if (ci == i_t) {
+      kind[c] = Kind::kTime;
+      dest[c] = log.t.data();
+    } else if (ci == i_counts) {
+      kind[c] = Kind::kCounts;
+    } else if (ci == i_duty) {
+      dest[c] = log.duty.data();
+    } else if (ci == i_ref) {
+      dest[c] = log.ref.data();
+    } else {
+      dest[c] = log.extra[extra_of_column[c]].values.data();
+    }
+  }
+
+  std::size_t row = 0;
   while (next_line(&line)) {
     if (line.empty() || Trim(line).empty()) {
       // Only a final newline may end the data; an empty line inside it is an error.
@@ -329,74 +432,72 @@ RigLog ParseRigLog(std::string_view text, std::string_view name) {
       Fail(name, line_no, "empty line in the data");
     }
     if (line.front() == '#') Fail(name, line_no, "comment or metadata line after the header");
-    const std::size_t n = SplitRow(line, cells.data(), ncol);
-    if (n != ncol) Fail(name, line_no, fmt::format("{} cells, the header has {} columns", n, ncol));
+    const char* p = line.data();
+    const char* end = line.data() + line.size();
     for (std::size_t c = 0; c < ncol; ++c) {
-      const std::string_view cell = cells[c];
-      const int ci = static_cast<int>(c);
-      if (ci == i_counts) {
-        std::int64_t k = 0;
-        if (!ParseInt(cell, &k)) {
-          double x = 0;
-          const NumberStatus s = ParseDouble(cell, &x);
-          Fail(name, line_no,
-               s == NumberStatus::kOk
-                   ? fmt::format("column 'counts': '{}' is not an integer encoder count", cell)
-                   : fmt::format("column 'counts': '{}' is not {}", cell,
-                                 s == NumberStatus::kNotFinite ? "finite" : "a number"));
-        }
-        log.counts.push_back(k);
-        continue;
-      }
-      double x = 0;
-      const NumberStatus s = ParseDouble(cell, &x);
-      if (s != NumberStatus::kOk)
-        Fail(name, line_no,
-             fmt::format("column '{}': '{}' is not {}", columns[c], cell,
-                         s == NumberStatus::kNotFinite ? "finite" : "a number"));
-      if (ci == i_t) {
-        if (!log.t.empty()) {
-          const double prev = log.t.back();
-          if (!(x > prev))
-            Fail(name, line_no, fmt::format("time does not increase: t = {} after {}", x, prev));
-          const double step = x - prev;
-          if (std::abs(step - dt) > kTimeStepTolerance * dt)
-            Fail(name, line_no,
-                 fmt::format("irregular time: step {} s after t = {}, sample_period is {} s", step,
-                             prev, dt));
-        }
-        log.t.push_back(x);
-      } else if (ci == i_duty) {
-        log.duty.push_back(x);
-      } else if (ci == i_ref) {
-        log.ref.push_back(x);
+      while (p < end && (*p == ' ' || *p == '\t')) ++p;
+      const char* q = nullptr;
+      if (kind[c] == Kind::kCounts) {
+        q = IntPrefix(p, end, &log.counts[row]);
       } else {
-        log.extra[extra_of_column[c]].values.push_back(x);
+        q = FinitePrefix(p, end, &dest[c][row]);
       }
+      if (q != nullptr) {
+        while (q < end && (*q == ' ' || *q == '\t')) ++q;
+        if (c + 1 < ncol ? (q < end && *q == ',') : q == end) {
+          p = q + 1;
+          continue;
+        }
+      }
+      RowError(name, line_no, line, columns, i_counts);
     }
+    if (row > 0) {
+      const double x = log.t[row], prev = log.t[row - 1];
+      if (!(x > prev))
+        Fail(name, line_no, fmt::format("time does not increase: t = {} after {}", x, prev));
+      const double step = x - prev;
+      if (std::abs(step - dt) > kTimeStepTolerance * dt)
+        Fail(name, line_no,
+             fmt::format("irregular time: step {} s after t = {}, sample_period is {} s", step,
+                         prev, dt));
+    }
+    ++row;
   }
-  if (log.t.size() < 2)
+  if (row < 2)
     Fail(name, line_no,
-         fmt::format("{} sample rows after the header; a log needs at least 2", log.t.size()));
+         fmt::format("{} sample rows after the header; a log needs at least 2", row));
+  log.t.resize(row);
+  log.counts.resize(row);
+  log.duty.resize(row);
+  if (i_ref >= 0) log.ref.resize(row);
+  for (RigLogColumn& c : log.extra) c.values.resize(row);
   return log;
 }
 
+// The file is mapped rather than copied: an hour at 500 Hz is ~100 MB, and copying it into a
+// string costs a page fault per 4 kB on top of the copy (MAP_POPULATE maps it in one go).
 RigLog ReadRigLog(const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (f == nullptr) Fail(path, 0, fmt::format("cannot open: {}", std::strerror(errno)));
-  std::string text;
-  char buf[1 << 16];
-  std::size_t n = 0;
-  if (std::fseek(f, 0, SEEK_END) == 0) {
-    const long size = std::ftell(f);
-    if (size > 0) text.reserve(static_cast<std::size_t>(size));
-    std::rewind(f);
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) Fail(path, 0, fmt::format("cannot open: {}", std::strerror(errno)));
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    Fail(path, 0, "cannot read: not a regular file");
   }
-  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, n);
-  const bool error = std::ferror(f) != 0;
-  std::fclose(f);
-  if (error) Fail(path, 0, "read error");
-  return ParseRigLog(text, path);
+  const std::size_t size = static_cast<std::size_t>(st.st_size);
+  if (size == 0) {
+    ::close(fd);
+    return ParseRigLog({}, path);
+  }
+  void* map = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+  ::close(fd);
+  if (map == MAP_FAILED) Fail(path, 0, fmt::format("cannot read: {}", std::strerror(errno)));
+  struct Unmap {
+    void* p;
+    std::size_t n;
+    ~Unmap() { ::munmap(p, n); }
+  } unmap{map, size};
+  return ParseRigLog(std::string_view(static_cast<const char*>(map), size), path);
 }
 
 std::string FormatRigLog(const RigLog& log) {
