@@ -33,6 +33,9 @@ int main(int argc, char** argv) {
   RegisterGains(app, &action);
   RegisterReproduce(app, &action);
   RegisterWorkPrecision(app, &action);
+  RegisterRigSynth(app, &action);
+  RegisterIdentify(app, &action);
+  RegisterReplay(app, &action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
