@@ -20,6 +20,7 @@
 #include <span>
 
 #include "models/control_law.h"
+#include "models/observer_partials.h"
 #include "models/plant.h"
 
 namespace obsverify {
@@ -32,7 +33,8 @@ inline double LogCosh(double z) {
 
 class IiObserver {
  public:
-  static constexpr int kStates = 3;  // (x2I, thI1, thI2)
+  static constexpr int kStates = 3;     // (x2I, thI1, thI2)
+  static constexpr int kWitnesses = 0;  // smooth: no switching surface of its own
 
   struct Params {
     double k1 = 1;
@@ -80,6 +82,44 @@ class IiObserver {
     dz[0] = x2i_dot;
     dz[1] = g1 * xh2 * xh2 - dbeta1_dx2i * x2i_dot;
     dz[2] = g2 * tanh_xh2 * xh2 - dbeta2_dx2i * x2i_dot;
+  }
+
+  // Partials for the closed-loop Jacobian (models/observer_partials.h), q = (x1, x2I, thI1,
+  // thI2). With T = tanh(vt v), Ti = tanh(vt x2I), S = vt (1 - T^2), Si = vt (1 - Ti^2):
+  //   v = x2I + (k1/J) x1:                 dv/dx1 = k1/J, dv/dx2I = 1
+  //   thh1 = thI1 + beta1:  dthh1/dx1 = -g1 v,  dthh1/dx2I = -g1 x1,  dthh1/dthI1 = 1
+  //   thh2 = thI2 + beta2:  dthh2/dx1 = -g2 T,  dthh2/dx2I = -g2 (J/k1)(T - Ti), dthh2/dthI2 = 1
+  //   a  = x2I' = (u - mlg sin x1 - thh1 v - thh2 T - k1 v) / J
+  //   da/dq = (-mlg cos x1 [q = x1] - v dthh1/dq - (thh1 + thh2 S + k1) dv/dq - T dthh2/dq) / J
+  //   g1 = g1 v^2 + g1 x1 a          (thI1' = Gamma phi xh2 - dbeta1/dx2I a, dbeta1/dx2I = -g1 x1)
+  //   g2 = g2 T v + g2 (J/k1)(T - Ti) a
+  //   dg1/dq = 2 g1 v dv/dq + g1 a [q = x1] + g1 x1 da/dq
+  //   dg2/dq = g2 (S v + T) dv/dq + g2 (J/k1) [(S dv/dq - Si [q = x2I]) a + (T - Ti) da/dq]
+  //   d(a, g1, g2)/du = (1, g1 x1, g2 (J/k1)(T - Ti)) / J.
+  void Partials(double x1, double sin_x1, double cos_x1, double u,
+                std::span<const double, kStates> z, const ObserverEstimate& est,
+                ObserverPartials<kStates>* p) const {
+    const double k1 = params_.k1, g1 = params_.gamma[0], g2 = params_.gamma[1];
+    const double J = plant_.J, vt = plant_.vt, mlg = plant_.mlg;
+    const double v = est.v, thh1 = est.thh1, thh2 = est.thh2;
+    const double T = std::tanh(vt * v), Ti = std::tanh(vt * z[0]);
+    const double S = vt * (1.0 - T * T), Si = vt * (1.0 - Ti * Ti);
+    const double a = (u - mlg * sin_x1 - thh1 * v - thh2 * T - k1 * v) / J;
+    const std::array<double, 4> dv{k1 / J, 1.0, 0.0, 0.0};
+    const std::array<double, 4> dthh1{-g1 * v, -g1 * x1, 1.0, 0.0};
+    const std::array<double, 4> dthh2{-g2 * T, -g2 * (J / k1) * (T - Ti), 0.0, 1.0};
+    *p = {};
+    p->dest = {dv, dthh1, dthh2};
+    for (int j = 0; j < 4; ++j) {
+      const double da = ((j == 0 ? -mlg * cos_x1 : 0.0) - v * dthh1[j] -
+                         (thh1 + thh2 * S + k1) * dv[j] - T * dthh2[j]) /
+                        J;
+      p->dg[0][j] = da;
+      p->dg[1][j] = 2.0 * g1 * v * dv[j] + (j == 0 ? g1 * a : 0.0) + g1 * x1 * da;
+      p->dg[2][j] = g2 * (S * v + T) * dv[j] +
+                    g2 * (J / k1) * ((S * dv[j] - (j == 1 ? Si : 0.0)) * a + (T - Ti) * da);
+    }
+    p->dg_du = {1.0 / J, g1 * x1 / J, g2 * (J / k1) * (T - Ti) / J};
   }
 
  private:

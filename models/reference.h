@@ -27,6 +27,9 @@ class Reference {
   constexpr explicit Reference(ReferenceKind kind = ReferenceKind::kPaper) : kind_(kind) {}
   ReferenceKind kind() const { return kind_; }
   ReferenceSample At(double t) const;
+  // xd''', needed only by the Jacobian's df/dt (rosenbrock4); kept out of At() so the Euler hot
+  // loop does not pay for it.
+  double Jerk(double t) const;
 
  private:
   ReferenceKind kind_;

@@ -6,11 +6,13 @@
 //   sigma = sign with sign(0) = 0 ("STA + sgn"), or tanh(eo / (nu h)) ("STA + b.l.").
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <span>
 
 #include "models/control_law.h"
+#include "models/observer_partials.h"
 #include "models/plant.h"
 
 namespace obsverify {
@@ -27,7 +29,8 @@ inline double StaIntegralGain(double L) { return 1.1 * L; }
 
 class StaObserver {
  public:
-  static constexpr int kStates = 2;  // (xh1, xh2)
+  static constexpr int kStates = 2;     // (xh1, xh2)
+  static constexpr int kWitnesses = 2;  // eo = 0 and the two sliding-exit surfaces
 
   struct Params {
     double L = 15;
@@ -61,12 +64,64 @@ class StaObserver {
 
   void Derivatives(double x1, double sin_x1, double u, std::span<const double, kStates> z,
                    const ObserverEstimate& /*est*/, std::span<double, kStates> dz) const {
+    DerivativesWithSigma(x1, sin_x1, u, z, Sigma(z[0] - x1), dz);
+  }
+
+  // The right-hand side with sigma given: Sigma(eo) for the free loop, the held branch +-1 for
+  // an event-locating solver between two crossings of eo = 0.
+  void DerivativesWithSigma(double x1, double sin_x1, double u, std::span<const double, kStates> z,
+                            double sigma, std::span<double, kStates> dz) const {
     const double eo = z[0] - x1;
     // The square-root term always switches with sign(eo); only the integral term carries
-    // sigma (paper's STA equations, DESIGN §1.4).
+    // sigma (paper's STA equations, DESIGN §1.4). sqrt|eo| sign(eo) is continuous, so only
+    // sigma makes the right-hand side jump.
     dz[0] = z[1] - kps_ * std::sqrt(std::abs(eo)) * Sign(eo);
-    dz[1] = Acceleration(plant_, sin_x1, z[1], u, params_.prior[0], params_.prior[1]) -
-            kis_ * Sigma(eo);
+    dz[1] =
+        Acceleration(plant_, sin_x1, z[1], u, params_.prior[0], params_.prior[1]) - kis_ * sigma;
+  }
+
+  // Only the sign variant has a discontinuity (and a sliding set).
+  bool HasSwitchingSurface() const { return params_.switching == Switching::kSign; }
+
+  // Equivalent injection on the second-order sliding set eo = 0, e2 = xh2 - x2 = 0 (Filippov):
+  // e2' = [f_obs(xh2) - f_plant(x2)] - kis sigma = 0 gives
+  //   sigma_eq = [f_obs(u, x1, xh2) - f_plant(u, x1, x2)] / kis,
+  // f_obs with the prior thb, f_plant with the true (th1, th2). The set is attractive and can
+  // be kept while |sigma_eq| <= 1 (the injection is bounded by kis).
+  double EquivalentSigma(double sin_x1, double u, double x2,
+                         std::span<const double, kStates> z) const {
+    const double f_obs = Acceleration(plant_, sin_x1, z[1], u, params_.prior[0], params_.prior[1]);
+    const double f_plant = Acceleration(plant_, sin_x1, x2, u, plant_.th1, plant_.th2);
+    return (f_obs - f_plant) / kis_;
+  }
+
+  // d(sqrt|eo| sign eo)/d eo = 1 / (2 sqrt|eo|) is unbounded at eo = 0; the Jacobian (a Newton
+  // matrix or rosenbrock4's W) uses |eo| >= kEoFloor there instead of an infinity.
+  static constexpr double kEoFloor = 1e-20;
+
+  // Partials for the closed-loop Jacobian (models/observer_partials.h), q = (x1, xh1, xh2):
+  //   g0 = xh2 - kps sqrt|eo| sign(eo),        eo = xh1 - x1
+  //   g1 = (u - mlg sin x1 - thb1 xh2 - thb2 tanh(vt xh2)) / J - kis sigma(eo)
+  //   dg0/deo = -kps / (2 sqrt|eo|),  dg1/deo = -kis sigma'(eo),
+  //   sigma' = 0 for sign (held branch), sech^2(eo/w)/w for the boundary layer.
+  void Partials(double x1, double /*sin_x1*/, double cos_x1, double /*u*/,
+                std::span<const double, kStates> z, const ObserverEstimate& /*est*/,
+                ObserverPartials<kStates>* p) const {
+    const double J = plant_.J, vt = plant_.vt;
+    const double eo = z[0] - x1;
+    const double dsqrt = 1.0 / (2.0 * std::sqrt(std::max(std::abs(eo), kEoFloor)));
+    double dsigma = 0;
+    if (params_.switching == Switching::kBoundaryLayer) {
+      const double th = std::tanh(eo / params_.layer_width);
+      dsigma = (1.0 - th * th) / params_.layer_width;
+    }
+    const double th_xh2 = std::tanh(vt * z[1]);
+    *p = {};
+    p->dest[0][2] = 1.0;  // v = xh2; thh = thb is constant
+    p->dg[0] = {kps_ * dsqrt, -kps_ * dsqrt, 1.0};
+    p->dg[1] = {-plant_.mlg * cos_x1 / J + kis_ * dsigma, -kis_ * dsigma,
+                (-params_.prior[0] - params_.prior[1] * vt * (1.0 - th_xh2 * th_xh2)) / J};
+    p->dg_du = {0.0, 1.0 / J};
   }
 
   // Output error eo, the switching surface of the sign STA.

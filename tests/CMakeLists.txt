@@ -18,3 +18,4 @@ endfunction()
 
 obsverify_add_test(independent_test independent_test.cc)
 
+obsverify_add_test(closed_loop_jacobian_test closed_loop_jacobian_test.cc)
