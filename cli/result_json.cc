@@ -3,6 +3,8 @@
 #include <cmath>
 #include <string>
 
+#include "solvers/solver_registry.h"
+
 namespace obsverify::cli {
 namespace {
 
@@ -16,6 +18,11 @@ nlohmann::json ConfigJson(const LoopConfig& c, const SimulationOptions& o) {
   j["kp"] = c.gains.kp;
   j["kv"] = c.gains.kv;
   j["solver"] = o.solver;
+  if (o.solver == "sampled") j["plant_solver"] = o.plant_solver;
+  if (const SolverInfo* info = FindSolver(o.solver); info != nullptr && info->uses_tolerances) {
+    j["rtol"] = o.rtol;
+    j["atol"] = o.atol;
+  }
   j["dt"] = Number(o.dt);
   j["T"] = o.T;
   j["from"] = o.t_from;

@@ -23,7 +23,9 @@ struct SimulateArgs {
   double T = 60, from = 0, xh2_0 = 0;
   std::optional<std::string> prior, thh_0, gamma;
   std::string solver = "euler";
+  std::optional<std::string> plant_solver;
   std::optional<double> rtol, atol;
+  std::optional<long> max_steps;
   std::string plant = "pendulum", reference;
   bool json = false;
 };
@@ -78,6 +80,14 @@ std::pair<LoopConfig, SimulationOptions> Build(const SimulateArgs& a) {
   o.t_from = a.from;
   if (a.rtol) o.rtol = *a.rtol;
   if (a.atol) o.atol = *a.atol;
+  if (a.plant_solver) {
+    if (a.solver != "sampled") Note("--plant-solver is used by --solver sampled only");
+    o.plant_solver = *a.plant_solver;
+  }
+  if (a.max_steps) o.max_steps = *a.max_steps;
+  if (const SolverInfo* info = FindSolver(a.solver); info != nullptr && !info->uses_tolerances) {
+    if (a.rtol || a.atol) Note("--rtol/--atol are used by the adaptive solvers and sampled only");
+  }
   std::string error;
   if (!o.IsValid(&error)) throw UsageError(error);
   const LoopConfig resolved = ResolveConfig(c, o);
@@ -98,7 +108,13 @@ void PrintTable(const LoopConfig& c, const SimulationOptions& o, const Simulatio
   fmt::print("  status {}", StatusName(r.status));
   if (r.status == SimulationStatus::kDiverged)
     fmt::print(" at t = {:g} s ({})", r.diverged_at, r.message);
+  if (r.status == SimulationStatus::kFailed) fmt::print(" at t = {:g} s ({})", r.t_end, r.message);
   fmt::print("  steps {}  rhs evaluations {}\n", r.stats.steps, r.stats.rhs_evals);
+  const SolverStatistics& st = r.stats;
+  if (st.rejected_steps > 0 || st.jac_evals > 0 || st.roots > 0 || st.sliding_intervals > 0) {
+    fmt::print("  rejected steps {}  jacobians {}  roots {}  sliding intervals {}\n",
+               st.rejected_steps, st.jac_evals, st.roots, st.sliding_intervals);
+  }
 }
 
 }  // namespace
@@ -119,9 +135,18 @@ void RegisterSimulate(CLI::App& app, Action* action) {
   sub->add_option("--thh-0", args->thh_0, "I&I initial parameter estimate a,b [0,0]");
   sub->add_option("--k1", args->k1, "I&I gain k1 [1]");
   sub->add_option("--gamma", args->gamma, "I&I adaptation gains g1,g2 [0.03,1]");
-  sub->add_option("--solver", args->solver, "Integrator [euler]");
-  sub->add_option("--rtol", args->rtol, "Relative tolerance (adaptive solvers)");
-  sub->add_option("--atol", args->atol, "Absolute tolerance (adaptive solvers)");
+  std::string solver_names;
+  for (const SolverInfo& info : Solvers()) {
+    solver_names += (solver_names.empty() ? "" : " | ") + std::string(info.name);
+  }
+  sub->add_option("--solver", args->solver, "Integrator: " + solver_names + " [euler]");
+  sub->add_option("--plant-solver", args->plant_solver,
+                  "Plant integrator of --solver sampled: cvode-bdf | cvode-adams | dopri5 | "
+                  "cash-karp54 [cvode-bdf]");
+  sub->add_option("--rtol", args->rtol, "Relative tolerance (adaptive solvers, sampled plant)");
+  sub->add_option("--atol", args->atol, "Absolute tolerance (adaptive solvers, sampled plant)");
+  sub->add_option("--max-steps", args->max_steps,
+                  "Step limit of the adaptive solvers: status failed when reached [5000000]");
   sub->add_option("--plant", args->plant, "pendulum (paper) | rig (hardware model) [pendulum]");
   sub->add_option("--reference", args->reference, "paper | multisine [plant's]");
   sub->add_flag("--json", args->json, "Print one JSON object instead of a table");
@@ -129,13 +154,14 @@ void RegisterSimulate(CLI::App& app, Action* action) {
     *action = [args]() {
       const auto [config, options] = Build(*args);
       const SimulationResult r = Simulate(config, options);
-      if (r.status == SimulationStatus::kFailed) throw UsageError(r.message);
+      // The input was validated in Build(); a failure here is the solver's (step limit,
+      // unresolved chattering, a CVODE error): a result with its time and reason, exit 1.
       if (args->json) {
         PrintJson(SimulationJson(config, options, r));
       } else {
         PrintTable(config, options, r);
       }
-      return 0;
+      return r.status == SimulationStatus::kFailed ? 1 : 0;
     };
   });
 }

@@ -8,8 +8,10 @@
 // equations with the branches held.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <span>
 
 #include "models/control_law.h"
@@ -131,6 +133,17 @@ class ClosedLoop {
     return mode;
   }
 
+  // Whether the held `mode` is still the piece the free right-hand side uses at (t, x).
+  // The witnesses catch every crossing, but a witness that is exactly 0 where a solver
+  // restarts is inactive until it moves (CVODE's rule), so a departure from a surface to the
+  // side opposite the held branch is caught here. On the sliding set only the witnesses
+  // decide.
+  bool ModeHolds(const Mode& mode, double t, const State& x) const {
+    if (mode.sliding) return true;
+    const Mode m = ModeAt(t, x);
+    return m.saturation == mode.saturation && (m.branch == 0 || m.branch == mode.branch);
+  }
+
   // ----- Second-order sliding of the sign STA (Filippov) -----
   // e2 = xh2 - x2 (eo' on eo = 0); the sliding set is eo = 0, e2 = 0.
   double SlidingResidual(const State& x) const requires(Observer::kWitnesses > 0) {
@@ -144,6 +157,23 @@ class ClosedLoop {
   // Sliding is possible where the injection needed is within its bound.
   bool SlidingAdmissible(double t, const State& x) const requires(Observer::kWitnesses > 0) {
     return observer_.HasSwitchingSurface() && std::abs(EquivalentSigma(t, x)) < 1.0;
+  }
+  // Zeno geometry, for a solver deciding when the crossings of eo = 0 become too small to
+  // resolve. After a crossing with eo' = e2, the injection decelerates e2 at
+  // kis (1 - sign(e2) sigma_eq), so |eo| reaches at most
+  //   e2^2 / (2 kis (1 - sign(e2) sigma_eq))
+  // before the next crossing (the square-root term only shortens the bounce). Infinite where
+  // the injection cannot turn e2 around (no sliding).
+  double NextExcursion(double t, const State& x) const requires(Observer::kWitnesses > 0) {
+    const double e2 = SlidingResidual(x);
+    const double s = EquivalentSigma(t, x);
+    const double decel = observer_.kis() * (1.0 - (e2 >= 0 ? s : -s));
+    return decel > 0 ? e2 * e2 / (2.0 * decel) : std::numeric_limits<double>::infinity();
+  }
+  // The magnitude eo = xh1 - x1 is computed from: a solver resolves eo only to about
+  // atol + rtol * SurfaceScale(x).
+  double SurfaceScale(const State& x) const requires(Observer::kWitnesses > 0) {
+    return std::max(std::abs(x[0]), std::abs(x[2]));
   }
   // Puts the observer on the sliding set: xh = x (the plant is the physical system and is left
   // untouched). The jump is |eo|, |e2|, of the order of the solver's tolerance when the

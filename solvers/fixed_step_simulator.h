@@ -66,7 +66,7 @@ SimulationResult RunFixedStep(const System& system, const SimulationOptions& opt
       return result;
     }
   }
-  const LoopOutputs last = system.CalcOutputs(static_cast<double>(n) * h, x);
+  const LoopOutputs last = system.Evaluate(static_cast<double>(n) * h, x, nullptr);
   metrics.Add(n, last.e1, last.u);
   if constexpr (kRecord) {
     if (n % stride == 0) rec->sink({static_cast<double>(n) * h, last, {x.data(), x.size()}});

@@ -3,8 +3,7 @@
 #include <cmath>
 #include <string>
 
-#include "solvers/fixed_step_integrator.h"
-#include "solvers/fixed_step_simulator.h"
+#include "solvers/simulate_loop.h"
 
 namespace obsverify {
 
@@ -29,11 +28,7 @@ SimulationResult Simulate(const LoopConfig& config, const SimulationOptions& opt
     return failed;
   }
   return VisitClosedLoop(c, [&](const auto& loop) -> SimulationResult {
-    if (options.solver == "euler")
-      return SimulateFixedStep<EulerIntegrator>(loop, options, recording);
-    SimulationResult r = failed;
-    r.message = "solver '" + options.solver + "' is not available";
-    return r;
+    return SimulateLoop(loop, options, recording);
   });
 }
 

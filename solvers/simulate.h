@@ -1,5 +1,6 @@
 // One entry point for every solver on the one closed loop: the scheme and the solver are
-// chosen by name once, then the concrete loop runs.
+// chosen by name once, then the concrete loop runs. A thin wrapper of SimulateSystem()
+// (solvers/simulate_system.h), which works on any system.
 #pragma once
 
 #include "models/loop_config.h"

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "solvers/advance_solvers.h"
 #include "solvers/solver_registry.h"
 
 namespace obsverify {
@@ -29,6 +30,17 @@ bool SimulationOptions::IsValid(std::string* error) const {
   if (!(std::isfinite(t_from) && t_from >= 0 && t_from < T))
     return fail("--from must satisfy 0 <= from < T");
   if (!(divergence_bound > 0)) return fail("divergence bound must be > 0");
+  if (!(max_steps > 0)) return fail("the step limit must be > 0");
+  if (info->uses_tolerances) {
+    if (!(std::isfinite(rtol) && rtol > 0)) return fail("--rtol must be > 0");
+    if (!(std::isfinite(atol) && atol > 0)) return fail("--atol must be > 0");
+  }
+  if (solver == "sampled" && !IsAdvanceSolver(plant_solver)) {
+    std::string names;
+    for (std::string_view s : kAdvanceSolvers)
+      names += (names.empty() ? "" : ", ") + std::string(s);
+    return fail("--plant-solver: unknown solver '" + plant_solver + "' (known: " + names + ")");
+  }
   if (info->fixed_step) {
     if (std::isnan(dt)) return fail("solver '" + solver + "' is fixed-step and needs --dt");
     if (!(std::isfinite(dt) && dt > 0)) return fail("--dt must be > 0");
@@ -36,10 +48,8 @@ bool SimulationOptions::IsValid(std::string* error) const {
     if (n < 1) return fail("--T must be a whole number of steps --dt");
     if (n > 2'000'000'000L) return fail("--T / --dt is more than 2e9 steps");
     if (GridSteps(t_from, dt) < 0) return fail("--from must be a whole number of steps --dt");
-  } else {
-    if (!(std::isfinite(rtol) && rtol > 0)) return fail("--rtol must be > 0");
-    if (!(std::isfinite(atol) && atol > 0)) return fail("--atol must be > 0");
-    if (!std::isnan(dt) && !(std::isfinite(dt) && dt > 0)) return fail("--dt must be > 0");
+  } else if (!std::isnan(dt) && !(std::isfinite(dt) && dt > 0)) {
+    return fail("--dt must be > 0");
   }
   return true;
 }

@@ -12,8 +12,14 @@ struct SimulationOptions {
   double dt = std::numeric_limits<double>::quiet_NaN();  // fixed step h (fixed-step solvers)
   double T = 60;                                         // horizon
   double t_from = 0;                                     // metric window start
-  double rtol = 1e-8;                                    // adaptive solvers
+  double rtol = 1e-8;                                    // adaptive solvers, plant solver
   double atol = 1e-10;
+  // The plant solver of `sampled` (solvers/system_advancer.h): cvode-bdf, cvode-adams, dopri5,
+  // cash-karp54.
+  std::string plant_solver = "cvode-bdf";
+  // Adaptive solvers end with status "failed" (and the time) after this many step attempts
+  // instead of grinding on; `sampled` applies it to each plant interval.
+  long max_steps = 5'000'000;
   // A state whose magnitude exceeds this (or is not finite) ends the run as "diverged".
   double divergence_bound = 1e6;
 

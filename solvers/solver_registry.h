@@ -9,7 +9,8 @@ namespace obsverify {
 
 struct SolverInfo {
   std::string_view name;
-  bool fixed_step;  // needs --dt
+  bool fixed_step;       // needs --dt
+  bool uses_tolerances;  // reads --rtol/--atol
   std::string_view description;
 };
 

@@ -1,0 +1,20 @@
+// SimulateSystem() on the two concrete closed loops, compiled once each in its own translation
+// unit (simulate_ii.cc, simulate_sta.cc) so that the solver templates are instantiated in
+// parallel and not in every user.
+#pragma once
+
+#include "models/closed_loop.h"
+#include "models/ii_observer.h"
+#include "models/sta_observer.h"
+#include "solvers/simulation_options.h"
+#include "solvers/simulation_result.h"
+#include "solvers/trajectory.h"
+
+namespace obsverify {
+
+SimulationResult SimulateLoop(const ClosedLoop<IiObserver>& loop, const SimulationOptions& o,
+                              const Recording* recording);
+SimulationResult SimulateLoop(const ClosedLoop<StaObserver>& loop, const SimulationOptions& o,
+                              const Recording* recording);
+
+}  // namespace obsverify

@@ -1,0 +1,236 @@
+// A reusable primitive: integrate ANY system with the Boost.Odeint signature
+//     void operator()(const State& x, State& dxdt, double t) const,   State = std::array<double, N>
+// from t0 to t1 with a named solver, accurately, and again from t1 to t2, and so on.
+//
+// It is what a sampled-data loop needs between two samples: the sampled mode of the closed
+// loop (solvers/sampled_simulator.h) integrates the plant under the held controller output;
+// rig replay integrates a rig plant (models/held_input_plant.h with PlantParams::Rig())
+// driven by a recorded duty held over each log period. Typical use:
+//
+//     HeldInputPlant plant(PlantParams::Rig(), Reference(ReferenceKind::kMultisine), {0, 0});
+//     SystemAdvancer<HeldInputPlant> advancer(plant, {.solver = "cvode-bdf"});
+//     HeldInputPlant::State x = plant.initial_state();
+//     for (k = 0; k < n; ++k) {
+//       plant.set_input(duty[k]);                        // held over [t_k, t_{k+1})
+//       if (!advancer.Advance(x, t[k], t[k + 1])) { report advancer.error(); break; }
+//     }
+//     advancer.statistics();                             // steps, rhs_evals, ... summed
+//
+// Semantics of Advance(x, t0, t1): the solver restarts at t0 (its step history is dropped, so
+// an input that jumped at t0 is handled exactly, never smoothed over) and stops exactly at t1
+// (never integrates past it: the system is not evaluated beyond t1). The advancer keeps a
+// reference to the system, which the caller may change between calls (the held input); the
+// solver's memory is allocated on the first call and reused afterwards (CVODE is re-initialised
+// with CVodeReInit, odeint's stepper reset), nothing is allocated per step.
+//
+// Solvers: cvode-bdf, cvode-adams (CVODES, Newton + dense, difference-quotient Jacobian),
+// dopri5, cash-karp54 (Boost.Odeint controlled steppers on std::array). On failure Advance()
+// returns false, error() says why and when (SUNDIALS flag name for CVODE), and x holds the
+// state where the solver stopped.
+#pragma once
+
+#include <fmt/format.h>
+#include <nvector/nvector_serial.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <tuple>
+
+#include "solvers/advance_solvers.h"
+#include "solvers/cvode_session.h"
+#include "solvers/odeint_steppers.h"
+#include "solvers/run_outcome.h"
+#include "solvers/simulation_result.h"
+
+namespace obsverify {
+
+struct AdvanceOptions {
+  std::string solver = "cvode-bdf";
+  double rtol = 1e-10;
+  double atol = 1e-12;
+  long max_steps = 1'000'000;  // per Advance() call
+};
+
+template <class S>
+concept OdeintSystem = requires(const S& s, const typename S::State& x, typename S::State& d,
+                                double t) {
+  s(x, d, t);
+  std::tuple_size<typename S::State>::value;
+};
+
+template <OdeintSystem System>
+class SystemAdvancer {
+ public:
+  using State = typename System::State;
+  static constexpr int kN = static_cast<int>(std::tuple_size<State>::value);
+
+  SystemAdvancer(const System& system, AdvanceOptions options)
+      : sys_(system), opt_(std::move(options)) {
+    if (!IsAdvanceSolver(opt_.solver)) {
+      error_ = "unknown plant solver '" + opt_.solver + "'";
+    } else if (!(opt_.rtol > 0) || !(opt_.atol > 0)) {
+      error_ = "plant solver tolerances must be > 0";
+    }
+  }
+  SystemAdvancer(const SystemAdvancer&) = delete;  // CVODE holds a pointer to this
+  SystemAdvancer& operator=(const SystemAdvancer&) = delete;
+
+  bool ok() const { return error_.empty(); }
+  const std::string& error() const { return error_; }
+
+  // Statistics summed over all calls.
+  SolverStatistics statistics() const {
+    SolverStatistics s = odeint_stats_;
+    if (session_) s = session_->Statistics();
+    s.rhs_evals = rhs_;
+    return s;
+  }
+
+  bool Advance(State& x, double t0, double t1) {
+    if (!ok()) return false;
+    if (!(t1 > t0)) {
+      error_ = fmt::format("Advance needs t1 > t0 (got [{:.9g}, {:.9g}])", t0, t1);
+      return false;
+    }
+    if (opt_.solver == "dopri5") return AdvanceOdeint(dopri5_, x, t0, t1);
+    if (opt_.solver == "cash-karp54") return AdvanceOdeint(cash_karp_, x, t0, t1);
+    return AdvanceCvode(x, t0, t1);
+  }
+
+ private:
+  struct Counted {  // pointer-sized functor: odeint copies the system it is given
+    const SystemAdvancer* self;
+    void operator()(const State& x, State& d, double t) const {
+      self->sys_(x, d, t);
+      ++self->rhs_;
+    }
+  };
+  using Dopri5 = decltype(boost::numeric::odeint::make_controlled(
+      1.0, 1.0, boost::numeric::odeint::runge_kutta_dopri5<State>()));
+  using CashKarp = decltype(boost::numeric::odeint::make_controlled(
+      1.0, 1.0, boost::numeric::odeint::runge_kutta_cash_karp54<State>()));
+
+  template <class Controlled>
+  bool AdvanceOdeint(std::optional<Controlled>& stepper, State& x, double t0, double t1) {
+    namespace odeint = boost::numeric::odeint;
+    if (!stepper)
+      stepper.emplace(odeint::make_controlled(opt_.atol, opt_.rtol, Stepper<Controlled>()));
+    if constexpr (requires { stepper->reset(); }) stepper->reset();  // FSAL: input may have jumped
+    double t = t0;
+    double dt = dt_ > 0 ? std::min(dt_, t1 - t0) : t1 - t0;
+    long tries = 0;
+    while (!internal::SameTime(t, t1)) {
+      if (++tries > opt_.max_steps) {
+        error_ = internal::StepLimitMessage(opt_.max_steps, t);
+        return false;
+      }
+      const bool clamped = dt >= t1 - t;
+      double trial = clamped ? t1 - t : dt;
+      const double tb = t;
+      if (stepper->try_step(Counted{this}, x, t, trial) == odeint::success) {
+        ++odeint_stats_.steps;
+        dt = clamped ? std::max(trial, dt) : trial;
+        if (clamped) t = t1;
+      } else {
+        ++odeint_stats_.rejected_steps;
+        dt = trial;
+        if (!(dt > 1e-14 * std::max(1.0, std::abs(tb)))) {
+          error_ = fmt::format("step size underflow at t = {:.9g} s", tb);
+          return false;
+        }
+      }
+    }
+    dt_ = dt;
+    return true;
+  }
+  template <class Controlled>
+  using Stepper = typename Controlled::stepper_type;
+
+  bool AdvanceCvode(State& x, double t0, double t1) {
+    if (!session_) {
+      CvodeSettings s;
+      s.method = opt_.solver == "cvode-adams" ? CvodeMethod::kAdams : CvodeMethod::kBdf;
+      s.n = kN;
+      s.rtol = opt_.rtol;
+      s.atol = opt_.atol;
+      s.max_steps_per_call = std::max(500L, opt_.max_steps);
+      s.rhs = &SystemAdvancer::Rhs;
+      s.user_data = this;
+      session_.emplace(s, t0, x, std::span<const double>());
+    } else {
+      session_->Restart(t0, x, std::span<const double>());
+    }
+    if (!session_->ok()) {
+      error_ = session_->error();
+      return false;
+    }
+    double t = t0;
+    long calls = 0;
+    while (true) {
+      if (++calls > opt_.max_steps) {
+        error_ = internal::StepLimitMessage(opt_.max_steps, t);
+        return false;
+      }
+      const CvodeSession::StepResult r = session_->Step(t1, &t);
+      std::copy(session_->y().begin(), session_->y().end(), x.begin());
+      if (r == CvodeSession::StepResult::kFailed) {
+        error_ = fmt::format("{} at t = {:.9g} s", session_->error(), t);
+        return false;
+      }
+      if (r == CvodeSession::StepResult::kStopTime) return true;
+    }
+  }
+
+  static int Rhs(double t, N_Vector y, N_Vector ydot, void* data) {
+    auto* self = static_cast<SystemAdvancer*>(data);
+    State x, d;
+    const double* p = N_VGetArrayPointer(y);
+    std::copy(p, p + kN, x.begin());
+    self->sys_(x, d, t);
+    ++self->rhs_;
+    double* out = N_VGetArrayPointer(ydot);
+    bool finite = true;
+    for (int i = 0; i < kN; ++i) {
+      out[i] = d[i];
+      finite &= std::isfinite(d[i]);
+    }
+    return finite ? 0 : 1;
+  }
+
+  const System& sys_;
+  AdvanceOptions opt_;
+  std::string error_;
+  std::optional<CvodeSession> session_;
+  std::optional<Dopri5> dopri5_;
+  std::optional<CashKarp> cash_karp_;
+  SolverStatistics odeint_stats_;
+  mutable long rhs_ = 0;
+  double dt_ = 0;  // last step size of the odeint steppers, the next interval's first trial
+};
+
+// One-shot convenience: integrates x over [t0, t1] with a fresh advancer and adds its
+// statistics to *stats (if given). For repeated intervals keep a SystemAdvancer instead.
+template <OdeintSystem System>
+bool AdvanceSystem(const System& system, const AdvanceOptions& options, typename System::State& x,
+                   double t0, double t1, SolverStatistics* stats = nullptr,
+                   std::string* error = nullptr) {
+  SystemAdvancer<System> advancer(system, options);
+  const bool ok = advancer.Advance(x, t0, t1);
+  if (stats != nullptr) {
+    const SolverStatistics s = advancer.statistics();
+    stats->steps += s.steps;
+    stats->rhs_evals += s.rhs_evals;
+    stats->rejected_steps += s.rejected_steps;
+    stats->jac_evals += s.jac_evals;
+  }
+  if (!ok && error != nullptr) *error = advancer.error();
+  return ok;
+}
+
+}  // namespace obsverify
