@@ -223,7 +223,7 @@ class ClosedLoop {
           dz[0] = d[0];
           dz[1] = d[1];
         } else {
-          observer_.DerivativesWithSigma(x1, sin_x1, out.u, z, mode.branch, dz);
+          observer_.DerivativesWithSigma(x1, sin_x1, out.u, z, est, mode.branch, dz);
         }
       } else {
         observer_.Derivatives(x1, sin_x1, out.u, z, est, dz);

@@ -53,31 +53,32 @@ class StaObserver {
     return params_.switching == Switching::kSign ? Sign(eo) : std::tanh(eo / params_.layer_width);
   }
 
-  // Initial observer state: xh1(0) = x1(0), xh2(0) given.
-  std::array<double, kStates> InitialState(double x1_0, double xh2_0) const {
-    return {x1_0, xh2_0};
+  // Initial observer state (xh1(0), xh2(0)); the exact start is xh1(0) = x1(0).
+  std::array<double, kStates> InitialState(double xh1_0, double xh2_0) const {
+    return {xh1_0, xh2_0};
   }
 
   ObserverEstimate Estimate(double /*x1*/, std::span<const double, kStates> z) const {
-    return {z[1], params_.prior[0], params_.prior[1]};
+    return {z[1], params_.prior[0], params_.prior[1], std::tanh(plant_.vt * z[1])};
   }
 
   void Derivatives(double x1, double sin_x1, double u, std::span<const double, kStates> z,
-                   const ObserverEstimate& /*est*/, std::span<double, kStates> dz) const {
-    DerivativesWithSigma(x1, sin_x1, u, z, Sigma(z[0] - x1), dz);
+                   const ObserverEstimate& est, std::span<double, kStates> dz) const {
+    DerivativesWithSigma(x1, sin_x1, u, z, est, Sigma(z[0] - x1), dz);
   }
 
   // The right-hand side with sigma given: Sigma(eo) for the free loop, the held branch +-1 for
   // an event-locating solver between two crossings of eo = 0.
   void DerivativesWithSigma(double x1, double sin_x1, double u, std::span<const double, kStates> z,
-                            double sigma, std::span<double, kStates> dz) const {
+                            const ObserverEstimate& est, double sigma,
+                            std::span<double, kStates> dz) const {
     const double eo = z[0] - x1;
     // The square-root term always switches with sign(eo); only the integral term carries
     // sigma (paper's STA equations, DESIGN §1.4). sqrt|eo| sign(eo) is continuous, so only
     // sigma makes the right-hand side jump.
     dz[0] = z[1] - kps_ * std::sqrt(std::abs(eo)) * Sign(eo);
-    dz[1] =
-        Acceleration(plant_, sin_x1, z[1], u, params_.prior[0], params_.prior[1]) - kis_ * sigma;
+    dz[1] = Acceleration(plant_, sin_x1, z[1], est.tanh_v, u, params_.prior[0], params_.prior[1]) -
+            kis_ * sigma;
   }
 
   // Only the sign variant has a discontinuity (and a sliding set).
