@@ -49,11 +49,14 @@ WorkPrecisionResult RunWorkPrecision(const WorkPrecisionOptions& options) {
     ref.solver = "euler";
     ref.dt = options.fallback_reference_dt;
   }
-  if (FindSolver(ref.solver)->fixed_step && ref.solver == "euler") {
-    out.reference = "euler at h = " + std::to_string(ref.dt) + " (" + options.reference_solver +
-                    " not available)";
+  char value[32];
+  if (ref.solver == "euler" && options.reference_solver != "euler") {
+    std::snprintf(value, sizeof value, "%g", ref.dt);
+    out.reference =
+        "euler at h = " + std::string(value) + " (" + options.reference_solver + " not available)";
   } else {
-    out.reference = ref.solver + " at rtol = " + std::to_string(ref.rtol);
+    std::snprintf(value, sizeof value, "%g", ref.rtol);
+    out.reference = ref.solver + " at rtol = " + value;
   }
   const SimulationResult r = Simulate(config, ref);
   out.reference_metrics = r.metrics;
