@@ -18,5 +18,9 @@ void RegisterConverge(CLI::App& app, Action* action);
 void RegisterRoundoff(CLI::App& app, Action* action);
 void RegisterVerify(CLI::App& app, Action* action);
 void RegisterWorkPrecision(CLI::App& app, Action* action);
+// Rig logs (cli/rig_commands.cc).
+void RegisterRigSynth(CLI::App& app, Action* action);
+void RegisterIdentify(CLI::App& app, Action* action);
+void RegisterReplay(CLI::App& app, Action* action);
 
 }  // namespace obsverify::cli

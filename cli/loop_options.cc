@@ -5,6 +5,7 @@
 
 #include "cli/cli_util.h"
 #include "solvers/simulate.h"
+#include "solvers/solver_registry.h"
 
 namespace obsverify::cli {
 namespace {
@@ -62,6 +63,14 @@ std::pair<LoopConfig, SimulationOptions> BuildLoop(const LoopArgs& a, bool requi
   o.t_from = a.from;
   if (a.rtol) o.rtol = *a.rtol;
   if (a.atol) o.atol = *a.atol;
+  if (a.plant_solver) {
+    if (a.solver != "sampled") Note("--plant-solver is used by --solver sampled only");
+    o.plant_solver = *a.plant_solver;
+  }
+  if (a.max_steps) o.max_steps = *a.max_steps;
+  if (const SolverInfo* info = FindSolver(a.solver); info != nullptr && !info->uses_tolerances) {
+    if (a.rtol || a.atol) Note("--rtol/--atol are used by the adaptive solvers and sampled only");
+  }
   // Without a step of its own, the command validates the whole configuration once per step
   // it runs (the grid and the boundary-layer width depend on the step).
   if (!require_step && std::isnan(o.dt)) return {c, o};
@@ -90,9 +99,19 @@ void AddLoopOptions(CLI::App* sub, LoopArgs* args, bool with_dt,
   sub->add_option("--thh-0", args->thh_0, "I&I initial parameter estimate a,b [0,0]");
   sub->add_option("--k1", args->k1, "I&I gain k1 [1]");
   sub->add_option("--gamma", args->gamma, "I&I adaptation gains g1,g2 [0.03,1]");
-  sub->add_option("--solver", args->solver, "Integrator [euler]");
-  sub->add_option("--rtol", args->rtol, "Relative tolerance (adaptive solvers)");
-  sub->add_option("--atol", args->atol, "Absolute tolerance (adaptive solvers)");
+  std::string solver_names;
+  for (const SolverInfo& info : Solvers()) {
+    if (!solver_names.empty()) solver_names += " | ";
+    solver_names += info.name;
+  }
+  sub->add_option("--solver", args->solver, "Integrator: " + solver_names + " [euler]");
+  sub->add_option("--plant-solver", args->plant_solver,
+                  "Plant integrator of --solver sampled: cvode-bdf | cvode-adams | dopri5 | "
+                  "cash-karp54 [cvode-bdf]");
+  sub->add_option("--rtol", args->rtol, "Relative tolerance (adaptive solvers, sampled plant)");
+  sub->add_option("--atol", args->atol, "Absolute tolerance (adaptive solvers, sampled plant)");
+  sub->add_option("--max-steps", args->max_steps,
+                  "Step limit of the adaptive solvers: status failed when reached [5000000]");
   sub->add_option("--plant", args->plant, "pendulum (paper) | rig (hardware model) [pendulum]");
   sub->add_option(trajectory_flag, args->reference,
                   "Reference trajectory: paper | multisine [plant's]");

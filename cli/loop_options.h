@@ -22,6 +22,8 @@ struct LoopArgs {
   std::optional<std::string> prior, thh_0, gamma;
   std::string solver = "euler";
   std::optional<double> rtol, atol;
+  std::optional<std::string> plant_solver;
+  std::optional<long> max_steps;
   std::string plant = "pendulum", reference;
 };
 

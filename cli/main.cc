@@ -37,6 +37,9 @@ int main(int argc, char** argv) {
   RegisterRoundoff(app, &action);
   RegisterVerify(app, &action);
   RegisterWorkPrecision(app, &action);
+  RegisterRigSynth(app, &action);
+  RegisterIdentify(app, &action);
+  RegisterReplay(app, &action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -16,10 +16,10 @@
 #include "cli/report_document.h"
 #include "cli/study_json.h"
 #include "solvers/simulate.h"
-#include "studies/control_spectrum.h"
 #include "studies/convergence.h"
 #include "studies/parallel_for.h"
 #include "studies/roundoff.h"
+#include "studies/spectrum.h"
 #include "verify/verifier.h"
 
 namespace obsverify::cli {
@@ -474,10 +474,27 @@ ReproduceSummary Reproduce(const ReproduceOptions& options) {
     sp.file = "spectrum";
     sp.title = "Power spectrum of u (Panel B, t >= 2 s)";
     sp.xlabel = "f (Hz)";
-    sp.ylabel = "fraction of energy per bin";
+    sp.ylabel = "fraction of energy per Hz";
     sp.logx = true;
     sp.logy = true;
-    bool header_done = false;
+    // The paper's bands plus the two in between, and for the plot a log-spaced comb of narrow
+    // bands: one spectrum helper (studies/spectrum.h) for both.
+    const double h = traces.front().h, fn = 0.5 / h;
+    std::vector<FrequencyBand> paper = PaperBands(h);
+    const std::vector<FrequencyBand> b = {paper[0],
+                                          {"5_20hz", 5.0, 20.0},
+                                          paper[1],
+                                          {"100hz_0.8fn", 100.0, paper[2].lo_hz},
+                                          paper[2]};
+    for (const FrequencyBand& fb : b) bands.header.push_back(fb.name);
+    std::vector<FrequencyBand> comb;
+    const int kComb = 90;
+    const double f0 = 0.05;
+    for (int k = 0; k < kComb; ++k) {
+      const double lo = f0 * std::pow(fn / f0, static_cast<double>(k) / kComb);
+      const double hi = f0 * std::pow(fn / f0, static_cast<double>(k + 1) / kComb);
+      comb.push_back({"", lo, hi});
+    }
     for (std::size_t i = 0; i < traces.size(); ++i) {
       if (!std::string_view(jobs[i].first->run).starts_with("B_")) continue;
       const Trace& tr = traces[i];
@@ -485,28 +502,27 @@ ReproduceSummary Reproduce(const ReproduceOptions& options) {
       for (std::size_t k = 0; k < tr.t.size(); ++k)
         if (tr.t[k] >= 2.0 - 1e-9) u.push_back(tr.u[k]);
       if (u.size() < 2) continue;
-      const auto b = PaperBands(tr.h);
-      const Spectrum s = PowerSpectrum(u, tr.h, b);
-      if (!header_done) {
-        for (const FrequencyBand& fb : b) bands.header.push_back(fb.label);
-        header_done = true;
-      }
+      const SpectrumBands s = BandEnergies(u, tr.h, b);
       std::vector<std::string> row{tr.label};
-      for (double f : s.band_fraction) row.push_back(fmt::format("{:.2f}%", 100 * f));
+      for (const BandEnergy& e : s.bands) row.push_back(fmt::format("{:.2f}%", 100 * e.fraction));
       bands.rows.push_back(row);
+      const SpectrumBands c = BandEnergies(u, tr.h, comb);
       PlotSeries ps;
       ps.title = tr.label;
-      for (std::size_t k = 1; k < s.frequency.size(); ++k) {
-        ps.x.push_back(s.frequency[k]);
-        ps.y.push_back(s.power[k]);
+      ps.style = "linespoints pt 7 ps 0.4";
+      for (const BandEnergy& e : c.bands) {
+        if (e.fraction <= 0) continue;
+        // Energy density: fraction per Hz at the band's geometric centre.
+        ps.x.push_back(std::sqrt(e.band.lo_hz * e.band.hi_hz));
+        ps.y.push_back(e.fraction / (e.band.hi_hz - e.band.lo_hz));
       }
       sp.series.push_back(ps);
     }
     doc.Heading(2, "Control spectrum");
     doc.Paragraph(
-        "One FFT (FFTW) of u over [2 s, 60 s]; one-sided power normalised to the total energy "
-        "(DC included), summed per band. 'Near Nyquist' is the top fifth of the band, our "
-        "reading: the paper does not define it.");
+        "Energy of u over [2 s, 60 s] by band (studies/spectrum.h: one FFT, Parseval, DC "
+        "included). 'Near Nyquist' is [0.8 f_N, f_N], a reading: the paper does not define it. "
+        "The plot sums the same spectrum over log-spaced bands.");
     doc.Table(std::move(bands));
     const std::string err = RenderPlot(sp, (stage / "plots").string());
     if (err.empty()) {

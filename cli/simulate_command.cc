@@ -34,7 +34,13 @@ void PrintTable(const LoopConfig& c, const SimulationOptions& o, const Simulatio
   fmt::print("  status {}", StatusName(r.status));
   if (r.status == SimulationStatus::kDiverged)
     fmt::print(" at t = {:g} s ({})", r.diverged_at, r.message);
+  if (r.status == SimulationStatus::kFailed) fmt::print(" at t = {:g} s ({})", r.t_end, r.message);
   fmt::print("  steps {}  rhs evaluations {}\n", r.stats.steps, r.stats.rhs_evals);
+  const SolverStatistics& st = r.stats;
+  if (st.rejected_steps > 0 || st.jac_evals > 0 || st.roots > 0 || st.sliding_intervals > 0) {
+    fmt::print("  rejected steps {}  jacobians {}  roots {}  sliding intervals {}\n",
+               st.rejected_steps, st.jac_evals, st.roots, st.sliding_intervals);
+  }
 }
 
 }  // namespace
@@ -48,13 +54,14 @@ void RegisterSimulate(CLI::App& app, Action* action) {
     *action = [args]() {
       const auto [config, options] = BuildLoop(*args);
       const SimulationResult r = Simulate(config, options);
-      if (r.status == SimulationStatus::kFailed) throw UsageError(r.message);
+      // The input was validated in BuildLoop(); a failure here is the solver's (step limit,
+      // unresolved chattering, a CVODE error): a result with its time and reason, exit 1.
       if (args->json) {
         PrintJson(SimulationJson(config, options, r));
       } else {
         PrintTable(config, options, r);
       }
-      return 0;
+      return r.status == SimulationStatus::kFailed ? 1 : 0;
     };
   });
 }

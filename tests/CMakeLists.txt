@@ -19,6 +19,14 @@ obsverify_add_test(published_sta_test published_sta_test.cc)
 obsverify_add_test(independent_test independent_test.cc)
 obsverify_add_test(cli_test cli_test.cc)
 obsverify_add_test(work_precision_test work_precision_test.cc)
+# Rig logs (issue 5): format, synthesiser, identification, replay, signal tools.
+obsverify_add_test(rig_log_test rig_log_test.cc)
+obsverify_add_test(rig_synth_test rig_synth_test.cc)
+obsverify_add_test(rig_identification_test rig_identification_test.cc)
+obsverify_add_test(rig_replay_test rig_replay_test.cc)
+obsverify_add_test(rig_signal_test rig_signal_test.cc)
+obsverify_add_test(rig_data_test rig_data_test.cc)
+obsverify_add_test(closed_loop_jacobian_test closed_loop_jacobian_test.cc)
 
 # Studies, claims and the report (issue 4).
 obsverify_add_test(study_machinery_test study_machinery_test.cc)
