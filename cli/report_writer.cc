@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -42,6 +43,23 @@ std::string VerdictCell(const Judgement& j) {
   return v;
 }
 
+// Published metrics in the paper's column order (ISE, ITAE, ISC), then the rest.
+std::vector<std::pair<std::string, const PublishedValue*>> InPaperOrder(
+    const std::map<std::string, PublishedValue>& published) {
+  std::vector<std::pair<std::string, const PublishedValue*>> out;
+  auto rank = [](const std::string& m) {
+    for (int i = 0; const char* k : {"ise", "itae", "isc"}) {
+      if (m == k || m.starts_with(std::string(k) + ".")) return i;
+      ++i;
+    }
+    return 3;
+  };
+  for (const auto& [m, p] : published) out.push_back({m, &p});
+  std::stable_sort(out.begin(), out.end(),
+                   [&](const auto& a, const auto& b) { return rank(a.first) < rank(b.first); });
+  return out;
+}
+
 void WriteFile(const fs::path& p, const std::string& text) {
   std::ofstream out(p, std::ios::binary);
   out << text;
@@ -79,7 +97,8 @@ void StudySection(ReportDocument& doc, const StudyResults& s) {
           t.rows.push_back({run.label, m, "", Num(o.Metric(m, nullptr)), "", "", ""});
         continue;
       }
-      for (const auto& [metric, pub] : run.published) {
+      for (const auto& [metric, pubp] : InPaperOrder(run.published)) {
+        const PublishedValue& pub = *pubp;
         const auto m = o.Metric(metric, nullptr);
         const Judgement j = JudgeCell(pub, m);
         std::string note;
@@ -88,6 +107,26 @@ void StudySection(ReportDocument& doc, const StudyResults& s) {
           note = EnsembleText(*o.ensemble, base);
         t.rows.push_back({run.label, metric, pub.text, Num(m), Dev(j, pub), VerdictCell(j),
                           note.empty() ? run.note : note});
+      }
+    }
+    doc.Table(std::move(t));
+  }
+  if (!s.rig_runs.empty()) {
+    ReportTable t;
+    t.caption = "Synthesised rig runs (" + fs::path(st.path).filename().string() +
+                "): NOT the authors' hardware";
+    t.header = {"run",   "metric", "paper (hardware)", "synthesised mean", "std over seeds",
+                "seeds", "verdict"};
+    t.verdict_column = 6;
+    t.csv = st.id + "_rig_runs.csv";
+    for (std::size_t i = 0; i < s.rig_runs.size(); ++i) {
+      const RigRunSpec& g = st.rig_runs[i];
+      const RigRunOutcome& o = s.rig_runs[i];
+      for (const auto& [metric, pub] : InPaperOrder(g.published)) {
+        t.rows.push_back({g.label, metric, pub->text, Num(o.Metric(metric, nullptr)),
+                          Num(o.Metric(metric + ".stddev", nullptr)),
+                          std::to_string(g.seeds.size()),
+                          "not-checkable (synthesised, not the rig's logs)"});
       }
     }
     doc.Table(std::move(t));
@@ -359,7 +398,7 @@ ReproduceSummary Reproduce(const ReproduceOptions& options) {
     if (std::find(order.begin(), order.end(), s.study->id) == order.end()) sorted.push_back(&s);
 
   for (const StudyResults* s : sorted) {
-    if (s->runs.empty() && s->derived.empty()) continue;
+    if (s->runs.empty() && s->derived.empty() && s->rig_runs.empty()) continue;
     StudySection(doc, *s);
     WriteFile(stage / "tables" / (s->study->id + ".json"), StudyResultsJson(*s).dump(2));
   }
@@ -533,12 +572,13 @@ ReproduceSummary Reproduce(const ReproduceOptions& options) {
     }
   }
 
-  doc.Heading(2, "Hardware (Section 9): Tables 7 and 8");
+  doc.Heading(2, "Hardware (Section 9): what can and cannot be checked");
   doc.Paragraph(
-      "The measured hardware figures need the authors' rig logs, which are not published: they "
-      "are claims marked not-checkable below. The arithmetic around them (encoder quantum, "
-      "gains, damping ratios, poles, time constants) is checked in the Section 8/9 table "
-      "above.");
+      "The measured hardware figures (Tables 7 and 8, the spectrum figure) need the authors' rig "
+      "logs, which are not published: they are claims marked not-checkable. The arithmetic "
+      "around them (encoder quantum, gains, damping ratios, poles, time constants) is checked "
+      "in the hardware arithmetic table, and the 'Tables 7 and 8' section shows the same "
+      "protocol on synthesised rig runs, labelled as such, for orientation only.");
 
   doc.Heading(2, "All claims");
   doc.Table(ClaimsTable(*v));

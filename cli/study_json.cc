@@ -79,12 +79,43 @@ nlohmann::json StudyResultsJson(const StudyResults& s) {
     if (!d.note.empty()) j["note"] = d.note;
     derived.push_back(j);
   }
+  nlohmann::json rig = nlohmann::json::array();
+  for (std::size_t i = 0; i < s.rig_runs.size(); ++i) {
+    const RigRunSpec& g = s.study->rig_runs[i];
+    const RigRunOutcome& o = s.rig_runs[i];
+    nlohmann::json seeds = nlohmann::json::array();
+    for (const Metrics& m : o.per_seed)
+      seeds.push_back({{"ise", NumberOrNull(m.ise)},
+                       {"itae", NumberOrNull(m.itae)},
+                       {"isc", NumberOrNull(m.isc)}});
+    nlohmann::json pub = nlohmann::json::object();
+    for (const auto& [metric, p] : g.published) pub[metric] = p.text;
+    rig.push_back({{"id", g.id},
+                   {"label", g.label},
+                   {"synthesised", true},
+                   {"scheme", std::string(SchemeName(g.scheme))},
+                   {"kp", g.gains.kp},
+                   {"kv", g.gains.kv},
+                   {"L", g.L},
+                   {"seeds", g.seeds},
+                   {"mean",
+                    {{"ise", NumberOrNull(o.mean.ise)},
+                     {"itae", NumberOrNull(o.mean.itae)},
+                     {"isc", NumberOrNull(o.mean.isc)}}},
+                   {"stddev",
+                    {{"ise", NumberOrNull(o.stddev.ise)},
+                     {"itae", NumberOrNull(o.stddev.itae)},
+                     {"isc", NumberOrNull(o.stddev.isc)}}},
+                   {"per_seed", seeds},
+                   {"published", pub}});
+  }
   return {{"study", s.study->id},
           {"title", s.study->title},
           {"where", s.study->where},
           {"file", s.study->path},
           {"runs", runs},
-          {"derived", derived}};
+          {"derived", derived},
+          {"rig_runs", rig}};
 }
 
 std::string StudyText(const StudyResults& s) {
@@ -114,6 +145,17 @@ std::string StudyText(const StudyResults& s) {
           "median {:.5g}; {}\n",
           e.members, e.isc.median, e.isc.min, e.isc.max, e.ise.median,
           e.sensitive ? "round-off sensitive" : "not sensitive");
+    }
+  }
+  for (std::size_t i = 0; i < s.rig_runs.size(); ++i) {
+    const RigRunSpec& g = s.study->rig_runs[i];
+    const RigRunOutcome& o = s.rig_runs[i];
+    out += fmt::format("  {:<44} synthesised over {} seeds\n", g.label, g.seeds.size());
+    for (const auto& [metric, p] : g.published) {
+      const auto m = o.Metric(metric, nullptr);
+      const auto sd = o.Metric(metric + ".stddev", nullptr);
+      out += fmt::format("      {:<6} paper {:<9} synthesised {:.5g} +- {:.2g}\n", metric, p.text,
+                         m.value_or(NAN), sd.value_or(NAN));
     }
   }
   for (std::size_t i = 0; i < s.derived.size(); ++i) {

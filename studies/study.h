@@ -3,6 +3,7 @@
 // data (data/studies/*.toml, docs/study_format.md); this is their in-memory form.
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
@@ -53,6 +54,20 @@ struct ConvergenceSpec {
   std::string note;
 };
 
+// A synthesised hardware run (studies/rig_synth.h): the paper's tracking protocol on the
+// non-ideal rig plant, repeated over seeds. It stands in for the rig where no log is
+// published; it is never the authors' hardware, and the report labels it so.
+struct RigRunSpec {
+  std::string id;
+  std::string label;
+  Scheme scheme = Scheme::kStaSign;
+  ControlGains gains{400, 40};
+  double L = 40;
+  std::vector<std::uint64_t> seeds{1};
+  std::map<std::string, PublishedValue> published;  // "ise", "itae", "isc": the paper's mean
+  std::string note;
+};
+
 struct Study {
   std::string id;
   std::string title;
@@ -62,6 +77,7 @@ struct Study {
   std::vector<StudyRun> runs;
   std::vector<DerivedRow> derived;
   std::vector<ConvergenceSpec> convergence;
+  std::vector<RigRunSpec> rig_runs;
 
   const StudyRun* FindRun(std::string_view id) const;
   const DerivedRow* FindDerived(std::string_view id) const;

@@ -157,7 +157,7 @@ PublishedValue ReadPublishedFromToml(const TomlReader& r, const toml::node& n,
 Study LoadStudy(const std::string& path) {
   const TomlReader r(path);
   const toml::table& root = r.root();
-  r.AllowOnly(root, {"study", "defaults", "run", "derived", "convergence"}, "top level");
+  r.AllowOnly(root, {"study", "defaults", "run", "derived", "convergence", "rig_run"}, "top level");
   const toml::table* head = r.Table(root, "study", "top level", true);
   r.AllowOnly(*head, {"id", "title", "where", "description"}, "[study]");
   Study s;
@@ -257,8 +257,47 @@ Study LoadStudy(const std::string& path) {
     }
     s.convergence.push_back(std::move(c));
   }
-  if (s.runs.empty() && s.derived.empty() && s.convergence.empty())
-    r.Fail(&root, "the study has no [[run]], [[derived]] or [[convergence]] entries");
+  for (const toml::table* t : r.Tables(root, "rig_run")) {
+    RigRunSpec g;
+    g.id = *r.String(*t, "id", "[[rig_run]]", true);
+    const std::string ctx = "rig_run '" + g.id + "'";
+    if (!ValidId(g.id)) r.Fail(t->get("id"), ctx + ": id must be letters, digits, '_' or '-'");
+    if (!ids.insert(g.id).second) r.Fail(t->get("id"), ctx + ": duplicate id");
+    r.AllowOnly(*t, {"id", "label", "scheme", "kp", "kv", "L", "seeds", "published", "note"}, ctx);
+    g.label = r.String(*t, "label", ctx).value_or(g.id);
+    g.note = r.String(*t, "note", ctx).value_or("");
+    if (auto sch = r.String(*t, "scheme", ctx)) {
+      const auto scheme = ParseScheme(*sch);
+      if (!scheme) r.Fail(t->get("scheme"), ctx + ": unknown scheme '" + *sch + "'");
+      g.scheme = *scheme;
+    }
+    if (auto v = r.Number(*t, "kp", ctx)) g.gains.kp = *v;
+    if (auto v = r.Number(*t, "kv", ctx)) g.gains.kv = *v;
+    if (auto v = r.Number(*t, "L", ctx)) g.L = *v;
+    if (!(g.gains.kp > 0 && g.gains.kv > 0 && g.L > 0))
+      r.Fail(t, ctx + ": kp, kv and L must be > 0");
+    if (const toml::node* n = t->get("seeds")) {
+      const toml::array* a = n->as_array();
+      if (a == nullptr || a->empty()) r.Fail(n, ctx + ": 'seeds' must be a non-empty array");
+      g.seeds.clear();
+      for (const toml::node& e : *a) {
+        const auto v = e.value<int64_t>();
+        if (!e.is_integer() || !v || *v < 0) r.Fail(&e, ctx + ": seeds are integers >= 0");
+        g.seeds.push_back(static_cast<std::uint64_t>(*v));
+      }
+    }
+    if (const toml::table* pub = r.Table(*t, "published", ctx, false)) {
+      for (auto&& [k, v] : *pub) {
+        const std::string name(k.str());
+        if (name != "ise" && name != "itae" && name != "isc")
+          r.Fail(k.source(), ctx + ": unknown metric '" + name + "' (ise, itae, isc)");
+        g.published[name] = ReadPublished(r, v, ctx);
+      }
+    }
+    s.rig_runs.push_back(std::move(g));
+  }
+  if (s.runs.empty() && s.derived.empty() && s.convergence.empty() && s.rig_runs.empty())
+    r.Fail(&root, "the study has no [[run]], [[derived]], [[convergence]] or [[rig_run]] entries");
   return s;
 }
 

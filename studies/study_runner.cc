@@ -2,11 +2,13 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <mutex>
 
 #include "solvers/simulate.h"
 #include "studies/parallel_for.h"
+#include "studies/rig_synth.h"
 
 namespace obsverify {
 namespace {
@@ -59,6 +61,17 @@ bool SplitRef(std::string_view ref, std::string_view* study, std::string_view* r
 }  // namespace
 
 bool StderrIsTerminal() { return isatty(STDERR_FILENO) == 1; }
+
+std::optional<double> RigRunOutcome::Metric(std::string_view name, std::string* why) const {
+  if (name == "ise") return mean.ise;
+  if (name == "itae") return mean.itae;
+  if (name == "isc") return mean.isc;
+  if (name == "ise.stddev") return stddev.ise;
+  if (name == "itae.stddev") return stddev.itae;
+  if (name == "isc.stddev") return stddev.isc;
+  if (why) *why = "unknown metric '" + std::string(name) + "' of a synthesised rig run";
+  return std::nullopt;
+}
 
 std::optional<double> RunOutcome::Metric(std::string_view name, std::string* why) const {
   if (result.status != SimulationStatus::kOk) {
@@ -137,6 +150,48 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
     if (!members.empty()) o.ensemble = SummariseEnsemble(o.result, members);
     i = k;
   }
+  // Synthesised hardware runs: one job per (run, seed).
+  struct RigJob {
+    std::size_t study, run, seed;
+  };
+  std::vector<RigJob> rig_jobs;
+  for (std::size_t s = 0; s < studies.size(); ++s) {
+    set.results_[s].rig_runs.resize(studies[s].rig_runs.size());
+    for (std::size_t r = 0; r < studies[s].rig_runs.size(); ++r) {
+      set.results_[s].rig_runs[r].per_seed.resize(studies[s].rig_runs[r].seeds.size());
+      for (std::size_t k = 0; k < studies[s].rig_runs[r].seeds.size(); ++k)
+        rig_jobs.push_back({s, r, k});
+    }
+  }
+  ParallelFor(static_cast<long>(rig_jobs.size()), options.threads, [&](long i) {
+    const RigJob& j = rig_jobs[i];
+    const RigRunSpec& spec = studies[j.study].rig_runs[j.run];
+    RigSynthOptions o;
+    o.experiment = RigExperiment::kTracking;
+    o.scheme = spec.scheme;
+    o.gains = spec.gains;
+    o.L = spec.L;
+    o.seed = spec.seeds[j.seed];
+    set.results_[j.study].rig_runs[j.run].per_seed[j.seed] = SynthesiseTrackingRun(o).metrics;
+  });
+  for (StudyResults& s : set.results_) {
+    for (RigRunOutcome& g : s.rig_runs) {
+      const double seeds = static_cast<double>(g.per_seed.size());
+      for (const Metrics& m : g.per_seed) {
+        g.mean.ise += m.ise / seeds;
+        g.mean.itae += m.itae / seeds;
+        g.mean.isc += m.isc / seeds;
+      }
+      for (const Metrics& m : g.per_seed) {
+        g.stddev.ise += (m.ise - g.mean.ise) * (m.ise - g.mean.ise);
+        g.stddev.itae += (m.itae - g.mean.itae) * (m.itae - g.mean.itae);
+        g.stddev.isc += (m.isc - g.mean.isc) * (m.isc - g.mean.isc);
+      }
+      const double d = seeds > 1 ? seeds - 1 : 1;
+      g.stddev = {std::sqrt(g.stddev.ise / d), std::sqrt(g.stddev.itae / d),
+                  std::sqrt(g.stddev.isc / d)};
+    }
+  }
   for (StudyResults& s : set.results_) {
     for (std::size_t d = 0; d < s.derived.size(); ++d) {
       std::string why;
@@ -203,6 +258,13 @@ std::optional<double> StudySet::Measured(std::string_view ref, std::string* why)
     }
     std::string w;
     const auto v = s->runs[r].Metric(rest.substr(dot + 1), &w);
+    if (!v && why) *why = std::string(ref) + ": " + w;
+    return v;
+  }
+  for (std::size_t r = 0; r < s->study->rig_runs.size(); ++r) {
+    if (s->study->rig_runs[r].id != run_id || dot == std::string_view::npos) continue;
+    std::string w;
+    const auto v = s->rig_runs[r].Metric(rest.substr(dot + 1), &w);
     if (!v && why) *why = std::string(ref) + ": " + w;
     return v;
   }

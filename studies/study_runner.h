@@ -27,6 +27,13 @@ struct RunOutcome {
   std::optional<double> Metric(std::string_view name, std::string* why) const;
 };
 
+// A synthesised hardware run over its seeds (studies/rig_synth.h).
+struct RigRunOutcome {
+  std::vector<Metrics> per_seed;
+  Metrics mean, stddev;  // sample standard deviation over the seeds
+  std::optional<double> Metric(std::string_view name, std::string* why) const;
+};
+
 struct DerivedOutcome {
   std::optional<double> value;
   std::string error;
@@ -36,6 +43,7 @@ struct StudyResults {
   const Study* study = nullptr;
   std::vector<RunOutcome> runs;         // parallel to study->runs
   std::vector<DerivedOutcome> derived;  // parallel to study->derived
+  std::vector<RigRunOutcome> rig_runs;  // parallel to study->rig_runs
 };
 
 struct RunnerOptions {
