@@ -63,14 +63,22 @@ nlohmann::json ConvergenceJson(const ConvergenceReport& r) {
 }
 
 std::string ConvergenceText(const ConvergenceReport& r) {
-  std::string s = fmt::format("{:>10} {:>14} {:>11} {:>14} {:>11} {:>14} {:>11}\n", "h", "ISE",
-                              "dISE", "ITAE", "dITAE", "ISC", "dISC");
+  const bool ref = r.reference.available;
+  std::string s = fmt::format("{:>10} {:>14} {:>11} {:>14} {:>11} {:>14} {:>11}{}\n", "h", "ISE",
+                              "dISE", "ITAE", "dITAE", "ISC", "dISC",
+                              ref ? fmt::format(" {:>11} {:>11}", "ISE-ref", "ISC-ref") : "");
   for (const ConvergenceRow& row : r.rows) {
     s += fmt::format("{:>10.4g}", row.h);
     for (int m = 0; m < 3; ++m) {
       s += row.result.ok() ? fmt::format(" {:>14.8g}", MetricValue(row.result.metrics, m))
                            : fmt::format(" {:>14}", StatusName(row.result.status));
       s += row.change[m] ? fmt::format(" {:>11.3e}", *row.change[m]) : fmt::format(" {:>11}", "");
+    }
+    if (ref) {
+      for (int m : {0, 2}) {
+        s += row.reference_distance[m] ? fmt::format(" {:>+11.2e}", *row.reference_distance[m])
+                                       : fmt::format(" {:>11}", "");
+      }
     }
     s += "\n";
   }
@@ -83,6 +91,7 @@ std::string ConvergenceText(const ConvergenceReport& r) {
     if (!mc.order.note.empty()) s += "  (" + mc.order.note + ")";
     s += "\n";
   }
+  if (ref) s += "(ISE-ref, ISC-ref: relative distance (f(h) - f_ref) / |f_ref|)\n";
   s += "reference " + r.reference.solver + ": ";
   if (r.reference.available) {
     s += fmt::format("ISE {:.8g} ITAE {:.8g} ISC {:.8g}\n", r.reference.result.metrics.ise,

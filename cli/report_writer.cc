@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -19,6 +20,7 @@
 #include "solvers/simulate.h"
 #include "studies/convergence.h"
 #include "studies/parallel_for.h"
+#include "studies/rig_synth.h"
 #include "studies/roundoff.h"
 #include "studies/spectrum.h"
 #include "verify/verifier.h"
@@ -570,6 +572,47 @@ ReproduceSummary Reproduce(const ReproduceOptions& options) {
       ++failed;
       doc.Paragraph("Plot spectrum not rendered: " + err);
     }
+  }
+
+  // Figure 2 of the paper (spectrum of the hardware control) on synthesised rig runs.
+  {
+    struct SpecRun {
+      Scheme scheme;
+      const char* label;
+      std::array<const char*, 3> paper;  // below 5 Hz, 20-100 Hz, near Nyquist (%)
+    };
+    const SpecRun runs[] = {{Scheme::kStaSign, "STA + signum, L = 40", {"87.5", "7.8", "3.6"}},
+                            {Scheme::kIi, "I&I", {"99.1", "", ""}}};
+    ReportTable t;
+    t.caption =
+        "Figure 2 on synthesised rig runs (400, 40), seed 1, duty from t = 2 s: energy by band, "
+        "% (NOT the authors' hardware)";
+    t.header = {"run", "band", "paper (hardware)", "synthesised", "verdict"};
+    t.verdict_column = 4;
+    t.csv = "spectrum_rig_synth.csv";
+    std::vector<SynthesisedTrackingRun> logs(2);
+    ParallelFor(2, options.threads, [&](long i) {
+      RigSynthOptions o;
+      o.experiment = RigExperiment::kTracking;
+      o.scheme = runs[i].scheme;
+      logs[i] = SynthesiseTrackingRun(o);
+    });
+    for (int i = 0; i < 2; ++i) {
+      const RigLog& log = logs[i].log;
+      if (log.size() < 2) continue;
+      const double h = log.t[1] - log.t[0];
+      std::vector<double> duty;
+      for (std::size_t k = 0; k < log.size(); ++k)
+        if (log.t[k] >= 2.0 - 1e-9) duty.push_back(log.duty[k]);
+      const SpectrumBands b = BandEnergies(duty, h, PaperBands(h));
+      for (std::size_t k = 0; k < b.bands.size() && k < 3; ++k) {
+        t.rows.push_back({runs[i].label, b.bands[k].band.name, runs[i].paper[k],
+                          fmt::format("{:.1f}", 100 * b.bands[k].fraction),
+                          "not-checkable (synthesised)"});
+      }
+    }
+    doc.Heading(2, "Figure 2 (control spectrum) on synthesised rig runs");
+    doc.Table(std::move(t));
   }
 
   doc.Heading(2, "Hardware (Section 9): what can and cannot be checked");

@@ -46,6 +46,14 @@ id = "b"
 scheme = "ii"
 roundoff_members = 2
 
+[[rig_run]]
+id = "rig"
+scheme = "ii"
+kp = 400
+kv = 40
+seeds = [3, 4]
+published = { ise = "0.00246" }
+
 [[derived]]
 id = "zeta"
 formula = "poles.zeta"
@@ -79,6 +87,10 @@ TEST(StudyFile, UserStudyLoadsWithDefaultsAndOverrides) {
   EXPECT_EQ(s.runs[0].published.at("ise").text, "0.0100");
   EXPECT_DOUBLE_EQ(s.runs[0].published.at("ise").last_digit_unit, 1e-4);
   ASSERT_EQ(s.derived.size(), 2u);
+  ASSERT_EQ(s.rig_runs.size(), 1u);
+  EXPECT_EQ(s.rig_runs[0].scheme, Scheme::kIi);
+  EXPECT_EQ(s.rig_runs[0].seeds, (std::vector<std::uint64_t>{3, 4}));
+  EXPECT_EQ(s.rig_runs[0].published.at("ise").text, "0.00246");
 }
 
 struct Malformed {
@@ -135,7 +147,9 @@ INSTANTIATE_TEST_SUITE_P(
                   "expression"},
         Malformed{"odd_members", kHead + "[[run]]\nid = \"a\"\nroundoff_members = 3\n",
                   "even number"},
-        Malformed{"empty", kHead, "no [[run]]"}),
+        Malformed{"empty", kHead, "no [[run]]"},
+        Malformed{"rig_seeds", kHead + "[[rig_run]]\nid = \"r\"\nseeds = [-1]\n", "seeds"},
+        Malformed{"rig_key", kHead + "[[rig_run]]\nid = \"r\"\ndt = 1e-3\n", "unknown key 'dt'"}),
     [](const auto& param_info) { return std::string(param_info.param.name); });
 
 TEST(StudyFile, MissingFileIsOneLine) {
