@@ -225,6 +225,7 @@ void ConvergenceSection(ReportDocument& doc, const std::vector<Ladder>& ladders,
     p.xlabel = "h (s)";
     p.ylabel = "|f(h/2) - f(h)| / |f(h/2)|";
     p.logx = p.logy = true;
+    p.extra = "set key bottom right";
     double hmin = 1, hmax = 0;
     for (const Ladder& l : ladders) {
       PlotSeries s;
@@ -486,8 +487,8 @@ ReproduceSummary Reproduce(const ReproduceOptions& options) {
       (is_a ? a_xt : b_xt).push_back(Series(traces[i], traces[i].xt2, 0.5));
     }
     TraceFigure(doc, stage, "panel_a_e1", "Panel A: tracking error e1(t)", "e1 (rad)", a_e1,
-                "Panel A, e1(t) over the first 3 s: the slow pole -1.455 sets the decay for "
-                "every scheme. The sign STA is shown started 1 eps off its surface.",
+                "Panel A, e1(t) over the first 3 s. The sign STA is shown started 1 eps off its "
+                "surface (started exactly on it, it coincides with the boundary layer).",
                 &failed);
     TraceFigure(doc, stage, "panel_a_u", "Panel A: control u(t)", "u (N m)", a_u,
                 "Panel A, u(t) over the first 0.5 s (saturation at +-200).", &failed);
@@ -500,8 +501,8 @@ ReproduceSummary Reproduce(const ReproduceOptions& options) {
     for (std::size_t i = 0; i < xt.size(); ++i)
       xt[i].title = (i < b_xt.size() ? "B: " : "A: ") + xt[i].title;
     TraceFigure(doc, stage, "observer_error", "Velocity observer error xh2 - x2", "rad/s", xt,
-                "Observer error over the first 0.5 s: the STA's is exactly 0 with the exact "
-                "start (Panel A) and converges in finite time from xh2(0) = 2 (Panel B).",
+                "Velocity observer error xh2 - x2 over the first 0.5 s, Panels A (exact start) "
+                "and B (STA from xh2(0) = 2 rad/s with the prior (0.01, 0.01)).",
                 &failed);
 
     // Spectrum of u from t = 2 s (the paper's spectrum figure uses the same window).
@@ -518,6 +519,7 @@ ReproduceSummary Reproduce(const ReproduceOptions& options) {
     sp.ylabel = "fraction of energy per Hz";
     sp.logx = true;
     sp.logy = true;
+    sp.extra = "set key bottom left";
     // The paper's bands plus the two in between, and for the plot a log-spaced comb of narrow
     // bands: one spectrum helper (studies/spectrum.h) for both.
     const double h = traces.front().h, fn = 0.5 / h;
