@@ -49,14 +49,14 @@ WorkPrecisionResult RunWorkPrecision(const WorkPrecisionOptions& options) {
     ref.solver = "euler";
     ref.dt = options.fallback_reference_dt;
   }
-  char value[32];
+  char label[32];
   if (ref.solver == "euler" && options.reference_solver != "euler") {
-    std::snprintf(value, sizeof value, "%g", ref.dt);
+    std::snprintf(label, sizeof label, "%g", ref.dt);
     out.reference =
-        "euler at h = " + std::string(value) + " (" + options.reference_solver + " not available)";
+        "euler at h = " + std::string(label) + " (" + options.reference_solver + " not available)";
   } else {
-    std::snprintf(value, sizeof value, "%g", ref.rtol);
-    out.reference = ref.solver + " at rtol = " + value;
+    std::snprintf(label, sizeof label, "%g", ref.rtol);
+    out.reference = ref.solver + " at rtol = " + label;
   }
   const SimulationResult r = Simulate(config, ref);
   out.reference_metrics = r.metrics;
