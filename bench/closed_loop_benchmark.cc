@@ -10,7 +10,6 @@
 #include <sys/resource.h>
 #include <sys/wait.h>
 
-#include <chrono>
 #include <cstdlib>
 #include <string>
 
@@ -91,18 +90,27 @@ void BM_Solver(benchmark::State& state, Scheme scheme, std::string solver, doubl
   state.counters["max_rss_kB"] = static_cast<double>(MaxRssKb());
 }
 
+double ChildrenCpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_CHILDREN, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
 // The `simulate` command as a whole process (start-up, parsing, output included) for a
-// 6-million-step Euler run, h = 10 us over 60 s. Compare with PlainLoop at the same h.
+// 6-million-step Euler run, h = 10 us over 60 s. The iteration time is the CPU time of the
+// child processes (shell and obsverify), so it compares with PlainLoop6M's CPU time column
+// even when the shared machine is loaded.
 void BM_SimulateProcess(benchmark::State& state, Scheme scheme) {
   const std::string cmd = std::string(OBSVERIFY_BINARY) + " simulate --scheme " +
-                          std::string(SchemeName(scheme)) +
-                          " --kp 1600 --kv 1100 --L 15 --dt 1e-5 --json >/dev/null";
+                          std::string(SchemeName(scheme)) + " --kp 1600 --kv 1100 --dt 1e-5" +
+                          (IsSta(scheme) ? " --L 15" : "") + " --json >/dev/null";
   for (auto _ : state) {
-    const auto t0 = std::chrono::steady_clock::now();
+    const double t0 = ChildrenCpuSeconds();
     const int rc = std::system(cmd.c_str());
-    const auto t1 = std::chrono::steady_clock::now();
+    const double t1 = ChildrenCpuSeconds();
     if (!WIFEXITED(rc) || WEXITSTATUS(rc) != 0) state.SkipWithError("simulate failed");
-    state.SetIterationTime(std::chrono::duration<double>(t1 - t0).count());
+    state.SetIterationTime(t1 - t0);
   }
   SolverStatistics s;
   s.steps = 6'000'000;
