@@ -83,9 +83,11 @@ class CvodeSimulator {
   using State = typename System::State;
   using Mode = typename internal::ModeOf<System>::type;
 
-  // Chattering guard.
-  static constexpr double kBurstGap = 1e-9;
-  static constexpr long kMaxBurst = 2000;
+  // Chattering guard: this many consecutive switchings, each within kBurstGap of the
+  // previous one, are chattering the reference does not resolve. A genuine Zeno approach
+  // contracts geometrically and reaches the sliding rule within tens of roots.
+  static constexpr double kBurstGap = 1e-5;
+  static constexpr long kMaxBurst = 1000;
 
   CvodeSimulator(const System& system, const SimulationOptions& opt, CvodeMethod method)
       : sys_(system), opt_(opt), method_(method) {}
