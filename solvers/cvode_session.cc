@@ -231,6 +231,16 @@ bool CvodeSession::Restart(double t, std::span<const double> y, std::span<const 
   return true;
 }
 
+bool CvodeSession::SetInitialStep(double h) {
+  return Check(CVodeSetInitStep(impl_->mem, h), "CVodeSetInitStep");
+}
+
+double CvodeSession::LastStep() const {
+  double h = 0;
+  if (impl_->mem == nullptr || CVodeGetLastStep(impl_->mem, &h) < 0) return 0;
+  return h;
+}
+
 SolverStatistics CvodeSession::Statistics() const {
   SolverStatistics s = impl_->folded;
   long nst = 0, netf = 0, ncfn = 0, nje = 0;

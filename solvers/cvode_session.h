@@ -84,6 +84,10 @@ class CvodeSession {
   // Restart at (t, y) with quadratures q: the history is dropped (the right-hand side may have
   // changed, e.g. a new mode), counters are folded into the statistics first.
   bool Restart(double t, std::span<const double> y, std::span<const double> q);
+  // The first step CVODE tries after the next (re)start (0: its own estimate), and the size
+  // of the last step it took.
+  bool SetInitialStep(double h);
+  double LastStep() const;
   // Statistics so far, summed over restarts: steps, rejected steps (error-test and
   // convergence failures), Jacobian evaluations by CVODE. Callers add their own counts.
   SolverStatistics Statistics() const;

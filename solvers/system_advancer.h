@@ -164,7 +164,11 @@ class SystemAdvancer {
       s.user_data = this;
       session_.emplace(s, t0, x, std::span<const double>());
     } else {
+      // After a restart CVODE would estimate a cautious first step every interval; the last
+      // interval's final step is a good first trial (the error test corrects it if not).
+      const double h_last = session_->LastStep();
       session_->Restart(t0, x, std::span<const double>());
+      if (h_last > 0) session_->SetInitialStep(std::min(h_last, t1 - t0));
     }
     if (!session_->ok()) {
       error_ = session_->error();
