@@ -44,7 +44,9 @@ TEST_P(Advancer, HeldInputMatchesTheClosedForm) {
     lag.u = U(rng);  // jumps at every period: the advancer restarts at t_k
     ASSERT_TRUE(advancer.Advance(x, k * h, (k + 1) * h)) << advancer.error();
     exact = lag.u + (exact - lag.u) * std::exp(-h);
-    EXPECT_NEAR(x[0], exact, 1e-9) << "k = " << k;
+    // The suite-wide tolerance-proportional bound: 1000 rtol (measured: ~1e-9 after 100
+    // restarts for CVODE-BDF, ~1e-12 for dopri5).
+    EXPECT_NEAR(x[0], exact, 1e3 * 1e-10 * std::max(1.0, std::abs(exact))) << "k = " << k;
   }
   const SolverStatistics s = advancer.statistics();
   EXPECT_GE(s.steps, 100);
