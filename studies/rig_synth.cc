@@ -350,4 +350,14 @@ SynthesisedTrackingRun SynthesiseTrackingRun(const RigSynthOptions& options) {
   return run;
 }
 
+SynthesisedTrackingRun SynthesiseTrackingRun(Scheme scheme, const ControlGains& gains,
+                                             std::uint64_t seed, double L) {
+  RigSynthOptions o;
+  o.scheme = scheme;
+  o.gains = gains;
+  o.seed = seed;
+  o.L = L;
+  return SynthesiseTrackingRun(o);
+}
+
 }  // namespace obsverify

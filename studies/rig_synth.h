@@ -70,11 +70,18 @@ struct RigSynthOptions {
 RigLog SynthesiseRigLog(const RigSynthOptions& options);
 
 // For the hardware tables (paper Tables 7 and 8) computed from synthesised logs: one tracking
-// log for the given scheme, gains and seed, and its ISE, ITAE, ISC over the whole run.
+// log for the given scheme, gains and seed, and its ISE, ITAE, ISC over the whole run
+// (LogTrackingMetrics of the log). Table 7 is (kp, kv) = (400, 40) over a few seeds for
+// sta-sign and ii; Table 8 is kp = 4000 with kv in {200, 60, 25, 10}. Label the results as
+// synthesised: the plant is models/rig_plant.h, not the paper's motor.
 struct SynthesisedTrackingRun {
   RigLog log;
   Metrics metrics;
 };
+// Precondition: options.IsValid() (with experiment = tracking, which this sets).
 SynthesisedTrackingRun SynthesiseTrackingRun(const RigSynthOptions& options);
+// The paper's rig and protocol with everything else at its default.
+SynthesisedTrackingRun SynthesiseTrackingRun(Scheme scheme, const ControlGains& gains,
+                                             std::uint64_t seed, double L = 40);
 
 }  // namespace obsverify

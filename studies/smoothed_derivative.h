@@ -4,9 +4,10 @@
 // output has the input's length. Non-causal by design: it is the yardstick the online velocity
 // estimates are compared with, and the velocity identification integrates against.
 //
-// For a sinusoid of frequency w the degree-3 derivative is biased by O((w m dt)^4) and its
-// noise on white measurement noise of deviation s is about 2.1 s / (dt m^1.5) for m >> 1
-// (vs s sqrt(2) / dt for a plain difference).
+// For a sinusoid of frequency w the degree-3 derivative is biased by O((w m dt)^4); on white
+// measurement noise of deviation s its noise is sqrt(75/8) s / (dt m^1.5) ~ 3 s / (dt m^1.5)
+// for m >> 1, against s sqrt(2) / dt for a plain difference (at 500 Hz, m = 25 and the paper's
+// encoder quantum, s = 2.2e-4 rad: 2.7e-3 rad/s against 0.15 rad/s).
 #pragma once
 
 #include <span>

@@ -169,6 +169,13 @@ TEST(RigSynthTest, TrackingRunMetricsAreTheLogs) {
   EXPECT_EQ(run.metrics.itae, m->itae);
   EXPECT_EQ(run.metrics.isc, m->isc);
   EXPECT_GT(run.metrics.ise, 0);
+  // The convenience form is the paper's protocol at the given scheme, gains and seed.
+  RigSynthOptions paper;
+  paper.scheme = Scheme::kIi;
+  paper.gains = {4000, 25};
+  paper.seed = 8;
+  EXPECT_EQ(FormatRigLog(SynthesiseTrackingRun(Scheme::kIi, {4000, 25}, 8).log),
+            FormatRigLog(SynthesiseRigLog(paper)));
 }
 
 }  // namespace
