@@ -27,6 +27,13 @@ obsverify_add_test(rig_replay_test rig_replay_test.cc)
 obsverify_add_test(rig_signal_test rig_signal_test.cc)
 obsverify_add_test(rig_data_test rig_data_test.cc)
 obsverify_add_test(closed_loop_jacobian_test closed_loop_jacobian_test.cc)
+obsverify_add_test(solver_suite_test solver_suite_test.cc)
+obsverify_add_test(event_location_test event_location_test.cc)
+obsverify_add_test(sta_sliding_test sta_sliding_test.cc)
+obsverify_add_test(cross_solver_test cross_solver_test.cc)
+obsverify_add_test(sampled_test sampled_test.cc)
+obsverify_add_test(solver_cli_test solver_cli_test.cc)
+obsverify_add_test(solver_allocation_test solver_allocation_test.cc)
 
 # Studies, claims and the report (issue 4).
 obsverify_add_test(study_machinery_test study_machinery_test.cc)
