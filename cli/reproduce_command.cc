@@ -15,14 +15,16 @@ namespace obsverify::cli {
 
 void RegisterReproduce(CLI::App& app, Action* action) {
   auto opt = std::make_shared<ReproduceOptions>();
+  auto json = std::make_shared<bool>(false);
   opt->data_dir = DefaultDataDir();
   CLI::App* sub =
       app.add_subcommand("reproduce", "Recompute the paper's tables beside the published values");
   sub->add_option("--out", opt->out_dir, "Report folder [reports/out]");
   sub->add_option("--data", opt->data_dir, "Folder with claims.toml and studies/");
   sub->add_option("--threads", opt->threads, "Worker threads [hardware concurrency]");
-  sub->callback([opt, action] {
-    *action = [opt] {
+  sub->add_flag("--json", *json, "Print one JSON object (where the report is, what it holds)");
+  sub->callback([opt, json, action] {
+    *action = [opt, json] {
       if (opt->threads < 0) throw UsageError("--threads must be >= 0");
       if (opt->out_dir.empty()) throw UsageError("--out must name a folder");
       ReproduceOptions o = *opt;
@@ -37,12 +39,26 @@ void RegisterReproduce(CLI::App& app, Action* action) {
       } catch (const std::runtime_error& e) {
         throw UsageError(e.what());
       }
+      const std::string abs = std::filesystem::absolute(s.out_dir).lexically_normal().string();
+      if (*json) {
+        PrintJson({{"out", abs},
+                   {"report_html", abs + "/report.html"},
+                   {"report_md", abs + "/report.md"},
+                   {"tables", s.tables},
+                   {"plots", s.figures},
+                   {"plots_not_rendered", s.plots_failed},
+                   {"claims", s.claims},
+                   {"reproduced", s.reproduced},
+                   {"differs", s.differs},
+                   {"not_checkable", s.not_checkable},
+                   {"seconds", s.seconds}});
+        return 0;
+      }
       fmt::print("{} claims: {} reproduced, {} differ, {} not checkable\n", s.claims, s.reproduced,
                  s.differs, s.not_checkable);
       fmt::print("{} tables, {} plots{} in {:.2f} s\n", s.tables, s.figures,
                  s.plots_failed > 0 ? fmt::format(" ({} not rendered)", s.plots_failed) : "",
                  s.seconds);
-      const std::string abs = std::filesystem::absolute(s.out_dir).lexically_normal().string();
       fmt::print("report: {}/report.html\n        {}/report.md\n", abs, abs);
       return 0;
     };

@@ -17,6 +17,7 @@ using test_support::RunObsverify;
 TEST(VerifyCommand, JsonHasEveryClaimWithAVerdict) {
   const auto r = RunObsverify({"verify", "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;  // no progress line when stderr is not a terminal
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_TRUE(j.contains("claims"));
   ASSERT_GE(j["claims"].size(), 40u);
@@ -210,9 +211,16 @@ TEST(ReproduceCommand, WritesTheReport) {
   const fs::path out = fs::temp_directory_path() / "obsverify_reproduce_test" / "report";
   fs::remove_all(out.parent_path());
   const fs::path data = MiniDataSet();
-  const auto r = RunObsverify({"reproduce", "--out", out.string(), "--data", data.string()});
+  const auto r =
+      RunObsverify({"reproduce", "--out", out.string(), "--data", data.string(), "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("report.html"), std::string::npos) << r.out;
+  const auto summary = nlohmann::json::parse(r.out);
+  EXPECT_EQ(summary["claims"], 3);
+  EXPECT_EQ(summary["reproduced"], 1);
+  EXPECT_EQ(summary["not_checkable"], 1);
+  EXPECT_GE(summary["plots"].get<int>(), 4);
+  EXPECT_EQ(summary["plots_not_rendered"], 0);
+  EXPECT_NE(summary["report_html"].get<std::string>().find("report.html"), std::string::npos);
   for (const char* f : {"report.html", "report.md", "tables/claims.json", "tables/claims.csv",
                         "tables/table6.json", "tables/table6_runs.csv", "tables/roundoff.csv",
                         "tables/convergence_ii.json", "tables/spectrum_bands.csv"})
