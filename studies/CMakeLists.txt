@@ -1,6 +1,3 @@
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
-
 add_library(obsverify_studies
   pole_analysis.cc gain_ratio.cc work_precision.cc
   rig_log.cc rig_metrics.cc rig_synth.cc identification.cc replay.cc smoothed_derivative.cc
