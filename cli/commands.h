@@ -13,6 +13,10 @@ void RegisterSimulate(CLI::App& app, Action* action);
 void RegisterPoles(CLI::App& app, Action* action);
 void RegisterGains(CLI::App& app, Action* action);
 void RegisterReproduce(CLI::App& app, Action* action);
+void RegisterStudy(CLI::App& app, Action* action);
+void RegisterConverge(CLI::App& app, Action* action);
+void RegisterRoundoff(CLI::App& app, Action* action);
+void RegisterVerify(CLI::App& app, Action* action);
 void RegisterWorkPrecision(CLI::App& app, Action* action);
 // Rig logs (cli/rig_commands.cc).
 void RegisterRigSynth(CLI::App& app, Action* action);

@@ -34,3 +34,8 @@ obsverify_add_test(cross_solver_test cross_solver_test.cc)
 obsverify_add_test(sampled_test sampled_test.cc)
 obsverify_add_test(solver_cli_test solver_cli_test.cc)
 obsverify_add_test(solver_allocation_test solver_allocation_test.cc)
+
+# Studies, claims and the report (issue 4).
+obsverify_add_test(study_machinery_test study_machinery_test.cc)
+obsverify_add_test(study_file_test study_file_test.cc)
+obsverify_add_test(cli_studies_test cli_studies_test.cc)
