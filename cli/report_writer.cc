@@ -23,6 +23,7 @@
 #include "studies/rig_synth.h"
 #include "studies/roundoff.h"
 #include "studies/spectrum.h"
+#include "studies/work_precision.h"
 #include "verify/verifier.h"
 
 namespace obsverify::cli {
@@ -338,6 +339,84 @@ const StudyRun* FindRun(const Verification& v, std::string_view study, std::stri
   return nullptr;
 }
 
+// Work-precision diagram (issue 6) of the smooth I&I loop, on a 10 s horizon so that the
+// report stays fast; `obsverify workprecision` runs the full 60 s ladder, `sampled` included
+// (it restarts the plant solver every sample and is left out here for time).
+void WorkPrecisionSection(ReportDocument& doc, const fs::path& dir, int* failed) {
+  WorkPrecisionOptions o;
+  o.config.scheme = Scheme::kIi;
+  o.T = 10;
+  o.repeats = 3;
+  o.dts = {1e-3, 5e-4, 2.5e-4, 1.25e-4};
+  o.rtols = {1e-4, 1e-6, 1e-8};
+  o.solvers = {"euler", "rk4", "dopri5", "cash-karp54", "rosenbrock4", "cvode-bdf", "cvode-adams"};
+  std::string error;
+  if (!o.IsValid(&error)) {
+    doc.Paragraph("Work-precision not run: " + error);
+    return;
+  }
+  const WorkPrecisionResult r = RunWorkPrecision(o);
+  doc.Heading(2, "Work-precision of the solvers (I&I loop, (1600, 1100), T = 10 s)");
+  doc.Paragraph("Error of ISE against a tight reference (" + r.reference +
+                ") over the median wall time of one run, one run per point on a shared "
+                "machine: compare solvers within this run, not across machines. Reproduce "
+                "with `obsverify workprecision --T 10`.");
+  ReportTable t;
+  t.caption = "Work-precision points";
+  t.header = {"solver",          "h",     "rtol", "ISE error", "ISC error", "seconds",
+              "RHS evaluations", "status"};
+  t.csv = "work_precision.csv";
+  Plot p;
+  p.file = "work_precision";
+  p.title = "Work-precision, I&I loop";
+  p.xlabel = "median wall time per run (s)";
+  p.ylabel = "relative ISE error";
+  p.logx = p.logy = true;
+  p.extra = "set key outside right";
+  for (const WorkPrecisionPoint& pt : r.points) {
+    t.rows.push_back({pt.solver, pt.dt > 0 ? Num(pt.dt) : "", pt.rtol > 0 ? Num(pt.rtol) : "",
+                      Num(pt.ise_error), Num(pt.isc_error), Num(pt.median_seconds),
+                      std::to_string(pt.stats.rhs_evals), std::string(StatusName(pt.status))});
+    if (p.series.empty() || p.series.back().title != pt.solver) {
+      PlotSeries s;
+      s.title = pt.solver;
+      s.style = "linespoints";
+      p.series.push_back(s);
+    }
+    // A log axis cannot show an exact zero: such a point is in the table only.
+    if (pt.ise_error > 0 && pt.median_seconds > 0 && pt.status == SimulationStatus::kOk) {
+      p.series.back().x.push_back(pt.median_seconds);
+      p.series.back().y.push_back(pt.ise_error);
+    }
+  }
+  doc.Table(std::move(t));
+  // The same points against RHS evaluations: a cost that does not depend on machine load.
+  Plot q = p;
+  q.file = "work_precision_rhs";
+  q.xlabel = "right-hand-side evaluations per run";
+  for (PlotSeries& s : q.series) s.x.clear(), s.y.clear();
+  std::size_t series = 0;
+  for (std::size_t i = 0; i < r.points.size(); ++i) {
+    const WorkPrecisionPoint& pt = r.points[i];
+    if (i > 0 && pt.solver != r.points[i - 1].solver) ++series;
+    if (pt.ise_error > 0 && pt.status == SimulationStatus::kOk) {
+      q.series[series].x.push_back(static_cast<double>(pt.stats.rhs_evals));
+      q.series[series].y.push_back(pt.ise_error);
+    }
+  }
+  for (const auto& [plot, caption] :
+       {std::pair{&p, "Work-precision: ISE error against median wall time per run."},
+        std::pair{&q, "Work-precision: ISE error against RHS evaluations per run."}}) {
+    const std::string err = RenderPlot(*plot, (dir / "plots").string());
+    if (err.empty()) {
+      doc.Figure("plots/" + plot->file + ".svg", caption);
+    } else {
+      ++*failed;
+      doc.Paragraph("Plot " + plot->file + " not rendered: " + err);
+    }
+  }
+}
+
 void PrepareDir(const fs::path& out) {
   std::error_code ec;
   if (!fs::exists(out, ec)) return;
@@ -454,6 +533,7 @@ ReproduceSummary Reproduce(const ReproduceOptions& options) {
     ladders[i].report = RunConvergence(c.config, c.options, co);
   });
   ConvergenceSection(doc, ladders, stage, &failed);
+  WorkPrecisionSection(doc, stage, &failed);
 
   // Time responses of Panels A and B, and the control spectrum.
   struct TraceSpec {
