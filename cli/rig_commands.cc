@@ -130,6 +130,7 @@ RigSynthOptions BuildSynth(const SynthArgs& a) {
 struct ReplayArgs {
   std::string file;
   std::optional<double> J, b, c, vt, kp, kv, L, nu, k1, rtol, atol, v0;
+  std::optional<long> max_steps;
   std::optional<std::string> gamma, thh_0, prior, observers, solvers;
   double spectrum_from = 2;
   bool json = false;
@@ -339,9 +340,12 @@ void RegisterReplay(CLI::App& app, Action* action) {
   sub->add_option("--thh-0", a->thh_0, "I&I initial estimate [log's, else 0,0]");
   sub->add_option("--prior", a->prior, "STA and fd friction prior [log's, else b,c]");
   sub->add_option("--observers", a->observers, "Comma list [sta-sign,sta-bl,ii,fd]");
-  sub->add_option("--solvers", a->solvers, "Comma list [every replay solver]");
-  sub->add_option("--rtol", a->rtol, "Relative tolerance (adaptive solvers)");
-  sub->add_option("--atol", a->atol, "Absolute tolerance (adaptive solvers)");
+  sub->add_option("--solvers", a->solvers,
+                  "Comma list of euler, rk4, dopri5, cash-karp54, cvode-bdf, cvode-adams "
+                  "[euler,rk4,dopri5,cvode-bdf]");
+  sub->add_option("--rtol", a->rtol, "Relative tolerance (adaptive solvers) [1e-8]");
+  sub->add_option("--atol", a->atol, "Absolute tolerance (adaptive solvers) [1e-10]");
+  sub->add_option("--max-steps", a->max_steps, "Step limit per sample interval [20000]");
   sub->add_option("--v0", a->v0, "Model start velocity [smoothed derivative at t_0]");
   sub->add_option("--spectrum-from", a->spectrum_from, "Spectrum window start in s [2]");
   sub->add_flag("--json", a->json, "Print one JSON object instead of a table");
@@ -364,6 +368,7 @@ void RegisterReplay(CLI::App& app, Action* action) {
       if (a->solvers) o.solvers = SplitNames(*a->solvers);
       if (a->rtol) o.rtol = *a->rtol;
       if (a->atol) o.atol = *a->atol;
+      if (a->max_steps) o.max_steps = *a->max_steps;
       o.spectrum_from = a->spectrum_from;
       o.initial_velocity = a->v0;
       std::string error;
@@ -400,11 +405,21 @@ void RegisterReplay(CLI::App& app, Action* action) {
                    r.log_metrics->itae, r.log_metrics->isc);
       else
         fmt::print("  the log has no reference: no ISE/ITAE, no replayed control\n");
-      fmt::print("  velocity vs smoothed derivative; control energy fractions from t = {:g} s\n",
-                 a->spectrum_from);
+      fmt::print(
+          "  v: velocity against the smoothed derivative of the log (rad/s); q: model "
+          "position against the log (rad);\n  u-duty: rms of the replayed control minus the "
+          "logged duty; energy fractions of the control from t = {:g} s\n",
+          a->spectrum_from);
       fmt::print("  {:<9}{:<10}{:<9}{:>10}{:>10}{:>10}{:>10}{:>8}{:>8}{:>8}\n", "observer",
                  "solver", "status", "v rms", "v max", "q rms", "u-duty", "<5Hz", "20-100", "nyq");
+      std::vector<std::string> notes;
       for (const ReplayRun& run : r.runs) {
+        if (run.status != SimulationStatus::kOk) {
+          fmt::print("  {:<9}{:<10}{:<9}  (note {})\n", run.observer, run.solver,
+                     StatusName(run.status), notes.size() + 1);
+          notes.push_back(run.observer + " " + run.solver + ": " + run.message);
+          continue;
+        }
         auto opt = [](const std::optional<double>& x) {
           return x ? fmt::format("{:.3g}", *x) : std::string("-");
         };
@@ -413,6 +428,12 @@ void RegisterReplay(CLI::App& app, Action* action) {
                    run.velocity_max_error, opt(run.position_rms_error), opt(run.control_rms_vs_log),
                    BandFraction(run.bands, 0), BandFraction(run.bands, 1),
                    BandFraction(run.bands, 2));
+      }
+      for (std::size_t i = 0; i < notes.size(); ++i) {
+        std::string note = notes[i];
+        for (char& ch : note)
+          if (ch == '\n') ch = ' ';
+        fmt::print("  note {}: {}\n", i + 1, note);
       }
       return 0;
     };

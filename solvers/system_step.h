@@ -1,10 +1,17 @@
 // One fixed step of explicit Euler or classical RK4 for ANY odeint-signature system
 // sys(x, dxdt, t) with a std::array state: the plant under a held input, an observer driven by
-// a held measurement. No heap, no dispatch; the caller owns the grid.
+// a held measurement. The caller owns the grid; nothing is allocated.
+//
+// Euler is written out because it IS the rig's update (x + h f, with f at the start of the
+// step); RK4 is Boost.Odeint's runge_kutta4, the stepper `simulate --solver rk4` uses, so
+// "rk4" means one thing everywhere. (For adaptive solvers and CVODE over an interval use
+// SystemAdvancer, solvers/system_advancer.h.)
 #pragma once
 
 #include <array>
 #include <cstddef>
+
+#include "solvers/odeint_steppers.h"
 
 namespace obsverify {
 
@@ -15,18 +22,21 @@ void EulerSystemStep(const System& sys, std::array<double, N>& x, double t, doub
   for (std::size_t i = 0; i < N; ++i) x[i] += h * d[i];
 }
 
-// x_{n+1} = x_n + h/6 (k1 + 2 k2 + 2 k3 + k4).
-template <class System, std::size_t N>
-void Rk4SystemStep(const System& sys, std::array<double, N>& x, double t, double h) {
-  std::array<double, N> k1, k2, k3, k4, y;
-  sys(x, k1, t);
-  for (std::size_t i = 0; i < N; ++i) y[i] = x[i] + 0.5 * h * k1[i];
-  sys(y, k2, t + 0.5 * h);
-  for (std::size_t i = 0; i < N; ++i) y[i] = x[i] + 0.5 * h * k2[i];
-  sys(y, k3, t + 0.5 * h);
-  for (std::size_t i = 0; i < N; ++i) y[i] = x[i] + h * k3[i];
-  sys(y, k4, t + h);
-  for (std::size_t i = 0; i < N; ++i) x[i] += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
-}
+// Keeps odeint's stepper (its scratch arrays) across steps.
+template <std::size_t N>
+class Rk4SystemStepper {
+ public:
+  template <class System>
+  void Step(const System& sys, std::array<double, N>& x, double t, double h) {
+    // A pointer-sized functor: odeint takes the system by value.
+    const System* s = &sys;
+    stepper_.do_step([s](const std::array<double, N>& xs, std::array<double, N>& ds,
+                         double ts) { (*s)(xs, ds, ts); },
+                     x, t, h);
+  }
+
+ private:
+  boost::numeric::odeint::runge_kutta4<std::array<double, N>> stepper_;
+};
 
 }  // namespace obsverify

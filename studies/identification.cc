@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "models/rig_model.h"
+#include "models/held_input_plant.h"
 #include "solvers/system_step.h"
 
 namespace obsverify {
@@ -190,14 +190,16 @@ IdentificationResult Identify(const RigLog& log, const IdentificationOptions& op
 
   // Model check: the fitted model through Phase B under the recorded (held) input.
   {
-    HeldInputRigModel model(PlantParams{r.J, r.b, r.c, 0.0, r.vt, 1.0});
-    HeldInputRigModel::State x{q[kb], w[kb]};
+    const HeldInputPlant::State x0{q[kb], w[kb]};
+    HeldInputPlant model(PlantParams{r.J, r.b, r.c, 0.0, r.vt, 1.0}, Reference(), x0);
+    HeldInputPlant::State x = x0;
+    Rk4SystemStepper<HeldInputPlant::kSize> rk4;
     const double h = dt / opt.substeps;
     double se = 0, sv = 0, emax = 0;
     long count = 0;
     for (std::size_t k = kb; k + 1 < n; ++k) {
       model.set_input(u[k]);
-      for (int i = 0; i < opt.substeps; ++i) Rk4SystemStep(model, x, log.t[k] + i * h, h);
+      for (int i = 0; i < opt.substeps; ++i) rk4.Step(model, x, log.t[k] + i * h, h);
       const double e = x[0] - q[k + 1], ev = x[1] - w[k + 1];
       se += e * e;
       sv += ev * ev;

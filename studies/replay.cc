@@ -4,12 +4,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <tuple>
 
+#include "models/held_input_plant.h"
 #include "models/ii_observer.h"
 #include "models/loop_config.h"
-#include "models/rig_model.h"
 #include "models/sampled_observer.h"
 #include "models/sta_observer.h"
+#include "solvers/advance_solvers.h"
+#include "solvers/system_advancer.h"
 #include "solvers/system_step.h"
 #include "studies/rig_metrics.h"
 
@@ -18,23 +22,58 @@ namespace {
 
 const std::vector<std::string> kObservers{"sta-sign", "sta-bl", "ii", "fd"};
 
-// One held-input interval [t0, t0 + h] with the named solver. h is the sample period itself,
-// not a difference of time stamps (0.006 - 0.004 != 0.002 in binary): the rig's Euler step.
+// Advances a held-input system over one sample interval [t0, t0 + h] with the named solver:
+// "euler" and "rk4" take one step of h, the sample period itself (not a difference of time
+// stamps: 0.006 - 0.004 != 0.002 in binary), so "euler" is exactly the rig's update; the
+// adaptive solvers and CVODE go through the shared SystemAdvancer, restarted at every sample
+// because the held inputs jump there.
 template <class System>
-bool AdvanceHeld(const std::string& solver, const System& sys, typename System::State& x, double t0,
-                 double h, SolverStatistics* stats) {
-  ++stats->steps;
-  if (solver == "euler") {
-    EulerSystemStep(sys, x, t0, h);
-    stats->rhs_evals += 1;
-  } else {
-    Rk4SystemStep(sys, x, t0, h);
-    stats->rhs_evals += 4;
+class IntervalSolver {
+ public:
+  using State = typename System::State;
+
+  IntervalSolver(const System& sys, const std::string& solver, const ReplayOptions& o)
+      : sys_(sys), solver_(solver) {
+    if (solver != "euler" && solver != "rk4")
+      advancer_.emplace(sys, AdvanceOptions{solver, o.rtol, o.atol, o.max_steps});
   }
-  for (double xi : x)
-    if (!std::isfinite(xi)) return false;
-  return true;
-}
+
+  bool Advance(State& x, double t0, double h) {
+    if (advancer_) {
+      if (!advancer_->Advance(x, t0, t0 + h)) {
+        error_ = advancer_->error();
+        return false;
+      }
+    } else {
+      ++fixed_.steps;
+      if (solver_ == "euler") {
+        EulerSystemStep(sys_, x, t0, h);
+        fixed_.rhs_evals += 1;
+      } else {
+        rk4_.Step(sys_, x, t0, h);
+        fixed_.rhs_evals += 4;
+      }
+    }
+    for (double xi : x) {
+      if (!std::isfinite(xi)) {
+        error_ = fmt::format("state became non-finite at t = {} s", t0 + h);
+        return false;
+      }
+    }
+    return true;
+  }
+
+  SolverStatistics statistics() const { return advancer_ ? advancer_->statistics() : fixed_; }
+  const std::string& error() const { return error_; }
+
+ private:
+  const System& sys_;
+  std::string solver_;
+  std::optional<SystemAdvancer<System>> advancer_;
+  Rk4SystemStepper<std::tuple_size_v<State>> rk4_;
+  SolverStatistics fixed_;
+  std::string error_;
+};
 
 struct Resolved {
   PlantParams model;
@@ -133,6 +172,7 @@ ReplayRun RunObserver(const Context& ctx, const std::string& name, const Observe
   run.solver = solver;
   const std::size_t n = ctx.log.size();
   SampledObserver<Observer> so(observer);
+  IntervalSolver<SampledObserver<Observer>> advance(so, solver, ctx.options);
   std::vector<double> v(n), u(n);
   for (std::size_t k = 0; k < n; ++k) {
     const ObserverEstimate est = so.Estimate(ctx.y[k], z);
@@ -140,12 +180,19 @@ ReplayRun RunObserver(const Context& ctx, const std::string& name, const Observe
     u[k] = Control(ctx, k, est);
     if (k + 1 == n) break;
     so.set_inputs(ctx.y[k], ctx.log.duty[k]);
-    if (!AdvanceHeld(solver, so, z, ctx.log.t[k], ctx.dt, &run.stats)) {
-      run.status = SimulationStatus::kDiverged;
-      run.message = fmt::format("observer state became non-finite at t = {} s", ctx.log.t[k + 1]);
+    if (!advance.Advance(z, ctx.log.t[k], ctx.dt)) {
+      run.status = SimulationStatus::kFailed;
+      run.message = "observer: " + advance.error();
+      if (name == "sta-sign")
+        run.message +=
+            " (expected: under a held measurement the sign STA reaches its sliding set eo = 0 "
+            "inside the sample interval, where its right-hand side switches without end; a "
+            "smooth solver cannot step through that, only a fixed step can)";
+      run.stats = advance.statistics();
       return run;
     }
   }
+  run.stats = advance.statistics();
   run.status = SimulationStatus::kOk;
   run.message = "ok";
   CompareVelocity(ctx, v, &run);
@@ -180,8 +227,10 @@ ReplayRun RunModel(const Context& ctx, const std::string& solver) {
   run.solver = solver;
   const std::size_t n = ctx.log.size();
   const std::size_t m = static_cast<std::size_t>(ctx.log.meta.latency_samples());
-  HeldInputRigModel model(ctx.resolved.model);
-  HeldInputRigModel::State x{ctx.y[0], ctx.options.initial_velocity.value_or(ctx.w[0])};
+  const HeldInputPlant::State x0{ctx.y[0], ctx.options.initial_velocity.value_or(ctx.w[0])};
+  HeldInputPlant model(ctx.resolved.model, Reference(), x0);
+  HeldInputPlant::State x = x0;
+  IntervalSolver<HeldInputPlant> advance(model, solver, ctx.options);
   std::vector<double> v(n);
   double se = 0, emax = 0;
   for (std::size_t k = 0; k < n; ++k) {
@@ -192,12 +241,14 @@ ReplayRun RunModel(const Context& ctx, const std::string& solver) {
     if (k + 1 == n) break;
     // Before the first logged duty reaches the plant the rig was at rest: input 0.
     model.set_input(k >= m ? ctx.log.duty[k - m] : 0.0);
-    if (!AdvanceHeld(solver, model, x, ctx.log.t[k], ctx.dt, &run.stats)) {
-      run.status = SimulationStatus::kDiverged;
-      run.message = fmt::format("model state became non-finite at t = {} s", ctx.log.t[k + 1]);
+    if (!advance.Advance(x, ctx.log.t[k], ctx.dt)) {
+      run.status = SimulationStatus::kFailed;
+      run.message = "model: " + advance.error();
+      run.stats = advance.statistics();
       return run;
     }
   }
+  run.stats = advance.statistics();
   run.status = SimulationStatus::kOk;
   run.message = "ok";
   run.position_rms_error = std::sqrt(se / static_cast<double>(n));
@@ -210,7 +261,13 @@ ReplayRun RunModel(const Context& ctx, const std::string& solver) {
 
 }  // namespace
 
-std::vector<std::string> ReplaySolvers() { return {"euler", "rk4"}; }
+std::vector<std::string> ReplaySolvers() {
+  std::vector<std::string> names{"euler", "rk4"};
+  for (std::string_view s : kAdvanceSolvers) names.emplace_back(s);
+  return names;
+}
+
+std::vector<std::string> DefaultReplaySolvers() { return {"euler", "rk4", "dopri5", "cvode-bdf"}; }
 
 bool ReplayOptions::IsValid(std::string* error) const {
   auto fail = [&](std::string msg) {
@@ -233,6 +290,7 @@ bool ReplayOptions::IsValid(std::string* error) const {
   if (!finite(initial_velocity)) return fail("--v0 must be finite");
   if (!(std::isfinite(rtol) && rtol > 0 && std::isfinite(atol) && atol > 0))
     return fail("--rtol and --atol must be > 0");
+  if (max_steps < 1) return fail("--max-steps must be >= 1");
   for (const std::string& o : observers)
     if (std::find(kObservers.begin(), kObservers.end(), o) == kObservers.end())
       return fail("unknown observer '" + o + "' (sta-sign, sta-bl, ii, fd)");
@@ -280,7 +338,7 @@ ReplayResult Replay(const RigLog& log, const ReplayOptions& options) {
                                   PaperBands(dt));
 
   const std::vector<std::string> solvers =
-      options.solvers.empty() ? ReplaySolvers() : options.solvers;
+      options.solvers.empty() ? DefaultReplaySolvers() : options.solvers;
   for (const std::string& name : options.observers) {
     if (name == "fd") {
       result.runs.push_back(RunFiniteDifference(ctx));

@@ -4,8 +4,11 @@
 // Observer runs (sta-sign, sta-bl, ii): the observer is driven by the logged position y_k and
 // the logged duty u_k, both held over [t_k, t_{k+1}), and advanced over each interval with the
 // named solver. "euler" is one explicit Euler step per sample, i.e. the observer exactly as it
-// runs on the rig at the log rate; the other solvers integrate the same held-input observer
-// accurately and so show what the rig's Euler discretisation of the observer changes. At each
+// runs on the rig at the log rate; "rk4" one classical RK4 step per sample; dopri5,
+// cash-karp54, cvode-bdf and cvode-adams integrate the same held-input observer to their
+// tolerances (SystemAdvancer, restarted at each sample), and so show what the rig's Euler
+// discretisation of the observer changes. (The sign STA's right-hand side is discontinuous at
+// eo = 0: an accurate solver resolves its chattering inside each interval, at a cost.) At each
 // sample the run records the velocity estimate and the duty the law of DESIGN §1.3 would send
 // with it (replayed control). The "fd" run is the plain backward difference (y_k - y_{k-1})/dt
 // with the friction prior (b, c) in the law.
@@ -41,20 +44,24 @@ struct ReplayOptions {
   std::optional<double> J, b, c, vt, kp, kv, L, nu, k1;
   std::optional<std::array<double, 2>> gamma, thh_0, prior;
   std::vector<std::string> observers{"sta-sign", "sta-bl", "ii", "fd"};
-  std::vector<std::string> solvers;  // empty: every solver ReplaySolvers() lists
+  std::vector<std::string> solvers;  // empty: DefaultReplaySolvers()
   // Model runs start from the logged position and this velocity; default the smoothed
   // derivative at t_0 (one-sided there, so only approximate; a log known to start at rest
   // should say 0).
   std::optional<double> initial_velocity;
   double spectrum_from = 2;  // s, as the paper's spectrum figure
   SmoothingOptions smoothing{0.05, 3};
-  double rtol = 1e-8, atol = 1e-10;  // adaptive solvers
+  double rtol = 1e-8, atol = 1e-10;  // adaptive solvers and CVODE
+  long max_steps = 20'000;           // per sample interval (adaptive solvers and CVODE)
 
   bool IsValid(std::string* error) const;
 };
 
-// Solvers replay can use on a held-input interval.
+// Solvers replay can use on a held-input interval: euler, rk4 (one step per sample) and every
+// SystemAdvancer solver (dopri5, cash-karp54, cvode-bdf, cvode-adams).
 std::vector<std::string> ReplaySolvers();
+// The set: euler at the log rate, rk4, dopri5, cvode-bdf.
+std::vector<std::string> DefaultReplaySolvers();
 
 struct ReplayRun {
   std::string observer;  // sta-sign, sta-bl, ii, fd, model

@@ -121,7 +121,7 @@ class SampledRig {
     }
     plant_.set_input(applied, o_.disturbance_std > 0 ? o_.disturbance_std * random_.Normal() : 0);
     const double h = o_.sample_period / o_.substeps;
-    for (int i = 0; i < o_.substeps; ++i) Rk4SystemStep(plant_, x_, t + i * h, h);
+    for (int i = 0; i < o_.substeps; ++i) rk4_.Step(plant_, x_, t + i * h, h);
   }
 
  private:
@@ -131,6 +131,7 @@ class SampledRig {
   double counts_per_rad_;
   double phase_;
   RigPlant::State x_;
+  Rk4SystemStepper<RigPlant::kSize> rk4_;
   std::vector<double> pending_;
   std::size_t head_ = 0;
 };

@@ -45,7 +45,13 @@ TEST(RigDataTest, ExamplesIdentifyAndReplay) {
   EXPECT_NEAR(id.c, 0.1584, 0.05 * 0.1584);
   const ReplayResult r = Replay(ReadRigLog(kDir + "tracking_sta_sign.csv"), {});
   ASSERT_TRUE(r.log_metrics.has_value());
-  for (const ReplayRun& run : r.runs) EXPECT_EQ(run.status, SimulationStatus::kOk) << run.message;
+  for (const ReplayRun& run : r.runs) {
+    const bool smooth = run.solver != "euler" && run.solver != "rk4" && run.solver != "none";
+    // The sign STA under a smooth solver stalls on its sliding set (rig_replay_test.cc).
+    const bool expect_ok = !(run.observer == "sta-sign" && smooth);
+    EXPECT_EQ(run.status == SimulationStatus::kOk, expect_ok)
+        << run.observer << " " << run.solver << ": " << run.message;
+  }
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // input.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -51,16 +52,35 @@ TEST(ReplayTest, TheLoggedObserverRecomputesTheLoggedDuty) {
 TEST(ReplayTest, EveryObserverOverEverySolver) {
   const RigLog log = SynthesiseRigLog(Tracking(Scheme::kStaSign, 3));
   const ReplayResult r = Replay(log, {});
-  const std::vector<std::string> solvers = ReplaySolvers();
+  const std::vector<std::string> solvers = DefaultReplaySolvers();
+  ASSERT_GE(solvers.size(), 3u);
   for (const char* observer : {"sta-sign", "sta-bl", "ii"})
     for (const std::string& solver : solvers) {
       const ReplayRun* run = Find(r, observer, solver);
       ASSERT_NE(run, nullptr) << observer << " " << solver;
-      EXPECT_EQ(run->status, SimulationStatus::kOk) << run->message;
       EXPECT_GT(run->stats.steps, 0);
+      if (std::string(observer) == "sta-sign" && solver != "euler" && solver != "rk4") {
+        // Held measurement: the sign STA starts on its sliding set (eo = 0, xh2 = 0 with
+        // |u/J| < kis), where a smooth solver stalls. Reported, never ground through.
+        EXPECT_EQ(run->status, SimulationStatus::kFailed) << solver;
+        EXPECT_NE(run->message.find("sliding set"), std::string::npos) << run->message;
+        continue;
+      }
+      EXPECT_EQ(run->status, SimulationStatus::kOk)
+          << observer << " " << solver << ": " << run->message;
       ASSERT_TRUE(run->bands.has_value());
       EXPECT_EQ(run->bands->bands.size(), 3u);
     }
+  // Where both succeed, an accurate solver of the held-input observer agrees with rk4 at the
+  // log rate far better than either does with the rig's Euler step.
+  for (const char* observer : {"sta-bl", "ii"}) {
+    const double euler = Find(r, observer, "euler")->velocity_rms_error;
+    const double rk4 = Find(r, observer, "rk4")->velocity_rms_error;
+    const double cvode = Find(r, observer, "cvode-bdf")->velocity_rms_error;
+    const double dopri5 = Find(r, observer, "dopri5")->velocity_rms_error;
+    EXPECT_NEAR(cvode, dopri5, 1e-3 * dopri5) << observer;
+    EXPECT_LT(std::abs(rk4 - dopri5), std::abs(euler - dopri5)) << observer;
+  }
   for (const std::string& solver : solvers) {
     const ReplayRun* run = Find(r, "model", solver);
     ASSERT_NE(run, nullptr) << solver;

@@ -8,7 +8,7 @@
 #include <numbers>
 #include <random>
 
-#include "models/rig_model.h"
+#include "models/held_input_plant.h"
 #include "models/rig_plant.h"
 #include "studies/rig_metrics.h"
 #include "tests/rig_test_util.h"
@@ -81,7 +81,7 @@ TEST(RigSynthTest, BadOptionsExitTwo) {
 TEST(RigPlantTest, IdealPlantIsTheTanhModel) {
   const double J = 0.05, b = 0.2, c = 0.1, vt = 20;
   RigPlant plant(RigPlantParams::Ideal(J, b, c, vt));
-  HeldInputRigModel model(PlantParams{J, b, c, 0.0, vt, 1.0});
+  HeldInputPlant model(PlantParams{J, b, c, 0.0, vt, 1.0}, Reference(), {0.0, 0.0});
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> U(-3, 3);
   for (int i = 0; i < 100; ++i) {
@@ -89,7 +89,7 @@ TEST(RigPlantTest, IdealPlantIsTheTanhModel) {
     plant.set_input(u);
     model.set_input(u);
     RigPlant::State dx;
-    HeldInputRigModel::State dm;
+    HeldInputPlant::State dm;
     plant({q, w, q, w}, dx, 0.0);
     model({q, w}, dm, 0.0);
     EXPECT_DOUBLE_EQ(dx[0], dm[0]);
