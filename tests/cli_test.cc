@@ -10,37 +10,13 @@
 #include <sstream>
 #include <string>
 
+#include "tests/cli_run.h"
+
 namespace {
 
-struct CliRun {
-  int status = -1;
-  std::string out, err;
-};
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-CliRun RunCli(const std::string& args) {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  std::string name = std::string(info->test_suite_name()) + "_" + info->name();
-  for (char& ch : name)
-    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-  const std::string base = ::testing::TempDir() + "obsverify_cli_" + name;
-  const std::string cmd = std::string(OBSVERIFY_BINARY) + " " + args + " >" + base + ".out 2>" +
-                          base + ".err </dev/null";
-  const int raw = std::system(cmd.c_str());
-  CliRun r;
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  r.out = Slurp(base + ".out");
-  r.err = Slurp(base + ".err");
-  return r;
-}
-
-long Lines(const std::string& s) { return std::count(s.begin(), s.end(), '\n'); }
+using obsverify::test_support::CliRun;
+using obsverify::test_support::Lines;
+using obsverify::test_support::RunCli;
 
 TEST(CliTest, SimulateJsonHasTheContractKeys) {
   const CliRun r =
