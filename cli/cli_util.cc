@@ -1,5 +1,6 @@
 #include "cli/cli_util.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <iostream>
@@ -18,26 +19,29 @@ double ParseNumber(std::string_view option, std::string_view text) {
   return value;
 }
 
-template <std::size_t N>
-std::array<double, N> ParseList(std::string_view option, const std::string& text) {
-  std::array<double, N> out{};
-  std::size_t count = 0, start = 0;
+std::vector<double> ParseNumbers(std::string_view option, const std::string& text) {
+  std::vector<double> out;
+  std::size_t start = 0;
   while (true) {
     const std::size_t comma = text.find(',', start);
-    const std::string_view item = std::string_view(text).substr(
-        start, comma == std::string::npos ? std::string::npos : comma - start);
-    if (count >= N) {
-      throw UsageError(std::string(option) + " expects " + std::to_string(N) +
-                       " comma-separated numbers, got more: '" + text + "'");
-    }
-    out[count++] = ParseNumber(option, item);
+    const std::size_t end = comma == std::string::npos ? text.size() : comma;
+    out.push_back(ParseNumber(option, std::string_view(text).substr(start, end - start)));
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
-  if (count != N) {
+  return out;
+}
+
+template <std::size_t N>
+std::array<double, N> ParseList(std::string_view option, const std::string& text) {
+  const std::vector<double> values = ParseNumbers(option, text);
+  if (values.size() != N) {
     throw UsageError(std::string(option) + " expects " + std::to_string(N) +
-                     " comma-separated numbers, got " + std::to_string(count) + ": '" + text + "'");
+                     " comma-separated numbers, got " + std::to_string(values.size()) + ": '" +
+                     text + "'");
   }
+  std::array<double, N> out{};
+  std::copy(values.begin(), values.end(), out.begin());
   return out;
 }
 

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace obsverify::cli {
 
@@ -21,6 +22,8 @@ inline constexpr int kExitUsage = 2;
 // option otherwise.
 template <std::size_t N>
 std::array<double, N> ParseList(std::string_view option, const std::string& text);
+// Parses one or more comma-separated finite numbers (a ladder such as --dts).
+std::vector<double> ParseNumbers(std::string_view option, const std::string& text);
 double ParseNumber(std::string_view option, std::string_view text);
 
 // One JSON object on stdout, full double precision (non-finite numbers become null).

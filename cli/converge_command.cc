@@ -10,20 +10,6 @@
 
 namespace obsverify::cli {
 
-std::vector<double> ParseSteps(std::string_view option, const std::string& text) {
-  std::vector<double> out;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = text.find(',', start);
-    out.push_back(ParseNumber(
-        option, std::string_view(text).substr(
-                    start, comma == std::string::npos ? std::string::npos : comma - start)));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
-
 void RegisterConverge(CLI::App& app, Action* action) {
   struct Args : LoopArgs {
     std::string dts = "1e-3,5e-4,2.5e-4,1.25e-4";
@@ -47,7 +33,7 @@ void RegisterConverge(CLI::App& app, Action* action) {
       loop.dt.reset();
       auto [config, options] = BuildLoop(loop, /*require_step=*/false);
       ConvergenceOptions co;
-      co.dts = ParseSteps("--dts", args->dts);
+      co.dts = ParseNumbers("--dts", args->dts);
       co.reference_solver = args->reference_solver == "none" ? "" : args->reference_solver;
       co.threads = args->threads;
       std::string error;

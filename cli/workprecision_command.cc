@@ -13,19 +13,6 @@
 namespace obsverify::cli {
 namespace {
 
-std::vector<double> ParseLadder(std::string_view option, const std::string& text) {
-  std::vector<double> out;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    const std::size_t comma = text.find(',', start);
-    const std::size_t end = comma == std::string::npos ? text.size() : comma;
-    out.push_back(ParseNumber(option, std::string_view(text).substr(start, end - start)));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
-
 nlohmann::json Num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
 
 }  // namespace
@@ -73,8 +60,8 @@ void RegisterWorkPrecision(CLI::App& app, Action* action) {
           start = comma + 1;
         }
       }
-      if (!a->dts.empty()) o.dts = ParseLadder("--dts", a->dts);
-      if (!a->rtols.empty()) o.rtols = ParseLadder("--rtols", a->rtols);
+      if (!a->dts.empty()) o.dts = ParseNumbers("--dts", a->dts);
+      if (!a->rtols.empty()) o.rtols = ParseNumbers("--rtols", a->rtols);
       std::string error;
       if (!o.IsValid(&error)) throw UsageError(error);
       const WorkPrecisionResult r = RunWorkPrecision(o);
