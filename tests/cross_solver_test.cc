@@ -9,6 +9,7 @@
 
 #include "models/loop_config.h"
 #include "solvers/simulate.h"
+#include "tests/solver_test_configs.h"
 
 namespace obsverify {
 namespace {
@@ -94,15 +95,7 @@ TEST(CrossSolver, FixedStepSolversConvergeToTheReference) {
 
 // odeint's euler stepper is the core's Euler, bit for bit (x_{k+1} = 1.0 x_k + h f).
 TEST(CrossSolver, OdeintEulerReproducesEuler) {
-  for (const LoopConfig& c : {Ii(), [] {
-                                LoopConfig s;
-                                s.scheme = Scheme::kStaSign;
-                                s.gains = {6400, 160};
-                                s.L = 40;
-                                s.xh2_0 = 2;
-                                s.prior = std::array<double, 2>{0.01, 0.01};
-                                return s;
-                              }()}) {
+  for (const LoopConfig& c : {Ii(), testing::PanelBSign()}) {
     SimulationOptions o;
     o.dt = 1e-4;
     o.T = 5;

@@ -16,6 +16,7 @@
 #include "models/loop_config.h"
 #include "solvers/simulate.h"
 #include "solvers/solver_registry.h"
+#include "tests/solver_test_configs.h"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -72,18 +73,9 @@ TEST_P(Allocation, DoesNotGrowWithTheNumberOfSteps) {
   }
 }
 
-std::vector<std::string> AllSolvers() {
-  std::vector<std::string> names;
-  for (const SolverInfo& s : Solvers()) names.emplace_back(s.name);
-  return names;
-}
-
-INSTANTIATE_TEST_SUITE_P(Registered, Allocation, ::testing::ValuesIn(AllSolvers()),
-                         [](const auto& p) {
-                           std::string n = p.param;
-                           std::replace(n.begin(), n.end(), '-', '_');
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(Registered, Allocation,
+                         ::testing::ValuesIn(testing::RegisteredSolverNames()),
+                         testing::SolverParamName());
 
 }  // namespace
 }  // namespace obsverify

@@ -13,6 +13,7 @@
 
 #include "solvers/simulate_system.h"
 #include "solvers/solver_registry.h"
+#include "tests/solver_test_configs.h"
 #include "tests/solver_test_models.h"
 
 namespace obsverify {
@@ -215,18 +216,9 @@ void CheckZeroOrderHold() {
   }
 }
 
-std::vector<std::string> AllSolvers() {
-  std::vector<std::string> names;
-  for (const SolverInfo& s : Solvers()) names.emplace_back(s.name);
-  return names;
-}
-
-INSTANTIATE_TEST_SUITE_P(Registered, SolverSuite, ::testing::ValuesIn(AllSolvers()),
-                         [](const auto& p) {
-                           std::string n = p.param;
-                           std::replace(n.begin(), n.end(), '-', '_');
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(Registered, SolverSuite,
+                         ::testing::ValuesIn(testing::RegisteredSolverNames()),
+                         testing::SolverParamName());
 
 }  // namespace
 }  // namespace obsverify

@@ -10,21 +10,12 @@
 #include "models/loop_config.h"
 #include "solvers/simulate.h"
 #include "solvers/simulate_system.h"
+#include "tests/solver_test_configs.h"
 
 namespace obsverify {
 namespace {
 
-// Paper Panel B, STA + sign: kp = 6400, kv = 160, L = 40, wrong start xh2(0) = 2 rad/s and
-// prior (0.01, 0.01).
-LoopConfig PanelB() {
-  LoopConfig c;
-  c.scheme = Scheme::kStaSign;
-  c.gains = {6400, 160};
-  c.L = 40;
-  c.xh2_0 = 2;
-  c.prior = std::array<double, 2>{0.01, 0.01};
-  return c;
-}
+using testing::PanelBSign;
 
 SimulationResult RunLoop(const LoopConfig& c, const std::string& solver, double T, double dt = NAN,
                          double rtol = 1e-10) {
@@ -64,7 +55,7 @@ class StaSliding : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(StaSliding, PanelBReportsRootsAndSlidingAndMatchesTheEulerLimit) {
   const double T = 5;
-  const SimulationResult r = RunLoop(PanelB(), GetParam(), T);
+  const SimulationResult r = RunLoop(PanelBSign(), GetParam(), T);
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_EQ(r.message, "ok");
   // The wrong start crosses eo = 0 a few times before the crossings become unresolvable;
@@ -73,7 +64,7 @@ TEST_P(StaSliding, PanelBReportsRootsAndSlidingAndMatchesTheEulerLimit) {
   EXPECT_LE(r.stats.roots, 20);
   EXPECT_EQ(r.stats.sliding_intervals, 1);
   EXPECT_GT(r.stats.jac_evals, 0);
-  ExpectEulerConvergesTo(PanelB(), r.metrics.ise, T);
+  ExpectEulerConvergesTo(PanelBSign(), r.metrics.ise, T);
 }
 
 // Panel A: with the exact prior and start the observer is on its sliding set from t = 0
@@ -99,8 +90,8 @@ INSTANTIATE_TEST_SUITE_P(Cvode, StaSliding, ::testing::Values("cvode-bdf", "cvod
 
 // The two CVODE methods agree on the sliding reference to their tolerance.
 TEST(StaSlidingAgreement, BdfAndAdamsAgree) {
-  const SimulationResult b = RunLoop(PanelB(), "cvode-bdf", 5);
-  const SimulationResult a = RunLoop(PanelB(), "cvode-adams", 5);
+  const SimulationResult b = RunLoop(PanelBSign(), "cvode-bdf", 5);
+  const SimulationResult a = RunLoop(PanelBSign(), "cvode-adams", 5);
   ASSERT_TRUE(a.ok() && b.ok());
   EXPECT_NEAR(a.metrics.ise, b.metrics.ise, 1e-7 * b.metrics.ise);
   EXPECT_NEAR(a.metrics.itae, b.metrics.itae, 1e-6 * b.metrics.itae);
@@ -116,7 +107,7 @@ TEST(StaSlidingLimits, AdaptiveOdeintStopsAtTheStepLimitWithItsTime) {
     o.solver = solver;
     o.T = 5;
     o.max_steps = 20000;
-    const SimulationResult r = Simulate(PanelB(), o);
+    const SimulationResult r = Simulate(PanelBSign(), o);
     EXPECT_EQ(r.status, SimulationStatus::kFailed) << solver;
     EXPECT_NE(r.message.find("step limit"), std::string::npos) << r.message;
     EXPECT_GT(r.t_end, 0.05) << solver;
@@ -163,7 +154,7 @@ class NeverSlides {
 };
 
 TEST(StaSlidingLimits, UnresolvableChatteringIsReportedWithItsTime) {
-  const auto loop = MakeStaLoop(PanelB());
+  const auto loop = MakeStaLoop(PanelBSign());
   const NeverSlides system(loop);
   static_assert(SlidingSystem<NeverSlides>);
   SimulationOptions o;
