@@ -38,11 +38,39 @@ pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 # The binary lives at build/obsverify (DESIGN §6); scripts depend on that path.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
-# One-way dependencies: models <- solvers <- studies <- verify <- cli.
+# The folders are the pipeline, one library each, with one-way dependencies:
+#   models <- solvers <- studies <- replay <- studies/spec <- studies/runner <- verify
+#          <- reports <- cli
+# Each library sees only the headers of its own layer and of the layers below it: its include
+# path is a view (build/layers/<target>/) holding links to exactly those headers, so a wrong
+# include fails the build, also from the header-only templates.
+set(OBSVERIFY_LAYERS models solvers studies replay studies/spec studies/runner verify reports cli)
+function(obsverify_layer target layer)
+  set(view ${CMAKE_BINARY_DIR}/layers/${target})
+  file(REMOVE_RECURSE ${view})
+  foreach(dir IN LISTS OBSVERIFY_LAYERS)
+    file(GLOB headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${dir}/*.h)
+    file(MAKE_DIRECTORY ${view}/${dir})
+    foreach(h IN LISTS headers)
+      get_filename_component(name ${h} NAME)
+      file(CREATE_LINK ${h} ${view}/${dir}/${name} SYMBOLIC)
+    endforeach()
+    if(dir STREQUAL layer)
+      break()
+    endif()
+  endforeach()
+  target_include_directories(${target} PUBLIC ${view})
+  target_link_libraries(${target} PUBLIC obsverify_warnings)
+endfunction()
+
 add_subdirectory(models)
 add_subdirectory(solvers)
 add_subdirectory(studies)
+add_subdirectory(replay)
+add_subdirectory(studies/spec)
+add_subdirectory(studies/runner)
 add_subdirectory(verify)
+add_subdirectory(reports)
 add_subdirectory(cli)
 
 if(OBSVERIFY_BUILD_TESTS)

@@ -10,7 +10,7 @@
 #include <cstdio>
 #include <string>
 
-#include "studies/rig_log.h"
+#include "replay/rig_log.h"
 
 namespace obsverify {
 namespace {

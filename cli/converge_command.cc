@@ -5,8 +5,8 @@
 
 #include "cli/cli_util.h"
 #include "cli/commands.h"
-#include "cli/convergence_json.h"
 #include "cli/loop_options.h"
+#include "reports/convergence_json.h"
 
 namespace obsverify::cli {
 

@@ -1,4 +1,4 @@
-// obsverify reproduce [--out DIR]: the whole report (cli/report_writer.h).
+// obsverify reproduce [--out DIR]: the whole report (reports/report_writer.h).
 #include <fmt/format.h>
 
 #include <filesystem>
@@ -7,9 +7,9 @@
 #include "cli/cli_util.h"
 #include "cli/commands.h"
 #include "cli/data_dir.h"
-#include "cli/report_writer.h"
-#include "studies/study_runner.h"
-#include "studies/toml_reader.h"
+#include "reports/report_writer.h"
+#include "studies/runner/study_runner.h"
+#include "studies/spec/toml_reader.h"
 
 namespace obsverify::cli {
 

@@ -9,11 +9,11 @@
 
 #include "cli/cli_util.h"
 #include "cli/commands.h"
-#include "studies/identification.h"
-#include "studies/replay.h"
-#include "studies/rig_log.h"
-#include "studies/rig_metrics.h"
-#include "studies/rig_synth.h"
+#include "replay/identification.h"
+#include "replay/replay.h"
+#include "replay/rig_log.h"
+#include "replay/rig_metrics.h"
+#include "replay/rig_synth.h"
 
 namespace obsverify::cli {
 namespace {

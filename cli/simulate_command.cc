@@ -10,7 +10,7 @@
 #include "cli/cli_util.h"
 #include "cli/commands.h"
 #include "cli/loop_options.h"
-#include "cli/result_json.h"
+#include "reports/result_json.h"
 #include "solvers/simulate.h"
 #include "solvers/solver_registry.h"
 

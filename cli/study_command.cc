@@ -7,9 +7,9 @@
 
 #include "cli/cli_util.h"
 #include "cli/commands.h"
-#include "cli/study_json.h"
-#include "studies/study_file.h"
-#include "studies/study_runner.h"
+#include "reports/study_json.h"
+#include "studies/runner/study_runner.h"
+#include "studies/spec/study_file.h"
 
 namespace obsverify::cli {
 

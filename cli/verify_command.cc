@@ -4,11 +4,11 @@
 
 #include <memory>
 
-#include "cli/claims_json.h"
 #include "cli/cli_util.h"
 #include "cli/commands.h"
 #include "cli/data_dir.h"
-#include "studies/toml_reader.h"
+#include "reports/claims_json.h"
+#include "studies/spec/toml_reader.h"
 
 namespace obsverify::cli {
 

@@ -1,9 +1,8 @@
-add_library(obsverify_studies
-  pole_analysis.cc gain_ratio.cc work_precision.cc
-  rig_log.cc rig_metrics.cc rig_synth.cc identification.cc replay.cc smoothed_derivative.cc
-  spectrum.cc
-  published_value.cc expression.cc formulas.cc measure.cc study.cc toml_reader.cc study_file.cc
-  roundoff.cc study_runner.cc convergence.cc)
-target_link_libraries(obsverify_studies PUBLIC obsverify_solvers fmt::fmt
-                                               tomlplusplus::tomlplusplus Threads::Threads
+# The numerical studies: pole analysis, gain ratios, convergence ladders, work-precision,
+# round-off ensembles, spectra. The study-file language is studies/spec/, the runner
+# studies/runner/.
+add_library(obsverify_studies pole_analysis.cc gain_ratio.cc work_precision.cc spectrum.cc
+                              roundoff.cc convergence.cc)
+obsverify_layer(obsverify_studies studies)
+target_link_libraries(obsverify_studies PUBLIC obsverify_solvers fmt::fmt Threads::Threads
                                         PRIVATE Eigen3::Eigen PkgConfig::FFTW3)

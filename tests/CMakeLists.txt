@@ -5,6 +5,7 @@ include(GoogleTest)
 function(obsverify_add_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE obsverify_cli_lib GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     OBSVERIFY_BINARY="$<TARGET_FILE:obsverify>"
     OBSVERIFY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -39,3 +40,15 @@ obsverify_add_test(solver_allocation_test solver_allocation_test.cc)
 obsverify_add_test(study_machinery_test study_machinery_test.cc)
 obsverify_add_test(study_file_test study_file_test.cc)
 obsverify_add_test(cli_studies_test cli_studies_test.cc)
+
+# The layers are enforced by the include views (top-level CMakeLists.txt): a lower layer that
+# includes a higher one does not compile; the same include from the right layer does.
+add_test(NAME Layering.SolversCannotIncludeStudies
+         COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only
+                 -I${CMAKE_BINARY_DIR}/layers/obsverify_solvers
+                 ${CMAKE_CURRENT_SOURCE_DIR}/layering/solvers_includes_studies.cc)
+set_tests_properties(Layering.SolversCannotIncludeStudies PROPERTIES WILL_FAIL TRUE)
+add_test(NAME Layering.StudiesIncludesStudies
+         COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only
+                 -I${CMAKE_BINARY_DIR}/layers/obsverify_studies
+                 ${CMAKE_CURRENT_SOURCE_DIR}/layering/studies_includes_studies.cc)

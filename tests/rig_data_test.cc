@@ -2,9 +2,9 @@
 // (data/rig/README.md), and they read, identify and replay.
 #include <gtest/gtest.h>
 
-#include "studies/identification.h"
-#include "studies/replay.h"
-#include "studies/rig_log.h"
+#include "replay/identification.h"
+#include "replay/replay.h"
+#include "replay/rig_log.h"
 #include "tests/rig_test_util.h"
 
 namespace obsverify {

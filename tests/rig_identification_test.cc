@@ -6,8 +6,8 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "studies/identification.h"
-#include "studies/rig_synth.h"
+#include "replay/identification.h"
+#include "replay/rig_synth.h"
 #include "tests/rig_test_util.h"
 
 namespace obsverify {

@@ -1,13 +1,13 @@
 // The rig-log format (docs/rig_log_format.md): exact round trip, every malformed case refused
 // with its line number (in the library and through the CLI: exit 2, one line, no stdout), and
 // the well-formed variations a real rig may write accepted.
-#include "studies/rig_log.h"
+#include "replay/rig_log.h"
 
 #include <gtest/gtest.h>
 
 #include <string>
 
-#include "studies/rig_synth.h"
+#include "replay/rig_synth.h"
 #include "tests/rig_test_util.h"
 
 namespace obsverify {

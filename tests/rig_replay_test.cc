@@ -6,9 +6,9 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "studies/replay.h"
-#include "studies/rig_metrics.h"
-#include "studies/rig_synth.h"
+#include "replay/replay.h"
+#include "replay/rig_metrics.h"
+#include "replay/rig_synth.h"
 #include "tests/rig_test_util.h"
 
 namespace obsverify {

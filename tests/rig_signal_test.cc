@@ -7,7 +7,7 @@
 #include <random>
 #include <vector>
 
-#include "studies/smoothed_derivative.h"
+#include "replay/smoothed_derivative.h"
 #include "studies/spectrum.h"
 
 namespace obsverify {

@@ -1,6 +1,6 @@
 // The rig-log synthesiser and the plant it integrates: determinism per seed (library and CLI),
 // each non-ideality doing what it says, and the ideal plant being the tanh model exactly.
-#include "studies/rig_synth.h"
+#include "replay/rig_synth.h"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 
 #include "models/held_input_plant.h"
 #include "models/rig_plant.h"
-#include "studies/rig_metrics.h"
+#include "replay/rig_metrics.h"
 #include "tests/rig_test_util.h"
 
 namespace obsverify {

@@ -1,6 +1,6 @@
 // Study and claim files: the repository's files load; malformed files are refused with one
 // line naming the file and the line, by the library and by the command line (exit 2).
-#include "studies/study_file.h"
+#include "studies/spec/study_file.h"
 
 #include <gtest/gtest.h>
 

@@ -7,11 +7,11 @@
 
 #include "solvers/simulate.h"
 #include "studies/convergence.h"
-#include "studies/expression.h"
-#include "studies/formulas.h"
-#include "studies/published_value.h"
 #include "studies/roundoff.h"
-#include "studies/study_runner.h"
+#include "studies/runner/study_runner.h"
+#include "studies/spec/expression.h"
+#include "studies/spec/formulas.h"
+#include "studies/spec/published_value.h"
 #include "verify/verdict.h"
 
 namespace obsverify {

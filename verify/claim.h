@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "studies/measure.h"
-#include "studies/published_value.h"
+#include "studies/spec/measure.h"
+#include "studies/spec/published_value.h"
 #include "verify/verdict.h"
 
 namespace obsverify {

@@ -2,8 +2,8 @@
 
 #include <set>
 
-#include "studies/study_file.h"
-#include "studies/toml_reader.h"
+#include "studies/spec/study_file.h"
+#include "studies/spec/toml_reader.h"
 
 namespace obsverify {
 

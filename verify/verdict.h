@@ -9,7 +9,7 @@
 #include <string>
 #include <string_view>
 
-#include "studies/published_value.h"
+#include "studies/spec/published_value.h"
 
 namespace obsverify {
 

@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "studies/study_file.h"
-#include "studies/toml_reader.h"
+#include "studies/spec/study_file.h"
+#include "studies/spec/toml_reader.h"
 #include "verify/claims_file.h"
 
 namespace obsverify {

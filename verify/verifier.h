@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "studies/study.h"
-#include "studies/study_runner.h"
+#include "studies/runner/study_runner.h"
+#include "studies/spec/study.h"
 #include "verify/claim.h"
 #include "verify/verdict.h"
 

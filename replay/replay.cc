@@ -1,0 +1,365 @@
+#include "replay/replay.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <tuple>
+
+#include "models/held_input_plant.h"
+#include "models/ii_observer.h"
+#include "models/loop_config.h"
+#include "models/sampled_observer.h"
+#include "models/sta_observer.h"
+#include "replay/rig_metrics.h"
+#include "solvers/advance_solvers.h"
+#include "solvers/system_advancer.h"
+#include "solvers/system_step.h"
+
+namespace obsverify {
+namespace {
+
+const std::vector<std::string> kObservers{"sta-sign", "sta-bl", "ii", "fd"};
+
+// Advances a held-input system over one sample interval [t0, t0 + h] with the named solver:
+// "euler" and "rk4" take one step of h, the sample period itself (not a difference of time
+// stamps: 0.006 - 0.004 != 0.002 in binary), so "euler" is exactly the rig's update; the
+// adaptive solvers and CVODE go through the shared SystemAdvancer, restarted at every sample
+// because the held inputs jump there.
+template <class System>
+class IntervalSolver {
+ public:
+  using State = typename System::State;
+
+  IntervalSolver(const System& sys, const std::string& solver, const ReplayOptions& o)
+      : sys_(sys), solver_(solver) {
+    if (solver != "euler" && solver != "rk4")
+      advancer_.emplace(sys, AdvanceOptions{solver, o.rtol, o.atol, o.max_steps});
+  }
+
+  bool Advance(State& x, double t0, double h) {
+    if (advancer_) {
+      if (!advancer_->Advance(x, t0, t0 + h)) {
+        error_ = advancer_->error();
+        return false;
+      }
+    } else {
+      ++fixed_.steps;
+      if (solver_ == "euler") {
+        EulerSystemStep(sys_, x, t0, h);
+        fixed_.rhs_evals += 1;
+      } else {
+        rk4_.Step(sys_, x, t0, h);
+        fixed_.rhs_evals += 4;
+      }
+    }
+    for (double xi : x) {
+      if (!std::isfinite(xi)) {
+        error_ = fmt::format("state became non-finite at t = {} s", t0 + h);
+        return false;
+      }
+    }
+    return true;
+  }
+
+  SolverStatistics statistics() const { return advancer_ ? advancer_->statistics() : fixed_; }
+  const std::string& error() const { return error_; }
+
+ private:
+  const System& sys_;
+  std::string solver_;
+  std::optional<SystemAdvancer<System>> advancer_;
+  Rk4SystemStepper<std::tuple_size_v<State>> rk4_;
+  SolverStatistics fixed_;
+  std::string error_;
+};
+
+struct Resolved {
+  PlantParams model;
+  ControlGains gains;
+  double L, nu, k1;
+  std::array<double, 2> gamma, thh_0, prior;
+};
+
+Resolved Resolve(const RigLog& log, const ReplayOptions& o) {
+  const RigLogMetadata& m = log.meta;
+  const PlantParams rig = PlantParams::Rig();
+  Resolved r;
+  r.model = rig;
+  r.model.J = o.J.value_or(m.J.value_or(rig.J));
+  r.model.th1 = o.b.value_or(m.b.value_or(rig.th1));
+  r.model.th2 = o.c.value_or(m.c.value_or(rig.th2));
+  r.model.vt = o.vt.value_or(m.vt.value_or(rig.vt));
+  r.gains = {o.kp.value_or(m.kp.value_or(400)), o.kv.value_or(m.kv.value_or(40))};
+  r.L = o.L.value_or(m.L.value_or(40));
+  r.nu = o.nu.value_or(m.nu.value_or(5));
+  r.k1 = o.k1.value_or(m.k1.value_or(1));
+  r.gamma = o.gamma.value_or(m.gamma.value_or(std::array<double, 2>{0.03, 1.0}));
+  r.thh_0 = o.thh_0.value_or(m.thh_0.value_or(std::array<double, 2>{0.0, 0.0}));
+  r.prior = o.prior.value_or(m.prior.value_or(std::array<double, 2>{r.model.th1, r.model.th2}));
+  return r;
+}
+
+LoopConfig ObserverConfig(const Resolved& r, Scheme scheme, double dt) {
+  LoopConfig c;
+  c.scheme = scheme;
+  c.plant = r.model;
+  c.gains = r.gains;
+  c.L = r.L;
+  c.nu = r.nu;
+  c.layer_h = dt;
+  c.prior = r.prior;
+  c.k1 = r.k1;
+  c.gamma = r.gamma;
+  c.thh_0 = r.thh_0;
+  return c;
+}
+
+// What every run shares: the log, its smoothed velocity and the comparison window.
+struct Context {
+  const RigLog& log;
+  const ReplayOptions& options;
+  const Resolved& resolved;
+  double dt;              // sample period
+  std::vector<double> y;  // position, rad
+  std::vector<double> w;  // smoothed velocity
+  std::optional<std::vector<ReferenceSample>> reference;
+  std::size_t compare_begin = 0, compare_end = 0;  // [begin, end): smoothed velocity trusted
+  std::size_t spectrum_begin = 0;
+};
+
+void CompareVelocity(const Context& ctx, const std::vector<double>& v, ReplayRun* run) {
+  double s = 0, mx = 0;
+  for (std::size_t k = ctx.compare_begin; k < ctx.compare_end; ++k) {
+    const double e = v[k] - ctx.w[k];
+    s += e * e;
+    mx = std::max(mx, std::abs(e));
+  }
+  const double n =
+      static_cast<double>(std::max<std::size_t>(1, ctx.compare_end - ctx.compare_begin));
+  run->velocity_rms_error = std::sqrt(s / n);
+  run->velocity_max_error = mx;
+}
+
+void FinishControl(const Context& ctx, const std::vector<double>& u, ReplayRun* run) {
+  const std::vector<FrequencyBand> bands = PaperBands(ctx.log.meta.sample_period);
+  if (!ctx.reference) return;
+  double s = 0, isc = 0;
+  for (std::size_t k = 0; k < u.size(); ++k) {
+    const double e = u[k] - ctx.log.duty[k];
+    s += e * e;
+    if (k + 1 < u.size())
+      isc += 0.5 * (ctx.log.t[k + 1] - ctx.log.t[k]) * (u[k] * u[k] + u[k + 1] * u[k + 1]);
+  }
+  run->control_rms_vs_log = std::sqrt(s / static_cast<double>(u.size()));
+  run->isc_replayed = isc;
+  run->bands = BandEnergies(std::span<const double>(u).subspan(ctx.spectrum_begin),
+                            ctx.log.meta.sample_period, bands);
+}
+
+double Control(const Context& ctx, std::size_t k, const ObserverEstimate& est) {
+  return ctx.reference
+             ? ControlAt(ctx.resolved.model, ctx.resolved.gains, ctx.y[k], est, (*ctx.reference)[k])
+             : 0.0;
+}
+
+template <class Observer>
+ReplayRun RunObserver(const Context& ctx, const std::string& name, const Observer& observer,
+                      typename SampledObserver<Observer>::State z, const std::string& solver) {
+  ReplayRun run;
+  run.observer = name;
+  run.solver = solver;
+  const std::size_t n = ctx.log.size();
+  SampledObserver<Observer> so(observer);
+  IntervalSolver<SampledObserver<Observer>> advance(so, solver, ctx.options);
+  std::vector<double> v(n), u(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const ObserverEstimate est = so.Estimate(ctx.y[k], z);
+    v[k] = est.v;
+    u[k] = Control(ctx, k, est);
+    if (k + 1 == n) break;
+    so.set_inputs(ctx.y[k], ctx.log.duty[k]);
+    if (!advance.Advance(z, ctx.log.t[k], ctx.dt)) {
+      run.status = SimulationStatus::kFailed;
+      run.message = "observer: " + advance.error();
+      if (name == "sta-sign")
+        run.message +=
+            " (expected: under a held measurement the sign STA reaches its sliding set eo = 0 "
+            "inside the sample interval, where its right-hand side switches without end; a "
+            "smooth solver cannot step through that, only a fixed step can)";
+      run.stats = advance.statistics();
+      return run;
+    }
+  }
+  run.stats = advance.statistics();
+  run.status = SimulationStatus::kOk;
+  run.message = "ok";
+  CompareVelocity(ctx, v, &run);
+  FinishControl(ctx, u, &run);
+  return run;
+}
+
+ReplayRun RunFiniteDifference(const Context& ctx) {
+  ReplayRun run;
+  run.observer = "fd";
+  run.solver = "none";
+  const std::size_t n = ctx.log.size();
+  const double dt = ctx.log.meta.sample_period;
+  std::vector<double> v(n, 0.0), u(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    if (k > 0) v[k] = (ctx.y[k] - ctx.y[k - 1]) / dt;
+    const ObserverEstimate est{v[k], ctx.resolved.prior[0], ctx.resolved.prior[1],
+                               std::tanh(ctx.resolved.model.vt * v[k])};
+    u[k] = Control(ctx, k, est);
+  }
+  run.status = SimulationStatus::kOk;
+  run.message = "ok";
+  run.stats.steps = static_cast<long>(n);
+  CompareVelocity(ctx, v, &run);
+  FinishControl(ctx, u, &run);
+  return run;
+}
+
+ReplayRun RunModel(const Context& ctx, const std::string& solver) {
+  ReplayRun run;
+  run.observer = "model";
+  run.solver = solver;
+  const std::size_t n = ctx.log.size();
+  const std::size_t m = static_cast<std::size_t>(ctx.log.meta.latency_samples());
+  const HeldInputPlant::State x0{ctx.y[0], ctx.options.initial_velocity.value_or(ctx.w[0])};
+  HeldInputPlant model(ctx.resolved.model, Reference(), x0);
+  HeldInputPlant::State x = x0;
+  IntervalSolver<HeldInputPlant> advance(model, solver, ctx.options);
+  std::vector<double> v(n);
+  double se = 0, emax = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double e = x[0] - ctx.y[k];
+    se += e * e;
+    emax = std::max(emax, std::abs(e));
+    v[k] = x[1];
+    if (k + 1 == n) break;
+    // Before the first logged duty reaches the plant the rig was at rest: input 0.
+    model.set_input(k >= m ? ctx.log.duty[k - m] : 0.0);
+    if (!advance.Advance(x, ctx.log.t[k], ctx.dt)) {
+      run.status = SimulationStatus::kFailed;
+      run.message = "model: " + advance.error();
+      run.stats = advance.statistics();
+      return run;
+    }
+  }
+  run.stats = advance.statistics();
+  run.status = SimulationStatus::kOk;
+  run.message = "ok";
+  run.position_rms_error = std::sqrt(se / static_cast<double>(n));
+  run.position_max_error = emax;
+  CompareVelocity(ctx, v, &run);
+  run.bands = BandEnergies(std::span<const double>(ctx.log.duty).subspan(ctx.spectrum_begin),
+                           ctx.log.meta.sample_period, PaperBands(ctx.log.meta.sample_period));
+  return run;
+}
+
+}  // namespace
+
+std::vector<std::string> ReplaySolvers() {
+  std::vector<std::string> names{"euler", "rk4"};
+  for (std::string_view s : kAdvanceSolvers) names.emplace_back(s);
+  return names;
+}
+
+std::vector<std::string> DefaultReplaySolvers() { return {"euler", "rk4", "dopri5", "cvode-bdf"}; }
+
+bool ReplayOptions::IsValid(std::string* error) const {
+  auto fail = [&](std::string msg) {
+    if (error != nullptr) *error = std::move(msg);
+    return false;
+  };
+  auto positive = [](const std::optional<double>& x) {
+    return !x || (std::isfinite(*x) && *x > 0);
+  };
+  auto finite = [](const std::optional<double>& x) { return !x || std::isfinite(*x); };
+  if (!positive(J)) return fail("--J must be > 0");
+  if (!(finite(b) && (!b || *b >= 0))) return fail("--b must be >= 0");
+  if (!(finite(c) && (!c || *c >= 0))) return fail("--c must be >= 0");
+  if (!positive(vt)) return fail("--vt must be > 0");
+  if (!finite(kp) || !finite(kv)) return fail("--kp and --kv must be finite");
+  if (!positive(L)) return fail("--L must be > 0");
+  if (!positive(nu)) return fail("--nu must be > 0");
+  if (!positive(k1)) return fail("--k1 must be > 0");
+  if (!(std::isfinite(spectrum_from))) return fail("--spectrum-from must be finite");
+  if (!finite(initial_velocity)) return fail("--v0 must be finite");
+  if (!(std::isfinite(rtol) && rtol > 0 && std::isfinite(atol) && atol > 0))
+    return fail("--rtol and --atol must be > 0");
+  if (max_steps < 1) return fail("--max-steps must be >= 1");
+  for (const std::string& o : observers)
+    if (std::find(kObservers.begin(), kObservers.end(), o) == kObservers.end())
+      return fail("unknown observer '" + o + "' (sta-sign, sta-bl, ii, fd)");
+  const std::vector<std::string> known = ReplaySolvers();
+  for (const std::string& s : solvers) {
+    if (std::find(known.begin(), known.end(), s) == known.end()) {
+      std::string names;
+      for (const std::string& k : known) names += (names.empty() ? "" : ", ") + k;
+      return fail("replay: unknown solver '" + s + "' (known: " + names + ")");
+    }
+  }
+  return true;
+}
+
+ReplayResult Replay(const RigLog& log, const ReplayOptions& options) {
+  const Resolved resolved = Resolve(log, options);
+  const double dt = log.meta.sample_period;
+  Context ctx{log, options, resolved, dt, log.PositionRad(), {}, LogReference(log), 0, 0, 0};
+  ctx.w = SmoothedDerivative(ctx.y, dt, options.smoothing, 1);
+  const std::size_t n = log.size();
+  const std::size_t reach =
+      std::min(n / 2, static_cast<std::size_t>(std::lround(options.smoothing.half_width / dt)));
+  ctx.compare_begin = reach;
+  ctx.compare_end = std::max(reach + 1, n - reach);
+  ctx.spectrum_begin = static_cast<std::size_t>(
+      std::lower_bound(log.t.begin(), log.t.end(), options.spectrum_from) - log.t.begin());
+  if (ctx.spectrum_begin + 2 > n) ctx.spectrum_begin = 0;  // a log shorter than the offset
+
+  ReplayResult result;
+  result.samples = n;
+  result.sample_period = dt;
+  result.t_begin = log.t.front();
+  result.t_end = log.t.back();
+  result.latency_samples = log.meta.latency_samples();
+  result.model = resolved.model;
+  result.gains = resolved.gains;
+  result.L = resolved.L;
+  result.nu = resolved.nu;
+  result.k1 = resolved.k1;
+  result.gamma = resolved.gamma;
+  result.thh_0 = resolved.thh_0;
+  result.prior = resolved.prior;
+  result.log_metrics = LogTrackingMetrics(log);
+  result.log_bands = BandEnergies(std::span<const double>(log.duty).subspan(ctx.spectrum_begin), dt,
+                                  PaperBands(dt));
+
+  const std::vector<std::string> solvers =
+      options.solvers.empty() ? DefaultReplaySolvers() : options.solvers;
+  for (const std::string& name : options.observers) {
+    if (name == "fd") {
+      result.runs.push_back(RunFiniteDifference(ctx));
+      continue;
+    }
+    const Scheme scheme = *ParseScheme(name);
+    const LoopConfig c = ObserverConfig(resolved, scheme, dt);
+    for (const std::string& solver : solvers) {
+      if (IsSta(scheme)) {
+        const StaObserver obs = MakeStaObserver(c);
+        const auto z0 = obs.InitialState(ctx.y[0], 0.0);
+        result.runs.push_back(RunObserver(ctx, name, obs, {z0[0], z0[1]}, solver));
+      } else {
+        const IiObserver obs = MakeIiObserver(c);
+        result.runs.push_back(
+            RunObserver(ctx, name, obs, obs.InitialState(ctx.y[0], 0.0, c.thh_0), solver));
+      }
+    }
+  }
+  for (const std::string& solver : solvers) result.runs.push_back(RunModel(ctx, solver));
+  return result;
+}
+
+}  // namespace obsverify

@@ -1,0 +1,542 @@
+#include "replay/rig_log.h"
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cctype>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <system_error>
+
+namespace obsverify {
+namespace {
+
+// Per-sample tolerance on the time step, relative to sample_period: loose enough for a time
+// column printed with 6 decimals at 500 Hz (error <= 5e-7 s = 2.5e-4 dt), tight enough to
+// refuse a dropped or duplicated sample.
+constexpr double kTimeStepTolerance = 1e-3;
+
+[[noreturn]] void Fail(std::string_view name, long line, const std::string& what) {
+  if (line > 0) throw RigLogError(fmt::format("{}:{}: {}", name, line, what), line);
+  throw RigLogError(fmt::format("{}: {}", name, what), line);
+}
+
+std::string_view Trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
+  return s;
+}
+
+// Strict number: the whole cell, finite. A leading '+' is accepted (from_chars refuses it).
+enum class NumberStatus { kOk, kNotNumber, kNotFinite };
+
+NumberStatus ParseDouble(std::string_view s, double* out) {
+  const char* first = s.data();
+  const char* last = s.data() + s.size();
+  if (first != last && *first == '+') {
+    ++first;
+    if (first != last && *first == '-') return NumberStatus::kNotNumber;
+  }
+  if (first == last) return NumberStatus::kNotNumber;
+  const auto [ptr, ec] = std::from_chars(first, last, *out);
+  if (ec == std::errc::result_out_of_range) return NumberStatus::kNotFinite;
+  if (ec != std::errc() || ptr != last) return NumberStatus::kNotNumber;
+  if (!std::isfinite(*out)) return NumberStatus::kNotFinite;
+  return NumberStatus::kOk;
+}
+
+bool ParseInt(std::string_view s, std::int64_t* out) {
+  const char* first = s.data();
+  const char* last = s.data() + s.size();
+  if (first != last && *first == '+') {
+    ++first;
+    if (first != last && *first == '-') return false;
+  }
+  if (first == last) return false;
+  const auto [ptr, ec] = std::from_chars(first, last, *out);
+  return ec == std::errc() && ptr == last;
+}
+
+bool IsKeyStart(char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; }
+bool IsKeyChar(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
+
+// "# key: value" -> (key, value); anything else after '#' is a free comment.
+bool SplitMetadata(std::string_view line, std::string_view* key, std::string_view* value) {
+  std::string_view s = Trim(line.substr(1));
+  if (s.empty() || !IsKeyStart(s.front())) return false;
+  std::size_t i = 1;
+  while (i < s.size() && IsKeyChar(s[i])) ++i;
+  std::size_t j = i;
+  while (j < s.size() && (s[j] == ' ' || s[j] == '\t')) ++j;
+  if (j >= s.size() || s[j] != ':') return false;
+  *key = s.substr(0, i);
+  *value = Trim(s.substr(j + 1));
+  return true;
+}
+
+class MetaParser {
+ public:
+  MetaParser(std::string_view name, const RigLogMetaEntry& e) : name_(name), e_(e) {}
+
+  double Number() const {
+    double x = 0;
+    switch (ParseDouble(e_.value, &x)) {
+      case NumberStatus::kOk:
+        return x;
+      case NumberStatus::kNotFinite:
+        Fail(name_, e_.line, fmt::format("metadata {}: '{}' is not finite", e_.key, e_.value));
+      case NumberStatus::kNotNumber:
+        break;
+    }
+    Fail(name_, e_.line, fmt::format("metadata {}: '{}' is not a number", e_.key, e_.value));
+  }
+  double Positive() const {
+    const double x = Number();
+    if (!(x > 0)) Fail(name_, e_.line, fmt::format("metadata {} must be > 0 (got {})", e_.key, x));
+    return x;
+  }
+  double NonNegative() const {
+    const double x = Number();
+    if (!(x >= 0))
+      Fail(name_, e_.line, fmt::format("metadata {} must be >= 0 (got {})", e_.key, x));
+    return x;
+  }
+  std::array<double, 2> Pair() const {
+    const std::size_t comma = e_.value.find(',');
+    double a = 0, b = 0;
+    if (comma == std::string::npos ||
+        ParseDouble(Trim(std::string_view(e_.value).substr(0, comma)), &a) != NumberStatus::kOk ||
+        ParseDouble(Trim(std::string_view(e_.value).substr(comma + 1)), &b) != NumberStatus::kOk)
+      Fail(name_, e_.line,
+           fmt::format("metadata {}: '{}' is not two finite numbers a,b", e_.key, e_.value));
+    return {a, b};
+  }
+  [[noreturn]] void Unknown(std::string_view known) const {
+    Fail(name_, e_.line,
+         fmt::format("metadata {}: unknown value '{}' ({})", e_.key, e_.value, known));
+  }
+
+ private:
+  std::string_view name_;
+  const RigLogMetaEntry& e_;
+};
+
+enum class Kind : unsigned char { kTime, kCounts, kExtra };
+
+// Sizes a column of n values. A large one is first offered transparent huge pages, before it
+// is touched: one page fault per 2 MB instead of per 4 kB (the faults are most of the cost of
+// an hour-long log on a virtual machine; madvise is a no-op where THP is off).
+template <class T>
+void SizeColumn(std::vector<T>& v, std::size_t n) {
+  v.reserve(n);
+  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
+  const std::uintptr_t begin = reinterpret_cast<std::uintptr_t>(v.data());
+  const std::uintptr_t first = (begin + kHuge - 1) & ~(kHuge - 1);
+  const std::uintptr_t last = (begin + n * sizeof(T)) & ~(kHuge - 1);
+  if (last > first) ::madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
+  v.resize(n);
+}
+
+// Fast path of a cell: a number starting at p (an optional '+'), finite; returns where it
+// ends, or nullptr (the slow path then says what is wrong).
+const char* FinitePrefix(const char* p, const char* end, double* out) {
+  if (p < end && *p == '+') {
+    ++p;
+    if (p < end && *p == '-') return nullptr;
+  }
+  const auto [ptr, ec] = std::from_chars(p, end, *out);
+  if (ec != std::errc() || !std::isfinite(*out)) return nullptr;
+  return ptr;
+}
+
+const char* IntPrefix(const char* p, const char* end, std::int64_t* out) {
+  if (p < end && *p == '+') {
+    ++p;
+    if (p < end && *p == '-') return nullptr;
+  }
+  const auto [ptr, ec] = std::from_chars(p, end, *out);
+  if (ec != std::errc()) return nullptr;
+  return ptr;
+}
+
+// Splits one row at the commas into at most cells.size() cells; returns the number of cells.
+std::size_t SplitRow(std::string_view line, std::string_view* cells, std::size_t max_cells) {
+  std::size_t n = 0;
+  const char* p = line.data();
+  const char* end = line.data() + line.size();
+  while (true) {
+    const char* comma = static_cast<const char*>(std::memchr(p, ',', end - p));
+    const char* stop = comma ? comma : end;
+    if (n < max_cells) cells[n] = Trim(std::string_view(p, stop - p));
+    ++n;
+    if (!comma) break;
+    p = comma + 1;
+  }
+  return n;
+}
+
+// The slow path for a row the fast path refused: which cell, and why.
+[[noreturn]] void RowError(std::string_view name, long line_no, std::string_view line,
+                           const std::vector<std::string>& columns, int i_counts) {
+  const std::size_t ncol = columns.size();
+  std::vector<std::string_view> cells(ncol);
+  const std::size_t n = SplitRow(line, cells.data(), ncol);
+  if (n != ncol) Fail(name, line_no, fmt::format("{} cells, the header has {} columns", n, ncol));
+  for (std::size_t c = 0; c < ncol; ++c) {
+    const std::string_view cell = cells[c];
+    double x = 0;
+    const NumberStatus s = ParseDouble(cell, &x);
+    if (static_cast<int>(c) == i_counts) {
+      std::int64_t k = 0;
+      if (ParseInt(cell, &k)) continue;
+      Fail(name, line_no,
+           s == NumberStatus::kOk
+               ? fmt::format("column 'counts': '{}' is not an integer encoder count", cell)
+               : fmt::format("column 'counts': '{}' is not {}", cell,
+                             s == NumberStatus::kNotFinite ? "finite" : "a number"));
+    }
+    if (s != NumberStatus::kOk)
+      Fail(name, line_no,
+           fmt::format("column '{}': '{}' is not {}", columns[c], cell,
+                       s == NumberStatus::kNotFinite ? "finite" : "a number"));
+  }
+  Fail(name, line_no, "malformed row");
+}
+
+}  // namespace
+
+const std::string* RigLogMetadata::Find(std::string_view key) const {
+  for (const RigLogMetaEntry& e : entries)
+    if (e.key == key) return &e.value;
+  return nullptr;
+}
+
+long RigLogMetadata::latency_samples() const { return std::lround(latency / sample_period); }
+
+RigLogMetadata RigLogMetadata::FromEntries(std::vector<RigLogMetaEntry> entries,
+                                           std::string_view name, long header_line) {
+  RigLogMetadata m;
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const RigLogMetaEntry& e = entries[i];
+    for (std::size_t j = 0; j < i; ++j)
+      if (entries[j].key == e.key)
+        Fail(name, e.line,
+             fmt::format("metadata {} given twice (first on line {})", e.key, entries[j].line));
+    if (e.value.empty()) Fail(name, e.line, fmt::format("metadata {} has no value", e.key));
+    const MetaParser p(name, e);
+    const std::string& k = e.key;
+    if (k == "sample_period") {
+      m.sample_period = p.Positive();
+    } else if (k == "counts_per_rev") {
+      m.counts_per_rev = p.Positive();
+    } else if (k == "latency") {
+      m.latency = p.NonNegative();
+    } else if (k == "experiment") {
+      if (e.value != "identification" && e.value != "tracking")
+        p.Unknown("identification, tracking");
+      m.experiment = e.value;
+    } else if (k == "phase_b_start") {
+      m.phase_b_start = p.Number();
+    } else if (k == "J") {
+      m.J = p.Positive();
+    } else if (k == "b") {
+      m.b = p.NonNegative();
+    } else if (k == "c") {
+      m.c = p.NonNegative();
+    } else if (k == "vt") {
+      m.vt = p.Positive();
+    } else if (k == "scheme") {
+      m.scheme = ParseScheme(e.value);
+      if (!m.scheme) p.Unknown("ii, sta-sign, sta-bl");
+    } else if (k == "reference") {
+      m.reference = ParseReferenceKind(e.value);
+      if (!m.reference) p.Unknown("paper, multisine");
+    } else if (k == "kp") {
+      m.kp = p.Number();
+    } else if (k == "kv") {
+      m.kv = p.Number();
+    } else if (k == "L") {
+      m.L = p.Positive();
+    } else if (k == "nu") {
+      m.nu = p.Positive();
+    } else if (k == "k1") {
+      m.k1 = p.Positive();
+    } else if (k == "gamma") {
+      m.gamma = p.Pair();
+    } else if (k == "thh_0") {
+      m.thh_0 = p.Pair();
+    } else if (k == "prior") {
+      m.prior = p.Pair();
+    }
+  }
+  if (m.sample_period == 0)
+    Fail(name, header_line, "no '# sample_period: <s>' metadata line before the header");
+  if (m.counts_per_rev == 0)
+    Fail(name, header_line, "no '# counts_per_rev: <n>' metadata line before the header");
+  const double samples = m.latency / m.sample_period;
+  if (std::abs(samples - std::round(samples)) > 1e-6 * std::max(1.0, samples)) {
+    long line = header_line;
+    for (const RigLogMetaEntry& e : entries)
+      if (e.key == "latency") line = e.line;
+    Fail(name, line,
+         fmt::format("metadata latency {} is not a whole number of sample periods {}", m.latency,
+                     m.sample_period));
+  }
+  m.entries = std::move(entries);
+  return m;
+}
+
+double RigLog::radians_per_count() const { return 2.0 * std::numbers::pi / meta.counts_per_rev; }
+
+std::vector<double> RigLog::PositionRad() const {
+  std::vector<double> q(counts.size());
+  for (std::size_t i = 0; i < counts.size(); ++i)
+    q[i] = CountsToRadians(counts[i], meta.counts_per_rev);
+  return q;
+}
+
+RigLog ParseRigLog(std::string_view text, std::string_view name) {
+  long line_no = 0;
+  std::size_t pos = 0;
+  // Next physical line without its terminator; false at the end of the text.
+  auto next_line = [&](std::string_view* line) {
+    if (pos >= text.size()) return false;
+    const char* start = text.data() + pos;
+    const void* nl = std::memchr(start, '\n', text.size() - pos);
+    const std::size_t len = nl ? static_cast<const char*>(nl) - start : text.size() - pos;
+    *line = std::string_view(start, len);
+    if (!line->empty() && line->back() == '\r') line->remove_suffix(1);
+    pos += len + 1;
+    ++line_no;
+    return true;
+  };
+
+  if (text.find_first_not_of(" \t\r\n") == std::string_view::npos) Fail(name, 1, "empty file");
+
+  // Metadata and comments, then the header.
+  std::vector<RigLogMetaEntry> entries;
+  std::string_view line;
+  bool have_header = false;
+  while (next_line(&line)) {
+    if (!line.empty() && line.front() == '#') {
+      std::string_view key, value;
+      if (SplitMetadata(line, &key, &value))
+        entries.push_back({std::string(key), std::string(value), line_no});
+      continue;
+    }
+    if (Trim(line).empty()) Fail(name, line_no, "empty line before the header row");
+    have_header = true;
+    break;
+  }
+  if (!have_header) Fail(name, line_no, "no header row (expected t,counts,duty[,ref])");
+  const long header_line = line_no;
+
+  RigLog log;
+  log.meta = RigLogMetadata::FromEntries(std::move(entries), name, header_line);
+  const double dt = log.meta.sample_period;
+
+  // Header: column names; t, counts, duty required, ref optional, others kept.
+  std::vector<std::string> columns;
+  {
+    std::size_t start = 0;
+    while (true) {
+      const std::size_t comma = line.find(',', start);
+      const std::string_view cell = Trim(line.substr(
+          start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
+      if (cell.empty()) Fail(name, header_line, "header has an empty column name");
+      for (const std::string& c : columns)
+        if (c == cell) Fail(name, header_line, fmt::format("header names column '{}' twice", c));
+      columns.emplace_back(cell);
+      if (comma == std::string_view::npos) break;
+      start = comma + 1;
+    }
+  }
+  auto index_of = [&](std::string_view col) -> int {
+    for (std::size_t i = 0; i < columns.size(); ++i)
+      if (columns[i] == col) return static_cast<int>(i);
+    return -1;
+  };
+  const int i_t = index_of("t"), i_counts = index_of("counts"), i_duty = index_of("duty"),
+            i_ref = index_of("ref");
+  for (const char* required : {"t", "counts", "duty"}) {
+    if (index_of(required) < 0) {
+      std::string have;
+      for (const std::string& c : columns) have += (have.empty() ? "" : ", ") + c;
+      Fail(name, header_line,
+           fmt::format("header has no column '{}' (columns: {}; need t, counts, duty)", required,
+                       have));
+    }
+  }
+  std::vector<int> extra_index;  // column index of each extra column
+  for (std::size_t i = 0; i < columns.size(); ++i) {
+    const int ii = static_cast<int>(i);
+    if (ii != i_t && ii != i_counts && ii != i_duty && ii != i_ref) {
+      extra_index.push_back(ii);
+      log.extra.push_back({columns[i], {}});
+    }
+  }
+  std::vector<int> extra_of_column(columns.size(), -1);
+  for (std::size_t e = 0; e < extra_index.size(); ++e)
+    extra_of_column[extra_index[e]] = static_cast<int>(e);
+
+  // Rows. One memchr pass counts them, so every column is sized once; the cells are then
+  // parsed in place (from_chars stops at the comma) and only a row that fails the fast path is
+  // split again, by RowError, to say exactly what is wrong with it.
+  std::size_t max_rows = 1;
+  for (const char* p = text.data() + std::min(pos, text.size()); p < text.data() + text.size();
+       ++max_rows) {
+    p = static_cast<const char*>(std::memchr(p, '\n', text.data() + text.size() - p));
+    if (p == nullptr) break;
+    ++p;
+  }
+  const std::size_t ncol = columns.size();
+  std::vector<Kind> kind(ncol, Kind::kExtra);
+  std::vector<double*> dest(ncol, nullptr);
+  SizeColumn(log.t, max_rows);
+  SizeColumn(log.counts, max_rows);
+  SizeColumn(log.duty, max_rows);
+  if (i_ref >= 0) SizeColumn(log.ref, max_rows);
+  for (RigLogColumn& c : log.extra) SizeColumn(c.values, max_rows);
+  for (std::size_t c = 0; c < ncol; ++c) {
+    const int ci = static_cast<int>(c);
+    if (ci == i_t) {
+      kind[c] = Kind::kTime;
+      dest[c] = log.t.data();
+    } else if (ci == i_counts) {
+      kind[c] = Kind::kCounts;
+    } else if (ci == i_duty) {
+      dest[c] = log.duty.data();
+    } else if (ci == i_ref) {
+      dest[c] = log.ref.data();
+    } else {
+      dest[c] = log.extra[extra_of_column[c]].values.data();
+    }
+  }
+
+  std::size_t row = 0;
+  while (next_line(&line)) {
+    if (line.empty() || Trim(line).empty()) {
+      // Only a final newline may end the data; an empty line inside it is an error.
+      if (pos >= text.size() && Trim(line).empty()) break;
+      Fail(name, line_no, "empty line in the data");
+    }
+    if (line.front() == '#') Fail(name, line_no, "comment or metadata line after the header");
+    const char* p = line.data();
+    const char* end = line.data() + line.size();
+    for (std::size_t c = 0; c < ncol; ++c) {
+      while (p < end && (*p == ' ' || *p == '\t')) ++p;
+      const char* q = nullptr;
+      if (kind[c] == Kind::kCounts) {
+        q = IntPrefix(p, end, &log.counts[row]);
+      } else {
+        q = FinitePrefix(p, end, &dest[c][row]);
+      }
+      if (q != nullptr) {
+        while (q < end && (*q == ' ' || *q == '\t')) ++q;
+        if (c + 1 < ncol ? (q < end && *q == ',') : q == end) {
+          p = q + 1;
+          continue;
+        }
+      }
+      RowError(name, line_no, line, columns, i_counts);
+    }
+    if (row > 0) {
+      const double x = log.t[row], prev = log.t[row - 1];
+      if (!(x > prev))
+        Fail(name, line_no, fmt::format("time does not increase: t = {} after {}", x, prev));
+      const double step = x - prev;
+      if (std::abs(step - dt) > kTimeStepTolerance * dt)
+        Fail(name, line_no,
+             fmt::format("irregular time: step {} s after t = {}, sample_period is {} s", step,
+                         prev, dt));
+    }
+    ++row;
+  }
+  if (row < 2)
+    Fail(name, line_no,
+         fmt::format("{} sample rows after the header; a log needs at least 2", row));
+  log.t.resize(row);
+  log.counts.resize(row);
+  log.duty.resize(row);
+  if (i_ref >= 0) log.ref.resize(row);
+  for (RigLogColumn& c : log.extra) c.values.resize(row);
+  return log;
+}
+
+// The file is mapped rather than copied: an hour at 500 Hz is ~100 MB, and copying it into a
+// string costs a page fault per 4 kB on top of the copy (MAP_POPULATE maps it in one go).
+RigLog ReadRigLog(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) Fail(path, 0, fmt::format("cannot open: {}", std::strerror(errno)));
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    Fail(path, 0, "cannot read: not a regular file");
+  }
+  const std::size_t size = static_cast<std::size_t>(st.st_size);
+  if (size == 0) {
+    ::close(fd);
+    return ParseRigLog({}, path);
+  }
+  void* map = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+  ::close(fd);
+  if (map == MAP_FAILED) Fail(path, 0, fmt::format("cannot read: {}", std::strerror(errno)));
+  struct Unmap {
+    void* p;
+    std::size_t n;
+    ~Unmap() { ::munmap(p, n); }
+  } unmap{map, size};
+  return ParseRigLog(std::string_view(static_cast<const char*>(map), size), path);
+}
+
+std::string FormatRigLog(const RigLog& log) {
+  fmt::memory_buffer out;
+  auto it = std::back_inserter(out);
+  for (const RigLogMetaEntry& e : log.meta.entries)
+    fmt::format_to(it, "# {}: {}\n", e.key, e.value);
+  fmt::format_to(it, "t,counts,duty");
+  if (log.has_ref()) fmt::format_to(it, ",ref");
+  for (const RigLogColumn& c : log.extra) fmt::format_to(it, ",{}", c.name);
+  fmt::format_to(it, "\n");
+  for (std::size_t k = 0; k < log.size(); ++k) {
+    fmt::format_to(it, "{},{},{}", log.t[k], log.counts[k], log.duty[k]);
+    if (log.has_ref()) fmt::format_to(it, ",{}", log.ref[k]);
+    for (const RigLogColumn& c : log.extra) fmt::format_to(it, ",{}", c.values[k]);
+    fmt::format_to(it, "\n");
+  }
+  return fmt::to_string(out);
+}
+
+void WriteRigLog(const RigLog& log, const std::string& path) {
+  const std::string text = FormatRigLog(log);
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) throw std::runtime_error("cannot write " + tmp);
+    f.write(text.data(), static_cast<std::streamsize>(text.size()));
+    f.close();
+    if (!f) {
+      std::remove(tmp.c_str());
+      throw std::runtime_error("cannot write " + tmp);
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("cannot write " + path + ": " + ec.message());
+  }
+}
+
+}  // namespace obsverify

@@ -1,0 +1,364 @@
+#include "replay/rig_synth.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "models/sampled_observer.h"
+#include "replay/rig_metrics.h"
+#include "solvers/simulation_options.h"
+#include "solvers/system_step.h"
+
+namespace obsverify {
+namespace {
+
+bool Fail(std::string* error, std::string message) {
+  if (error != nullptr) *error = std::move(message);
+  return false;
+}
+
+bool Finite(double x) { return std::isfinite(x); }
+
+// Uniform in [0, 1) from the top 53 bits, and a standard normal by Box–Muller: both written
+// out (not std::*_distribution, whose algorithms are implementation-defined) for bytes that do
+// not depend on the standard library.
+class Random {
+ public:
+  explicit Random(std::uint64_t seed) : engine_(seed) {}
+  double Uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
+  double Normal() {
+    if (has_spare_) {
+      has_spare_ = false;
+      return spare_;
+    }
+    const double u1 = 1.0 - Uniform();  // (0, 1]
+    const double u2 = Uniform();
+    const double r = std::sqrt(-2.0 * std::log(u1));
+    spare_ = r * std::sin(2.0 * std::numbers::pi * u2);
+    has_spare_ = true;
+    return r * std::cos(2.0 * std::numbers::pi * u2);
+  }
+
+ private:
+  std::mt19937_64 engine_;
+  double spare_ = 0;
+  bool has_spare_ = false;
+};
+
+// t_k = k / rate when the rate is a whole number of hertz (500 Hz: t prints as 0.006, not
+// 0.006000000000000001), else k dt.
+double SampleTime(long k, double dt) {
+  const double rate = 1.0 / dt;
+  if (std::abs(rate - std::round(rate)) < 1e-9 * rate)
+    return static_cast<double>(k) / std::round(rate);
+  return static_cast<double>(k) * dt;
+}
+
+std::string Num(double x) { return fmt::format("{}", x); }
+
+// Duty magnitudes of Phase A: evenly spaced from 1.5x the largest breakaway friction to 0.9.
+double LowestLevel(const RigSynthOptions& o) {
+  const RigPlantParams& p = o.plant;
+  return 1.5 * p.c * (1.0 + 0.5 * p.coulomb_asymmetry) * std::max(1.0, p.stribeck_ratio);
+}
+
+double HoldTime(const RigSynthOptions& o) {
+  return o.hold > 0 ? o.hold : std::max(2.0, 12.0 * o.plant.J / o.plant.b);
+}
+
+// The identification protocol as a duty schedule on the sample grid, and where Phase B starts.
+struct Schedule {
+  std::vector<double> duty;
+  long phase_b_start = 0;
+};
+
+Schedule IdentificationSchedule(const RigSynthOptions& o) {
+  const double dt = o.sample_period;
+  Schedule s;
+  const long hold = std::max(1L, std::lround(HoldTime(o) / dt));
+  const double lo = LowestLevel(o), hi = 0.9;
+  for (int i = 0; i < o.levels; ++i) {
+    const double level = lo + (hi - lo) * i / (o.levels - 1);
+    for (double sign : {1.0, -1.0}) s.duty.insert(s.duty.end(), hold, sign * level);
+  }
+  s.phase_b_start = static_cast<long>(s.duty.size());
+  for (double f : o.phase_b_hz) {
+    const long n = std::lround(o.phase_b_duration / dt);
+    for (long k = 0; k < n; ++k)
+      s.duty.push_back(o.phase_b_amplitude *
+                       std::sin(2.0 * std::numbers::pi * f * static_cast<double>(k) * dt));
+  }
+  s.duty.push_back(0.0);  // the last sample: the plant has been brought to the end
+  return s;
+}
+
+// The rig: plant, encoder, latency line and disturbance. Sample() reads the encoder at t_k;
+// Advance() applies the duty computed at t_k (after the latency) and integrates to t_{k+1}.
+class SampledRig {
+ public:
+  SampledRig(const RigSynthOptions& o, Random& random)
+      : o_(o),
+        random_(random),
+        plant_(o.plant),
+        counts_per_rad_(o.counts_per_rev / (2.0 * std::numbers::pi)),
+        phase_(random.Uniform()),
+        x_(plant_.RestState(0.0, 2.0 * random.Uniform() - 1.0)),
+        pending_(static_cast<std::size_t>(o.latency_samples), 0.0) {}
+
+  std::int64_t Counts() const {
+    return static_cast<std::int64_t>(std::floor(x_[0] * counts_per_rad_ + phase_));
+  }
+  double Radians(std::int64_t counts) const { return CountsToRadians(counts, o_.counts_per_rev); }
+
+  void Advance(double t, double duty) {
+    double applied = duty;
+    if (!pending_.empty()) {  // a FIFO of latency_samples duties
+      applied = pending_[head_];
+      pending_[head_] = duty;
+      head_ = (head_ + 1) % pending_.size();
+    }
+    plant_.set_input(applied, o_.disturbance_std > 0 ? o_.disturbance_std * random_.Normal() : 0);
+    const double h = o_.sample_period / o_.substeps;
+    for (int i = 0; i < o_.substeps; ++i) rk4_.Step(plant_, x_, t + i * h, h);
+  }
+
+ private:
+  const RigSynthOptions& o_;
+  Random& random_;
+  RigPlant plant_;
+  double counts_per_rad_;
+  double phase_;
+  RigPlant::State x_;
+  Rk4SystemStepper<RigPlant::kSize> rk4_;
+  std::vector<double> pending_;
+  std::size_t head_ = 0;
+};
+
+LoopConfig ControllerConfig(const RigSynthOptions& o) {
+  LoopConfig c;
+  c.scheme = o.scheme;
+  c.plant = o.Model();
+  c.reference = ReferenceKind::kMultisine;
+  c.gains = o.gains;
+  c.L = o.L;
+  c.nu = o.nu;
+  c.layer_h = o.sample_period;
+  c.prior = o.prior.value_or(std::array<double, 2>{o.plant.b, o.plant.c});
+  c.k1 = o.k1;
+  c.gamma = o.gamma;
+  c.thh_0 = o.thh_0;
+  return c;
+}
+
+// Closed-loop tracking with one observer type: the rig's 500 Hz loop.
+template <class Observer>
+void RunTracking(const RigSynthOptions& o, const LoopConfig& c, const Observer& observer,
+                 typename SampledObserver<Observer>::State z, SampledRig& rig, RigLog& log) {
+  const double dt = o.sample_period;
+  const long n = std::lround(o.T / dt);
+  const Reference reference(ReferenceKind::kMultisine);
+  SampledObserver<Observer> so(observer);
+  for (long k = 0; k <= n; ++k) {
+    const double t = SampleTime(k, dt);
+    const std::int64_t counts = rig.Counts();
+    const double y = rig.Radians(counts);
+    const ReferenceSample r = reference.At(t);
+    const double duty = ControlAt(c.plant, c.gains, y, so.Estimate(y, z), r);
+    log.t.push_back(t);
+    log.counts.push_back(counts);
+    log.duty.push_back(duty);
+    log.ref.push_back(r.xd);
+    if (k == n) break;
+    so.set_inputs(y, duty);
+    EulerSystemStep(so, z, t, dt);
+    rig.Advance(t, duty);
+  }
+}
+
+}  // namespace
+
+PlantParams RigSynthOptions::Model() const { return {plant.J, plant.b, plant.c, 0.0, vt, 1.0}; }
+
+bool RigSynthOptions::IsValid(std::string* error) const {
+  const RigPlantParams& p = plant;
+  if (!(Finite(p.J) && p.J > 0)) return Fail(error, "--J must be > 0");
+  if (!(Finite(p.b) && p.b > 0)) return Fail(error, "--b must be > 0");
+  if (!(Finite(p.c) && p.c >= 0)) return Fail(error, "--c must be >= 0");
+  if (!(Finite(vt) && vt > 0)) return Fail(error, "--vt must be > 0");
+  if (!(Finite(p.coulomb_asymmetry) && p.coulomb_asymmetry >= 0 && p.coulomb_asymmetry < 2))
+    return Fail(error, "--asymmetry must be in [0, 2)");
+  if (!(Finite(p.stribeck_ratio) && p.stribeck_ratio >= 1))
+    return Fail(error, "--stribeck-ratio must be >= 1");
+  if (!(Finite(p.stribeck_velocity) && p.stribeck_velocity > 0))
+    return Fail(error, "Stribeck velocity must be > 0");
+  if (!(Finite(p.friction_velocity) && p.friction_velocity > 0))
+    return Fail(error, "friction smoothing velocity must be > 0");
+  if (!(Finite(p.backlash) && p.backlash >= 0)) return Fail(error, "--backlash-deg must be >= 0");
+  if (!(Finite(p.load_inertia_fraction) && p.load_inertia_fraction >= 0 &&
+        p.load_inertia_fraction < 1))
+    return Fail(error, "load inertia fraction must be in [0, 1)");
+  if (!(Finite(p.load_viscous_fraction) && p.load_viscous_fraction >= 0 &&
+        p.load_viscous_fraction <= 1))
+    return Fail(error, "load viscous fraction must be in [0, 1]");
+  if (p.backlash > 0 && p.rigid())
+    return Fail(error, "backlash needs a load inertia (load inertia fraction > 0)");
+  if (!(Finite(sample_period) && sample_period > 0)) return Fail(error, "--dt must be > 0");
+  if (!(Finite(counts_per_rev) && counts_per_rev > 0 && counts_per_rev <= 1e15))
+    return Fail(error, "--counts-per-rev must be in (0, 1e15]");
+  if (latency_samples < 0 || latency_samples > 1000)
+    return Fail(error, "--latency-samples must be in [0, 1000]");
+  if (!(Finite(disturbance_std) && disturbance_std >= 0))
+    return Fail(error, "--disturbance must be >= 0");
+  if (substeps < 1 || substeps > 10000) return Fail(error, "--substeps must be in [1, 10000]");
+  // RK4 substeps must resolve the fastest plant modes: the gear resonance and the friction
+  // slope c s / (vf Jm) (explicit RK4 is stable to |h lambda| ~ 2.8; ask for margin).
+  const double h = sample_period / substeps;
+  const double jm = p.J * (1.0 - p.load_inertia_fraction);
+  const double friction_rate =
+      p.c * (1 + 0.5 * p.coulomb_asymmetry) * p.stribeck_ratio / (p.friction_velocity * jm);
+  const double gear_rate = p.rigid() ? 0.0 : 2.0 * std::numbers::pi * p.gear_resonance_hz;
+  if (!(Finite(p.gear_resonance_hz) && p.gear_resonance_hz > 0 && p.gear_damping_ratio >= 0))
+    return Fail(error, "gear resonance must be > 0 and its damping >= 0");
+  if (h * std::max(friction_rate, gear_rate) > 1.0)
+    return Fail(error, fmt::format("--substeps {} is too few for the plant's fastest mode "
+                                   "({:.0f} 1/s): need h * rate <= 1",
+                                   substeps, std::max(friction_rate, gear_rate)));
+  if (experiment == RigExperiment::kTracking) {
+    if (!(Finite(T) && T > 0)) return Fail(error, "--T must be > 0");
+    if (GridSteps(T, sample_period) < 1)
+      return Fail(error, "--T must be a whole number of samples");
+    if (T / sample_period > 1e8) return Fail(error, "--T / --dt is more than 1e8 samples");
+    std::string loop_error;
+    if (!ControllerConfig(*this).IsValid(&loop_error)) return Fail(error, loop_error);
+  } else {
+    if (levels < 2 || levels > 100) return Fail(error, "--levels must be in [2, 100]");
+    if (!(Finite(hold) && hold >= 0)) return Fail(error, "--hold must be >= 0");
+    if (LowestLevel(*this) >= 0.9)
+      return Fail(error, fmt::format("friction too large for the staircase: the lowest duty "
+                                     "level 1.5 c_static = {:.3g} is not below 0.9",
+                                     LowestLevel(*this)));
+    if (!(Finite(phase_b_amplitude) && phase_b_amplitude > 0 && phase_b_amplitude <= 1))
+      return Fail(error, "Phase B amplitude must be in (0, 1]");
+    if (!(Finite(phase_b_duration) && phase_b_duration > 0))
+      return Fail(error, "Phase B duration must be > 0");
+    for (double f : phase_b_hz)
+      if (!(Finite(f) && f > 0 && f < 0.25 / sample_period))
+        return Fail(error, "Phase B frequencies must be in (0, f_Nyquist / 2)");
+  }
+  return true;
+}
+
+RigLog SynthesiseRigLog(const RigSynthOptions& o) {
+  Random random(o.seed);
+  SampledRig rig(o, random);
+  RigLog log;
+  const double dt = o.sample_period;
+  const bool tracking = o.experiment == RigExperiment::kTracking;
+  const RigPlantParams& p = o.plant;
+
+  std::vector<RigLogMetaEntry> m;
+  auto add = [&](std::string key, std::string value) {
+    m.push_back({std::move(key), std::move(value), 0});
+  };
+  auto pair = [](const std::array<double, 2>& a) { return fmt::format("{},{}", a[0], a[1]); };
+  add("generator", "obsverify rig-synth (synthesised, not measured)");
+  add("experiment", tracking ? "tracking" : "identification");
+  add("seed", fmt::format("{}", o.seed));
+  add("sample_period", Num(dt));
+  add("counts_per_rev", Num(o.counts_per_rev));
+  add("latency", Num(o.latency_samples * dt));
+  add("J", Num(p.J));
+  add("b", Num(p.b));
+  add("c", Num(p.c));
+  add("vt", Num(o.vt));
+  add("coulomb_asymmetry", Num(p.coulomb_asymmetry));
+  add("stribeck_ratio", Num(p.stribeck_ratio));
+  add("stribeck_velocity", Num(p.stribeck_velocity));
+  add("friction_velocity", Num(p.friction_velocity));
+  add("backlash", Num(p.backlash));
+  add("load_inertia_fraction", Num(p.load_inertia_fraction));
+  add("load_viscous_fraction", Num(p.load_viscous_fraction));
+  add("gear_resonance_hz", Num(p.gear_resonance_hz));
+  add("gear_damping_ratio", Num(p.gear_damping_ratio));
+  add("disturbance_std", Num(o.disturbance_std));
+  add("substeps", fmt::format("{}", o.substeps));
+
+  if (tracking) {
+    const LoopConfig c = ControllerConfig(o);
+    add("scheme", std::string(SchemeName(o.scheme)));
+    add("reference", "multisine");
+    add("kp", Num(o.gains.kp));
+    add("kv", Num(o.gains.kv));
+    if (IsSta(o.scheme)) {
+      add("L", Num(o.L));
+      if (o.scheme == Scheme::kStaBoundaryLayer) add("nu", Num(o.nu));
+      add("prior", pair(c.EffectivePrior()));
+    } else {
+      add("k1", Num(o.k1));
+      add("gamma", pair(o.gamma));
+      add("thh_0", pair(o.thh_0));
+    }
+    add("T", Num(o.T));
+    log.meta = RigLogMetadata::FromEntries(std::move(m), "rig-synth");
+    const long n = std::lround(o.T / dt) + 1;
+    log.t.reserve(n);
+    log.counts.reserve(n);
+    log.duty.reserve(n);
+    log.ref.reserve(n);
+    if (IsSta(o.scheme)) {
+      const StaObserver obs = MakeStaObserver(c);
+      const double y0 = rig.Radians(rig.Counts());
+      const auto z0 = obs.InitialState(y0, 0.0);
+      RunTracking(o, c, obs, {z0[0], z0[1]}, rig, log);
+    } else {
+      const IiObserver obs = MakeIiObserver(c);
+      const double y0 = rig.Radians(rig.Counts());
+      const auto z0 = obs.InitialState(y0, 0.0, c.thh_0);
+      RunTracking(o, c, obs, z0, rig, log);
+    }
+    return log;
+  }
+
+  const Schedule s = IdentificationSchedule(o);
+  add("phase_b_start", Num(SampleTime(s.phase_b_start, dt)));
+  add("levels", fmt::format("{}", o.levels));
+  add("hold", Num(HoldTime(o)));
+  add("phase_b_hz", fmt::format("{},{},{}", o.phase_b_hz[0], o.phase_b_hz[1], o.phase_b_hz[2]));
+  add("phase_b_amplitude", Num(o.phase_b_amplitude));
+  log.meta = RigLogMetadata::FromEntries(std::move(m), "rig-synth");
+  const long n = static_cast<long>(s.duty.size());
+  log.t.reserve(n);
+  log.counts.reserve(n);
+  log.duty.reserve(n);
+  for (long k = 0; k < n; ++k) {
+    const double t = SampleTime(k, dt);
+    log.t.push_back(t);
+    log.counts.push_back(rig.Counts());
+    log.duty.push_back(s.duty[k]);
+    if (k + 1 < n) rig.Advance(t, s.duty[k]);
+  }
+  return log;
+}
+
+SynthesisedTrackingRun SynthesiseTrackingRun(const RigSynthOptions& options) {
+  RigSynthOptions o = options;
+  o.experiment = RigExperiment::kTracking;
+  SynthesisedTrackingRun run;
+  run.log = SynthesiseRigLog(o);
+  run.metrics = *LogTrackingMetrics(run.log);
+  return run;
+}
+
+SynthesisedTrackingRun SynthesiseTrackingRun(Scheme scheme, const ControlGains& gains,
+                                             std::uint64_t seed, double L) {
+  RigSynthOptions o;
+  o.scheme = scheme;
+  o.gains = gains;
+  o.seed = seed;
+  o.L = L;
+  return SynthesiseTrackingRun(o);
+}
+
+}  // namespace obsverify

@@ -1,0 +1,62 @@
+#include "reports/gnuplot.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+
+namespace obsverify::cli {
+
+bool GnuplotAvailable() {
+  static const bool available = std::system("gnuplot --version >/dev/null 2>&1") == 0;
+  return available;
+}
+
+std::string RenderPlot(const Plot& plot, const std::string& dir) {
+  if (!GnuplotAvailable()) return "gnuplot not found (install gnuplot-nox)";
+  std::string script = fmt::format(
+      "set terminal svg size {},{} dynamic enhanced font 'Helvetica,12' background rgb "
+      "'white'\nset output '{}.svg'\nset title \"{}\" noenhanced\nset xlabel \"{}\"\n"
+      "set ylabel \"{}\"\nset grid\nset key inside right top box opaque noenhanced\n",
+      plot.width, plot.height, plot.file, plot.title, plot.xlabel, plot.ylabel);
+  if (plot.logx) script += "set logscale x\nset format x '%g'\n";
+  if (plot.logy) script += "set logscale y\nset format y '%.0e'\n";
+  script += plot.extra + "\nplot ";
+  bool any = false;
+  for (std::size_t i = 0; i < plot.series.size(); ++i) {
+    const PlotSeries& s = plot.series[i];
+    // Relative names: the script runs in `dir`, so it still works after the report folder
+    // is moved into place (or anywhere else).
+    const std::string data = fmt::format("{}.{}.dat", plot.file, i);
+    std::ofstream out(dir + "/" + data);
+    std::size_t points = 0;
+    for (std::size_t k = 0; k < s.x.size() && k < s.y.size(); ++k) {
+      if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) continue;
+      if ((plot.logx && s.x[k] <= 0) || (plot.logy && s.y[k] <= 0)) continue;
+      out << fmt::format("{:.17g} {:.17g}\n", s.x[k], s.y[k]);
+      ++points;
+    }
+    if (!out) return "cannot write " + data;
+    if (points == 0) continue;
+    script += fmt::format("{}'{}' using 1:2 with {} title \"{}\"", any ? ", " : "", data, s.style,
+                          s.title);
+    any = true;
+  }
+  if (!any) return "no data to plot";
+  script += "\n";
+  const std::string script_file = fmt::format("{}/{}.gp", dir, plot.file);
+  {
+    std::ofstream out(script_file);
+    out << script;
+    if (!out) return "cannot write " + script_file;
+  }
+  const std::string cmd =
+      fmt::format("cd '{}' && gnuplot '{}.gp' 2>'{}.log'", dir, plot.file, plot.file);
+  if (std::system(cmd.c_str()) != 0)
+    return fmt::format("gnuplot failed (see {}/{}.log)", dir, plot.file);
+  return "";
+}
+
+}  // namespace obsverify::cli

@@ -1,0 +1,175 @@
+#include "reports/study_json.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "reports/result_json.h"
+#include "solvers/simulate.h"
+
+namespace obsverify::cli {
+
+nlohmann::json NumberOrNull(double x) {
+  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
+}
+
+Judgement JudgeCell(const PublishedValue& published, std::optional<double> measured) {
+  return Judge(published, Tolerance{}, measured);
+}
+
+namespace {
+
+nlohmann::json SpreadJson(const Spread& s) {
+  return {{"base", NumberOrNull(s.base)},     {"median", NumberOrNull(s.median)},
+          {"min", NumberOrNull(s.min)},       {"max", NumberOrNull(s.max)},
+          {"mean", NumberOrNull(s.mean)},     {"stddev", NumberOrNull(s.stddev)},
+          {"spread", NumberOrNull(s.spread)}, {"base_inside", s.base_inside}};
+}
+
+nlohmann::json Optional(const std::optional<double>& x) {
+  return x ? NumberOrNull(*x) : nlohmann::json();
+}
+
+}  // namespace
+
+nlohmann::json EnsembleJson(const EnsembleSummary& e) {
+  return {{"members", e.members},     {"failed", e.failed},         {"sensitive", e.sensitive},
+          {"ise", SpreadJson(e.ise)}, {"itae", SpreadJson(e.itae)}, {"isc", SpreadJson(e.isc)}};
+}
+
+nlohmann::json StudyResultsJson(const StudyResults& s) {
+  nlohmann::json runs = nlohmann::json::array();
+  for (std::size_t i = 0; i < s.runs.size(); ++i) {
+    const StudyRun& run = s.study->runs[i];
+    const RunOutcome& o = s.runs[i];
+    nlohmann::json j =
+        SimulationJson(ResolveConfig(run.config, run.options), run.options, o.result);
+    j["id"] = run.id;
+    j["label"] = run.label;
+    j["saturated_samples"] = o.saturated_samples;
+    if (!run.note.empty()) j["note"] = run.note;
+    if (o.ensemble) j["roundoff"] = EnsembleJson(*o.ensemble);
+    nlohmann::json cells = nlohmann::json::object();
+    for (const auto& [metric, pub] : run.published) {
+      const auto m = o.Metric(metric, nullptr);
+      const Judgement jd = JudgeCell(pub, m);
+      cells[metric] = {{"published", pub.text},
+                       {"measured", Optional(m)},
+                       {"ratio", Optional(jd.ratio)},
+                       {"verdict", std::string(VerdictName(jd.verdict))}};
+    }
+    j["published"] = cells;
+    runs.push_back(j);
+  }
+  nlohmann::json derived = nlohmann::json::array();
+  for (std::size_t i = 0; i < s.derived.size(); ++i) {
+    const DerivedRow& d = s.study->derived[i];
+    const DerivedOutcome& o = s.derived[i];
+    nlohmann::json j = {{"id", d.id},
+                        {"label", d.label},
+                        {"measure", d.measure.Describe()},
+                        {"measured", Optional(o.value)}};
+    if (!o.error.empty()) j["error"] = o.error;
+    if (d.published) {
+      const Judgement jd = JudgeCell(*d.published, o.value);
+      j["published"] = d.published->text;
+      j["ratio"] = Optional(jd.ratio);
+      j["verdict"] = std::string(VerdictName(jd.verdict));
+    }
+    if (!d.note.empty()) j["note"] = d.note;
+    derived.push_back(j);
+  }
+  nlohmann::json rig = nlohmann::json::array();
+  for (std::size_t i = 0; i < s.rig_runs.size(); ++i) {
+    const RigRunSpec& g = s.study->rig_runs[i];
+    const RigRunOutcome& o = s.rig_runs[i];
+    nlohmann::json seeds = nlohmann::json::array();
+    for (const Metrics& m : o.per_seed)
+      seeds.push_back({{"ise", NumberOrNull(m.ise)},
+                       {"itae", NumberOrNull(m.itae)},
+                       {"isc", NumberOrNull(m.isc)}});
+    nlohmann::json pub = nlohmann::json::object();
+    for (const auto& [metric, p] : g.published) pub[metric] = p.text;
+    rig.push_back({{"id", g.id},
+                   {"label", g.label},
+                   {"synthesised", true},
+                   {"scheme", std::string(SchemeName(g.scheme))},
+                   {"kp", g.gains.kp},
+                   {"kv", g.gains.kv},
+                   {"L", g.L},
+                   {"seeds", g.seeds},
+                   {"mean",
+                    {{"ise", NumberOrNull(o.mean.ise)},
+                     {"itae", NumberOrNull(o.mean.itae)},
+                     {"isc", NumberOrNull(o.mean.isc)}}},
+                   {"stddev",
+                    {{"ise", NumberOrNull(o.stddev.ise)},
+                     {"itae", NumberOrNull(o.stddev.itae)},
+                     {"isc", NumberOrNull(o.stddev.isc)}}},
+                   {"per_seed", seeds},
+                   {"published", pub}});
+  }
+  return {{"study", s.study->id},
+          {"title", s.study->title},
+          {"where", s.study->where},
+          {"file", s.study->path},
+          {"runs", runs},
+          {"derived", derived},
+          {"rig_runs", rig}};
+}
+
+std::string StudyText(const StudyResults& s) {
+  std::string out = fmt::format("{} — {}\n", s.study->where.empty() ? s.study->id : s.study->where,
+                                s.study->title);
+  for (std::size_t i = 0; i < s.runs.size(); ++i) {
+    const StudyRun& run = s.study->runs[i];
+    const RunOutcome& o = s.runs[i];
+    out += fmt::format("  {:<34} {:<8}", run.label, StatusName(o.result.status));
+    if (o.result.ok()) {
+      out += fmt::format(" ISE {:<11.5g} ITAE {:<10.5g} ISC {:<9.6g}", o.result.metrics.ise,
+                         o.result.metrics.itae, o.result.metrics.isc);
+    } else {
+      out += " " + o.result.message;
+    }
+    out += "\n";
+    for (const auto& [metric, pub] : run.published) {
+      const auto m = o.Metric(metric, nullptr);
+      const Judgement jd = JudgeCell(pub, m);
+      out += fmt::format("      {:<14} paper {:<10} ours {:<12} {}\n", metric, pub.text,
+                         m ? fmt::format("{:.6g}", *m) : "-", VerdictName(jd.verdict));
+    }
+    if (o.ensemble) {
+      const EnsembleSummary& e = *o.ensemble;
+      out += fmt::format(
+          "      round-off ensemble ({} members): ISC median {:.6g} [{:.6g}, {:.6g}], ISE "
+          "median {:.5g}; {}\n",
+          e.members, e.isc.median, e.isc.min, e.isc.max, e.ise.median,
+          e.sensitive ? "round-off sensitive" : "not sensitive");
+    }
+  }
+  for (std::size_t i = 0; i < s.rig_runs.size(); ++i) {
+    const RigRunSpec& g = s.study->rig_runs[i];
+    const RigRunOutcome& o = s.rig_runs[i];
+    out += fmt::format("  {:<44} synthesised over {} seeds\n", g.label, g.seeds.size());
+    for (const auto& [metric, p] : g.published) {
+      const auto m = o.Metric(metric, nullptr);
+      const auto sd = o.Metric(metric + ".stddev", nullptr);
+      out += fmt::format("      {:<6} paper {:<9} synthesised {:.5g} +- {:.2g}\n", metric, p.text,
+                         m.value_or(NAN), sd.value_or(NAN));
+    }
+  }
+  for (std::size_t i = 0; i < s.derived.size(); ++i) {
+    const DerivedRow& d = s.study->derived[i];
+    const DerivedOutcome& o = s.derived[i];
+    out += fmt::format("  {:<34} {:<12}", d.label, o.value ? fmt::format("{:.6g}", *o.value) : "-");
+    if (d.published) {
+      out += fmt::format(" paper {:<10} {}", d.published->text,
+                         VerdictName(JudgeCell(*d.published, o.value).verdict));
+    }
+    if (!o.error.empty()) out += "  (" + o.error + ")";
+    out += "\n";
+  }
+  return out;
+}
+
+}  // namespace obsverify::cli

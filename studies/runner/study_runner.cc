@@ -1,0 +1,301 @@
+#include "studies/runner/study_runner.h"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <mutex>
+
+#include "replay/rig_synth.h"
+#include "solvers/simulate.h"
+#include "studies/parallel_for.h"
+
+namespace obsverify {
+namespace {
+
+struct Job {
+  std::size_t study, run;
+  int member;  // -1: the run as specified
+  LoopConfig config;
+};
+
+struct JobResult {
+  SimulationResult result;
+  long saturated = 0;
+};
+
+JobResult RunJob(const LoopConfig& c, const SimulationOptions& o) {
+  JobResult out;
+  long saturated = 0;
+  Recording rec;
+  // One sample per grid point: the saturation count is a per-sample property.
+  rec.every = 0;
+  const double u_max = c.plant.u_max;
+  rec.sink = [&saturated, u_max](const TrajectorySample& s) {
+    saturated += std::abs(s.out.u_raw) > u_max;
+  };
+  out.result = Simulate(c, o, &rec);
+  out.saturated = saturated;
+  return out;
+}
+
+std::optional<double> StatOf(const Spread& s, std::string_view stat) {
+  if (stat == "median") return s.median;
+  if (stat == "min") return s.min;
+  if (stat == "max") return s.max;
+  if (stat == "mean") return s.mean;
+  if (stat == "stddev") return s.stddev;
+  if (stat == "spread") return s.spread;
+  return std::nullopt;
+}
+
+// "study/rest" -> (study, rest); "rest" -> (run, metric) split at the first '.'.
+bool SplitRef(std::string_view ref, std::string_view* study, std::string_view* rest) {
+  const auto slash = ref.find('/');
+  if (slash == std::string_view::npos) return false;
+  *study = ref.substr(0, slash);
+  *rest = ref.substr(slash + 1);
+  return true;
+}
+
+}  // namespace
+
+bool StderrIsTerminal() { return isatty(STDERR_FILENO) == 1; }
+
+std::optional<double> RigRunOutcome::Metric(std::string_view name, std::string* why) const {
+  if (name == "ise") return mean.ise;
+  if (name == "itae") return mean.itae;
+  if (name == "isc") return mean.isc;
+  if (name == "ise.stddev") return stddev.ise;
+  if (name == "itae.stddev") return stddev.itae;
+  if (name == "isc.stddev") return stddev.isc;
+  if (why) *why = "unknown metric '" + std::string(name) + "' of a synthesised rig run";
+  return std::nullopt;
+}
+
+std::optional<double> RunOutcome::Metric(std::string_view name, std::string* why) const {
+  if (result.status != SimulationStatus::kOk) {
+    if (why)
+      *why = "the run did not complete: " + std::string(StatusName(result.status)) + " (" +
+             result.message + ")";
+    return std::nullopt;
+  }
+  if (name == "ise") return result.metrics.ise;
+  if (name == "itae") return result.metrics.itae;
+  if (name == "isc") return result.metrics.isc;
+  if (name == "saturated_samples") return static_cast<double>(saturated_samples);
+  if (name == "steps") return static_cast<double>(result.stats.steps);
+  const auto dot = name.find('.');
+  if (dot != std::string_view::npos && ensemble) {
+    const std::string_view base = name.substr(0, dot), stat = name.substr(dot + 1);
+    const Spread* s = base == "ise"    ? &ensemble->ise
+                      : base == "itae" ? &ensemble->itae
+                      : base == "isc"  ? &ensemble->isc
+                                       : nullptr;
+    if (s != nullptr)
+      if (auto v = StatOf(*s, stat)) return v;
+  }
+  if (why) *why = "unknown metric '" + std::string(name) + "'";
+  return std::nullopt;
+}
+
+StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& options) {
+  std::vector<Job> jobs;
+  for (std::size_t s = 0; s < studies.size(); ++s) {
+    for (std::size_t r = 0; r < studies[s].runs.size(); ++r) {
+      const StudyRun& run = studies[s].runs[r];
+      jobs.push_back({s, r, -1, run.config});
+      const RoundoffOptions ro{run.roundoff.members, run.roundoff.scale};
+      const std::vector<LoopConfig> members = RoundoffMembers(run.config, ro);
+      for (int m = 0; m < static_cast<int>(members.size()); ++m)
+        jobs.push_back({s, r, m, members[m]});
+    }
+  }
+  std::vector<JobResult> out(jobs.size());
+  std::mutex progress_mutex;
+  const long n = static_cast<long>(jobs.size());
+  std::function<void(long)> on_done;
+  if (options.progress) {
+    on_done = [&](long done) {
+      std::lock_guard lock(progress_mutex);
+      std::fprintf(stderr, "\robsverify: %ld/%ld simulations", done, n);
+      if (done == n) std::fputc('\n', stderr);
+      std::fflush(stderr);
+    };
+  }
+  ParallelFor(
+      n, options.threads,
+      [&](long i) {
+        const Job& j = jobs[i];
+        out[i] = RunJob(j.config, studies[j.study].runs[j.run].options);
+      },
+      on_done);
+
+  StudySet set;
+  set.results_.resize(studies.size());
+  for (std::size_t s = 0; s < studies.size(); ++s) {
+    set.results_[s].study = &studies[s];
+    set.results_[s].runs.resize(studies[s].runs.size());
+    set.results_[s].derived.resize(studies[s].derived.size());
+  }
+  // Jobs are laid out run by run, the run itself first and then its members.
+  for (std::size_t i = 0; i < jobs.size();) {
+    const Job& j = jobs[i];
+    RunOutcome& o = set.results_[j.study].runs[j.run];
+    o.result = out[i].result;
+    o.saturated_samples = out[i].saturated;
+    std::size_t k = i + 1;
+    std::vector<SimulationResult> members;
+    while (k < jobs.size() && jobs[k].member >= 0) members.push_back(out[k++].result);
+    if (!members.empty()) o.ensemble = SummariseEnsemble(o.result, members);
+    i = k;
+  }
+  // Synthesised hardware runs: one job per (run, seed).
+  struct RigJob {
+    std::size_t study, run, seed;
+  };
+  std::vector<RigJob> rig_jobs;
+  for (std::size_t s = 0; s < studies.size(); ++s) {
+    set.results_[s].rig_runs.resize(studies[s].rig_runs.size());
+    for (std::size_t r = 0; r < studies[s].rig_runs.size(); ++r) {
+      set.results_[s].rig_runs[r].per_seed.resize(studies[s].rig_runs[r].seeds.size());
+      for (std::size_t k = 0; k < studies[s].rig_runs[r].seeds.size(); ++k)
+        rig_jobs.push_back({s, r, k});
+    }
+  }
+  ParallelFor(static_cast<long>(rig_jobs.size()), options.threads, [&](long i) {
+    const RigJob& j = rig_jobs[i];
+    const RigRunSpec& spec = studies[j.study].rig_runs[j.run];
+    RigSynthOptions o;
+    o.experiment = RigExperiment::kTracking;
+    o.scheme = spec.scheme;
+    o.gains = spec.gains;
+    o.L = spec.L;
+    o.seed = spec.seeds[j.seed];
+    set.results_[j.study].rig_runs[j.run].per_seed[j.seed] = SynthesiseTrackingRun(o).metrics;
+  });
+  for (StudyResults& s : set.results_) {
+    for (RigRunOutcome& g : s.rig_runs) {
+      const double seeds = static_cast<double>(g.per_seed.size());
+      for (const Metrics& m : g.per_seed) {
+        g.mean.ise += m.ise / seeds;
+        g.mean.itae += m.itae / seeds;
+        g.mean.isc += m.isc / seeds;
+      }
+      for (const Metrics& m : g.per_seed) {
+        g.stddev.ise += (m.ise - g.mean.ise) * (m.ise - g.mean.ise);
+        g.stddev.itae += (m.itae - g.mean.itae) * (m.itae - g.mean.itae);
+        g.stddev.isc += (m.isc - g.mean.isc) * (m.isc - g.mean.isc);
+      }
+      const double d = seeds > 1 ? seeds - 1 : 1;
+      g.stddev = {std::sqrt(g.stddev.ise / d), std::sqrt(g.stddev.itae / d),
+                  std::sqrt(g.stddev.isc / d)};
+    }
+  }
+  for (StudyResults& s : set.results_) {
+    for (std::size_t d = 0; d < s.derived.size(); ++d) {
+      std::string why;
+      s.derived[d].value = set.EvaluateDerived(s, d, 0, &why);
+      if (!s.derived[d].value) s.derived[d].error = why;
+    }
+  }
+  return set;
+}
+
+const StudyResults* StudySet::Find(std::string_view study_id) const {
+  for (const StudyResults& s : results_)
+    if (s.study->id == study_id) return &s;
+  return nullptr;
+}
+
+std::optional<double> StudySet::EvaluateDerived(const StudyResults& s, std::size_t i, int depth,
+                                                std::string* why) const {
+  if (depth > 32) {
+    if (why) *why = "derived rows refer to each other in a cycle";
+    return std::nullopt;
+  }
+  const DerivedRow& row = s.study->derived[i];
+  const ReferenceResolver resolve = [this, depth](const ExpressionReference& ref,
+                                                  std::string* w) -> std::optional<double> {
+    if (ref.kind == ExpressionReference::Kind::kPublished) return Published(ref.name, w);
+    std::string_view study, rest;
+    if (SplitRef(ref.name, &study, &rest)) {
+      if (const StudyResults* t = Find(study)) {
+        for (std::size_t d = 0; d < t->study->derived.size(); ++d)
+          if (t->study->derived[d].id == rest) return EvaluateDerived(*t, d, depth + 1, w);
+      }
+    }
+    return Measured(ref.name, w);
+  };
+  return EvaluateMeasure(row.measure, resolve, why);
+}
+
+std::optional<double> StudySet::Measured(std::string_view ref, std::string* why) const {
+  std::string_view study_id, rest;
+  if (!SplitRef(ref, &study_id, &rest)) {
+    if (why) *why = "reference '" + std::string(ref) + "' is not 'study/run.metric'";
+    return std::nullopt;
+  }
+  const StudyResults* s = Find(study_id);
+  if (s == nullptr) {
+    if (why) *why = "no study '" + std::string(study_id) + "' (in '" + std::string(ref) + "')";
+    return std::nullopt;
+  }
+  for (std::size_t d = 0; d < s->study->derived.size(); ++d) {
+    if (s->study->derived[d].id == rest) {
+      if (s->derived.size() == s->study->derived.size() && s->derived[d].value)
+        return s->derived[d].value;
+      return EvaluateDerived(*s, d, 0, why);
+    }
+  }
+  const auto dot = rest.find('.');
+  const std::string_view run_id = rest.substr(0, dot);
+  for (std::size_t r = 0; r < s->study->runs.size(); ++r) {
+    if (s->study->runs[r].id != run_id) continue;
+    if (dot == std::string_view::npos) {
+      if (why) *why = "reference '" + std::string(ref) + "' names a run but no metric";
+      return std::nullopt;
+    }
+    std::string w;
+    const auto v = s->runs[r].Metric(rest.substr(dot + 1), &w);
+    if (!v && why) *why = std::string(ref) + ": " + w;
+    return v;
+  }
+  for (std::size_t r = 0; r < s->study->rig_runs.size(); ++r) {
+    if (s->study->rig_runs[r].id != run_id || dot == std::string_view::npos) continue;
+    std::string w;
+    const auto v = s->rig_runs[r].Metric(rest.substr(dot + 1), &w);
+    if (!v && why) *why = std::string(ref) + ": " + w;
+    return v;
+  }
+  if (why) *why = "study '" + std::string(study_id) + "' has no row '" + std::string(run_id) + "'";
+  return std::nullopt;
+}
+
+std::optional<double> StudySet::Published(std::string_view ref, std::string* why) const {
+  std::string_view study_id, rest;
+  const StudyResults* s = SplitRef(ref, &study_id, &rest) ? Find(study_id) : nullptr;
+  if (s == nullptr) {
+    if (why) *why = "no published value '" + std::string(ref) + "'";
+    return std::nullopt;
+  }
+  if (const DerivedRow* d = s->study->FindDerived(rest); d != nullptr && d->published)
+    return d->published->value;
+  const auto dot = rest.find('.');
+  if (const StudyRun* r = s->study->FindRun(rest.substr(0, dot));
+      r != nullptr && dot != std::string_view::npos) {
+    const auto it = r->published.find(std::string(rest.substr(dot + 1)));
+    if (it != r->published.end()) return it->second.value;
+  }
+  if (why) *why = "no published value '" + std::string(ref) + "'";
+  return std::nullopt;
+}
+
+ReferenceResolver StudySet::Resolver() const {
+  return [this](const ExpressionReference& ref, std::string* why) -> std::optional<double> {
+    return ref.kind == ExpressionReference::Kind::kPublished ? Published(ref.name, why)
+                                                             : Measured(ref.name, why);
+  };
+}
+
+}  // namespace obsverify

@@ -1,0 +1,79 @@
+// Runs studies: every simulation of every run (and of its round-off ensemble) is one job;
+// the jobs of all studies are spread over the threads together (studies/parallel_for.h), each
+// writes its own slot, so results do not depend on the thread count. Derived rows are then
+// evaluated from the results.
+#pragma once
+
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "solvers/simulation_result.h"
+#include "studies/roundoff.h"
+#include "studies/spec/study.h"
+
+namespace obsverify {
+
+struct RunOutcome {
+  SimulationResult result;  // the run as specified
+  // Grid samples t_k at which the law saturated (|u| > u_max before clipping); the paper
+  // says "four to six samples in all runs".
+  long saturated_samples = 0;
+  std::optional<EnsembleSummary> ensemble;
+
+  // "ise", "itae", "isc", "saturated_samples", "steps", or "<metric>.<stat>" of the ensemble.
+  std::optional<double> Metric(std::string_view name, std::string* why) const;
+};
+
+// A synthesised hardware run over its seeds (replay/rig_synth.h).
+struct RigRunOutcome {
+  std::vector<Metrics> per_seed;
+  Metrics mean, stddev;  // sample standard deviation over the seeds
+  std::optional<double> Metric(std::string_view name, std::string* why) const;
+};
+
+struct DerivedOutcome {
+  std::optional<double> value;
+  std::string error;
+};
+
+struct StudyResults {
+  const Study* study = nullptr;
+  std::vector<RunOutcome> runs;         // parallel to study->runs
+  std::vector<DerivedOutcome> derived;  // parallel to study->derived
+  std::vector<RigRunOutcome> rig_runs;  // parallel to study->rig_runs
+};
+
+struct RunnerOptions {
+  int threads = 0;        // 0: std::thread::hardware_concurrency()
+  bool progress = false;  // a progress line on stderr (callers pass isatty(stderr))
+};
+
+// The results of a set of studies and the resolution of references into them.
+class StudySet {
+ public:
+  // `studies` must outlive the set.
+  static StudySet Run(std::span<const Study> studies, const RunnerOptions& options);
+
+  const std::vector<StudyResults>& results() const { return results_; }
+  const StudyResults* Find(std::string_view study_id) const;
+
+  // Measured: "study/run.metric" or "study/derived_id".
+  std::optional<double> Measured(std::string_view ref, std::string* why) const;
+  // Published: the same references, the paper's value for that cell.
+  std::optional<double> Published(std::string_view ref, std::string* why) const;
+  // Resolver for expressions over this set ([measured] and {published} references).
+  ReferenceResolver Resolver() const;
+
+ private:
+  std::optional<double> EvaluateDerived(const StudyResults& s, std::size_t i, int depth,
+                                        std::string* why) const;
+  std::vector<StudyResults> results_;
+};
+
+// True when stderr is a terminal (progress is shown only then).
+bool StderrIsTerminal();
+
+}  // namespace obsverify

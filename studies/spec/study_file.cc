@@ -1,0 +1,322 @@
+#include "studies/spec/study_file.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <set>
+
+#include "solvers/simulate.h"
+
+namespace obsverify {
+namespace {
+
+// Keys a run (or [defaults]) may set; docs/study_format.md lists them with their meaning.
+// clang-format off
+constexpr std::array<std::string_view, 21> kConfigKeys = {
+    "scheme", "kp", "kv", "dt", "T", "from", "L", "nu", "xh2_0", "eo_0", "prior", "thh_0", "k1",
+    "gamma", "solver", "rtol", "atol", "plant", "reference", "roundoff_members",
+    "roundoff_scale"};
+// clang-format on
+
+bool ValidId(std::string_view id) {
+  if (id.empty()) return false;
+  return std::all_of(id.begin(), id.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+  });
+}
+
+// Applies the configuration keys present in `t` on top of (config, options, roundoff).
+void ApplyConfig(const TomlReader& r, const toml::table& t, std::string_view ctx, LoopConfig* c,
+                 SimulationOptions* o, RoundoffSpec* ro) {
+  if (auto s = r.String(t, "scheme", ctx)) {
+    const auto scheme = ParseScheme(*s);
+    if (!scheme)
+      r.Fail(t.get("scheme"),
+             std::string(ctx) + ": unknown scheme '" + *s + "' (ii, sta-sign, sta-bl)");
+    c->scheme = *scheme;
+  }
+  if (auto s = r.String(t, "plant", ctx)) {
+    if (*s == "rig") {
+      c->plant = PlantParams::Rig();
+      c->reference = ReferenceKind::kMultisine;
+    } else if (*s == "pendulum") {
+      c->plant = PlantParams::Pendulum();
+    } else {
+      r.Fail(t.get("plant"), std::string(ctx) + ": unknown plant '" + *s + "' (pendulum, rig)");
+    }
+  }
+  if (auto s = r.String(t, "reference", ctx)) {
+    const auto ref = ParseReferenceKind(*s);
+    if (!ref)
+      r.Fail(t.get("reference"),
+             std::string(ctx) + ": unknown reference '" + *s + "' (paper, multisine)");
+    c->reference = *ref;
+  }
+  if (auto v = r.Number(t, "kp", ctx)) c->gains.kp = *v;
+  if (auto v = r.Number(t, "kv", ctx)) c->gains.kv = *v;
+  if (auto v = r.Number(t, "L", ctx)) c->L = *v;
+  if (auto v = r.Number(t, "nu", ctx)) c->nu = *v;
+  if (auto v = r.Number(t, "xh2_0", ctx)) c->xh2_0 = *v;
+  if (auto v = r.Number(t, "eo_0", ctx)) c->eo_0 = *v;
+  if (auto v = r.Number(t, "k1", ctx)) c->k1 = *v;
+  if (auto p = r.Pair(t, "prior", ctx)) c->prior = std::array<double, 2>{p->first, p->second};
+  if (auto p = r.Pair(t, "thh_0", ctx)) c->thh_0 = {p->first, p->second};
+  if (auto p = r.Pair(t, "gamma", ctx)) c->gamma = {p->first, p->second};
+  if (auto s = r.String(t, "solver", ctx)) o->solver = *s;
+  if (auto v = r.Number(t, "dt", ctx)) o->dt = *v;
+  if (auto v = r.Number(t, "T", ctx)) o->T = *v;
+  if (auto v = r.Number(t, "from", ctx)) o->t_from = *v;
+  if (auto v = r.Number(t, "rtol", ctx)) o->rtol = *v;
+  if (auto v = r.Number(t, "atol", ctx)) o->atol = *v;
+  if (auto v = r.Integer(t, "roundoff_members", ctx)) ro->members = *v;
+  if (auto v = r.Number(t, "roundoff_scale", ctx)) ro->scale = *v;
+}
+
+PublishedValue ReadPublished(const TomlReader& r, const toml::node& n, std::string_view ctx) {
+  if (!n.is_string())
+    r.Fail(&n, std::string(ctx) +
+                   ": published values are strings exactly as printed in the "
+                   "paper (e.g. \"0.00690\"), so their printed precision is kept");
+  std::string error;
+  auto p = ParsePublished(*n.value<std::string_view>(), &error);
+  if (!p) r.Fail(&n, std::string(ctx) + ": " + error);
+  return *p;
+}
+
+// published = { ise = "0.00690", isc = { median = "5995" } } -> "ise", "isc.median".
+void ReadPublishedTable(const TomlReader& r, const toml::table& t, const std::string& prefix,
+                        std::string_view ctx, bool has_ensemble,
+                        std::map<std::string, PublishedValue>* out) {
+  for (auto&& [k, v] : t) {
+    const std::string name = prefix + std::string(k.str());
+    if (const toml::table* sub = v.as_table()) {
+      ReadPublishedTable(r, *sub, name + ".", ctx, has_ensemble, out);
+      continue;
+    }
+    if (!IsRunMetric(name, has_ensemble))
+      r.Fail(k.source(),
+             std::string(ctx) + ": unknown metric '" + name +
+                 "' (ise, itae, isc, saturated_samples, steps" +
+                 (has_ensemble ? "; ise.median, isc.min, ... for a round-off ensemble)" : ")"));
+    (*out)[name] = ReadPublished(r, v, ctx);
+  }
+}
+
+Measure ReadMeasure(const TomlReader& r, const toml::table& t, std::string_view ctx,
+                    bool required) {
+  Measure m;
+  int given = 0;
+  if (auto s = r.String(t, "ref", ctx)) {
+    m.kind = Measure::Kind::kReference;
+    m.text = *s;
+    ++given;
+  }
+  if (auto s = r.String(t, "formula", ctx)) {
+    m.kind = Measure::Kind::kFormula;
+    m.text = *s;
+    ++given;
+  }
+  if (auto s = r.String(t, "expr", ctx)) {
+    m.kind = Measure::Kind::kExpression;
+    m.text = *s;
+    ++given;
+  }
+  if (given > 1) r.Fail(&t, std::string(ctx) + ": give one of 'ref', 'formula', 'expr'");
+  if (given == 0 && required)
+    r.Fail(&t, std::string(ctx) + ": needs one of 'ref', 'formula' or 'expr'");
+  if (const toml::table* args = r.Table(t, "args", ctx, false)) {
+    if (m.kind != Measure::Kind::kFormula)
+      r.Fail(args, std::string(ctx) + ": 'args' belong to a 'formula'");
+    for (auto&& [k, v] : *args) {
+      const auto x = v.value<double>();
+      if (!(v.is_integer() || v.is_floating_point()) || !x || !std::isfinite(*x))
+        r.Fail(&v, std::string(ctx) + ": formula argument '" + std::string(k.str()) +
+                       "' must be a finite number");
+      m.args[std::string(k.str())] = *x;
+    }
+  }
+  std::string error;
+  if (!CheckMeasure(m, &error)) r.Fail(&t, std::string(ctx) + ": " + error);
+  return m;
+}
+
+}  // namespace
+
+// Shared with the claims loader through this declaration (verify/ depends on studies/).
+Measure ReadMeasureFromToml(const TomlReader& r, const toml::table& t, std::string_view ctx,
+                            bool required) {
+  return ReadMeasure(r, t, ctx, required);
+}
+
+PublishedValue ReadPublishedFromToml(const TomlReader& r, const toml::node& n,
+                                     std::string_view ctx) {
+  return ReadPublished(r, n, ctx);
+}
+
+Study LoadStudy(const std::string& path) {
+  const TomlReader r(path);
+  const toml::table& root = r.root();
+  r.AllowOnly(root, {"study", "defaults", "run", "derived", "convergence", "rig_run"}, "top level");
+  const toml::table* head = r.Table(root, "study", "top level", true);
+  r.AllowOnly(*head, {"id", "title", "where", "description"}, "[study]");
+  Study s;
+  s.path = path;
+  s.id = *r.String(*head, "id", "[study]", true);
+  if (!ValidId(s.id)) r.Fail(head->get("id"), "[study]: id must be letters, digits, '_' or '-'");
+  s.title = r.String(*head, "title", "[study]").value_or(s.id);
+  s.where = r.String(*head, "where", "[study]").value_or("");
+  s.description = r.String(*head, "description", "[study]").value_or("");
+
+  LoopConfig base_config;
+  SimulationOptions base_options;
+  base_options.dt = 1e-3;  // the paper's step
+  RoundoffSpec base_roundoff;
+  if (const toml::table* d = r.Table(root, "defaults", "top level", false)) {
+    r.AllowOnly(*d, kConfigKeys, "[defaults]");
+    ApplyConfig(r, *d, "[defaults]", &base_config, &base_options, &base_roundoff);
+  }
+
+  std::set<std::string> ids;
+  for (const toml::table* t : r.Tables(root, "run")) {
+    StudyRun run;
+    const std::string ctx0 = "[[run]]";
+    run.id = *r.String(*t, "id", ctx0, true);
+    const std::string ctx = "run '" + run.id + "'";
+    if (!ValidId(run.id)) r.Fail(t->get("id"), ctx + ": id must be letters, digits, '_' or '-'");
+    if (!ids.insert(run.id).second) r.Fail(t->get("id"), ctx + ": duplicate id");
+    std::vector<std::string_view> keys(kConfigKeys.begin(), kConfigKeys.end());
+    for (std::string_view k : {"id", "label", "published", "note"}) keys.push_back(k);
+    for (auto&& [k, v] : *t) {
+      if (std::find(keys.begin(), keys.end(), k.str()) == keys.end())
+        r.Fail(k.source(),
+               ctx + ": unknown key '" + std::string(k.str()) + "' (see docs/study_format.md)");
+    }
+    run.config = base_config;
+    run.options = base_options;
+    run.roundoff = base_roundoff;
+    ApplyConfig(r, *t, ctx, &run.config, &run.options, &run.roundoff);
+    run.label = r.String(*t, "label", ctx).value_or(run.id);
+    run.note = r.String(*t, "note", ctx).value_or("");
+    if (run.roundoff.members < 0 || run.roundoff.members % 2 != 0)
+      r.Fail(t, ctx + ": roundoff_members must be an even number >= 0 (pairs +-k)");
+    if (!(run.roundoff.scale > 0)) r.Fail(t, ctx + ": roundoff_scale must be > 0");
+    if (const toml::table* pub = r.Table(*t, "published", ctx, false))
+      ReadPublishedTable(r, *pub, "", ctx, run.roundoff.members > 0, &run.published);
+    // Validate the configuration as the simulator will see it, so a bad file fails at load.
+    std::string error;
+    if (!run.options.IsValid(&error)) r.Fail(t, ctx + ": " + error);
+    if (!ResolveConfig(run.config, run.options).IsValid(&error)) r.Fail(t, ctx + ": " + error);
+    s.runs.push_back(std::move(run));
+  }
+  for (const toml::table* t : r.Tables(root, "derived")) {
+    DerivedRow d;
+    d.id = *r.String(*t, "id", "[[derived]]", true);
+    const std::string ctx = "derived '" + d.id + "'";
+    if (!ValidId(d.id)) r.Fail(t->get("id"), ctx + ": id must be letters, digits, '_' or '-'");
+    if (!ids.insert(d.id).second) r.Fail(t->get("id"), ctx + ": duplicate id");
+    r.AllowOnly(*t, {"id", "label", "ref", "formula", "args", "expr", "published", "note"}, ctx);
+    d.label = r.String(*t, "label", ctx).value_or(d.id);
+    d.note = r.String(*t, "note", ctx).value_or("");
+    d.measure = ReadMeasure(r, *t, ctx, true);
+    if (const toml::node* p = t->get("published")) d.published = ReadPublished(r, *p, ctx);
+    s.derived.push_back(std::move(d));
+  }
+  for (const toml::table* t : r.Tables(root, "convergence")) {
+    ConvergenceSpec c;
+    c.id = *r.String(*t, "id", "[[convergence]]", true);
+    const std::string ctx = "convergence '" + c.id + "'";
+    if (!ValidId(c.id)) r.Fail(t->get("id"), ctx + ": id must be letters, digits, '_' or '-'");
+    if (!ids.insert(c.id).second) r.Fail(t->get("id"), ctx + ": duplicate id");
+    std::vector<std::string_view> keys(kConfigKeys.begin(), kConfigKeys.end());
+    for (std::string_view k : {"id", "label", "dts", "reference_solver", "note"}) keys.push_back(k);
+    r.AllowOnly(*t, keys, ctx);
+    c.config = base_config;
+    c.options = base_options;
+    RoundoffSpec unused;
+    ApplyConfig(r, *t, ctx, &c.config, &c.options, &unused);
+    if (t->get("roundoff_members") != nullptr)
+      r.Fail(t->get("roundoff_members"), ctx + ": a ladder has no round-off ensemble");
+    c.label = r.String(*t, "label", ctx).value_or(c.id);
+    c.note = r.String(*t, "note", ctx).value_or("");
+    c.reference_solver = r.String(*t, "reference_solver", ctx).value_or(c.reference_solver);
+    const toml::array* dts = t->get("dts") ? t->get("dts")->as_array() : nullptr;
+    if (dts == nullptr || dts->size() < 1)
+      r.Fail(t, ctx + ": 'dts' must be an array of steps, e.g. [1e-3, 5e-4, 2.5e-4]");
+    for (const toml::node& n : *dts) {
+      const auto h = n.value<double>();
+      if (!h || !std::isfinite(*h) || !(*h > 0)) r.Fail(&n, ctx + ": every step must be > 0");
+      c.dts.push_back(*h);
+    }
+    for (double h : c.dts) {
+      SimulationOptions o = c.options;
+      o.dt = h;
+      std::string error;
+      if (!o.IsValid(&error) || !ResolveConfig(c.config, o).IsValid(&error))
+        r.Fail(t, ctx + ": step " + std::to_string(h) + ": " + error);
+    }
+    s.convergence.push_back(std::move(c));
+  }
+  for (const toml::table* t : r.Tables(root, "rig_run")) {
+    RigRunSpec g;
+    g.id = *r.String(*t, "id", "[[rig_run]]", true);
+    const std::string ctx = "rig_run '" + g.id + "'";
+    if (!ValidId(g.id)) r.Fail(t->get("id"), ctx + ": id must be letters, digits, '_' or '-'");
+    if (!ids.insert(g.id).second) r.Fail(t->get("id"), ctx + ": duplicate id");
+    r.AllowOnly(*t, {"id", "label", "scheme", "kp", "kv", "L", "seeds", "published", "note"}, ctx);
+    g.label = r.String(*t, "label", ctx).value_or(g.id);
+    g.note = r.String(*t, "note", ctx).value_or("");
+    if (auto sch = r.String(*t, "scheme", ctx)) {
+      const auto scheme = ParseScheme(*sch);
+      if (!scheme) r.Fail(t->get("scheme"), ctx + ": unknown scheme '" + *sch + "'");
+      g.scheme = *scheme;
+    }
+    if (auto v = r.Number(*t, "kp", ctx)) g.gains.kp = *v;
+    if (auto v = r.Number(*t, "kv", ctx)) g.gains.kv = *v;
+    if (auto v = r.Number(*t, "L", ctx)) g.L = *v;
+    if (!(g.gains.kp > 0 && g.gains.kv > 0 && g.L > 0))
+      r.Fail(t, ctx + ": kp, kv and L must be > 0");
+    if (const toml::node* n = t->get("seeds")) {
+      const toml::array* a = n->as_array();
+      if (a == nullptr || a->empty()) r.Fail(n, ctx + ": 'seeds' must be a non-empty array");
+      g.seeds.clear();
+      for (const toml::node& e : *a) {
+        const auto v = e.value<int64_t>();
+        if (!e.is_integer() || !v || *v < 0) r.Fail(&e, ctx + ": seeds are integers >= 0");
+        g.seeds.push_back(static_cast<std::uint64_t>(*v));
+      }
+    }
+    if (const toml::table* pub = r.Table(*t, "published", ctx, false)) {
+      for (auto&& [k, v] : *pub) {
+        const std::string name(k.str());
+        if (name != "ise" && name != "itae" && name != "isc")
+          r.Fail(k.source(), ctx + ": unknown metric '" + name + "' (ise, itae, isc)");
+        g.published[name] = ReadPublished(r, v, ctx);
+      }
+    }
+    s.rig_runs.push_back(std::move(g));
+  }
+  if (s.runs.empty() && s.derived.empty() && s.convergence.empty() && s.rig_runs.empty())
+    r.Fail(&root, "the study has no [[run]], [[derived]], [[convergence]] or [[rig_run]] entries");
+  return s;
+}
+
+std::vector<Study> LoadStudies(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw DataFileError(dir + ": not a readable folder of studies");
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.is_regular_file() && e.path().extension() == ".toml") files.push_back(e.path().string());
+  std::sort(files.begin(), files.end());
+  std::vector<Study> studies;
+  std::set<std::string> ids;
+  for (const std::string& f : files) {
+    studies.push_back(LoadStudy(f));
+    if (!ids.insert(studies.back().id).second)
+      throw DataFileError(f + ": study id '" + studies.back().id + "' is used by another file");
+  }
+  return studies;
+}
+
+}  // namespace obsverify
