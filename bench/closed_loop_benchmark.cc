@@ -2,7 +2,7 @@
 // loop of the same equations (tests/independent/plain_closed_loop.h) as the baseline, so the
 // ratio of our layers to the bare arithmetic is measured side by side in one run.
 //
-//   build/obsverify-bench --benchmark_filter='Euler|Plain'   # the 1.3x budget of issue 2/6
+//   build/obsverify-bench --benchmark_filter='Euler|Plain'   # our layers' 1.3x budget
 //
 // Counters: steps, rhs_evals, rejected (per run), time_per_step and max_rss_kB.
 #include <benchmark/benchmark.h>
@@ -54,7 +54,7 @@ long MaxRssKb() {
   return u.ru_maxrss;
 }
 
-// The baseline: one plain for-loop of DESIGN §1–2, no model or solver layers.
+// The baseline: one plain for-loop of docs/model.md §1–2, no model or solver layers.
 void BM_PlainLoop(benchmark::State& state, Scheme scheme, double h, double T) {
   PlainConfig c;
   c.scheme = ToPlain(scheme);

@@ -1,4 +1,4 @@
-// build/obsverify-plain SCHEME DT: the plain hand-written loop of DESIGN §1–2 as its own
+// build/obsverify-plain SCHEME DT: the plain hand-written loop of docs/model.md §1–2 as its own
 // process, so that `obsverify simulate` can be compared with it as a whole process
 // (scripts/instruction_ratio.sh counts both with callgrind). Prints ISE ITAE ISC.
 #include <cstdio>

@@ -1,4 +1,4 @@
-// obsverify: numerical verification of observer-based control studies (DESIGN §6).
+// obsverify: numerical verification of observer-based control studies (docs/cli.md §6).
 #include <exception>
 #include <iostream>
 #include <string>

@@ -1,4 +1,4 @@
-// obsverify poles: the pole analysis of paper section 3 (DESIGN §3).
+// obsverify poles: the pole analysis of paper section 3 (docs/model.md §3).
 #include <fmt/format.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// obsverify rig-synth, identify, replay: rig logs (DESIGN §5, docs/rig_log_format.md).
+// obsverify rig-synth, identify, replay: rig logs (docs/model.md §5, docs/rig_log_format.md).
 #include <fmt/format.h>
 
 #include <cmath>

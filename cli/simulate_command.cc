@@ -1,4 +1,4 @@
-// obsverify simulate: one closed loop, one solver, its metrics (DESIGN §6).
+// obsverify simulate: one closed loop, one solver, its metrics (docs/cli.md §6).
 #include <fmt/format.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// The closed loop of DESIGN §1: plant + observer + certainty-equivalent law + saturation, as
+// The closed loop of docs/model.md §1: plant + observer + certainty-equivalent law + saturation, as
 // ONE right-hand side that every solver uses. State x = (x1, x2, z), z the observer's states.
 //
 // Following Boost.Odeint, the loop is callable as sys(x, dxdt, t); following Drake, the

@@ -1,5 +1,5 @@
 // Analytic Jacobian of the closed loop in a held mode (models/switching_mode.h), derived by
-// hand from the equations of DESIGN §1 and checked against finite differences in the tests.
+// hand from the equations of docs/model.md §1 and checked against finite differences in the tests.
 // rosenbrock4 uses it (with df/dt) and so does CVODE's Newton iteration.
 //
 // State x = (x1, x2, z), q = (x1, z) the arguments of the observer and of the control law.

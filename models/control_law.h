@@ -1,4 +1,4 @@
-// Certainty-equivalent control law, paper eq. (control), DESIGN §1.3:
+// Certainty-equivalent control law, paper eq. (control), docs/model.md §1.3:
 //   u = thh1 v + thh2 tanh(vt v) + mlg sin(x1) + J (xd'' - kp e1 - kv (v - xd')),
 // e1 = x1 - xd; the caller saturates u.
 #pragma once

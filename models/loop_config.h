@@ -25,7 +25,7 @@ struct LoopConfig {
   PlantParams plant = PlantParams::Pendulum();
   ReferenceKind reference = ReferenceKind::kPaper;
   ControlGains gains;  // kp, kv
-  // STA (DESIGN §1.4).
+  // STA (docs/model.md §1.4).
   double L = 15;
   double nu = 5;
   // The sampling step h that sets the boundary-layer width nu*h; the simulator fills it in
@@ -38,7 +38,7 @@ struct LoopConfig {
   // exact invariance of the sign STA the way round-off does in an implementation whose plant
   // and observer are not evaluated identically (the round-off study uses it).
   double eo_0 = 0;
-  // I&I (DESIGN §1.5).
+  // I&I (docs/model.md §1.5).
   std::array<double, 2> thh_0{0.0, 0.0};
   double k1 = 1;
   std::array<double, 2> gamma{0.03, 1.0};

@@ -1,4 +1,4 @@
-// Plant models of DESIGN §1.1 (pendulum, paper eq. plant) and §1.6 (hardware rig, paper eq.
+// Plant models of docs/model.md §1.1 (pendulum, paper eq. plant) and §1.6 (hardware rig, paper eq.
 // hw_plant). Both are the same second-order structure
 //   J q'' + a1 q' + a2 tanh(vt q') + mlg sin(q) = u,   |u| <= u_max,
 // so one parameter struct serves both; the rig has mlg = 0 and a duty limit of 1.
@@ -24,7 +24,7 @@ struct PlantParams {
 
 // q'' of eq. (plant) with friction parameters (a1, a2): the plant uses the true (th1, th2),
 // the observers their estimate. Both call this one function so that, with an exact prior and
-// an exact start, the STA observer reproduces the plant bit for bit (DESIGN §1.4).
+// an exact start, the STA observer reproduces the plant bit for bit (docs/model.md §1.4).
 // sin(q) and tanh(vt q') are passed in because the closed loop needs them more than once per
 // evaluation (plant, observer, control law) and the compiler may not merge libm calls.
 inline double Acceleration(const PlantParams& p, double sin_q, double qdot, double tanh_vt_qdot,

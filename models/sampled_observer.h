@@ -1,9 +1,9 @@
 // An observer as the rig runs it: a system in its own states z, driven by the measured position
 // y and the applied input u, both held over one sample interval. One explicit Euler step of
-// this system per sample is exactly the rig's 500 Hz update (DESIGN §1.6); integrating it with
-// an accurate solver instead shows what the Euler discretisation of the observer costs.
+// this system per sample is exactly the rig's 500 Hz update (docs/model.md §1.6); integrating it
+// with an accurate solver instead shows what the Euler discretisation of the observer costs.
 //
-// The controller of the rig is the certainty-equivalent law of DESIGN §1.3 on the observer's
+// The controller of the rig is the certainty-equivalent law of docs/model.md §1.3 on the observer's
 // estimate at the sample, saturated to the duty limit (ControlAt). The synthesiser and the
 // replay use these two pieces, so a replay of the observer a log was made with recomputes its
 // duty column exactly.

@@ -1,4 +1,5 @@
-// Super-twisting observer, DESIGN §1.4 (paper's STA differentiator with the Levant–Moreno gains):
+// Super-twisting observer, docs/model.md §1.4 (paper's STA differentiator with the Levant–Moreno
+// gains):
 //   eo   = xh1 - x1
 //   xh1' = xh2 - kps sqrt(|eo|) sign(eo)           (sign in both variants)
 //   xh2' = (u - mlg sin x1 - thb1 xh2 - thb2 tanh(vt xh2)) / J - kis sigma(eo)
@@ -74,7 +75,7 @@ class StaObserver {
                             std::span<double, kStates> dz) const {
     const double eo = z[0] - x1;
     // The square-root term always switches with sign(eo); only the integral term carries
-    // sigma (paper's STA equations, DESIGN §1.4). sqrt|eo| sign(eo) is continuous, so only
+    // sigma (paper's STA equations, docs/model.md §1.4). sqrt|eo| sign(eo) is continuous, so only
     // sigma makes the right-hand side jump.
     dz[0] = z[1] - kps_ * std::sqrt(std::abs(eo)) * Sign(eo);
     dz[1] = Acceleration(plant_, sin_x1, z[1], est.tanh_v, u, params_.prior[0], params_.prior[1]) -

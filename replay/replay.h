@@ -1,4 +1,4 @@
-// Replay of a rig log (DESIGN §5, issue "Hardware replay"): the recorded (counts -> rad, duty)
+// Replay of a rig log (docs/model.md §5): the recorded (counts -> rad, duty)
 // sequence through every observer and every solver, and the rig model under the recorded input.
 //
 // Observer runs (sta-sign, sta-bl, ii): the observer is driven by the logged position y_k and
@@ -9,8 +9,8 @@
 // tolerances (SystemAdvancer, restarted at each sample), and so show what the rig's Euler
 // discretisation of the observer changes. (The sign STA's right-hand side is discontinuous at
 // eo = 0: an accurate solver resolves its chattering inside each interval, at a cost.) At each
-// sample the run records the velocity estimate and the duty the law of DESIGN §1.3 would send
-// with it (replayed control). The "fd" run is the plain backward difference (y_k - y_{k-1})/dt
+// sample the run records the velocity estimate and the duty the law of docs/model.md §1.3 would
+// send with it (replayed control). The "fd" run is the plain backward difference (y_k - y_{k-1})/dt
 // with the friction prior (b, c) in the law.
 //
 // Model runs ("model"): the tanh rig model J q'' + b q' + c tanh(vt q') = u with the input held

@@ -1,4 +1,4 @@
-// Rig logs (DESIGN §5, docs/rig_log_format.md): CSV with "# key: value" metadata lines, a
+// Rig logs (docs/model.md §5, docs/rig_log_format.md): CSV with "# key: value" metadata lines, a
 // header row with at least t, counts, duty (optionally ref) and one row per sample.
 //
 // The reader is strict and fast: the whole file is read at once and parsed with from_chars,

@@ -1,6 +1,6 @@
 // What a tracking log says about the controller that ran: the reference at every sample and
 // ISE, ITAE, ISC of the recorded (counts -> rad, duty) sequence, by the trapezoidal rule on the
-// recorded time grid, e1 = q - ref, u = duty, ITAE weighted by absolute t (DESIGN §2).
+// recorded time grid, e1 = q - ref, u = duty, ITAE weighted by absolute t (docs/model.md §2).
 #pragma once
 
 #include <limits>

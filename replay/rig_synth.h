@@ -4,8 +4,8 @@
 // Per sample k (t_k = k dt, 500 Hz by default):
 //   counts_k = floor(qm(t_k) cpr / 2 pi + phase)          encoder quantisation (random phase)
 //   duty_k   = the protocol's duty, or the controller's: the observer's estimate from z_k,
-//              the law of DESIGN §1.3 on the identified model, saturated to [-1, 1]; then one
-//              explicit Euler step of the observer with (y_k, duty_k) (the rig's 500 Hz loop)
+//              the law of docs/model.md §1.3 on the identified model, saturated to [-1, 1]; then
+//              one explicit Euler step of the observer with (y_k, duty_k) (the rig's 500 Hz loop)
 //   the plant receives duty_{k - latency} + d_k over [t_k, t_{k+1})   latency, disturbance
 //   and is integrated with `substeps` RK4 steps per sample.
 // Everything random (encoder phase, initial backlash position, d_k ~ N(0, s^2)) comes from one

@@ -339,7 +339,7 @@ const StudyRun* FindRun(const Verification& v, std::string_view study, std::stri
   return nullptr;
 }
 
-// Work-precision diagram (issue 6) of the smooth I&I loop, on a 10 s horizon so that the
+// Work-precision diagram of the smooth I&I loop, on a 10 s horizon so that the
 // report stays fast; `obsverify workprecision` runs the full 60 s ladder, `sampled` included
 // (it restarts the plant solver every sample and is left out here for time).
 void WorkPrecisionSection(ReportDocument& doc, const fs::path& dir, int* failed) {
@@ -461,7 +461,8 @@ ReproduceSummary Reproduce(const ReproduceOptions& options) {
   doc.Paragraph(
       "Why the I&I figures differ: the paper's I&I observer is built from Proposition 1 of "
       "Cervantes-Perez et al., which is not published. Ours realises the paper's error equation "
-      "(iierr) exactly (DESIGN 1.5) with thh(0) = (0, 0); it is not necessarily the authors' "
+      "(iierr) exactly (docs/model.md §1.5) with thh(0) = (0, 0); it is not necessarily the "
+      "authors' "
       "observer, so its figures are measured and shown but not expected to match.");
   doc.Paragraph(
       "Why the exact-start sign rows differ: with an exact prior and start the sign STA keeps "

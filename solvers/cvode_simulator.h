@@ -1,5 +1,5 @@
 // Continuous-time reference with SUNDIALS CVODES (BDF or Adams, Newton iteration, dense
-// linear solver; solvers/cvode_session.h), event-aware on hybrid systems (DESIGN §2).
+// linear solver; solvers/cvode_session.h), event-aware on hybrid systems (docs/model.md §2).
 //
 // Metrics: CVODES quadratures q' = (e1^2, t|e1|, u^2) switched on at t_from (the run stops
 // there and restarts with q = 0), error-controlled like the state.

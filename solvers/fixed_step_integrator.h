@@ -33,7 +33,7 @@ class FixedStepIntegrator {
   SolverStatistics stats_;
 };
 
-// Explicit Euler for the whole closed loop, DESIGN §2: x_{k+1} = x_k + h f(t_k, x_k), with u
+// Explicit Euler for the whole closed loop, docs/model.md §2: x_{k+1} = x_k + h f(t_k, x_k), with u
 // computed (and held) from the state at the start of the step.
 template <class System>
 class EulerIntegrator final : public FixedStepIntegrator<EulerIntegrator<System>, System> {

@@ -1,4 +1,4 @@
-// The metrics of DESIGN §2 as exact integrals for the adaptive solvers: three quadrature
+// The metrics of docs/model.md §2 as exact integrals for the adaptive solvers: three quadrature
 // states appended to the system,
 //   q' = w (e1^2, t |e1|, u^2),   w = 1 inside the window [t_from, T], 0 before,
 // so that q(T) = (ISE, ITAE, ISC) to the solver's tolerance instead of a trapezoid on a grid.

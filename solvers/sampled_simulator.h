@@ -1,6 +1,6 @@
-// Sampled-data simulation (DESIGN §2): the observer and the controller run at period h exactly
-// as on hardware — at t_k = k h they read x1(t_k), compute u_k from their state, and take one
-// explicit Euler step of their own states with u_k — while u_k is held (zero-order hold) and
+// Sampled-data simulation (docs/model.md §2): the observer and the controller run at period h
+// exactly as on hardware — at t_k = k h they read x1(t_k), compute u_k from their state, and take
+// one explicit Euler step of their own states with u_k — while u_k is held (zero-order hold) and
 // the plant is integrated accurately over [t_k, t_{k+1}] with a plant solver
 // (solvers/system_advancer.h; cvode-bdf by default, or dopri5).
 //

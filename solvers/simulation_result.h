@@ -23,7 +23,7 @@ inline std::string_view StatusName(SimulationStatus s) {
   return "not-run";
 }
 
-// ISE = int e1^2 dt, ITAE = int t |e1| dt, ISC = int u^2 dt over [t_from, T] (DESIGN §2).
+// ISE = int e1^2 dt, ITAE = int t |e1| dt, ISC = int u^2 dt over [t_from, T] (docs/model.md §2).
 struct Metrics {
   double ise = 0;
   double itae = 0;

@@ -7,7 +7,7 @@ namespace {
 
 constexpr std::array kSolvers{
     SolverInfo{"euler", true, false,
-               "explicit Euler on the whole loop, the paper's scheme (DESIGN §2)"},
+               "explicit Euler on the whole loop, the paper's scheme (docs/model.md §2)"},
     SolverInfo{"odeint-euler", true, false, "Boost.Odeint euler stepper, same grid and metrics"},
     SolverInfo{"rk4", true, false, "Boost.Odeint classical Runge-Kutta 4, same grid and metrics"},
     SolverInfo{"dopri5", false, true,

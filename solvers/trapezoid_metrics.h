@@ -1,4 +1,4 @@
-// Trapezoidal-rule metrics on the grid t_k = k h, k = k0..N (DESIGN §2): every grid point
+// Trapezoidal-rule metrics on the grid t_k = k h, k = k0..N (docs/model.md §2): every grid point
 // of the window weighs h, its two end points h/2. ITAE weighs by absolute t.
 #pragma once
 

@@ -1,5 +1,5 @@
-// Step convergence of one configuration (DESIGN §3): a ladder of steps h_1 > h_2 > ... > h_n,
-// each metric per h, its change per refinement, the observed order, the Richardson
+// Step convergence of one configuration (docs/model.md §3): a ladder of steps h_1 > h_2 > ... >
+// h_n, each metric per h, its change per refinement, the observed order, the Richardson
 // extrapolate, the grid-convergence index, and the distance to a continuous-time reference.
 //
 // With f_1 the finest result, f_2, f_3 the next coarser ones, r21 = h2/h1, r32 = h3/h2,

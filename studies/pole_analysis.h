@@ -1,6 +1,6 @@
 // Pole analysis of the nominal tracking-error dynamics, paper eq. (errdyn) with eps = 0:
 //   e1'' + kv e1' + kp e1 = 0,   e1(0) = -0.3, e1'(0) = 2.1   (paper eq. ic),
-// and the explicit-Euler stability limits (DESIGN §3).
+// and the explicit-Euler stability limits (docs/model.md §3).
 #pragma once
 
 #include <complex>

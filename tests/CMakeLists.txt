@@ -20,7 +20,7 @@ obsverify_add_test(published_sta_test published_sta_test.cc)
 obsverify_add_test(independent_test independent_test.cc)
 obsverify_add_test(cli_test cli_test.cc)
 obsverify_add_test(work_precision_test work_precision_test.cc)
-# Rig logs (issue 5): format, synthesiser, identification, replay, signal tools.
+# Rig logs: format, synthesiser, identification, replay, signal tools.
 obsverify_add_test(rig_log_test rig_log_test.cc)
 obsverify_add_test(rig_synth_test rig_synth_test.cc)
 obsverify_add_test(rig_identification_test rig_identification_test.cc)
@@ -36,7 +36,7 @@ obsverify_add_test(sampled_test sampled_test.cc)
 obsverify_add_test(solver_cli_test solver_cli_test.cc)
 obsverify_add_test(solver_allocation_test solver_allocation_test.cc)
 
-# Studies, claims and the report (issue 4).
+# Studies, claims and the report.
 obsverify_add_test(study_machinery_test study_machinery_test.cc)
 obsverify_add_test(study_file_test study_file_test.cc)
 obsverify_add_test(cli_studies_test cli_studies_test.cc)

@@ -1,4 +1,4 @@
-// The command-line contract (DESIGN §6): JSON keys, and bad input -> one line on stderr,
+// The command-line contract (docs/cli.md §6): JSON keys, and bad input -> one line on stderr,
 // nothing on stdout, exit status 2.
 #include <gtest/gtest.h>
 #include <sys/wait.h>

@@ -1,4 +1,4 @@
-// Explicit Euler on the closed loop (DESIGN §2): the STA invariance, one step by hand, the
+// Explicit Euler on the closed loop (docs/model.md §2): the STA invariance, one step by hand, the
 // trapezoidal metrics, windows, divergence detection and option validation.
 #include <gtest/gtest.h>
 

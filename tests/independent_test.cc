@@ -1,5 +1,5 @@
 // Cross-check of the project's closed loop against the independent plain implementation of
-// DESIGN §1–2 (tests/independent/plain_closed_loop.h, written separately from models/ and
+// docs/model.md §1–2 (tests/independent/plain_closed_loop.h, written separately from models/ and
 // solvers/), on configurations that are not in the paper.
 #include <gtest/gtest.h>
 

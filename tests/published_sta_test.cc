@@ -1,5 +1,5 @@
-// The paper's super-twisting figures recomputed by explicit Euler (DESIGN §2) and compared
-// with the published values: ISE and ISC within 0.5%, ITAE within 1% (issue 2).
+// The paper's super-twisting figures recomputed by explicit Euler (docs/model.md §2) and compared
+// with the published values: ISE and ISC within 0.5%, ITAE within 1%.
 //
 // Only the figures that our computation reproduces are asserted here; the ones it does not
 // (Table 1 at L = 500; ISC and ITAE of the 1 ms boundary-layer runs at (1600,1100) and the

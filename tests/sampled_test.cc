@@ -2,8 +2,8 @@
 //  - SystemAdvancer integrates a system under a piecewise-constant input exactly as the
 //    closed form says, with every plant solver, restarting at each input jump;
 //  - `sampled` on the real I&I loop agrees with an independent computation: the controller
-//    stepped by Euler at the samples, the plant (written out here from DESIGN §1.1, not taken
-//    from models/) integrated by classical RK4 on 512 sub-steps per period under the held
+//    stepped by Euler at the samples, the plant (written out here from docs/model.md §1.1, not
+//    taken from models/) integrated by classical RK4 on 512 sub-steps per period under the held
 //    input, the metrics by Simpson's rule on the sub-steps. (RK4 needs them: the friction
 //    tanh(330 x2) turns over in ~2e-5 s whenever x2 crosses 0; measured, the ISE of this
 //    computation changes by 2e-7 from 64 to 128 sub-steps and by 6e-10 from 256 to 512.)
@@ -112,7 +112,8 @@ struct Independent {
   std::array<double, 5> x{};
 };
 
-// Plant of DESIGN §1.1, written out: x1' = x2, x2' = (u - th1 x2 - th2 tanh(vt x2) - mlg sin x1)/J.
+// Plant of docs/model.md §1.1, written out: x1' = x2, x2' = (u - th1 x2 - th2 tanh(vt x2) - mlg sin
+// x1)/J.
 std::array<double, 2> Plant(const std::array<double, 2>& x, double u) {
   const double J = 0.7013, th1 = 5.317, th2 = 11.6403, mlg = 14.11, vt = 330;
   return {x[1], (u - th1 * x[1] - th2 * std::tanh(vt * x[1]) - mlg * std::sin(x[0])) / J};

@@ -28,7 +28,7 @@ SimulationResult RunLoop(const LoopConfig& c, const std::string& solver, double 
   return Simulate(c, o);
 }
 
-// Euler's ISE converges at first order (DESIGN §2's scheme), and to the CVODE value: the
+// Euler's ISE converges at first order (docs/model.md §2's scheme), and to the CVODE value: the
 // errors against CVODE halve with h, and the Richardson extrapolate 2 E(h/2) - E(h) removes
 // most of the remaining error. T = 5 s holds the whole transient (the ISE after 5 s is below
 // 1e-9 of it).

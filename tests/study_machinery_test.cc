@@ -216,7 +216,7 @@ TEST(Convergence, EulerIsFirstOrderOnTheSmoothIiLoop) {
     const double f2 = MetricValue(r.rows[2].result.metrics, m);
     EXPECT_GT((*r.metrics[m].richardson - f1) * (f1 - f2), 0);
   }
-  // Without the CVODE solver (issue 3) the reference degrades with a note, never silently.
+  // Without the CVODE solver the reference degrades with a note, never silently.
   if (!r.reference.available) {
     EXPECT_FALSE(r.reference.note.empty());
   }

@@ -1,4 +1,4 @@
-// A claim: one checkable statement of the paper (DESIGN §4; format in docs/study_format.md).
+// A claim: one checkable statement of the paper (docs/model.md §4; format in docs/study_format.md).
 #pragma once
 
 #include <string>

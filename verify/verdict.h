@@ -1,6 +1,6 @@
 // The tolerance rule and the verdict of one published number against one measured number.
 //
-// Default tolerance (issue 4): the larger of 1% of the published value and one unit in its last
+// Default tolerance: the larger of 1% of the published value and one unit in its last
 // printed digit, so "0.00690" allows 6.9e-5 and "2285" allows 22.85. A claim may set another
 // tolerance only with a written reason (verify/claim.h).
 #pragma once

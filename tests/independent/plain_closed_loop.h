@@ -1,12 +1,12 @@
 // Independent reference implementation of the obsverify closed loop.
 //
-// Written from /work/shared/DESIGN.md sections 1 and 2 only, without looking at
+// Written from the equations of docs/model.md sections 1 and 2 only, without looking at
 // models/ or solvers/, so that it can cross-check the main implementation. It
 // is also the hand-written baseline loop for the integrator benchmark: one
 // plain for-loop per scheme, no virtual functions, no std::function, no
 // allocation anywhere.
 //
-// Closed loop (DESIGN 1.1-1.5):
+// Closed loop (docs/model.md §1.1-1.5):
 //   plant     x1' = x2
 //             x2' = (u - th1*x2 - th2*tanh(vt*x2) - mlg*sin(x1)) / J
 //   reference xd(t) = 0.3*(1 - exp(-2 t^3) sin(7 t))
@@ -16,7 +16,7 @@
 //             estimate (the fixed prior thb for the STA).
 //   observer  STA (sign or boundary layer) or I&I, see the loops below.
 //
-// Discretisation (DESIGN 2): "Euler at h". One explicit Euler step of size h
+// Discretisation (docs/model.md §2): "Euler at h". One explicit Euler step of size h
 // for the stacked state (plant + observer); every derivative, including the
 // saturated u, is evaluated from the state at the start of the step:
 //   s_{k+1} = s_k + h * f(t_k, s_k),   t_k = k*h (computed, never accumulated),
@@ -67,7 +67,7 @@ inline PlainResult RunPlain(const PlainConfig& c);  // defined below
 
 namespace plain_detail {
 
-// Pendulum, DESIGN 1.1 ("Table 1" parameters).
+// Pendulum, docs/model.md §1.1 ("Table 1" parameters).
 inline constexpr double kJ = 0.7013;
 inline constexpr double kTh1 = 5.317;
 inline constexpr double kTh2 = 11.6403;
@@ -76,7 +76,7 @@ inline constexpr double kVt = 330;
 inline constexpr double kUMax = 200;
 inline constexpr double kStateLimit = 1e6;
 
-// Reference and its analytic derivatives (DESIGN 1.2).
+// Reference and its analytic derivatives (docs/model.md §1.2).
 //
 //   xd(t) = 0.3*(1 - E*S),  E = exp(-2 t^3),  S = sin(7t),  C = cos(7t).
 //
@@ -107,7 +107,7 @@ inline Reference EvalReference(double t) {
   return r;
 }
 
-// sign with sign(0) = 0 (DESIGN 1.4).
+// sign with sign(0) = 0 (docs/model.md §1.4).
 inline double Sign(double z) { return z > 0.0 ? 1.0 : (z < 0.0 ? -1.0 : 0.0); }
 
 // ln cosh z, evaluated without overflow:
@@ -121,13 +121,13 @@ inline double LnCosh(double z) {
 // Model acceleration (u - a1*v - a2*tanh(vt*v) - mlg*sin(x1)) / J.
 // The plant (a = th, v = x2) and the observers (a = estimate, v = xh2) use this
 // one function with one operation order, so that with an exact prior and an
-// exact start the STA reproduces the plant bit for bit (the invariance DESIGN
-// 1.4 relies on; sign(0) = 0 makes the correction terms exactly zero).
+// exact start the STA reproduces the plant bit for bit (the invariance docs/model.md
+// §1.4 relies on; sign(0) = 0 makes the correction terms exactly zero).
 inline double Accel(double u, double x1, double v, double a1, double a2) {
   return (u - a1 * v - a2 * std::tanh(kVt * v) - kMlg * std::sin(x1)) / kJ;
 }
 
-// Certainty-equivalent control law (DESIGN 1.3), saturated to [-u_max, u_max]:
+// Certainty-equivalent control law (docs/model.md §1.3), saturated to [-u_max, u_max]:
 //   u = thh1*v + thh2*tanh(vt*v) + mlg*sin(x1) + J*(xd'' - kp*e1 - kv*(v -
 //   xd')).
 inline double Control(double kp, double kv, double x1, double v, double thh1, double thh2,
@@ -171,7 +171,7 @@ inline long FirstWindowIndex(double t_from, double h) {
 }
 
 // ---------------------------------------------------------------------------
-// STA observer (DESIGN 1.4), one loop; kBoundaryLayer picks sigma at compile
+// STA observer (docs/model.md §1.4), one loop; kBoundaryLayer picks sigma at compile
 // time:
 //   eo   = xh1 - x1
 //   xh1' = xh2 - kps*sqrt(|eo|)*sign(eo)
@@ -236,7 +236,7 @@ PlainResult RunSta(const PlainConfig& c) {
 }
 
 // ---------------------------------------------------------------------------
-// I&I adaptive observer (DESIGN 1.5). States x2I, thI = (thI1, thI2).
+// I&I adaptive observer (docs/model.md §1.5). States x2I, thI = (thI1, thI2).
 //   xh2   = x2I + (k1/J)*x1
 //   beta1 = -g1 * (x2I*x1 + k1*x1^2/(2J))
 //   beta2 = -g2 * J/(k1*vt) * (lncosh(vt*xh2) - lncosh(vt*x2I))
