@@ -6,7 +6,7 @@ set_target_properties(obsverify_rosenbrock4 PROPERTIES CXX_STANDARD 17 CXX_STAND
 target_link_libraries(obsverify_rosenbrock4 PRIVATE obsverify_warnings Boost::boost)
 
 add_library(obsverify_solvers simulate.cc simulate_ii.cc simulate_sta.cc simulation_options.cc
-                              solver_registry.cc cvode_session.cc)
+                              solver_registry.cc cvode_session.cc arithmetic.cc)
 obsverify_layer(obsverify_solvers solvers)
 target_include_directories(obsverify_rosenbrock4 PUBLIC ${CMAKE_BINARY_DIR}/layers/obsverify_solvers)
 target_link_libraries(obsverify_solvers PUBLIC obsverify_models obsverify_rosenbrock4 fmt::fmt

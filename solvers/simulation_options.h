@@ -5,6 +5,8 @@
 #include <limits>
 #include <string>
 
+#include "solvers/arithmetic.h"
+
 namespace obsverify {
 
 struct SimulationOptions {
@@ -22,6 +24,9 @@ struct SimulationOptions {
   long max_steps = 5'000'000;
   // A state whose magnitude exceeds this (or is not finite) ends the run as "diverged".
   double divergence_bound = 1e6;
+  // The floating-point realisation of the loop (solvers/arithmetic.h); kPlain is the default
+  // and the exact run of every study.
+  Arithmetic arithmetic = Arithmetic::kPlain;
 
   bool IsValid(std::string* error) const;
 };
