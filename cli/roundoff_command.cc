@@ -1,8 +1,11 @@
-// obsverify roundoff: the round-off sensitivity ensemble of one configuration
-// (studies/roundoff.h): is this figure a property of the configuration or of the arithmetic?
+// obsverify roundoff: the round-off ensemble of one configuration (studies/roundoff.h) and the
+// classification of each figure: is it a property of the configuration or of the arithmetic?
 #include <fmt/format.h>
 
+#include <limits>
+#include <map>
 #include <memory>
+#include <sstream>
 
 #include "cli/cli_util.h"
 #include "cli/commands.h"
@@ -12,73 +15,169 @@
 #include "solvers/simulate.h"
 #include "studies/parallel_for.h"
 #include "studies/roundoff.h"
+#include "verify/verdict.h"
 
 namespace obsverify::cli {
+namespace {
+
+struct RoundoffArgs : LoopArgs {
+  std::string realisations = "plain,fused,order-b,order-c";
+  std::string kicks = "eo,x2,xh2";
+  std::string magnitudes = "ulp,1e-15,1e-14,1e-13,1e-12";
+  double scale = 1.0;
+  std::string match;  // "ise=0.02988,isc=3651"
+  int threads = 0;
+  bool json = false;
+};
+
+std::vector<std::string> Split(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, ',');) out.push_back(item);
+  return out;
+}
+
+RoundoffOptions ParseRoundoffOptions(const RoundoffArgs& a) {
+  RoundoffOptions o;
+  o.realisations.clear();
+  for (const std::string& name : Split(a.realisations)) {
+    const auto r = ParseArithmetic(name);
+    if (!r) throw UsageError("--realisations: unknown realisation '" + name + "'");
+    o.realisations.push_back(*r);
+  }
+  o.targets.clear();
+  for (const std::string& name : Split(a.kicks)) {
+    const auto t = ParseKickTarget(name);
+    if (!t) throw UsageError("--kicks: unknown target '" + name + "' (eo, x2, xh2)");
+    o.targets.push_back(*t);
+  }
+  o.magnitudes.clear();
+  for (const std::string& m : Split(a.magnitudes))
+    o.magnitudes.push_back(m == "ulp" ? 0.0 : ParseNumber("--magnitudes", m));
+  o.scale = a.scale;
+  std::string error;
+  if (!o.IsValid(&error)) throw UsageError(error);
+  return o;
+}
+
+// "ise=0.02988,isc=3651": the figures a member must reproduce jointly (the default tolerance).
+std::map<std::string, PublishedValue> ParseMatch(const std::string& text) {
+  std::map<std::string, PublishedValue> out;
+  if (text.empty()) return out;
+  for (const std::string& item : Split(text)) {
+    const auto eq = item.find('=');
+    const std::string metric = item.substr(0, eq);
+    if (eq == std::string::npos || (metric != "ise" && metric != "itae" && metric != "isc"))
+      throw UsageError("--match: '" + item + "' is not ise=V, itae=V or isc=V");
+    std::string error;
+    const auto p = ParsePublished(item.substr(eq + 1), &error);
+    if (!p || p->kind != PublishedValue::Kind::kValue) throw UsageError("--match: " + error);
+    out[metric] = *p;
+  }
+  return out;
+}
+
+double MetricOf(const SimulationResult& r, const std::string& metric) {
+  if (!r.ok()) return std::numeric_limits<double>::quiet_NaN();
+  return metric == "ise" ? r.metrics.ise : metric == "itae" ? r.metrics.itae : r.metrics.isc;
+}
+
+bool Matches(const SimulationResult& r, const std::map<std::string, PublishedValue>& match) {
+  for (const auto& [metric, p] : match) {
+    if (Judge(p, Tolerance{}, MetricOf(r, metric)).verdict != Verdict::kReproduced) return false;
+  }
+  return !match.empty();
+}
+
+void PrintTable(const EnsembleSummary& e, const std::vector<RoundoffMember>& members,
+                const std::vector<SimulationResult>& results,
+                const std::map<std::string, PublishedValue>& match,
+                const std::vector<std::string>& skipped) {
+  fmt::print("round-off ensemble: {} members", e.members);
+  for (const std::string& s : skipped) fmt::print(" (skipped {})", s);
+  fmt::print("\n");
+  const std::pair<const char*, const FigureAnalysis*> rows[] = {
+      {"ISE", &e.ise_modes}, {"ITAE", &e.itae_modes}, {"ISC", &e.isc_modes}};
+  for (const auto& [name, a] : rows) {
+    fmt::print("  {:<5} {}\n", name, a->Describe(8));
+    fmt::print("        {}\n", RoundoffClassMeaning(a->cls));
+  }
+  if (match.empty()) return;
+  std::vector<std::string> joint;
+  for (std::size_t i = 1; i < results.size(); ++i)
+    if (Matches(results[i], match)) joint.push_back(members[i - 1].Label());
+  fmt::print("  members reproducing --match jointly: {} of {}{}\n", joint.size(), e.members,
+             joint.empty() ? "" : ": ");
+  for (const std::string& l : joint) fmt::print("    {}\n", l);
+}
+
+nlohmann::json EnsembleRunsJson(const std::vector<RoundoffMember>& members,
+                                const std::vector<SimulationResult>& results,
+                                const std::map<std::string, PublishedValue>& match) {
+  nlohmann::json m = nlohmann::json::array();
+  for (std::size_t i = 1; i < results.size(); ++i) {
+    const RoundoffMember& k = members[i - 1];
+    nlohmann::json row = {{"label", k.Label()},
+                          {"arithmetic", std::string(ArithmeticName(k.arithmetic))},
+                          {"target", std::string(KickTargetName(k.target))},
+                          {"delta", k.delta},
+                          {"status", std::string(StatusName(results[i].status))},
+                          {"ise", NumberOrNull(MetricOf(results[i], "ise"))},
+                          {"itae", NumberOrNull(MetricOf(results[i], "itae"))},
+                          {"isc", NumberOrNull(MetricOf(results[i], "isc"))}};
+    if (!match.empty()) row["matches"] = Matches(results[i], match);
+    m.push_back(row);
+  }
+  return m;
+}
+
+int RunRoundoff(const RoundoffArgs& args) {
+  if (args.threads < 0) throw UsageError("--threads must be >= 0");
+  const auto [config, options] = BuildLoop(args);
+  const RoundoffOptions ro = ParseRoundoffOptions(args);
+  const auto match = ParseMatch(args.match);
+  std::vector<std::string> skipped;
+  const std::vector<RoundoffMember> members = RoundoffMembers(config, ro, &skipped);
+  std::vector<SimulationResult> results(members.size() + 1);
+  ParallelFor(static_cast<long>(results.size()), args.threads, [&](long i) {
+    results[i] = i == 0 ? Simulate(config, options)
+                        : Simulate(members[i - 1].Apply(config), members[i - 1].Apply(options));
+  });
+  if (results[0].status == SimulationStatus::kFailed) throw UsageError(results[0].message);
+  const EnsembleSummary e = SummariseEnsemble(results[0], std::span(results).subspan(1));
+  if (!args.json) {
+    PrintTable(e, members, results, match, skipped);
+    return 0;
+  }
+  nlohmann::json j = EnsembleJson(e);
+  j["config"] = ConfigJson(config, options);
+  j["status"] = std::string(StatusName(results[0].status));
+  j["skipped"] = skipped;
+  j["runs"] = EnsembleRunsJson(members, results, match);
+  PrintJson(j);
+  return 0;
+}
+
+}  // namespace
 
 void RegisterRoundoff(CLI::App& app, Action* action) {
-  struct Args : LoopArgs {
-    int members = 16;
-    double scale = 1.0;
-    int threads = 0;
-    bool json = false;
-  };
-  auto args = std::make_shared<Args>();
+  auto args = std::make_shared<RoundoffArgs>();
   CLI::App* sub = app.add_subcommand(
-      "roundoff", "Round-off ensemble: move xh2(0) by +-k eps max(|xh2(0)|, scale), k = 1..N/2");
+      "roundoff",
+      "Round-off ensemble: kicks of eo(0), x2(0), xh2(0) from 1 ulp to 1e-12 under every "
+      "arithmetic realisation; the modes and the classification of ISE, ITAE, ISC");
   AddLoopOptions(sub, args.get());
-  sub->add_option("--members", args->members, "Ensemble size, even [16]");
-  sub->add_option("--scale", args->scale, "Scale s of the perturbation k eps s, rad/s [1]");
+  sub->add_option("--realisations", args->realisations,
+                  "Arithmetic realisations of the members [" + args->realisations + "]");
+  sub->add_option("--kicks", args->kicks, "Kicked initial values [" + args->kicks + "]");
+  sub->add_option("--magnitudes", args->magnitudes,
+                  "Kick sizes, 'ulp' = eps max(|value|, scale) [" + args->magnitudes + "]");
+  sub->add_option("--scale", args->scale, "Scale of a one-ulp kick, rad or rad/s [1]");
+  sub->add_option("--match", args->match,
+                  "Figures a member must reproduce jointly, e.g. ise=0.02988,isc=3651");
   sub->add_option("--threads", args->threads, "Worker threads [hardware concurrency]");
   sub->add_flag("--json", args->json, "Print one JSON object instead of a table");
-  sub->callback([args, action] {
-    *action = [args]() {
-      if (args->threads < 0) throw UsageError("--threads must be >= 0");
-      if (args->members < 2 || args->members % 2 != 0 || args->members > 10000)
-        throw UsageError("--members must be an even number in [2, 10000]");
-      if (!(std::isfinite(args->scale) && args->scale > 0)) throw UsageError("--scale must be > 0");
-      const auto [config, options] = BuildLoop(*args);
-      const RoundoffOptions ro{args->members, args->scale};
-      const std::vector<LoopConfig> members = RoundoffMembers(config, ro);
-      std::vector<SimulationResult> results(members.size() + 1);
-      ParallelFor(static_cast<long>(results.size()), args->threads, [&](long i) {
-        results[i] = Simulate(i == 0 ? config : members[i - 1], options);
-      });
-      if (results[0].status == SimulationStatus::kFailed) throw UsageError(results[0].message);
-      const EnsembleSummary e = SummariseEnsemble(results[0], std::span(results).subspan(1));
-      if (args->json) {
-        nlohmann::json j = EnsembleJson(e);
-        j["config"] = ConfigJson(config, options);
-        j["status"] = std::string(StatusName(results[0].status));
-        nlohmann::json m = nlohmann::json::array();
-        for (std::size_t i = 1; i < results.size(); ++i) {
-          m.push_back({{"delta", RoundoffPerturbation(config, ro, static_cast<int>(i - 1))},
-                       {"status", std::string(StatusName(results[i].status))},
-                       {"ise", NumberOrNull(results[i].metrics.ise)},
-                       {"itae", NumberOrNull(results[i].metrics.itae)},
-                       {"isc", NumberOrNull(results[i].metrics.isc)}});
-        }
-        j["runs"] = m;
-        PrintJson(j);
-        return 0;
-      }
-      fmt::print("round-off ensemble: {} members, xh2(0) + k eps s, s = {:g}, k = +-1..{}\n",
-                 e.members, std::max(std::abs(config.xh2_0), ro.scale), e.members / 2);
-      fmt::print("  {:<5} {:>14} {:>14} {:>14} {:>14} {:>10}  {}\n", "", "unperturbed", "median",
-                 "min", "max", "spread", "");
-      const std::pair<const char*, const Spread*> rows[] = {
-          {"ISE", &e.ise}, {"ITAE", &e.itae}, {"ISC", &e.isc}};
-      for (const auto& [name, s] : rows) {
-        fmt::print("  {:<5} {:>14.8g} {:>14.8g} {:>14.8g} {:>14.8g} {:>10.2e}  {}\n", name, s->base,
-                   s->median, s->min, s->max, s->spread,
-                   s->base_inside ? "" : "unperturbed outside the ensemble");
-      }
-      fmt::print("  {}{}\n",
-                 e.sensitive ? "round-off sensitive: this figure is a property of the arithmetic"
-                             : "not round-off sensitive",
-                 e.failed > 0 ? fmt::format(" ({} members failed)", e.failed) : "");
-      return 0;
-    };
-  });
+  sub->callback([args, action] { *action = [args]() { return RunRoundoff(*args); }; });
 }
 
 }  // namespace obsverify::cli

@@ -45,12 +45,13 @@ void RegisterVerify(CLI::App& app, Action* action) {
                      c.id, c.where, c.published.text,
                      j.measured ? fmt::format("{:.5g}", *j.measured) : "-",
                      j.ratio ? fmt::format("x{:.3g}", *j.ratio) : "",
-                     r.unexpected() ? "  [expected to reproduce]" : "");
+                     r.unexpected() ? "  [not as expected]" : "");
         }
         fmt::print(
-            "\n{} claims: {} reproduced, {} differ, {} not checkable; {} expected to reproduce "
-            "but do not\n",
-            s.total, s.reproduced, s.differs, s.not_checkable, s.unexpected);
+            "\n{} claims: {} reproduced, {} reproduced-generic, {} realisation, {} differ, {} not "
+            "checkable; {} not as expected\n",
+            s.total, s.reproduced, s.reproduced_generic, s.realisation, s.differs, s.not_checkable,
+            s.unexpected);
       }
       return args->strict && s.unexpected > 0 ? 1 : 0;
     };

@@ -13,6 +13,7 @@ nlohmann::json ClaimJson(const ClaimResult& r) {
           {"quantity", c.quantity},
           {"published", c.published.text},
           {"measured", opt(j.measured)},
+          {"exact", opt(j.exact)},
           {"verdict", std::string(VerdictName(j.verdict))},
           {"ratio", opt(j.ratio)},
           {"tolerance", c.tolerance.Describe()},
@@ -23,6 +24,10 @@ nlohmann::json ClaimJson(const ClaimResult& r) {
           {"expect", std::string(ExpectationName(c.expect))},
           {"internal", c.internal},
           {"unexpected", r.unexpected()},
+          {"significant_digits", j.digits ? nlohmann::json{{"printed", j.digits->printed},
+                                                           {"agreeing", j.digits->agreeing}}
+                                          : nlohmann::json()},
+          {"roundoff", j.roundoff ? FigureAnalysisJson(*j.roundoff) : nlohmann::json()},
           {"note", r.note}};
 }
 
@@ -34,6 +39,8 @@ nlohmann::json ClaimsJson(const Verification& v) {
           {"summary",
            {{"total", s.total},
             {"reproduced", s.reproduced},
+            {"reproduced_generic", s.reproduced_generic},
+            {"realisation", s.realisation},
             {"differs", s.differs},
             {"not_checkable", s.not_checkable},
             {"unexpected", s.unexpected}}}};

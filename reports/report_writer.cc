@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <stdexcept>
 
@@ -455,9 +456,12 @@ ReproduceSummary Reproduce(const ReproduceOptions& options) {
       "measured on every run; nothing is hard-coded.");
   doc.Heading(2, "Summary");
   doc.Paragraph(fmt::format(
-      "{} claims: {} reproduced, {} differ, {} not checkable here. {} claims that we expected "
-      "to reproduce do not (listed in the claims table as 'does not').",
-      sum.total, sum.reproduced, sum.differs, sum.not_checkable, sum.unexpected));
+      "{} claims: {} reproduced, {} reproduced-generic (the exact run sits on an invariant; the "
+      "value that survives round-off matches), {} realisation (one mode of a round-off "
+      "ensemble), {} differ, {} not checkable here. {} claims do not give the verdict we "
+      "expected (listed in the claims table).",
+      sum.total, sum.reproduced, sum.reproduced_generic, sum.realisation, sum.differs,
+      sum.not_checkable, sum.unexpected));
   doc.Paragraph(
       "Why the I&I figures differ: the paper's I&I observer is built from Proposition 1 of "
       "Cervantes-Perez et al., which is not published. Ours realises the paper's error equation "
@@ -555,7 +559,7 @@ ReproduceSummary Reproduce(const ReproduceOptions& options) {
   std::vector<Trace> traces(jobs.size());
   ParallelFor(static_cast<long>(jobs.size()), options.threads, [&](long i) {
     LoopConfig c = jobs[i].second->config;
-    if (jobs[i].first->perturb) c = RoundoffMembers(c, {2, 1.0})[0];
+    if (jobs[i].first->perturb) c.xh2_0 += std::numeric_limits<double>::epsilon();
     traces[i] = Record(jobs[i].first->label, c, jobs[i].second->options);
   });
   if (!traces.empty()) {

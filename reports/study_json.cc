@@ -32,9 +32,31 @@ nlohmann::json Optional(const std::optional<double>& x) {
 
 }  // namespace
 
+nlohmann::json FigureAnalysisJson(const FigureAnalysis& a) {
+  nlohmann::json modes = nlohmann::json::array();
+  for (const Mode& m : a.modes)
+    modes.push_back({{"lo", NumberOrNull(m.lo)},
+                     {"hi", NumberOrNull(m.hi)},
+                     {"median", NumberOrNull(m.median)},
+                     {"count", m.count},
+                     {"fraction", NumberOrNull(m.fraction)}});
+  return {{"class", std::string(RoundoffClassName(a.cls))},
+          {"exact", NumberOrNull(a.exact)},
+          {"members", a.members},
+          {"failed", a.failed},
+          {"exact_mode", a.exact_mode},
+          {"majority_mode", a.majority_mode},
+          {"modes", modes}};
+}
+
 nlohmann::json EnsembleJson(const EnsembleSummary& e) {
-  return {{"members", e.members},     {"failed", e.failed},         {"sensitive", e.sensitive},
-          {"ise", SpreadJson(e.ise)}, {"itae", SpreadJson(e.itae)}, {"isc", SpreadJson(e.isc)}};
+  nlohmann::json j = {{"members", e.members},       {"failed", e.failed},
+                      {"sensitive", e.sensitive},   {"ise", SpreadJson(e.ise)},
+                      {"itae", SpreadJson(e.itae)}, {"isc", SpreadJson(e.isc)}};
+  j["ise"]["classification"] = FigureAnalysisJson(e.ise_modes);
+  j["itae"]["classification"] = FigureAnalysisJson(e.itae_modes);
+  j["isc"]["classification"] = FigureAnalysisJson(e.isc_modes);
+  return j;
 }
 
 nlohmann::json StudyResultsJson(const StudyResults& s) {
@@ -48,6 +70,8 @@ nlohmann::json StudyResultsJson(const StudyResults& s) {
     j["label"] = run.label;
     j["saturated_samples"] = o.saturated_samples;
     if (!run.note.empty()) j["note"] = run.note;
+    if (IsSta(run.config.scheme))
+      j["invariant"] = o.on_invariant ? nlohmann::json("eo = 0 throughout") : nlohmann::json();
     if (o.ensemble) j["roundoff"] = EnsembleJson(*o.ensemble);
     nlohmann::json cells = nlohmann::json::object();
     for (const auto& [metric, pub] : run.published) {

@@ -12,6 +12,7 @@ namespace obsverify::cli {
 
 nlohmann::json NumberOrNull(double x);
 nlohmann::json EnsembleJson(const EnsembleSummary& e);
+nlohmann::json FigureAnalysisJson(const FigureAnalysis& a);
 // {"study", "title", "where", "runs": [...], "derived": [...]}; each run with its
 // configuration, status, metrics, published values and their verdicts by the default rule.
 nlohmann::json StudyResultsJson(const StudyResults& s);

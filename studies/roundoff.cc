@@ -1,27 +1,251 @@
 #include "studies/roundoff.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 namespace obsverify {
 
-double RoundoffPerturbation(const LoopConfig& base, const RoundoffOptions& o, int member) {
-  const int k = member / 2 + 1;
-  const double sign = member % 2 == 0 ? 1.0 : -1.0;
-  const double s = std::max(std::abs(base.xh2_0), o.scale);
-  return sign * k * std::numeric_limits<double>::epsilon() * s;
+std::optional<KickTarget> ParseKickTarget(std::string_view name) {
+  if (name == "eo") return KickTarget::kEo;
+  if (name == "x2") return KickTarget::kX2;
+  if (name == "xh2") return KickTarget::kXh2;
+  return std::nullopt;
 }
 
-std::vector<LoopConfig> RoundoffMembers(const LoopConfig& base, const RoundoffOptions& o) {
-  std::vector<LoopConfig> out;
-  out.reserve(o.members);
-  for (int i = 0; i < o.members; ++i) {
-    LoopConfig c = base;
-    c.xh2_0 = base.xh2_0 + RoundoffPerturbation(base, o, i);
-    out.push_back(c);
+std::string_view KickTargetName(KickTarget t) {
+  switch (t) {
+    case KickTarget::kEo:
+      return "eo";
+    case KickTarget::kX2:
+      return "x2";
+    case KickTarget::kXh2:
+      return "xh2";
+    case KickTarget::kNone:
+      break;
+  }
+  return "none";
+}
+
+bool RealisationAvailable(Arithmetic a, std::string* why) {
+  if (a != Arithmetic::kFused) return true;
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("fma")) return true;
+  if (why) *why = "fused: this CPU has no FMA";
+  return false;
+#elif defined(__aarch64__)
+  return true;  // FMA is part of the base architecture
+#else
+  if (why) *why = "fused: FMA support unknown on this architecture";
+  return false;
+#endif
+}
+
+bool RoundoffOptions::IsValid(std::string* error) const {
+  const auto fail = [error](std::string e) {
+    if (error) *error = std::move(e);
+    return false;
+  };
+  if (realisations.empty()) return fail("RoundoffOptions::realisations: must not be empty");
+  if (!(std::isfinite(scale) && scale > 0))
+    return fail(fmt::format("RoundoffOptions::scale = {}: must be > 0", scale));
+  for (double m : magnitudes)
+    if (!(std::isfinite(m) && m >= 0 && m <= 1e-3))
+      return fail(fmt::format("RoundoffOptions::magnitudes: {} is not in [0, 1e-3]", m));
+  for (KickTarget t : targets)
+    if (t == KickTarget::kNone) return fail("RoundoffOptions::targets: 'none' is not a target");
+  if (!targets.empty() && magnitudes.empty())
+    return fail("RoundoffOptions::magnitudes: must not be empty when there are targets");
+  return true;
+}
+
+namespace {
+
+double TargetValue(const LoopConfig& c, KickTarget t) {
+  switch (t) {
+    case KickTarget::kEo:
+      return c.eo_0;
+    case KickTarget::kX2:
+      return c.x0[1];
+    case KickTarget::kXh2:
+      return c.xh2_0;
+    case KickTarget::kNone:
+      break;
+  }
+  return 0;
+}
+
+}  // namespace
+
+std::string RoundoffMember::Label() const {
+  std::string s(ArithmeticName(arithmetic));
+  if (target == KickTarget::kNone) return s;
+  return fmt::format("{} {}{:+g}", s, KickTargetName(target), delta);
+}
+
+LoopConfig RoundoffMember::Apply(const LoopConfig& base) const {
+  LoopConfig c = base;
+  switch (target) {
+    case KickTarget::kEo:
+      c.eo_0 += delta;
+      break;
+    case KickTarget::kX2:
+      c.x0[1] += delta;
+      break;
+    case KickTarget::kXh2:
+      c.xh2_0 += delta;
+      break;
+    case KickTarget::kNone:
+      break;
+  }
+  return c;
+}
+
+SimulationOptions RoundoffMember::Apply(const SimulationOptions& base) const {
+  SimulationOptions o = base;
+  o.arithmetic = arithmetic;
+  return o;
+}
+
+std::vector<RoundoffMember> RoundoffMembers(const LoopConfig& base, const RoundoffOptions& o,
+                                            std::vector<std::string>* skipped) {
+  constexpr double kEps = std::numeric_limits<double>::epsilon();
+  std::vector<RoundoffMember> kicks;
+  for (KickTarget t : o.targets) {
+    const double ulp = kEps * std::max(std::abs(TargetValue(base, t)), o.scale);
+    for (double m : o.magnitudes) {
+      const double sign = kicks.size() % 2 == 0 ? 1.0 : -1.0;
+      kicks.push_back({Arithmetic::kPlain, t, sign * (m == 0 ? ulp : m)});
+    }
+  }
+  std::vector<RoundoffMember> out;
+  for (Arithmetic a : o.realisations) {
+    std::string why;
+    if (!RealisationAvailable(a, &why)) {
+      if (skipped) skipped->push_back(why);
+      continue;
+    }
+    if (a != Arithmetic::kPlain) {
+      out.push_back({a, KickTarget::kNone, 0});
+    } else if (!kicks.empty()) {
+      out.push_back({a, kicks.front().target, -kicks.front().delta});
+    }
+    for (RoundoffMember k : kicks) {
+      k.arithmetic = a;
+      out.push_back(k);
+    }
   }
   return out;
+}
+
+std::string_view RoundoffClassName(RoundoffClass c) {
+  switch (c) {
+    case RoundoffClass::kRobust:
+      return "robust";
+    case RoundoffClass::kSingular:
+      return "singular";
+    case RoundoffClass::kMultimodal:
+      return "multimodal";
+    case RoundoffClass::kChaotic:
+      return "chaotic";
+    case RoundoffClass::kNone:
+      break;
+  }
+  return "none";
+}
+
+std::string_view RoundoffClassMeaning(RoundoffClass c) {
+  switch (c) {
+    case RoundoffClass::kRobust:
+      return "the exact run lies inside a tight ensemble: a property of the configuration";
+    case RoundoffClass::kSingular:
+      return "the exact run sits on a non-generic invariant; the generic value is the "
+             "ensemble's";
+    case RoundoffClass::kMultimodal:
+      return "perturbed realisations fall into several modes: the figure depends on the "
+             "arithmetic";
+    case RoundoffClass::kChaotic:
+      return "a wide unimodal spread: the figure is known only to within that spread";
+    case RoundoffClass::kNone:
+      break;
+  }
+  return "no ensemble";
+}
+
+std::optional<double> FigureAnalysis::Generic() const {
+  if (majority_mode < 0) return std::nullopt;
+  return modes[majority_mode].median;
+}
+
+std::string FigureAnalysis::Describe(int digits) const {
+  std::string s = fmt::format("{} ({} members", RoundoffClassName(cls), members);
+  if (failed > 0) s += fmt::format(", {} failed", failed);
+  s += "): ";
+  for (std::size_t i = 0; i < modes.size(); ++i) {
+    const Mode& m = modes[i];
+    if (i > 0) s += "; ";
+    s += m.lo == m.hi ? fmt::format("{:.{}g}", m.lo, digits)
+                      : fmt::format("{:.{}g}..{:.{}g}", m.lo, digits, m.hi, digits);
+    s += fmt::format(" ({} of {}, {:.0f}%)", m.count, members - failed, 100 * m.fraction);
+  }
+  s += fmt::format("; exact {:.{}g}", exact, digits);
+  s += exact_mode >= 0 ? " inside" : " outside every mode";
+  return s;
+}
+
+namespace {
+
+double Median(std::span<const double> sorted) {
+  const std::size_t n = sorted.size();
+  return n % 2 == 1 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
+}
+
+}  // namespace
+
+FigureAnalysis AnalyseFigure(double exact, std::span<const double> values) {
+  FigureAnalysis a;
+  a.exact = exact;
+  a.members = static_cast<int>(values.size());
+  std::vector<double> v;
+  for (double x : values) {
+    if (std::isfinite(x)) {
+      v.push_back(x);
+    } else {
+      ++a.failed;
+    }
+  }
+  if (v.empty()) return a;
+  std::sort(v.begin(), v.end());
+  std::vector<double> mags(v.size());
+  std::transform(v.begin(), v.end(), mags.begin(), [](double x) { return std::abs(x); });
+  std::sort(mags.begin(), mags.end());
+  const double gap = kModeGap * Median(mags);
+  std::size_t start = 0;
+  for (std::size_t i = 1; i <= v.size(); ++i) {
+    if (i < v.size() && v[i] - v[i - 1] <= gap) continue;
+    const std::span<const double> mode(v.data() + start, i - start);
+    a.modes.push_back({mode.front(), mode.back(), Median(mode), static_cast<int>(mode.size()),
+                       static_cast<double>(mode.size()) / static_cast<double>(v.size())});
+    start = i;
+  }
+  for (int i = 0; i < static_cast<int>(a.modes.size()); ++i) {
+    if (a.modes[i].Contains(exact, gap)) a.exact_mode = i;
+    if (a.majority_mode < 0 || a.modes[i].count > a.modes[a.majority_mode].count)
+      a.majority_mode = i;
+  }
+  if (a.modes.size() > 1) {
+    a.cls = RoundoffClass::kMultimodal;
+  } else if (a.exact_mode < 0) {
+    a.cls = RoundoffClass::kSingular;
+  } else {
+    const Mode& m = a.modes.front();
+    const double scale = std::max(std::abs(m.median), std::numeric_limits<double>::min());
+    a.cls = (m.hi - m.lo) > kTightSpread * scale ? RoundoffClass::kChaotic : RoundoffClass::kRobust;
+  }
+  return a;
 }
 
 namespace {
@@ -37,7 +261,7 @@ Spread Summarise(double base, std::vector<double> v) {
   }
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
-  s.median = n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  s.median = Median(v);
   s.min = v.front();
   s.max = v.back();
   double sum = 0;
@@ -57,9 +281,14 @@ EnsembleSummary SummariseEnsemble(const SimulationResult& base,
                                   std::span<const SimulationResult> members) {
   EnsembleSummary e;
   e.members = static_cast<int>(members.size());
-  std::vector<double> ise, itae, isc;
+  constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> ise, itae, isc, all_ise, all_itae, all_isc;
   for (const SimulationResult& m : members) {
-    if (!m.ok()) {
+    const bool ok = m.ok();
+    all_ise.push_back(ok ? m.metrics.ise : kNan);
+    all_itae.push_back(ok ? m.metrics.itae : kNan);
+    all_isc.push_back(ok ? m.metrics.isc : kNan);
+    if (!ok) {
       ++e.failed;
       continue;
     }
@@ -70,11 +299,11 @@ EnsembleSummary SummariseEnsemble(const SimulationResult& base,
   e.ise = Summarise(base.metrics.ise, ise);
   e.itae = Summarise(base.metrics.itae, itae);
   e.isc = Summarise(base.metrics.isc, isc);
-  constexpr double kAgree = 1e-6;
-  for (const Spread* s : {&e.ise, &e.itae, &e.isc}) {
-    const bool base_far = std::abs(s->base - s->median) > kAgree * std::abs(s->median);
-    e.sensitive |= (!s->base_inside && base_far) || s->spread > kAgree;
-  }
+  e.ise_modes = AnalyseFigure(base.metrics.ise, all_ise);
+  e.itae_modes = AnalyseFigure(base.metrics.itae, all_itae);
+  e.isc_modes = AnalyseFigure(base.metrics.isc, all_isc);
+  for (const FigureAnalysis* a : {&e.ise_modes, &e.itae_modes, &e.isc_modes})
+    e.sensitive |= a->cls != RoundoffClass::kRobust;
   e.sensitive |= e.failed > 0;
   return e;
 }

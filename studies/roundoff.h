@@ -1,31 +1,101 @@
-// Round-off sensitivity ensembles. Some published figures depend on round-off: the sign STA
-// started exactly on its sliding surface (exact prior, xh(0) = x(0)) keeps eo = 0 for ever in
-// exact arithmetic and, because sign(0) = 0, in our discrete loop too; an implementation whose
-// observer and plant round differently leaves the surface after a few steps and chatters.
-// To tell a meaningful figure from a numerical accident, the run is repeated with the initial
-// observer error moved by a few units of round-off:
-//   xh2(0) -> xh2(0) + delta_k,   delta_k = k eps s,   s = max(|xh2(0)|, scale),
-//   eps = 2^-52,  k = +1, -1, +2, -2, ..., +members/2, -members/2,
-// and the spread of each metric over the members is reported beside the unperturbed value.
+// Round-off ensembles and the classification of a figure (docs/model.md §4).
+//
+// Some published figures depend on round-off. The sign STA started exactly on its sliding
+// surface (exact prior, xh(0) = x(0)) keeps eo = 0 for ever in exact arithmetic and, because
+// sign(0) = 0, in our pinned discrete loop too: the exact run sits on a non-generic invariant.
+// An implementation that rounds differently leaves that set after a few steps. To tell a
+// property of the method from a numerical accident, every figure is also computed over an
+// ensemble of members, each an equally valid realisation of the same run:
+//   - a kick of one initial value, eo(0), x2(0) or xh2(0), by delta = +-m, with m from one
+//     unit of round-off (eps max(|value|, scale)) to 1e-12;
+//   - an arithmetic realisation (solvers/arithmetic.h): plain, fused (FMA), or another
+//     operation order of the observer's model, unkicked and kicked.
+// The member list is a fixed function of the options, so results are deterministic and do not
+// depend on the thread count. The figure is then classified from the members' modes.
 #pragma once
 
+#include <optional>
 #include <span>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "models/loop_config.h"
+#include "solvers/arithmetic.h"
+#include "solvers/simulation_options.h"
 #include "solvers/simulation_result.h"
 
 namespace obsverify {
 
+enum class KickTarget { kNone, kEo, kX2, kXh2 };  // "eo", "x2", "xh2"
+std::optional<KickTarget> ParseKickTarget(std::string_view name);
+std::string_view KickTargetName(KickTarget t);
+
+// Whether this machine can run a realisation (fused needs a CPU with FMA), with the reason.
+bool RealisationAvailable(Arithmetic a, std::string* why);
+
 struct RoundoffOptions {
-  int members = 16;    // even
-  double scale = 1.0;  // rad/s
+  std::vector<Arithmetic> realisations{Arithmetic::kPlain, Arithmetic::kFused,
+                                       Arithmetic::kObserverOrderB, Arithmetic::kObserverOrderC};
+  std::vector<KickTarget> targets{KickTarget::kEo, KickTarget::kX2, KickTarget::kXh2};
+  // Kick sizes; 0 stands for one unit of round-off, eps max(|value|, scale).
+  std::vector<double> magnitudes{0, 1e-15, 1e-14, 1e-13, 1e-12};
+  double scale = 1.0;  // rad, rad/s
+
+  bool IsValid(std::string* error) const;
 };
 
-// The perturbation of member i (0-based): k = i/2 + 1 with sign + for even i, - for odd i.
-double RoundoffPerturbation(const LoopConfig& base, const RoundoffOptions& o, int member);
-std::vector<LoopConfig> RoundoffMembers(const LoopConfig& base, const RoundoffOptions& o);
+struct RoundoffMember {
+  Arithmetic arithmetic = Arithmetic::kPlain;
+  KickTarget target = KickTarget::kNone;
+  double delta = 0;
+  std::string Label() const;  // "fused", "plain eo+1ulp", "order-b xh2-1e-13"
+  LoopConfig Apply(const LoopConfig& base) const;
+  SimulationOptions Apply(const SimulationOptions& base) const;
+};
 
+// The members, in a fixed order. For each available realisation r: r unkicked (except plain,
+// whose unkicked run is the exact run itself: it takes the mirror of the first kick instead),
+// then every (target, magnitude) kick, the sign alternating +, -, +, ... along that list.
+// `skipped` receives the realisations this machine cannot run, with the reason.
+std::vector<RoundoffMember> RoundoffMembers(const LoopConfig& base, const RoundoffOptions& o,
+                                            std::vector<std::string>* skipped = nullptr);
+
+// One mode of a figure's ensemble: a cluster of member values.
+struct Mode {
+  double lo = 0, hi = 0, median = 0;
+  int count = 0;
+  double fraction = 0;  // count / members that completed
+  bool Contains(double v, double slack) const { return lo - slack <= v && v <= hi + slack; }
+};
+
+enum class RoundoffClass { kNone, kRobust, kSingular, kMultimodal, kChaotic };
+std::string_view RoundoffClassName(RoundoffClass c);  // "robust", ...
+std::string_view RoundoffClassMeaning(RoundoffClass c);
+
+// Thresholds of the classification, documented in docs/model.md §4.
+// Sorted member values split into modes where two neighbours are further apart than
+// kModeGap times the median |value|; a mode is tight when its range is within kTightSpread of
+// its median.
+inline constexpr double kModeGap = 1e-2;
+inline constexpr double kTightSpread = 1e-3;
+
+struct FigureAnalysis {
+  double exact = 0;
+  int members = 0, failed = 0;
+  std::vector<Mode> modes;  // ascending
+  int exact_mode = -1;      // the mode holding the exact run, -1 if none (singular)
+  int majority_mode = -1;   // the most populated mode (lowest value on ties)
+  RoundoffClass cls = RoundoffClass::kNone;
+  // The value that survives perturbation: the majority mode's median.
+  std::optional<double> Generic() const;
+  std::string Describe(int digits = 5) const;  // "multimodal: 2 modes, 9530..9541 (97%), ..."
+};
+
+// `values` holds one entry per member, NaN for a member that failed.
+FigureAnalysis AnalyseFigure(double exact, std::span<const double> values);
+
+// Legacy statistics of one metric over the members (kept for the tables and JSON).
 struct Spread {
   double base = 0;  // the unperturbed run
   double median = 0, min = 0, max = 0, mean = 0, stddev = 0;
@@ -37,9 +107,8 @@ struct EnsembleSummary {
   int members = 0;
   int failed = 0;  // members that diverged or failed (left out of the statistics)
   Spread ise, itae, isc;
-  // Round-off sensitive: the unperturbed value lies outside the members' range, or the members
-  // disagree by more than 1e-6 relative. A figure that is not sensitive is a property of the
-  // configuration; one that is, is a property of the arithmetic.
+  FigureAnalysis ise_modes, itae_modes, isc_modes;
+  // Round-off sensitive: the class of some metric is not robust, or a member failed.
   bool sensitive = false;
 };
 

@@ -39,6 +39,7 @@ obsverify_add_test(solver_allocation_test solver_allocation_test.cc)
 # Studies, claims and the report.
 obsverify_add_test(study_machinery_test study_machinery_test.cc)
 obsverify_add_test(study_file_test study_file_test.cc)
+obsverify_add_test(roundoff_test roundoff_test.cc)
 obsverify_add_test(cli_studies_test cli_studies_test.cc)
 
 # The layers are enforced by the include views (top-level CMakeLists.txt): a lower layer that

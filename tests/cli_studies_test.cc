@@ -29,7 +29,9 @@ TEST(VerifyCommand, JsonHasEveryClaimWithAVerdict) {
     reproduced += v == "reproduced";
     differs += v == "differs";
     not_checkable += v == "not-checkable";
-    ASSERT_TRUE(v == "reproduced" || v == "differs" || v == "not-checkable") << v;
+    ASSERT_TRUE(v == "reproduced" || v == "reproduced-generic" || v == "realisation" ||
+                v == "differs" || v == "not-checkable")
+        << v;
     if (v == "not-checkable") {
       EXPECT_FALSE(c["note"].get<std::string>().empty()) << c["id"];
     }
@@ -112,18 +114,47 @@ TEST(ConvergeCommand, JsonKeysAndReferenceNote) {
 }
 
 TEST(RoundoffCommand, Json) {
-  const auto r =
-      RunObsverify({"roundoff", "--scheme", "sta-sign", "--kp", "2500", "--kv", "100", "--L", "20",
-                    "--dt", "1e-3", "--T", "3", "--members", "4", "--json"});
+  const auto r = RunObsverify({"roundoff",
+                               "--scheme",
+                               "sta-sign",
+                               "--kp",
+                               "2500",
+                               "--kv",
+                               "100",
+                               "--L",
+                               "20",
+                               "--dt",
+                               "1e-3",
+                               "--T",
+                               "3",
+                               "--realisations",
+                               "plain",
+                               "--kicks",
+                               "xh2",
+                               "--magnitudes",
+                               "ulp,1e-14,1e-12",
+                               "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
+  // plain: the mirror of the first kick, then the three kicks.
   EXPECT_EQ(j["members"], 4);
-  EXPECT_EQ(j["runs"].size(), 4u);
+  ASSERT_EQ(j["runs"].size(), 4u);
+  EXPECT_EQ(j["runs"][0]["target"], "xh2");
   EXPECT_TRUE(j["sensitive"].get<bool>());
-  EXPECT_EQ(RunObsverify({"roundoff", "--scheme", "sta-sign", "--kp", "2500", "--kv", "100", "--L",
-                          "20", "--dt", "1e-3", "--members", "3"})
-                .exit_code,
-            2);
+  // The exact run stays on eo = 0 and is outside every mode of the kicked members.
+  EXPECT_EQ(j["isc"]["classification"]["exact_mode"], -1);
+  for (const std::vector<std::string>& bad :
+       std::vector<std::vector<std::string>>{{"--kicks", "xh3"},
+                                             {"--realisations", "plain,fast"},
+                                             {"--magnitudes", "1e-2"},
+                                             {"--magnitudes", "x"}}) {
+    std::vector<std::string> args{"roundoff", "--scheme", "sta-sign", "--kp", "2500", "--kv",
+                                  "100",      "--L",      "20",       "--dt", "1e-3"};
+    args.insert(args.end(), bad.begin(), bad.end());
+    const auto e = RunObsverify(args);
+    EXPECT_EQ(e.exit_code, 2) << bad.back();
+    EXPECT_TRUE(e.out.empty());
+  }
 }
 
 // A small data set of the same shape as data/ (the Panel runs shortened to 3 s) keeps this
@@ -154,7 +185,6 @@ published = { ise = "0.02985" }
 id = "A_sign"
 scheme = "sta-sign"
 L = 15
-roundoff_members = 2
 published = { isc = "2179" }
 [[run]]
 id = "B_ii"

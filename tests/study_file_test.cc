@@ -44,7 +44,7 @@ published = { ise = "0.0100" }
 [[run]]
 id = "b"
 scheme = "ii"
-roundoff_members = 2
+roundoff = true
 
 [[rig_run]]
 id = "rig"
@@ -83,7 +83,8 @@ TEST(StudyFile, UserStudyLoadsWithDefaultsAndOverrides) {
   EXPECT_EQ(s.runs[0].config.gains.kp, 2000);
   EXPECT_EQ(s.runs[0].options.dt, 2e-4);
   EXPECT_EQ(s.runs[1].config.scheme, Scheme::kIi);
-  EXPECT_EQ(s.runs[1].roundoff.members, 2);
+  EXPECT_EQ(s.runs[1].roundoff.enabled, true);
+  EXPECT_FALSE(s.runs[0].roundoff.enabled.has_value());  // the default: on for euler STA runs
   EXPECT_EQ(s.runs[0].published.at("ise").text, "0.0100");
   EXPECT_DOUBLE_EQ(s.runs[0].published.at("ise").last_digit_unit, 1e-4);
   ASSERT_EQ(s.derived.size(), 2u);
@@ -145,8 +146,8 @@ INSTANTIATE_TEST_SUITE_P(
                   "unknown formula"},
         Malformed{"bad_expr", kHead + "[[derived]]\nid = \"d\"\nexpr = \"1 + * 2\"\n",
                   "expression"},
-        Malformed{"odd_members", kHead + "[[run]]\nid = \"a\"\nroundoff_members = 3\n",
-                  "even number"},
+        Malformed{"roundoff_not_bool", kHead + "[[run]]\nid = \"a\"\nroundoff = 3\n",
+                  "must be true or false"},
         Malformed{"empty", kHead, "no [[run]]"},
         Malformed{"rig_seeds", kHead + "[[rig_run]]\nid = \"r\"\nseeds = [-1]\n", "seeds"},
         Malformed{"rig_key", kHead + "[[rig_run]]\nid = \"r\"\ndt = 1e-3\n", "unknown key 'dt'"}),

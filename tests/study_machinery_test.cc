@@ -128,7 +128,7 @@ std::vector<Study> SmallStudies() {
     r.config.xh2_0 = 0.5;
     r.options.dt = 5e-4;
     r.options.T = 3;
-    r.roundoff.members = members;
+    r.roundoff.enabled = members > 0;
     s.runs.push_back(r);
   };
   add("ii", Scheme::kIi, 1600, 400, 0);
@@ -241,26 +241,36 @@ TEST(Roundoff, SignStaOnItsSurfaceIsSensitiveBoundaryLayerOffItIsNot) {
   sign.scheme = Scheme::kStaSign;
   sign.gains = {2500, 100};
   sign.L = 20;
-  const RoundoffOptions ro{4, 1.0};
+  RoundoffOptions ro;
+  ro.realisations = {Arithmetic::kPlain};
+  ro.targets = {KickTarget::kXh2};
+  ro.magnitudes = {0, 1e-14};
   auto run = [&](const LoopConfig& c) {
     const SimulationResult base = Simulate(c, o);
     std::vector<SimulationResult> members;
-    for (const LoopConfig& m : RoundoffMembers(c, ro)) members.push_back(Simulate(m, o));
+    for (const RoundoffMember& m : RoundoffMembers(c, ro))
+      members.push_back(Simulate(m.Apply(c), m.Apply(o)));
     return SummariseEnsemble(base, members);
   };
   const EnsembleSummary s = run(sign);
   EXPECT_TRUE(s.sensitive);
   EXPECT_FALSE(s.isc.base_inside);  // the exact start does not chatter, every member does
   EXPECT_GT(s.isc.min, 1.2 * s.isc.base);
+  EXPECT_EQ(s.isc_modes.exact_mode, -1);  // the exact run is outside every mode
   LoopConfig bl = sign;
   bl.scheme = Scheme::kStaBoundaryLayer;
   bl.xh2_0 = 2;
   const EnsembleSummary b = run(bl);
   EXPECT_FALSE(b.sensitive);
   EXPECT_LT(b.isc.spread, 1e-9);
-  // The perturbation is k eps max(|xh2(0)|, scale): +1, -1, +2, -2, ...
-  EXPECT_EQ(RoundoffPerturbation(bl, ro, 0), 2 * std::numeric_limits<double>::epsilon());
-  EXPECT_EQ(RoundoffPerturbation(bl, ro, 3), -4 * std::numeric_limits<double>::epsilon());
+  EXPECT_EQ(b.isc_modes.cls, RoundoffClass::kRobust);
+  // One ulp of xh2(0) = 2 is eps max(2, scale 1); the plain realisation's first member is the
+  // mirror of the first kick, then +1 ulp, then -1e-14 (the signs alternate).
+  const std::vector<RoundoffMember> m = RoundoffMembers(bl, ro);
+  ASSERT_EQ(m.size(), 3u);
+  EXPECT_EQ(m[0].delta, -2 * std::numeric_limits<double>::epsilon());
+  EXPECT_EQ(m[1].delta, 2 * std::numeric_limits<double>::epsilon());
+  EXPECT_EQ(m[2].delta, -1e-14);
 }
 
 }  // namespace

@@ -12,7 +12,8 @@ namespace obsverify {
 
 // What we expect before measuring. `kReproduce` claims are the ones `verify --strict` holds
 // us to; the others carry the reason we expect them not to reproduce (or cannot check them).
-enum class Expectation { kReproduce, kDiffer, kNotCheckable };
+// kReproduceGeneric and kRealisation are held to their own verdict (docs/model.md §4).
+enum class Expectation { kReproduce, kReproduceGeneric, kRealisation, kDiffer, kNotCheckable };
 std::string_view ExpectationName(Expectation e);
 
 struct Claim {

@@ -11,6 +11,10 @@ std::string_view ExpectationName(Expectation e) {
   switch (e) {
     case Expectation::kReproduce:
       return "reproduce";
+    case Expectation::kReproduceGeneric:
+      return "reproduce-generic";
+    case Expectation::kRealisation:
+      return "realisation";
     case Expectation::kDiffer:
       return "differ";
     case Expectation::kNotCheckable:
@@ -62,14 +66,20 @@ std::vector<Claim> LoadClaims(const std::string& path) {
     const std::string expect = r.String(*t, "expect", ctx).value_or("reproduce");
     if (expect == "reproduce") {
       c.expect = Expectation::kReproduce;
+    } else if (expect == "reproduce-generic") {
+      c.expect = Expectation::kReproduceGeneric;
+    } else if (expect == "realisation") {
+      c.expect = Expectation::kRealisation;
     } else if (expect == "differ") {
       c.expect = Expectation::kDiffer;
     } else if (expect == "not-checkable") {
       c.expect = Expectation::kNotCheckable;
     } else {
-      r.Fail(
-          t->get("expect"),
-          ctx + ": expect must be 'reproduce', 'differ' or 'not-checkable', not '" + expect + "'");
+      r.Fail(t->get("expect"),
+             ctx +
+                 ": expect must be 'reproduce', 'reproduce-generic', 'realisation', 'differ' or "
+                 "'not-checkable', not '" +
+                 expect + "'");
     }
     c.reason = r.String(*t, "reason", ctx).value_or("");
     c.note = r.String(*t, "note", ctx).value_or("");

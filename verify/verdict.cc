@@ -57,12 +57,45 @@ std::string_view VerdictName(Verdict v) {
   switch (v) {
     case Verdict::kReproduced:
       return "reproduced";
+    case Verdict::kReproducedGeneric:
+      return "reproduced-generic";
+    case Verdict::kRealisation:
+      return "realisation";
     case Verdict::kDiffers:
       return "differs";
     case Verdict::kNotCheckable:
       break;
   }
   return "not-checkable";
+}
+
+std::optional<Verdict> ParseVerdict(std::string_view name) {
+  for (Verdict v : {Verdict::kReproduced, Verdict::kReproducedGeneric, Verdict::kRealisation,
+                    Verdict::kDiffers, Verdict::kNotCheckable})
+    if (VerdictName(v) == name) return v;
+  return std::nullopt;
+}
+
+std::optional<DigitAgreement> AgreeingDigits(const PublishedValue& p, double m) {
+  if (p.kind != PublishedValue::Kind::kValue || !(p.last_digit_unit > 0) || p.value == 0 ||
+      !std::isfinite(m))
+    return std::nullopt;
+  DigitAgreement d;
+  d.printed = static_cast<int>(
+      std::lround(std::floor(std::log10(std::abs(p.value))) - std::log10(p.last_digit_unit)) + 1);
+  if (d.printed < 1 || d.printed > 17) return std::nullopt;
+  // Round both to one unit of the j-th digit from the right, j = 0, 1, ...: the first j at
+  // which they agree leaves printed - j agreeing digits.
+  for (int j = 0; j < d.printed; ++j) {
+    const double unit = p.last_digit_unit * std::pow(10.0, j);
+    if (std::abs(m / unit) > 1e15) break;
+    if (std::llround(m / unit) == std::llround(p.value / unit)) {
+      d.agreeing = d.printed - j;
+      return d;
+    }
+  }
+  d.agreeing = 0;
+  return d;
 }
 
 Judgement Judge(const PublishedValue& p, const Tolerance& t, std::optional<double> measured) {
@@ -80,6 +113,7 @@ Judgement Judge(const PublishedValue& p, const Tolerance& t, std::optional<doubl
       j.allowed = AllowedDeviation(p, t);
       j.deviation = m - p.value;
       if (p.value != 0) j.ratio = m / p.value;
+      j.digits = AgreeingDigits(p, m);
       ok = std::abs(m - p.value) <= j.allowed;
       break;
     case PublishedValue::Kind::kBelow:
@@ -93,6 +127,38 @@ Judgement Judge(const PublishedValue& p, const Tolerance& t, std::optional<doubl
       break;
   }
   j.verdict = ok ? Verdict::kReproduced : Verdict::kDiffers;
+  j.exact = j.measured;
+  return j;
+}
+
+Judgement JudgeWithEnsemble(const PublishedValue& p, const Tolerance& t,
+                            std::optional<double> exact, const FigureAnalysis& a) {
+  Judgement j = Judge(p, t, exact);
+  j.roundoff = a;
+  if (j.verdict == Verdict::kReproduced || j.verdict == Verdict::kNotCheckable || a.modes.empty())
+    return j;
+  // The exact run differs. Is the published value the generic one, or one realisation?
+  const auto rejudge = [&](double v, Verdict verdict, double fraction) {
+    Judgement k = Judge(p, t, v);
+    k.exact = exact;
+    k.roundoff = a;
+    k.verdict = verdict;
+    k.mode_fraction = fraction;
+    return k;
+  };
+  const Mode& majority = a.modes[a.majority_mode];
+  if (a.exact_mode < 0 && Judge(p, t, majority.median).verdict == Verdict::kReproduced)
+    return rejudge(majority.median, Verdict::kReproducedGeneric, majority.fraction);
+  const bool chaotic = a.cls == RoundoffClass::kChaotic;
+  if (a.cls != RoundoffClass::kMultimodal && !chaotic) return j;
+  // The mode that holds the published value (to the tolerance); the published value itself is
+  // reported as the measured one only if a member lies within the tolerance of it.
+  const double slack = p.kind == PublishedValue::Kind::kValue ? AllowedDeviation(p, t) : 0;
+  for (const Mode& m : a.modes) {
+    if (p.kind != PublishedValue::Kind::kValue || !m.Contains(p.value, slack)) continue;
+    const double v = std::clamp(p.value, m.lo, m.hi);
+    return rejudge(v, Verdict::kRealisation, m.fraction);
+  }
   return j;
 }
 

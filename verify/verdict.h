@@ -9,6 +9,7 @@
 #include <string>
 #include <string_view>
 
+#include "studies/roundoff.h"
 #include "studies/spec/published_value.h"
 
 namespace obsverify {
@@ -27,20 +28,50 @@ std::optional<Tolerance> ParseTolerance(std::string_view text, std::string* erro
 // The allowed |measured - published| for a kValue published number.
 double AllowedDeviation(const PublishedValue& published, const Tolerance& tolerance);
 
-enum class Verdict { kReproduced, kDiffers, kNotCheckable };
-std::string_view VerdictName(Verdict v);  // "reproduced", "differs", "not-checkable"
+// The verdict vocabulary (docs/model.md §4).
+enum class Verdict {
+  kReproduced,         // the exact run matches
+  kReproducedGeneric,  // the exact run is singular; the value that survives perturbation matches
+  kRealisation,        // the published value is one mode of a multimodal ensemble, or lies in a
+                       // chaotic spread, but not the exact run's value
+  kDiffers,
+  kNotCheckable,
+};
+std::string_view VerdictName(Verdict v);  // "reproduced", "reproduced-generic", ...
+std::optional<Verdict> ParseVerdict(std::string_view name);
+
+// The first tier of the tolerance: how many significant digits of the printed number our
+// value reproduces when rounded the same way ("2082" against 2081.5: 4 of 4).
+struct DigitAgreement {
+  int printed = 0;  // significant digits the paper prints
+  int agreeing = 0;
+  bool all() const { return agreeing == printed; }
+};
+std::optional<DigitAgreement> AgreeingDigits(const PublishedValue& published, double measured);
 
 struct Judgement {
   Verdict verdict = Verdict::kNotCheckable;
-  std::optional<double> measured;
-  std::optional<double> ratio;      // measured / published (kValue, published != 0)
-  std::optional<double> deviation;  // measured - published (kValue)
-  double allowed = 0;               // tolerance applied (kValue)
+  std::optional<double> measured;        // the value judged (the exact run, or the generic value or
+                                         // the mode for reproduced-generic / realisation)
+  std::optional<double> exact;           // the exact run's value
+  std::optional<double> ratio;           // measured / published (kValue, published != 0)
+  std::optional<double> deviation;       // measured - published (kValue)
+  double allowed = 0;                    // tolerance applied (kValue)
+  std::optional<DigitAgreement> digits;  // kValue
+  std::optional<FigureAnalysis> roundoff;  // the figure over its round-off ensemble
+  double mode_fraction = 0;                // kRealisation: the fraction of the matching mode
 };
 
 // Not checkable when nothing was measured; otherwise reproduced when within the tolerance
 // (kValue), below / above the bound (kBelow / kAbove) or inside the range (kRange).
 Judgement Judge(const PublishedValue& published, const Tolerance& tolerance,
                 std::optional<double> measured);
+
+// The same, against the exact run and its round-off ensemble (`analysis` of the figure over
+// the members): reproduced when the exact run matches; reproduced-generic when the exact run
+// lies outside every mode and the majority mode matches; realisation when the published value
+// lies in another mode or inside a chaotic spread; differs otherwise.
+Judgement JudgeWithEnsemble(const PublishedValue& published, const Tolerance& tolerance,
+                            std::optional<double> exact, const FigureAnalysis& analysis);
 
 }  // namespace obsverify

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "studies/spec/study_file.h"
 #include "studies/spec/toml_reader.h"
@@ -12,42 +13,39 @@
 namespace obsverify {
 namespace {
 
-// The run a plain reference points at ("study/run.metric"), to report its ensemble.
-const RunOutcome* ReferencedRun(const Measure& m, const StudySet& set, std::string* metric) {
-  if (m.kind != Measure::Kind::kReference) return nullptr;
-  const auto slash = m.text.find('/');
-  const auto dot = m.text.find('.', slash);
-  if (slash == std::string::npos || dot == std::string::npos) return nullptr;
-  const StudyResults* s = set.Find(std::string_view(m.text).substr(0, slash));
-  if (s == nullptr) return nullptr;
-  const std::string run = m.text.substr(slash + 1, dot - slash - 1);
-  *metric = m.text.substr(dot + 1);
-  for (std::size_t i = 0; i < s->study->runs.size(); ++i)
-    if (s->study->runs[i].id == run) return &s->runs[i];
-  return nullptr;
-}
-
-std::string EnsembleNote(const RunOutcome& run, const std::string& metric,
-                         const PublishedValue& published) {
-  if (!run.ensemble) return "";
-  const EnsembleSummary& e = *run.ensemble;
-  const Spread* s = metric == "ise"    ? &e.ise
-                    : metric == "itae" ? &e.itae
-                    : metric == "isc"  ? &e.isc
-                                       : nullptr;
-  if (s == nullptr) return "";
-  std::string note = fmt::format(
-      "round-off ensemble ({} members, xh2(0) moved by +-1..{} eps): median {:.5g}, range "
-      "[{:.5g}, {:.5g}]; unperturbed {:.5g} {}",
-      e.members, e.members / 2, s->median, s->min, s->max, s->base,
-      s->base_inside ? "inside the range" : "outside the range (round-off sensitive)");
-  if (published.kind == PublishedValue::Kind::kValue) {
-    const double tol = std::max(0.01 * std::abs(published.value), published.last_digit_unit);
-    const bool inside = published.value >= s->min - tol && published.value <= s->max + tol;
-    note += inside ? "; the published value lies within the ensemble (to the tolerance)"
-                   : "; the published value lies outside the ensemble";
+// The notes of a figure judged over its round-off ensemble: the classification with its modes,
+// what decided the verdict, and the printed-digit tier of the tolerance.
+std::vector<std::string> RoundoffNotes(const Judgement& j, const PublishedValue& published) {
+  std::vector<std::string> notes;
+  if (j.roundoff && !j.roundoff->modes.empty()) {
+    const FigureAnalysis& a = *j.roundoff;
+    notes.push_back("round-off ensemble: " + a.Describe());
+    if (j.verdict == Verdict::kReproducedGeneric)
+      notes.push_back(fmt::format(
+          "the exact run ({:.5g}) sits on a non-generic invariant; the generic value {:.5g} "
+          "({:.0f}% of the members) matches",
+          *j.exact, *j.measured, 100 * j.mode_fraction));
+    if (j.verdict == Verdict::kRealisation)
+      notes.push_back(fmt::format(
+          "the published value is one realisation: it lies in a mode holding {:.0f}% of the "
+          "members ({}), not at the exact run's {:.5g}",
+          100 * j.mode_fraction, RoundoffClassName(a.cls), *j.exact));
   }
-  return note;
+  if (j.digits && published.kind == PublishedValue::Kind::kValue && j.measured) {
+    const DigitAgreement& d = *j.digits;
+    if (d.all()) {
+      notes.push_back(fmt::format("printed digits agree ({} of {})", d.agreeing, d.printed));
+    } else if (d.agreeing == d.printed - 1) {
+      notes.push_back(
+          fmt::format("last printed digit off: paper {}, ours {:.{}g} ({} of {} "
+                      "significant digits agree)",
+                      published.text, *j.measured, d.printed + 1, d.agreeing, d.printed));
+    } else {
+      notes.push_back(
+          fmt::format("{} of {} printed significant digits agree", d.agreeing, d.printed));
+    }
+  }
+  return notes;
 }
 
 // A claim that measures a study cell must quote the same published number as the study
@@ -91,7 +89,18 @@ void CheckPublishedAgree(const std::vector<Claim>& claims, const std::vector<Stu
 }  // namespace
 
 bool ClaimResult::unexpected() const {
-  return claim->expect == Expectation::kReproduce && judgement.verdict != Verdict::kReproduced;
+  switch (claim->expect) {
+    case Expectation::kReproduce:
+      return judgement.verdict != Verdict::kReproduced;
+    case Expectation::kReproduceGeneric:
+      return judgement.verdict != Verdict::kReproducedGeneric;
+    case Expectation::kRealisation:
+      return judgement.verdict != Verdict::kRealisation;
+    case Expectation::kDiffer:
+    case Expectation::kNotCheckable:
+      break;
+  }
+  return false;
 }
 
 ClaimResult JudgeClaim(const Claim& claim, const StudySet& set, const std::vector<Claim>& all) {
@@ -100,33 +109,45 @@ ClaimResult JudgeClaim(const Claim& claim, const StudySet& set, const std::vecto
   std::vector<std::string> notes;
   if (!claim.reason.empty()) notes.push_back(claim.reason);
   std::optional<double> measured;
+  std::optional<FigureAnalysis> analysis;
   if (claim.expect != Expectation::kNotCheckable) {
-    const ReferenceResolver studies = set.Resolver();
-    const ReferenceResolver resolve = [&](const ExpressionReference& ref,
-                                          std::string* why) -> std::optional<double> {
-      if (ref.kind == ExpressionReference::Kind::kPublished &&
-          ref.name.find('/') == std::string::npos) {
-        for (const Claim& c : all)
-          if (c.id == ref.name) {
-            if (c.published.kind == PublishedValue::Kind::kValue) return c.published.value;
-            if (why) *why = "claim '" + ref.name + "' publishes a bound, not a value";
-            return std::nullopt;
-          }
-        if (why) *why = "no claim '" + ref.name + "'";
-        return std::nullopt;
-      }
-      return studies(ref, why);
+    // The claim's value in the exact runs (member -1) or in round-off member i of every run it
+    // refers to, so that ratios and differences are formed member by member.
+    const auto evaluate = [&](int member, bool* ensemble, std::string* why) {
+      const ReferenceResolver studies = set.Resolver(member, ensemble);
+      const ReferenceResolver resolve = [&](const ExpressionReference& ref,
+                                            std::string* w) -> std::optional<double> {
+        if (ref.kind == ExpressionReference::Kind::kPublished &&
+            ref.name.find('/') == std::string::npos) {
+          for (const Claim& c : all)
+            if (c.id == ref.name) {
+              if (c.published.kind == PublishedValue::Kind::kValue) return c.published.value;
+              if (w) *w = "claim '" + ref.name + "' publishes a bound, not a value";
+              return std::nullopt;
+            }
+          if (w) *w = "no claim '" + ref.name + "'";
+          return std::nullopt;
+        }
+        return studies(ref, w);
+      };
+      return EvaluateMeasure(claim.measure, resolve, why);
     };
     std::string why;
-    measured = EvaluateMeasure(claim.measure, resolve, &why);
+    bool ensemble = false;
+    measured = evaluate(-1, &ensemble, &why);
     if (!measured) notes.push_back("not measured: " + why);
-    std::string metric;
-    if (const RunOutcome* run = ReferencedRun(claim.measure, set, &metric)) {
-      const std::string e = EnsembleNote(*run, metric, claim.published);
-      if (!e.empty()) notes.push_back(e);
+    if (ensemble && measured) {
+      const int n = set.MaxMembers();
+      std::vector<double> values(n);
+      for (int i = 0; i < n; ++i)
+        values[i] =
+            evaluate(i, nullptr, nullptr).value_or(std::numeric_limits<double>::quiet_NaN());
+      analysis = AnalyseFigure(*measured, values);
     }
   }
-  r.judgement = Judge(claim.published, claim.tolerance, measured);
+  r.judgement = analysis ? JudgeWithEnsemble(claim.published, claim.tolerance, measured, *analysis)
+                         : Judge(claim.published, claim.tolerance, measured);
+  for (std::string& n : RoundoffNotes(r.judgement, claim.published)) notes.push_back(std::move(n));
   if (!claim.note.empty()) notes.push_back(claim.note);
   for (const std::string& n : notes) r.note += (r.note.empty() ? "" : " | ") + n;
   return r;
@@ -150,6 +171,12 @@ VerificationSummary Verification::Summary() const {
     switch (r.judgement.verdict) {
       case Verdict::kReproduced:
         ++s.reproduced;
+        break;
+      case Verdict::kReproducedGeneric:
+        ++s.reproduced_generic;
+        break;
+      case Verdict::kRealisation:
+        ++s.realisation;
         break;
       case Verdict::kDiffers:
         ++s.differs;

@@ -23,7 +23,8 @@ struct ClaimResult {
 };
 
 struct VerificationSummary {
-  int total = 0, reproduced = 0, differs = 0, not_checkable = 0, unexpected = 0;
+  int total = 0, reproduced = 0, reproduced_generic = 0, realisation = 0, differs = 0,
+      not_checkable = 0, unexpected = 0;
 };
 
 class Verification {

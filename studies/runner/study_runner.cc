@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <mutex>
@@ -17,25 +18,35 @@ struct Job {
   std::size_t study, run;
   int member;  // -1: the run as specified
   LoopConfig config;
+  SimulationOptions options;
 };
 
 struct JobResult {
   SimulationResult result;
   long saturated = 0;
+  bool on_invariant = false;
 };
 
-JobResult RunJob(const LoopConfig& c, const SimulationOptions& o) {
+JobResult RunJob(const LoopConfig& c, const SimulationOptions& o, bool exact) {
   JobResult out;
+  if (!exact) {
+    out.result = Simulate(c, o);
+    return out;
+  }
   long saturated = 0;
+  // The closed-loop state is (x1, x2, xh1, xh2, ...): eo = xh1 - x1 (docs/model.md §1.4).
+  bool on_invariant = IsSta(c.scheme);
   Recording rec;
   // One sample per grid point: the saturation count is a per-sample property.
   rec.every = 0;
   const double u_max = c.plant.u_max;
-  rec.sink = [&saturated, u_max](const TrajectorySample& s) {
+  rec.sink = [&saturated, &on_invariant, u_max](const TrajectorySample& s) {
     saturated += std::abs(s.out.u_raw) > u_max;
+    if (on_invariant && s.x.size() >= 3) on_invariant = s.x[2] == s.x[0];
   };
   out.result = Simulate(c, o, &rec);
   out.saturated = saturated;
+  out.on_invariant = on_invariant && out.result.ok();
   return out;
 }
 
@@ -73,7 +84,24 @@ std::optional<double> RigRunOutcome::Metric(std::string_view name, std::string* 
   return std::nullopt;
 }
 
-std::optional<double> RunOutcome::Metric(std::string_view name, std::string* why) const {
+std::optional<double> RunOutcome::Metric(std::string_view name, std::string* why,
+                                         int member) const {
+  if (member >= 0 && !members.empty()) {
+    if (member >= static_cast<int>(member_results.size())) {
+      if (why) *why = "no round-off member " + std::to_string(member);
+      return std::nullopt;
+    }
+    const SimulationResult& m = member_results[member];
+    if (!m.ok()) {
+      if (why) *why = "round-off member " + members[member].Label() + " did not complete";
+      return std::nullopt;
+    }
+    if (name == "ise") return m.metrics.ise;
+    if (name == "itae") return m.metrics.itae;
+    if (name == "isc") return m.metrics.isc;
+    if (why) *why = "metric '" + std::string(name) + "' has no value per round-off member";
+    return std::nullopt;
+  }
   if (result.status != SimulationStatus::kOk) {
     if (why)
       *why = "the run did not complete: " + std::string(StatusName(result.status)) + " (" +
@@ -101,14 +129,19 @@ std::optional<double> RunOutcome::Metric(std::string_view name, std::string* why
 
 StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& options) {
   std::vector<Job> jobs;
+  std::vector<std::vector<RunOutcome>> pending(studies.size());
+  for (std::size_t s = 0; s < studies.size(); ++s) pending[s].resize(studies[s].runs.size());
   for (std::size_t s = 0; s < studies.size(); ++s) {
     for (std::size_t r = 0; r < studies[s].runs.size(); ++r) {
       const StudyRun& run = studies[s].runs[r];
-      jobs.push_back({s, r, -1, run.config});
-      const RoundoffOptions ro{run.roundoff.members, run.roundoff.scale};
-      const std::vector<LoopConfig> members = RoundoffMembers(run.config, ro);
-      for (int m = 0; m < static_cast<int>(members.size()); ++m)
-        jobs.push_back({s, r, m, members[m]});
+      jobs.push_back({s, r, -1, run.config, run.options});
+      if (!run.roundoff.Enabled(run.config, run.options)) continue;
+      RoundoffOptions ro;
+      ro.scale = run.roundoff.scale;
+      RunOutcome& o = pending[s][r];
+      o.members = RoundoffMembers(run.config, ro, &o.skipped);
+      for (int m = 0; m < static_cast<int>(o.members.size()); ++m)
+        jobs.push_back({s, r, m, o.members[m].Apply(run.config), o.members[m].Apply(run.options)});
     }
   }
   std::vector<JobResult> out(jobs.size());
@@ -127,7 +160,7 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
       n, options.threads,
       [&](long i) {
         const Job& j = jobs[i];
-        out[i] = RunJob(j.config, studies[j.study].runs[j.run].options);
+        out[i] = RunJob(j.config, j.options, j.member < 0);
       },
       on_done);
 
@@ -135,7 +168,7 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
   set.results_.resize(studies.size());
   for (std::size_t s = 0; s < studies.size(); ++s) {
     set.results_[s].study = &studies[s];
-    set.results_[s].runs.resize(studies[s].runs.size());
+    set.results_[s].runs = std::move(pending[s]);
     set.results_[s].derived.resize(studies[s].derived.size());
   }
   // Jobs are laid out run by run, the run itself first and then its members.
@@ -144,10 +177,10 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
     RunOutcome& o = set.results_[j.study].runs[j.run];
     o.result = out[i].result;
     o.saturated_samples = out[i].saturated;
+    o.on_invariant = out[i].on_invariant;
     std::size_t k = i + 1;
-    std::vector<SimulationResult> members;
-    while (k < jobs.size() && jobs[k].member >= 0) members.push_back(out[k++].result);
-    if (!members.empty()) o.ensemble = SummariseEnsemble(o.result, members);
+    while (k < jobs.size() && jobs[k].member >= 0) o.member_results.push_back(out[k++].result);
+    if (!o.members.empty()) o.ensemble = SummariseEnsemble(o.result, o.member_results);
     i = k;
   }
   // Synthesised hardware runs: one job per (run, seed).
@@ -195,7 +228,7 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
   for (StudyResults& s : set.results_) {
     for (std::size_t d = 0; d < s.derived.size(); ++d) {
       std::string why;
-      s.derived[d].value = set.EvaluateDerived(s, d, 0, &why);
+      s.derived[d].value = set.EvaluateDerived(s, d, 0, &why, -1, nullptr);
       if (!s.derived[d].value) s.derived[d].error = why;
     }
   }
@@ -209,28 +242,32 @@ const StudyResults* StudySet::Find(std::string_view study_id) const {
 }
 
 std::optional<double> StudySet::EvaluateDerived(const StudyResults& s, std::size_t i, int depth,
-                                                std::string* why) const {
+                                                std::string* why, int member,
+                                                bool* ensemble) const {
   if (depth > 32) {
     if (why) *why = "derived rows refer to each other in a cycle";
     return std::nullopt;
   }
   const DerivedRow& row = s.study->derived[i];
-  const ReferenceResolver resolve = [this, depth](const ExpressionReference& ref,
-                                                  std::string* w) -> std::optional<double> {
+  const ReferenceResolver resolve = [this, depth, member, ensemble](
+                                        const ExpressionReference& ref,
+                                        std::string* w) -> std::optional<double> {
     if (ref.kind == ExpressionReference::Kind::kPublished) return Published(ref.name, w);
     std::string_view study, rest;
     if (SplitRef(ref.name, &study, &rest)) {
       if (const StudyResults* t = Find(study)) {
         for (std::size_t d = 0; d < t->study->derived.size(); ++d)
-          if (t->study->derived[d].id == rest) return EvaluateDerived(*t, d, depth + 1, w);
+          if (t->study->derived[d].id == rest)
+            return EvaluateDerived(*t, d, depth + 1, w, member, ensemble);
       }
     }
-    return Measured(ref.name, w);
+    return Measured(ref.name, w, member, ensemble);
   };
   return EvaluateMeasure(row.measure, resolve, why);
 }
 
-std::optional<double> StudySet::Measured(std::string_view ref, std::string* why) const {
+std::optional<double> StudySet::Measured(std::string_view ref, std::string* why, int member,
+                                         bool* ensemble) const {
   std::string_view study_id, rest;
   if (!SplitRef(ref, &study_id, &rest)) {
     if (why) *why = "reference '" + std::string(ref) + "' is not 'study/run.metric'";
@@ -243,9 +280,10 @@ std::optional<double> StudySet::Measured(std::string_view ref, std::string* why)
   }
   for (std::size_t d = 0; d < s->study->derived.size(); ++d) {
     if (s->study->derived[d].id == rest) {
-      if (s->derived.size() == s->study->derived.size() && s->derived[d].value)
+      if (member < 0 && ensemble == nullptr && s->derived.size() == s->study->derived.size() &&
+          s->derived[d].value)
         return s->derived[d].value;
-      return EvaluateDerived(*s, d, 0, why);
+      return EvaluateDerived(*s, d, 0, why, member, ensemble);
     }
   }
   const auto dot = rest.find('.');
@@ -257,7 +295,9 @@ std::optional<double> StudySet::Measured(std::string_view ref, std::string* why)
       return std::nullopt;
     }
     std::string w;
-    const auto v = s->runs[r].Metric(rest.substr(dot + 1), &w);
+    const RunOutcome& run = s->runs[r];
+    if (ensemble != nullptr && !run.members.empty()) *ensemble = true;
+    const auto v = run.Metric(rest.substr(dot + 1), &w, member);
     if (!v && why) *why = std::string(ref) + ": " + w;
     return v;
   }
@@ -291,11 +331,20 @@ std::optional<double> StudySet::Published(std::string_view ref, std::string* why
   return std::nullopt;
 }
 
-ReferenceResolver StudySet::Resolver() const {
-  return [this](const ExpressionReference& ref, std::string* why) -> std::optional<double> {
-    return ref.kind == ExpressionReference::Kind::kPublished ? Published(ref.name, why)
-                                                             : Measured(ref.name, why);
+ReferenceResolver StudySet::Resolver(int member, bool* ensemble) const {
+  return [this, member, ensemble](const ExpressionReference& ref,
+                                  std::string* why) -> std::optional<double> {
+    return ref.kind == ExpressionReference::Kind::kPublished
+               ? Published(ref.name, why)
+               : Measured(ref.name, why, member, ensemble);
   };
+}
+
+int StudySet::MaxMembers() const {
+  std::size_t n = 0;
+  for (const StudyResults& s : results_)
+    for (const RunOutcome& r : s.runs) n = std::max(n, r.members.size());
+  return static_cast<int>(n);
 }
 
 }  // namespace obsverify

@@ -17,14 +17,22 @@
 namespace obsverify {
 
 struct RunOutcome {
-  SimulationResult result;  // the run as specified
+  SimulationResult result;  // the run as specified: the exact run
   // Grid samples t_k at which the law saturated (|u| > u_max before clipping); the paper
   // says "four to six samples in all runs".
   long saturated_samples = 0;
+  // STA: the exact run kept eo = xh1 - x1 exactly zero at every grid point (docs/model.md
+  // §1.4): it sits on the non-generic invariant, and the STA collapsed onto the nominal loop.
+  bool on_invariant = false;
+  // The round-off ensemble (studies/roundoff.h), when the run has one.
+  std::vector<RoundoffMember> members;
+  std::vector<SimulationResult> member_results;  // parallel to members
+  std::vector<std::string> skipped;              // realisations this machine cannot run
   std::optional<EnsembleSummary> ensemble;
 
-  // "ise", "itae", "isc", "saturated_samples", "steps", or "<metric>.<stat>" of the ensemble.
-  std::optional<double> Metric(std::string_view name, std::string* why) const;
+  // "ise", "itae", "isc", "saturated_samples", "steps", or "<metric>.<stat>" of the ensemble;
+  // of member `member` (0-based) instead of the exact run when member >= 0.
+  std::optional<double> Metric(std::string_view name, std::string* why, int member = -1) const;
 };
 
 // A synthesised hardware run over its seeds (replay/rig_synth.h).
@@ -60,16 +68,23 @@ class StudySet {
   const std::vector<StudyResults>& results() const { return results_; }
   const StudyResults* Find(std::string_view study_id) const;
 
-  // Measured: "study/run.metric" or "study/derived_id".
-  std::optional<double> Measured(std::string_view ref, std::string* why) const;
+  // Measured: "study/run.metric" or "study/derived_id"; with member >= 0, the value in round-off
+  // member `member` of every run that has an ensemble (runs without one give their exact
+  // value), so that ratios and differences are formed member by member. `*ensemble` (if
+  // given) is set when a run with an ensemble was referenced.
+  std::optional<double> Measured(std::string_view ref, std::string* why, int member = -1,
+                                 bool* ensemble = nullptr) const;
   // Published: the same references, the paper's value for that cell.
   std::optional<double> Published(std::string_view ref, std::string* why) const;
-  // Resolver for expressions over this set ([measured] and {published} references).
-  ReferenceResolver Resolver() const;
+  // Resolver for expressions over this set ([measured] and {published} references), in the
+  // exact runs (member -1) or in round-off member `member`.
+  ReferenceResolver Resolver(int member = -1, bool* ensemble = nullptr) const;
+  // The largest ensemble of any run (the members a figure is evaluated over).
+  int MaxMembers() const;
 
  private:
   std::optional<double> EvaluateDerived(const StudyResults& s, std::size_t i, int depth,
-                                        std::string* why) const;
+                                        std::string* why, int member, bool* ensemble) const;
   std::vector<StudyResults> results_;
 };
 

@@ -16,11 +16,15 @@
 
 namespace obsverify {
 
-// Round-off ensemble of one run (studies/roundoff.h): `members` extra runs whose initial
-// velocity estimate xh2(0) is moved by k units of round-off, k = +-1, +-2, ...
+// Round-off ensemble of one run (studies/roundoff.h). By default every STA run under the
+// paper's Euler scheme gets the default ensemble, since its figures can sit on the exact
+// invariant eo = 0; `roundoff = false` turns it off, `roundoff = true` turns it on elsewhere.
 struct RoundoffSpec {
-  int members = 0;     // 0: no ensemble
-  double scale = 1.0;  // s in delta_k = k eps max(|xh2(0)|, s)
+  std::optional<bool> enabled;  // unset: the default above
+  double scale = 1.0;           // the unit of a one-ulp kick, eps max(|value|, scale)
+  bool Enabled(const LoopConfig& c, const SimulationOptions& o) const {
+    return enabled.value_or(IsSta(c.scheme) && o.solver == "euler");
+  }
 };
 
 struct StudyRun {

@@ -15,7 +15,7 @@ namespace {
 // clang-format off
 constexpr std::array<std::string_view, 21> kConfigKeys = {
     "scheme", "kp", "kv", "dt", "T", "from", "L", "nu", "xh2_0", "eo_0", "prior", "thh_0", "k1",
-    "gamma", "solver", "rtol", "atol", "plant", "reference", "roundoff_members",
+    "gamma", "solver", "rtol", "atol", "plant", "reference", "roundoff",
     "roundoff_scale"};
 // clang-format on
 
@@ -69,7 +69,7 @@ void ApplyConfig(const TomlReader& r, const toml::table& t, std::string_view ctx
   if (auto v = r.Number(t, "from", ctx)) o->t_from = *v;
   if (auto v = r.Number(t, "rtol", ctx)) o->rtol = *v;
   if (auto v = r.Number(t, "atol", ctx)) o->atol = *v;
-  if (auto v = r.Integer(t, "roundoff_members", ctx)) ro->members = *v;
+  if (auto v = r.Bool(t, "roundoff", ctx)) ro->enabled = *v;
   if (auto v = r.Number(t, "roundoff_scale", ctx)) ro->scale = *v;
 }
 
@@ -198,11 +198,10 @@ Study LoadStudy(const std::string& path) {
     ApplyConfig(r, *t, ctx, &run.config, &run.options, &run.roundoff);
     run.label = r.String(*t, "label", ctx).value_or(run.id);
     run.note = r.String(*t, "note", ctx).value_or("");
-    if (run.roundoff.members < 0 || run.roundoff.members % 2 != 0)
-      r.Fail(t, ctx + ": roundoff_members must be an even number >= 0 (pairs +-k)");
     if (!(run.roundoff.scale > 0)) r.Fail(t, ctx + ": roundoff_scale must be > 0");
     if (const toml::table* pub = r.Table(*t, "published", ctx, false))
-      ReadPublishedTable(r, *pub, "", ctx, run.roundoff.members > 0, &run.published);
+      ReadPublishedTable(r, *pub, "", ctx, run.roundoff.Enabled(run.config, run.options),
+                         &run.published);
     // Validate the configuration as the simulator will see it, so a bad file fails at load.
     std::string error;
     if (!run.options.IsValid(&error)) r.Fail(t, ctx + ": " + error);
@@ -235,8 +234,8 @@ Study LoadStudy(const std::string& path) {
     c.options = base_options;
     RoundoffSpec unused;
     ApplyConfig(r, *t, ctx, &c.config, &c.options, &unused);
-    if (t->get("roundoff_members") != nullptr)
-      r.Fail(t->get("roundoff_members"), ctx + ": a ladder has no round-off ensemble");
+    if (t->get("roundoff") != nullptr)
+      r.Fail(t->get("roundoff"), ctx + ": a ladder has no round-off ensemble");
     c.label = r.String(*t, "label", ctx).value_or(c.id);
     c.note = r.String(*t, "note", ctx).value_or("");
     c.reference_solver = r.String(*t, "reference_solver", ctx).value_or(c.reference_solver);

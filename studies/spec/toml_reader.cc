@@ -93,6 +93,15 @@ std::optional<int> TomlReader::Integer(const toml::table& t, std::string_view ke
   return static_cast<int>(v);
 }
 
+std::optional<bool> TomlReader::Bool(const toml::table& t, std::string_view key,
+                                     std::string_view ctx) const {
+  const toml::node* n = t.get(key);
+  if (n == nullptr) return std::nullopt;
+  if (!n->is_boolean())
+    Fail(n, std::string(ctx) + ": '" + std::string(key) + "' must be true or false");
+  return *n->value<bool>();
+}
+
 std::optional<std::pair<double, double>> TomlReader::Pair(const toml::table& t,
                                                           std::string_view key,
                                                           std::string_view ctx) const {

@@ -47,6 +47,7 @@ class TomlReader {
                                bool required = false) const;
   std::optional<int> Integer(const toml::table& t, std::string_view key,
                              std::string_view ctx) const;
+  std::optional<bool> Bool(const toml::table& t, std::string_view key, std::string_view ctx) const;
   std::optional<std::pair<double, double>> Pair(const toml::table& t, std::string_view key,
                                                 std::string_view ctx) const;
   // [[name]] array of tables; empty when absent.
