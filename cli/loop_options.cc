@@ -64,7 +64,8 @@ std::pair<LoopConfig, SimulationOptions> BuildLoop(const LoopArgs& a, bool requi
   if (a.rtol) o.rtol = *a.rtol;
   if (a.atol) o.atol = *a.atol;
   if (a.plant_solver) {
-    if (a.solver != "sampled") Note("--plant-solver is used by --solver sampled only");
+    if (ParseSolver(a.solver) != SolverId::kSampled)
+      Note("--plant-solver is used by --solver sampled only");
     o.plant_solver = *a.plant_solver;
   }
   if (a.max_steps) o.max_steps = *a.max_steps;

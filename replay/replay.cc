@@ -13,7 +13,7 @@
 #include "models/sampled_observer.h"
 #include "models/sta_observer.h"
 #include "replay/rig_metrics.h"
-#include "solvers/advance_solvers.h"
+#include "solvers/solver_registry.h"
 #include "solvers/system_advancer.h"
 #include "solvers/system_step.h"
 
@@ -22,20 +22,22 @@ namespace {
 
 const std::vector<std::string> kObservers{"sta-sign", "sta-bl", "ii", "fd"};
 
-// Advances a held-input system over one sample interval [t0, t0 + h] with the named solver:
-// "euler" and "rk4" take one step of h, the sample period itself (not a difference of time
-// stamps: 0.006 - 0.004 != 0.002 in binary), so "euler" is exactly the rig's update; the
-// adaptive solvers and CVODE go through the shared SystemAdvancer, restarted at every sample
-// because the held inputs jump there.
+// Advances a held-input system over one sample interval [t0, t0 + h] with the solver `id`
+// (parsed once by the registry, solvers/solver_registry.h): euler and rk4 take one step of h, the
+// sample period itself (not a difference of time stamps: 0.006 - 0.004 != 0.002 in binary), so
+// euler is exactly the rig's update; the adaptive solvers and CVODE go through the shared
+// SystemAdvancer, restarted at every sample because the held inputs jump there.
 template <class System>
 class IntervalSolver {
  public:
   using State = typename System::State;
 
-  IntervalSolver(const System& sys, const std::string& solver, const ReplayOptions& o)
-      : sys_(sys), solver_(solver) {
-    if (solver != "euler" && solver != "rk4")
-      advancer_.emplace(sys, AdvanceOptions{solver, o.rtol, o.atol, o.max_steps});
+  // Precondition: Info(id).one_step_per_interval or Info(id).advances_intervals.
+  IntervalSolver(const System& sys, SolverId id, const ReplayOptions& o) : sys_(sys), id_(id) {
+    if (!Info(id).one_step_per_interval) {
+      advancer_.emplace(sys,
+                        AdvanceOptions{std::string(SolverName(id)), o.rtol, o.atol, o.max_steps});
+    }
   }
 
   bool Advance(State& x, double t0, double h) {
@@ -46,7 +48,7 @@ class IntervalSolver {
       }
     } else {
       ++fixed_.steps;
-      if (solver_ == "euler") {
+      if (id_ == SolverId::kEuler) {
         EulerSystemStep(sys_, x, t0, h);
         fixed_.rhs_evals += 1;
       } else {
@@ -68,7 +70,7 @@ class IntervalSolver {
 
  private:
   const System& sys_;
-  std::string solver_;
+  SolverId id_;
   std::optional<SystemAdvancer<System>> advancer_;
   Rk4SystemStepper<std::tuple_size_v<State>> rk4_;
   SolverStatistics fixed_;
@@ -166,10 +168,10 @@ double Control(const Context& ctx, std::size_t k, const ObserverEstimate& est) {
 
 template <class Observer>
 ReplayRun RunObserver(const Context& ctx, const std::string& name, const Observer& observer,
-                      typename SampledObserver<Observer>::State z, const std::string& solver) {
+                      typename SampledObserver<Observer>::State z, SolverId solver) {
   ReplayRun run;
   run.observer = name;
-  run.solver = solver;
+  run.solver = SolverName(solver);
   const std::size_t n = ctx.log.size();
   SampledObserver<Observer> so(observer);
   IntervalSolver<SampledObserver<Observer>> advance(so, solver, ctx.options);
@@ -221,10 +223,10 @@ ReplayRun RunFiniteDifference(const Context& ctx) {
   return run;
 }
 
-ReplayRun RunModel(const Context& ctx, const std::string& solver) {
+ReplayRun RunModel(const Context& ctx, SolverId solver) {
   ReplayRun run;
   run.observer = "model";
-  run.solver = solver;
+  run.solver = SolverName(solver);
   const std::size_t n = ctx.log.size();
   const std::size_t m = static_cast<std::size_t>(ctx.log.meta.latency_samples());
   const HeldInputPlant::State x0{ctx.y[0], ctx.options.initial_velocity.value_or(ctx.w[0])};
@@ -262,12 +264,19 @@ ReplayRun RunModel(const Context& ctx, const std::string& solver) {
 }  // namespace
 
 std::vector<std::string> ReplaySolvers() {
-  std::vector<std::string> names{"euler", "rk4"};
-  for (std::string_view s : kAdvanceSolvers) names.emplace_back(s);
+  std::vector<std::string> names;
+  for (const SolverInfo& s : Solvers())
+    if (s.one_step_per_interval) names.emplace_back(s.name);
+  for (SolverId id : AdvanceSolvers()) names.emplace_back(SolverName(id));
   return names;
 }
 
-std::vector<std::string> DefaultReplaySolvers() { return {"euler", "rk4", "dopri5", "cvode-bdf"}; }
+std::vector<std::string> DefaultReplaySolvers() {
+  std::vector<std::string> names;
+  for (SolverId id : {SolverId::kEuler, SolverId::kRk4, SolverId::kDopri5, SolverId::kCvodeBdf})
+    names.emplace_back(SolverName(id));
+  return names;
+}
 
 bool ReplayOptions::IsValid(std::string* error) const {
   auto fail = [&](std::string msg) {
@@ -337,8 +346,10 @@ ReplayResult Replay(const RigLog& log, const ReplayOptions& options) {
   result.log_bands = BandEnergies(std::span<const double>(log.duty).subspan(ctx.spectrum_begin), dt,
                                   PaperBands(dt));
 
-  const std::vector<std::string> solvers =
-      options.solvers.empty() ? DefaultReplaySolvers() : options.solvers;
+  // The names were checked by IsValid(); parsed here, once.
+  std::vector<SolverId> solvers;
+  for (const std::string& s : options.solvers.empty() ? DefaultReplaySolvers() : options.solvers)
+    solvers.push_back(*ParseSolver(s));
   for (const std::string& name : options.observers) {
     if (name == "fd") {
       result.runs.push_back(RunFiniteDifference(ctx));
@@ -346,7 +357,7 @@ ReplayResult Replay(const RigLog& log, const ReplayOptions& options) {
     }
     const Scheme scheme = *ParseScheme(name);
     const LoopConfig c = ObserverConfig(resolved, scheme, dt);
-    for (const std::string& solver : solvers) {
+    for (SolverId solver : solvers) {
       if (IsSta(scheme)) {
         const StaObserver obs = MakeStaObserver(c);
         const auto z0 = obs.InitialState(ctx.y[0], 0.0);
@@ -358,7 +369,7 @@ ReplayResult Replay(const RigLog& log, const ReplayOptions& options) {
       }
     }
   }
-  for (const std::string& solver : solvers) result.runs.push_back(RunModel(ctx, solver));
+  for (SolverId solver : solvers) result.runs.push_back(RunModel(ctx, solver));
   return result;
 }
 

@@ -1,8 +1,9 @@
 // Continuous-time reference with SUNDIALS CVODES (BDF or Adams, Newton iteration, dense
 // linear solver; solvers/cvode_session.h), event-aware on hybrid systems (docs/model.md §2).
 //
-// Metrics: CVODES quadratures q' = (e1^2, t|e1|, u^2) switched on at t_from (the run stops
-// there and restarts with q = 0), error-controlled like the state.
+// Integrals: the caller's integrand (solvers/integrand.h; for the loop q' = (e1^2, t|e1|, u^2))
+// as CVODES quadratures, switched on at t_from (the run stops there and restarts with q = 0),
+// error-controlled like the state.
 //
 // Events: between two events the held-mode right-hand side f_m (models/switching_mode.h) is
 // integrated, which is smooth, so CVODE's order and error control stay valid. The witness
@@ -25,10 +26,10 @@
 // each within kBurstGap of the previous one without reaching the sliding condition, end the
 // run with status "failed", the time and the reason.
 //
-// Statistics: steps and rejected steps (error-test plus convergence failures) from CVODE,
-// summed over restarts; rhs_evals counts model evaluations (right-hand side and quadrature
-// integrand); jac_evals the analytic Jacobians; roots every located switching; and
-// sliding_intervals the entries into sliding.
+// Statistics (reset at the start of every run): steps and rejected steps (error-test plus
+// convergence failures) from CVODE, summed over restarts; rhs_evals counts model evaluations
+// (right-hand side and quadrature integrand); jac_evals the analytic Jacobians; roots every located
+// switching; and sliding_intervals the entries into sliding.
 #pragma once
 
 #include <fmt/format.h>
@@ -38,11 +39,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <type_traits>
 
+#include "models/switching_mode.h"
 #include "solvers/cvode_session.h"
-#include "solvers/metric_quadrature.h"
+#include "solvers/integrand.h"
 #include "solvers/run_outcome.h"
 #include "solvers/simulation_options.h"
 #include "solvers/system_concepts.h"
@@ -73,15 +76,18 @@ struct ModeOf<S> {
 
 }  // namespace internal
 
-template <SimulableSystem System>
+template <SimulableSystem System, IntegrandOf<OutputsOf<System>> Integrand>
 class CvodeSimulator {
  public:
   static constexpr int kN = System::kSize;
+  static constexpr int kQuad = Integrand::kSize;
   static constexpr int kRoots = internal::NumWitnesses<System>();
   static constexpr bool kHybrid = HybridSystem<System>;
   static constexpr bool kSliding = SlidingSystem<System>;
   using State = typename System::State;
+  using Outputs = OutputsOf<System>;
   using Mode = typename internal::ModeOf<System>::type;
+  using Result = IntegrationResult<kQuad>;
 
   // Chattering guard: this many consecutive switchings, each within kBurstGap of the
   // previous one, are chattering the reference does not resolve. A genuine Zeno approach
@@ -89,23 +95,51 @@ class CvodeSimulator {
   static constexpr double kBurstGap = 1e-5;
   static constexpr long kMaxBurst = 1000;
 
-  CvodeSimulator(const System& system, const SimulationOptions& opt, CvodeMethod method)
-      : sys_(system), opt_(opt), method_(method) {}
+  CvodeSimulator(const System& system, const Integrand& integrand, const SimulationOptions& opt,
+                 CvodeMethod method)
+      : sys_(system), integrand_(integrand), opt_(opt), method_(method) {}
   CvodeSimulator(const CvodeSimulator&) = delete;  // CVODE holds a pointer to this
   CvodeSimulator& operator=(const CvodeSimulator&) = delete;
 
-  SimulationResult Run(const Recording* rec) {
-    internal::RecordSchedule schedule(rec);
-    State x = sys_.initial_state();
+  // One run over [0, T], as Drake's Simulator::AdvanceTo: initialise, then repeatedly advance
+  // to min(next stop, T), record, and handle the switchings and the window start found there.
+  // Every run starts from fresh statistics and a fresh CVODES session.
+  Result Run(const BasicRecording<Outputs>* rec) {
+    internal::RecordSchedule<Outputs> schedule(rec);
+    if (std::optional<Result> failed = Initialize()) return *std::move(failed);
+    if (schedule.active()) Emit(schedule, 0.0, run_.x);
+    while (!internal::SameTime(run_.t, opt_.T)) {
+      CvodeSession::StepResult step = CvodeSession::StepResult::kFailed;
+      if (std::optional<Result> end = AdvanceTo(NextStop(), &step)) return *std::move(end);
+      if (std::optional<Result> failed = Record(schedule)) return *std::move(failed);
+      if (std::optional<Result> failed = HandleStop(step)) return *std::move(failed);
+    }
+    return Finish();
+  }
+
+ private:
+  // What one run changes; Initialize() resets all of it.
+  struct RunState {
     double t = 0;
-    std::array<double, kNumMetrics> q{};
+    State x{};
+    std::array<double, kQuad> q{};
+    long calls = 0;         // CVODE steps asked for (the step limit)
+    double last_root = -1;  // the chattering guard
+    long burst = 0;
+  };
+
+  std::optional<Result> Initialize() {
+    run_ = RunState{};
+    run_.x = sys_.initial_state();
+    rhs_ = roots_ = sliding_intervals_ = corrections_ = 0;
     accumulating_ = !(opt_.t_from > 0);
-    if constexpr (kHybrid) mode_ = InitialMode(t, x);
+    mode_ = Mode{};
+    if constexpr (kHybrid) mode_ = InitialMode(run_.t, run_.x);
 
     CvodeSettings s;
     s.method = method_;
     s.n = kN;
-    s.n_quad = kNumMetrics;
+    s.n_quad = kQuad;
     s.n_roots = kRoots;
     s.rtol = opt_.rtol;
     s.atol = opt_.atol;
@@ -115,92 +149,113 @@ class CvodeSimulator {
     if constexpr (kRoots > 0) s.roots = &CvodeSimulator::Roots;
     if constexpr (LinearizableSystem<System>) s.jacobian = &CvodeSimulator::Jac;
     s.user_data = this;
-    CvodeSession session(s, t, x, q);
-    if (!session.ok()) return internal::EndFailed(t, session.error(), Stats(session));
+    session_.emplace(s, run_.t, run_.x, run_.q);
+    if (!session_->ok()) return Fail(run_.t, session_->error());
+    return std::nullopt;
+  }
 
-    auto emit = [&](double te, const State& xs) {
-      schedule.Emit(te, Eval(te, xs, nullptr), std::span<const double>(xs.data(), kN));
-    };
-    if (schedule.active()) emit(0.0, x);
-    long calls = 0;
-    double last_root = -1;
-    long burst = 0;
-    while (!internal::SameTime(t, opt_.T)) {
-      const double te =
-          t < opt_.t_from && !internal::SameTime(t, opt_.t_from) ? opt_.t_from : opt_.T;
-      if (++calls > opt_.max_steps) {
-        return internal::EndFailed(t, internal::StepLimitMessage(opt_.max_steps, t),
-                                   Stats(session));
-      }
-      double tnew = t;
-      const CvodeSession::StepResult step = session.Step(te, &tnew);
-      if (step == CvodeSession::StepResult::kFailed) {
-        return internal::EndFailed(tnew, fmt::format("{} at t = {:.9g} s", session.error(), tnew),
-                                   Stats(session));
-      }
-      t = tnew;
-      std::copy(session.y().begin(), session.y().end(), x.begin());
-      if (!internal::Bounded(x, kN, opt_.divergence_bound)) {
-        return internal::EndDiverged(t, opt_.divergence_bound, Stats(session));
-      }
-      if (schedule.every_step()) {
-        emit(t, x);
-      } else {
-        while (schedule.active() && schedule.next() <= t) {
-          State xi;
-          if (!session.Interpolate(schedule.next(), xi)) {
-            return internal::EndFailed(t, session.error(), Stats(session));
-          }
-          emit(schedule.next(), xi);
-        }
-      }
-      bool restart = false;
-      if constexpr (kHybrid) {
-        if (step == CvodeSession::StepResult::kRoot) {
-          std::array<int, kRoots> dirs{};
-          if (!session.RootInfo(dirs)) {
-            return internal::EndFailed(t, session.error(), Stats(session));
-          }
-          burst = (last_root >= 0 && t - last_root < kBurstGap) ? burst + 1 : 0;
-          last_root = t;
-          if (burst > kMaxBurst) {
-            return internal::EndFailed(t, ChatterMessage(t, x), Stats(session));
-          }
-          mode_ = ModeAfterRoots(t, &x, dirs);
-          restart = true;
-        } else if (!sys_.ModeHolds(mode_, t, x)) {
-          mode_ = InitialMode(t, x);
-          ++corrections_;
-          restart = true;
-        }
-      }
-      if (step == CvodeSession::StepResult::kStopTime && internal::SameTime(t, opt_.t_from) &&
-          !accumulating_) {
-        t = opt_.t_from;
-        accumulating_ = true;
-        q = {};
-        if (!session.Restart(t, x, q)) {
-          return internal::EndFailed(t, session.error(), Stats(session));
-        }
-        continue;
-      }
-      if (restart) {
-        if (!session.GetQuadratures(q) || !session.Restart(t, x, q)) {
-          return internal::EndFailed(t, session.error(), Stats(session));
-        }
+  // The window start while before it (the quadratures switch on there), else the end.
+  double NextStop() const {
+    return run_.t < opt_.t_from && !internal::SameTime(run_.t, opt_.t_from) ? opt_.t_from : opt_.T;
+  }
+
+  // One CVODE step towards te (never past it): the step limit, a CVODE failure and divergence
+  // end the run.
+  std::optional<Result> AdvanceTo(double te, CvodeSession::StepResult* step) {
+    if (++run_.calls > opt_.max_steps) {
+      return Fail(run_.t, internal::StepLimitMessage(opt_.max_steps, run_.t));
+    }
+    double tnew = run_.t;
+    *step = session_->Step(te, &tnew);
+    if (*step == CvodeSession::StepResult::kFailed) {
+      return Fail(tnew, fmt::format("{} at t = {:.9g} s", session_->error(), tnew));
+    }
+    run_.t = tnew;
+    std::copy(session_->y().begin(), session_->y().end(), run_.x.begin());
+    if (!internal::Bounded(run_.x, kN, opt_.divergence_bound)) {
+      return internal::EndDiverged<kQuad>(run_.t, opt_.divergence_bound, Stats());
+    }
+    return std::nullopt;
+  }
+
+  // Every accepted step, or the samples of the schedule passed by the last step
+  // (interpolated within it).
+  std::optional<Result> Record(internal::RecordSchedule<Outputs>& schedule) {
+    if (schedule.every_step()) {
+      Emit(schedule, run_.t, run_.x);
+      return std::nullopt;
+    }
+    while (schedule.active() && schedule.next() <= run_.t) {
+      State xi;
+      if (!session_->Interpolate(schedule.next(), xi)) return Fail(run_.t, session_->error());
+      Emit(schedule, schedule.next(), xi);
+    }
+    return std::nullopt;
+  }
+
+  void Emit(internal::RecordSchedule<Outputs>& schedule, double t, const State& x) {
+    schedule.Emit(t, Eval(t, x, nullptr), std::span<const double>(x.data(), kN));
+  }
+
+  // At the end of a step: a located switching or a mode found not to hold (the new mode), the
+  // window start (the quadratures restart at 0), and the CVODES restart either needs.
+  std::optional<Result> HandleStop(CvodeSession::StepResult step) {
+    bool restart = false;
+    if constexpr (kHybrid) {
+      if (step == CvodeSession::StepResult::kRoot) {
+        if (std::optional<Result> failed = HandleRoots()) return failed;
+        restart = true;
+      } else if (!sys_.ModeHolds(mode_, run_.t, run_.x)) {
+        mode_ = InitialMode(run_.t, run_.x);
+        ++corrections_;
+        restart = true;
       }
     }
-    if (!session.GetQuadratures(q)) return internal::EndFailed(t, session.error(), Stats(session));
+    if (step == CvodeSession::StepResult::kStopTime && internal::SameTime(run_.t, opt_.t_from) &&
+        !accumulating_) {
+      run_.t = opt_.t_from;
+      accumulating_ = true;
+      run_.q = {};
+      if (!session_->Restart(run_.t, run_.x, run_.q)) return Fail(run_.t, session_->error());
+      return std::nullopt;
+    }
+    if (restart) {
+      if (!session_->GetQuadratures(run_.q) || !session_->Restart(run_.t, run_.x, run_.q)) {
+        return Fail(run_.t, session_->error());
+      }
+    }
+    return std::nullopt;
+  }
+
+  // A CV_ROOT_RETURN: which witnesses fired, the chattering guard, the mode on the new side.
+  std::optional<Result> HandleRoots() {
+    if constexpr (kRoots > 0) {
+      std::array<int, kRoots> dirs{};
+      if (!session_->RootInfo(dirs)) return Fail(run_.t, session_->error());
+      run_.burst =
+          (run_.last_root >= 0 && run_.t - run_.last_root < kBurstGap) ? run_.burst + 1 : 0;
+      run_.last_root = run_.t;
+      if (run_.burst > kMaxBurst) return Fail(run_.t, ChatterMessage(run_.t, run_.x));
+      mode_ = ModeAfterRoots(run_.t, &run_.x, dirs);
+    }
+    return std::nullopt;
+  }
+
+  Result Finish() {
+    if (!session_->GetQuadratures(run_.q)) return Fail(run_.t, session_->error());
     std::string message = "ok";
     if (corrections_ > 0) {
       message =
           fmt::format("ok ({} switchings found at a step end rather than by a root)", corrections_);
     }
-    return internal::EndOk(opt_.T, MetricsFromQuadratures(q.data()), Stats(session), message);
+    return internal::EndOk<kQuad>(opt_.T, run_.q, Stats(), message);
   }
 
- private:
-  LoopOutputs Eval(double t, const State& x, State* d) const {
+  Result Fail(double t, std::string message) const {
+    return internal::EndFailed<kQuad>(t, std::move(message), Stats());
+  }
+
+  Outputs Eval(double t, const State& x, State* d) const {
     if constexpr (kHybrid) {
       return sys_.EvaluateInMode(mode_, t, x, d);
     } else {
@@ -231,11 +286,11 @@ class CvodeSimulator {
 
   static int Quad(double t, N_Vector y, N_Vector qdot, void* data) {
     auto* self = static_cast<CvodeSimulator*>(data);
-    const LoopOutputs out = self->Eval(t, Load(y), nullptr);
+    const Outputs out = self->Eval(t, Load(y), nullptr);
     ++self->rhs_;
-    const auto w = MetricIntegrand(t, out);
+    const auto w = self->integrand_(t, out);
     double* p = N_VGetArrayPointer(qdot);
-    for (int i = 0; i < kNumMetrics; ++i) p[i] = self->accumulating_ ? w[i] : 0.0;
+    for (int i = 0; i < kQuad; ++i) p[i] = self->accumulating_ ? w[i] : 0.0;
     return 0;
   }
 
@@ -318,8 +373,8 @@ class CvodeSimulator {
     return what;
   }
 
-  SolverStatistics Stats(CvodeSession& session) const {
-    SolverStatistics s = session.Statistics();
+  SolverStatistics Stats() const {
+    SolverStatistics s = session_ ? session_->Statistics() : SolverStatistics{};
     s.rhs_evals = rhs_;
     s.roots = roots_;
     s.sliding_intervals = sliding_intervals_;
@@ -327,8 +382,11 @@ class CvodeSimulator {
   }
 
   const System& sys_;
+  Integrand integrand_;
   SimulationOptions opt_;
   CvodeMethod method_;
+  std::optional<CvodeSession> session_;
+  RunState run_;
   Mode mode_{};
   bool accumulating_ = false;
   long rhs_ = 0;
@@ -338,10 +396,11 @@ class CvodeSimulator {
 };
 
 // Precondition: opt.IsValid().
-template <SimulableSystem System>
-SimulationResult SimulateCvode(const System& system, const SimulationOptions& opt,
-                               CvodeMethod method, const Recording* rec = nullptr) {
-  CvodeSimulator<System> sim(system, opt, method);
+template <SimulableSystem System, IntegrandOf<OutputsOf<System>> Integrand>
+IntegrationResult<Integrand::kSize> SimulateCvode(
+    const System& system, const SimulationOptions& opt, CvodeMethod method,
+    const Integrand& integrand, const BasicRecording<OutputsOf<System>>* rec = nullptr) {
+  CvodeSimulator<System, Integrand> sim(system, integrand, opt, method);
   return sim.Run(rec);
 }
 

@@ -3,8 +3,8 @@
 // per-step call static, so the hot loop inlines into one function (no indirect dispatch).
 #pragma once
 
-#include "models/closed_loop.h"
 #include "solvers/simulation_result.h"
+#include "solvers/system_concepts.h"
 
 namespace obsverify {
 
@@ -12,12 +12,13 @@ template <class Derived, class System>
 class FixedStepIntegrator {
  public:
   using State = typename System::State;
+  using Outputs = OutputsOf<System>;
 
   explicit FixedStepIntegrator(const System& system) : system_(system) {}
 
-  // Advances x from t to t + h. Returns the loop outputs at (t, x) before the step, which the
-  // first stage computes anyway: metrics then cost no extra model call.
-  LoopOutputs Step(double t, double h, State& x) {
+  // Advances x from t to t + h. Returns the system's outputs at (t, x) before the step, which
+  // the first stage computes anyway: the integrand then costs no extra model call.
+  Outputs Step(double t, double h, State& x) {
     ++stats_.steps;
     return static_cast<Derived*>(this)->DoStep(t, h, x);
   }
@@ -42,13 +43,14 @@ class EulerIntegrator final : public FixedStepIntegrator<EulerIntegrator<System>
 
  public:
   using State = typename Base::State;
+  using Outputs = typename Base::Outputs;
   using Base::Base;
   static constexpr int kOrder = 1;
 
  protected:
-  LoopOutputs DoStep(double t, double h, State& x) {
+  Outputs DoStep(double t, double h, State& x) {
     State d;
-    const LoopOutputs out = this->system().Evaluate(t, x, &d);
+    const Outputs out = this->system().Evaluate(t, x, &d);
     this->CountRhs();
     for (int i = 0; i < System::kSize; ++i) x[i] += h * d[i];
     return out;

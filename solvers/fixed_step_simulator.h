@@ -1,13 +1,16 @@
 // The fixed-step simulation loop shared by every fixed-step integrator: grid t_k = k h,
-// trapezoidal metrics, divergence detection, optional recording.
+// trapezoidal integrals of the caller's integrand, divergence detection, optional recording.
 #pragma once
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 
+#include "solvers/run_outcome.h"
 #include "solvers/simulation_options.h"
 #include "solvers/simulation_result.h"
+#include "solvers/system_concepts.h"
 #include "solvers/trajectory.h"
 #include "solvers/trapezoid_metrics.h"
 
@@ -24,10 +27,12 @@ bool StateIsBounded(const State& x, double bound) {
   return ok;
 }
 
-template <class Integrator, bool kRecord, class System>
-SimulationResult RunFixedStep(const System& system, const SimulationOptions& opt,
-                              const Recording* rec) {
+template <class Integrator, bool kRecord, class System, class Integrand>
+IntegrationResult<Integrand::kSize> RunFixedStep(const System& system, const SimulationOptions& opt,
+                                                 const Integrand& integrand,
+                                                 const BasicRecording<OutputsOf<System>>* rec) {
   using State = typename System::State;
+  using Outputs = OutputsOf<System>;
   const double h = opt.dt;
   const long n = GridSteps(opt.T, h);
   const long k0 = GridSteps(opt.t_from, h);
@@ -35,25 +40,27 @@ SimulationResult RunFixedStep(const System& system, const SimulationOptions& opt
   if constexpr (kRecord) stride = rec->every > 0 ? std::max(1L, std::lround(rec->every / h)) : 1;
 
   Integrator integrator(system);
-  TrapezoidMetrics metrics(h, k0, n);
+  TrapezoidQuadrature<Integrand::kSize> quadrature(h, k0, n);
+  // The integrand at t_k = k h, evaluated inside the window only.
+  auto add = [&](long k, const Outputs& out) {
+    if (quadrature.InWindow(k)) quadrature.Add(k, integrand(static_cast<double>(k) * h, out));
+  };
   State x = system.initial_state();
-  SimulationResult result;
+  IntegrationResult<Integrand::kSize> result;
   for (long k = 0; k < n; ++k) {
     const double t = static_cast<double>(k) * h;
     if constexpr (kRecord) {
       if (k % stride == 0) {
         // Outputs at t_k come from the step's first stage; keep the state they belong to.
         const State x_k = x;
-        const LoopOutputs out = integrator.Step(t, h, x);
-        metrics.Add(k, out.e1, out.u);
+        const Outputs out = integrator.Step(t, h, x);
+        add(k, out);
         rec->sink({t, out, std::span<const double>(x_k.data(), x_k.size())});
       } else {
-        const LoopOutputs out = integrator.Step(t, h, x);
-        metrics.Add(k, out.e1, out.u);
+        add(k, integrator.Step(t, h, x));
       }
     } else {
-      const LoopOutputs out = integrator.Step(t, h, x);
-      metrics.Add(k, out.e1, out.u);
+      add(k, integrator.Step(t, h, x));
     }
     if (!internal::StateIsBounded(x, opt.divergence_bound)) {
       result.status = SimulationStatus::kDiverged;
@@ -64,20 +71,19 @@ SimulationResult RunFixedStep(const System& system, const SimulationOptions& opt
       result.message =
           std::string("a state left the bound |x| <= ") + bound + " or became non-finite";
       result.stats = integrator.statistics();
-      const double nan = std::numeric_limits<double>::quiet_NaN();
-      result.metrics = {nan, nan, nan};
+      result.integrals.fill(std::numeric_limits<double>::quiet_NaN());
       return result;
     }
   }
-  const LoopOutputs last = system.Evaluate(static_cast<double>(n) * h, x, nullptr);
-  metrics.Add(n, last.e1, last.u);
+  const Outputs last = system.Evaluate(static_cast<double>(n) * h, x, nullptr);
+  add(n, last);
   if constexpr (kRecord) {
     if (n % stride == 0) rec->sink({static_cast<double>(n) * h, last, {x.data(), x.size()}});
   }
   result.status = SimulationStatus::kOk;
   result.message = "ok";
   result.t_end = static_cast<double>(n) * h;
-  result.metrics = metrics.Result();
+  result.integrals = quadrature.Result();
   result.stats = integrator.statistics();
   return result;
 }
@@ -85,13 +91,14 @@ SimulationResult RunFixedStep(const System& system, const SimulationOptions& opt
 }  // namespace internal
 
 // Precondition: opt.IsValid() and opt.dt on the grid of T and t_from.
-template <template <class> class IntegratorT, class System>
-SimulationResult SimulateFixedStep(const System& system, const SimulationOptions& opt,
-                                   const Recording* rec = nullptr) {
+template <template <class> class IntegratorT, class System, class Integrand>
+IntegrationResult<Integrand::kSize> SimulateFixedStep(
+    const System& system, const SimulationOptions& opt, const Integrand& integrand,
+    const BasicRecording<OutputsOf<System>>* rec = nullptr) {
   if (rec != nullptr && rec->sink) {
-    return internal::RunFixedStep<IntegratorT<System>, true>(system, opt, rec);
+    return internal::RunFixedStep<IntegratorT<System>, true>(system, opt, integrand, rec);
   }
-  return internal::RunFixedStep<IntegratorT<System>, false>(system, opt, nullptr);
+  return internal::RunFixedStep<IntegratorT<System>, false>(system, opt, integrand, nullptr);
 }
 
 }  // namespace obsverify

@@ -1,39 +1,32 @@
-// The metrics of docs/model.md §2 as exact integrals for the adaptive solvers: three quadrature
-// states appended to the system,
-//   q' = w (e1^2, t |e1|, u^2),   w = 1 inside the window [t_from, T], 0 before,
-// so that q(T) = (ISE, ITAE, ISC) to the solver's tolerance instead of a trapezoid on a grid.
-// The solver switches w on exactly at t_from (it stops there), so q' never jumps inside a step.
+// The caller's integrand (solvers/integrand.h) as exact integrals for the adaptive solvers:
+// quadrature states appended to the system,
+//   q' = w g(t, y),   w = 1 inside the window [t_from, T], 0 before,
+// so that q(T) is the integral to the solver's tolerance instead of a trapezoid on a grid
+// (docs/model.md §2, (M33), for the paper's metrics). The solver switches w on exactly at
+// t_from (it stops there), so q' never jumps inside a step.
 #pragma once
 
 #include <array>
-#include <cmath>
 
 #include "models/linearization.h"
-#include "solvers/simulation_result.h"
+#include "solvers/integrand.h"
 #include "solvers/system_concepts.h"
 
 namespace obsverify {
 
-inline constexpr int kNumMetrics = 3;
-
-// Quadrature integrand at one instant: (e1^2, t |e1|, u^2).
-inline std::array<double, kNumMetrics> MetricIntegrand(double t, const LoopOutputs& out) {
-  return {out.e1 * out.e1, t * std::abs(out.e1), out.u * out.u};
-}
-
-inline Metrics MetricsFromQuadratures(const double* q) { return {q[0], q[1], q[2]}; }
-
 // The system with the quadratures appended; odeint signature. Holds the system by reference.
-template <SimulableSystem System>
-class MetricAugmented {
+template <SimulableSystem System, IntegrandOf<OutputsOf<System>> Integrand>
+class QuadratureAugmented {
  public:
   static constexpr int kBase = System::kSize;
-  static constexpr int kSize = kBase + kNumMetrics;
+  static constexpr int kQuad = Integrand::kSize;
+  static constexpr int kSize = kBase + kQuad;
   using State = std::array<double, kSize>;
   using BaseState = typename System::State;
+  using Outputs = OutputsOf<System>;
 
-  MetricAugmented(const System& system, long* rhs_counter)
-      : system_(&system), rhs_counter_(rhs_counter) {}
+  QuadratureAugmented(const System& system, const Integrand& integrand, long* rhs_counter)
+      : system_(&system), integrand_(integrand), rhs_counter_(rhs_counter) {}
 
   void set_accumulating(bool on) { accumulating_ = on; }
 
@@ -47,30 +40,35 @@ class MetricAugmented {
     for (int i = 0; i < kBase; ++i) x[i] = xa[i];
     return x;
   }
+  static std::array<double, kQuad> Quadratures(const State& xa) {
+    std::array<double, kQuad> q;
+    for (int i = 0; i < kQuad; ++i) q[i] = xa[kBase + i];
+    return q;
+  }
 
-  LoopOutputs Evaluate(double t, const State& xa, State* dxa) const {
+  Outputs Evaluate(double t, const State& xa, State* dxa) const {
     const BaseState x = Base(xa);
     if (dxa == nullptr) return system_->Evaluate(t, x, nullptr);
     BaseState dx;
-    const LoopOutputs out = system_->Evaluate(t, x, &dx);
+    const Outputs out = system_->Evaluate(t, x, &dx);
     if (rhs_counter_ != nullptr) ++*rhs_counter_;
     for (int i = 0; i < kBase; ++i) (*dxa)[i] = dx[i];
-    const auto w = MetricIntegrand(t, out);
-    for (int i = 0; i < kNumMetrics; ++i) (*dxa)[kBase + i] = accumulating_ ? w[i] : 0.0;
+    const auto w = integrand_(t, out);
+    for (int i = 0; i < kQuad; ++i) (*dxa)[kBase + i] = accumulating_ ? w[i] : 0.0;
     return out;
   }
   void operator()(const State& xa, State& dxa, double t) const { Evaluate(t, xa, &dxa); }
 
   // Jacobian of the augmented system (rosenbrock4): the base block from Linearize(), the
-  // quadrature rows d(e1^2) = 2 e1 de1, d(t|e1|) = t sign(e1) de1 (+ |e1| dt), d(u^2) = 2 u du,
-  // and zero quadrature columns (nothing depends on q).
+  // quadrature rows from the integrand's Linearize(), and zero quadrature columns (nothing
+  // depends on q).
   template <class Matrix, class Vector>
-  void Jacobian(double t, const State& xa, Matrix* jac,
-                Vector* dfdt) const requires LinearizableSystem<System> {
+  void Jacobian(double t, const State& xa, Matrix* jac, Vector* dfdt) const requires
+      LinearizableSystem<System> && DifferentiableIntegrand<Integrand, BaseState, Outputs, kBase> {
     const BaseState x = Base(xa);
     Linearization<kBase> lin;
     LinearizeFree(*system_, t, x, &lin);
-    const LoopOutputs out = system_->Evaluate(t, x, nullptr);
+    const Outputs out = system_->Evaluate(t, x, nullptr);
     for (int i = 0; i < kSize; ++i) {
       for (int j = 0; j < kSize; ++j) (*jac)(i, j) = 0.0;
       (*dfdt)[i] = 0.0;
@@ -80,22 +78,20 @@ class MetricAugmented {
       (*dfdt)[i] = lin.dfdt[i];
     }
     if (!accumulating_) return;
-    const double e1 = out.e1, u = out.u;
-    const double sgn = (e1 > 0) - (e1 < 0);
-    for (int j = 0; j < kBase; ++j) {
-      (*jac)(kBase, j) = 2.0 * e1 * lin.de1dx[j];
-      (*jac)(kBase + 1, j) = t * sgn * lin.de1dx[j];
-      (*jac)(kBase + 2, j) = 2.0 * u * lin.dudx[j];
+    IntegrandJacobian<kQuad, kBase> g;
+    integrand_.Linearize(t, x, out, lin, &g);
+    for (int i = 0; i < kQuad; ++i) {
+      for (int j = 0; j < kBase; ++j) (*jac)(kBase + i, j) = g.dgdx[i][j];
+      (*dfdt)[kBase + i] = g.dgdt[i];
     }
-    (*dfdt)[kBase] = 2.0 * e1 * lin.de1dt;
-    (*dfdt)[kBase + 1] = std::abs(e1) + t * sgn * lin.de1dt;
-    (*dfdt)[kBase + 2] = 2.0 * u * lin.dudt;
   }
 
   const System& system() const { return *system_; }
+  const Integrand& integrand() const { return integrand_; }
 
  private:
   const System* system_;
+  Integrand integrand_;
   long* rhs_counter_;
   bool accumulating_ = false;
 };

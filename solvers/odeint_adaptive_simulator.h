@@ -1,6 +1,7 @@
 // Boost.Odeint adaptive steppers on the one right-hand side: dopri5 and cash-karp54 (explicit
 // embedded Runge–Kutta pairs) and rosenbrock4 (linearly implicit, with the model's analytic
-// Jacobian and df/dt). The metrics are quadrature states (solvers/metric_quadrature.h).
+// Jacobian and df/dt). The caller's integrand is integrated as quadrature states
+// (solvers/metric_quadrature.h).
 //
 // The loop is ours, not integrate_adaptive(): it counts accepted and rejected steps, stops
 // exactly at t_from (where the quadratures switch on) and at T, checks divergence after every
@@ -110,10 +111,12 @@ class RosenbrockAdaptiveStepper {
 
 // Drives a stepper over [0, t_from] (quadratures off) and [t_from, T] (on).
 template <class Aug, class Stepper>
-SimulationResult RunAdaptive(Aug& aug, Stepper& stepper, const SimulationOptions& opt,
-                             const Recording* rec, SolverStatistics* stats) {
+IntegrationResult<Aug::kQuad> RunAdaptive(Aug& aug, Stepper& stepper, const SimulationOptions& opt,
+                                          const BasicRecording<typename Aug::Outputs>* rec,
+                                          SolverStatistics* stats) {
   using State = typename Aug::State;
-  RecordSchedule schedule(rec);
+  constexpr int kQ = Aug::kQuad;
+  RecordSchedule<typename Aug::Outputs> schedule(rec);
   State x = aug.Augment(aug.system().initial_state());
   double t = 0;
   // A first trial step; the controllers correct it within a few attempts.
@@ -131,7 +134,7 @@ SimulationResult RunAdaptive(Aug& aug, Stepper& stepper, const SimulationOptions
     long consecutive_rejects = 0;
     while (!SameTime(t, te)) {
       if (stats->steps + stats->rejected_steps >= opt.max_steps) {
-        return EndFailed(t, StepLimitMessage(opt.max_steps, t), *stats);
+        return EndFailed<kQ>(t, StepLimitMessage(opt.max_steps, t), *stats);
       }
       const double target = std::min(te, schedule.next());
       const bool clamped = dt >= target - t;
@@ -146,7 +149,7 @@ SimulationResult RunAdaptive(Aug& aug, Stepper& stepper, const SimulationOptions
         if (clamped) t = target;
         x = stepper.state();
         if (!Bounded(x, Aug::kBase, opt.divergence_bound)) {
-          return EndDiverged(t, opt.divergence_bound, *stats);
+          return EndDiverged<kQ>(t, opt.divergence_bound, *stats);
         }
         if (schedule.every_step() || (schedule.active() && SameTime(t, schedule.next()))) {
           emit(t, x);
@@ -156,32 +159,36 @@ SimulationResult RunAdaptive(Aug& aug, Stepper& stepper, const SimulationOptions
         ++consecutive_rejects;
         dt = trial;
         if (!(dt > 1e-14 * std::max(1.0, std::abs(t0))) || consecutive_rejects > 500) {
-          return EndFailed(t0,
-                           fmt::format("step size underflow at t = {:.9g} s (h = {:.3g} s after "
-                                       "{} rejected steps in a row)",
-                                       t0, dt, consecutive_rejects),
-                           *stats);
+          return EndFailed<kQ>(
+              t0,
+              fmt::format("step size underflow at t = {:.9g} s (h = {:.3g} s after "
+                          "{} rejected steps in a row)",
+                          t0, dt, consecutive_rejects),
+              *stats);
         }
       }
     }
     t = te;
   }
   x = stepper.state();
-  return EndOk(t, MetricsFromQuadratures(x.data() + Aug::kBase), *stats);
+  return EndOk<kQ>(t, Aug::Quadratures(x), *stats);
 }
 
 }  // namespace internal
 
-// Precondition: opt.IsValid(). rosenbrock4 needs a LinearizableSystem.
-template <OdeintAdaptiveMethod kMethod, SimulableSystem System>
-SimulationResult SimulateOdeintAdaptive(const System& system, const SimulationOptions& opt,
-                                        const Recording* rec = nullptr) {
+// Precondition: opt.IsValid(). rosenbrock4 needs a LinearizableSystem and a differentiable
+// integrand.
+template <OdeintAdaptiveMethod kMethod, SimulableSystem System,
+          IntegrandOf<OutputsOf<System>> Integrand>
+IntegrationResult<Integrand::kSize> SimulateOdeintAdaptive(
+    const System& system, const SimulationOptions& opt, const Integrand& integrand,
+    const BasicRecording<OutputsOf<System>>* rec = nullptr) {
   namespace odeint = boost::numeric::odeint;
   SolverStatistics stats;
   long rhs = 0;
-  MetricAugmented<System> aug(system, &rhs);
-  using Aug = MetricAugmented<System>;
-  SimulationResult r;
+  using Aug = QuadratureAugmented<System, Integrand>;
+  Aug aug(system, integrand, &rhs);
+  IntegrationResult<Integrand::kSize> r;
   if constexpr (kMethod == OdeintAdaptiveMethod::kRosenbrock4) {
     static_assert(LinearizableSystem<System>, "rosenbrock4 needs the system's Jacobian");
     long jac = 0;

@@ -1,6 +1,6 @@
 // Boost.Odeint fixed-step steppers behind the FixedStepIntegrator interface, so that they run
 // in the same grid loop as the core's Euler (solvers/fixed_step_simulator.h): the same grid
-// t_k = k h, the same trapezoidal metrics, the same divergence check.
+// t_k = k h, the same trapezoidal integrals, the same divergence check.
 //
 // Each step hands odeint the derivative at (t_k, x_k) that Step() computed anyway for the
 // outputs (odeint's do_step(sys, x, dxdt, t, h) overload), so a step costs `kStages` model
@@ -23,15 +23,16 @@ class OdeintFixedStepIntegrator final
 
  public:
   using State = typename Base::State;
+  using Outputs = typename Base::Outputs;
   using Base::Base;
   static constexpr int kOrder = kOrderOfAccuracy;
   static constexpr int kStages = kStageCount;
 
  protected:
-  LoopOutputs DoStep(double t, double h, State& x) {
+  Outputs DoStep(double t, double h, State& x) {
     State d;
     const System* sys = &this->system();
-    const LoopOutputs out = sys->Evaluate(t, x, &d);
+    const Outputs out = sys->Evaluate(t, x, &d);
     this->CountRhs(kStages);
     // A pointer-sized functor: odeint takes the system by value.
     auto rhs = [sys](const State& xs, State& ds, double ts) { sys->Evaluate(ts, xs, &ds); };

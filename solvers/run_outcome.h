@@ -1,10 +1,12 @@
-// Small helpers shared by the simulators: how a run ends (ok, diverged, failed), each with its
-// time and a one-line reason, and the recording schedule of the adaptive solvers.
+// Shared by the simulators: the result of a run on any system, how a run ends (ok, diverged,
+// failed), each with its time and a one-line reason, and the recording schedule of the
+// adaptive solvers.
 #pragma once
 
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <span>
@@ -14,32 +16,60 @@
 #include "solvers/trajectory.h"
 
 namespace obsverify {
+
+// What a solver returns for any system and integrand (solvers/integrand.h): how the run ended
+// and q(T), the integrals of the caller's integrand over the window (NaN unless the run
+// finished). SimulationResult is this for the paper's metrics (ToSimulationResult).
+template <int kSize>
+struct IntegrationResult {
+  SimulationStatus status = SimulationStatus::kNotRun;
+  std::string message = "not run";
+  double t_end = 0;  // where the run stopped
+  double diverged_at = std::numeric_limits<double>::quiet_NaN();
+  std::array<double, kSize> integrals{};
+  SolverStatistics stats;
+  bool ok() const { return status == SimulationStatus::kOk; }
+};
+
+inline SimulationResult ToSimulationResult(const IntegrationResult<3>& r) {
+  SimulationResult s;
+  s.status = r.status;
+  s.message = r.message;
+  s.t_end = r.t_end;
+  s.diverged_at = r.diverged_at;
+  s.metrics = {r.integrals[0], r.integrals[1], r.integrals[2]};
+  s.stats = r.stats;
+  return s;
+}
+
 namespace internal {
 
-inline SimulationResult EndOk(double t, const Metrics& m, const SolverStatistics& s,
-                              std::string message = "ok") {
-  SimulationResult r;
+template <int kSize>
+IntegrationResult<kSize> EndOk(double t, const std::array<double, kSize>& q,
+                               const SolverStatistics& s, std::string message = "ok") {
+  IntegrationResult<kSize> r;
   r.status = SimulationStatus::kOk;
   r.message = std::move(message);
   r.t_end = t;
-  r.metrics = m;
+  r.integrals = q;
   r.stats = s;
   return r;
 }
 
-inline SimulationResult EndFailed(double t, std::string message, const SolverStatistics& s) {
-  SimulationResult r;
+template <int kSize>
+IntegrationResult<kSize> EndFailed(double t, std::string message, const SolverStatistics& s) {
+  IntegrationResult<kSize> r;
   r.status = SimulationStatus::kFailed;
   r.message = std::move(message);
   r.t_end = t;
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  r.metrics = {nan, nan, nan};
+  r.integrals.fill(std::numeric_limits<double>::quiet_NaN());
   r.stats = s;
   return r;
 }
 
-inline SimulationResult EndDiverged(double t, double bound, const SolverStatistics& s) {
-  SimulationResult r = EndFailed(t, "", s);
+template <int kSize>
+IntegrationResult<kSize> EndDiverged(double t, double bound, const SolverStatistics& s) {
+  IntegrationResult<kSize> r = EndFailed<kSize>(t, "", s);
   r.status = SimulationStatus::kDiverged;
   r.diverged_at = t;
   r.message = fmt::format("state left the bound |x| <= {:g} (or became non-finite)", bound);
@@ -60,9 +90,10 @@ bool Bounded(const Range& x, int n, double bound) {
 
 // Sample times of a recording for a solver that picks its own steps: every accepted step when
 // every == 0, else t = k * every (the solver stops or interpolates there).
+template <class Outputs>
 class RecordSchedule {
  public:
-  explicit RecordSchedule(const Recording* rec)
+  explicit RecordSchedule(const BasicRecording<Outputs>* rec)
       : rec_(rec != nullptr && rec->sink ? rec : nullptr),
         every_(rec_ != nullptr ? rec_->every : 0) {}
   bool active() const { return rec_ != nullptr; }
@@ -72,13 +103,13 @@ class RecordSchedule {
     if (!active() || every_step()) return std::numeric_limits<double>::infinity();
     return static_cast<double>(k_) * every_;
   }
-  void Emit(double t, const LoopOutputs& out, std::span<const double> x) {
+  void Emit(double t, const Outputs& out, std::span<const double> x) {
     rec_->sink({t, out, x});
     if (!every_step()) ++k_;
   }
 
  private:
-  const Recording* rec_;
+  const BasicRecording<Outputs>* rec_;
   double every_;
   long k_ = 0;
 };

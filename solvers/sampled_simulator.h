@@ -8,9 +8,10 @@
 // only the plant is not: sampled - euler isolates the plant-discretisation error, and
 // sampled - (continuous reference) the controller-discretisation error.
 //
-// Metrics are the exact integrals of the sampled-data loop's continuous signals: quadratures of
-// e1(t)^2 and t|e1(t)| along the plant trajectory and of the held u^2 (so ISC = h sum u_k^2),
-// over [t_from, T] (t_from on the grid).
+// The integrand (the paper's metrics: solvers/integrand.h) is integrated exactly along the
+// sampled-data loop's continuous signals: quadratures of e1(t)^2 and t|e1(t)| along the plant
+// trajectory and of the held u^2 (so ISC = h sum u_k^2), over [t_from, T] (t_from on the
+// grid).
 //
 // The loop must be laid out as ClosedLoop is: state (x1, x2, controller states...), and offer
 // plant() and reference(); the controller's right-hand side is the loop's own Evaluate() at
@@ -21,6 +22,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <concepts>
 #include <span>
 
 #include "models/held_input_plant.h"
@@ -33,16 +35,23 @@
 namespace obsverify {
 
 template <class S>
-concept SampledDataLoop = SimulableSystem<S> &&(S::kSize > 2) && requires(const S& s) {
+concept SampledDataLoop = SimulableSystem<S> && std::same_as<OutputsOf<S>, LoopOutputs> &&
+                          (S::kSize > 2) &&
+                          requires(const S& s) {
   { s.plant() } -> std::convertible_to<PlantParams>;
   { s.reference() } -> std::convertible_to<Reference>;
 };
 
 // Precondition: opt.IsValid() (dt on the grid of T and t_from; plant_solver an advance
-// solver).
-template <SampledDataLoop System>
-SimulationResult SimulateSampled(const System& loop, const SimulationOptions& opt,
-                                 const Recording* rec = nullptr) {
+// solver). The integrand sees the held-input plant's outputs (e1 along the plant
+// trajectory, u the held input).
+template <SampledDataLoop System, IntegrandOf<LoopOutputs> Integrand>
+IntegrationResult<Integrand::kSize> SimulateSampled(const System& loop,
+                                                    const SimulationOptions& opt,
+                                                    const Integrand& integrand,
+                                                    const Recording* rec = nullptr) {
+  constexpr int kQ = Integrand::kSize;
+  using Augmented = QuadratureAugmented<HeldInputPlant, Integrand>;
   using State = typename System::State;
   const double h = opt.dt;
   const long n = GridSteps(opt.T, h);
@@ -53,11 +62,11 @@ SimulationResult SimulateSampled(const System& loop, const SimulationOptions& op
 
   State x = loop.initial_state();
   HeldInputPlant plant(loop.plant(), loop.reference(), {x[0], x[1]});
-  MetricAugmented<HeldInputPlant> augmented(plant, nullptr);
-  SystemAdvancer<MetricAugmented<HeldInputPlant>> advancer(
+  Augmented augmented(plant, integrand, nullptr);
+  SystemAdvancer<Augmented> advancer(
       augmented,
       {.solver = opt.plant_solver, .rtol = opt.rtol, .atol = opt.atol, .max_steps = opt.max_steps});
-  typename MetricAugmented<HeldInputPlant>::State xp = augmented.Augment({x[0], x[1]});
+  typename Augmented::State xp = augmented.Augment({x[0], x[1]});
   SolverStatistics controller;
 
   auto stats = [&] {
@@ -80,21 +89,20 @@ SimulationResult SimulateSampled(const System& loop, const SimulationOptions& op
     plant.set_input(out.u);
     augmented.set_accumulating(k >= k0);
     if (!advancer.Advance(xp, t, static_cast<double>(k + 1) * h)) {
-      return internal::EndFailed(t, "plant solver: " + advancer.error(), stats());
+      return internal::EndFailed<kQ>(t, "plant solver: " + advancer.error(), stats());
     }
     x[0] = xp[0];
     x[1] = xp[1];
     if (!internal::Bounded(x, System::kSize, opt.divergence_bound)) {
-      SimulationResult r =
-          internal::EndDiverged(static_cast<double>(k + 1) * h, opt.divergence_bound, stats());
-      return r;
+      return internal::EndDiverged<kQ>(static_cast<double>(k + 1) * h, opt.divergence_bound,
+                                       stats());
     }
   }
   const double tn = static_cast<double>(n) * h;
   if (recording && n % stride == 0) {
     rec->sink({tn, loop.Evaluate(tn, x, nullptr), std::span<const double>(x.data(), x.size())});
   }
-  return internal::EndOk(tn, MetricsFromQuadratures(xp.data() + 2), stats());
+  return internal::EndOk<kQ>(tn, Augmented::Quadratures(xp), stats());
 }
 
 }  // namespace obsverify

@@ -1,62 +1,88 @@
 // The solver dispatch for ANY system (solvers/system_concepts.h): State, kSize,
-// initial_state(), Evaluate(t, x, dxdt*) -> LoopOutputs. The solver is chosen by name once
-// per run; each solver is then instantiated on the concrete system type, so no step makes an
-// indirect call. Solvers a system cannot support (rosenbrock4 without a Jacobian, sampled
+// initial_state(), Evaluate(t, x, dxdt*) -> outputs, with what to integrate along the run
+// supplied by the caller (solvers/integrand.h). The solver name is parsed once per run by the
+// registry (solvers/solver_registry.h) and dispatched on its id; each solver is then
+// instantiated on the concrete system and integrand types, so no step makes an indirect call.
+// Solvers a system cannot support (rosenbrock4 without a Jacobian, sampled
 // without a plant/controller split) end with status "failed" and the reason.
 //
 // Simulate(LoopConfig, ...) (solvers/simulate.h) is this on the configured ClosedLoop; tests
 // and other tools call it directly on their own systems.
 #pragma once
 
+#include <concepts>
 #include <string>
 
 #include "solvers/cvode_simulator.h"
 #include "solvers/fixed_step_integrator.h"
 #include "solvers/fixed_step_simulator.h"
+#include "solvers/integrand.h"
 #include "solvers/odeint_adaptive_simulator.h"
 #include "solvers/odeint_fixed_step.h"
 #include "solvers/run_outcome.h"
 #include "solvers/sampled_simulator.h"
 #include "solvers/simulation_options.h"
+#include "solvers/solver_registry.h"
 #include "solvers/system_concepts.h"
 
 namespace obsverify {
 
-template <SimulableSystem System>
-SimulationResult SimulateSystem(const System& system, const SimulationOptions& options,
-                                const Recording* recording = nullptr) {
+// Any system, any integrand (solvers/integrand.h): the state is integrated by the solver
+// options.solver names and the integrand over [t_from, T] with it (a trapezoid on the grid of
+// the fixed-step solvers, quadratures for the others).
+template <SimulableSystem System, IntegrandOf<OutputsOf<System>> Integrand>
+IntegrationResult<Integrand::kSize> SimulateSystem(
+    const System& system, const SimulationOptions& options, const Integrand& integrand,
+    const BasicRecording<OutputsOf<System>>* recording = nullptr) {
+  constexpr int kQ = Integrand::kSize;
   std::string error;
-  if (!options.IsValid(&error)) return internal::EndFailed(0, error, {});
-  const std::string& s = options.solver;
-  if (s == "euler") return SimulateFixedStep<EulerIntegrator>(system, options, recording);
-  if (s == "odeint-euler") {
-    return SimulateFixedStep<OdeintEulerIntegrator>(system, options, recording);
+  if (!options.IsValid(&error)) return internal::EndFailed<kQ>(0, error, {});
+  // IsValid() accepted the name, so it parses.
+  switch (*ParseSolver(options.solver)) {
+    case SolverId::kEuler:
+      return SimulateFixedStep<EulerIntegrator>(system, options, integrand, recording);
+    case SolverId::kOdeintEuler:
+      return SimulateFixedStep<OdeintEulerIntegrator>(system, options, integrand, recording);
+    case SolverId::kRk4:
+      return SimulateFixedStep<Rk4Integrator>(system, options, integrand, recording);
+    case SolverId::kDopri5:
+      return SimulateOdeintAdaptive<OdeintAdaptiveMethod::kDopri5>(system, options, integrand,
+                                                                   recording);
+    case SolverId::kCashKarp54:
+      return SimulateOdeintAdaptive<OdeintAdaptiveMethod::kCashKarp54>(system, options, integrand,
+                                                                       recording);
+    case SolverId::kRosenbrock4:
+      if constexpr (LinearizableSystem<System> &&
+                    DifferentiableIntegrand<Integrand, typename System::State, OutputsOf<System>,
+                                            System::kSize>) {
+        return SimulateOdeintAdaptive<OdeintAdaptiveMethod::kRosenbrock4>(system, options,
+                                                                          integrand, recording);
+      } else if constexpr (LinearizableSystem<System>) {
+        return internal::EndFailed<kQ>(0, "rosenbrock4 needs the integrand's Jacobian", {});
+      } else {
+        return internal::EndFailed<kQ>(0, "rosenbrock4 needs the system's Jacobian (Linearize)",
+                                       {});
+      }
+    case SolverId::kCvodeBdf:
+      return SimulateCvode(system, options, CvodeMethod::kBdf, integrand, recording);
+    case SolverId::kCvodeAdams:
+      return SimulateCvode(system, options, CvodeMethod::kAdams, integrand, recording);
+    case SolverId::kSampled:
+      if constexpr (SampledDataLoop<System> && IntegrandOf<Integrand, LoopOutputs>) {
+        return SimulateSampled(system, options, integrand, recording);
+      } else {
+        return internal::EndFailed<kQ>(
+            0, "sampled needs a closed loop with a plant/controller split", {});
+      }
   }
-  if (s == "rk4") return SimulateFixedStep<Rk4Integrator>(system, options, recording);
-  if (s == "dopri5") {
-    return SimulateOdeintAdaptive<OdeintAdaptiveMethod::kDopri5>(system, options, recording);
-  }
-  if (s == "cash-karp54") {
-    return SimulateOdeintAdaptive<OdeintAdaptiveMethod::kCashKarp54>(system, options, recording);
-  }
-  if (s == "rosenbrock4") {
-    if constexpr (LinearizableSystem<System>) {
-      return SimulateOdeintAdaptive<OdeintAdaptiveMethod::kRosenbrock4>(system, options, recording);
-    } else {
-      return internal::EndFailed(0, "rosenbrock4 needs the system's Jacobian (Linearize)", {});
-    }
-  }
-  if (s == "cvode-bdf") return SimulateCvode(system, options, CvodeMethod::kBdf, recording);
-  if (s == "cvode-adams") return SimulateCvode(system, options, CvodeMethod::kAdams, recording);
-  if (s == "sampled") {
-    if constexpr (SampledDataLoop<System>) {
-      return SimulateSampled(system, options, recording);
-    } else {
-      return internal::EndFailed(0, "sampled needs a closed loop with a plant/controller split",
-                                 {});
-    }
-  }
-  return internal::EndFailed(0, "solver '" + s + "' is not available", {});
+  return internal::EndFailed<kQ>(0, "solver '" + options.solver + "' is not available", {});
+}
+
+// The paper's metrics (docs/model.md §2) on a system whose outputs are LoopOutputs.
+template <SimulableSystem System>
+requires std::same_as<OutputsOf<System>, LoopOutputs> SimulationResult SimulateSystem(
+    const System& system, const SimulationOptions& options, const Recording* recording = nullptr) {
+  return ToSimulationResult(SimulateSystem(system, options, LoopMetricIntegrand{}, recording));
 }
 
 }  // namespace obsverify

@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include "solvers/advance_solvers.h"
 #include "solvers/solver_registry.h"
 
 namespace obsverify {
@@ -35,10 +34,8 @@ bool SimulationOptions::IsValid(std::string* error) const {
     if (!(std::isfinite(rtol) && rtol > 0)) return fail("--rtol must be > 0");
     if (!(std::isfinite(atol) && atol > 0)) return fail("--atol must be > 0");
   }
-  if (solver == "sampled" && !IsAdvanceSolver(plant_solver)) {
-    std::string names;
-    for (std::string_view s : kAdvanceSolvers)
-      names += (names.empty() ? "" : ", ") + std::string(s);
+  if (info->kind == SolverKind::kSampled && !IsAdvanceSolver(plant_solver)) {
+    const std::string names = AdvanceSolverNames();
     return fail("--plant-solver: unknown solver '" + plant_solver + "' (known: " + names + ")");
   }
   if (info->fixed_step) {

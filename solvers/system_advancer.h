@@ -41,12 +41,13 @@
 #include <string>
 #include <string_view>
 #include <tuple>
+#include <variant>
 
-#include "solvers/advance_solvers.h"
 #include "solvers/cvode_session.h"
 #include "solvers/odeint_steppers.h"
 #include "solvers/run_outcome.h"
 #include "solvers/simulation_result.h"
+#include "solvers/solver_registry.h"
 
 namespace obsverify {
 
@@ -70,12 +71,30 @@ class SystemAdvancer {
   using State = typename System::State;
   static constexpr int kN = static_cast<int>(std::tuple_size<State>::value);
 
+  // The solver name is parsed here, once (solvers/solver_registry.h); Advance() dispatches on
+  // the stepper the variant holds.
   SystemAdvancer(const System& system, AdvanceOptions options)
       : sys_(system), opt_(std::move(options)) {
-    if (!IsAdvanceSolver(opt_.solver)) {
+    const std::optional<SolverId> id = ParseSolver(opt_.solver);
+    if (!id || !Info(*id).advances_intervals) {
       error_ = "unknown plant solver '" + opt_.solver + "'";
     } else if (!(opt_.rtol > 0) || !(opt_.atol > 0)) {
       error_ = "plant solver tolerances must be > 0";
+    } else {
+      switch (*id) {
+        case SolverId::kDopri5:
+          stepper_.template emplace<OdeintStepper<Dopri5>>();
+          break;
+        case SolverId::kCashKarp54:
+          stepper_.template emplace<OdeintStepper<CashKarp>>();
+          break;
+        case SolverId::kCvodeAdams:
+          stepper_.template emplace<CvodeStepper>(CvodeMethod::kAdams);
+          break;
+        default:  // advances_intervals: kCvodeBdf
+          stepper_.template emplace<CvodeStepper>(CvodeMethod::kBdf);
+          break;
+      }
     }
   }
   SystemAdvancer(const SystemAdvancer&) = delete;  // CVODE holds a pointer to this
@@ -86,8 +105,7 @@ class SystemAdvancer {
 
   // Statistics summed over all calls.
   SolverStatistics statistics() const {
-    SolverStatistics s = odeint_stats_;
-    if (session_) s = session_->Statistics();
+    SolverStatistics s = std::visit([](const auto& st) { return StatisticsOf(st); }, stepper_);
     s.rhs_evals = rhs_;
     return s;
   }
@@ -98,9 +116,7 @@ class SystemAdvancer {
       error_ = fmt::format("Advance needs t1 > t0 (got [{:.9g}, {:.9g}])", t0, t1);
       return false;
     }
-    if (opt_.solver == "dopri5") return AdvanceOdeint(dopri5_, x, t0, t1);
-    if (opt_.solver == "cash-karp54") return AdvanceOdeint(cash_karp_, x, t0, t1);
-    return AdvanceCvode(x, t0, t1);
+    return std::visit([&](auto& st) { return AdvanceWith(st, x, t0, t1); }, stepper_);
   }
 
  private:
@@ -116,14 +132,42 @@ class SystemAdvancer {
   using CashKarp = decltype(boost::numeric::odeint::make_controlled(
       1.0, 1.0, boost::numeric::odeint::runge_kutta_cash_karp54<State>()));
 
+  // An odeint controlled stepper, created at the first interval.
   template <class Controlled>
-  bool AdvanceOdeint(std::optional<Controlled>& stepper, State& x, double t0, double t1) {
+  struct OdeintStepper {
+    std::optional<Controlled> controlled;
+    SolverStatistics stats;
+    double dt = 0;  // last step size, the next interval's first trial
+  };
+  // A CVODES session, created at the first interval (it needs t0 and x).
+  struct CvodeStepper {
+    explicit CvodeStepper(CvodeMethod m) : method(m) {}
+    CvodeMethod method;
+    std::optional<CvodeSession> session;
+  };
+
+  static SolverStatistics StatisticsOf(const std::monostate&) { return {}; }
+  template <class Controlled>
+  static SolverStatistics StatisticsOf(const OdeintStepper<Controlled>& st) {
+    return st.stats;
+  }
+  static SolverStatistics StatisticsOf(const CvodeStepper& st) {
+    return st.session ? st.session->Statistics() : SolverStatistics{};
+  }
+
+  bool AdvanceWith(std::monostate&, State&, double, double) { return false; }
+
+  template <class Controlled>
+  bool AdvanceWith(OdeintStepper<Controlled>& st, State& x, double t0, double t1) {
     namespace odeint = boost::numeric::odeint;
-    if (!stepper)
-      stepper.emplace(odeint::make_controlled(opt_.atol, opt_.rtol, Stepper<Controlled>()));
-    if constexpr (requires { stepper->reset(); }) stepper->reset();  // FSAL: input may have jumped
+    if (!st.controlled) {
+      st.controlled.emplace(
+          odeint::make_controlled(opt_.atol, opt_.rtol, typename Controlled::stepper_type()));
+    }
+    auto& stepper = *st.controlled;
+    if constexpr (requires { stepper.reset(); }) stepper.reset();  // FSAL: input may have jumped
     double t = t0;
-    double dt = dt_ > 0 ? std::min(dt_, t1 - t0) : t1 - t0;
+    double dt = st.dt > 0 ? std::min(st.dt, t1 - t0) : t1 - t0;
     long tries = 0;
     while (!internal::SameTime(t, t1)) {
       if (++tries > opt_.max_steps) {
@@ -133,12 +177,12 @@ class SystemAdvancer {
       const bool clamped = dt >= t1 - t;
       double trial = clamped ? t1 - t : dt;
       const double tb = t;
-      if (stepper->try_step(Counted{this}, x, t, trial) == odeint::success) {
-        ++odeint_stats_.steps;
+      if (stepper.try_step(Counted{this}, x, t, trial) == odeint::success) {
+        ++st.stats.steps;
         dt = clamped ? std::max(trial, dt) : trial;
         if (clamped) t = t1;
       } else {
-        ++odeint_stats_.rejected_steps;
+        ++st.stats.rejected_steps;
         dt = trial;
         if (!(dt > 1e-14 * std::max(1.0, std::abs(tb)))) {
           error_ = fmt::format("step size underflow at t = {:.9g} s", tb);
@@ -146,32 +190,31 @@ class SystemAdvancer {
         }
       }
     }
-    dt_ = dt;
+    st.dt = dt;
     return true;
   }
-  template <class Controlled>
-  using Stepper = typename Controlled::stepper_type;
 
-  bool AdvanceCvode(State& x, double t0, double t1) {
-    if (!session_) {
+  bool AdvanceWith(CvodeStepper& st, State& x, double t0, double t1) {
+    if (!st.session) {
       CvodeSettings s;
-      s.method = opt_.solver == "cvode-adams" ? CvodeMethod::kAdams : CvodeMethod::kBdf;
+      s.method = st.method;
       s.n = kN;
       s.rtol = opt_.rtol;
       s.atol = opt_.atol;
       s.max_steps_per_call = std::max(500L, opt_.max_steps);
       s.rhs = &SystemAdvancer::Rhs;
       s.user_data = this;
-      session_.emplace(s, t0, x, std::span<const double>());
+      st.session.emplace(s, t0, x, std::span<const double>());
     } else {
       // After a restart CVODE would estimate a cautious first step every interval; the last
       // interval's final step is a good first trial (the error test corrects it if not).
-      const double h_last = session_->LastStep();
-      session_->Restart(t0, x, std::span<const double>());
-      if (h_last > 0) session_->SetInitialStep(std::min(h_last, t1 - t0));
+      const double h_last = st.session->LastStep();
+      st.session->Restart(t0, x, std::span<const double>());
+      if (h_last > 0) st.session->SetInitialStep(std::min(h_last, t1 - t0));
     }
-    if (!session_->ok()) {
-      error_ = session_->error();
+    CvodeSession& session = *st.session;
+    if (!session.ok()) {
+      error_ = session.error();
       return false;
     }
     double t = t0;
@@ -181,10 +224,10 @@ class SystemAdvancer {
         error_ = internal::StepLimitMessage(opt_.max_steps, t);
         return false;
       }
-      const CvodeSession::StepResult r = session_->Step(t1, &t);
-      std::copy(session_->y().begin(), session_->y().end(), x.begin());
+      const CvodeSession::StepResult r = session.Step(t1, &t);
+      std::copy(session.y().begin(), session.y().end(), x.begin());
       if (r == CvodeSession::StepResult::kFailed) {
-        error_ = fmt::format("{} at t = {:.9g} s", session_->error(), t);
+        error_ = fmt::format("{} at t = {:.9g} s", session.error(), t);
         return false;
       }
       if (r == CvodeSession::StepResult::kStopTime) return true;
@@ -210,12 +253,9 @@ class SystemAdvancer {
   const System& sys_;
   AdvanceOptions opt_;
   std::string error_;
-  std::optional<CvodeSession> session_;
-  std::optional<Dopri5> dopri5_;
-  std::optional<CashKarp> cash_karp_;
-  SolverStatistics odeint_stats_;
+  std::variant<std::monostate, OdeintStepper<Dopri5>, OdeintStepper<CashKarp>, CvodeStepper>
+      stepper_;
   mutable long rhs_ = 0;
-  double dt_ = 0;  // last step size of the odeint steppers, the next interval's first trial
 };
 
 // One-shot convenience: integrates x over [t0, t1] with a fresh advancer and adds its

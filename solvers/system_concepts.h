@@ -3,8 +3,10 @@
 // can a test model or a rig plant driven by a recorded input.
 //
 //   SimulableSystem: State (std::array<double, kSize>), kSize, initial_state(),
-//     Evaluate(t, x, State* dxdt) -> LoopOutputs (dxdt may be null: outputs only).
-//     Enough for the fixed-step solvers, dopri5, cash-karp54 and CVODE without events.
+//     Evaluate(t, x, State* dxdt) -> outputs of any type (dxdt may be null: outputs only);
+//     the outputs feed the caller's integrand (solvers/integrand.h) and the recording.
+//     LoopOutputs for the closed loop. Enough for the fixed-step solvers, dopri5, cash-karp54
+//     and CVODE without events.
 //   LinearizableSystem: a free function Linearize(system, [mode,] t, x, Linearization<kSize>*)
 //     found by argument-dependent lookup (models/closed_loop_jacobian.h). Needed by rosenbrock4;
 //     CVODE uses it when present (otherwise its difference-quotient Jacobian).
@@ -18,6 +20,7 @@
 
 #include <concepts>
 #include <span>
+#include <utility>
 
 #include "models/linearization.h"
 #include "models/loop_outputs.h"
@@ -29,14 +32,19 @@ concept SimulableSystem = requires(const S& s, double t, const typename S::State
                                    typename S::State* dxdt) {
   { S::kSize } -> std::convertible_to<int>;
   { s.initial_state() } -> std::convertible_to<typename S::State>;
-  { s.Evaluate(t, x, dxdt) } -> std::same_as<LoopOutputs>;
+  s.Evaluate(t, x, dxdt);
 };
+
+// What Evaluate() returns.
+template <class S>
+using OutputsOf = decltype(std::declval<const S&>().Evaluate(
+    0.0, std::declval<const typename S::State&>(), static_cast<typename S::State*>(nullptr)));
 
 template <class S>
 concept HybridSystem = SimulableSystem<S> &&
     requires(const S& s, const typename S::Mode& m, double t, const typename S::State& x,
              typename S::State* dxdt, std::span<double, S::kNumWitnesses> g, int slot) {
-  { s.EvaluateInMode(m, t, x, dxdt) } -> std::same_as<LoopOutputs>;
+  { s.EvaluateInMode(m, t, x, dxdt) } -> std::same_as<OutputsOf<S>>;
   s.CalcWitnesses(m, t, x, g);
   { s.ModeAt(t, x) } -> std::same_as<typename S::Mode>;
   { s.ModeAfterWitness(m, slot, 1) } -> std::same_as<typename S::Mode>;

@@ -45,12 +45,13 @@ WorkPrecisionResult RunWorkPrecision(const WorkPrecisionOptions& options) {
   ref.rtol = options.reference_rtol;
   ref.atol = options.reference_rtol * options.atol_per_rtol;
   ref.dt = config.layer_h;  // a sampling period, for solvers that need one
-  if (FindSolver(ref.solver) == nullptr) {
-    ref.solver = "euler";
+  const bool fallback = FindSolver(ref.solver) == nullptr;
+  if (fallback) {
+    ref.solver = SolverName(SolverId::kEuler);
     ref.dt = options.fallback_reference_dt;
   }
   char label[32];
-  if (ref.solver == "euler" && options.reference_solver != "euler") {
+  if (fallback) {
     std::snprintf(label, sizeof label, "%g", ref.dt);
     out.reference =
         "euler at h = " + std::string(label) + " (" + options.reference_solver + " not available)";

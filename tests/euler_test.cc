@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "solvers/integrand.h"
 #include "solvers/simulate.h"
 #include "solvers/trapezoid_metrics.h"
 
@@ -87,9 +88,12 @@ TEST(EulerTest, OneStepIsXPlusHF) {
 TEST(TrapezoidMetricsTest, ExactForConstantsAndLinearWeight) {
   const double h = 0.01;
   const long n = 500, k0 = 120;  // T = 5, a = 1.2
-  TrapezoidMetrics m(h, k0, n);
-  for (long k = 0; k <= n; ++k) m.Add(k, -1.0, 2.0);
-  const Metrics r = m.Result();
+  TrapezoidQuadrature<LoopMetricIntegrand::kSize> m(h, k0, n);
+  LoopOutputs out;
+  out.e1 = -1.0;
+  out.u = 2.0;
+  for (long k = 0; k <= n; ++k) m.Add(k, LoopMetricIntegrand{}(static_cast<double>(k) * h, out));
+  const Metrics r = MetricsFromIntegrals(m.Result());
   EXPECT_NEAR(r.ise, 5.0 - 1.2, 1e-12);
   EXPECT_NEAR(r.isc, 4 * (5.0 - 1.2), 1e-12);
   EXPECT_NEAR(r.itae, (25.0 - 1.44) / 2, 1e-12);
