@@ -13,6 +13,7 @@
 #include "reports/result_json.h"
 #include "solvers/simulate.h"
 #include "solvers/solver_registry.h"
+#include "studies/watched_run.h"
 
 namespace obsverify::cli {
 namespace {
@@ -53,13 +54,20 @@ void RegisterSimulate(CLI::App& app, Action* action) {
   sub->callback([args, action] {
     *action = [args]() {
       const auto [config, options] = BuildLoop(*args);
-      const SimulationResult r = Simulate(config, options);
+      const WatchedRun w = SimulateWatched(config, options);
+      const SimulationResult& r = w.result;
       // The input was validated in BuildLoop(); a failure here is the solver's (step limit,
       // unresolved chattering, a CVODE error): a result with its time and reason, exit 1.
       if (args->json) {
-        PrintJson(SimulationJson(config, options, r));
+        nlohmann::json j = SimulationJson(config, options, r);
+        if (IsSta(config.scheme))
+          j["invariant"] = w.on_invariant ? nlohmann::json("eo = 0 throughout") : nlohmann::json();
+        PrintJson(j);
       } else {
         PrintTable(config, options, r);
+        if (w.on_invariant)
+          fmt::print("  the run stayed on the exact invariant eo = 0: the observer reproduced the "
+                     "plant bit for bit (see `obsverify roundoff`)\n");
       }
       return r.status == SimulationStatus::kFailed ? 1 : 0;
     };

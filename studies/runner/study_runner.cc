@@ -10,6 +10,7 @@
 #include "replay/rig_synth.h"
 #include "solvers/simulate.h"
 #include "studies/parallel_for.h"
+#include "studies/watched_run.h"
 
 namespace obsverify {
 namespace {
@@ -33,20 +34,10 @@ JobResult RunJob(const LoopConfig& c, const SimulationOptions& o, bool exact) {
     out.result = Simulate(c, o);
     return out;
   }
-  long saturated = 0;
-  // The closed-loop state is (x1, x2, xh1, xh2, ...): eo = xh1 - x1 (docs/model.md §1.4).
-  bool on_invariant = IsSta(c.scheme);
-  Recording rec;
-  // One sample per grid point: the saturation count is a per-sample property.
-  rec.every = 0;
-  const double u_max = c.plant.u_max;
-  rec.sink = [&saturated, &on_invariant, u_max](const TrajectorySample& s) {
-    saturated += std::abs(s.out.u_raw) > u_max;
-    if (on_invariant && s.x.size() >= 3) on_invariant = s.x[2] == s.x[0];
-  };
-  out.result = Simulate(c, o, &rec);
-  out.saturated = saturated;
-  out.on_invariant = on_invariant && out.result.ok();
+  const WatchedRun w = SimulateWatched(c, o);
+  out.result = w.result;
+  out.saturated = w.saturated_samples;
+  out.on_invariant = w.on_invariant;
   return out;
 }
 
