@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include <filesystem>
+#include <iostream>
 #include <memory>
 
 #include "cli/cli_util.h"
@@ -12,6 +13,39 @@
 #include "studies/spec/toml_reader.h"
 
 namespace obsverify::cli {
+
+namespace {
+
+std::string Absolute(const std::string& dir) {
+  return std::filesystem::absolute(dir).lexically_normal().string();
+}
+
+void PrintSummaryJson(const ReproduceSummary& s) {
+  const std::string abs = Absolute(s.out_dir);
+  PrintJson({{"out", abs},
+             {"report_html", abs + "/report.html"},
+             {"report_md", abs + "/report.md"},
+             {"tables", s.tables},
+             {"plots", s.figures},
+             {"plots_not_rendered", s.plots_failed},
+             {"claims", s.claims},
+             {"reproduced", s.reproduced},
+             {"differs", s.differs},
+             {"not_checkable", s.not_checkable},
+             {"seconds", s.seconds}});
+}
+
+void PrintSummary(const ReproduceSummary& s) {
+  const std::string abs = Absolute(s.out_dir);
+  fmt::print("{} claims: {} reproduced, {} differ, {} not checkable\n", s.claims, s.reproduced,
+             s.differs, s.not_checkable);
+  fmt::print("{} tables, {} plots{} in {:.2f} s\n", s.tables, s.figures,
+             s.plots_failed > 0 ? fmt::format(" ({} not rendered)", s.plots_failed) : "",
+             s.seconds);
+  fmt::print("report: {}/report.html\n        {}/report.md\n", abs, abs);
+}
+
+}  // namespace
 
 void RegisterReproduce(CLI::App& app, Action* action) {
   auto opt = std::make_shared<ReproduceOptions>();
@@ -34,32 +68,16 @@ void RegisterReproduce(CLI::App& app, Action* action) {
         s = Reproduce(o);
       } catch (const DataFileError& e) {
         throw UsageError(e.what());
-      } catch (const std::filesystem::filesystem_error& e) {
-        throw UsageError(e.what());
-      } catch (const std::runtime_error& e) {
-        throw UsageError(e.what());
+      } catch (const OutputError& e) {
+        // Not bad input: the data were fine, the report could not be written (docs/cli.md 6.2).
+        std::cerr << "obsverify: error: " << e.what() << '\n';
+        return 1;
       }
-      const std::string abs = std::filesystem::absolute(s.out_dir).lexically_normal().string();
       if (*json) {
-        PrintJson({{"out", abs},
-                   {"report_html", abs + "/report.html"},
-                   {"report_md", abs + "/report.md"},
-                   {"tables", s.tables},
-                   {"plots", s.figures},
-                   {"plots_not_rendered", s.plots_failed},
-                   {"claims", s.claims},
-                   {"reproduced", s.reproduced},
-                   {"differs", s.differs},
-                   {"not_checkable", s.not_checkable},
-                   {"seconds", s.seconds}});
-        return 0;
+        PrintSummaryJson(s);
+      } else {
+        PrintSummary(s);
       }
-      fmt::print("{} claims: {} reproduced, {} differ, {} not checkable\n", s.claims, s.reproduced,
-                 s.differs, s.not_checkable);
-      fmt::print("{} tables, {} plots{} in {:.2f} s\n", s.tables, s.figures,
-                 s.plots_failed > 0 ? fmt::format(" ({} not rendered)", s.plots_failed) : "",
-                 s.seconds);
-      fmt::print("report: {}/report.html\n        {}/report.md\n", abs, abs);
       return 0;
     };
   });

@@ -1,12 +1,20 @@
 // obsverify reproduce: every table of the paper recomputed beside the published values, the
 // claims with their verdicts, step-convergence ladders, time responses and the control
-// spectrum, as report.md + report.html + tables/*.csv|json + plots/*.svg.
+// spectrum, as report.md + report.html + tables/*.csv|json + plots/*.svg. What the report shows
+// beside the tables is data too (docs/study_format.md); this file only lays it out.
 #pragma once
 
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace obsverify::cli {
+
+// The report folder could not be written (exit status 1, not bad input).
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 struct ReproduceOptions {
   std::string data_dir;
@@ -23,8 +31,8 @@ struct ReproduceSummary {
 };
 
 // Writes into a fresh folder next to out_dir and moves it into place at the end, so a failed
-// run leaves no half-written report. Refuses an existing out_dir that is not a report folder.
-// Throws DataFileError (malformed data) or std::runtime_error (I/O).
+// run leaves no half-written report. Throws DataFileError (malformed data) or OutputError
+// (out_dir exists and is not a report folder, or a file cannot be written).
 ReproduceSummary Reproduce(const ReproduceOptions& options);
 
 }  // namespace obsverify::cli

@@ -181,6 +181,34 @@ id = "ii"
 scheme = "ii"
 T = 2
 dts = [4e-4, 2e-4, 1e-4]
+[[trace]]
+id = "trace_A_ii"
+run = "A_ii"
+[[trace]]
+id = "trace_B_ii"
+run = "B_ii"
+[[trace]]
+id = "trace_B_sign"
+run = "B_sign"
+[[figure]]
+id = "panel_e1"
+section = "Time responses"
+traces = ["trace_A_ii", "trace_B_ii"]
+signal = "e1"
+until = 1.0
+[[spectrum]]
+id = "spectrum_bands"
+traces = ["trace_B_ii", "trace_B_sign"]
+from = 0.5
+bands = [{ name = "below_5hz", lo_hz = 0, hi_hz = 5 }, { name = "top", lo_nyquist = 0.8, hi_nyquist = 1 }]
+comb = 20
+[[spectrum]]
+id = "spectrum_claimed"
+traces = ["trace_B_ii"]
+from = 0.5
+bands = [{ name = "below_5hz", lo_hz = 0, hi_hz = 5 }]
+decimals = 1
+claims = { trace_B_ii = { below_5hz = "hw" } }
 )";
   std::ofstream(dir / "claims.toml") << R"([[claim]]
 id = "p1"
@@ -239,6 +267,11 @@ TEST(ReproduceCommand, WritesTheReport) {
     ++tables;
   EXPECT_GE(tables, 8u);
   EXPECT_NE(text.find("plots/convergence_ise.svg"), std::string::npos);
+  EXPECT_NE(text.find("plots/panel_e1.svg"), std::string::npos);
+  // A spectrum band beside the paper's figure, quoted from the claim it names.
+  std::ifstream md(out / "report.md");
+  const std::string markdown((std::istreambuf_iterator<char>(md)), {});
+  EXPECT_NE(markdown.find("| B_ii | below_5hz | 0.00118 | "), std::string::npos) << markdown;
   EXPECT_FALSE(fs::exists(out.string() + ".partial-" + std::to_string(::getpid())));
   // It refuses to replace a folder that is not a report, and leaves it alone.
   const fs::path foreign = out.parent_path() / "foreign";
@@ -246,7 +279,9 @@ TEST(ReproduceCommand, WritesTheReport) {
   std::ofstream(foreign / "precious.txt") << "keep";
   const auto refused =
       RunObsverify({"reproduce", "--out", foreign.string(), "--data", data.string()});
-  EXPECT_EQ(refused.exit_code, 2);
+  // Not bad input but an output it may not write: exit 1 with its own message (docs/cli.md).
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_NE(refused.err.find("not an obsverify report folder"), std::string::npos) << refused.err;
   EXPECT_TRUE(fs::exists(foreign / "precious.txt"));
 }
 

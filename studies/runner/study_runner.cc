@@ -58,7 +58,138 @@ bool SplitRef(std::string_view ref, std::string_view* study, std::string_view* r
   return true;
 }
 
+TraceOutcome RecordRun(const StudyRun& run, int shift) {
+  TraceOutcome tr;
+  tr.h = run.options.dt;
+  LoopConfig c = run.config;
+  // Member 2k - 2 of an ensemble of 2k is the start moved by +k eps (studies/roundoff.h).
+  if (shift > 0) c = RoundoffMembers(c, {2 * shift, run.roundoff.scale})[2 * shift - 2];
+  std::vector<double>&e1 = tr.signals["e1"], &u = tr.signals["u"],
+  &xt2 = tr.signals["observer_error"];
+  Recording rec;
+  rec.every = 0;
+  rec.sink = [&](const TrajectorySample& s) {
+    tr.t.push_back(s.t);
+    e1.push_back(s.out.e1);
+    u.push_back(s.out.u);
+    xt2.push_back(s.out.v - s.x[1]);
+  };
+  SimulationOptions full = run.options;
+  full.t_from = 0;  // a trace always starts at 0
+  Simulate(c, full, &rec);
+  return tr;
+}
+
+TraceOutcome RecordRigRun(const RigRunSpec& spec, std::uint64_t seed) {
+  RigSynthOptions o;
+  o.experiment = RigExperiment::kTracking;
+  o.scheme = spec.scheme;
+  o.gains = spec.gains;
+  o.L = spec.L;
+  o.seed = seed;
+  const RigLog log = SynthesiseTrackingRun(o).log;
+  TraceOutcome tr;
+  tr.synthesised = true;
+  tr.h = log.size() >= 2 ? log.t[1] - log.t[0] : 0;
+  tr.t = log.t;
+  tr.signals["u"] = log.duty;
+  return tr;
+}
+
+TraceOutcome RecordTrace(const Study& s, const TraceSpec& spec) {
+  if (const StudyRun* run = s.FindRun(spec.run)) return RecordRun(*run, spec.roundoff_shift);
+  for (const RigRunSpec& g : s.rig_runs)
+    if (g.id == spec.run) return RecordRigRun(g, spec.seed.value_or(g.seeds.front()));
+  return {};
+}
+
+std::vector<FrequencyBand> Bands(const SpectrumSpec& spec, double fn) {
+  std::vector<FrequencyBand> out;
+  for (const BandSpec& b : spec.bands)
+    out.push_back({b.name, b.lo_nyquist ? b.lo * fn : b.lo, b.hi_nyquist ? b.hi * fn : b.hi});
+  return out;
+}
+
+// Log-spaced narrow bands from comb_from_hz to Nyquist, for a plot of the spectrum.
+std::vector<FrequencyBand> Comb(const SpectrumSpec& spec, double fn) {
+  std::vector<FrequencyBand> out;
+  const double f0 = spec.comb_from_hz;
+  for (int k = 0; k < spec.comb; ++k) {
+    const double lo = f0 * std::pow(fn / f0, static_cast<double>(k) / spec.comb);
+    const double hi = f0 * std::pow(fn / f0, static_cast<double>(k + 1) / spec.comb);
+    out.push_back({"", lo, hi});
+  }
+  return out;
+}
+
+SpectrumOutcome Analyse(const SpectrumSpec& spec, const StudyResults& s) {
+  SpectrumOutcome out;
+  for (const std::string& id : spec.traces) {
+    const TraceOutcome* tr = s.FindTrace(id);
+    std::vector<double> x;
+    const auto it = tr->signals.find(spec.signal);
+    for (std::size_t k = 0; it != tr->signals.end() && k < tr->t.size(); ++k)
+      if (tr->t[k] >= spec.from - 1e-9) x.push_back(it->second[k]);
+    out.bands.emplace_back();
+    out.comb.emplace_back();
+    if (x.size() < 2) continue;
+    const double fn = 0.5 / tr->h;
+    out.bands.back() = BandEnergies(x, tr->h, Bands(spec, fn));
+    if (spec.comb > 0) out.comb.back() = BandEnergies(x, tr->h, Comb(spec, fn));
+  }
+  return out;
+}
+
+WorkPrecisionResult Sweep(const WorkPrecisionSpec& w) {
+  WorkPrecisionOptions o;
+  o.config = w.config;
+  o.T = w.T;
+  o.repeats = w.repeats;
+  if (!w.dts.empty()) o.dts = w.dts;
+  if (!w.rtols.empty()) o.rtols = w.rtols;
+  o.solvers = w.solvers;
+  return RunWorkPrecision(o);
+}
+
 }  // namespace
+
+const TraceOutcome* StudyResults::FindTrace(std::string_view id) const {
+  for (std::size_t i = 0; i < study->traces.size() && i < traces.size(); ++i)
+    if (study->traces[i].id == id) return &traces[i];
+  return nullptr;
+}
+
+void StudySet::RunFigures(const RunnerOptions& options) {
+  struct Job {
+    std::size_t study, entry;
+  };
+  std::vector<Job> ladders, traces;
+  for (std::size_t s = 0; s < results_.size(); ++s) {
+    const Study& st = *results_[s].study;
+    results_[s].convergence.resize(st.convergence.size());
+    results_[s].traces.resize(st.traces.size());
+    for (std::size_t i = 0; i < st.convergence.size(); ++i) ladders.push_back({s, i});
+    for (std::size_t i = 0; i < st.traces.size(); ++i) traces.push_back({s, i});
+  }
+  ParallelFor(static_cast<long>(ladders.size()), options.threads, [&](long i) {
+    const ConvergenceSpec& c = results_[ladders[i].study].study->convergence[ladders[i].entry];
+    ConvergenceOptions co;
+    co.dts = c.dts;
+    co.reference_solver = c.reference_solver;
+    co.threads = 1;  // the ladders themselves run in parallel
+    results_[ladders[i].study].convergence[ladders[i].entry] =
+        RunConvergence(c.config, c.options, co);
+  });
+  ParallelFor(static_cast<long>(traces.size()), options.threads, [&](long i) {
+    StudyResults& s = results_[traces[i].study];
+    s.traces[traces[i].entry] = RecordTrace(*s.study, s.study->traces[traces[i].entry]);
+  });
+  for (StudyResults& s : results_)
+    for (const SpectrumSpec& sp : s.study->spectra) s.spectra.push_back(Analyse(sp, s));
+  // Last and one at a time: the sweeps time their runs (studies/work_precision.h).
+  for (StudyResults& s : results_)
+    for (const WorkPrecisionSpec& w : s.study->work_precision) s.work_precision.push_back(Sweep(w));
+}
 
 bool StderrIsTerminal() { return isatty(STDERR_FILENO) == 1; }
 
@@ -192,6 +323,7 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
                   std::sqrt(g.stddev.isc / d)};
     }
   }
+  if (options.figures) set.RunFigures(options);
   for (StudyResults& s : set.results_) {
     for (std::size_t d = 0; d < s.derived.size(); ++d) {
       std::string why;

@@ -4,6 +4,7 @@
 // evaluated from the results.
 #pragma once
 
+#include <map>
 #include <optional>
 #include <span>
 #include <string>
@@ -11,8 +12,11 @@
 #include <vector>
 
 #include "solvers/simulation_result.h"
+#include "studies/convergence.h"
 #include "studies/roundoff.h"
 #include "studies/spec/study.h"
+#include "studies/spectrum.h"
+#include "studies/work_precision.h"
 
 namespace obsverify {
 
@@ -39,16 +43,41 @@ struct DerivedOutcome {
   std::string error;
 };
 
+// A recorded time response: every grid sample from t = 0 (a rig trace: every logged sample).
+struct TraceOutcome {
+  double h = 0;  // sample spacing
+  std::vector<double> t;
+  // "e1", "u", "observer_error" (xh2 - x2) of a simulation; "u" (the duty) of a rig trace.
+  std::map<std::string, std::vector<double>, std::less<>> signals;
+  bool synthesised = false;  // from a [[rig_run]]
+};
+
+struct SpectrumOutcome {
+  // Parallel to the spectrum's traces; empty when the trace has fewer than two samples from
+  // `from`.
+  std::vector<std::optional<SpectrumBands>> bands, comb;
+};
+
 struct StudyResults {
   const Study* study = nullptr;
   std::vector<RunOutcome> runs;         // parallel to study->runs
   std::vector<DerivedOutcome> derived;  // parallel to study->derived
   std::vector<RigRunOutcome> rig_runs;  // parallel to study->rig_runs
+  // Run only with RunnerOptions::figures, each parallel to its spec list.
+  std::vector<ConvergenceReport> convergence;
+  std::vector<TraceOutcome> traces;
+  std::vector<SpectrumOutcome> spectra;
+  std::vector<WorkPrecisionResult> work_precision;
+
+  const TraceOutcome* FindTrace(std::string_view id) const;
 };
 
 struct RunnerOptions {
   int threads = 0;        // 0: std::thread::hardware_concurrency()
   bool progress = false;  // a progress line on stderr (callers pass isatty(stderr))
+  // Also run the ladders, traces, spectra and work-precision sweeps (what the report shows
+  // beside the tables; no claim measures them).
+  bool figures = false;
 };
 
 // The results of a set of studies and the resolution of references into them.
@@ -68,6 +97,7 @@ class StudySet {
   ReferenceResolver Resolver() const;
 
  private:
+  void RunFigures(const RunnerOptions& options);
   std::optional<double> EvaluateDerived(const StudyResults& s, std::size_t i, int depth,
                                         std::string* why) const;
   std::vector<StudyResults> results_;

@@ -16,6 +16,12 @@ const DerivedRow* Study::FindDerived(std::string_view row_id) const {
   return nullptr;
 }
 
+const TraceSpec* Study::FindTrace(std::string_view trace_id) const {
+  for (const TraceSpec& t : traces)
+    if (t.id == trace_id) return &t;
+  return nullptr;
+}
+
 bool IsRunMetric(std::string_view name, bool has_ensemble) {
   static constexpr std::array<std::string_view, 5> kPlain{"ise", "itae", "isc", "saturated_samples",
                                                           "steps"};

@@ -68,19 +68,80 @@ struct RigRunSpec {
   std::string note;
 };
 
+// A recorded time response (docs/study_format.md, "Traces"): a [[run]] of the study simulated
+// from t = 0 with every grid sample kept, or one seed of a [[rig_run]] (its logged duty).
+struct TraceSpec {
+  std::string id;
+  std::string label;
+  std::string run;                    // id of a [[run]] or a [[rig_run]] of the same study
+  int roundoff_shift = 0;             // [[run]] only: start as round-off member k (0: as specified)
+  std::optional<std::uint64_t> seed;  // [[rig_run]] only; default its first seed
+};
+
+// One frequency band; an edge is in Hz, or a fraction of the Nyquist frequency of the trace.
+struct BandSpec {
+  std::string name;
+  double lo = 0, hi = 0;
+  bool lo_nyquist = false, hi_nyquist = false;
+};
+
+// Energy of one signal of some traces by frequency band (studies/spectrum.h), from `from` s.
+struct SpectrumSpec {
+  std::string id;
+  std::vector<std::string> traces;  // [[trace]] ids of the same study
+  std::string signal = "u";
+  double from = 0;
+  std::vector<BandSpec> bands;
+  int comb = 0;  // > 0: also that many log-spaced bands from comb_from_hz to Nyquist (plot)
+  double comb_from_hz = 0.05;
+  // trace id -> band name -> id of the claim (claims.toml) that quotes the paper's figure.
+  std::map<std::string, std::map<std::string, std::string>> claims;
+  // Presentation: section heading, paragraph, table caption, plot title and caption.
+  std::string section, description, caption, title, plot_caption;
+  std::string plot;  // plots/<plot>.svg; default spectrum_<id>
+  int decimals = 2;  // of the percentages in the table
+};
+
+// A plot of one signal of some traces against t (reports/ renders it).
+struct FigureSpec {
+  std::string id;  // plots/<id>.svg
+  std::vector<std::string> traces;
+  std::vector<std::string> labels;  // parallel to traces; default the traces' labels
+  std::string signal;
+  double until = 0;  // s; 0: the whole trace
+  std::string section, title, ylabel, caption;
+};
+
+// A work-precision sweep of one configuration (studies/work_precision.h).
+struct WorkPrecisionSpec {
+  std::string id;
+  std::string label;
+  LoopConfig config;
+  double T = 60;
+  std::vector<std::string> solvers;
+  std::vector<double> dts, rtols;
+  int repeats = 3;
+};
+
 struct Study {
   std::string id;
   std::string title;
   std::string where;  // "Table 2", "Section 3"
   std::string description;
-  std::string path;  // file it came from
+  std::string path;          // file it came from
+  std::optional<int> order;  // position in the report; none: after those with one
   std::vector<StudyRun> runs;
   std::vector<DerivedRow> derived;
   std::vector<ConvergenceSpec> convergence;
   std::vector<RigRunSpec> rig_runs;
+  std::vector<TraceSpec> traces;
+  std::vector<SpectrumSpec> spectra;
+  std::vector<FigureSpec> figures;
+  std::vector<WorkPrecisionSpec> work_precision;
 
   const StudyRun* FindRun(std::string_view id) const;
   const DerivedRow* FindDerived(std::string_view id) const;
+  const TraceSpec* FindTrace(std::string_view id) const;
 };
 
 // Metric names a run can be asked for: the simulation metrics, the saturation count, and for

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "solvers/simulate.h"
+#include "studies/work_precision.h"
 
 namespace obsverify {
 namespace {
@@ -141,6 +142,235 @@ Measure ReadMeasure(const TomlReader& r, const toml::table& t, std::string_view 
   return m;
 }
 
+std::string EntryId(const TomlReader& r, const toml::table& t, std::string_view kind,
+                    std::set<std::string>* ids) {
+  const std::string id = *r.String(t, "id", "[[" + std::string(kind) + "]]", true);
+  const std::string ctx = std::string(kind) + " '" + id + "'";
+  if (!ValidId(id)) r.Fail(t.get("id"), ctx + ": id must be letters, digits, '_' or '-'");
+  if (!ids->insert(id).second) r.Fail(t.get("id"), ctx + ": duplicate id");
+  return id;
+}
+
+std::vector<std::string> Strings(const TomlReader& r, const toml::table& t, std::string_view key,
+                                 std::string_view ctx, bool required) {
+  std::vector<std::string> out;
+  const toml::node* n = t.get(key);
+  if (n == nullptr) {
+    if (required) r.Fail(&t, std::string(ctx) + ": missing key '" + std::string(key) + "'");
+    return out;
+  }
+  const toml::array* a = n->as_array();
+  if (a == nullptr || a->empty())
+    r.Fail(n,
+           std::string(ctx) + ": '" + std::string(key) + "' must be a non-empty array of strings");
+  for (const toml::node& e : *a) {
+    if (!e.is_string())
+      r.Fail(&e, std::string(ctx) + ": '" + std::string(key) + "' must hold strings only");
+    out.emplace_back(*e.value<std::string_view>());
+  }
+  return out;
+}
+
+std::vector<double> PositiveNumbers(const TomlReader& r, const toml::table& t, std::string_view key,
+                                    std::string_view ctx) {
+  std::vector<double> out;
+  const toml::node* n = t.get(key);
+  if (n == nullptr) return out;
+  const toml::array* a = n->as_array();
+  if (a == nullptr || a->empty())
+    r.Fail(n, std::string(ctx) + ": '" + std::string(key) + "' must be a non-empty array");
+  for (const toml::node& e : *a) {
+    const auto v = e.value<double>();
+    if (!(e.is_integer() || e.is_floating_point()) || !v || !std::isfinite(*v) || !(*v > 0))
+      r.Fail(&e, std::string(ctx) + ": every entry of '" + std::string(key) + "' must be > 0");
+    out.push_back(*v);
+  }
+  return out;
+}
+
+std::string Text(const TomlReader& r, const toml::table& t, std::string_view key,
+                 std::string_view ctx) {
+  return r.String(t, key, ctx).value_or("");
+}
+
+TraceSpec ReadTrace(const TomlReader& r, const toml::table& t, const Study& s,
+                    std::set<std::string>* ids) {
+  TraceSpec tr;
+  tr.id = EntryId(r, t, "trace", ids);
+  const std::string ctx = "trace '" + tr.id + "'";
+  r.AllowOnly(t, {"id", "label", "run", "roundoff_shift", "seed"}, ctx);
+  tr.run = *r.String(t, "run", ctx, true);
+  const StudyRun* run = s.FindRun(tr.run);
+  const RigRunSpec* rig = nullptr;
+  for (const RigRunSpec& g : s.rig_runs)
+    if (g.id == tr.run) rig = &g;
+  if (run == nullptr && rig == nullptr)
+    r.Fail(t.get("run"), ctx + ": no [[run]] or [[rig_run]] '" + tr.run + "' in this study");
+  tr.label = r.String(t, "label", ctx).value_or(run ? run->label : rig->label);
+  if (auto k = r.Integer(t, "roundoff_shift", ctx)) {
+    if (rig != nullptr) r.Fail(t.get("roundoff_shift"), ctx + ": a rig run has no round-off shift");
+    tr.roundoff_shift = *k;
+  }
+  if (auto seed = r.Integer(t, "seed", ctx)) {
+    if (rig == nullptr) r.Fail(t.get("seed"), ctx + ": 'seed' belongs to a [[rig_run]] trace");
+    tr.seed = static_cast<std::uint64_t>(*seed);
+  } else if (rig != nullptr) {
+    tr.seed = rig->seeds.front();
+  }
+  return tr;
+}
+
+void CheckTraces(const TomlReader& r, const toml::table& t, const Study& s,
+                 const std::vector<std::string>& traces, const std::string& ctx) {
+  for (const std::string& id : traces)
+    if (s.FindTrace(id) == nullptr)
+      r.Fail(t.get("traces"), ctx + ": no [[trace]] '" + id + "' in this study");
+}
+
+BandSpec ReadBand(const TomlReader& r, const toml::table& b, const std::string& ctx) {
+  r.AllowOnly(b, {"name", "lo_hz", "hi_hz", "lo_nyquist", "hi_nyquist"}, ctx + ": band");
+  BandSpec band;
+  band.name = *r.String(b, "name", ctx + ": band", true);
+  const auto edge = [&](std::string_view hz, std::string_view ny, double* v, bool* rel) {
+    const auto h = r.Number(b, hz, ctx), f = r.Number(b, ny, ctx);
+    if (h.has_value() == f.has_value())
+      r.Fail(&b, ctx + ": band '" + band.name + "' needs one of '" + std::string(hz) + "' and '" +
+                     std::string(ny) + "'");
+    *v = h ? *h : *f;
+    *rel = f.has_value();
+  };
+  edge("lo_hz", "lo_nyquist", &band.lo, &band.lo_nyquist);
+  edge("hi_hz", "hi_nyquist", &band.hi, &band.hi_nyquist);
+  if (band.lo < 0 || band.hi < 0 || (band.lo_nyquist && band.lo > 1) ||
+      (band.hi_nyquist && band.hi > 1))
+    r.Fail(&b, ctx + ": band '" + band.name + "': edges are >= 0 Hz or in [0, 1] of Nyquist");
+  return band;
+}
+
+void ReadSpectrumClaims(const TomlReader& r, const toml::table& t, const std::string& ctx,
+                        SpectrumSpec* sp) {
+  const toml::table* c = r.Table(t, "claims", ctx, false);
+  if (c == nullptr) return;
+  for (auto&& [trace, bands] : *c) {
+    const std::string id(trace.str());
+    if (std::find(sp->traces.begin(), sp->traces.end(), id) == sp->traces.end())
+      r.Fail(trace.source(), ctx + ": claims: '" + id + "' is not one of the spectrum's traces");
+    const toml::table* bt = bands.as_table();
+    if (bt == nullptr) r.Fail(&bands, ctx + ": claims." + id + " must be { band = \"claim id\" }");
+    for (auto&& [band, claim] : *bt) {
+      const std::string name(band.str());
+      const bool known = std::any_of(sp->bands.begin(), sp->bands.end(),
+                                     [&](const BandSpec& b) { return b.name == name; });
+      if (!known) r.Fail(band.source(), ctx + ": claims." + id + ": no band '" + name + "'");
+      if (!claim.is_string()) r.Fail(&claim, ctx + ": a claim id is a string");
+      sp->claims[id][name] = std::string(*claim.value<std::string_view>());
+    }
+  }
+}
+
+SpectrumSpec ReadSpectrum(const TomlReader& r, const toml::table& t, const Study& s,
+                          std::set<std::string>* ids) {
+  SpectrumSpec sp;
+  sp.id = EntryId(r, t, "spectrum", ids);
+  const std::string ctx = "spectrum '" + sp.id + "'";
+  r.AllowOnly(t,
+              {"id", "traces", "signal", "from", "bands", "comb", "comb_from_hz", "claims",
+               "section", "description", "caption", "title", "plot_caption", "plot", "decimals"},
+              ctx);
+  sp.traces = Strings(r, t, "traces", ctx, true);
+  CheckTraces(r, t, s, sp.traces, ctx);
+  sp.signal = r.String(t, "signal", ctx).value_or("u");
+  if (sp.signal != "u" && sp.signal != "e1" && sp.signal != "observer_error")
+    r.Fail(t.get("signal"), ctx + ": unknown signal '" + sp.signal + "' (u, e1, observer_error)");
+  sp.from = r.Number(t, "from", ctx).value_or(0);
+  for (const toml::table* b : r.Tables(t, "bands")) sp.bands.push_back(ReadBand(r, *b, ctx));
+  if (sp.bands.empty()) r.Fail(&t, ctx + ": needs 'bands' = [{ name, lo_hz, hi_hz }, ...]");
+  sp.comb = r.Integer(t, "comb", ctx).value_or(0);
+  sp.comb_from_hz = r.Number(t, "comb_from_hz", ctx).value_or(sp.comb_from_hz);
+  if (!(sp.comb_from_hz > 0)) r.Fail(t.get("comb_from_hz"), ctx + ": comb_from_hz must be > 0");
+  sp.decimals = r.Integer(t, "decimals", ctx).value_or(sp.decimals);
+  ReadSpectrumClaims(r, t, ctx, &sp);
+  sp.section = Text(r, t, "section", ctx);
+  sp.description = Text(r, t, "description", ctx);
+  sp.caption = Text(r, t, "caption", ctx);
+  sp.title = Text(r, t, "title", ctx);
+  sp.plot_caption = Text(r, t, "plot_caption", ctx);
+  sp.plot = r.String(t, "plot", ctx).value_or("spectrum_" + sp.id);
+  if (!ValidId(sp.plot)) r.Fail(t.get("plot"), ctx + ": plot must be letters, digits, '_' or '-'");
+  return sp;
+}
+
+FigureSpec ReadFigure(const TomlReader& r, const toml::table& t, const Study& s,
+                      std::set<std::string>* ids) {
+  FigureSpec f;
+  f.id = EntryId(r, t, "figure", ids);
+  const std::string ctx = "figure '" + f.id + "'";
+  r.AllowOnly(
+      t, {"id", "traces", "labels", "signal", "until", "section", "title", "ylabel", "caption"},
+      ctx);
+  f.traces = Strings(r, t, "traces", ctx, true);
+  CheckTraces(r, t, s, f.traces, ctx);
+  f.labels = Strings(r, t, "labels", ctx, false);
+  if (!f.labels.empty() && f.labels.size() != f.traces.size())
+    r.Fail(t.get("labels"), ctx + ": 'labels' must have one entry per trace");
+  f.signal = *r.String(t, "signal", ctx, true);
+  if (f.signal != "u" && f.signal != "e1" && f.signal != "observer_error")
+    r.Fail(t.get("signal"), ctx + ": unknown signal '" + f.signal + "' (u, e1, observer_error)");
+  f.until = r.Number(t, "until", ctx).value_or(0);
+  f.section = Text(r, t, "section", ctx);
+  f.title = Text(r, t, "title", ctx);
+  f.ylabel = Text(r, t, "ylabel", ctx);
+  f.caption = Text(r, t, "caption", ctx);
+  return f;
+}
+
+WorkPrecisionSpec ReadWorkPrecision(const TomlReader& r, const toml::table& t,
+                                    const LoopConfig& base, std::set<std::string>* ids) {
+  WorkPrecisionSpec w;
+  w.id = EntryId(r, t, "work_precision", ids);
+  const std::string ctx = "work_precision '" + w.id + "'";
+  std::vector<std::string_view> keys(kConfigKeys.begin(), kConfigKeys.end());
+  for (std::string_view k : {"id", "label", "solvers", "dts", "rtols", "repeats"})
+    keys.push_back(k);
+  r.AllowOnly(t, keys, ctx);
+  for (std::string_view k : {"dt", "from", "solver", "rtol", "atol", "roundoff_members"})
+    if (t.get(k) != nullptr)
+      r.Fail(t.get(k), ctx + ": '" + std::string(k) + "' is set per point by the sweep");
+  w.config = base;
+  SimulationOptions o;
+  o.T = w.T;
+  RoundoffSpec unused;
+  ApplyConfig(r, t, ctx, &w.config, &o, &unused);
+  w.T = o.T;
+  w.label = r.String(t, "label", ctx).value_or(w.id);
+  w.solvers = Strings(r, t, "solvers", ctx, false);
+  w.dts = PositiveNumbers(r, t, "dts", ctx);
+  w.rtols = PositiveNumbers(r, t, "rtols", ctx);
+  w.repeats = r.Integer(t, "repeats", ctx).value_or(w.repeats);
+  WorkPrecisionOptions check;
+  check.config = w.config;
+  check.T = w.T;
+  check.solvers = w.solvers;
+  if (!w.dts.empty()) check.dts = w.dts;
+  if (!w.rtols.empty()) check.rtols = w.rtols;
+  check.repeats = w.repeats;
+  std::string error;
+  if (!check.IsValid(&error)) r.Fail(&t, ctx + ": " + error);
+  return w;
+}
+
+void ReadFigureEntries(const TomlReader& r, const toml::table& root, const LoopConfig& base,
+                       std::set<std::string>* ids, Study* s) {
+  for (const toml::table* t : r.Tables(root, "trace"))
+    s->traces.push_back(ReadTrace(r, *t, *s, ids));
+  for (const toml::table* t : r.Tables(root, "spectrum"))
+    s->spectra.push_back(ReadSpectrum(r, *t, *s, ids));
+  for (const toml::table* t : r.Tables(root, "figure"))
+    s->figures.push_back(ReadFigure(r, *t, *s, ids));
+  for (const toml::table* t : r.Tables(root, "work_precision"))
+    s->work_precision.push_back(ReadWorkPrecision(r, *t, base, ids));
+}
+
 }  // namespace
 
 // Shared with the claims loader through this declaration (verify/ depends on studies/).
@@ -157,9 +387,12 @@ PublishedValue ReadPublishedFromToml(const TomlReader& r, const toml::node& n,
 Study LoadStudy(const std::string& path) {
   const TomlReader r(path);
   const toml::table& root = r.root();
-  r.AllowOnly(root, {"study", "defaults", "run", "derived", "convergence", "rig_run"}, "top level");
+  r.AllowOnly(root,
+              {"study", "defaults", "run", "derived", "convergence", "rig_run", "trace", "spectrum",
+               "figure", "work_precision"},
+              "top level");
   const toml::table* head = r.Table(root, "study", "top level", true);
-  r.AllowOnly(*head, {"id", "title", "where", "description"}, "[study]");
+  r.AllowOnly(*head, {"id", "title", "where", "description", "order"}, "[study]");
   Study s;
   s.path = path;
   s.id = *r.String(*head, "id", "[study]", true);
@@ -167,6 +400,7 @@ Study LoadStudy(const std::string& path) {
   s.title = r.String(*head, "title", "[study]").value_or(s.id);
   s.where = r.String(*head, "where", "[study]").value_or("");
   s.description = r.String(*head, "description", "[study]").value_or("");
+  s.order = r.Integer(*head, "order", "[study]");
 
   LoopConfig base_config;
   SimulationOptions base_options;
@@ -296,8 +530,12 @@ Study LoadStudy(const std::string& path) {
     }
     s.rig_runs.push_back(std::move(g));
   }
-  if (s.runs.empty() && s.derived.empty() && s.convergence.empty() && s.rig_runs.empty())
-    r.Fail(&root, "the study has no [[run]], [[derived]], [[convergence]] or [[rig_run]] entries");
+  ReadFigureEntries(r, root, base_config, &ids, &s);
+  if (s.runs.empty() && s.derived.empty() && s.convergence.empty() && s.rig_runs.empty() &&
+      s.work_precision.empty())
+    r.Fail(&root,
+           "the study has no [[run]], [[derived]], [[convergence]], [[rig_run]] or "
+           "[[work_precision]] entries");
   return s;
 }
 

@@ -1,0 +1,594 @@
+#include "reports/report_sections.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "reports/claims_json.h"
+#include "reports/convergence_json.h"
+#include "reports/study_json.h"
+#include "studies/parallel_for.h"
+#include "studies/spec/toml_reader.h"
+
+namespace obsverify::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Num(double x) {
+  if (!std::isfinite(x)) return "-";
+  return fmt::format("{:.5g}", x);
+}
+std::string Num(const std::optional<double>& x) { return x ? Num(*x) : "-"; }
+std::string Dev(const Judgement& j, const PublishedValue& p) {
+  if (!j.measured || p.kind != PublishedValue::Kind::kValue || p.value == 0) return "";
+  return fmt::format("{:+.2f}%", 100.0 * (*j.measured - p.value) / std::abs(p.value));
+}
+std::string VerdictCell(const Judgement& j) {
+  std::string v(VerdictName(j.verdict));
+  if (j.verdict == Verdict::kDiffers && j.ratio) v += fmt::format(" (x{:.3g})", *j.ratio);
+  return v;
+}
+
+// Published metrics in the paper's column order (ISE, ITAE, ISC), then the rest.
+std::vector<std::pair<std::string, const PublishedValue*>> InPaperOrder(
+    const std::map<std::string, PublishedValue>& published) {
+  std::vector<std::pair<std::string, const PublishedValue*>> out;
+  auto rank = [](const std::string& m) {
+    for (int i = 0; const char* k : {"ise", "itae", "isc"}) {
+      if (m == k || m.starts_with(std::string(k) + ".")) return i;
+      ++i;
+    }
+    return 3;
+  };
+  for (const auto& [m, p] : published) out.push_back({m, &p});
+  std::stable_sort(out.begin(), out.end(),
+                   [&](const auto& a, const auto& b) { return rank(a.first) < rank(b.first); });
+  return out;
+}
+
+// Figure entries with the same `section` share one heading.
+void SectionHeading(ReportContext& ctx, const std::string& section) {
+  if (section.empty() || section == ctx.section) return;
+  ctx.doc.Heading(2, section);
+  ctx.section = section;
+}
+
+std::string FileName(const Study& st) { return fs::path(st.path).filename().string(); }
+
+// --- the study tables -------------------------------------------------------------------
+
+std::string EnsembleText(const EnsembleSummary& e, const std::string& metric) {
+  const Spread& s = metric == "ise" ? e.ise : metric == "itae" ? e.itae : e.isc;
+  return fmt::format("round-off ensemble ({}): median {} [{}, {}]{}", e.members, Num(s.median),
+                     Num(s.min), Num(s.max), s.base_inside ? "" : "; exact start outside");
+}
+
+void AddRunRows(const StudyRun& run, const RunOutcome& o, ReportTable* t) {
+  if (!o.result.ok()) {
+    t->rows.push_back(
+        {run.label, "", "", "", "", std::string(StatusName(o.result.status)), o.result.message});
+    return;
+  }
+  if (run.published.empty()) {
+    for (const char* m : {"ise", "itae", "isc"})
+      t->rows.push_back({run.label, m, "", Num(o.Metric(m, nullptr)), "", "", ""});
+    return;
+  }
+  for (const auto& [metric, pub] : InPaperOrder(run.published)) {
+    const auto m = o.Metric(metric, nullptr);
+    const Judgement j = JudgeCell(*pub, m);
+    std::string note;
+    const std::string base = metric.substr(0, metric.find('.'));
+    if (o.ensemble && (base == "ise" || base == "itae" || base == "isc"))
+      note = EnsembleText(*o.ensemble, base);
+    t->rows.push_back({run.label, metric, pub->text, Num(m), Dev(j, *pub), VerdictCell(j),
+                       note.empty() ? run.note : note});
+  }
+}
+
+ReportTable RunsTable(const StudyResults& s) {
+  ReportTable t;
+  t.caption = "Runs (" + FileName(*s.study) + ")";
+  t.header = {"run", "metric", "paper", "ours", "deviation", "verdict", "note"};
+  t.verdict_column = 5;
+  t.csv = s.study->id + "_runs.csv";
+  for (std::size_t i = 0; i < s.runs.size(); ++i) AddRunRows(s.study->runs[i], s.runs[i], &t);
+  return t;
+}
+
+ReportTable RigRunsTable(const StudyResults& s) {
+  ReportTable t;
+  t.caption = "Synthesised rig runs (" + FileName(*s.study) + "): NOT the authors' hardware";
+  t.header = {"run",   "metric", "paper (hardware)", "synthesised mean", "std over seeds",
+              "seeds", "verdict"};
+  t.verdict_column = 6;
+  t.csv = s.study->id + "_rig_runs.csv";
+  for (std::size_t i = 0; i < s.rig_runs.size(); ++i) {
+    const RigRunSpec& g = s.study->rig_runs[i];
+    const RigRunOutcome& o = s.rig_runs[i];
+    for (const auto& [metric, pub] : InPaperOrder(g.published)) {
+      t.rows.push_back({g.label, metric, pub->text, Num(o.Metric(metric, nullptr)),
+                        Num(o.Metric(metric + ".stddev", nullptr)), std::to_string(g.seeds.size()),
+                        "not-checkable (synthesised, not the rig's logs)"});
+    }
+  }
+  return t;
+}
+
+ReportTable DerivedTable(const StudyResults& s) {
+  ReportTable t;
+  t.caption = "Derived quantities";
+  t.header = {"quantity", "how measured", "paper", "ours", "deviation", "verdict", "note"};
+  t.verdict_column = 5;
+  t.csv = s.study->id + "_derived.csv";
+  for (std::size_t i = 0; i < s.derived.size(); ++i) {
+    const DerivedRow& d = s.study->derived[i];
+    const DerivedOutcome& o = s.derived[i];
+    std::string pub, dev, verdict;
+    if (d.published) {
+      const Judgement j = JudgeCell(*d.published, o.value);
+      pub = d.published->text;
+      dev = Dev(j, *d.published);
+      verdict = VerdictCell(j);
+    }
+    std::string measure = d.measure.Describe();
+    if (measure.size() > 70) measure = measure.substr(0, 67) + "...";
+    t.rows.push_back(
+        {d.label, measure, pub, Num(o.value), dev, verdict, o.error.empty() ? d.note : o.error});
+  }
+  return t;
+}
+
+void StudySection(ReportContext& ctx, const StudyResults& s) {
+  const Study& st = *s.study;
+  ctx.doc.Heading(2, (st.where.empty() ? st.id : st.where) + ": " + st.title);
+  if (!st.description.empty()) ctx.doc.Paragraph(st.description);
+  if (!s.runs.empty()) ctx.doc.Table(RunsTable(s));
+  if (!s.rig_runs.empty()) ctx.doc.Table(RigRunsTable(s));
+  if (!s.derived.empty()) ctx.doc.Table(DerivedTable(s));
+  ctx.json_files.push_back({st.id + ".json", StudyResultsJson(s).dump(2)});
+}
+
+void AddEnsembleRows(const StudyResults& s, ReportTable* t) {
+  for (std::size_t i = 0; i < s.runs.size(); ++i) {
+    const RunOutcome& o = s.runs[i];
+    if (!o.ensemble) continue;
+    const StudyRun& run = s.study->runs[i];
+    const std::pair<const char*, const Spread*> rows[] = {
+        {"ise", &o.ensemble->ise}, {"itae", &o.ensemble->itae}, {"isc", &o.ensemble->isc}};
+    for (const auto& [m, sp] : rows) {
+      const auto it = run.published.find(m);
+      t->rows.push_back({s.study->id + "/" + run.id, m, Num(sp->base), Num(sp->median),
+                         Num(sp->min), Num(sp->max),
+                         it == run.published.end() ? "" : it->second.text,
+                         o.ensemble->sensitive ? "yes" : "no"});
+    }
+  }
+}
+
+// --- convergence ------------------------------------------------------------------------
+
+struct Ladder {
+  const ConvergenceSpec* spec;
+  const ConvergenceReport* report;
+};
+
+ReportTable LadderTable(const Ladder& l) {
+  ReportTable t;
+  t.caption = "Ladder " + l.spec->label;
+  t.header = {"h (s)", "status", "ISE", "change", "p", "ITAE", "change", "p", "ISC", "change", "p"};
+  t.csv = "convergence_" + l.spec->id + ".csv";
+  for (const ConvergenceRow& row : l.report->rows) {
+    std::vector<std::string> cells{fmt::format("{:g}", row.h),
+                                   std::string(StatusName(row.result.status))};
+    for (int m = 0; m < 3; ++m) {
+      cells.push_back(row.result.ok() ? fmt::format("{:.7g}", MetricValue(row.result.metrics, m))
+                                      : "-");
+      cells.push_back(row.change[m] ? fmt::format("{:+.3e}", *row.change[m]) : "");
+      cells.push_back(row.order[m] ? fmt::format("{:.2f}", *row.order[m]) : "");
+    }
+    t.rows.push_back(cells);
+  }
+  return t;
+}
+
+void AddSummaryRows(const Ladder& l, ReportTable* summary) {
+  const ConvergenceReport& r = *l.report;
+  for (int m = 0; m < 3; ++m) {
+    const MetricConvergence& mc = r.metrics[m];
+    summary->rows.push_back(
+        {l.spec->label, kMetricNames[m],
+         r.rows.back().result.ok()
+             ? fmt::format("{:.7g}", MetricValue(r.rows.back().result.metrics, m))
+             : "-",
+         mc.order.p ? fmt::format("{:.3f}", *mc.order.p) : "-",
+         mc.richardson ? fmt::format("{:.7g}", *mc.richardson) : "-",
+         mc.gci ? fmt::format("{:.2e}", *mc.gci) : "-",
+         r.reference.available ? fmt::format("{:.7g}", MetricValue(r.reference.result.metrics, m))
+                               : "not available",
+         mc.order.note});
+  }
+}
+
+// Relative change of metric m per halving against h, one series per ladder, with a slope-one
+// guide through the middle of the range.
+Plot ConvergencePlot(const std::vector<Ladder>& ladders, int m) {
+  Plot p;
+  p.file = std::string("convergence_") + kMetricNames[m];
+  p.title = fmt::format("Explicit Euler: relative change of {} per halving of h", kMetricNames[m]);
+  p.xlabel = "h (s)";
+  p.ylabel = "|f(h/2) - f(h)| / |f(h/2)|";
+  p.logx = p.logy = true;
+  p.extra = "set key bottom right";
+  double hmin = 1, hmax = 0;
+  for (const Ladder& l : ladders) {
+    PlotSeries s;
+    s.title = l.spec->label;
+    s.style = "linespoints";
+    const std::vector<ConvergenceRow>& rows = l.report->rows;
+    for (std::size_t i = 1; i < rows.size(); ++i) {
+      if (!rows[i].change[m] || !rows[i].result.ok()) continue;
+      s.x.push_back(rows[i - 1].h);
+      s.y.push_back(std::abs(*rows[i].change[m] / MetricValue(rows[i].result.metrics, m)));
+      hmin = std::min(hmin, rows[i - 1].h);
+      hmax = std::max(hmax, rows[i - 1].h);
+    }
+    p.series.push_back(s);
+  }
+  PlotSeries guide;
+  guide.title = "slope 1 (first order)";
+  guide.style = "lines dt 2 lc rgb 'black'";
+  guide.x = {hmin, hmax};
+  guide.y = {1e-3 * hmin / hmax, 1e-3};
+  p.series.push_back(guide);
+  return p;
+}
+
+// --- work-precision ---------------------------------------------------------------------
+
+ReportTable WorkPrecisionTable(const WorkPrecisionSpec& w, const WorkPrecisionResult& r) {
+  ReportTable t;
+  t.caption = "Work-precision points";
+  t.header = {"solver",          "h",     "rtol", "ISE error", "ISC error", "seconds",
+              "RHS evaluations", "status"};
+  t.csv = w.id + ".csv";
+  for (const WorkPrecisionPoint& pt : r.points)
+    t.rows.push_back({pt.solver, pt.dt > 0 ? Num(pt.dt) : "", pt.rtol > 0 ? Num(pt.rtol) : "",
+                      Num(pt.ise_error), Num(pt.isc_error), Num(pt.median_seconds),
+                      std::to_string(pt.stats.rhs_evals), std::string(StatusName(pt.status))});
+  return t;
+}
+
+// ISE error against a cost, one series per solver; a log axis cannot show an exact zero, so
+// such a point is in the table only.
+Plot WorkPrecisionPlot(const WorkPrecisionSpec& w, const WorkPrecisionResult& r, bool by_rhs) {
+  Plot p;
+  p.file = by_rhs ? w.id + "_rhs" : w.id;
+  p.title = "Work-precision, " + w.label;
+  p.xlabel = by_rhs ? "right-hand-side evaluations per run" : "median wall time per run (s)";
+  p.ylabel = "relative ISE error";
+  p.logx = p.logy = true;
+  p.extra = "set key outside right";
+  for (const WorkPrecisionPoint& pt : r.points) {
+    if (p.series.empty() || p.series.back().title != pt.solver) {
+      PlotSeries s;
+      s.title = pt.solver;
+      s.style = "linespoints";
+      p.series.push_back(s);
+    }
+    const double cost = by_rhs ? static_cast<double>(pt.stats.rhs_evals) : pt.median_seconds;
+    if (pt.ise_error > 0 && cost > 0 && pt.status == SimulationStatus::kOk) {
+      p.series.back().x.push_back(cost);
+      p.series.back().y.push_back(pt.ise_error);
+    }
+  }
+  return p;
+}
+
+void WorkPrecisionSection(ReportContext& ctx, const WorkPrecisionSpec& w,
+                          const WorkPrecisionResult& r) {
+  ctx.doc.Heading(2, fmt::format("Work-precision of the solvers ({}, ({:g}, {:g}), T = {:g} s)",
+                                 w.label, w.config.gains.kp, w.config.gains.kv, w.T));
+  ctx.doc.Paragraph("Error of ISE against a tight reference (" + r.reference +
+                    ") over the median wall time of one run, one run per point on a shared "
+                    "machine: compare solvers within this run, not across machines. Reproduce "
+                    "with `obsverify workprecision --T " +
+                    fmt::format("{:g}", w.T) + "`.");
+  ctx.doc.Table(WorkPrecisionTable(w, r));
+  AddPlot(ctx, WorkPrecisionPlot(w, r, false),
+          "Work-precision: ISE error against median wall time per run.");
+  AddPlot(ctx, WorkPrecisionPlot(w, r, true),
+          "Work-precision: ISE error against RHS evaluations per run.");
+}
+
+// --- traces, figures and spectra --------------------------------------------------------
+
+const TraceOutcome& TraceOf(const StudyResults& s, const std::string& id) {
+  return *s.FindTrace(id);  // ids were checked when the study was loaded
+}
+
+std::string TraceLabel(const StudyResults& s, const std::string& id) {
+  return s.study->FindTrace(id)->label;
+}
+
+PlotSeries Series(const std::string& title, const TraceOutcome& tr, const std::string& signal,
+                  double until) {
+  PlotSeries s;
+  s.title = title;
+  const auto it = tr.signals.find(signal);
+  if (it == tr.signals.end()) return s;
+  for (std::size_t i = 0; i < tr.t.size() && (until <= 0 || tr.t[i] <= until); ++i) {
+    s.x.push_back(tr.t[i]);
+    s.y.push_back(it->second[i]);
+  }
+  return s;
+}
+
+void FigureSection(ReportContext& ctx, const StudyResults& s, const FigureSpec& f) {
+  SectionHeading(ctx, f.section);
+  Plot p;
+  p.file = f.id;
+  p.title = f.title;
+  p.xlabel = "t (s)";
+  p.ylabel = f.ylabel;
+  for (std::size_t i = 0; i < f.traces.size(); ++i) {
+    const std::string title = f.labels.empty() ? TraceLabel(s, f.traces[i]) : f.labels[i];
+    p.series.push_back(Series(title, TraceOf(s, f.traces[i]), f.signal, f.until));
+  }
+  AddPlot(ctx, p, f.caption);
+}
+
+// One row per trace, one column per band.
+ReportTable BandsTable(const StudyResults& s, const SpectrumSpec& sp, const SpectrumOutcome& o) {
+  ReportTable t;
+  t.caption = sp.caption;
+  t.csv = sp.id + ".csv";
+  t.header = {"run"};
+  for (const BandSpec& b : sp.bands) t.header.push_back(b.name);
+  for (std::size_t i = 0; i < sp.traces.size(); ++i) {
+    if (!o.bands[i]) continue;
+    std::vector<std::string> row{TraceLabel(s, sp.traces[i])};
+    for (const BandEnergy& e : o.bands[i]->bands)
+      row.push_back(fmt::format("{:.{}f}%", 100 * e.fraction, sp.decimals));
+    t.rows.push_back(row);
+  }
+  return t;
+}
+
+const ClaimResult& FindClaim(const ReportContext& ctx, const StudyResults& s,
+                             const SpectrumSpec& sp, const std::string& id) {
+  for (const ClaimResult& r : ctx.verification->results())
+    if (r.claim->id == id) return r;
+  throw DataFileError(s.study->path + ": spectrum '" + sp.id + "': claims: no claim '" + id +
+                      "' in claims.toml");
+}
+
+// A synthesised trace is never judged; a simulated one by the claim's own tolerance.
+std::vector<std::string> BandCells(const ReportContext& ctx, const StudyResults& s,
+                                   const SpectrumSpec& sp, const TraceOutcome& tr,
+                                   const std::string& claim_id, double percent) {
+  std::string paper, verdict = tr.synthesised ? "not-checkable (synthesised)" : "";
+  if (!claim_id.empty()) {
+    const Claim& c = *FindClaim(ctx, s, sp, claim_id).claim;
+    paper = c.published.text;
+    if (!tr.synthesised) verdict = VerdictCell(Judge(c.published, c.tolerance, percent));
+  }
+  return {paper, fmt::format("{:.{}f}", percent, sp.decimals), verdict};
+}
+
+// One row per (trace, band), beside the paper's figures named by the spectrum's claims.
+ReportTable ClaimsBandsTable(const ReportContext& ctx, const StudyResults& s,
+                             const SpectrumSpec& sp, const SpectrumOutcome& o) {
+  const bool synthesised = std::any_of(sp.traces.begin(), sp.traces.end(),
+                                       [&](const auto& id) { return TraceOf(s, id).synthesised; });
+  ReportTable t;
+  t.caption = sp.caption;
+  t.header = {"run", "band", synthesised ? "paper (hardware)" : "paper",
+              synthesised ? "synthesised" : "ours", "verdict"};
+  t.verdict_column = 4;
+  t.csv = sp.id + ".csv";
+  for (std::size_t i = 0; i < sp.traces.size(); ++i) {
+    if (!o.bands[i]) continue;
+    const auto claims = sp.claims.find(sp.traces[i]);
+    for (const BandEnergy& e : o.bands[i]->bands) {
+      std::string claim;
+      if (claims != sp.claims.end() && claims->second.contains(e.band.name))
+        claim = claims->second.at(e.band.name);
+      std::vector<std::string> row{TraceLabel(s, sp.traces[i]), e.band.name};
+      for (std::string& c :
+           BandCells(ctx, s, sp, TraceOf(s, sp.traces[i]), claim, 100 * e.fraction))
+        row.push_back(std::move(c));
+      t.rows.push_back(std::move(row));
+    }
+  }
+  return t;
+}
+
+// Energy density (fraction per Hz) at each narrow band's geometric centre.
+Plot CombPlot(const StudyResults& s, const SpectrumSpec& sp, const SpectrumOutcome& o) {
+  Plot p;
+  p.file = sp.plot;
+  p.title = sp.title;
+  p.xlabel = "f (Hz)";
+  p.ylabel = "fraction of energy per Hz";
+  p.logx = p.logy = true;
+  p.extra = "set key bottom left";
+  for (std::size_t i = 0; i < sp.traces.size(); ++i) {
+    if (!o.comb[i]) continue;
+    PlotSeries ps;
+    ps.title = TraceLabel(s, sp.traces[i]);
+    ps.style = "linespoints pt 7 ps 0.4";
+    for (const BandEnergy& e : o.comb[i]->bands) {
+      if (e.fraction <= 0) continue;
+      ps.x.push_back(std::sqrt(e.band.lo_hz * e.band.hi_hz));
+      ps.y.push_back(e.fraction / (e.band.hi_hz - e.band.lo_hz));
+    }
+    p.series.push_back(ps);
+  }
+  return p;
+}
+
+void SpectrumSection(ReportContext& ctx, const StudyResults& s, const SpectrumSpec& sp,
+                     const SpectrumOutcome& o) {
+  SectionHeading(ctx, sp.section);
+  if (!sp.description.empty()) ctx.doc.Paragraph(sp.description);
+  ctx.doc.Table(sp.claims.empty() ? BandsTable(s, sp, o) : ClaimsBandsTable(ctx, s, sp, o));
+  if (sp.comb > 0) AddPlot(ctx, CombPlot(s, sp, o), sp.plot_caption);
+}
+
+}  // namespace
+
+std::vector<const StudyResults*> ReportOrder(const StudySet& set) {
+  std::vector<const StudyResults*> out;
+  for (const StudyResults& s : set.results()) out.push_back(&s);
+  std::stable_sort(out.begin(), out.end(), [](const StudyResults* a, const StudyResults* b) {
+    const auto key = [](const StudyResults* s) {
+      return s->study->order ? std::pair{0, *s->study->order} : std::pair{1, 0};
+    };
+    return key(a) < key(b);
+  });
+  return out;
+}
+
+void AddPlot(ReportContext& ctx, const Plot& plot, const std::string& caption) {
+  const std::string err = RenderPlot(plot, ctx.plots_dir.string());
+  if (err.empty()) {
+    ctx.doc.Figure("plots/" + plot.file + ".svg", caption);
+  } else {
+    ++ctx.plots_failed;
+    ctx.doc.Paragraph("Plot " + plot.file + " not rendered: " + err);
+  }
+}
+
+void IntroSection(ReportContext& ctx) {
+  const VerificationSummary sum = ctx.verification->Summary();
+  ctx.doc.Paragraph(
+      "Re-computation of every table of \"A Fair Comparison of Sliding-Mode and "
+      "Immersion-and-Invariance Observers\" with obsverify: the published value beside ours, "
+      "the deviation, and a verdict by the tolerance rule max(1% relative, one unit in the last "
+      "printed digit). Explicit Euler throughout unless a section says otherwise. Verdicts are "
+      "measured on every run; nothing is hard-coded.");
+  ctx.doc.Heading(2, "Summary");
+  ctx.doc.Paragraph(fmt::format(
+      "{} claims: {} reproduced, {} differ, {} not checkable here. {} claims that we expected "
+      "to reproduce do not (listed in the claims table as 'does not').",
+      sum.total, sum.reproduced, sum.differs, sum.not_checkable, sum.unexpected));
+  ctx.doc.Paragraph(
+      "Why the I&I figures differ: the paper's I&I observer is built from Proposition 1 of "
+      "Cervantes-Perez et al., which is not published. Ours realises the paper's error equation "
+      "(iierr) exactly (docs/model.md §1.5) with thh(0) = (0, 0); it is not necessarily the "
+      "authors' observer, so its figures are measured and shown but not expected to match.");
+  ctx.doc.Paragraph(
+      "Why the exact-start sign rows differ: with an exact prior and start the sign STA keeps "
+      "eo = 0 (sign(0) = 0), so it equals the boundary layer. The round-off ensembles (the sign "
+      "runs repeated with xh2(0) moved by +-1..4 eps) show what the figure is once the surface "
+      "is left; where the published value falls inside that ensemble it is a round-off "
+      "realisation, not a property of the configuration.");
+}
+
+void StudySections(ReportContext& ctx) {
+  for (const StudyResults* s : ctx.studies)
+    if (!s->runs.empty() || !s->derived.empty() || !s->rig_runs.empty()) StudySection(ctx, *s);
+}
+
+void RoundoffSection(ReportContext& ctx) {
+  ReportTable t;
+  t.caption =
+      "Round-off sensitivity: runs repeated with xh2(0) + k eps max(|xh2(0)|, 1), k = "
+      "+-1..N/2";
+  t.header = {"run", "metric", "exact start", "ensemble median",
+              "min", "max",    "paper",       "round-off sensitive"};
+  t.csv = "roundoff.csv";
+  for (const StudyResults* s : ctx.studies) AddEnsembleRows(*s, &t);
+  if (t.rows.empty()) return;
+  ctx.doc.Heading(2, "Round-off sensitivity of the sign STA");
+  ctx.doc.Paragraph(
+      "A figure that moves when the initial observer error is moved by a few units of "
+      "round-off is a property of the arithmetic, not of the method. Reproduce one with "
+      "`obsverify roundoff --scheme sta-sign --kp 2500 --kv 100 --L 20 --dt 1e-3`.");
+  ctx.doc.Table(std::move(t));
+}
+
+void ConvergenceSection(ReportContext& ctx) {
+  std::vector<Ladder> ladders;
+  for (const StudyResults* s : ctx.studies)
+    for (std::size_t i = 0; i < s->convergence.size(); ++i)
+      ladders.push_back({&s->study->convergence[i], &s->convergence[i]});
+  if (ladders.empty()) return;
+  ctx.doc.Heading(2, "Step convergence of explicit Euler");
+  ctx.doc.Paragraph(
+      "Each configuration at a ladder of steps h (halving). Observed order p from the three "
+      "finest steps (Celik et al. 2008), Richardson extrapolate f1 + (f1 - f2)/(r^p - 1), and "
+      "the fine-grid GCI = 1.25 |e21/f1| / (r^p - 1) (Roache). The plots show the relative "
+      "change of a metric per halving against h: a straight line of slope p is order p.");
+  ReportTable summary;
+  summary.caption = "Observed order, Richardson extrapolate and GCI per ladder";
+  summary.header = {"ladder",     "metric", "value at finest h", "p",
+                    "Richardson", "GCI",    "reference",         "note"};
+  summary.csv = "convergence_summary.csv";
+  for (const Ladder& l : ladders) {
+    ctx.doc.Table(LadderTable(l));
+    ctx.json_files.push_back(
+        {"convergence_" + l.spec->id + ".json", ConvergenceJson(*l.report).dump(2)});
+    AddSummaryRows(l, &summary);
+  }
+  ctx.doc.Table(std::move(summary));
+  if (!ladders.front().report->reference.available)
+    ctx.doc.Paragraph("Reference: " + ladders.front().report->reference.note + ".");
+  for (int m : {0, 2})
+    AddPlot(ctx, ConvergencePlot(ladders, m),
+            fmt::format("Explicit Euler: relative change of {} per halving of h, per scheme "
+                        "(log-log).",
+                        kMetricNames[m]));
+}
+
+void WorkPrecisionSections(ReportContext& ctx) {
+  for (const StudyResults* s : ctx.studies)
+    for (std::size_t i = 0; i < s->work_precision.size(); ++i)
+      WorkPrecisionSection(ctx, s->study->work_precision[i], s->work_precision[i]);
+}
+
+void FigureSections(ReportContext& ctx) {
+  for (const StudyResults* s : ctx.studies)
+    for (const FigureSpec& f : s->study->figures) FigureSection(ctx, *s, f);
+}
+
+void SpectrumSections(ReportContext& ctx) {
+  for (const StudyResults* s : ctx.studies)
+    for (std::size_t i = 0; i < s->spectra.size(); ++i)
+      SpectrumSection(ctx, *s, s->study->spectra[i], s->spectra[i]);
+}
+
+void HardwareSection(ReportContext& ctx) {
+  ctx.doc.Heading(2, "Hardware (Section 9): what can and cannot be checked");
+  ctx.doc.Paragraph(
+      "The measured hardware figures (Tables 7 and 8, the spectrum figure) need the authors' rig "
+      "logs, which are not published: they are claims marked not-checkable. The arithmetic "
+      "around them (encoder quantum, gains, damping ratios, poles, time constants) is checked "
+      "in the hardware arithmetic table, and the 'Tables 7 and 8' section shows the same "
+      "protocol on synthesised rig runs, labelled as such, for orientation only.");
+}
+
+void ClaimsSection(ReportContext& ctx) {
+  ReportTable t;
+  t.caption = "Every claim with its verdict (data/claims.toml)";
+  t.header = {"id",        "where",   "quantity", "paper", "ours",
+              "deviation", "verdict", "expected", "note"};
+  t.verdict_column = 6;
+  t.csv = "claims.csv";
+  for (const ClaimResult& r : ctx.verification->results()) {
+    const Claim& c = *r.claim;
+    t.rows.push_back(
+        {c.id, c.where, c.quantity, c.published.text, Num(r.judgement.measured),
+         Dev(r.judgement, c.published), VerdictCell(r.judgement),
+         std::string(ExpectationName(c.expect)) + (r.unexpected() ? " (does not)" : ""), r.note});
+  }
+  ctx.doc.Heading(2, "All claims");
+  ctx.doc.Table(std::move(t));
+  ctx.json_files.push_back({"claims.json", ClaimsJson(*ctx.verification).dump(2)});
+}
+
+}  // namespace obsverify::cli

@@ -1,0 +1,43 @@
+// The sections of the report, one function each. They render results that studies/runner and
+// verify/ computed (a Verification run with RunnerOptions::figures); nothing here simulates.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "reports/gnuplot.h"
+#include "reports/report_document.h"
+#include "verify/verifier.h"
+
+namespace obsverify::cli {
+
+struct ReportContext {
+  const Verification* verification = nullptr;
+  std::vector<const StudyResults*> studies;  // in report order (ReportOrder)
+  std::filesystem::path plots_dir;           // RenderPlot's folder
+  ReportDocument doc;
+  int plots_failed = 0;
+  std::string section;  // the last section heading of the figure entries
+  // JSON files for tables/: name -> text.
+  std::vector<std::pair<std::string, std::string>> json_files;
+};
+
+// Studies with an `order` first (by it), then the others in load order.
+std::vector<const StudyResults*> ReportOrder(const StudySet& set);
+
+// Renders `plot` and adds it as a figure, or says in a paragraph why it is not rendered.
+void AddPlot(ReportContext& ctx, const Plot& plot, const std::string& caption);
+
+void IntroSection(ReportContext& ctx);
+void StudySections(ReportContext& ctx);
+void RoundoffSection(ReportContext& ctx);
+void ConvergenceSection(ReportContext& ctx);
+void WorkPrecisionSections(ReportContext& ctx);
+void FigureSections(ReportContext& ctx);
+void SpectrumSections(ReportContext& ctx);
+void HardwareSection(ReportContext& ctx);
+void ClaimsSection(ReportContext& ctx);
+
+}  // namespace obsverify::cli

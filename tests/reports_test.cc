@@ -1,0 +1,195 @@
+// reports/: escaping of HTML, Markdown and CSV, the exact text of a small rendered document,
+// the report's section order, and the typed output error of `reproduce`.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "reports/report_document.h"
+#include "reports/report_writer.h"
+#include "studies/spec/study_file.h"
+#include "studies/spec/toml_reader.h"
+
+namespace obsverify::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A fresh folder per test, so parallel runs of the suite do not share files.
+fs::path TempDir() {
+  const auto* info = testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path dir =
+      fs::temp_directory_path() /
+      ("obsverify_reports_test_" + std::string(info->name()) + "_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+ReportTable SmallTable() {
+  ReportTable t;
+  t.caption = "Runs";
+  t.header = {"run", "verdict"};
+  t.rows = {{"a|b", "reproduced"}, {"c, \"d\"", "differs (x2)"}};
+  t.verdict_column = 1;
+  t.csv = "runs.csv";
+  return t;
+}
+
+TEST(ReportDocument, HtmlEscapesMarkupCharacters) {
+  ReportDocument doc;
+  doc.Paragraph("a < b && c > \"d\"");
+  const std::string html = doc.Html("T & <t>");
+  EXPECT_NE(html.find("<title>T &amp; &lt;t&gt;</title>"), std::string::npos);
+  EXPECT_NE(html.find("<p>a &lt; b &amp;&amp; c &gt; &quot;d&quot;</p>\n"), std::string::npos);
+  EXPECT_EQ(html.find("a < b"), std::string::npos);
+}
+
+TEST(ReportDocument, MarkdownEscapesPipesAndNewlinesInCells) {
+  ReportDocument doc;
+  ReportTable t;
+  t.header = {"x|y"};
+  t.rows = {{"one\ntwo"}};
+  doc.Table(t);
+  EXPECT_EQ(doc.Markdown("T"), "# T\n\n| x\\|y |\n| --- |\n| one two |\n\n");
+}
+
+TEST(ReportDocument, CsvQuotesCommasQuotesAndNewlines) {
+  ReportTable t;
+  t.header = {"plain", "with,comma"};
+  t.rows = {{"say \"hi\"", "line\nbreak"}, {"x", "y"}};
+  EXPECT_EQ(Csv(t), "plain,\"with,comma\"\n\"say \"\"hi\"\"\",\"line\nbreak\"\nx,y\n");
+}
+
+TEST(ReportDocument, RendersASmallDocumentToMarkdownExactly) {
+  ReportDocument doc;
+  doc.Heading(2, "Section");
+  doc.Paragraph("Text.");
+  doc.Table(SmallTable());
+  doc.Figure("plots/p.svg", "A | plot");
+  EXPECT_EQ(doc.tables(), 1);
+  EXPECT_EQ(doc.figures(), 1);
+  EXPECT_EQ(doc.Markdown("Title"),
+            "# Title\n\n## Section\n\nText.\n\n**Runs**\n\n| run | verdict |\n| --- | --- |\n"
+            "| a\\|b | reproduced |\n| c, \"d\" | differs (x2) |\n\n(CSV: "
+            "[tables/runs.csv](tables/runs.csv))\n\n![A \\| plot](plots/p.svg)\n\n*A | plot*\n\n");
+}
+
+TEST(ReportDocument, RendersASmallDocumentToHtmlWithVerdictClasses) {
+  ReportDocument doc;
+  doc.Table(SmallTable());
+  const std::string html = doc.Html("Title");
+  const std::string body = html.substr(html.find("<h1>"));
+  EXPECT_EQ(body,
+            "<h1>Title</h1>\n<table><caption>Runs</caption>\n<tr><th>run</th><th>verdict</th>"
+            "</tr>\n<tr><td>a|b</td><td class=\"ok\">reproduced</td></tr>\n<tr><td>c, "
+            "&quot;d&quot;</td><td class=\"bad\">differs (x2)</td></tr>\n</table>\n<p "
+            "class=\"csv\">CSV: <a href=\"tables/runs.csv\">tables/runs.csv</a></p>\n"
+            "</body></html>\n");
+}
+
+TEST(Reproduce, RefusesAFolderThatIsNotAReportWithAnOutputError) {
+  const fs::path dir = TempDir();
+  std::ofstream(dir / "precious.txt") << "keep me\n";
+  ReproduceOptions o;
+  o.data_dir = std::string(OBSVERIFY_SOURCE_DIR) + "/data";
+  o.out_dir = dir.string();
+  EXPECT_THROW(Reproduce(o), OutputError);
+  EXPECT_TRUE(fs::exists(dir / "precious.txt"));
+  fs::remove_all(dir);
+}
+
+TEST(Reproduce, AFileInPlaceOfTheFolderIsAnOutputError) {
+  const fs::path dir = TempDir();
+  std::ofstream(dir / "report") << "a file\n";
+  ReproduceOptions o;
+  o.data_dir = std::string(OBSVERIFY_SOURCE_DIR) + "/data";
+  o.out_dir = (dir / "report").string();
+  EXPECT_THROW(Reproduce(o), OutputError);
+  fs::remove_all(dir);
+}
+
+constexpr const char* kStudy = R"([study]
+id = "mine"
+[[run]]
+id = "r"
+scheme = "ii"
+T = 1
+[[trace]]
+id = "t"
+run = "r"
+)";
+
+std::string LoadError(const std::string& extra) {
+  const fs::path dir = TempDir();
+  const fs::path file = dir / "mine.toml";
+  std::ofstream(file) << kStudy << extra;
+  try {
+    LoadStudy(file.string());
+  } catch (const DataFileError& e) {
+    fs::remove_all(dir);
+    return e.what();
+  }
+  fs::remove_all(dir);
+  return "";
+}
+
+TEST(StudyFigureEntries, ReadsTracesSpectraFiguresAndSweeps) {
+  const fs::path dir = TempDir();
+  std::ofstream(dir / "mine.toml") << kStudy << R"(
+[[spectrum]]
+id = "s"
+traces = ["t"]
+from = 0.5
+bands = [{ name = "low", lo_hz = 0, hi_hz = 5 }, { name = "top", lo_nyquist = 0.8, hi_nyquist = 1 }]
+[[figure]]
+id = "f"
+traces = ["t"]
+signal = "u"
+[[work_precision]]
+id = "w"
+scheme = "ii"
+T = 1
+solvers = ["euler"]
+dts = [1e-3]
+)";
+  const Study s = LoadStudy((dir / "mine.toml").string());
+  ASSERT_EQ(s.traces.size(), 1u);
+  EXPECT_EQ(s.traces[0].label, "r");  // the run's label
+  ASSERT_EQ(s.spectra.size(), 1u);
+  ASSERT_EQ(s.spectra[0].bands.size(), 2u);
+  EXPECT_TRUE(s.spectra[0].bands[1].lo_nyquist);
+  EXPECT_DOUBLE_EQ(s.spectra[0].bands[1].lo, 0.8);
+  EXPECT_EQ(s.spectra[0].plot, "spectrum_s");
+  ASSERT_EQ(s.figures.size(), 1u);
+  ASSERT_EQ(s.work_precision.size(), 1u);
+  EXPECT_EQ(s.work_precision[0].T, 1);
+  fs::remove_all(dir);
+}
+
+TEST(StudyFigureEntries, RefusesBadEntriesNamingTheFileAndKey) {
+  const std::string unknown_run = LoadError("[[trace]]\nid = \"u\"\nrun = \"nope\"\n");
+  EXPECT_NE(unknown_run.find("mine.toml:"), std::string::npos) << unknown_run;
+  EXPECT_NE(unknown_run.find("trace 'u': no [[run]] or [[rig_run]] 'nope'"), std::string::npos)
+      << unknown_run;
+  const std::string unknown_trace =
+      LoadError("[[figure]]\nid = \"f\"\ntraces = [\"x\"]\nsignal = \"u\"\n");
+  EXPECT_NE(unknown_trace.find("figure 'f': no [[trace]] 'x'"), std::string::npos) << unknown_trace;
+  const std::string band = LoadError(
+      "[[spectrum]]\nid = \"s\"\ntraces = [\"t\"]\nbands = [{ name = \"b\", lo_hz = 0 }]\n");
+  EXPECT_NE(band.find("band 'b' needs one of 'hi_hz' and 'hi_nyquist'"), std::string::npos) << band;
+  const std::string signal =
+      LoadError("[[figure]]\nid = \"f\"\ntraces = [\"t\"]\nsignal = \"v\"\n");
+  EXPECT_NE(signal.find("unknown signal 'v'"), std::string::npos) << signal;
+  const std::string sweep = LoadError("[[work_precision]]\nid = \"w\"\ndt = 1e-3\n");
+  EXPECT_NE(sweep.find("'dt' is set per point by the sweep"), std::string::npos) << sweep;
+  const std::string claims = LoadError(
+      "[[spectrum]]\nid = \"s\"\ntraces = [\"t\"]\nbands = [{ name = \"b\", lo_hz = 0, hi_hz = "
+      "1 }]\nclaims = { t = { other = \"c\" } }\n");
+  EXPECT_NE(claims.find("claims.t: no band 'other'"), std::string::npos) << claims;
+}
+
+}  // namespace
+}  // namespace obsverify::cli
