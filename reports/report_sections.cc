@@ -358,21 +358,19 @@ ReportTable BandsTable(const StudyResults& s, const SpectrumSpec& sp, const Spec
   return t;
 }
 
-const ClaimResult& FindClaim(const ReportContext& ctx, const StudyResults& s,
-                             const SpectrumSpec& sp, const std::string& id) {
-  for (const ClaimResult& r : ctx.verification->results())
-    if (r.claim->id == id) return r;
-  throw DataFileError(s.study->path + ": spectrum '" + sp.id + "': claims: no claim '" + id +
-                      "' in claims.toml");
+const ClaimResult* FindClaim(const Verification& v, const std::string& id) {
+  for (const ClaimResult& r : v.results())
+    if (r.claim->id == id) return &r;
+  return nullptr;
 }
 
 // A synthesised trace is never judged; a simulated one by the claim's own tolerance.
-std::vector<std::string> BandCells(const ReportContext& ctx, const StudyResults& s,
-                                   const SpectrumSpec& sp, const TraceOutcome& tr,
-                                   const std::string& claim_id, double percent) {
+std::vector<std::string> BandCells(const ReportContext& ctx, const SpectrumSpec& sp,
+                                   const TraceOutcome& tr, const std::string& claim_id,
+                                   double percent) {
   std::string paper, verdict = tr.synthesised ? "not-checkable (synthesised)" : "";
   if (!claim_id.empty()) {
-    const Claim& c = *FindClaim(ctx, s, sp, claim_id).claim;
+    const Claim& c = *FindClaim(*ctx.verification, claim_id)->claim;  // CheckSpectrumClaims
     paper = c.published.text;
     if (!tr.synthesised) verdict = VerdictCell(Judge(c.published, c.tolerance, percent));
   }
@@ -398,8 +396,7 @@ ReportTable ClaimsBandsTable(const ReportContext& ctx, const StudyResults& s,
       if (claims != sp.claims.end() && claims->second.contains(e.band.name))
         claim = claims->second.at(e.band.name);
       std::vector<std::string> row{TraceLabel(s, sp.traces[i]), e.band.name};
-      for (std::string& c :
-           BandCells(ctx, s, sp, TraceOf(s, sp.traces[i]), claim, 100 * e.fraction))
+      for (std::string& c : BandCells(ctx, sp, TraceOf(s, sp.traces[i]), claim, 100 * e.fraction))
         row.push_back(std::move(c));
       t.rows.push_back(std::move(row));
     }
@@ -451,6 +448,16 @@ std::vector<const StudyResults*> ReportOrder(const StudySet& set) {
     return key(a) < key(b);
   });
   return out;
+}
+
+void CheckSpectrumClaims(const Verification& v) {
+  for (const Study& s : v.studies())
+    for (const SpectrumSpec& sp : s.spectra)
+      for (const auto& [trace, bands] : sp.claims)
+        for (const auto& [band, id] : bands)
+          if (FindClaim(v, id) == nullptr)
+            throw DataFileError(s.path + ": spectrum '" + sp.id + "': claims." + trace + "." +
+                                band + ": no claim '" + id + "' in claims.toml");
 }
 
 void AddPlot(ReportContext& ctx, const Plot& plot, const std::string& caption) {

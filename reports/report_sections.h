@@ -27,6 +27,9 @@ struct ReportContext {
 // Studies with an `order` first (by it), then the others in load order.
 std::vector<const StudyResults*> ReportOrder(const StudySet& set);
 
+// Every claim a [[spectrum]] names exists; throws DataFileError naming the file otherwise.
+void CheckSpectrumClaims(const Verification& v);
+
 // Renders `plot` and adds it as a figure, or says in a paragraph why it is not rendered.
 void AddPlot(ReportContext& ctx, const Plot& plot, const std::string& caption);
 

@@ -86,17 +86,24 @@ ReproduceSummary Reproduce(const ReproduceOptions& options) {
   RunnerOptions runner{options.threads, options.progress};
   runner.figures = true;
   std::unique_ptr<Verification> v = Verification::Run(options.data_dir, runner);
+  CheckSpectrumClaims(*v);
 
   const fs::path stage = MakeStage(out);
   ReportContext ctx;
   ctx.verification = v.get();
   ctx.studies = ReportOrder(v->study_set());
   ctx.plots_dir = stage / "plots";
-  BuildDocument(ctx);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  WriteReport(ctx, stage, seconds, ResolveThreads(options.threads));
-  MoveIntoPlace(stage, out);
+  double seconds = 0;
+  try {
+    BuildDocument(ctx);
+    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    WriteReport(ctx, stage, seconds, ResolveThreads(options.threads));
+    MoveIntoPlace(stage, out);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(stage, ec);  // a failed run leaves nothing half-written
+    throw;
+  }
 
   const VerificationSummary sum = v->Summary();
   ReproduceSummary r;

@@ -9,6 +9,7 @@
 
 #include "reports/report_document.h"
 #include "reports/report_writer.h"
+#include "studies/runner/study_runner.h"
 #include "studies/spec/study_file.h"
 #include "studies/spec/toml_reader.h"
 
@@ -189,6 +190,63 @@ TEST(StudyFigureEntries, RefusesBadEntriesNamingTheFileAndKey) {
       "[[spectrum]]\nid = \"s\"\ntraces = [\"t\"]\nbands = [{ name = \"b\", lo_hz = 0, hi_hz = "
       "1 }]\nclaims = { t = { other = \"c\" } }\n");
   EXPECT_NE(claims.find("claims.t: no band 'other'"), std::string::npos) << claims;
+}
+
+constexpr const char* kSpectrumStudy = R"(
+[[spectrum]]
+id = "s"
+traces = ["t"]
+bands = [{ name = "all", lo_hz = 0, hi_nyquist = 1 }, { name = "low", lo_hz = 0, hi_hz = 5 }]
+comb = 4
+)";
+
+TEST(StudyFigureEntries, TheRunnerRecordsTracesAndSpectraOnlyWhenAsked) {
+  const fs::path dir = TempDir();
+  std::ofstream(dir / "mine.toml") << kStudy << kSpectrumStudy;
+  const std::vector<Study> studies{LoadStudy((dir / "mine.toml").string())};
+  const StudySet plain = StudySet::Run(studies, RunnerOptions{1, false});
+  EXPECT_TRUE(plain.results()[0].traces.empty());
+  RunnerOptions o{1, false};
+  o.figures = true;
+  const StudySet set = StudySet::Run(studies, o);
+  const StudyResults& r = set.results()[0];
+  ASSERT_EQ(r.traces.size(), 1u);
+  EXPECT_EQ(r.traces[0].t.size(), 1001u);  // t = 0, 1 ms, ..., 1 s
+  EXPECT_EQ(r.traces[0].signals.at("u").size(), 1001u);
+  ASSERT_EQ(r.spectra.size(), 1u);
+  ASSERT_TRUE(r.spectra[0].bands[0].has_value());
+  // [0, f_N] holds all the energy (Parseval); the comb covers [0.05 Hz, f_N] in four bands.
+  EXPECT_NEAR(r.spectra[0].bands[0]->bands[0].fraction, 1.0, 1e-12);
+  EXPECT_LT(r.spectra[0].bands[0]->bands[1].fraction, 1.0);
+  ASSERT_TRUE(r.spectra[0].comb[0].has_value());
+  EXPECT_EQ(r.spectra[0].comb[0]->bands.size(), 4u);
+  EXPECT_DOUBLE_EQ(r.spectra[0].comb[0]->bands.back().band.hi_hz, 500.0);
+  fs::remove_all(dir);
+}
+
+TEST(Reproduce, ASpectrumNamingAMissingClaimIsBadDataAndLeavesNothing) {
+  const fs::path dir = TempDir();
+  fs::create_directories(dir / "data" / "studies");
+  std::ofstream(dir / "data" / "studies" / "mine.toml")
+      << kStudy << kSpectrumStudy << "claims = { t = { low = \"no_such_claim\" } }\n";
+  std::ofstream(dir / "data" / "claims.toml")
+      << "[[claim]]\nid = \"c\"\nwhere = \"here\"\nquantity = \"q\"\npublished = \"1\"\n"
+         "expect = \"not-checkable\"\nreason = \"none\"\n";
+  ReproduceOptions o;
+  o.data_dir = (dir / "data").string();
+  o.out_dir = (dir / "out").string();
+  o.threads = 1;
+  try {
+    Reproduce(o);
+    ADD_FAILURE() << "no error";
+  } catch (const DataFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("mine.toml: spectrum 's': claims.t.low: no claim "
+                                         "'no_such_claim'"),
+              std::string::npos)
+        << e.what();
+  }
+  for (const auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path().filename(), "data");
+  fs::remove_all(dir);
 }
 
 }  // namespace
