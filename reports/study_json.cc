@@ -37,7 +37,9 @@ nlohmann::json EnsembleJson(const EnsembleSummary& e) {
           {"ise", SpreadJson(e.ise)}, {"itae", SpreadJson(e.itae)}, {"isc", SpreadJson(e.isc)}};
 }
 
-nlohmann::json StudyResultsJson(const StudyResults& s) {
+namespace {
+
+nlohmann::json RunsJson(const StudyResults& s) {
   nlohmann::json runs = nlohmann::json::array();
   for (std::size_t i = 0; i < s.runs.size(); ++i) {
     const StudyRun& run = s.study->runs[i];
@@ -61,6 +63,10 @@ nlohmann::json StudyResultsJson(const StudyResults& s) {
     j["published"] = cells;
     runs.push_back(j);
   }
+  return runs;
+}
+
+nlohmann::json DerivedJson(const StudyResults& s) {
   nlohmann::json derived = nlohmann::json::array();
   for (std::size_t i = 0; i < s.derived.size(); ++i) {
     const DerivedRow& d = s.study->derived[i];
@@ -79,6 +85,10 @@ nlohmann::json StudyResultsJson(const StudyResults& s) {
     if (!d.note.empty()) j["note"] = d.note;
     derived.push_back(j);
   }
+  return derived;
+}
+
+nlohmann::json RigRunsJson(const StudyResults& s) {
   nlohmann::json rig = nlohmann::json::array();
   for (std::size_t i = 0; i < s.rig_runs.size(); ++i) {
     const RigRunSpec& g = s.study->rig_runs[i];
@@ -109,6 +119,13 @@ nlohmann::json StudyResultsJson(const StudyResults& s) {
                    {"per_seed", seeds},
                    {"published", pub}});
   }
+  return rig;
+}
+
+}  // namespace
+
+nlohmann::json StudyResultsJson(const StudyResults& s) {
+  const nlohmann::json runs = RunsJson(s), derived = DerivedJson(s), rig = RigRunsJson(s);
   return {{"study", s.study->id},
           {"title", s.study->title},
           {"where", s.study->where},

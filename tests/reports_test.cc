@@ -184,6 +184,10 @@ TEST(StudyFigureEntries, RefusesBadEntriesNamingTheFileAndKey) {
   const std::string signal =
       LoadError("[[figure]]\nid = \"f\"\ntraces = [\"t\"]\nsignal = \"v\"\n");
   EXPECT_NE(signal.find("unknown signal 'v'"), std::string::npos) << signal;
+  const std::string rig = LoadError(
+      "[[rig_run]]\nid = \"g\"\n[[trace]]\nid = \"tg\"\nrun = \"g\"\n[[figure]]\nid = "
+      "\"f\"\ntraces = [\"tg\"]\nsignal = \"e1\"\n");
+  EXPECT_NE(rig.find("trace 'tg' of a [[rig_run]] records only 'u'"), std::string::npos) << rig;
   const std::string sweep = LoadError("[[work_precision]]\nid = \"w\"\ndt = 1e-3\n");
   EXPECT_NE(sweep.find("'dt' is set per point by the sweep"), std::string::npos) << sweep;
   const std::string claims = LoadError(

@@ -220,11 +220,19 @@ TraceSpec ReadTrace(const TomlReader& r, const toml::table& t, const Study& s,
   return tr;
 }
 
+// The traces exist and record `signal`: a simulation records e1, u and observer_error, a
+// synthesised rig run only u (the logged duty).
 void CheckTraces(const TomlReader& r, const toml::table& t, const Study& s,
-                 const std::vector<std::string>& traces, const std::string& ctx) {
-  for (const std::string& id : traces)
-    if (s.FindTrace(id) == nullptr)
-      r.Fail(t.get("traces"), ctx + ": no [[trace]] '" + id + "' in this study");
+                 const std::vector<std::string>& traces, const std::string& signal,
+                 const std::string& ctx) {
+  if (signal != "u" && signal != "e1" && signal != "observer_error")
+    r.Fail(t.get("signal"), ctx + ": unknown signal '" + signal + "' (u, e1, observer_error)");
+  for (const std::string& id : traces) {
+    const TraceSpec* tr = s.FindTrace(id);
+    if (tr == nullptr) r.Fail(t.get("traces"), ctx + ": no [[trace]] '" + id + "' in this study");
+    if (signal != "u" && s.FindRun(tr->run) == nullptr)
+      r.Fail(t.get("signal"), ctx + ": trace '" + id + "' of a [[rig_run]] records only 'u'");
+  }
 }
 
 BandSpec ReadBand(const TomlReader& r, const toml::table& b, const std::string& ctx) {
@@ -278,10 +286,8 @@ SpectrumSpec ReadSpectrum(const TomlReader& r, const toml::table& t, const Study
                "section", "description", "caption", "title", "plot_caption", "plot", "decimals"},
               ctx);
   sp.traces = Strings(r, t, "traces", ctx, true);
-  CheckTraces(r, t, s, sp.traces, ctx);
   sp.signal = r.String(t, "signal", ctx).value_or("u");
-  if (sp.signal != "u" && sp.signal != "e1" && sp.signal != "observer_error")
-    r.Fail(t.get("signal"), ctx + ": unknown signal '" + sp.signal + "' (u, e1, observer_error)");
+  CheckTraces(r, t, s, sp.traces, sp.signal, ctx);
   sp.from = r.Number(t, "from", ctx).value_or(0);
   for (const toml::table* b : r.Tables(t, "bands")) sp.bands.push_back(ReadBand(r, *b, ctx));
   if (sp.bands.empty()) r.Fail(&t, ctx + ": needs 'bands' = [{ name, lo_hz, hi_hz }, ...]");
@@ -309,13 +315,11 @@ FigureSpec ReadFigure(const TomlReader& r, const toml::table& t, const Study& s,
       t, {"id", "traces", "labels", "signal", "until", "section", "title", "ylabel", "caption"},
       ctx);
   f.traces = Strings(r, t, "traces", ctx, true);
-  CheckTraces(r, t, s, f.traces, ctx);
   f.labels = Strings(r, t, "labels", ctx, false);
   if (!f.labels.empty() && f.labels.size() != f.traces.size())
     r.Fail(t.get("labels"), ctx + ": 'labels' must have one entry per trace");
   f.signal = *r.String(t, "signal", ctx, true);
-  if (f.signal != "u" && f.signal != "e1" && f.signal != "observer_error")
-    r.Fail(t.get("signal"), ctx + ": unknown signal '" + f.signal + "' (u, e1, observer_error)");
+  CheckTraces(r, t, s, f.traces, f.signal, ctx);
   f.until = r.Number(t, "until", ctx).value_or(0);
   f.section = Text(r, t, "section", ctx);
   f.title = Text(r, t, "title", ctx);
