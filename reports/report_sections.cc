@@ -9,7 +9,6 @@
 #include "reports/claims_json.h"
 #include "reports/convergence_json.h"
 #include "reports/study_json.h"
-#include "studies/parallel_for.h"
 #include "studies/spec/toml_reader.h"
 
 namespace obsverify::cli {
@@ -436,6 +435,14 @@ void SpectrumSection(ReportContext& ctx, const StudyResults& s, const SpectrumSp
   if (sp.comb > 0) AddPlot(ctx, CombPlot(s, sp, o), sp.plot_caption);
 }
 
+// The largest k of the round-off ensembles (docs/study_format.md, "Round-off ensembles").
+int LargestShift(const ReportContext& ctx) {
+  int k = 0;
+  for (const StudyResults* s : ctx.studies)
+    for (const StudyRun& run : s->study->runs) k = std::max(k, run.roundoff.members / 2);
+  return k;
+}
+
 }  // namespace
 
 std::vector<const StudyResults*> ReportOrder(const StudySet& set) {
@@ -488,12 +495,13 @@ void IntroSection(ReportContext& ctx) {
       "Cervantes-Perez et al., which is not published. Ours realises the paper's error equation "
       "(iierr) exactly (docs/model.md §1.5) with thh(0) = (0, 0); it is not necessarily the "
       "authors' observer, so its figures are measured and shown but not expected to match.");
-  ctx.doc.Paragraph(
+  ctx.doc.Paragraph(fmt::format(
       "Why the exact-start sign rows differ: with an exact prior and start the sign STA keeps "
       "eo = 0 (sign(0) = 0), so it equals the boundary layer. The round-off ensembles (the sign "
-      "runs repeated with xh2(0) moved by +-1..4 eps) show what the figure is once the surface "
+      "runs repeated with xh2(0) moved by +-1..{} eps) show what the figure is once the surface "
       "is left; where the published value falls inside that ensemble it is a round-off "
-      "realisation, not a property of the configuration.");
+      "realisation, not a property of the configuration.",
+      LargestShift(ctx)));
 }
 
 void StudySections(ReportContext& ctx) {
