@@ -17,6 +17,10 @@ option(OBSVERIFY_BUILD_BENCH "Build the Google Benchmark suite" ON)
 add_library(obsverify_warnings INTERFACE)
 target_compile_options(obsverify_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                        $<$<BOOL:${OBSVERIFY_WERROR}>:-Werror>)
+# The pinned arithmetic (docs/model.md §4): no FMA contraction and no fast-math on any compiler
+# or architecture, so a figure is a function of the source, not of -march. The one exception is
+# the fused realisation's translation unit (solvers/CMakeLists.txt), chosen at run time.
+target_compile_options(obsverify_warnings INTERFACE -ffp-contract=off -fno-fast-math)
 if(OBSVERIFY_SANITIZE)
   target_compile_options(obsverify_warnings INTERFACE -fsanitize=address,undefined
                          -fno-omit-frame-pointer -fno-sanitize-recover=all)
