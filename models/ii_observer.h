@@ -20,6 +20,7 @@
 #include <span>
 
 #include "models/control_law.h"
+#include "models/observer_order.h"
 #include "models/observer_partials.h"
 #include "models/plant.h"
 
@@ -31,17 +32,22 @@ inline double LogCosh(double z) {
   return a + std::log1p(std::exp(-2.0 * a)) - 0.69314718055994530942;
 }
 
-class IiObserver {
+struct IiObserverParams {
+  double k1 = 1;
+  std::array<double, 2> gamma{0.03, 1.0};  // Gamma = diag(g1, g2)
+};
+
+// Order: the operation order of the model acceleration in x2I' (models/observer_order.h);
+// IiObserver, the plant's order, is the observer of every study.
+template <class Order = PlantOrder>
+class IiObserverT {
  public:
   static constexpr int kStates = 3;     // (x2I, thI1, thI2)
   static constexpr int kWitnesses = 0;  // smooth: no switching surface of its own
 
-  struct Params {
-    double k1 = 1;
-    std::array<double, 2> gamma{0.03, 1.0};  // Gamma = diag(g1, g2)
-  };
+  using Params = IiObserverParams;
 
-  IiObserver(const PlantParams& plant, const Params& params) : plant_(plant), params_(params) {}
+  IiObserverT(const PlantParams& plant, const Params& params) : plant_(plant), params_(params) {}
 
   const Params& params() const { return params_; }
 
@@ -77,7 +83,7 @@ class IiObserver {
     const double J = plant_.J, x2i = z[0], xh2 = est.v;
     const double tanh_xh2 = est.tanh_v;
     const double x2i_dot =
-        Acceleration(plant_, sin_x1, xh2, tanh_xh2, u, est.thh1, est.thh2) - (k1 / J) * xh2;
+        Order::Acceleration(plant_, sin_x1, xh2, tanh_xh2, u, est.thh1, est.thh2) - (k1 / J) * xh2;
     const double dbeta1_dx2i = -g1 * x1;
     const double dbeta2_dx2i = -g2 * (J / k1) * (tanh_xh2 - std::tanh(plant_.vt * x2i));
     dz[0] = x2i_dot;
@@ -127,5 +133,7 @@ class IiObserver {
   PlantParams plant_;
   Params params_;
 };
+
+using IiObserver = IiObserverT<>;
 
 }  // namespace obsverify

@@ -13,6 +13,7 @@
 #include <span>
 
 #include "models/control_law.h"
+#include "models/observer_order.h"
 #include "models/observer_partials.h"
 #include "models/plant.h"
 
@@ -28,19 +29,24 @@ inline double Sign(double x) { return static_cast<double>((x > 0.0) - (x < 0.0))
 inline double StaProportionalGain(double L) { return 1.5 * std::sqrt(L); }
 inline double StaIntegralGain(double L) { return 1.1 * L; }
 
-class StaObserver {
+struct StaObserverParams {
+  double L = 15;
+  Switching switching = Switching::kSign;
+  double layer_width = 5e-3;                    // nu * h for the boundary layer
+  std::array<double, 2> prior{5.317, 11.6403};  // thb
+};
+
+// Order: the operation order of the model acceleration in (M11) (models/observer_order.h);
+// StaObserver, the plant's order, is the observer of every study.
+template <class Order = PlantOrder>
+class StaObserverT {
  public:
   static constexpr int kStates = 2;     // (xh1, xh2)
   static constexpr int kWitnesses = 2;  // eo = 0 and the two sliding-exit surfaces
 
-  struct Params {
-    double L = 15;
-    Switching switching = Switching::kSign;
-    double layer_width = 5e-3;                    // nu * h for the boundary layer
-    std::array<double, 2> prior{5.317, 11.6403};  // thb
-  };
+  using Params = StaObserverParams;
 
-  StaObserver(const PlantParams& plant, const Params& params)
+  StaObserverT(const PlantParams& plant, const Params& params)
       : plant_(plant),
         params_(params),
         kps_(StaProportionalGain(params.L)),
@@ -78,7 +84,8 @@ class StaObserver {
     // sigma (paper's STA equations, docs/model.md §1.4). sqrt|eo| sign(eo) is continuous, so only
     // sigma makes the right-hand side jump.
     dz[0] = z[1] - kps_ * std::sqrt(std::abs(eo)) * Sign(eo);
-    dz[1] = Acceleration(plant_, sin_x1, z[1], est.tanh_v, u, params_.prior[0], params_.prior[1]) -
+    dz[1] = Order::Acceleration(plant_, sin_x1, z[1], est.tanh_v, u, params_.prior[0],
+                                params_.prior[1]) -
             kis_ * sigma;
   }
 
@@ -92,7 +99,8 @@ class StaObserver {
   // be kept while |sigma_eq| <= 1 (the injection is bounded by kis).
   double EquivalentSigma(double sin_x1, double u, double x2,
                          std::span<const double, kStates> z) const {
-    const double f_obs = Acceleration(plant_, sin_x1, z[1], u, params_.prior[0], params_.prior[1]);
+    const double f_obs = Order::Acceleration(plant_, sin_x1, z[1], std::tanh(plant_.vt * z[1]), u,
+                                             params_.prior[0], params_.prior[1]);
     const double f_plant = Acceleration(plant_, sin_x1, x2, u, plant_.th1, plant_.th2);
     return (f_obs - f_plant) / kis_;
   }
@@ -135,5 +143,7 @@ class StaObserver {
   double kps_;
   double kis_;
 };
+
+using StaObserver = StaObserverT<>;
 
 }  // namespace obsverify
