@@ -68,6 +68,10 @@ std::pair<LoopConfig, SimulationOptions> BuildLoop(const LoopArgs& a, bool requi
     o.plant_solver = *a.plant_solver;
   }
   if (a.max_steps) o.max_steps = *a.max_steps;
+  const auto arith = ParseArithmetic(a.arith);
+  if (!arith)
+    throw UsageError("--arith: unknown arithmetic '" + a.arith + "' (" + ArithmeticNames() + ")");
+  o.arithmetic = *arith;
   if (const SolverInfo* info = FindSolver(a.solver); info != nullptr && !info->uses_tolerances) {
     if (a.rtol || a.atol) Note("--rtol/--atol are used by the adaptive solvers and sampled only");
   }
@@ -115,6 +119,9 @@ void AddLoopOptions(CLI::App* sub, LoopArgs* args, bool with_dt,
   sub->add_option("--plant", args->plant, "pendulum (paper) | rig (hardware model) [pendulum]");
   sub->add_option(trajectory_flag, args->reference,
                   "Reference trajectory: paper | multisine [plant's]");
+  sub->add_option("--arith", args->arith,
+                  "Arithmetic realisation (docs/model.md §4): plain | fused | order-b | order-c; "
+                  "other than plain with --solver euler only [plain]");
 }
 
 }  // namespace obsverify::cli

@@ -25,12 +25,13 @@ struct LoopArgs {
   std::optional<std::string> plant_solver;
   std::optional<long> max_steps;
   std::string plant = "pendulum", reference;
+  std::string arith = "plain";
 };
 
 // Registers --scheme --kp --kv [--dt] --L --nu --T --from --xh2-0 --eo-0 --prior --thh-0 --k1
 // --gamma
-// --solver --rtol --atol --plant --reference on `sub`. With with_dt = false, --dt is left to
-// the command (converge takes a ladder instead). The reference-trajectory option is named
+// --solver --rtol --atol --plant --reference --arith on `sub`. With with_dt = false, --dt is left
+// to the command (converge takes a ladder instead). The reference-trajectory option is named
 // trajectory_flag (converge uses --reference for its reference solver, so --trajectory).
 void AddLoopOptions(CLI::App* sub, LoopArgs* args, bool with_dt = true,
                     const std::string& trajectory_flag = "--reference");

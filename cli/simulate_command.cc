@@ -26,6 +26,7 @@ void PrintTable(const LoopConfig& c, const SimulationOptions& o, const Simulatio
              c.gains.kv);
   if (IsSta(c.scheme)) fmt::print("  L {:g}", c.L);
   if (!std::isnan(o.dt)) fmt::print("  h {:g} s", o.dt);
+  if (o.arithmetic != Arithmetic::kPlain) fmt::print("  arith {}", ArithmeticName(o.arithmetic));
   fmt::print("  window [{:g}, {:g}] s\n", o.t_from, o.T);
   fmt::print("  {:<8}{:>14}\n", "metric", "value");
   fmt::print("  {:<8}{:>14.7g}\n", "ISE", r.metrics.ise);
@@ -57,7 +58,9 @@ void RegisterSimulate(CLI::App& app, Action* action) {
       // The input was validated in BuildLoop(); a failure here is the solver's (step limit,
       // unresolved chattering, a CVODE error): a result with its time and reason, exit 1.
       if (args->json) {
-        PrintJson(SimulationJson(config, options, r));
+        nlohmann::json j = SimulationJson(config, options, r);
+        j["arithmetic"] = std::string(ArithmeticName(options.arithmetic));
+        PrintJson(j);
       } else {
         PrintTable(config, options, r);
       }

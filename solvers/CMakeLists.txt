@@ -6,7 +6,21 @@ set_target_properties(obsverify_rosenbrock4 PROPERTIES CXX_STANDARD 17 CXX_STAND
 target_link_libraries(obsverify_rosenbrock4 PRIVATE obsverify_warnings Boost::boost)
 
 add_library(obsverify_solvers simulate.cc simulate_ii.cc simulate_sta.cc simulation_options.cc
-                              solver_registry.cc cvode_session.cc arithmetic.cc)
+                              solver_registry.cc cvode_session.cc arithmetic.cc simulate_arith.cc
+                              simulate_fused.cc)
+# The fused realisation (docs/model.md §4): this one translation unit contracts a*b + c into
+# FMA; it renames the project's namespace (see the file) so it shares no symbol with the pinned
+# build, and runs only where CpuHasFma(). x86-64 needs -mfma for the instruction; AArch64 has
+# FMA in its base set, so contraction alone suffices; elsewhere the unit is built the same way
+# but CpuHasFma() is false and --arith fused is refused. The source property comes after the
+# target's -ffp-contract=off on the command line, so it wins.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  set(OBSVERIFY_FUSED_FLAGS -mfma -ffp-contract=fast)
+else()
+  set(OBSVERIFY_FUSED_FLAGS -ffp-contract=fast)
+endif()
+set_source_files_properties(simulate_fused.cc PROPERTIES COMPILE_OPTIONS
+                            "${OBSVERIFY_FUSED_FLAGS}")
 obsverify_layer(obsverify_solvers solvers)
 target_include_directories(obsverify_rosenbrock4 PUBLIC ${CMAKE_BINARY_DIR}/layers/obsverify_solvers)
 target_link_libraries(obsverify_solvers PUBLIC obsverify_models obsverify_rosenbrock4 fmt::fmt

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <optional>
+#include <string>
 #include <string_view>
 
 namespace obsverify {
@@ -18,5 +19,16 @@ enum class Arithmetic {
 
 std::optional<Arithmetic> ParseArithmetic(std::string_view name);
 std::string_view ArithmeticName(Arithmetic a);
+// "plain, fused, order-b, order-c", for messages and help texts.
+std::string ArithmeticNames();
+
+// Whether this CPU executes the fused realisation's instructions: FMA (and the AVX state it
+// needs) on x86-64, always on aarch64, never on an architecture without a fused build.
+bool CpuHasFma();
+
+// The realisations are defined for the paper's scheme, one explicit Euler step of the loop
+// (docs/model.md §2, §4): any other solver with a realisation other than plain, and fused on a
+// CPU without FMA, are refused with a message naming --arith. Never a silent fallback to plain.
+bool ArithmeticIsValid(Arithmetic a, std::string_view solver, std::string* error);
 
 }  // namespace obsverify

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "solvers/simulate_loop.h"
+#include "solvers/simulate_realisation.h"
 
 namespace obsverify {
 
@@ -27,6 +28,7 @@ SimulationResult Simulate(const LoopConfig& config, const SimulationOptions& opt
     failed.message = error;
     return failed;
   }
+  if (options.arithmetic != Arithmetic::kPlain) return SimulateRealisation(c, options, recording);
   return VisitClosedLoop(c, [&](const auto& loop) -> SimulationResult {
     return SimulateLoop(loop, options, recording);
   });

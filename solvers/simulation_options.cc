@@ -51,7 +51,7 @@ bool SimulationOptions::IsValid(std::string* error) const {
   } else if (!std::isnan(dt) && !(std::isfinite(dt) && dt > 0)) {
     return fail("--dt must be > 0");
   }
-  return true;
+  return ArithmeticIsValid(arithmetic, solver, error);
 }
 
 }  // namespace obsverify

@@ -90,6 +90,9 @@ ConvergenceReport RunConvergence(const LoopConfig& config, const SimulationOptio
       rep.rows[i].result = Simulate(config, o);
     } else {
       o.solver = options.reference_solver;
+      // The reference is the continuous-time solution in the pinned arithmetic; a realisation
+      // (docs/model.md §4) is one of the Euler ladder, not of its reference.
+      o.arithmetic = Arithmetic::kPlain;
       const SolverInfo* info = FindSolver(o.solver);
       // A fixed-step reference runs at a quarter of the finest ladder step.
       o.dt = info->fixed_step ? dts.back() / 4 : std::numeric_limits<double>::quiet_NaN();

@@ -1,0 +1,44 @@
+// The boundary of the fused realisation (docs/model.md §4): the closed loop compiled a second
+// time, with FMA contraction, in solvers/simulate_fused.cc. Only builtin and standard types
+// cross it, never a type or function of the project: the fused translation unit holds its own
+// copy of the whole model and Euler loop in a namespace of its own (see the comment there), so
+// a project type would be two distinct types on the two sides. Used by solvers/simulate_arith.cc
+// only.
+#pragma once
+
+#include <cstddef>
+#include <string>
+
+namespace obsverify::fused_abi {
+
+// Trajectory samples out of the fused loop: outputs are (e1, u, u_raw, v) as in LoopOutputs,
+// x the closed-loop state of length n.
+struct Sink {
+  double every = 0;
+  void* context = nullptr;
+  void (*fn)(void* context, double t, const double* outputs, const double* x,
+             std::size_t n) = nullptr;
+};
+
+struct Input {
+  // The resolved, valid LoopConfig as its object representation (it is trivially copyable and
+  // both sides compile it from the same header).
+  const std::byte* config = nullptr;
+  std::size_t config_size = 0;
+  double dt = 0, T = 0, t_from = 0, divergence_bound = 0;
+  const Sink* sink = nullptr;  // optional
+};
+
+struct Output {
+  int status = 0;  // SimulationStatus as an integer
+  std::string message;
+  double t_end = 0, diverged_at = 0;
+  double ise = 0, itae = 0, isc = 0;
+  long steps = 0, rhs_evals = 0;
+};
+
+// One explicit Euler run of the configured loop in the fused arithmetic. Precondition:
+// CpuHasFma() (solvers/arithmetic.h); the caller checks it.
+Output RunFusedEuler(const Input& in);
+
+}  // namespace obsverify::fused_abi

@@ -1,0 +1,87 @@
+// SimulateRealisation() (solvers/simulate_realisation.h): the operation orders instantiated here,
+// in the pinned arithmetic, on the Euler loop; the fused build through its boundary.
+#include <cstddef>
+#include <type_traits>
+
+#include "models/observer_order.h"
+#include "solvers/fixed_step_integrator.h"
+#include "solvers/fixed_step_simulator.h"
+#include "solvers/fused_realisation.h"
+#include "solvers/simulate_realisation.h"
+
+namespace obsverify {
+namespace {
+
+// The configured loop with its observer's model in another operation order; everything else
+// (plant, law, gains, reference, start) is the configured loop's.
+template <class Order, template <class> class ObserverT>
+ClosedLoop<ObserverT<Order>> WithOrder(const ClosedLoop<ObserverT<PlantOrder>>& loop) {
+  const ObserverT<Order> observer(loop.plant(), loop.observer().params());
+  return {loop.plant(), loop.gains(), loop.reference(), observer, loop.initial_state()};
+}
+
+template <class Order>
+SimulationResult RunOrder(const LoopConfig& c, const SimulationOptions& o, const Recording* rec) {
+  return VisitClosedLoop(c, [&](const auto& loop) {
+    return SimulateFixedStep<EulerIntegrator>(WithOrder<Order>(loop), o, rec);
+  });
+}
+
+void ForwardSample(void* context, double t, const double* outputs, const double* x, std::size_t n) {
+  const auto* rec = static_cast<const Recording*>(context);
+  const LoopOutputs out{outputs[0], outputs[1], outputs[2], outputs[3]};
+  rec->sink({t, out, std::span<const double>(x, n)});
+}
+
+SimulationResult RunFused(const LoopConfig& c, const SimulationOptions& o, const Recording* rec) {
+  static_assert(std::is_trivially_copyable_v<LoopConfig>,
+                "the fused realisation receives LoopConfig as its object representation");
+  SimulationResult r;
+  if (!CpuHasFma()) {  // ArithmeticIsValid() refuses this first; never run FMA code without FMA
+    r.status = SimulationStatus::kFailed;
+    r.message = "--arith fused needs a CPU with FMA instructions; this one has none";
+    return r;
+  }
+  fused_abi::Input in;
+  in.config = reinterpret_cast<const std::byte*>(&c);
+  in.config_size = sizeof c;
+  in.dt = o.dt;
+  in.T = o.T;
+  in.t_from = o.t_from;
+  in.divergence_bound = o.divergence_bound;
+  fused_abi::Sink sink;
+  if (rec != nullptr && rec->sink) {
+    sink.every = rec->every;
+    sink.context = const_cast<Recording*>(rec);
+    sink.fn = &ForwardSample;
+    in.sink = &sink;
+  }
+  const fused_abi::Output out = fused_abi::RunFusedEuler(in);
+  r.status = static_cast<SimulationStatus>(out.status);
+  r.message = out.message;
+  r.t_end = out.t_end;
+  r.diverged_at = out.diverged_at;
+  r.metrics = {out.ise, out.itae, out.isc};
+  r.stats.steps = out.steps;
+  r.stats.rhs_evals = out.rhs_evals;
+  return r;
+}
+
+}  // namespace
+
+SimulationResult SimulateRealisation(const LoopConfig& c, const SimulationOptions& o,
+                                     const Recording* rec) {
+  switch (o.arithmetic) {
+    case Arithmetic::kFused:
+      return RunFused(c, o, rec);
+    case Arithmetic::kObserverOrderB:
+      return RunOrder<ObserverOrderB>(c, o, rec);
+    case Arithmetic::kObserverOrderC:
+      return RunOrder<ObserverOrderC>(c, o, rec);
+    case Arithmetic::kPlain:
+      break;
+  }
+  return RunOrder<PlantOrder>(c, o, rec);  // not reached: Simulate() runs plain itself
+}
+
+}  // namespace obsverify

@@ -1,0 +1,93 @@
+// The fused realisation (docs/model.md §4): the closed loop and its Euler run, compiled from the
+// same source as the pinned build but with FMA contraction (-ffp-contract=fast, and -mfma on
+// x86-64; solvers/CMakeLists.txt). Dispatched by solvers/simulate_arith.cc only where
+// CpuHasFma().
+//
+// One definition rule, by construction. The headers below are all inline functions and
+// templates (Acceleration(), the observers, ClosedLoop, EulerIntegrator, RunFixedStep,
+// TrapezoidMetrics, ...). Compiled here with other flags under their usual names, each would be
+// a second, different definition of the same weak symbol, and the linker would keep one copy
+// for the whole program: the pinned path could run contracted code, or FMA instructions on a
+// CPU without them. So this file renames the project's namespace with the preprocessor before
+// it includes any project header: every project symbol compiled here is
+// obsverify_fused::..., which no other translation unit defines. The non-inline model sources
+// it needs (the reference, the configuration) are compiled here too, in the same namespace.
+// Nothing of the project crosses the boundary except through builtin and standard types
+// (solvers/fused_realisation.h, included before the renaming). The test
+// tests/arithmetic_symbols.sh checks with nm that no weak symbol of this object is defined by
+// any other object of the libraries.
+//
+// Invariants of this file: no project header may be included above the #define (it would
+// compile into the pinned namespace with the fused flags), and the renaming must stay active
+// over every project include.
+#include <cstring>
+#include <type_traits>
+
+#include "solvers/fused_realisation.h"
+
+namespace obsverify {
+long GridSteps(double t, double h);  // solvers/simulation_options.cc, pinned
+}  // namespace obsverify
+namespace obsverify_pinned = obsverify;
+
+#define obsverify obsverify_fused
+#include "../models/loop_config.cc"  // NOLINT(build/include): compiled here, renamed
+#include "../models/reference.cc"    // NOLINT(build/include)
+#include "models/loop_config.h"
+#include "solvers/fixed_step_integrator.h"
+#include "solvers/fixed_step_simulator.h"
+
+namespace obsverify {
+// The grid t_k = k h is not part of the realisation: the pinned count, so both runs take the
+// same steps.
+long GridSteps(double t, double h) { return obsverify_pinned::GridSteps(t, h); }
+}  // namespace obsverify
+#undef obsverify
+
+static_assert(std::is_trivially_copyable_v<obsverify_fused::LoopConfig>,
+              "the fused realisation receives LoopConfig as its object representation");
+
+namespace obsverify::fused_abi {
+
+Output RunFusedEuler(const Input& in) {
+  namespace f = obsverify_fused;
+  Output out;
+  f::LoopConfig config;
+  if (in.config == nullptr || in.config_size != sizeof config) {
+    out.status = static_cast<int>(f::SimulationStatus::kFailed);
+    out.message = "fused realisation: configuration of the wrong size (a build mismatch)";
+    return out;
+  }
+  std::memcpy(&config, in.config, sizeof config);
+  f::SimulationOptions o;
+  o.solver = "euler";
+  o.dt = in.dt;
+  o.T = in.T;
+  o.t_from = in.t_from;
+  o.divergence_bound = in.divergence_bound;
+  f::Recording recording;
+  const f::Recording* rec = nullptr;
+  if (in.sink != nullptr && in.sink->fn != nullptr) {
+    recording.every = in.sink->every;
+    recording.sink = [sink = in.sink](const f::TrajectorySample& s) {
+      const double outputs[4] = {s.out.e1, s.out.u, s.out.u_raw, s.out.v};
+      sink->fn(sink->context, s.t, outputs, s.x.data(), s.x.size());
+    };
+    rec = &recording;
+  }
+  const f::SimulationResult r = f::VisitClosedLoop(config, [&](const auto& loop) {
+    return f::SimulateFixedStep<f::EulerIntegrator>(loop, o, rec);
+  });
+  out.status = static_cast<int>(r.status);
+  out.message = r.message;
+  out.t_end = r.t_end;
+  out.diverged_at = r.diverged_at;
+  out.ise = r.metrics.ise;
+  out.itae = r.metrics.itae;
+  out.isc = r.metrics.isc;
+  out.steps = r.stats.steps;
+  out.rhs_evals = r.stats.rhs_evals;
+  return out;
+}
+
+}  // namespace obsverify::fused_abi

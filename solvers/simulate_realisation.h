@@ -1,0 +1,18 @@
+// The non-plain arithmetic realisations of the closed loop (docs/model.md §4): other operation
+// orders of the observer's model (models/observer_order.h) and the fused build
+// (solvers/simulate_fused.cc). Simulate() comes here when options.arithmetic is not kPlain.
+#pragma once
+
+#include "models/loop_config.h"
+#include "solvers/simulation_options.h"
+#include "solvers/simulation_result.h"
+#include "solvers/trajectory.h"
+
+namespace obsverify {
+
+// Preconditions: config resolved and valid, options valid (ArithmeticIsValid: the solver is
+// euler, and fused only where CpuHasFma()).
+SimulationResult SimulateRealisation(const LoopConfig& config, const SimulationOptions& options,
+                                     const Recording* recording);
+
+}  // namespace obsverify
