@@ -52,3 +52,13 @@ add_test(NAME Layering.StudiesIncludesStudies
          COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only
                  -I${CMAKE_BINARY_DIR}/layers/obsverify_studies
                  ${CMAKE_CURRENT_SOURCE_DIR}/layering/studies_includes_studies.cc)
+
+# The pinned arithmetic and its run-time realisations (docs/model.md §4).
+obsverify_add_test(arithmetic_test arithmetic_test.cc)
+add_test(NAME arithmetic_symbols
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/arithmetic_symbols.sh ${CMAKE_NM}
+                 $<TARGET_FILE:obsverify_solvers> $<TARGET_FILE:obsverify_models>
+                 $<TARGET_FILE:obsverify_rosenbrock4> $<TARGET_FILE:obsverify_studies>
+                 $<TARGET_FILE:obsverify_replay> $<TARGET_FILE:obsverify_spec>
+                 $<TARGET_FILE:obsverify_runner> $<TARGET_FILE:obsverify_verify>
+                 $<TARGET_FILE:obsverify_reports> $<TARGET_FILE:obsverify_cli_lib>)
