@@ -6,6 +6,8 @@
 #include "models/observer_order.h"
 #include "solvers/fixed_step_integrator.h"
 #include "solvers/fixed_step_simulator.h"
+#include "solvers/integrand.h"
+#include "solvers/run_outcome.h"
 #include "solvers/fused_realisation.h"
 #include "solvers/simulate_realisation.h"
 
@@ -23,7 +25,8 @@ ClosedLoop<ObserverT<Order>> WithOrder(const ClosedLoop<ObserverT<PlantOrder>>& 
 template <class Order>
 SimulationResult RunOrder(const LoopConfig& c, const SimulationOptions& o, const Recording* rec) {
   return VisitClosedLoop(c, [&](const auto& loop) {
-    return SimulateFixedStep<EulerIntegrator>(WithOrder<Order>(loop), o, rec);
+    return ToSimulationResult(
+        SimulateFixedStep<EulerIntegrator>(WithOrder<Order>(loop), o, LoopMetricIntegrand{}, rec));
   });
 }
 

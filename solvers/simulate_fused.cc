@@ -36,6 +36,8 @@ namespace obsverify_pinned = obsverify;
 #include "models/loop_config.h"
 #include "solvers/fixed_step_integrator.h"
 #include "solvers/fixed_step_simulator.h"
+#include "solvers/integrand.h"
+#include "solvers/run_outcome.h"
 
 namespace obsverify {
 // The grid t_k = k h is not part of the realisation: the pinned count, so both runs take the
@@ -76,7 +78,8 @@ Output RunFusedEuler(const Input& in) {
     rec = &recording;
   }
   const f::SimulationResult r = f::VisitClosedLoop(config, [&](const auto& loop) {
-    return f::SimulateFixedStep<f::EulerIntegrator>(loop, o, rec);
+    return f::ToSimulationResult(
+        f::SimulateFixedStep<f::EulerIntegrator>(loop, o, f::LoopMetricIntegrand{}, rec));
   });
   out.status = static_cast<int>(r.status);
   out.message = r.message;
