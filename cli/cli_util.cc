@@ -5,6 +5,8 @@
 #include <cmath>
 #include <iostream>
 
+#include "models/field_message.h"
+
 namespace obsverify::cli {
 
 double ParseNumber(std::string_view option, std::string_view text) {
@@ -46,6 +48,19 @@ std::array<double, N> ParseList(std::string_view option, const std::string& text
 }
 
 template std::array<double, 2> ParseList<2>(std::string_view, const std::string&);
+
+std::string InFlagWords(std::string message, std::span<const FieldFlag> flags) {
+  return RenameFields(std::move(message), flags);
+}
+
+void CheckValid(bool valid, const std::string& error, std::span<const FieldFlag> flags) {
+  if (!valid) throw UsageError(InFlagWords(error, flags));
+}
+
+std::string HelpDefault(double x) { return " [" + ShortestNumber(x) + "]"; }
+std::string HelpDefault(const std::array<double, 2>& x) {
+  return " [" + ShortestNumber(x[0]) + "," + ShortestNumber(x[1]) + "]";
+}
 
 void PrintJson(const nlohmann::json& j) { std::cout << j.dump(2) << '\n'; }
 

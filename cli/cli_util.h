@@ -1,12 +1,16 @@
-// Shared command-line plumbing: the usage-error type (exit 2), strict list parsing, output.
+// Shared command-line plumbing: the error types (usage exit 2, I/O exit 1), validation messages
+// in flag words, strict list parsing, output.
 #pragma once
 
 #include <array>
 #include <nlohmann/json.hpp>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "models/field_message.h"
 
 namespace obsverify::cli {
 
@@ -16,7 +20,24 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A file the command was asked to write could not be written: main() prints
+// "obsverify: I/O error: <what>" and exits 1 (docs/cli.md §6.2). Unreadable input files are bad
+// input (UsageError).
+class IoError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 inline constexpr int kExitUsage = 2;
+inline constexpr int kExitFailure = 1;
+
+// A configuration struct's field (models/field_message.h) and the option that sets it.
+using FieldFlag = FieldName;
+// The validation message in the words of the command line: every field of `flags` named in it
+// becomes its flag ("SimulationOptions::T = -1: must be > 0" -> "--T = -1: must be > 0").
+std::string InFlagWords(std::string message, std::span<const FieldFlag> flags);
+// Throws UsageError(InFlagWords(error, flags)) unless valid.
+void CheckValid(bool valid, const std::string& error, std::span<const FieldFlag> flags);
 
 // Parses exactly N comma-separated finite numbers ("a,b"); throws UsageError naming the
 // option otherwise.
@@ -25,6 +46,10 @@ std::array<double, N> ParseList(std::string_view option, const std::string& text
 // Parses one or more comma-separated finite numbers (a ladder such as --dts).
 std::vector<double> ParseNumbers(std::string_view option, const std::string& text);
 double ParseNumber(std::string_view option, std::string_view text);
+
+// " [x]": a default for a help text, printed from the struct that holds it.
+std::string HelpDefault(double x);
+std::string HelpDefault(const std::array<double, 2>& x);
 
 // One JSON object on stdout, full double precision (non-finite numbers become null).
 void PrintJson(const nlohmann::json& j);

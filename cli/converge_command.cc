@@ -37,7 +37,8 @@ void RegisterConverge(CLI::App& app, Action* action) {
       co.reference_solver = args->reference_solver == "none" ? "" : args->reference_solver;
       co.threads = args->threads;
       std::string error;
-      if (!ValidateConvergence(config, options, co, &error)) throw UsageError(error);
+      if (!ValidateConvergence(config, options, co, &error))
+        throw UsageError(InLoopFlagWords(error, /*ladder=*/true));
       const ConvergenceReport r = RunConvergence(config, options, co);
       if (args->json) {
         PrintJson(ConvergenceJson(r));

@@ -17,10 +17,11 @@ struct LoopArgs {
   std::string scheme;
   double kp = std::nan(""), kv = std::nan("");
   std::optional<double> dt, L, nu, k1;
-  double T = 60, from = 0, xh2_0 = 0;
+  // Defaults are the structs' own (SimulationOptions, LoopConfig).
+  double T = SimulationOptions{}.T, from = SimulationOptions{}.t_from, xh2_0 = LoopConfig{}.xh2_0;
   std::optional<double> eo_0;
   std::optional<std::string> prior, thh_0, gamma;
-  std::string solver = "euler";
+  std::string solver = SimulationOptions{}.solver;
   std::optional<double> rtol, atol;
   std::optional<std::string> plant_solver;
   std::optional<long> max_steps;
@@ -38,5 +39,9 @@ void AddLoopOptions(CLI::App* sub, LoopArgs* args, bool with_dt = true,
 // The two plain configuration structs, validated; throws UsageError. With require_step =
 // false a fixed-step solver may come without --dt (the command supplies the steps).
 std::pair<LoopConfig, SimulationOptions> BuildLoop(const LoopArgs& a, bool require_step = true);
+
+// A LoopConfig / SimulationOptions validation message in loop-option words; with ladder, the
+// step is the --dts entry (converge).
+std::string InLoopFlagWords(const std::string& message, bool ladder = false);
 
 }  // namespace obsverify::cli

@@ -54,6 +54,9 @@ int main(int argc, char** argv) {
     return action ? action() : Fail("no subcommand given");
   } catch (const UsageError& e) {
     return Fail(e.what());
+  } catch (const IoError& e) {
+    std::cerr << "obsverify: I/O error: " << OneLine(e.what()) << '\n';
+    return kExitFailure;
   } catch (const std::exception& e) {
     std::cerr << "obsverify: internal error: " << OneLine(e.what()) << '\n';
     return 1;

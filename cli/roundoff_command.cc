@@ -7,6 +7,7 @@
 #include "cli/cli_util.h"
 #include "cli/commands.h"
 #include "cli/loop_options.h"
+#include "models/field_message.h"
 #include "reports/result_json.h"
 #include "reports/study_json.h"
 #include "solvers/simulate.h"
@@ -14,6 +15,23 @@
 #include "studies/roundoff.h"
 
 namespace obsverify::cli {
+namespace {
+
+// Without its unperturbed run an ensemble has nothing to be compared with.
+void PrintFailedBase(const LoopConfig& config, const SimulationOptions& options,
+                     const SimulationResult& base, bool json) {
+  if (json) {
+    PrintJson({{"config", ConfigJson(config, options)},
+               {"status", std::string(StatusName(base.status))},
+               {"message", base.message},
+               {"t_end", base.t_end}});
+    return;
+  }
+  fmt::print("round-off ensemble: the unperturbed run failed at t = {:g} s ({}): no ensemble\n",
+             base.t_end, base.message);
+}
+
+}  // namespace
 
 void RegisterRoundoff(CLI::App& app, Action* action) {
   struct Args : LoopArgs {
@@ -32,10 +50,13 @@ void RegisterRoundoff(CLI::App& app, Action* action) {
   sub->add_flag("--json", args->json, "Print one JSON object instead of a table");
   sub->callback([args, action] {
     *action = [args]() {
-      if (args->threads < 0) throw UsageError("--threads must be >= 0");
+      if (args->threads < 0)
+        throw UsageError(FieldMessage("--threads", args->threads, "must be >= 0"));
       if (args->members < 2 || args->members % 2 != 0 || args->members > 10000)
-        throw UsageError("--members must be an even number in [2, 10000]");
-      if (!(std::isfinite(args->scale) && args->scale > 0)) throw UsageError("--scale must be > 0");
+        throw UsageError(
+            FieldMessage("--members", args->members, "must be an even number in [2, 10000]"));
+      if (!(std::isfinite(args->scale) && args->scale > 0))
+        throw UsageError(FieldMessage("--scale", args->scale, "must be > 0"));
       const auto [config, options] = BuildLoop(*args);
       const RoundoffOptions ro{args->members, args->scale};
       const std::vector<LoopConfig> members = RoundoffMembers(config, ro);
@@ -43,7 +64,11 @@ void RegisterRoundoff(CLI::App& app, Action* action) {
       ParallelFor(static_cast<long>(results.size()), args->threads, [&](long i) {
         results[i] = Simulate(i == 0 ? config : members[i - 1], options);
       });
-      if (results[0].status == SimulationStatus::kFailed) throw UsageError(results[0].message);
+      // A numerical outcome, not bad input: reported as a result with exit 1, as simulate does.
+      if (results[0].status == SimulationStatus::kFailed) {
+        PrintFailedBase(config, options, results[0], args->json);
+        return kExitFailure;
+      }
       const EnsembleSummary e = SummariseEnsemble(results[0], std::span(results).subspan(1));
       if (args->json) {
         nlohmann::json j = EnsembleJson(e);

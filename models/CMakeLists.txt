@@ -1,2 +1,2 @@
-add_library(obsverify_models loop_config.cc reference.cc)
+add_library(obsverify_models field_message.cc loop_config.cc reference.cc)
 obsverify_layer(obsverify_models models)

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <string>
 
+#include "models/field_message.h"
+
 namespace obsverify {
 namespace {
 
@@ -36,30 +38,44 @@ std::string_view SchemeName(Scheme scheme) {
 
 bool LoopConfig::IsValid(std::string* error) const {
   const PlantParams& p = plant;
-  if (!(Finite(p.J) && p.J > 0)) return Fail(error, "plant inertia J must be > 0");
-  if (!(Finite(p.u_max) && p.u_max > 0)) return Fail(error, "saturation limit must be > 0");
-  if (!(Finite(p.th1) && Finite(p.th2) && Finite(p.mlg) && Finite(p.vt)))
-    return Fail(error, "plant parameters must be finite");
-  if (!(Finite(gains.kp) && Finite(gains.kv)))
-    return Fail(error, "--kp and --kv must be finite numbers");
-  if (!Finite(x0[0]) || !Finite(x0[1]) || !Finite(xh2_0) || !Finite(eo_0))
-    return Fail(error, "initial states must be finite");
+  auto finite = [&](std::string_view field, double x) {
+    return Finite(x) || Fail(error, FieldMessage(field, x, "must be finite"));
+  };
+  auto positive = [&](std::string_view field, double x) {
+    return (Finite(x) && x > 0) || Fail(error, FieldMessage(field, x, "must be > 0"));
+  };
+  auto finite_pair = [&](std::string_view field, const std::array<double, 2>& x) {
+    return (Finite(x[0]) && Finite(x[1])) ||
+           Fail(error, FieldMessage(field, x, "must be two finite numbers"));
+  };
+  if (!positive("LoopConfig::plant.J", p.J) || !positive("LoopConfig::plant.u_max", p.u_max) ||
+      !finite("LoopConfig::plant.th1", p.th1) || !finite("LoopConfig::plant.th2", p.th2) ||
+      !finite("LoopConfig::plant.mlg", p.mlg) || !finite("LoopConfig::plant.vt", p.vt))
+    return false;
+  if (!finite("LoopConfig::gains.kp", gains.kp) || !finite("LoopConfig::gains.kv", gains.kv))
+    return false;
+  if (!finite_pair("LoopConfig::x0", x0) || !finite("LoopConfig::xh2_0", xh2_0) ||
+      !finite("LoopConfig::eo_0", eo_0))
+    return false;
   if (IsSta(scheme)) {
-    if (!(Finite(L) && L > 0)) return Fail(error, "--L must be > 0 (observer gain bound)");
-    if (prior && !(Finite((*prior)[0]) && Finite((*prior)[1])))
-      return Fail(error, "--prior must be two finite numbers");
+    if (!positive("LoopConfig::L", L)) return false;
+    if (prior && !finite_pair("LoopConfig::prior", *prior)) return false;
     if (scheme == Scheme::kStaBoundaryLayer) {
-      if (!(Finite(nu) && nu > 0)) return Fail(error, "--nu must be > 0");
-      if (!(Finite(layer_h) && layer_h > 0))
-        return Fail(error, "the boundary layer needs a sampling step h > 0 (--dt)");
+      if (!positive("LoopConfig::nu", nu)) return false;
+      if (std::isnan(layer_h))
+        return Fail(error, FieldMessage("LoopConfig::layer_h",
+                                        "the boundary layer needs a sampling step h > 0"));
+      if (!positive("LoopConfig::layer_h", layer_h)) return false;
     }
   } else {
-    if (!(Finite(k1) && k1 > 0)) return Fail(error, "--k1 must be > 0");
+    if (!positive("LoopConfig::k1", k1)) return false;
     if (!(Finite(gamma[0]) && Finite(gamma[1]) && gamma[0] >= 0 && gamma[1] >= 0))
-      return Fail(error, "--gamma must be two finite numbers >= 0");
-    if (!(Finite(thh_0[0]) && Finite(thh_0[1])))
-      return Fail(error, "--thh-0 must be two finite numbers");
-    if (!(p.vt != 0)) return Fail(error, "the I&I observer needs vt != 0");
+      return Fail(error,
+                  FieldMessage("LoopConfig::gamma", gamma, "must be two finite numbers >= 0"));
+    if (!finite_pair("LoopConfig::thh_0", thh_0)) return false;
+    if (!(p.vt != 0))
+      return Fail(error,
+                  FieldMessage("LoopConfig::plant.vt", p.vt, "the I&I observer needs vt != 0"));
   }
   return true;
 }

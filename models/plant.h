@@ -6,6 +6,8 @@
 
 #include <cmath>
 
+#include "models/rig_parameters.h"
+
 namespace obsverify {
 
 struct PlantParams {
@@ -19,7 +21,9 @@ struct PlantParams {
   // Paper Table 1 parameters of the pendular device (tracking experiment, vt = 330).
   static constexpr PlantParams Pendulum() { return {}; }
   // Identified Pololu 37D rig (paper section "Experimental validation"), u = duty.
-  static constexpr PlantParams Rig() { return {0.0287, 0.1102, 0.1584, 0.0, 20.0, 1.0}; }
+  static constexpr PlantParams Rig() {
+    return {kPaperRig.J, kPaperRig.b, kPaperRig.c, 0.0, kPaperRig.vt, kPaperRig.u_max};
+  }
 };
 
 // q'' of eq. (plant) with friction parameters (a1, a2): the plant uses the true (th1, th2),

@@ -25,13 +25,15 @@
 #include <cmath>
 #include <numbers>
 
+#include "models/rig_parameters.h"
+
 namespace obsverify {
 
 struct RigPlantParams {
-  // The parameters the tanh model identifies (paper: J = 0.0287, b = 0.1102, c = 0.1584).
-  double J = 0.0287;
-  double b = 0.1102;
-  double c = 0.1584;
+  // The parameters the tanh model identifies (models/rig_parameters.h).
+  double J = kPaperRig.J;
+  double b = kPaperRig.b;
+  double c = kPaperRig.c;
   // What the tanh model does not hold.
   double coulomb_asymmetry = 0.106;  // a = (c+ - c-)/c, paper: 10.6%
   double stribeck_ratio = 1.4;       // s = static / Coulomb friction (1 = no Stribeck peak)

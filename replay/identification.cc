@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "models/held_input_plant.h"
+#include "models/rig_parameters.h"
 #include "solvers/system_step.h"
 
 namespace obsverify {
@@ -42,7 +43,7 @@ IdentificationResult Identify(const RigLog& log, const IdentificationOptions& op
   IdentificationResult r;
   const double dt = log.meta.sample_period;
   const std::size_t n = log.size();
-  r.vt = opt.vt.value_or(log.meta.vt.value_or(20.0));
+  r.vt = opt.vt.value_or(log.meta.vt.value_or(kPaperRig.vt));
   r.latency_samples = log.meta.latency_samples();
   const std::size_t m = static_cast<std::size_t>(r.latency_samples);
   if (n < m + 10) throw IdentificationError("log too short for identification");

@@ -35,7 +35,7 @@ class IdentificationError : public std::runtime_error {
 };
 
 struct IdentificationOptions {
-  std::optional<double> vt;  // default: the log's vt metadata, else 20 (the paper's)
+  std::optional<double> vt;  // default: the log's vt metadata, else the paper's (kPaperRig)
   double min_segment = 0.5;  // s: shortest constant-input run that counts as Phase A
   double window = 0.1;       // s: Phase B integration window
   SmoothingOptions smoothing{0.02, 3};

@@ -7,9 +7,11 @@
 #include <optional>
 #include <tuple>
 
+#include "models/field_message.h"
 #include "models/held_input_plant.h"
 #include "models/ii_observer.h"
 #include "models/loop_config.h"
+#include "models/rig_parameters.h"
 #include "models/sampled_observer.h"
 #include "models/sta_observer.h"
 #include "replay/rig_metrics.h"
@@ -91,12 +93,13 @@ Resolved Resolve(const RigLog& log, const ReplayOptions& o) {
   r.model.th1 = o.b.value_or(m.b.value_or(rig.th1));
   r.model.th2 = o.c.value_or(m.c.value_or(rig.th2));
   r.model.vt = o.vt.value_or(m.vt.value_or(rig.vt));
-  r.gains = {o.kp.value_or(m.kp.value_or(400)), o.kv.value_or(m.kv.value_or(40))};
-  r.L = o.L.value_or(m.L.value_or(40));
-  r.nu = o.nu.value_or(m.nu.value_or(5));
-  r.k1 = o.k1.value_or(m.k1.value_or(1));
-  r.gamma = o.gamma.value_or(m.gamma.value_or(std::array<double, 2>{0.03, 1.0}));
-  r.thh_0 = o.thh_0.value_or(m.thh_0.value_or(std::array<double, 2>{0.0, 0.0}));
+  r.gains = {o.kp.value_or(m.kp.value_or(kPaperRig.kp)),
+             o.kv.value_or(m.kv.value_or(kPaperRig.kv))};
+  r.L = o.L.value_or(m.L.value_or(kPaperRig.L));
+  r.nu = o.nu.value_or(m.nu.value_or(kPaperRig.nu));
+  r.k1 = o.k1.value_or(m.k1.value_or(kPaperRig.k1));
+  r.gamma = o.gamma.value_or(m.gamma.value_or(kPaperRig.gamma));
+  r.thh_0 = o.thh_0.value_or(m.thh_0.value_or(kPaperRig.thh_0));
   r.prior = o.prior.value_or(m.prior.value_or(std::array<double, 2>{r.model.th1, r.model.th2}));
   return r;
 }
@@ -274,32 +277,42 @@ bool ReplayOptions::IsValid(std::string* error) const {
     if (error != nullptr) *error = std::move(msg);
     return false;
   };
-  auto positive = [](const std::optional<double>& x) {
-    return !x || (std::isfinite(*x) && *x > 0);
+  auto check = [&](bool ok, std::string_view field, const std::optional<double>& x,
+                   std::string_view problem) {
+    return ok || !x || fail(FieldMessage(field, *x, problem));
   };
-  auto finite = [](const std::optional<double>& x) { return !x || std::isfinite(*x); };
-  if (!positive(J)) return fail("--J must be > 0");
-  if (!(finite(b) && (!b || *b >= 0))) return fail("--b must be >= 0");
-  if (!(finite(c) && (!c || *c >= 0))) return fail("--c must be >= 0");
-  if (!positive(vt)) return fail("--vt must be > 0");
-  if (!finite(kp) || !finite(kv)) return fail("--kp and --kv must be finite");
-  if (!positive(L)) return fail("--L must be > 0");
-  if (!positive(nu)) return fail("--nu must be > 0");
-  if (!positive(k1)) return fail("--k1 must be > 0");
-  if (!(std::isfinite(spectrum_from))) return fail("--spectrum-from must be finite");
-  if (!finite(initial_velocity)) return fail("--v0 must be finite");
-  if (!(std::isfinite(rtol) && rtol > 0 && std::isfinite(atol) && atol > 0))
-    return fail("--rtol and --atol must be > 0");
-  if (max_steps < 1) return fail("--max-steps must be >= 1");
+  auto positive = [&](std::string_view field, const std::optional<double>& x) {
+    return check(!x || (std::isfinite(*x) && *x > 0), field, x, "must be > 0");
+  };
+  auto non_negative = [&](std::string_view field, const std::optional<double>& x) {
+    return check(!x || (std::isfinite(*x) && *x >= 0), field, x, "must be >= 0");
+  };
+  auto finite = [&](std::string_view field, const std::optional<double>& x) {
+    return check(!x || std::isfinite(*x), field, x, "must be finite");
+  };
+  if (!positive("ReplayOptions::J", J) || !non_negative("ReplayOptions::b", b) ||
+      !non_negative("ReplayOptions::c", c) || !positive("ReplayOptions::vt", vt) ||
+      !finite("ReplayOptions::kp", kp) || !finite("ReplayOptions::kv", kv) ||
+      !positive("ReplayOptions::L", L) || !positive("ReplayOptions::nu", nu) ||
+      !positive("ReplayOptions::k1", k1) ||
+      !finite("ReplayOptions::spectrum_from", spectrum_from) ||
+      !finite("ReplayOptions::initial_velocity", initial_velocity) ||
+      !positive("ReplayOptions::rtol", rtol) || !positive("ReplayOptions::atol", atol))
+    return false;
+  if (max_steps < 1)
+    return fail(
+        FieldMessage("ReplayOptions::max_steps", static_cast<double>(max_steps), "must be >= 1"));
   for (const std::string& o : observers)
     if (std::find(kObservers.begin(), kObservers.end(), o) == kObservers.end())
-      return fail("unknown observer '" + o + "' (sta-sign, sta-bl, ii, fd)");
+      return fail(FieldMessage("ReplayOptions::observers", o,
+                               "unknown observer (sta-sign, sta-bl, ii, fd)"));
   const std::vector<std::string> known = ReplaySolvers();
   for (const std::string& s : solvers) {
     if (std::find(known.begin(), known.end(), s) == known.end()) {
       std::string names;
       for (const std::string& k : known) names += (names.empty() ? "" : ", ") + k;
-      return fail("replay: unknown solver '" + s + "' (known: " + names + ")");
+      return fail(
+          FieldMessage("ReplayOptions::solvers", s, "unknown solver (known: " + names + ")"));
     }
   }
   return true;

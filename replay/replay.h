@@ -40,7 +40,7 @@ namespace obsverify {
 
 struct ReplayOptions {
   // Model and controller; unset values come from the log's metadata, then from the paper's
-  // rig (J = 0.0287, b = 0.1102, c = 0.1584, vt = 20; kp = 400, kv = 40, L = 40).
+  // rig (kPaperRig, models/rig_parameters.h).
   std::optional<double> J, b, c, vt, kp, kv, L, nu, k1;
   std::optional<std::array<double, 2>> gamma, thh_0, prior;
   std::vector<std::string> observers{"sta-sign", "sta-bl", "ii", "fd"};

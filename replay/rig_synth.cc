@@ -6,6 +6,7 @@
 #include <numbers>
 #include <random>
 
+#include "models/field_message.h"
 #include "models/sampled_observer.h"
 #include "replay/rig_metrics.h"
 #include "solvers/simulation_options.h"
@@ -179,39 +180,54 @@ void RunTracking(const RigSynthOptions& o, const LoopConfig& c, const Observer& 
 
 }  // namespace
 
-PlantParams RigSynthOptions::Model() const { return {plant.J, plant.b, plant.c, 0.0, vt, 1.0}; }
+PlantParams RigSynthOptions::Model() const {
+  return {plant.J, plant.b, plant.c, 0.0, vt, kPaperRig.u_max};
+}
 
 bool RigSynthOptions::IsValid(std::string* error) const {
   const RigPlantParams& p = plant;
-  if (!(Finite(p.J) && p.J > 0)) return Fail(error, "--J must be > 0");
-  if (!(Finite(p.b) && p.b > 0)) return Fail(error, "--b must be > 0");
-  if (!(Finite(p.c) && p.c >= 0)) return Fail(error, "--c must be >= 0");
-  if (!(Finite(vt) && vt > 0)) return Fail(error, "--vt must be > 0");
-  if (!(Finite(p.coulomb_asymmetry) && p.coulomb_asymmetry >= 0 && p.coulomb_asymmetry < 2))
-    return Fail(error, "--asymmetry must be in [0, 2)");
-  if (!(Finite(p.stribeck_ratio) && p.stribeck_ratio >= 1))
-    return Fail(error, "--stribeck-ratio must be >= 1");
-  if (!(Finite(p.stribeck_velocity) && p.stribeck_velocity > 0))
-    return Fail(error, "Stribeck velocity must be > 0");
-  if (!(Finite(p.friction_velocity) && p.friction_velocity > 0))
-    return Fail(error, "friction smoothing velocity must be > 0");
-  if (!(Finite(p.backlash) && p.backlash >= 0)) return Fail(error, "--backlash-deg must be >= 0");
-  if (!(Finite(p.load_inertia_fraction) && p.load_inertia_fraction >= 0 &&
-        p.load_inertia_fraction < 1))
-    return Fail(error, "load inertia fraction must be in [0, 1)");
-  if (!(Finite(p.load_viscous_fraction) && p.load_viscous_fraction >= 0 &&
-        p.load_viscous_fraction <= 1))
-    return Fail(error, "load viscous fraction must be in [0, 1]");
+  auto check = [&](bool ok, std::string_view field, double value, std::string_view problem) {
+    return ok || Fail(error, FieldMessage(field, value, problem));
+  };
+  auto positive = [&](std::string_view field, double x) {
+    return check(Finite(x) && x > 0, field, x, "must be > 0");
+  };
+  auto non_negative = [&](std::string_view field, double x) {
+    return check(Finite(x) && x >= 0, field, x, "must be >= 0");
+  };
+  if (!positive("RigSynthOptions::plant.J", p.J) || !positive("RigSynthOptions::plant.b", p.b) ||
+      !non_negative("RigSynthOptions::plant.c", p.c) || !positive("RigSynthOptions::vt", vt))
+    return false;
+  if (!check(Finite(p.coulomb_asymmetry) && p.coulomb_asymmetry >= 0 && p.coulomb_asymmetry < 2,
+             "RigSynthOptions::plant.coulomb_asymmetry", p.coulomb_asymmetry,
+             "must be in [0, 2)") ||
+      !check(Finite(p.stribeck_ratio) && p.stribeck_ratio >= 1,
+             "RigSynthOptions::plant.stribeck_ratio", p.stribeck_ratio, "must be >= 1") ||
+      !positive("RigSynthOptions::plant.stribeck_velocity", p.stribeck_velocity) ||
+      !positive("RigSynthOptions::plant.friction_velocity", p.friction_velocity) ||
+      !non_negative("RigSynthOptions::plant.backlash", p.backlash))
+    return false;
+  if (!check(Finite(p.load_inertia_fraction) && p.load_inertia_fraction >= 0 &&
+                 p.load_inertia_fraction < 1,
+             "RigSynthOptions::plant.load_inertia_fraction", p.load_inertia_fraction,
+             "must be in [0, 1)") ||
+      !check(Finite(p.load_viscous_fraction) && p.load_viscous_fraction >= 0 &&
+                 p.load_viscous_fraction <= 1,
+             "RigSynthOptions::plant.load_viscous_fraction", p.load_viscous_fraction,
+             "must be in [0, 1]"))
+    return false;
   if (p.backlash > 0 && p.rigid())
-    return Fail(error, "backlash needs a load inertia (load inertia fraction > 0)");
-  if (!(Finite(sample_period) && sample_period > 0)) return Fail(error, "--dt must be > 0");
-  if (!(Finite(counts_per_rev) && counts_per_rev > 0 && counts_per_rev <= 1e15))
-    return Fail(error, "--counts-per-rev must be in (0, 1e15]");
-  if (latency_samples < 0 || latency_samples > 1000)
-    return Fail(error, "--latency-samples must be in [0, 1000]");
-  if (!(Finite(disturbance_std) && disturbance_std >= 0))
-    return Fail(error, "--disturbance must be >= 0");
-  if (substeps < 1 || substeps > 10000) return Fail(error, "--substeps must be in [1, 10000]");
+    return Fail(error, FieldMessage("RigSynthOptions::plant.backlash", p.backlash,
+                                    "needs a load inertia (plant.load_inertia_fraction > 0)"));
+  if (!positive("RigSynthOptions::sample_period", sample_period) ||
+      !check(Finite(counts_per_rev) && counts_per_rev > 0 && counts_per_rev <= 1e15,
+             "RigSynthOptions::counts_per_rev", counts_per_rev, "must be in (0, 1e15]") ||
+      !check(latency_samples >= 0 && latency_samples <= 1000, "RigSynthOptions::latency_samples",
+             latency_samples, "must be in [0, 1000]") ||
+      !non_negative("RigSynthOptions::disturbance_std", disturbance_std) ||
+      !check(substeps >= 1 && substeps <= 10000, "RigSynthOptions::substeps", substeps,
+             "must be in [1, 10000]"))
+    return false;
   // RK4 substeps must resolve the fastest plant modes: the gear resonance and the friction
   // slope c s / (vf Jm) (explicit RK4 is stable to |h lambda| ~ 2.8; ask for margin).
   const double h = sample_period / substeps;
@@ -219,33 +235,42 @@ bool RigSynthOptions::IsValid(std::string* error) const {
   const double friction_rate =
       p.c * (1 + 0.5 * p.coulomb_asymmetry) * p.stribeck_ratio / (p.friction_velocity * jm);
   const double gear_rate = p.rigid() ? 0.0 : 2.0 * std::numbers::pi * p.gear_resonance_hz;
-  if (!(Finite(p.gear_resonance_hz) && p.gear_resonance_hz > 0 && p.gear_damping_ratio >= 0))
-    return Fail(error, "gear resonance must be > 0 and its damping >= 0");
+  if (!positive("RigSynthOptions::plant.gear_resonance_hz", p.gear_resonance_hz) ||
+      !non_negative("RigSynthOptions::plant.gear_damping_ratio", p.gear_damping_ratio))
+    return false;
   if (h * std::max(friction_rate, gear_rate) > 1.0)
-    return Fail(error, fmt::format("--substeps {} is too few for the plant's fastest mode "
-                                   "({:.0f} 1/s): need h * rate <= 1",
-                                   substeps, std::max(friction_rate, gear_rate)));
+    return Fail(error, FieldMessage("RigSynthOptions::substeps", substeps,
+                                    fmt::format("too few for the plant's fastest mode "
+                                                "({:.0f} 1/s): need h * rate <= 1",
+                                                std::max(friction_rate, gear_rate))));
   if (experiment == RigExperiment::kTracking) {
-    if (!(Finite(T) && T > 0)) return Fail(error, "--T must be > 0");
+    if (!positive("RigSynthOptions::T", T)) return false;
     if (GridSteps(T, sample_period) < 1)
-      return Fail(error, "--T must be a whole number of samples");
-    if (T / sample_period > 1e8) return Fail(error, "--T / --dt is more than 1e8 samples");
+      return Fail(error,
+                  FieldMessage("RigSynthOptions::T", T, "must be a whole number of samples"));
+    if (T / sample_period > 1e8)
+      return Fail(error, FieldMessage("RigSynthOptions::T", T, "is more than 1e8 samples"));
     std::string loop_error;
     if (!ControllerConfig(*this).IsValid(&loop_error)) return Fail(error, loop_error);
   } else {
-    if (levels < 2 || levels > 100) return Fail(error, "--levels must be in [2, 100]");
-    if (!(Finite(hold) && hold >= 0)) return Fail(error, "--hold must be >= 0");
+    if (!check(levels >= 2 && levels <= 100, "RigSynthOptions::levels", levels,
+               "must be in [2, 100]") ||
+        !non_negative("RigSynthOptions::hold", hold))
+      return false;
     if (LowestLevel(*this) >= 0.9)
-      return Fail(error, fmt::format("friction too large for the staircase: the lowest duty "
-                                     "level 1.5 c_static = {:.3g} is not below 0.9",
-                                     LowestLevel(*this)));
-    if (!(Finite(phase_b_amplitude) && phase_b_amplitude > 0 && phase_b_amplitude <= 1))
-      return Fail(error, "Phase B amplitude must be in (0, 1]");
-    if (!(Finite(phase_b_duration) && phase_b_duration > 0))
-      return Fail(error, "Phase B duration must be > 0");
+      return Fail(error, FieldMessage("RigSynthOptions::plant.c", p.c,
+                                      fmt::format("friction too large for the staircase: the "
+                                                  "lowest duty level 1.5 c_static = {:.3g} is "
+                                                  "not below 0.9",
+                                                  LowestLevel(*this))));
+    if (!check(Finite(phase_b_amplitude) && phase_b_amplitude > 0 && phase_b_amplitude <= 1,
+               "RigSynthOptions::phase_b_amplitude", phase_b_amplitude, "must be in (0, 1]") ||
+        !positive("RigSynthOptions::phase_b_duration", phase_b_duration))
+      return false;
     for (double f : phase_b_hz)
-      if (!(Finite(f) && f > 0 && f < 0.25 / sample_period))
-        return Fail(error, "Phase B frequencies must be in (0, f_Nyquist / 2)");
+      if (!check(Finite(f) && f > 0 && f < 0.25 / sample_period, "RigSynthOptions::phase_b_hz", f,
+                 "must be in (0, f_Nyquist / 2)"))
+        return false;
   }
   return true;
 }

@@ -21,6 +21,7 @@
 
 #include "models/control_law.h"
 #include "models/loop_config.h"
+#include "models/rig_parameters.h"
 #include "models/rig_plant.h"
 #include "replay/rig_log.h"
 #include "solvers/simulation_result.h"
@@ -33,7 +34,7 @@ struct RigSynthOptions {
   RigExperiment experiment = RigExperiment::kTracking;
   // The plant: J, b, c of the tanh model and the non-idealities around them (paper defaults).
   RigPlantParams plant;
-  double vt = 20;  // tanh sharpness of the model the controller uses
+  double vt = kPaperRig.vt;  // tanh sharpness of the model the controller uses
   // Sampling and actuation.
   double sample_period = 0.002;    // 500 Hz
   double counts_per_rev = 8384;    // Pololu 37D, 131:1
@@ -44,12 +45,12 @@ struct RigSynthOptions {
 
   // Tracking: xd = sin t + sin 3t / 3 + sin 5t / 5 over [0, T] (paper section "Protocol").
   Scheme scheme = Scheme::kStaSign;
-  ControlGains gains{400, 40};
-  double L = 40;
-  double nu = 5;
-  double k1 = 1;
-  std::array<double, 2> gamma{0.03, 1.0};
-  std::array<double, 2> thh_0{0.0, 0.0};
+  ControlGains gains{kPaperRig.kp, kPaperRig.kv};
+  double L = kPaperRig.L;
+  double nu = kPaperRig.nu;
+  double k1 = kPaperRig.k1;
+  std::array<double, 2> gamma = kPaperRig.gamma;
+  std::array<double, 2> thh_0 = kPaperRig.thh_0;
   std::optional<std::array<double, 2>> prior;  // STA prior, default (b, c)
   double T = 12;
 
@@ -82,6 +83,6 @@ struct SynthesisedTrackingRun {
 SynthesisedTrackingRun SynthesiseTrackingRun(const RigSynthOptions& options);
 // The paper's rig and protocol with everything else at its default.
 SynthesisedTrackingRun SynthesiseTrackingRun(Scheme scheme, const ControlGains& gains,
-                                             std::uint64_t seed, double L = 40);
+                                             std::uint64_t seed, double L = kPaperRig.L);
 
 }  // namespace obsverify

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "models/field_message.h"
 #include "solvers/advance_solvers.h"
 #include "solvers/solver_registry.h"
 
@@ -24,32 +25,54 @@ bool SimulationOptions::IsValid(std::string* error) const {
     std::string names;
     for (const SolverInfo& s : Solvers())
       names += (names.empty() ? "" : ", ") + std::string(s.name);
-    return fail("unknown solver '" + solver + "' (known: " + names + ")");
+    return fail(
+        FieldMessage("SimulationOptions::solver", solver, "unknown solver (known: " + names + ")"));
   }
-  if (!(std::isfinite(T) && T > 0)) return fail("--T must be > 0");
+  if (!(std::isfinite(T) && T > 0))
+    return fail(FieldMessage("SimulationOptions::T", T, "must be > 0"));
   if (!(std::isfinite(t_from) && t_from >= 0 && t_from < T))
-    return fail("--from must satisfy 0 <= from < T");
-  if (!(divergence_bound > 0)) return fail("divergence bound must be > 0");
-  if (!(max_steps > 0)) return fail("the step limit must be > 0");
+    return fail(FieldMessage("SimulationOptions::t_from", t_from,
+                             "must be >= 0 and < SimulationOptions::T = " + ShortestNumber(T)));
+  if (!(divergence_bound > 0))
+    return fail(
+        FieldMessage("SimulationOptions::divergence_bound", divergence_bound, "must be > 0"));
+  if (!(max_steps > 0))
+    return fail(FieldMessage("SimulationOptions::max_steps", static_cast<double>(max_steps),
+                             "must be > 0"));
   if (info->uses_tolerances) {
-    if (!(std::isfinite(rtol) && rtol > 0)) return fail("--rtol must be > 0");
-    if (!(std::isfinite(atol) && atol > 0)) return fail("--atol must be > 0");
+    if (!(std::isfinite(rtol) && rtol > 0))
+      return fail(FieldMessage("SimulationOptions::rtol", rtol, "must be > 0"));
+    if (!(std::isfinite(atol) && atol > 0))
+      return fail(FieldMessage("SimulationOptions::atol", atol, "must be > 0"));
   }
   if (solver == "sampled" && !IsAdvanceSolver(plant_solver)) {
     std::string names;
     for (std::string_view s : kAdvanceSolvers)
       names += (names.empty() ? "" : ", ") + std::string(s);
-    return fail("--plant-solver: unknown solver '" + plant_solver + "' (known: " + names + ")");
+    return fail(FieldMessage("SimulationOptions::plant_solver", plant_solver,
+                             "unknown solver (known: " + names + ")"));
   }
   if (info->fixed_step) {
-    if (std::isnan(dt)) return fail("solver '" + solver + "' is fixed-step and needs --dt");
-    if (!(std::isfinite(dt) && dt > 0)) return fail("--dt must be > 0");
+    if (std::isnan(dt))
+      return fail(FieldMessage("SimulationOptions::dt",
+                               "solver '" + solver + "' is fixed-step and needs a step"));
+    if (!(std::isfinite(dt) && dt > 0))
+      return fail(FieldMessage("SimulationOptions::dt", dt, "must be > 0"));
     const long n = GridSteps(T, dt);
-    if (n < 1) return fail("--T must be a whole number of steps --dt");
-    if (n > 2'000'000'000L) return fail("--T / --dt is more than 2e9 steps");
-    if (GridSteps(t_from, dt) < 0) return fail("--from must be a whole number of steps --dt");
+    if (n < 1)
+      return fail(FieldMessage(
+          "SimulationOptions::T", T,
+          "must be a whole number of steps SimulationOptions::dt = " + ShortestNumber(dt)));
+    if (n > 2'000'000'000L)
+      return fail(
+          FieldMessage("SimulationOptions::T", T,
+                       "is more than 2e9 steps SimulationOptions::dt = " + ShortestNumber(dt)));
+    if (GridSteps(t_from, dt) < 0)
+      return fail(FieldMessage(
+          "SimulationOptions::t_from", t_from,
+          "must be a whole number of steps SimulationOptions::dt = " + ShortestNumber(dt)));
   } else if (!std::isnan(dt) && !(std::isfinite(dt) && dt > 0)) {
-    return fail("--dt must be > 0");
+    return fail(FieldMessage("SimulationOptions::dt", dt, "must be > 0"));
   }
   return true;
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 
+#include "models/field_message.h"
 #include "solvers/simulate.h"
 #include "solvers/solver_registry.h"
 #include "studies/parallel_for.h"
@@ -47,20 +48,25 @@ bool ValidateConvergence(const LoopConfig& config, const SimulationOptions& base
     if (error) *error = std::move(m);
     return false;
   };
-  if (options.dts.empty()) return fail("--dts needs at least one step");
+  if (options.dts.empty())
+    return fail(FieldMessage("ConvergenceOptions::dts", "needs at least one step"));
   const SolverInfo* info = FindSolver(base.solver);
   if (info == nullptr || !info->fixed_step)
-    return fail("converge needs a fixed-step solver (--solver euler), got '" + base.solver + "'");
+    return fail(FieldMessage("SimulationOptions::solver", base.solver,
+                             "convergence needs a fixed-step solver (euler, odeint-euler, rk4)"));
   for (std::size_t i = 0; i < options.dts.size(); ++i)
     for (std::size_t j = i + 1; j < options.dts.size(); ++j)
-      if (options.dts[i] == options.dts[j]) return fail("--dts lists a step twice");
+      if (options.dts[i] == options.dts[j])
+        return fail(FieldMessage("ConvergenceOptions::dts", options.dts[i], "listed twice"));
   for (double h : options.dts) {
     SimulationOptions o = base;
     o.dt = h;
     if (!o.IsValid(error)) return false;
     if (!ResolveConfig(config, o).IsValid(error)) return false;
   }
-  if (!(options.safety_factor >= 1)) return fail("the GCI safety factor must be >= 1");
+  if (!(options.safety_factor >= 1))
+    return fail(
+        FieldMessage("ConvergenceOptions::safety_factor", options.safety_factor, "must be >= 1"));
   return true;
 }
 

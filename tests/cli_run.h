@@ -1,17 +1,22 @@
-// Runs build/obsverify from a test with a shell argument string and captures exit status,
-// stdout and stderr (stdin is /dev/null). File names derive from the running test, so tests
-// run in parallel by ctest never share them.
+// Runs build/obsverify from a test and captures exit status, stdout and stderr (stdin is
+// /dev/null). The binary is started directly (fork and exec, no shell), so arguments need no
+// quoting. Temporary names derive from the running test and the process, so tests run in
+// parallel by ctest, and the test runs of other build trees, never share them.
 #pragma once
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
-#include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace obsverify::test_support {
 
@@ -27,25 +32,67 @@ inline std::string Slurp(const std::string& path) {
   return ss.str();
 }
 
-// A file name unique to the running test.
+// A file name unique to the running test (and to this test process).
 inline std::string TempPath(const std::string& suffix) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  std::string name = std::string(info->test_suite_name()) + "_" + info->name();
+  std::string name = info == nullptr ? std::string("global")
+                                     : std::string(info->test_suite_name()) + "_" + info->name();
   for (char& ch : name)
     if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-  return ::testing::TempDir() + "obsverify_" + name + "_" + suffix;
+  return ::testing::TempDir() + "obsverify_" + name + "_" + std::to_string(::getpid()) + "_" +
+         suffix;
 }
 
-inline CliRun RunCli(const std::string& args, const std::string& tag = "cli") {
-  const std::string base = TempPath(tag);
-  const std::string cmd = std::string(OBSVERIFY_BINARY) + " " + args + " >" + base + ".out 2>" +
-                          base + ".err </dev/null";
-  const int raw = std::system(cmd.c_str());
+// A fresh, empty folder unique to the running test.
+inline std::filesystem::path TempDir(const std::string& suffix) {
+  const std::filesystem::path dir = TempPath(suffix);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+// Runs the binary with `args`; the captured streams go through files named after `tag`.
+inline CliRun RunCli(const std::vector<std::string>& args, const std::string& tag = "cli") {
+  const std::string out = TempPath(tag + ".out"), err = TempPath(tag + ".err");
+  std::vector<std::string> argv_storage{OBSVERIFY_BINARY};
+  argv_storage.insert(argv_storage.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : argv_storage) argv.push_back(a.data());
+  argv.push_back(nullptr);
   CliRun r;
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int in = ::open("/dev/null", O_RDONLY);
+    const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (in < 0 || o < 0 || e < 0) ::_exit(127);
+    ::dup2(in, 0);
+    ::dup2(o, 1);
+    ::dup2(e, 2);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  int raw = 0;
+  if (pid < 0 || ::waitpid(pid, &raw, 0) != pid) return r;
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  r.out = Slurp(base + ".out");
-  r.err = Slurp(base + ".err");
+  r.out = Slurp(out);
+  r.err = Slurp(err);
+  std::filesystem::remove(out);
+  std::filesystem::remove(err);
   return r;
+}
+
+// RunCli({"verify", "--json"}): a braced list prefers this overload to the string one.
+inline CliRun RunCli(std::initializer_list<std::string> args, const std::string& tag = "cli") {
+  return RunCli(std::vector<std::string>(args), tag);
+}
+
+// The same with a space-separated argument string ("simulate --scheme ii ..."); no quoting.
+inline CliRun RunCli(const std::string& args, const std::string& tag = "cli") {
+  std::vector<std::string> split;
+  std::istringstream in(args);
+  for (std::string word; in >> word;) split.push_back(word);
+  return RunCli(split, tag);
 }
 
 inline long Lines(const std::string& s) { return std::count(s.begin(), s.end(), '\n'); }

@@ -4,19 +4,23 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
-#include "tests/run_binary.h"
+#include "tests/cli_run.h"
 
 namespace obsverify {
 namespace {
 
 namespace fs = std::filesystem;
-using test_support::RunObsverify;
+using test_support::RunCli;
+using test_support::TempDir;
 
 TEST(VerifyCommand, JsonHasEveryClaimWithAVerdict) {
-  const auto r = RunObsverify({"verify", "--json"});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto r = RunCli({"verify", "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << r.err;  // no progress line when stderr is not a terminal
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_TRUE(j.contains("claims"));
@@ -43,21 +47,23 @@ TEST(VerifyCommand, JsonHasEveryClaimWithAVerdict) {
   EXPECT_EQ(j["summary"]["total"], j["claims"].size());
   EXPECT_EQ(reproduced + differs + not_checkable, static_cast<int>(j["claims"].size()));
   EXPECT_GT(reproduced, 0);
-  // What the issue names: the arithmetic reproduces, the I&I figures do not.
-  for (const auto& c : j["claims"]) {
-    const std::string id = c["id"];
-    if (id == "s3.p1" || id == "s6.levant_ratio" || id == "t4.5.excess" || id == "t2.sta.kv100") {
-      EXPECT_EQ(c["verdict"], "reproduced") << id;
-    }
-    if (id == "t6.A_ii.ise") {
-      EXPECT_EQ(c["verdict"], "differs") << id;
-    }
+  // The arithmetic reproduces, the I&I figures do not. Each claim is looked up by id and must
+  // exist, so renaming one fails here instead of dropping its check.
+  std::map<std::string, std::string> verdicts;
+  for (const auto& c : j["claims"]) verdicts[c["id"]] = c["verdict"];
+  const std::map<std::string, std::string> expected{{"s3.p1", "reproduced"},
+                                                    {"s6.levant_ratio", "reproduced"},
+                                                    {"t4.5.excess", "reproduced"},
+                                                    {"t2.sta.kv100", "reproduced"},
+                                                    {"t6.A_ii.ise", "differs"}};
+  for (const auto& [id, verdict] : expected) {
+    ASSERT_TRUE(verdicts.count(id)) << "no claim '" << id << "'";
+    EXPECT_EQ(verdicts.at(id), verdict) << id;
   }
 }
 
 TEST(VerifyCommand, StrictFailsOnlyOnUnexpectedDifferences) {
-  const fs::path dir = fs::temp_directory_path() / "obsverify_strict_test";
-  fs::remove_all(dir);
+  const fs::path dir = TempDir("data");
   fs::create_directories(dir / "studies");
   std::ofstream(dir / "studies" / "s.toml") << R"([study]
 id = "s"
@@ -73,24 +79,24 @@ args = { kp = 1600, kv = 1100 }
         << expect << "\"\nreason = \"test\"\n";
   };
   claims("13.7", "reproduce");
-  EXPECT_EQ(RunObsverify({"verify", "--strict", "--data", dir.string()}).exit_code, 0);
+  EXPECT_EQ(RunCli({"verify", "--strict", "--data", dir.string()}).status, 0);
   claims("20", "reproduce");
-  EXPECT_EQ(RunObsverify({"verify", "--data", dir.string()}).exit_code, 0);
-  EXPECT_EQ(RunObsverify({"verify", "--strict", "--data", dir.string()}).exit_code, 1);
+  EXPECT_EQ(RunCli({"verify", "--data", dir.string()}).status, 0);
+  EXPECT_EQ(RunCli({"verify", "--strict", "--data", dir.string()}).status, 1);
   claims("20", "differ");
-  EXPECT_EQ(RunObsverify({"verify", "--strict", "--data", dir.string()}).exit_code, 0);
+  EXPECT_EQ(RunCli({"verify", "--strict", "--data", dir.string()}).status, 0);
   // A claim quoting a number the study disagrees with is a malformed data set.
   std::ofstream(dir / "studies" / "s.toml", std::ios::app) << "published = \"13.9\"\n";
   claims("13.7", "reproduce");
-  const auto bad = RunObsverify({"verify", "--data", dir.string()});
-  EXPECT_EQ(bad.exit_code, 2);
+  const auto bad = RunCli({"verify", "--data", dir.string()});
+  EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("quotes"), std::string::npos) << bad.err;
 }
 
 TEST(ConvergeCommand, JsonKeysAndReferenceNote) {
-  const auto r = RunObsverify({"converge", "--scheme", "ii", "--kp", "1600", "--kv", "1100", "--T",
-                               "2", "--dts", "2e-4,1e-4,5e-5", "--json"});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto r = RunCli({"converge", "--scheme", "ii", "--kp", "1600", "--kv", "1100", "--T", "2",
+                         "--dts", "2e-4,1e-4,5e-5", "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   for (const char* k : {"rows", "observed_order", "richardson", "gci", "reference"})
     ASSERT_TRUE(j.contains(k)) << k;
@@ -105,32 +111,30 @@ TEST(ConvergeCommand, JsonKeysAndReferenceNote) {
            {"converge", "--scheme", "ii", "--kp", "1600", "--kv", "1100", "--dts", "1e-3,x"},
            {"converge", "--scheme", "ii", "--kp", "1600", "--kv", "1100", "--dts", "-1e-3"},
            {"converge", "--scheme", "ii", "--kp", "1600", "--kv", "1100", "--threads", "-2"}}) {
-    const auto e = RunObsverify(bad);
-    EXPECT_EQ(e.exit_code, 2) << bad.back();
+    const auto e = RunCli(bad);
+    EXPECT_EQ(e.status, 2) << bad.back();
     EXPECT_TRUE(e.out.empty());
   }
 }
 
 TEST(RoundoffCommand, Json) {
-  const auto r =
-      RunObsverify({"roundoff", "--scheme", "sta-sign", "--kp", "2500", "--kv", "100", "--L", "20",
-                    "--dt", "1e-3", "--T", "3", "--members", "4", "--json"});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto r = RunCli({"roundoff", "--scheme", "sta-sign", "--kp", "2500", "--kv", "100", "--L",
+                         "20", "--dt", "1e-3", "--T", "3", "--members", "4", "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["members"], 4);
   EXPECT_EQ(j["runs"].size(), 4u);
   EXPECT_TRUE(j["sensitive"].get<bool>());
-  EXPECT_EQ(RunObsverify({"roundoff", "--scheme", "sta-sign", "--kp", "2500", "--kv", "100", "--L",
-                          "20", "--dt", "1e-3", "--members", "3"})
-                .exit_code,
+  EXPECT_EQ(RunCli({"roundoff", "--scheme", "sta-sign", "--kp", "2500", "--kv", "100", "--L", "20",
+                    "--dt", "1e-3", "--members", "3"})
+                .status,
             2);
 }
 
 // A small data set of the same shape as data/ (the Panel runs shortened to 3 s) keeps this
 // test fast; the full reproduction is `make reproduce`.
 fs::path MiniDataSet() {
-  const fs::path dir = fs::temp_directory_path() / "obsverify_reproduce_data";
-  fs::remove_all(dir);
+  const fs::path dir = TempDir("data");
   fs::create_directories(dir / "studies");
   for (const char* f : {"section3_poles.toml", "table4_gains.toml"})
     fs::copy_file(fs::path(OBSVERIFY_SOURCE_DIR) / "data/studies" / f, dir / "studies" / f);
@@ -208,12 +212,10 @@ reason = "needs the rig logs"
 }
 
 TEST(ReproduceCommand, WritesTheReport) {
-  const fs::path out = fs::temp_directory_path() / "obsverify_reproduce_test" / "report";
-  fs::remove_all(out.parent_path());
+  const fs::path out = TempDir("out") / "report";
   const fs::path data = MiniDataSet();
-  const auto r =
-      RunObsverify({"reproduce", "--out", out.string(), "--data", data.string(), "--json"});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto r = RunCli({"reproduce", "--out", out.string(), "--data", data.string(), "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
   const auto summary = nlohmann::json::parse(r.out);
   EXPECT_EQ(summary["claims"], 3);
   EXPECT_EQ(summary["reproduced"], 1);
@@ -239,14 +241,18 @@ TEST(ReproduceCommand, WritesTheReport) {
     ++tables;
   EXPECT_GE(tables, 8u);
   EXPECT_NE(text.find("plots/convergence_ise.svg"), std::string::npos);
-  EXPECT_FALSE(fs::exists(out.string() + ".partial-" + std::to_string(::getpid())));
+  // The report was built beside --out and moved into place: nothing else is left there
+  // (whatever process id the partial folder was named after).
+  std::vector<std::string> left;
+  for (const auto& e : fs::directory_iterator(out.parent_path()))
+    left.push_back(e.path().filename().string());
+  EXPECT_EQ(left, std::vector<std::string>{"report"});
   // It refuses to replace a folder that is not a report, and leaves it alone.
   const fs::path foreign = out.parent_path() / "foreign";
   fs::create_directories(foreign);
   std::ofstream(foreign / "precious.txt") << "keep";
-  const auto refused =
-      RunObsverify({"reproduce", "--out", foreign.string(), "--data", data.string()});
-  EXPECT_EQ(refused.exit_code, 2);
+  const auto refused = RunCli({"reproduce", "--out", foreign.string(), "--data", data.string()});
+  EXPECT_EQ(refused.status, 2);
   EXPECT_TRUE(fs::exists(foreign / "precious.txt"));
 }
 

@@ -101,3 +101,48 @@ INSTANTIATE_TEST_SUITE_P(
         "gains --alpha1 10"));
 
 }  // namespace
+
+namespace {
+
+// The libraries name the struct field; the command line says the flag the user typed.
+struct Message {
+  const char* args;
+  const char* line;
+};
+
+class FlagWordsTest : public ::testing::TestWithParam<Message> {};
+
+TEST_P(FlagWordsTest, ErrorNamesTheFlag) {
+  const CliRun r = RunCli(GetParam().args);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_EQ(r.err, std::string("obsverify: error: ") + GetParam().line + "\n");
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Contract, FlagWordsTest,
+    ::testing::Values(Message{"simulate --scheme ii --kp 1600 --kv 1100 --dt 1e-3 --T -1",
+                              "--T = -1: must be > 0"},
+                      Message{"simulate --scheme ii --kp 1600 --kv 1100 --dt 7e-3",
+                              "--T = 60: must be a whole number of steps --dt = 0.007"},
+                      Message{"simulate --scheme ii --kp 1600 --kv 1100 --dt 1e-3 --from 70",
+                              "--from = 70: must be >= 0 and < --T = 60"},
+                      Message{"simulate --scheme sta-sign --kp 1600 --kv 1100 --dt 1e-3 --L -4",
+                              "--L = -4: must be > 0"},
+                      Message{"converge --scheme ii --kp 1600 --kv 1100 --dts 1e-3,1e-3",
+                              "--dts = 0.001: listed twice"},
+                      Message{"rig-synth --experiment tracking --out never.csv --substeps 0",
+                              "--substeps = 0: must be in [1, 10000]"},
+                      Message{"rig-synth --experiment tracking --out never.csv --kv nan",
+                              "--kv = nan: must be finite"}));
+
+TEST(CliTest, WriteFailureIsAnIoErrorWithExit1) {
+  const CliRun r = RunCli("rig-synth --experiment tracking --T 1 --out /nonexistent/dir/x.csv");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  EXPECT_EQ(r.err.rfind("obsverify: I/O error: cannot write /nonexistent/dir/x.csv", 0), 0u)
+      << r.err;
+}
+
+}  // namespace

@@ -145,22 +145,33 @@ TEST(EulerTest, DivergenceIsReportedWithItsTime) {
 TEST(SimulationOptionsTest, Validation) {
   std::string error;
   SimulationOptions o;
+  // Messages name the field (the CLI maps it to its flag, a study file to its key).
   EXPECT_FALSE(o.IsValid(&error));  // euler needs dt
-  EXPECT_NE(error.find("--dt"), std::string::npos);
+  EXPECT_EQ(error, "SimulationOptions::dt: solver 'euler' is fixed-step and needs a step");
   o.dt = -1e-3;
   EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_EQ(error, "SimulationOptions::dt = -0.001: must be > 0");
   o.dt = 7e-3;  // 60 / 7e-3 is not whole
   EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_EQ(error,
+            "SimulationOptions::T = 60: must be a whole number of steps SimulationOptions::dt = "
+            "0.007");
   o.dt = 1e-3;
   EXPECT_TRUE(o.IsValid(&error)) << error;
+  o.T = -1;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_EQ(error, "SimulationOptions::T = -1: must be > 0");
+  o.T = 60;
   o.t_from = 60;
   EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_EQ(error, "SimulationOptions::t_from = 60: must be >= 0 and < SimulationOptions::T = 60");
   o.t_from = 0.0005;
   EXPECT_FALSE(o.IsValid(&error));
   o.t_from = 2;
   o.solver = "magic";
   EXPECT_FALSE(o.IsValid(&error));
-  EXPECT_NE(error.find("unknown solver"), std::string::npos);
+  EXPECT_EQ(error.rfind("SimulationOptions::solver = 'magic': unknown solver (known: euler", 0), 0u)
+      << error;
   EXPECT_EQ(GridSteps(60, 1e-4), 600000);
   EXPECT_EQ(GridSteps(0.3, 0.1), 3);
   EXPECT_EQ(GridSteps(0.35, 0.1), -1);

@@ -184,16 +184,24 @@ TEST(LoopConfigTest, RejectsImpossibleParameters) {
   LoopConfig c;
   c.L = -1;
   EXPECT_FALSE(c.IsValid(&error));
-  EXPECT_NE(error.find("--L"), std::string::npos);
+  // The message names the field, not a command-line flag (the struct is also filled from
+  // study files and tests).
+  EXPECT_EQ(error, "LoopConfig::L = -1: must be > 0");
   c = LoopConfig{};
   c.scheme = Scheme::kStaBoundaryLayer;  // layer_h unset
   EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_EQ(error, "LoopConfig::layer_h: the boundary layer needs a sampling step h > 0");
   c.layer_h = 1e-3;
   EXPECT_TRUE(c.IsValid(&error)) << error;
   c = LoopConfig{};
   c.scheme = Scheme::kIi;
   c.k1 = 0;
   EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_EQ(error, "LoopConfig::k1 = 0: must be > 0");
+  c = LoopConfig{};
+  c.gains.kp = std::nan("");
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_EQ(error, "LoopConfig::gains.kp = nan: must be finite");
   EXPECT_EQ(ParseScheme("sta-bl"), Scheme::kStaBoundaryLayer);
   EXPECT_FALSE(ParseScheme("sta"));
 }

@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "tests/run_binary.h"
+#include "tests/cli_run.h"
 #include "verify/claims_file.h"
 
 namespace obsverify {
@@ -17,8 +17,7 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string Write(const std::string& name, const std::string& text) {
-  const fs::path dir = fs::temp_directory_path() / "obsverify_study_file_test";
-  fs::create_directories(dir);
+  const fs::path dir = test_support::TempDir("files");
   const fs::path p = dir / name;
   std::ofstream(p) << text;
   return p.string();
@@ -115,8 +114,8 @@ TEST_P(MalformedStudy, IsRefusedWithFileAndLine) {
     EXPECT_EQ(what.find('\n'), std::string::npos) << what;
   }
   // The command line: one line on stderr, nothing on stdout, exit 2.
-  const test_support::CommandResult r = test_support::RunObsverify({"study", path});
-  EXPECT_EQ(r.exit_code, 2);
+  const test_support::CliRun r = test_support::RunCli({"study", path});
+  EXPECT_EQ(r.status, 2);
   EXPECT_TRUE(r.out.empty()) << r.out;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_NE(r.err.find(m.expect), std::string::npos) << r.err;
@@ -138,7 +137,8 @@ INSTANTIATE_TEST_SUITE_P(
                   "unknown metric 'isx'"},
         Malformed{"duplicate", kHead + "[[run]]\nid = \"a\"\n[[run]]\nid = \"a\"\n",
                   "duplicate id"},
-        Malformed{"bad_dt", kHead + "[[run]]\nid = \"a\"\ndt = -1e-3\n", "--dt must be > 0"},
+        Malformed{"bad_dt", kHead + "[[run]]\nid = \"a\"\ndt = -1e-3\n",
+                  "bad_dt.toml:5: run 'a': dt = -0.001: must be > 0"},
         Malformed{"string_kp", kHead + "[[run]]\nid = \"a\"\nkp = \"1600\"\n",
                   "'kp' must be a number"},
         Malformed{"bad_formula", kHead + "[[derived]]\nid = \"d\"\nformula = \"poles.zzz\"\n",
@@ -153,9 +153,8 @@ INSTANTIATE_TEST_SUITE_P(
     [](const auto& param_info) { return std::string(param_info.param.name); });
 
 TEST(StudyFile, MissingFileIsOneLine) {
-  const test_support::CommandResult r =
-      test_support::RunObsverify({"study", "/nonexistent/x.toml"});
-  EXPECT_EQ(r.exit_code, 2);
+  const test_support::CliRun r = test_support::RunCli({"study", "/nonexistent/x.toml"});
+  EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("cannot read"), std::string::npos) << r.err;
 }
 

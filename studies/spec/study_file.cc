@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <set>
 
+#include "models/field_message.h"
 #include "solvers/simulate.h"
 
 namespace obsverify {
@@ -18,6 +19,41 @@ constexpr std::array<std::string_view, 21> kConfigKeys = {
     "gamma", "solver", "rtol", "atol", "plant", "reference", "roundoff_members",
     "roundoff_scale"};
 // clang-format on
+
+// The key that sets each configuration field a validation message may name
+// (models/field_message.h): a study file's errors name the file's key, not the struct's field.
+constexpr FieldName kFieldKeys[] = {
+    {"SimulationOptions::solver", "solver"},
+    {"SimulationOptions::dt", "dt"},
+    {"SimulationOptions::T", "T"},
+    {"SimulationOptions::t_from", "from"},
+    {"SimulationOptions::rtol", "rtol"},
+    {"SimulationOptions::atol", "atol"},
+    {"LoopConfig::gains.kp", "kp"},
+    {"LoopConfig::gains.kv", "kv"},
+    {"LoopConfig::L", "L"},
+    {"LoopConfig::nu", "nu"},
+    {"LoopConfig::layer_h", "dt"},
+    {"LoopConfig::xh2_0", "xh2_0"},
+    {"LoopConfig::eo_0", "eo_0"},
+    {"LoopConfig::prior", "prior"},
+    {"LoopConfig::thh_0", "thh_0"},
+    {"LoopConfig::k1", "k1"},
+    {"LoopConfig::gamma", "gamma"},
+};
+
+// Refuses an entry whose configuration does not validate, at the line of the key the message is
+// about when the entry writes it (else at the entry).
+[[noreturn]] void FailValidation(const TomlReader& r, const toml::table& t, const std::string& ctx,
+                                 const std::string& error) {
+  const toml::node* at = &t;
+  for (const FieldName& f : kFieldKeys)
+    if (error.rfind(f.field, 0) == 0 && t.get(f.name) != nullptr) {
+      at = t.get(f.name);
+      break;
+    }
+  r.Fail(at, ctx + ": " + RenameFields(error, kFieldKeys));
+}
 
 bool ValidId(std::string_view id) {
   if (id.empty()) return false;
@@ -205,8 +241,8 @@ Study LoadStudy(const std::string& path) {
       ReadPublishedTable(r, *pub, "", ctx, run.roundoff.members > 0, &run.published);
     // Validate the configuration as the simulator will see it, so a bad file fails at load.
     std::string error;
-    if (!run.options.IsValid(&error)) r.Fail(t, ctx + ": " + error);
-    if (!ResolveConfig(run.config, run.options).IsValid(&error)) r.Fail(t, ctx + ": " + error);
+    if (!run.options.IsValid(&error)) FailValidation(r, *t, ctx, error);
+    if (!ResolveConfig(run.config, run.options).IsValid(&error)) FailValidation(r, *t, ctx, error);
     s.runs.push_back(std::move(run));
   }
   for (const toml::table* t : r.Tables(root, "derived")) {
@@ -253,7 +289,7 @@ Study LoadStudy(const std::string& path) {
       o.dt = h;
       std::string error;
       if (!o.IsValid(&error) || !ResolveConfig(c.config, o).IsValid(&error))
-        r.Fail(t, ctx + ": step " + std::to_string(h) + ": " + error);
+        FailValidation(r, *t, ctx + ": step " + ShortestNumber(h), error);
     }
     s.convergence.push_back(std::move(c));
   }
