@@ -16,6 +16,7 @@
 #include "replay/rig_log.h"
 #include "replay/rig_metrics.h"
 #include "replay/rig_synth.h"
+#include "solvers/metric_names.h"
 
 namespace obsverify::cli {
 namespace {
@@ -66,9 +67,8 @@ std::string BandFraction(const std::optional<SpectrumBands>& b, std::size_t i) {
 
 // The log's ISE, ITAE, ISC, or nulls when it has no reference.
 void PutLogMetrics(const std::optional<Metrics>& m, nlohmann::json* j) {
-  (*j)["ise"] = m ? Number(m->ise) : nlohmann::json();
-  (*j)["itae"] = m ? Number(m->itae) : nlohmann::json();
-  (*j)["isc"] = m ? Number(m->isc) : nlohmann::json();
+  for (int i = 0; i < kMetricCount; ++i)
+    (*j)[kMetricNames[i]] = m ? Number(MetricValue(*m, i)) : nlohmann::json();
 }
 
 // The tracking law and observer gains a tracking log is synthesised with (LoopConfig words:

@@ -10,6 +10,7 @@
 #include "models/field_message.h"
 #include "reports/result_json.h"
 #include "reports/study_json.h"
+#include "solvers/metric_names.h"
 #include "solvers/simulate.h"
 #include "studies/parallel_for.h"
 #include "studies/roundoff.h"
@@ -76,11 +77,11 @@ void RegisterRoundoff(CLI::App& app, Action* action) {
         j["status"] = std::string(StatusName(results[0].status));
         nlohmann::json m = nlohmann::json::array();
         for (std::size_t i = 1; i < results.size(); ++i) {
-          m.push_back({{"delta", RoundoffPerturbation(config, ro, static_cast<int>(i - 1))},
-                       {"status", std::string(StatusName(results[i].status))},
-                       {"ise", NumberOrNull(results[i].metrics.ise)},
-                       {"itae", NumberOrNull(results[i].metrics.itae)},
-                       {"isc", NumberOrNull(results[i].metrics.isc)}});
+          nlohmann::json run{{"delta", RoundoffPerturbation(config, ro, static_cast<int>(i - 1))},
+                             {"status", std::string(StatusName(results[i].status))}};
+          for (int k = 0; k < kMetricCount; ++k)
+            run[kMetricNames[k]] = NumberOrNull(MetricValue(results[i].metrics, k));
+          m.push_back(run);
         }
         j["runs"] = m;
         PrintJson(j);

@@ -11,8 +11,6 @@
 
 namespace obsverify {
 
-double MetricValue(const Metrics& m, int i) { return i == 0 ? m.ise : i == 1 ? m.itae : m.isc; }
-
 OrderEstimate ObservedOrder(double f1, double f2, double f3, double r21, double r32) {
   OrderEstimate o;
   const double e21 = f2 - f1, e32 = f3 - f2;

@@ -18,13 +18,11 @@
 #include <vector>
 
 #include "models/loop_config.h"
+#include "solvers/metric_names.h"  // kMetricNames, MetricValue
 #include "solvers/simulation_options.h"
 #include "solvers/simulation_result.h"
 
 namespace obsverify {
-
-inline constexpr std::array<const char*, 3> kMetricNames{"ise", "itae", "isc"};
-double MetricValue(const Metrics& m, int i);  // 0 ise, 1 itae, 2 isc
 
 struct ConvergenceOptions {
   std::vector<double> dts;                     // any order; sorted coarse to fine

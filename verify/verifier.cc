@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "solvers/metric_names.h"
+#include "studies/spec/measure.h"
 #include "studies/spec/study_file.h"
 #include "studies/spec/toml_reader.h"
 #include "verify/claims_file.h"
@@ -15,15 +17,13 @@ namespace {
 // The run a plain reference points at ("study/run.metric"), to report its ensemble.
 const RunOutcome* ReferencedRun(const Measure& m, const StudySet& set, std::string* metric) {
   if (m.kind != Measure::Kind::kReference) return nullptr;
-  const auto slash = m.text.find('/');
-  const auto dot = m.text.find('.', slash);
-  if (slash == std::string::npos || dot == std::string::npos) return nullptr;
-  const StudyResults* s = set.Find(std::string_view(m.text).substr(0, slash));
+  const std::optional<StudyReference> parts = ParseStudyReference(m.text);
+  if (!parts || parts->metric.empty()) return nullptr;
+  const StudyResults* s = set.Find(parts->study);
   if (s == nullptr) return nullptr;
-  const std::string run = m.text.substr(slash + 1, dot - slash - 1);
-  *metric = m.text.substr(dot + 1);
+  *metric = std::string(parts->metric);
   for (std::size_t i = 0; i < s->study->runs.size(); ++i)
-    if (s->study->runs[i].id == run) return &s->runs[i];
+    if (s->study->runs[i].id == parts->run) return &s->runs[i];
   return nullptr;
 }
 
@@ -31,10 +31,7 @@ std::string EnsembleNote(const RunOutcome& run, const std::string& metric,
                          const PublishedValue& published) {
   if (!run.ensemble) return "";
   const EnsembleSummary& e = *run.ensemble;
-  const Spread* s = metric == "ise"    ? &e.ise
-                    : metric == "itae" ? &e.itae
-                    : metric == "isc"  ? &e.isc
-                                       : nullptr;
+  const Spread* s = FindMetric(e, metric);
   if (s == nullptr) return "";
   std::string note = fmt::format(
       "round-off ensemble ({} members, xh2(0) moved by +-1..{} eps): median {:.5g}, range "
@@ -57,9 +54,9 @@ void CheckPublishedAgree(const std::vector<Claim>& claims, const std::vector<Stu
                          const std::string& path) {
   for (const Claim& c : claims) {
     if (c.measure.kind != Measure::Kind::kReference) continue;
-    const auto slash = c.measure.text.find('/');
-    const std::string study = c.measure.text.substr(0, slash);
-    const std::string rest = c.measure.text.substr(slash + 1);
+    const std::optional<StudyReference> parts = ParseStudyReference(c.measure.text);
+    if (!parts) continue;  // CheckMeasure refused it when the claims were read
+    const std::string study(parts->study), rest(parts->row);
     const Study* s = nullptr;
     for (const Study& t : studies)
       if (t.id == study) s = &t;
@@ -69,12 +66,11 @@ void CheckPublishedAgree(const std::vector<Claim>& claims, const std::vector<Stu
     if (const DerivedRow* d = s->FindDerived(rest)) {
       if (d->published) pub = &*d->published;
     } else {
-      const auto dot = rest.find('.');
-      const StudyRun* r = s->FindRun(rest.substr(0, dot));
-      if (r == nullptr || dot == std::string::npos)
+      const StudyRun* r = s->FindRun(parts->run);
+      if (r == nullptr || parts->metric.empty())
         throw DataFileError(path + ": claim '" + c.id + "': study '" + study +
                             "' has no run or derived row '" + rest + "'");
-      const auto it = r->published.find(rest.substr(dot + 1));
+      const auto it = r->published.find(std::string(parts->metric));
       if (it != r->published.end()) pub = &it->second;
     }
     // The same figure may be quoted to fewer digits elsewhere in the paper (0.0298 in the text

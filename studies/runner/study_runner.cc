@@ -7,8 +7,10 @@
 #include <mutex>
 
 #include "replay/rig_synth.h"
+#include "solvers/metric_names.h"
 #include "solvers/simulate.h"
 #include "studies/parallel_for.h"
+#include "studies/spec/measure.h"
 
 namespace obsverify {
 namespace {
@@ -49,26 +51,14 @@ std::optional<double> StatOf(const Spread& s, std::string_view stat) {
   return std::nullopt;
 }
 
-// "study/rest" -> (study, rest); "rest" -> (run, metric) split at the first '.'.
-bool SplitRef(std::string_view ref, std::string_view* study, std::string_view* rest) {
-  const auto slash = ref.find('/');
-  if (slash == std::string_view::npos) return false;
-  *study = ref.substr(0, slash);
-  *rest = ref.substr(slash + 1);
-  return true;
-}
-
 }  // namespace
 
 bool StderrIsTerminal() { return isatty(STDERR_FILENO) == 1; }
 
 std::optional<double> RigRunOutcome::Metric(std::string_view name, std::string* why) const {
-  if (name == "ise") return mean.ise;
-  if (name == "itae") return mean.itae;
-  if (name == "isc") return mean.isc;
-  if (name == "ise.stddev") return stddev.ise;
-  if (name == "itae.stddev") return stddev.itae;
-  if (name == "isc.stddev") return stddev.isc;
+  if (const double* m = FindMetric(mean, name)) return *m;
+  if (name.ends_with(".stddev"))
+    if (const double* s = FindMetric(stddev, name.substr(0, name.size() - 7))) return *s;
   if (why) *why = "unknown metric '" + std::string(name) + "' of a synthesised rig run";
   return std::nullopt;
 }
@@ -80,19 +70,13 @@ std::optional<double> RunOutcome::Metric(std::string_view name, std::string* why
              result.message + ")";
     return std::nullopt;
   }
-  if (name == "ise") return result.metrics.ise;
-  if (name == "itae") return result.metrics.itae;
-  if (name == "isc") return result.metrics.isc;
+  if (const double* m = FindMetric(result.metrics, name)) return *m;
   if (name == "saturated_samples") return static_cast<double>(saturated_samples);
   if (name == "steps") return static_cast<double>(result.stats.steps);
   const auto dot = name.find('.');
   if (dot != std::string_view::npos && ensemble) {
     const std::string_view base = name.substr(0, dot), stat = name.substr(dot + 1);
-    const Spread* s = base == "ise"    ? &ensemble->ise
-                      : base == "itae" ? &ensemble->itae
-                      : base == "isc"  ? &ensemble->isc
-                                       : nullptr;
-    if (s != nullptr)
+    if (const Spread* s = FindMetric(*ensemble, base))
       if (auto v = StatOf(*s, stat)) return v;
   }
   if (why) *why = "unknown metric '" + std::string(name) + "'";
@@ -218,11 +202,10 @@ std::optional<double> StudySet::EvaluateDerived(const StudyResults& s, std::size
   const ReferenceResolver resolve = [this, depth](const ExpressionReference& ref,
                                                   std::string* w) -> std::optional<double> {
     if (ref.kind == ExpressionReference::Kind::kPublished) return Published(ref.name, w);
-    std::string_view study, rest;
-    if (SplitRef(ref.name, &study, &rest)) {
-      if (const StudyResults* t = Find(study)) {
+    if (const auto parts = ParseStudyReference(ref.name)) {
+      if (const StudyResults* t = Find(parts->study)) {
         for (std::size_t d = 0; d < t->study->derived.size(); ++d)
-          if (t->study->derived[d].id == rest) return EvaluateDerived(*t, d, depth + 1, w);
+          if (t->study->derived[d].id == parts->row) return EvaluateDerived(*t, d, depth + 1, w);
       }
     }
     return Measured(ref.name, w);
@@ -231,11 +214,12 @@ std::optional<double> StudySet::EvaluateDerived(const StudyResults& s, std::size
 }
 
 std::optional<double> StudySet::Measured(std::string_view ref, std::string* why) const {
-  std::string_view study_id, rest;
-  if (!SplitRef(ref, &study_id, &rest)) {
+  const std::optional<StudyReference> parts = ParseStudyReference(ref);
+  if (!parts) {
     if (why) *why = "reference '" + std::string(ref) + "' is not 'study/run.metric'";
     return std::nullopt;
   }
+  const std::string_view study_id = parts->study, rest = parts->row, run_id = parts->run;
   const StudyResults* s = Find(study_id);
   if (s == nullptr) {
     if (why) *why = "no study '" + std::string(study_id) + "' (in '" + std::string(ref) + "')";
@@ -248,23 +232,21 @@ std::optional<double> StudySet::Measured(std::string_view ref, std::string* why)
       return EvaluateDerived(*s, d, 0, why);
     }
   }
-  const auto dot = rest.find('.');
-  const std::string_view run_id = rest.substr(0, dot);
   for (std::size_t r = 0; r < s->study->runs.size(); ++r) {
     if (s->study->runs[r].id != run_id) continue;
-    if (dot == std::string_view::npos) {
+    if (parts->metric.empty()) {
       if (why) *why = "reference '" + std::string(ref) + "' names a run but no metric";
       return std::nullopt;
     }
     std::string w;
-    const auto v = s->runs[r].Metric(rest.substr(dot + 1), &w);
+    const auto v = s->runs[r].Metric(parts->metric, &w);
     if (!v && why) *why = std::string(ref) + ": " + w;
     return v;
   }
   for (std::size_t r = 0; r < s->study->rig_runs.size(); ++r) {
-    if (s->study->rig_runs[r].id != run_id || dot == std::string_view::npos) continue;
+    if (s->study->rig_runs[r].id != run_id || parts->metric.empty()) continue;
     std::string w;
-    const auto v = s->rig_runs[r].Metric(rest.substr(dot + 1), &w);
+    const auto v = s->rig_runs[r].Metric(parts->metric, &w);
     if (!v && why) *why = std::string(ref) + ": " + w;
     return v;
   }
@@ -273,18 +255,16 @@ std::optional<double> StudySet::Measured(std::string_view ref, std::string* why)
 }
 
 std::optional<double> StudySet::Published(std::string_view ref, std::string* why) const {
-  std::string_view study_id, rest;
-  const StudyResults* s = SplitRef(ref, &study_id, &rest) ? Find(study_id) : nullptr;
+  const std::optional<StudyReference> parts = ParseStudyReference(ref);
+  const StudyResults* s = parts ? Find(parts->study) : nullptr;
   if (s == nullptr) {
     if (why) *why = "no published value '" + std::string(ref) + "'";
     return std::nullopt;
   }
-  if (const DerivedRow* d = s->study->FindDerived(rest); d != nullptr && d->published)
+  if (const DerivedRow* d = s->study->FindDerived(parts->row); d != nullptr && d->published)
     return d->published->value;
-  const auto dot = rest.find('.');
-  if (const StudyRun* r = s->study->FindRun(rest.substr(0, dot));
-      r != nullptr && dot != std::string_view::npos) {
-    const auto it = r->published.find(std::string(rest.substr(dot + 1)));
+  if (const StudyRun* r = s->study->FindRun(parts->run); r != nullptr && !parts->metric.empty()) {
+    const auto it = r->published.find(std::string(parts->metric));
     if (it != r->published.end()) return it->second.value;
   }
   if (why) *why = "no published value '" + std::string(ref) + "'";

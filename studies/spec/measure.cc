@@ -25,10 +25,22 @@ std::string Measure::Describe() const {
   return "";
 }
 
+std::optional<StudyReference> ParseStudyReference(std::string_view text) {
+  const auto slash = text.find('/');
+  if (slash == std::string_view::npos) return std::nullopt;
+  StudyReference r;
+  r.study = text.substr(0, slash);
+  r.row = text.substr(slash + 1);
+  const auto dot = r.row.find('.');
+  r.run = r.row.substr(0, dot);
+  if (dot != std::string_view::npos) r.metric = r.row.substr(dot + 1);
+  return r;
+}
+
 bool CheckMeasure(const Measure& m, std::string* error) {
   switch (m.kind) {
     case Measure::Kind::kReference:
-      if (m.text.find('/') == std::string::npos) {
+      if (!ParseStudyReference(m.text)) {
         if (error) *error = "reference '" + m.text + "' is not 'study/row' or 'study/run.metric'";
         return false;
       }

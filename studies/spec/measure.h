@@ -5,6 +5,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "studies/spec/expression.h"
 #include "studies/spec/formulas.h"
@@ -21,6 +22,15 @@ struct Measure {
   // Human-readable form for reports: "[table2/kv1100_ii.ise]", "poles.zeta(kp=1600, kv=1100)".
   std::string Describe() const;
 };
+
+// A reference "study/row" or "study/run.metric" in its parts: the study, the rest after the
+// '/' (a derived row's id), and that rest split at its first '.' into the run and the metric
+// (empty without a '.'; "isc.median" is one metric). The one parser of references.
+struct StudyReference {
+  std::string_view study, row, run, metric;
+};
+// nullopt when `text` has no '/'. The parts view `text`.
+std::optional<StudyReference> ParseStudyReference(std::string_view text);
 
 // Syntax and names only; references are resolved when evaluated.
 bool CheckMeasure(const Measure& m, std::string* error);

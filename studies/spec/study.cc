@@ -1,6 +1,9 @@
 #include "studies/spec/study.h"
 
+#include <algorithm>
 #include <array>
+
+#include "solvers/metric_names.h"
 
 namespace obsverify {
 
@@ -17,20 +20,13 @@ const DerivedRow* Study::FindDerived(std::string_view row_id) const {
 }
 
 bool IsRunMetric(std::string_view name, bool has_ensemble) {
-  static constexpr std::array<std::string_view, 5> kPlain{"ise", "itae", "isc", "saturated_samples",
-                                                          "steps"};
-  for (std::string_view m : kPlain)
-    if (name == m) return true;
+  if (MetricIndex(name) || name == "saturated_samples" || name == "steps") return true;
   if (!has_ensemble) return false;
-  static constexpr std::array<std::string_view, 3> kBase{"ise", "itae", "isc"};
   static constexpr std::array<std::string_view, 6> kStat{"median", "min",    "max",
                                                          "mean",   "stddev", "spread"};
-  for (std::string_view b : kBase)
-    for (std::string_view s : kStat)
-      if (name.size() == b.size() + 1 + s.size() && name.starts_with(b) && name[b.size()] == '.' &&
-          name.ends_with(s))
-        return true;
-  return false;
+  const auto dot = name.find('.');
+  if (dot == std::string_view::npos || !MetricIndex(name.substr(0, dot))) return false;
+  return std::find(kStat.begin(), kStat.end(), name.substr(dot + 1)) != kStat.end();
 }
 
 }  // namespace obsverify

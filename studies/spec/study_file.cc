@@ -7,6 +7,7 @@
 #include <set>
 
 #include "models/field_message.h"
+#include "solvers/metric_names.h"
 #include "solvers/simulate.h"
 
 namespace obsverify {
@@ -325,7 +326,7 @@ Study LoadStudy(const std::string& path) {
     if (const toml::table* pub = r.Table(*t, "published", ctx, false)) {
       for (auto&& [k, v] : *pub) {
         const std::string name(k.str());
-        if (name != "ise" && name != "itae" && name != "isc")
+        if (!MetricIndex(name))
           r.Fail(k.source(), ctx + ": unknown metric '" + name + "' (ise, itae, isc)");
         g.published[name] = ReadPublished(r, v, ctx);
       }
