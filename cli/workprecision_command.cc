@@ -15,17 +15,92 @@ namespace {
 
 nlohmann::json Num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
 
+struct WorkPrecisionArgs {
+  std::string scheme = "ii";
+  double kp = 1600, kv = 1100, L = 15, T = 60, layer_h = 1e-3;
+  std::string solvers, dts, rtols;
+  int repeats = 3;
+  bool json = false;
+};
+
+WorkPrecisionOptions BuildWorkPrecision(const WorkPrecisionArgs& a) {
+  WorkPrecisionOptions o;
+  const auto scheme = ParseScheme(a.scheme);
+  if (!scheme) throw UsageError("--scheme: unknown scheme '" + a.scheme + "'");
+  o.config.scheme = *scheme;
+  o.config.gains = {a.kp, a.kv};
+  o.config.L = a.L;
+  o.config.layer_h = a.layer_h;
+  o.T = a.T;
+  o.repeats = a.repeats;
+  if (!a.solvers.empty()) {
+    std::size_t start = 0;
+    while (true) {
+      const std::size_t comma = a.solvers.find(',', start);
+      o.solvers.push_back(a.solvers.substr(start, comma - start));
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+  }
+  if (!a.dts.empty()) o.dts = ParseNumbers("--dts", a.dts);
+  if (!a.rtols.empty()) o.rtols = ParseNumbers("--rtols", a.rtols);
+  std::string error;
+  if (!o.IsValid(&error)) throw UsageError(error);
+  return o;
+}
+
+nlohmann::json WorkPrecisionJson(const std::string& scheme, const WorkPrecisionResult& r) {
+  nlohmann::json j;
+  j["scheme"] = scheme;
+  j["reference"] = r.reference;
+  j["reference_ise"] = Num(r.reference_metrics.ise);
+  j["reference_isc"] = Num(r.reference_metrics.isc);
+  j["points"] = nlohmann::json::array();
+  for (const WorkPrecisionPoint& p : r.points) {
+    j["points"].push_back({{"solver", p.solver},
+                           {"dt", Num(p.dt)},
+                           {"rtol", Num(p.rtol)},
+                           {"status", std::string(StatusName(p.status))},
+                           {"ise", Num(p.metrics.ise)},
+                           {"isc", Num(p.metrics.isc)},
+                           {"ise_error", Num(p.ise_error)},
+                           {"isc_error", Num(p.isc_error)},
+                           {"median_seconds", p.median_seconds},
+                           {"steps", p.stats.steps},
+                           {"rhs_evals", p.stats.rhs_evals},
+                           {"rejected_steps", p.stats.rejected_steps}});
+  }
+  return j;
+}
+
+void PrintWorkPrecision(const WorkPrecisionArgs& a, const WorkPrecisionResult& r) {
+  fmt::print("work-precision, scheme {}, (kp, kv) = ({:g}, {:g}), T = {:g} s\n", a.scheme, a.kp,
+             a.kv, a.T);
+  fmt::print("reference: {}  ISE {:.10g}  ISC {:.10g}\n", r.reference, r.reference_metrics.ise,
+             r.reference_metrics.isc);
+  fmt::print("{:<14} {:>10} {:>10} {:>11} {:>11} {:>11} {:>10} {:>9}\n", "solver", "h", "rtol",
+             "ISE err", "ISC err", "median s", "rhs", "status");
+  for (const WorkPrecisionPoint& p : r.points) {
+    fmt::print("{:<14} {:>10.3g} {:>10.3g} {:>11.3e} {:>11.3e} {:>11.4g} {:>10} {:>9}\n", p.solver,
+               p.dt, p.rtol, p.ise_error, p.isc_error, p.median_seconds, p.stats.rhs_evals,
+               StatusName(p.status));
+  }
+}
+
+int RunWorkPrecisionCommand(const WorkPrecisionArgs& a) {
+  const WorkPrecisionResult r = RunWorkPrecision(BuildWorkPrecision(a));
+  if (a.json) {
+    PrintJson(WorkPrecisionJson(a.scheme, r));
+  } else {
+    PrintWorkPrecision(a, r);
+  }
+  return 0;
+}
+
 }  // namespace
 
 void RegisterWorkPrecision(CLI::App& app, Action* action) {
-  struct Args {
-    std::string scheme = "ii";
-    double kp = 1600, kv = 1100, L = 15, T = 60, layer_h = 1e-3;
-    std::string solvers, dts, rtols;
-    int repeats = 3;
-    bool json = false;
-  };
-  auto a = std::make_shared<Args>();
+  auto a = std::make_shared<WorkPrecisionArgs>();
   CLI::App* sub = app.add_subcommand(
       "workprecision", "Error against median time for every solver over a ladder of h or rtol");
   sub->add_option("--scheme", a->scheme, "ii | sta-sign | sta-bl [ii]");
@@ -40,69 +115,7 @@ void RegisterWorkPrecision(CLI::App& app, Action* action) {
   sub->add_option("--rtols", a->rtols, "Tolerance ladder of the adaptive solvers [1e-4..1e-8]");
   sub->add_option("--repeats", a->repeats, "Timing repeats; the median is reported [3]");
   sub->add_flag("--json", a->json, "Print one JSON object instead of a table");
-  sub->callback([a, action] {
-    *action = [a] {
-      WorkPrecisionOptions o;
-      const auto scheme = ParseScheme(a->scheme);
-      if (!scheme) throw UsageError("--scheme: unknown scheme '" + a->scheme + "'");
-      o.config.scheme = *scheme;
-      o.config.gains = {a->kp, a->kv};
-      o.config.L = a->L;
-      o.config.layer_h = a->layer_h;
-      o.T = a->T;
-      o.repeats = a->repeats;
-      if (!a->solvers.empty()) {
-        std::size_t start = 0;
-        while (true) {
-          const std::size_t comma = a->solvers.find(',', start);
-          o.solvers.push_back(a->solvers.substr(start, comma - start));
-          if (comma == std::string::npos) break;
-          start = comma + 1;
-        }
-      }
-      if (!a->dts.empty()) o.dts = ParseNumbers("--dts", a->dts);
-      if (!a->rtols.empty()) o.rtols = ParseNumbers("--rtols", a->rtols);
-      std::string error;
-      if (!o.IsValid(&error)) throw UsageError(error);
-      const WorkPrecisionResult r = RunWorkPrecision(o);
-      if (a->json) {
-        nlohmann::json j;
-        j["scheme"] = a->scheme;
-        j["reference"] = r.reference;
-        j["reference_ise"] = Num(r.reference_metrics.ise);
-        j["reference_isc"] = Num(r.reference_metrics.isc);
-        j["points"] = nlohmann::json::array();
-        for (const WorkPrecisionPoint& p : r.points) {
-          j["points"].push_back({{"solver", p.solver},
-                                 {"dt", Num(p.dt)},
-                                 {"rtol", Num(p.rtol)},
-                                 {"status", std::string(StatusName(p.status))},
-                                 {"ise", Num(p.metrics.ise)},
-                                 {"isc", Num(p.metrics.isc)},
-                                 {"ise_error", Num(p.ise_error)},
-                                 {"isc_error", Num(p.isc_error)},
-                                 {"median_seconds", p.median_seconds},
-                                 {"steps", p.stats.steps},
-                                 {"rhs_evals", p.stats.rhs_evals},
-                                 {"rejected_steps", p.stats.rejected_steps}});
-        }
-        PrintJson(j);
-        return 0;
-      }
-      fmt::print("work-precision, scheme {}, (kp, kv) = ({:g}, {:g}), T = {:g} s\n", a->scheme,
-                 a->kp, a->kv, a->T);
-      fmt::print("reference: {}  ISE {:.10g}  ISC {:.10g}\n", r.reference, r.reference_metrics.ise,
-                 r.reference_metrics.isc);
-      fmt::print("{:<14} {:>10} {:>10} {:>11} {:>11} {:>11} {:>10} {:>9}\n", "solver", "h", "rtol",
-                 "ISE err", "ISC err", "median s", "rhs", "status");
-      for (const WorkPrecisionPoint& p : r.points) {
-        fmt::print("{:<14} {:>10.3g} {:>10.3g} {:>11.3e} {:>11.3e} {:>11.4g} {:>10} {:>9}\n",
-                   p.solver, p.dt, p.rtol, p.ise_error, p.isc_error, p.median_seconds,
-                   p.stats.rhs_evals, StatusName(p.status));
-      }
-      return 0;
-    };
-  });
+  sub->callback([a, action] { *action = [a] { return RunWorkPrecisionCommand(*a); }; });
 }
 
 }  // namespace obsverify::cli
