@@ -32,7 +32,8 @@ namespace obsverify_pinned = obsverify;
 
 #define obsverify obsverify_fused
 #include "../models/loop_config.cc"  // NOLINT(build/include): compiled here, renamed
-#include "../models/reference.cc"    // NOLINT(build/include)
+#include "../models/field_message.cc"  // NOLINT(build/include)
+#include "../models/reference.cc"      // NOLINT(build/include)
 #include "models/loop_config.h"
 #include "solvers/fixed_step_integrator.h"
 #include "solvers/fixed_step_simulator.h"
