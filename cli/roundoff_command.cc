@@ -10,15 +10,32 @@
 #include "cli/cli_util.h"
 #include "cli/commands.h"
 #include "cli/loop_options.h"
+#include "models/field_message.h"
 #include "reports/result_json.h"
 #include "reports/study_json.h"
+#include "solvers/metric_names.h"
 #include "solvers/simulate.h"
 #include "studies/parallel_for.h"
 #include "studies/roundoff.h"
+#include "studies/watched_run.h"
 #include "verify/verdict.h"
 
 namespace obsverify::cli {
 namespace {
+
+// Without its unperturbed run an ensemble has nothing to be compared with.
+void PrintFailedBase(const LoopConfig& config, const SimulationOptions& options,
+                     const SimulationResult& base, bool json) {
+  if (json) {
+    PrintJson({{"config", ConfigJson(config, options)},
+               {"status", std::string(StatusName(base.status))},
+               {"message", base.message},
+               {"t_end", base.t_end}});
+    return;
+  }
+  fmt::print("round-off ensemble: the unperturbed run failed at t = {:g} s ({}): no ensemble\n",
+             base.t_end, base.message);
+}
 
 struct RoundoffArgs : LoopArgs {
   std::string realisations = "plain,fused,order-b,order-c";
@@ -67,7 +84,7 @@ std::map<std::string, PublishedValue> ParseMatch(const std::string& text) {
   for (const std::string& item : Split(text)) {
     const auto eq = item.find('=');
     const std::string metric = item.substr(0, eq);
-    if (eq == std::string::npos || (metric != "ise" && metric != "itae" && metric != "isc"))
+    if (eq == std::string::npos || !MetricIndex(metric))
       throw UsageError("--match: '" + item + "' is not ise=V, itae=V or isc=V");
     std::string error;
     const auto p = ParsePublished(item.substr(eq + 1), &error);
@@ -78,8 +95,8 @@ std::map<std::string, PublishedValue> ParseMatch(const std::string& text) {
 }
 
 double MetricOf(const SimulationResult& r, const std::string& metric) {
-  if (!r.ok()) return std::numeric_limits<double>::quiet_NaN();
-  return metric == "ise" ? r.metrics.ise : metric == "itae" ? r.metrics.itae : r.metrics.isc;
+  const double* v = FindMetric(r.metrics, metric);
+  return r.ok() && v != nullptr ? *v : std::numeric_limits<double>::quiet_NaN();
 }
 
 bool Matches(const SimulationResult& r, const std::map<std::string, PublishedValue>& match) {
@@ -121,10 +138,8 @@ nlohmann::json EnsembleRunsJson(const std::vector<RoundoffMember>& members,
                           {"arithmetic", std::string(ArithmeticName(k.arithmetic))},
                           {"target", std::string(KickTargetName(k.target))},
                           {"delta", k.delta},
-                          {"status", std::string(StatusName(results[i].status))},
-                          {"ise", NumberOrNull(MetricOf(results[i], "ise"))},
-                          {"itae", NumberOrNull(MetricOf(results[i], "itae"))},
-                          {"isc", NumberOrNull(MetricOf(results[i], "isc"))}};
+                          {"status", std::string(StatusName(results[i].status))}};
+    for (const char* name : kMetricNames) row[name] = NumberOrNull(MetricOf(results[i], name));
     if (!match.empty()) row["matches"] = Matches(results[i], match);
     m.push_back(row);
   }
@@ -132,19 +147,28 @@ nlohmann::json EnsembleRunsJson(const std::vector<RoundoffMember>& members,
 }
 
 int RunRoundoff(const RoundoffArgs& args) {
-  if (args.threads < 0) throw UsageError("--threads must be >= 0");
+  if (args.threads < 0) throw UsageError(FieldMessage("--threads", args.threads, "must be >= 0"));
   const auto [config, options] = BuildLoop(args);
   const RoundoffOptions ro = ParseRoundoffOptions(args);
   const auto match = ParseMatch(args.match);
   std::vector<std::string> skipped;
-  const std::vector<RoundoffMember> members = RoundoffMembers(config, ro, &skipped);
+  const std::vector<RoundoffMember> members = RoundoffMembers(config, options, ro, &skipped);
   std::vector<SimulationResult> results(members.size() + 1);
+  std::vector<char> on_invariant(members.size() + 1);
   ParallelFor(static_cast<long>(results.size()), args.threads, [&](long i) {
-    results[i] = i == 0 ? Simulate(config, options)
-                        : Simulate(members[i - 1].Apply(config), members[i - 1].Apply(options));
+    const WatchedRun w =
+        i == 0 ? SimulateWatched(config, options)
+               : SimulateWatched(members[i - 1].Apply(config), members[i - 1].Apply(options));
+    results[i] = w.result;
+    on_invariant[i] = w.on_invariant;
   });
-  if (results[0].status == SimulationStatus::kFailed) throw UsageError(results[0].message);
-  const EnsembleSummary e = SummariseEnsemble(results[0], std::span(results).subspan(1));
+  // A numerical outcome, not bad input: reported as a result with exit 1, as simulate does.
+  if (results[0].status == SimulationStatus::kFailed) {
+    PrintFailedBase(config, options, results[0], args.json);
+    return kExitFailure;
+  }
+  const EnsembleSummary e = SummariseEnsemble(results[0], std::span(results).subspan(1),
+                                              std::span(on_invariant).subspan(1));
   if (!args.json) {
     PrintTable(e, members, results, match, skipped);
     return 0;
@@ -153,7 +177,10 @@ int RunRoundoff(const RoundoffArgs& args) {
   j["config"] = ConfigJson(config, options);
   j["status"] = std::string(StatusName(results[0].status));
   j["skipped"] = skipped;
+  j["invariant"] = on_invariant[0] ? nlohmann::json("eo = 0 throughout") : nlohmann::json();
   j["runs"] = EnsembleRunsJson(members, results, match);
+  for (std::size_t i = 1; i < results.size(); ++i)
+    j["runs"][i - 1]["on_invariant"] = on_invariant[i] != 0;
   PrintJson(j);
   return 0;
 }

@@ -27,6 +27,7 @@ void PrintTable(const LoopConfig& c, const SimulationOptions& o, const Simulatio
              c.gains.kv);
   if (IsSta(c.scheme)) fmt::print("  L {:g}", c.L);
   if (!std::isnan(o.dt)) fmt::print("  h {:g} s", o.dt);
+  if (o.arithmetic != Arithmetic::kPlain) fmt::print("  arith {}", ArithmeticName(o.arithmetic));
   fmt::print("  window [{:g}, {:g}] s\n", o.t_from, o.T);
   fmt::print("  {:<8}{:>14}\n", "metric", "value");
   fmt::print("  {:<8}{:>14.7g}\n", "ISE", r.metrics.ise);
@@ -60,14 +61,16 @@ void RegisterSimulate(CLI::App& app, Action* action) {
       // unresolved chattering, a CVODE error): a result with its time and reason, exit 1.
       if (args->json) {
         nlohmann::json j = SimulationJson(config, options, r);
+        j["arithmetic"] = std::string(ArithmeticName(options.arithmetic));
         if (IsSta(config.scheme))
           j["invariant"] = w.on_invariant ? nlohmann::json("eo = 0 throughout") : nlohmann::json();
         PrintJson(j);
       } else {
         PrintTable(config, options, r);
         if (w.on_invariant)
-          fmt::print("  the run stayed on the exact invariant eo = 0: the observer reproduced the "
-                     "plant bit for bit (see `obsverify roundoff`)\n");
+          fmt::print(
+              "  the run stayed on the exact invariant eo = 0: the observer reproduced the "
+              "plant bit for bit (see `obsverify roundoff`)\n");
       }
       return r.status == SimulationStatus::kFailed ? 1 : 0;
     };

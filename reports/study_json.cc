@@ -44,6 +44,7 @@ nlohmann::json FigureAnalysisJson(const FigureAnalysis& a) {
           {"exact", NumberOrNull(a.exact)},
           {"members", a.members},
           {"failed", a.failed},
+          {"on_invariant", a.on_invariant},
           {"exact_mode", a.exact_mode},
           {"majority_mode", a.majority_mode},
           {"modes", modes}};
@@ -59,7 +60,9 @@ nlohmann::json EnsembleJson(const EnsembleSummary& e) {
   return j;
 }
 
-nlohmann::json StudyResultsJson(const StudyResults& s) {
+namespace {
+
+nlohmann::json RunsJson(const StudyResults& s) {
   nlohmann::json runs = nlohmann::json::array();
   for (std::size_t i = 0; i < s.runs.size(); ++i) {
     const StudyRun& run = s.study->runs[i];
@@ -85,6 +88,10 @@ nlohmann::json StudyResultsJson(const StudyResults& s) {
     j["published"] = cells;
     runs.push_back(j);
   }
+  return runs;
+}
+
+nlohmann::json DerivedJson(const StudyResults& s) {
   nlohmann::json derived = nlohmann::json::array();
   for (std::size_t i = 0; i < s.derived.size(); ++i) {
     const DerivedRow& d = s.study->derived[i];
@@ -103,6 +110,10 @@ nlohmann::json StudyResultsJson(const StudyResults& s) {
     if (!d.note.empty()) j["note"] = d.note;
     derived.push_back(j);
   }
+  return derived;
+}
+
+nlohmann::json RigRunsJson(const StudyResults& s) {
   nlohmann::json rig = nlohmann::json::array();
   for (std::size_t i = 0; i < s.rig_runs.size(); ++i) {
     const RigRunSpec& g = s.study->rig_runs[i];
@@ -133,6 +144,13 @@ nlohmann::json StudyResultsJson(const StudyResults& s) {
                    {"per_seed", seeds},
                    {"published", pub}});
   }
+  return rig;
+}
+
+}  // namespace
+
+nlohmann::json StudyResultsJson(const StudyResults& s) {
+  const nlohmann::json runs = RunsJson(s), derived = DerivedJson(s), rig = RigRunsJson(s);
   return {{"study", s.study->id},
           {"title", s.study->title},
           {"where", s.study->where},

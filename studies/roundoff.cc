@@ -29,21 +29,6 @@ std::string_view KickTargetName(KickTarget t) {
   return "none";
 }
 
-bool RealisationAvailable(Arithmetic a, std::string* why) {
-  if (a != Arithmetic::kFused) return true;
-#if defined(__x86_64__) || defined(__i386__)
-  __builtin_cpu_init();
-  if (__builtin_cpu_supports("fma")) return true;
-  if (why) *why = "fused: this CPU has no FMA";
-  return false;
-#elif defined(__aarch64__)
-  return true;  // FMA is part of the base architecture
-#else
-  if (why) *why = "fused: FMA support unknown on this architecture";
-  return false;
-#endif
-}
-
 bool RoundoffOptions::IsValid(std::string* error) const {
   const auto fail = [error](std::string e) {
     if (error) *error = std::move(e);
@@ -110,7 +95,9 @@ SimulationOptions RoundoffMember::Apply(const SimulationOptions& base) const {
   return o;
 }
 
-std::vector<RoundoffMember> RoundoffMembers(const LoopConfig& base, const RoundoffOptions& o,
+std::vector<RoundoffMember> RoundoffMembers(const LoopConfig& base,
+                                            const SimulationOptions& base_options,
+                                            const RoundoffOptions& o,
                                             std::vector<std::string>* skipped) {
   constexpr double kEps = std::numeric_limits<double>::epsilon();
   std::vector<RoundoffMember> kicks;
@@ -124,7 +111,7 @@ std::vector<RoundoffMember> RoundoffMembers(const LoopConfig& base, const Roundo
   std::vector<RoundoffMember> out;
   for (Arithmetic a : o.realisations) {
     std::string why;
-    if (!RealisationAvailable(a, &why)) {
+    if (!ArithmeticIsValid(a, base_options.solver, &why)) {
       if (skipped) skipped->push_back(why);
       continue;
     }
@@ -175,6 +162,13 @@ std::string_view RoundoffClassMeaning(RoundoffClass c) {
   return "no ensemble";
 }
 
+double FigureAnalysis::Nearest(const Mode& m, double v) const {
+  double best = m.median;
+  for (double x : values)
+    if (m.lo <= x && x <= m.hi && std::abs(x - v) < std::abs(best - v)) best = x;
+  return best;
+}
+
 std::optional<double> FigureAnalysis::Generic() const {
   if (majority_mode < 0) return std::nullopt;
   return modes[majority_mode].median;
@@ -183,13 +177,15 @@ std::optional<double> FigureAnalysis::Generic() const {
 std::string FigureAnalysis::Describe(int digits) const {
   std::string s = fmt::format("{} ({} members", RoundoffClassName(cls), members);
   if (failed > 0) s += fmt::format(", {} failed", failed);
+  if (on_invariant > 0) s += fmt::format(", {} on the invariant", on_invariant);
   s += "): ";
   for (std::size_t i = 0; i < modes.size(); ++i) {
     const Mode& m = modes[i];
     if (i > 0) s += "; ";
     s += m.lo == m.hi ? fmt::format("{:.{}g}", m.lo, digits)
                       : fmt::format("{:.{}g}..{:.{}g}", m.lo, digits, m.hi, digits);
-    s += fmt::format(" ({} of {}, {:.0f}%)", m.count, members - failed, 100 * m.fraction);
+    s += fmt::format(" ({} of {}, {:.0f}%)", m.count, members - failed - on_invariant,
+                     100 * m.fraction);
   }
   s += fmt::format("; exact {:.{}g}", exact, digits);
   s += exact_mode >= 0 ? " inside" : " outside every mode";
@@ -205,16 +201,19 @@ double Median(std::span<const double> sorted) {
 
 }  // namespace
 
-FigureAnalysis AnalyseFigure(double exact, std::span<const double> values) {
+FigureAnalysis AnalyseFigure(double exact, std::span<const double> values,
+                             std::span<const char> on_invariant) {
   FigureAnalysis a;
   a.exact = exact;
   a.members = static_cast<int>(values.size());
   std::vector<double> v;
-  for (double x : values) {
-    if (std::isfinite(x)) {
-      v.push_back(x);
-    } else {
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (!std::isfinite(values[i])) {
       ++a.failed;
+    } else if (i < on_invariant.size() && on_invariant[i]) {
+      ++a.on_invariant;
+    } else {
+      v.push_back(values[i]);
     }
   }
   if (v.empty()) return a;
@@ -222,7 +221,11 @@ FigureAnalysis AnalyseFigure(double exact, std::span<const double> values) {
   std::vector<double> mags(v.size());
   std::transform(v.begin(), v.end(), mags.begin(), [](double x) { return std::abs(x); });
   std::sort(mags.begin(), mags.end());
-  const double gap = kModeGap * Median(mags);
+  std::vector<double> gaps;
+  for (std::size_t i = 1; i < v.size(); ++i) gaps.push_back(v[i] - v[i - 1]);
+  std::sort(gaps.begin(), gaps.end());
+  const double gap =
+      std::max(kModeGap * Median(mags), gaps.empty() ? 0.0 : kGapFactor * Median(gaps));
   std::size_t start = 0;
   for (std::size_t i = 1; i <= v.size(); ++i) {
     if (i < v.size() && v[i] - v[i - 1] <= gap) continue;
@@ -231,6 +234,7 @@ FigureAnalysis AnalyseFigure(double exact, std::span<const double> values) {
                        static_cast<double>(mode.size()) / static_cast<double>(v.size())});
     start = i;
   }
+  a.values = v;
   for (int i = 0; i < static_cast<int>(a.modes.size()); ++i) {
     if (a.modes[i].Contains(exact, gap)) a.exact_mode = i;
     if (a.majority_mode < 0 || a.modes[i].count > a.modes[a.majority_mode].count)
@@ -278,7 +282,8 @@ Spread Summarise(double base, std::vector<double> v) {
 }  // namespace
 
 EnsembleSummary SummariseEnsemble(const SimulationResult& base,
-                                  std::span<const SimulationResult> members) {
+                                  std::span<const SimulationResult> members,
+                                  std::span<const char> on_invariant) {
   EnsembleSummary e;
   e.members = static_cast<int>(members.size());
   constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
@@ -299,9 +304,9 @@ EnsembleSummary SummariseEnsemble(const SimulationResult& base,
   e.ise = Summarise(base.metrics.ise, ise);
   e.itae = Summarise(base.metrics.itae, itae);
   e.isc = Summarise(base.metrics.isc, isc);
-  e.ise_modes = AnalyseFigure(base.metrics.ise, all_ise);
-  e.itae_modes = AnalyseFigure(base.metrics.itae, all_itae);
-  e.isc_modes = AnalyseFigure(base.metrics.isc, all_isc);
+  e.ise_modes = AnalyseFigure(base.metrics.ise, all_ise, on_invariant);
+  e.itae_modes = AnalyseFigure(base.metrics.itae, all_itae, on_invariant);
+  e.isc_modes = AnalyseFigure(base.metrics.isc, all_isc, on_invariant);
   for (const FigureAnalysis* a : {&e.ise_modes, &e.itae_modes, &e.isc_modes})
     e.sensitive |= a->cls != RoundoffClass::kRobust;
   e.sensitive |= e.failed > 0;

@@ -31,9 +31,6 @@ enum class KickTarget { kNone, kEo, kX2, kXh2 };  // "eo", "x2", "xh2"
 std::optional<KickTarget> ParseKickTarget(std::string_view name);
 std::string_view KickTargetName(KickTarget t);
 
-// Whether this machine can run a realisation (fused needs a CPU with FMA), with the reason.
-bool RealisationAvailable(Arithmetic a, std::string* why);
-
 struct RoundoffOptions {
   std::vector<Arithmetic> realisations{Arithmetic::kPlain, Arithmetic::kFused,
                                        Arithmetic::kObserverOrderB, Arithmetic::kObserverOrderC};
@@ -57,8 +54,11 @@ struct RoundoffMember {
 // The members, in a fixed order. For each available realisation r: r unkicked (except plain,
 // whose unkicked run is the exact run itself: it takes the mirror of the first kick instead),
 // then every (target, magnitude) kick, the sign alternating +, -, +, ... along that list.
-// `skipped` receives the realisations this machine cannot run, with the reason.
-std::vector<RoundoffMember> RoundoffMembers(const LoopConfig& base, const RoundoffOptions& o,
+// Realisations that the solver or this machine cannot run (ArithmeticIsValid: the non-plain ones
+// are Euler's, fused needs a CPU with FMA) are left out; `skipped` receives the reasons.
+std::vector<RoundoffMember> RoundoffMembers(const LoopConfig& base,
+                                            const SimulationOptions& base_options,
+                                            const RoundoffOptions& o,
                                             std::vector<std::string>* skipped = nullptr);
 
 // One mode of a figure's ensemble: a cluster of member values.
@@ -74,26 +74,36 @@ std::string_view RoundoffClassName(RoundoffClass c);  // "robust", ...
 std::string_view RoundoffClassMeaning(RoundoffClass c);
 
 // Thresholds of the classification, documented in docs/model.md §4.
-// Sorted member values split into modes where two neighbours are further apart than
-// kModeGap times the median |value|; a mode is tight when its range is within kTightSpread of
-// its median.
-inline constexpr double kModeGap = 1e-2;
-inline constexpr double kTightSpread = 1e-3;
+// Sorted member values split into modes where two neighbours are further apart than both
+// kModeGap times the median |value| and kGapFactor times the median gap between neighbours
+// (so an evenly spread, chaotic ensemble is one wide mode); a mode is tight when its range is
+// within kTightSpread of its median. Members that stayed on the exact invariant themselves (an
+// unkicked realisation that evaluates plant and observer identically, e.g. fused) are not generic:
+// they are counted apart and left out of the modes.
+inline constexpr double kModeGap = 1e-3;
+inline constexpr double kGapFactor = 10;
+inline constexpr double kTightSpread = 1e-4;
 
 struct FigureAnalysis {
   double exact = 0;
   int members = 0, failed = 0;
-  std::vector<Mode> modes;  // ascending
-  int exact_mode = -1;      // the mode holding the exact run, -1 if none (singular)
-  int majority_mode = -1;   // the most populated mode (lowest value on ties)
+  int on_invariant = 0;        // members that stayed on the invariant (left out of the modes)
+  std::vector<Mode> modes;     // ascending
+  std::vector<double> values;  // the generic members' values, ascending
+  // The member value nearest to v within mode m.
+  double Nearest(const Mode& m, double v) const;
+  int exact_mode = -1;     // the mode holding the exact run, -1 if none (singular)
+  int majority_mode = -1;  // the most populated mode (lowest value on ties)
   RoundoffClass cls = RoundoffClass::kNone;
   // The value that survives perturbation: the majority mode's median.
   std::optional<double> Generic() const;
   std::string Describe(int digits = 5) const;  // "multimodal: 2 modes, 9530..9541 (97%), ..."
 };
 
-// `values` holds one entry per member, NaN for a member that failed.
-FigureAnalysis AnalyseFigure(double exact, std::span<const double> values);
+// `values` holds one entry per member, NaN for a member that failed; `on_invariant` (empty, or
+// one entry per member) marks the members that stayed on the invariant.
+FigureAnalysis AnalyseFigure(double exact, std::span<const double> values,
+                             std::span<const char> on_invariant = {});
 
 // Legacy statistics of one metric over the members (kept for the tables and JSON).
 struct Spread {
@@ -112,7 +122,17 @@ struct EnsembleSummary {
   bool sensitive = false;
 };
 
+// The three classifications as a struct with the members ise, itae, isc, so that the metric
+// table (solvers/metric_names.h) can name them.
+struct EnsembleModes {
+  FigureAnalysis ise, itae, isc;
+};
+inline EnsembleModes ModesOf(const EnsembleSummary& e) {
+  return {e.ise_modes, e.itae_modes, e.isc_modes};
+}
+
 EnsembleSummary SummariseEnsemble(const SimulationResult& base,
-                                  std::span<const SimulationResult> members);
+                                  std::span<const SimulationResult> members,
+                                  std::span<const char> on_invariant = {});
 
 }  // namespace obsverify

@@ -248,7 +248,7 @@ TEST(Roundoff, SignStaOnItsSurfaceIsSensitiveBoundaryLayerOffItIsNot) {
   auto run = [&](const LoopConfig& c) {
     const SimulationResult base = Simulate(c, o);
     std::vector<SimulationResult> members;
-    for (const RoundoffMember& m : RoundoffMembers(c, ro))
+    for (const RoundoffMember& m : RoundoffMembers(c, o, ro))
       members.push_back(Simulate(m.Apply(c), m.Apply(o)));
     return SummariseEnsemble(base, members);
   };
@@ -266,7 +266,7 @@ TEST(Roundoff, SignStaOnItsSurfaceIsSensitiveBoundaryLayerOffItIsNot) {
   EXPECT_EQ(b.isc_modes.cls, RoundoffClass::kRobust);
   // One ulp of xh2(0) = 2 is eps max(2, scale 1); the plain realisation's first member is the
   // mirror of the first kick, then +1 ulp, then -1e-14 (the signs alternate).
-  const std::vector<RoundoffMember> m = RoundoffMembers(bl, ro);
+  const std::vector<RoundoffMember> m = RoundoffMembers(bl, o, ro);
   ASSERT_EQ(m.size(), 3u);
   EXPECT_EQ(m[0].delta, -2 * std::numeric_limits<double>::epsilon());
   EXPECT_EQ(m[1].delta, 2 * std::numeric_limits<double>::epsilon());

@@ -135,9 +135,7 @@ Judgement JudgeWithEnsemble(const PublishedValue& p, const Tolerance& t,
                             std::optional<double> exact, const FigureAnalysis& a) {
   Judgement j = Judge(p, t, exact);
   j.roundoff = a;
-  if (j.verdict == Verdict::kReproduced || j.verdict == Verdict::kNotCheckable || a.modes.empty())
-    return j;
-  // The exact run differs. Is the published value the generic one, or one realisation?
+  if (j.verdict == Verdict::kNotCheckable || a.modes.empty()) return j;
   const auto rejudge = [&](double v, Verdict verdict, double fraction) {
     Judgement k = Judge(p, t, v);
     k.exact = exact;
@@ -146,18 +144,28 @@ Judgement JudgeWithEnsemble(const PublishedValue& p, const Tolerance& t,
     k.mode_fraction = fraction;
     return k;
   };
+  // A singular exact run is not a property of the method: the value that survives
+  // perturbation is judged first. If only the invariant's value matches, the paper's run sat
+  // on the invariant too: reproduced, and the notes say singular.
   const Mode& majority = a.modes[a.majority_mode];
   if (a.exact_mode < 0 && Judge(p, t, majority.median).verdict == Verdict::kReproduced)
     return rejudge(majority.median, Verdict::kReproducedGeneric, majority.fraction);
-  const bool chaotic = a.cls == RoundoffClass::kChaotic;
-  if (a.cls != RoundoffClass::kMultimodal && !chaotic) return j;
-  // The mode that holds the published value (to the tolerance); the published value itself is
-  // reported as the measured one only if a member lies within the tolerance of it.
-  const double slack = p.kind == PublishedValue::Kind::kValue ? AllowedDeviation(p, t) : 0;
+  // Both the exact run and the majority mode are within the tolerance, the exact run in a
+  // minority mode: the printed digits (the first tier) decide which one the paper printed.
+  if (j.verdict == Verdict::kReproduced && a.exact_mode != a.majority_mode) {
+    const Judgement g = Judge(p, t, majority.median);
+    if (g.verdict == Verdict::kReproduced && g.digits && j.digits &&
+        g.digits->agreeing > j.digits->agreeing)
+      return rejudge(majority.median, Verdict::kReproducedGeneric, majority.fraction);
+  }
+  if (j.verdict == Verdict::kReproduced) return j;
+  const bool spread = a.cls == RoundoffClass::kMultimodal || a.cls == RoundoffClass::kChaotic;
+  if (!spread || p.kind != PublishedValue::Kind::kValue) return j;
+  // The mode that holds the published value (to the tolerance): one realisation of it.
+  const double slack = AllowedDeviation(p, t);
   for (const Mode& m : a.modes) {
-    if (p.kind != PublishedValue::Kind::kValue || !m.Contains(p.value, slack)) continue;
-    const double v = std::clamp(p.value, m.lo, m.hi);
-    return rejudge(v, Verdict::kRealisation, m.fraction);
+    if (!m.Contains(p.value, slack)) continue;
+    return rejudge(a.Nearest(m, p.value), Verdict::kRealisation, m.fraction);
   }
   return j;
 }

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include "solvers/metric_names.h"
+#include "studies/spec/measure.h"
 #include "studies/spec/study_file.h"
 #include "studies/spec/toml_reader.h"
 #include "verify/claims_file.h"
@@ -55,9 +57,9 @@ void CheckPublishedAgree(const std::vector<Claim>& claims, const std::vector<Stu
                          const std::string& path) {
   for (const Claim& c : claims) {
     if (c.measure.kind != Measure::Kind::kReference) continue;
-    const auto slash = c.measure.text.find('/');
-    const std::string study = c.measure.text.substr(0, slash);
-    const std::string rest = c.measure.text.substr(slash + 1);
+    const std::optional<StudyReference> parts = ParseStudyReference(c.measure.text);
+    if (!parts) continue;  // CheckMeasure refused it when the claims were read
+    const std::string study(parts->study), rest(parts->row);
     const Study* s = nullptr;
     for (const Study& t : studies)
       if (t.id == study) s = &t;
@@ -67,12 +69,11 @@ void CheckPublishedAgree(const std::vector<Claim>& claims, const std::vector<Stu
     if (const DerivedRow* d = s->FindDerived(rest)) {
       if (d->published) pub = &*d->published;
     } else {
-      const auto dot = rest.find('.');
-      const StudyRun* r = s->FindRun(rest.substr(0, dot));
-      if (r == nullptr || dot == std::string::npos)
+      const StudyRun* r = s->FindRun(parts->run);
+      if (r == nullptr || parts->metric.empty())
         throw DataFileError(path + ": claim '" + c.id + "': study '" + study +
                             "' has no run or derived row '" + rest + "'");
-      const auto it = r->published.find(rest.substr(dot + 1));
+      const auto it = r->published.find(std::string(parts->metric));
       if (it != r->published.end()) pub = &it->second;
     }
     // The same figure may be quoted to fewer digits elsewhere in the paper (0.0298 in the text
@@ -113,8 +114,8 @@ ClaimResult JudgeClaim(const Claim& claim, const StudySet& set, const std::vecto
   if (claim.expect != Expectation::kNotCheckable) {
     // The claim's value in the exact runs (member -1) or in round-off member i of every run it
     // refers to, so that ratios and differences are formed member by member.
-    const auto evaluate = [&](int member, bool* ensemble, std::string* why) {
-      const ReferenceResolver studies = set.Resolver(member, ensemble);
+    const auto evaluate = [&](int member, StudySet::MemberInfo* info, std::string* why) {
+      const ReferenceResolver studies = set.Resolver(member, info);
       const ReferenceResolver resolve = [&](const ExpressionReference& ref,
                                             std::string* w) -> std::optional<double> {
         if (ref.kind == ExpressionReference::Kind::kPublished &&
@@ -133,16 +134,19 @@ ClaimResult JudgeClaim(const Claim& claim, const StudySet& set, const std::vecto
       return EvaluateMeasure(claim.measure, resolve, why);
     };
     std::string why;
-    bool ensemble = false;
-    measured = evaluate(-1, &ensemble, &why);
+    StudySet::MemberInfo exact_info;
+    measured = evaluate(-1, &exact_info, &why);
     if (!measured) notes.push_back("not measured: " + why);
-    if (ensemble && measured) {
+    if (exact_info.ensemble && measured) {
       const int n = set.MaxMembers();
       std::vector<double> values(n);
-      for (int i = 0; i < n; ++i)
-        values[i] =
-            evaluate(i, nullptr, nullptr).value_or(std::numeric_limits<double>::quiet_NaN());
-      analysis = AnalyseFigure(*measured, values);
+      std::vector<char> on_invariant(n);
+      for (int i = 0; i < n; ++i) {
+        StudySet::MemberInfo info;
+        values[i] = evaluate(i, &info, nullptr).value_or(std::numeric_limits<double>::quiet_NaN());
+        on_invariant[i] = info.on_invariant;
+      }
+      analysis = AnalyseFigure(*measured, values, on_invariant);
     }
   }
   r.judgement = analysis ? JudgeWithEnsemble(claim.published, claim.tolerance, measured, *analysis)

@@ -5,11 +5,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <mutex>
 
 #include "replay/rig_synth.h"
+#include "solvers/metric_names.h"
 #include "solvers/simulate.h"
 #include "studies/parallel_for.h"
+#include "studies/spec/measure.h"
 #include "studies/watched_run.h"
 
 namespace obsverify {
@@ -28,12 +31,8 @@ struct JobResult {
   bool on_invariant = false;
 };
 
-JobResult RunJob(const LoopConfig& c, const SimulationOptions& o, bool exact) {
+JobResult RunJob(const LoopConfig& c, const SimulationOptions& o) {
   JobResult out;
-  if (!exact) {
-    out.result = Simulate(c, o);
-    return out;
-  }
   const WatchedRun w = SimulateWatched(c, o);
   out.result = w.result;
   out.saturated = w.saturated_samples;
@@ -51,26 +50,147 @@ std::optional<double> StatOf(const Spread& s, std::string_view stat) {
   return std::nullopt;
 }
 
-// "study/rest" -> (study, rest); "rest" -> (run, metric) split at the first '.'.
-bool SplitRef(std::string_view ref, std::string_view* study, std::string_view* rest) {
-  const auto slash = ref.find('/');
-  if (slash == std::string_view::npos) return false;
-  *study = ref.substr(0, slash);
-  *rest = ref.substr(slash + 1);
-  return true;
+TraceOutcome RecordRun(const StudyRun& run, int shift) {
+  TraceOutcome tr;
+  tr.h = run.options.dt;
+  LoopConfig c = run.config;
+  // The start moved by +shift units of round-off, eps max(|xh2(0)|, scale) (studies/roundoff.h).
+  if (shift > 0)
+    c.xh2_0 += shift * std::numeric_limits<double>::epsilon() *
+               std::max(std::abs(c.xh2_0), run.roundoff.scale);
+  std::vector<double>&e1 = tr.signals["e1"], &u = tr.signals["u"],
+  &xt2 = tr.signals["observer_error"];
+  Recording rec;
+  rec.every = 0;
+  rec.sink = [&](const TrajectorySample& s) {
+    tr.t.push_back(s.t);
+    e1.push_back(s.out.e1);
+    u.push_back(s.out.u);
+    xt2.push_back(s.out.v - s.x[1]);
+  };
+  SimulationOptions full = run.options;
+  full.t_from = 0;  // a trace always starts at 0
+  Simulate(c, full, &rec);
+  return tr;
+}
+
+TraceOutcome RecordRigRun(const RigRunSpec& spec, std::uint64_t seed) {
+  RigSynthOptions o;
+  o.experiment = RigExperiment::kTracking;
+  o.scheme = spec.scheme;
+  o.gains = spec.gains;
+  o.L = spec.L;
+  o.seed = seed;
+  const RigLog log = SynthesiseTrackingRun(o).log;
+  TraceOutcome tr;
+  tr.synthesised = true;
+  tr.h = log.size() >= 2 ? log.t[1] - log.t[0] : 0;
+  tr.t = log.t;
+  tr.signals["u"] = log.duty;
+  return tr;
+}
+
+TraceOutcome RecordTrace(const Study& s, const TraceSpec& spec) {
+  if (const StudyRun* run = s.FindRun(spec.run)) return RecordRun(*run, spec.roundoff_shift);
+  for (const RigRunSpec& g : s.rig_runs)
+    if (g.id == spec.run) return RecordRigRun(g, spec.seed.value_or(g.seeds.front()));
+  return {};
+}
+
+std::vector<FrequencyBand> Bands(const SpectrumSpec& spec, double fn) {
+  std::vector<FrequencyBand> out;
+  for (const BandSpec& b : spec.bands)
+    out.push_back({b.name, b.lo_nyquist ? b.lo * fn : b.lo, b.hi_nyquist ? b.hi * fn : b.hi});
+  return out;
+}
+
+// Log-spaced narrow bands from comb_from_hz to Nyquist, for a plot of the spectrum.
+std::vector<FrequencyBand> Comb(const SpectrumSpec& spec, double fn) {
+  std::vector<FrequencyBand> out;
+  const double f0 = spec.comb_from_hz;
+  for (int k = 0; k < spec.comb; ++k) {
+    const double lo = f0 * std::pow(fn / f0, static_cast<double>(k) / spec.comb);
+    const double hi = f0 * std::pow(fn / f0, static_cast<double>(k + 1) / spec.comb);
+    out.push_back({"", lo, hi});
+  }
+  return out;
+}
+
+SpectrumOutcome Analyse(const SpectrumSpec& spec, const StudyResults& s) {
+  SpectrumOutcome out;
+  for (const std::string& id : spec.traces) {
+    const TraceOutcome* tr = s.FindTrace(id);
+    std::vector<double> x;
+    const auto it = tr->signals.find(spec.signal);
+    for (std::size_t k = 0; it != tr->signals.end() && k < tr->t.size(); ++k)
+      if (tr->t[k] >= spec.from - 1e-9) x.push_back(it->second[k]);
+    out.bands.emplace_back();
+    out.comb.emplace_back();
+    if (x.size() < 2) continue;
+    const double fn = 0.5 / tr->h;
+    out.bands.back() = BandEnergies(x, tr->h, Bands(spec, fn));
+    if (spec.comb > 0) out.comb.back() = BandEnergies(x, tr->h, Comb(spec, fn));
+  }
+  return out;
+}
+
+WorkPrecisionResult Sweep(const WorkPrecisionSpec& w) {
+  WorkPrecisionOptions o;
+  o.config = w.config;
+  o.T = w.T;
+  o.repeats = w.repeats;
+  if (!w.dts.empty()) o.dts = w.dts;
+  if (!w.rtols.empty()) o.rtols = w.rtols;
+  o.solvers = w.solvers;
+  return RunWorkPrecision(o);
 }
 
 }  // namespace
 
+const TraceOutcome* StudyResults::FindTrace(std::string_view id) const {
+  for (std::size_t i = 0; i < study->traces.size() && i < traces.size(); ++i)
+    if (study->traces[i].id == id) return &traces[i];
+  return nullptr;
+}
+
+void StudySet::RunFigures(const RunnerOptions& options) {
+  struct Job {
+    std::size_t study, entry;
+  };
+  std::vector<Job> ladders, traces;
+  for (std::size_t s = 0; s < results_.size(); ++s) {
+    const Study& st = *results_[s].study;
+    results_[s].convergence.resize(st.convergence.size());
+    results_[s].traces.resize(st.traces.size());
+    for (std::size_t i = 0; i < st.convergence.size(); ++i) ladders.push_back({s, i});
+    for (std::size_t i = 0; i < st.traces.size(); ++i) traces.push_back({s, i});
+  }
+  ParallelFor(static_cast<long>(ladders.size()), options.threads, [&](long i) {
+    const ConvergenceSpec& c = results_[ladders[i].study].study->convergence[ladders[i].entry];
+    ConvergenceOptions co;
+    co.dts = c.dts;
+    co.reference_solver = c.reference_solver;
+    co.threads = 1;  // the ladders themselves run in parallel
+    results_[ladders[i].study].convergence[ladders[i].entry] =
+        RunConvergence(c.config, c.options, co);
+  });
+  ParallelFor(static_cast<long>(traces.size()), options.threads, [&](long i) {
+    StudyResults& s = results_[traces[i].study];
+    s.traces[traces[i].entry] = RecordTrace(*s.study, s.study->traces[traces[i].entry]);
+  });
+  for (StudyResults& s : results_)
+    for (const SpectrumSpec& sp : s.study->spectra) s.spectra.push_back(Analyse(sp, s));
+  // Last and one at a time: the sweeps time their runs (studies/work_precision.h).
+  for (StudyResults& s : results_)
+    for (const WorkPrecisionSpec& w : s.study->work_precision) s.work_precision.push_back(Sweep(w));
+}
+
 bool StderrIsTerminal() { return isatty(STDERR_FILENO) == 1; }
 
 std::optional<double> RigRunOutcome::Metric(std::string_view name, std::string* why) const {
-  if (name == "ise") return mean.ise;
-  if (name == "itae") return mean.itae;
-  if (name == "isc") return mean.isc;
-  if (name == "ise.stddev") return stddev.ise;
-  if (name == "itae.stddev") return stddev.itae;
-  if (name == "isc.stddev") return stddev.isc;
+  if (const double* m = FindMetric(mean, name)) return *m;
+  if (name.ends_with(".stddev"))
+    if (const double* s = FindMetric(stddev, name.substr(0, name.size() - 7))) return *s;
   if (why) *why = "unknown metric '" + std::string(name) + "' of a synthesised rig run";
   return std::nullopt;
 }
@@ -87,9 +207,7 @@ std::optional<double> RunOutcome::Metric(std::string_view name, std::string* why
       if (why) *why = "round-off member " + members[member].Label() + " did not complete";
       return std::nullopt;
     }
-    if (name == "ise") return m.metrics.ise;
-    if (name == "itae") return m.metrics.itae;
-    if (name == "isc") return m.metrics.isc;
+    if (const double* v = FindMetric(m.metrics, name)) return *v;
     if (why) *why = "metric '" + std::string(name) + "' has no value per round-off member";
     return std::nullopt;
   }
@@ -99,19 +217,13 @@ std::optional<double> RunOutcome::Metric(std::string_view name, std::string* why
              result.message + ")";
     return std::nullopt;
   }
-  if (name == "ise") return result.metrics.ise;
-  if (name == "itae") return result.metrics.itae;
-  if (name == "isc") return result.metrics.isc;
+  if (const double* m = FindMetric(result.metrics, name)) return *m;
   if (name == "saturated_samples") return static_cast<double>(saturated_samples);
   if (name == "steps") return static_cast<double>(result.stats.steps);
   const auto dot = name.find('.');
   if (dot != std::string_view::npos && ensemble) {
     const std::string_view base = name.substr(0, dot), stat = name.substr(dot + 1);
-    const Spread* s = base == "ise"    ? &ensemble->ise
-                      : base == "itae" ? &ensemble->itae
-                      : base == "isc"  ? &ensemble->isc
-                                       : nullptr;
-    if (s != nullptr)
+    if (const Spread* s = FindMetric(*ensemble, base))
       if (auto v = StatOf(*s, stat)) return v;
   }
   if (why) *why = "unknown metric '" + std::string(name) + "'";
@@ -130,7 +242,7 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
       RoundoffOptions ro;
       ro.scale = run.roundoff.scale;
       RunOutcome& o = pending[s][r];
-      o.members = RoundoffMembers(run.config, ro, &o.skipped);
+      o.members = RoundoffMembers(run.config, run.options, ro, &o.skipped);
       for (int m = 0; m < static_cast<int>(o.members.size()); ++m)
         jobs.push_back({s, r, m, o.members[m].Apply(run.config), o.members[m].Apply(run.options)});
     }
@@ -151,7 +263,7 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
       n, options.threads,
       [&](long i) {
         const Job& j = jobs[i];
-        out[i] = RunJob(j.config, j.options, j.member < 0);
+        out[i] = RunJob(j.config, j.options);
       },
       on_done);
 
@@ -170,8 +282,12 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
     o.saturated_samples = out[i].saturated;
     o.on_invariant = out[i].on_invariant;
     std::size_t k = i + 1;
-    while (k < jobs.size() && jobs[k].member >= 0) o.member_results.push_back(out[k++].result);
-    if (!o.members.empty()) o.ensemble = SummariseEnsemble(o.result, o.member_results);
+    for (; k < jobs.size() && jobs[k].member >= 0; ++k) {
+      o.member_results.push_back(out[k].result);
+      o.member_on_invariant.push_back(out[k].on_invariant);
+    }
+    if (!o.members.empty())
+      o.ensemble = SummariseEnsemble(o.result, o.member_results, o.member_on_invariant);
     i = k;
   }
   // Synthesised hardware runs: one job per (run, seed).
@@ -216,6 +332,7 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
                   std::sqrt(g.stddev.isc / d)};
     }
   }
+  if (options.figures) set.RunFigures(options);
   for (StudyResults& s : set.results_) {
     for (std::size_t d = 0; d < s.derived.size(); ++d) {
       std::string why;
@@ -234,36 +351,36 @@ const StudyResults* StudySet::Find(std::string_view study_id) const {
 
 std::optional<double> StudySet::EvaluateDerived(const StudyResults& s, std::size_t i, int depth,
                                                 std::string* why, int member,
-                                                bool* ensemble) const {
+                                                MemberInfo* info) const {
   if (depth > 32) {
     if (why) *why = "derived rows refer to each other in a cycle";
     return std::nullopt;
   }
   const DerivedRow& row = s.study->derived[i];
-  const ReferenceResolver resolve = [this, depth, member, ensemble](
+  const ReferenceResolver resolve = [this, depth, member, info](
                                         const ExpressionReference& ref,
                                         std::string* w) -> std::optional<double> {
     if (ref.kind == ExpressionReference::Kind::kPublished) return Published(ref.name, w);
-    std::string_view study, rest;
-    if (SplitRef(ref.name, &study, &rest)) {
-      if (const StudyResults* t = Find(study)) {
+    if (const auto parts = ParseStudyReference(ref.name)) {
+      if (const StudyResults* t = Find(parts->study)) {
         for (std::size_t d = 0; d < t->study->derived.size(); ++d)
-          if (t->study->derived[d].id == rest)
-            return EvaluateDerived(*t, d, depth + 1, w, member, ensemble);
+          if (t->study->derived[d].id == parts->row)
+            return EvaluateDerived(*t, d, depth + 1, w, member, info);
       }
     }
-    return Measured(ref.name, w, member, ensemble);
+    return Measured(ref.name, w, member, info);
   };
   return EvaluateMeasure(row.measure, resolve, why);
 }
 
 std::optional<double> StudySet::Measured(std::string_view ref, std::string* why, int member,
-                                         bool* ensemble) const {
-  std::string_view study_id, rest;
-  if (!SplitRef(ref, &study_id, &rest)) {
+                                         MemberInfo* info) const {
+  const std::optional<StudyReference> parts = ParseStudyReference(ref);
+  if (!parts) {
     if (why) *why = "reference '" + std::string(ref) + "' is not 'study/run.metric'";
     return std::nullopt;
   }
+  const std::string_view study_id = parts->study, rest = parts->row, run_id = parts->run;
   const StudyResults* s = Find(study_id);
   if (s == nullptr) {
     if (why) *why = "no study '" + std::string(study_id) + "' (in '" + std::string(ref) + "')";
@@ -271,31 +388,33 @@ std::optional<double> StudySet::Measured(std::string_view ref, std::string* why,
   }
   for (std::size_t d = 0; d < s->study->derived.size(); ++d) {
     if (s->study->derived[d].id == rest) {
-      if (member < 0 && ensemble == nullptr && s->derived.size() == s->study->derived.size() &&
+      if (member < 0 && info == nullptr && s->derived.size() == s->study->derived.size() &&
           s->derived[d].value)
         return s->derived[d].value;
-      return EvaluateDerived(*s, d, 0, why, member, ensemble);
+      return EvaluateDerived(*s, d, 0, why, member, info);
     }
   }
-  const auto dot = rest.find('.');
-  const std::string_view run_id = rest.substr(0, dot);
   for (std::size_t r = 0; r < s->study->runs.size(); ++r) {
     if (s->study->runs[r].id != run_id) continue;
-    if (dot == std::string_view::npos) {
+    if (parts->metric.empty()) {
       if (why) *why = "reference '" + std::string(ref) + "' names a run but no metric";
       return std::nullopt;
     }
     std::string w;
     const RunOutcome& run = s->runs[r];
-    if (ensemble != nullptr && !run.members.empty()) *ensemble = true;
-    const auto v = run.Metric(rest.substr(dot + 1), &w, member);
+    if (info != nullptr && !run.members.empty()) {
+      info->ensemble = true;
+      if (member >= 0 && member < static_cast<int>(run.member_on_invariant.size()))
+        info->on_invariant |= run.member_on_invariant[member] != 0;
+    }
+    const auto v = run.Metric(parts->metric, &w, member);
     if (!v && why) *why = std::string(ref) + ": " + w;
     return v;
   }
   for (std::size_t r = 0; r < s->study->rig_runs.size(); ++r) {
-    if (s->study->rig_runs[r].id != run_id || dot == std::string_view::npos) continue;
+    if (s->study->rig_runs[r].id != run_id || parts->metric.empty()) continue;
     std::string w;
-    const auto v = s->rig_runs[r].Metric(rest.substr(dot + 1), &w);
+    const auto v = s->rig_runs[r].Metric(parts->metric, &w);
     if (!v && why) *why = std::string(ref) + ": " + w;
     return v;
   }
@@ -304,30 +423,28 @@ std::optional<double> StudySet::Measured(std::string_view ref, std::string* why,
 }
 
 std::optional<double> StudySet::Published(std::string_view ref, std::string* why) const {
-  std::string_view study_id, rest;
-  const StudyResults* s = SplitRef(ref, &study_id, &rest) ? Find(study_id) : nullptr;
+  const std::optional<StudyReference> parts = ParseStudyReference(ref);
+  const StudyResults* s = parts ? Find(parts->study) : nullptr;
   if (s == nullptr) {
     if (why) *why = "no published value '" + std::string(ref) + "'";
     return std::nullopt;
   }
-  if (const DerivedRow* d = s->study->FindDerived(rest); d != nullptr && d->published)
+  if (const DerivedRow* d = s->study->FindDerived(parts->row); d != nullptr && d->published)
     return d->published->value;
-  const auto dot = rest.find('.');
-  if (const StudyRun* r = s->study->FindRun(rest.substr(0, dot));
-      r != nullptr && dot != std::string_view::npos) {
-    const auto it = r->published.find(std::string(rest.substr(dot + 1)));
+  if (const StudyRun* r = s->study->FindRun(parts->run); r != nullptr && !parts->metric.empty()) {
+    const auto it = r->published.find(std::string(parts->metric));
     if (it != r->published.end()) return it->second.value;
   }
   if (why) *why = "no published value '" + std::string(ref) + "'";
   return std::nullopt;
 }
 
-ReferenceResolver StudySet::Resolver(int member, bool* ensemble) const {
-  return [this, member, ensemble](const ExpressionReference& ref,
-                                  std::string* why) -> std::optional<double> {
+ReferenceResolver StudySet::Resolver(int member, MemberInfo* info) const {
+  return [this, member, info](const ExpressionReference& ref,
+                              std::string* why) -> std::optional<double> {
     return ref.kind == ExpressionReference::Kind::kPublished
                ? Published(ref.name, why)
-               : Measured(ref.name, why, member, ensemble);
+               : Measured(ref.name, why, member, info);
   };
 }
 

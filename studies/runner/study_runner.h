@@ -4,6 +4,7 @@
 // evaluated from the results.
 #pragma once
 
+#include <map>
 #include <optional>
 #include <span>
 #include <string>
@@ -11,8 +12,11 @@
 #include <vector>
 
 #include "solvers/simulation_result.h"
+#include "studies/convergence.h"
 #include "studies/roundoff.h"
 #include "studies/spec/study.h"
+#include "studies/spectrum.h"
+#include "studies/work_precision.h"
 
 namespace obsverify {
 
@@ -27,6 +31,7 @@ struct RunOutcome {
   // The round-off ensemble (studies/roundoff.h), when the run has one.
   std::vector<RoundoffMember> members;
   std::vector<SimulationResult> member_results;  // parallel to members
+  std::vector<char> member_on_invariant;         // parallel to members: stayed on eo = 0
   std::vector<std::string> skipped;              // realisations this machine cannot run
   std::optional<EnsembleSummary> ensemble;
 
@@ -47,16 +52,41 @@ struct DerivedOutcome {
   std::string error;
 };
 
+// A recorded time response: every grid sample from t = 0 (a rig trace: every logged sample).
+struct TraceOutcome {
+  double h = 0;  // sample spacing
+  std::vector<double> t;
+  // "e1", "u", "observer_error" (xh2 - x2) of a simulation; "u" (the duty) of a rig trace.
+  std::map<std::string, std::vector<double>, std::less<>> signals;
+  bool synthesised = false;  // from a [[rig_run]]
+};
+
+struct SpectrumOutcome {
+  // Parallel to the spectrum's traces; empty when the trace has fewer than two samples from
+  // `from`.
+  std::vector<std::optional<SpectrumBands>> bands, comb;
+};
+
 struct StudyResults {
   const Study* study = nullptr;
   std::vector<RunOutcome> runs;         // parallel to study->runs
   std::vector<DerivedOutcome> derived;  // parallel to study->derived
   std::vector<RigRunOutcome> rig_runs;  // parallel to study->rig_runs
+  // Run only with RunnerOptions::figures, each parallel to its spec list.
+  std::vector<ConvergenceReport> convergence;
+  std::vector<TraceOutcome> traces;
+  std::vector<SpectrumOutcome> spectra;
+  std::vector<WorkPrecisionResult> work_precision;
+
+  const TraceOutcome* FindTrace(std::string_view id) const;
 };
 
 struct RunnerOptions {
   int threads = 0;        // 0: std::thread::hardware_concurrency()
   bool progress = false;  // a progress line on stderr (callers pass isatty(stderr))
+  // Also run the ladders, traces, spectra and work-precision sweeps (what the report shows
+  // beside the tables; no claim measures them).
+  bool figures = false;
 };
 
 // The results of a set of studies and the resolution of references into them.
@@ -68,23 +98,29 @@ class StudySet {
   const std::vector<StudyResults>& results() const { return results_; }
   const StudyResults* Find(std::string_view study_id) const;
 
+  // What an evaluation touched: a run with an ensemble; (member >= 0) a run whose member
+  // stayed on the exact invariant.
+  struct MemberInfo {
+    bool ensemble = false;
+    bool on_invariant = false;
+  };
   // Measured: "study/run.metric" or "study/derived_id"; with member >= 0, the value in round-off
   // member `member` of every run that has an ensemble (runs without one give their exact
-  // value), so that ratios and differences are formed member by member. `*ensemble` (if
-  // given) is set when a run with an ensemble was referenced.
+  // value), so that ratios and differences are formed member by member.
   std::optional<double> Measured(std::string_view ref, std::string* why, int member = -1,
-                                 bool* ensemble = nullptr) const;
+                                 MemberInfo* info = nullptr) const;
   // Published: the same references, the paper's value for that cell.
   std::optional<double> Published(std::string_view ref, std::string* why) const;
   // Resolver for expressions over this set ([measured] and {published} references), in the
   // exact runs (member -1) or in round-off member `member`.
-  ReferenceResolver Resolver(int member = -1, bool* ensemble = nullptr) const;
+  ReferenceResolver Resolver(int member = -1, MemberInfo* info = nullptr) const;
   // The largest ensemble of any run (the members a figure is evaluated over).
   int MaxMembers() const;
 
  private:
+  void RunFigures(const RunnerOptions& options);
   std::optional<double> EvaluateDerived(const StudyResults& s, std::size_t i, int depth,
-                                        std::string* why, int member, bool* ensemble) const;
+                                        std::string* why, int member, MemberInfo* info) const;
   std::vector<StudyResults> results_;
 };
 
