@@ -18,7 +18,8 @@ std::pair<LoopConfig, SimulationOptions> BuildLoop(const LoopArgs& a, bool requi
   LoopConfig c;
   const auto scheme = ParseScheme(a.scheme);
   if (!scheme)
-    throw UsageError("--scheme: unknown scheme '" + a.scheme + "' (ii, sta-sign, sta-bl)");
+    throw UsageError("--scheme: unknown scheme '" + a.scheme +
+                     "' (ii, sta-sign, sta-bl, sta-implicit)");
   c.scheme = *scheme;
   if (a.plant == "rig") {
     c.plant = PlantParams::Rig();
@@ -84,7 +85,8 @@ std::pair<LoopConfig, SimulationOptions> BuildLoop(const LoopArgs& a, bool requi
 
 void AddLoopOptions(CLI::App* sub, LoopArgs* args, bool with_dt,
                     const std::string& trajectory_flag) {
-  sub->add_option("--scheme", args->scheme, "Observer: ii | sta-sign | sta-bl")->required();
+  sub->add_option("--scheme", args->scheme, "Observer: ii | sta-sign | sta-bl | sta-implicit")
+      ->required();
   sub->add_option("--kp", args->kp, "Proportional gain of the tracking law")->required();
   sub->add_option("--kv", args->kv, "Derivative gain of the tracking law")->required();
   if (with_dt)

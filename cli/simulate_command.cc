@@ -54,6 +54,9 @@ void RegisterSimulate(CLI::App& app, Action* action) {
     *action = [args]() {
       const auto [config, options] = BuildLoop(*args);
       const SimulationResult r = Simulate(config, options);
+      // How the scheme was realised (sta-implicit under a continuous-time solver), on stderr
+      // like every note; the JSON carries it too.
+      if (!r.note.empty()) fmt::print(stderr, "obsverify: note: {}\n", r.note);
       // The input was validated in BuildLoop(); a failure here is the solver's (step limit,
       // unresolved chattering, a CVODE error): a result with its time and reason, exit 1.
       if (args->json) {

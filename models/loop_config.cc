@@ -19,6 +19,7 @@ std::optional<Scheme> ParseScheme(std::string_view name) {
   if (name == "ii") return Scheme::kIi;
   if (name == "sta-sign") return Scheme::kStaSign;
   if (name == "sta-bl") return Scheme::kStaBoundaryLayer;
+  if (name == "sta-implicit") return Scheme::kStaImplicit;
   return std::nullopt;
 }
 
@@ -30,6 +31,8 @@ std::string_view SchemeName(Scheme scheme) {
       return "sta-sign";
     case Scheme::kStaBoundaryLayer:
       return "sta-bl";
+    case Scheme::kStaImplicit:
+      return "sta-implicit";
   }
   return "?";
 }
@@ -93,6 +96,15 @@ ClosedLoop<IiObserver> MakeIiLoop(const LoopConfig& c) {
   const auto z0 = obs.InitialState(c.x0[0], c.xh2_0, c.thh_0);
   return ClosedLoop<IiObserver>(c.plant, c.gains, Reference(c.reference), obs,
                                 {c.x0[0], c.x0[1], z0[0], z0[1], z0[2]});
+}
+
+StaImplicitLoop MakeStaImplicitLoop(const LoopConfig& c) {
+  // MakeStaObserver gives the sign switching for sta-implicit: its continuous-time system is
+  // the sign STA.
+  const StaObserver obs = MakeStaObserver(c);
+  const auto z0 = obs.InitialState(c.x0[0] + c.eo_0, c.xh2_0);
+  return StaImplicitLoop(c.plant, c.gains, Reference(c.reference), obs,
+                         {c.x0[0], c.x0[1], z0[0], z0[1]});
 }
 
 }  // namespace obsverify

@@ -10,13 +10,16 @@
 
 #include "models/closed_loop.h"
 #include "models/ii_observer.h"
+#include "models/sta_implicit_observer.h"
 #include "models/sta_observer.h"
 
 namespace obsverify {
 
-enum class Scheme { kIi, kStaSign, kStaBoundaryLayer };
+// kStaImplicit: the sign STA with the injection taken implicitly (docs/model.md §1.4b).
+enum class Scheme { kIi, kStaSign, kStaBoundaryLayer, kStaImplicit };
 
-std::optional<Scheme> ParseScheme(std::string_view name);  // "ii", "sta-sign", "sta-bl"
+// "ii", "sta-sign", "sta-bl", "sta-implicit"
+std::optional<Scheme> ParseScheme(std::string_view name);
 std::string_view SchemeName(Scheme scheme);
 inline bool IsSta(Scheme s) { return s != Scheme::kIi; }
 
@@ -55,6 +58,8 @@ StaObserver MakeStaObserver(const LoopConfig& c);
 IiObserver MakeIiObserver(const LoopConfig& c);
 ClosedLoop<StaObserver> MakeStaLoop(const LoopConfig& c);
 ClosedLoop<IiObserver> MakeIiLoop(const LoopConfig& c);
+// The sign-STA loop with the discrete implicit observer update (docs/model.md §1.4b).
+StaImplicitLoop MakeStaImplicitLoop(const LoopConfig& c);
 
 // Calls f(loop) with the concrete closed loop of the configured scheme: the scheme is chosen
 // once per run, so the solver is instantiated on a concrete type and the hot loop has no
@@ -62,6 +67,7 @@ ClosedLoop<IiObserver> MakeIiLoop(const LoopConfig& c);
 template <class F>
 decltype(auto) VisitClosedLoop(const LoopConfig& c, F&& f) {
   if (c.scheme == Scheme::kIi) return f(MakeIiLoop(c));
+  if (c.scheme == Scheme::kStaImplicit) return f(MakeStaImplicitLoop(c));
   return f(MakeStaLoop(c));
 }
 

@@ -56,6 +56,10 @@ nlohmann::json SimulationJson(const LoopConfig& c, const SimulationOptions& o,
   j["ise"] = Number(r.metrics.ise);
   j["itae"] = Number(r.metrics.itae);
   j["isc"] = Number(r.metrics.isc);
+  j["eo_sup"] = Number(r.path.eo_sup);
+  j["e2_sup"] = Number(r.path.e2_sup);
+  j["u_tv"] = Number(r.path.u_tv);
+  if (!r.note.empty()) j["note"] = r.note;
   j["t_end"] = r.t_end;
   j["diverged_at"] = Number(r.diverged_at);
   j["steps"] = r.stats.steps;

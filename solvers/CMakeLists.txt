@@ -5,7 +5,8 @@ set_target_properties(obsverify_rosenbrock4 PROPERTIES CXX_STANDARD 17 CXX_STAND
                                                        POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(obsverify_rosenbrock4 PRIVATE obsverify_warnings Boost::boost)
 
-add_library(obsverify_solvers simulate.cc simulate_ii.cc simulate_sta.cc simulation_options.cc
+add_library(obsverify_solvers simulate.cc simulate_ii.cc simulate_sta.cc simulate_sta_implicit.cc
+                              simulation_options.cc
                               solver_registry.cc cvode_session.cc arithmetic.cc)
 obsverify_layer(obsverify_solvers solvers)
 target_include_directories(obsverify_rosenbrock4 PUBLIC ${CMAKE_BINARY_DIR}/layers/obsverify_solvers)

@@ -1,7 +1,8 @@
 // Sampled-data simulation (docs/model.md §2): the observer and the controller run at period h
 // exactly as on hardware — at t_k = k h they read x1(t_k), compute u_k from their state, and take
-// one explicit Euler step of their own states with u_k — while u_k is held (zero-order hold) and
-// the plant is integrated accurately over [t_k, t_{k+1}] with a plant solver
+// one explicit Euler step of their own states with u_k (a discrete-time observer such as the
+// implicit STA takes its own step instead, with x1(t_{k+1}) from the plant) — while u_k is held
+// (zero-order hold) and the plant is integrated accurately over [t_k, t_{k+1}] with a plant solver
 // (solvers/system_advancer.h; cvode-bdf by default, or dopri5).
 //
 // Compared with "Euler at h" on the whole loop, the controller is discretised identically and
@@ -26,6 +27,7 @@
 #include <span>
 
 #include "models/held_input_plant.h"
+#include "solvers/discrete_observer_euler.h"
 #include "solvers/metric_quadrature.h"
 #include "solvers/run_outcome.h"
 #include "solvers/simulation_options.h"
@@ -84,13 +86,18 @@ IntegrationResult<Integrand::kSize> SimulateSampled(const System& loop,
     ++controller.rhs_evals;
     if (recording && k % stride == 0)
       rec->sink({t, out, std::span<const double>(x.data(), x.size())});
-    for (int i = 2; i < System::kSize; ++i) x[i] += h * d[i];
+    if constexpr (!DiscreteObserverLoop<System>) {
+      for (int i = 2; i < System::kSize; ++i) x[i] += h * d[i];
+    }
     // Plant under the held u_k over [t_k, t_{k+1}].
     plant.set_input(out.u);
     augmented.set_accumulating(k >= k0);
     if (!advancer.Advance(xp, t, static_cast<double>(k + 1) * h)) {
       return internal::EndFailed<kQ>(t, "plant solver: " + advancer.error(), stats());
     }
+    // A discrete-time observer (the implicit STA, docs/model.md §1.4b) needs x1 at the next
+    // sample: the accurately integrated one, which is what the rig would measure there.
+    if constexpr (DiscreteObserverLoop<System>) loop.ObserverStep(h, x, out.u, xp[0], x.data() + 2);
     x[0] = xp[0];
     x[1] = xp[1];
     if (!internal::Bounded(x, System::kSize, opt.divergence_bound)) {

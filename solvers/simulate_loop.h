@@ -1,10 +1,11 @@
-// SimulateSystem() on the two concrete closed loops, compiled once each in its own translation
-// unit (simulate_ii.cc, simulate_sta.cc) so that the solver templates are instantiated in
-// parallel and not in every user.
+// SimulateSystem() on the concrete closed loops, compiled once each in its own translation
+// unit (simulate_ii.cc, simulate_sta.cc, simulate_sta_implicit.cc) so that the solver templates are
+// instantiated in parallel and not in every user.
 #pragma once
 
 #include "models/closed_loop.h"
 #include "models/ii_observer.h"
+#include "models/sta_implicit_observer.h"
 #include "models/sta_observer.h"
 #include "solvers/simulation_options.h"
 #include "solvers/simulation_result.h"
@@ -15,6 +16,10 @@ namespace obsverify {
 SimulationResult SimulateLoop(const ClosedLoop<IiObserver>& loop, const SimulationOptions& o,
                               const Recording* recording);
 SimulationResult SimulateLoop(const ClosedLoop<StaObserver>& loop, const SimulationOptions& o,
+                              const Recording* recording);
+// sta-implicit (docs/model.md §1.4b): its discrete observer step under euler and sampled; every
+// other solver integrates its continuous-time system, the sign STA, and says so in the note.
+SimulationResult SimulateLoop(const StaImplicitLoop& loop, const SimulationOptions& o,
                               const Recording* recording);
 
 }  // namespace obsverify

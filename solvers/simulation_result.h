@@ -40,12 +40,27 @@ struct SolverStatistics {
   long jac_evals = 0;
 };
 
+// Observer accuracy and chattering over the window [t_from, T] (docs/model.md §2, (M31b)):
+// sup |xh1 - x1|, sup |v - x2| and the total variation of u per second, taken over the samples
+// a solver produces (the grid points of a fixed-step run, the samples of `sampled`, the
+// accepted steps of an adaptive one). NaN where undefined (eo of the I&I observer) or when the
+// run did not finish.
+struct PathMetrics {
+  double eo_sup = std::numeric_limits<double>::quiet_NaN();
+  double e2_sup = std::numeric_limits<double>::quiet_NaN();
+  double u_tv = std::numeric_limits<double>::quiet_NaN();
+};
+
 struct SimulationResult {
   SimulationStatus status = SimulationStatus::kNotRun;
   std::string message = "not run";
+  // How the scheme was realised when the solver could not take it literally (sta-implicit
+  // under a continuous-time solver is the sign STA); empty otherwise.
+  std::string note;
   double t_end = 0;  // where the run stopped
   double diverged_at = std::numeric_limits<double>::quiet_NaN();
   Metrics metrics;
+  PathMetrics path;
   SolverStatistics stats;
   bool ok() const { return status == SimulationStatus::kOk; }
 };

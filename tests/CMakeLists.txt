@@ -34,6 +34,7 @@ obsverify_add_test(event_location_test event_location_test.cc)
 obsverify_add_test(sta_sliding_test sta_sliding_test.cc)
 obsverify_add_test(cross_solver_test cross_solver_test.cc)
 obsverify_add_test(sampled_test sampled_test.cc)
+obsverify_add_test(sta_implicit_test sta_implicit_test.cc)
 obsverify_add_test(solver_cli_test solver_cli_test.cc)
 obsverify_add_test(solver_allocation_test solver_allocation_test.cc)
 

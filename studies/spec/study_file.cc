@@ -32,8 +32,8 @@ void ApplyConfig(const TomlReader& r, const toml::table& t, std::string_view ctx
   if (auto s = r.String(t, "scheme", ctx)) {
     const auto scheme = ParseScheme(*s);
     if (!scheme)
-      r.Fail(t.get("scheme"),
-             std::string(ctx) + ": unknown scheme '" + *s + "' (ii, sta-sign, sta-bl)");
+      r.Fail(t.get("scheme"), std::string(ctx) + ": unknown scheme '" + *s +
+                                  "' (ii, sta-sign, sta-bl, sta-implicit)");
     c->scheme = *scheme;
   }
   if (auto s = r.String(t, "plant", ctx)) {
@@ -269,6 +269,9 @@ Study LoadStudy(const std::string& path) {
     if (auto sch = r.String(*t, "scheme", ctx)) {
       const auto scheme = ParseScheme(*sch);
       if (!scheme) r.Fail(t->get("scheme"), ctx + ": unknown scheme '" + *sch + "'");
+      // A rig run is synthesised by rig-synth, whose observers are the explicit ones.
+      if (*scheme == Scheme::kStaImplicit)
+        r.Fail(t->get("scheme"), ctx + ": sta-implicit is not available for a synthesised rig run");
       g.scheme = *scheme;
     }
     if (auto v = r.Number(*t, "kp", ctx)) g.gains.kp = *v;

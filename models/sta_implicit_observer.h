@@ -1,0 +1,64 @@
+// The implicit STA of docs/model.md §1.4b: the sign STA with its set-valued injection taken at
+// the new step (backward Euler in Sign(eo)), solved in closed form per step (M17)-(M18).
+//
+// The continuous-time system is the sign STA itself, so StaImplicitLoop IS the sign-STA closed
+// loop for every solver that integrates an ODE; it adds only the discrete observer update that
+// the Euler and the sampled-data solvers use instead of an explicit Euler step of the observer
+// (solvers/discrete_observer_euler.h).
+#pragma once
+
+#include <cmath>
+
+#include "models/closed_loop.h"
+#include "models/plant.h"
+#include "models/sta_observer.h"
+
+namespace obsverify {
+
+// The solution (eo+, s) of eo+ + h kps sqrt|eo+| sign(eo+) + h^2 kis s = w, s in Sign(eo+).
+struct ImplicitStaSolution {
+  double z;  // the new output error eo+
+  double s;  // the injection, in [-1, 1]
+};
+
+// (M18). Inside the band |w| <= h^2 kis the step lands exactly on eo+ = 0 (z is the literal 0)
+// with s = w / (h^2 kis). Outside, r = sqrt|eo+| is the positive root of
+// r^2 + h kps r - (|w| - h^2 kis) = 0; it is computed as 2d / (h kps + sqrt((h kps)^2 + 4d)),
+// d = |w| - h^2 kis > 0, the same root as (-h kps + sqrt(...))/2 without its cancellation when
+// d is small against (h kps)^2.
+inline ImplicitStaSolution SolveImplicitSta(double w, double h, double kps, double kis) {
+  const double band = h * h * kis;
+  const double a = std::abs(w);
+  if (a <= band) return {0.0, w / band};
+  const double d = a - band;
+  const double hk = h * kps;
+  const double r = 2.0 * d / (hk + std::sqrt(hk * hk + 4.0 * d));
+  const double s = Sign(w);
+  return {s * (r * r), s};
+}
+
+// The sign-STA closed loop (ClosedLoop<StaObserver> with Switching::kSign) plus the discrete
+// implicit observer update.
+class StaImplicitLoop : public ClosedLoop<StaObserver> {
+ public:
+  using Base = ClosedLoop<StaObserver>;
+  using Base::Base;
+
+  // The observer's step from t_k to t_k + h (M16)-(M18): x the loop state at t_k, u the input
+  // applied over the step (the one the controller computed from x), x1_next the measurement at
+  // t_k + h. f is the observer's model acceleration at t_k, the same one the explicit scheme
+  // uses (M11 without the injection). Writes (xh1+, xh2+) to z_next.
+  void ObserverStep(double h, const State& x, double u, double x1_next, double* z_next) const {
+    const StaObserver& obs = observer();
+    const double x1 = x[0], xh1 = x[2], xh2 = x[3];
+    const auto& prior = obs.params().prior;
+    const double f = Acceleration(plant(), std::sin(x1), xh2, u, prior[0], prior[1]);
+    // (M17): where eo would land without injection.
+    const double w = xh1 + h * xh2 + h * h * f - x1_next;
+    const ImplicitStaSolution sol = SolveImplicitSta(w, h, obs.kps(), obs.kis());
+    z_next[1] = xh2 + h * f - h * obs.kis() * sol.s;
+    z_next[0] = x1_next + sol.z;
+  }
+};
+
+}  // namespace obsverify

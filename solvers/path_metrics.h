@@ -1,0 +1,49 @@
+// The sup and total-variation metrics of docs/model.md §2 (M31b) from a run's samples: the
+// recording of every grid point, sample or accepted step (solvers/trajectory.h, every = 0)
+// is fed through Add(), and Result() gives them over the window [t_from, T].
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+#include "solvers/simulation_result.h"
+#include "solvers/trajectory.h"
+
+namespace obsverify {
+
+class PathMetricsAccumulator {
+ public:
+  // has_eo: the state is (x1, x2, xh1, ...) with eo = xh1 - x1 (the STA observers).
+  PathMetricsAccumulator(double t_from, double T, bool has_eo)
+      : t_from_(t_from), T_(T), has_eo_(has_eo) {}
+
+  void Add(const TrajectorySample& s) {
+    // Samples at the window start belong to it; t_from is on every solver's time set up to
+    // the rounding of k h.
+    if (s.t < t_from_ && !(t_from_ - s.t <= 1e-12 * std::max(1.0, t_from_))) return;
+    if (has_eo_) eo_sup_ = std::max(eo_sup_, std::abs(s.x[2] - s.x[0]));
+    e2_sup_ = std::max(e2_sup_, std::abs(s.out.v - s.x[1]));
+    if (count_ > 0) tv_ += std::abs(s.out.u - u_prev_);
+    u_prev_ = s.out.u;
+    ++count_;
+  }
+
+  PathMetrics Result() const {
+    PathMetrics m;
+    if (count_ == 0) return m;
+    if (has_eo_) m.eo_sup = eo_sup_;
+    m.e2_sup = e2_sup_;
+    m.u_tv = tv_ / (T_ - t_from_);
+    return m;
+  }
+
+ private:
+  double t_from_, T_;
+  bool has_eo_;
+  // std::max(NaN-free start, |.|) would drop a NaN sample; a run with a non-finite state ends
+  // as diverged before its metrics are read.
+  double eo_sup_ = 0, e2_sup_ = 0, tv_ = 0, u_prev_ = 0;
+  long count_ = 0;
+};
+
+}  // namespace obsverify

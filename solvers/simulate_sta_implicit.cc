@@ -1,0 +1,33 @@
+// sta-implicit (docs/model.md §1.4b) on its solvers: the discrete implicit observer under
+// euler and sampled, and the sign STA, its continuous-time system, under every other solver.
+#include <string>
+
+#include "solvers/discrete_observer_euler.h"
+#include "solvers/fixed_step_simulator.h"
+#include "solvers/integrand.h"
+#include "solvers/sampled_simulator.h"
+#include "solvers/simulate_loop.h"
+#include "solvers/solver_registry.h"
+
+namespace obsverify {
+
+SimulationResult SimulateLoop(const StaImplicitLoop& loop, const SimulationOptions& o,
+                              const Recording* recording) {
+  // Simulate() validated the options, so the name parses.
+  switch (*ParseSolver(o.solver)) {
+    case SolverId::kEuler:
+      return ToSimulationResult(SimulateFixedStep<DiscreteObserverEulerIntegrator>(
+          loop, o, LoopMetricIntegrand{}, recording));
+    case SolverId::kSampled:
+      return ToSimulationResult(SimulateSampled(loop, o, LoopMetricIntegrand{}, recording));
+    default:
+      break;
+  }
+  SimulationResult r = SimulateLoop(static_cast<const StaImplicitLoop::Base&>(loop), o, recording);
+  r.note = "solver " + o.solver +
+           " integrates the continuous-time system, which for sta-implicit is the sign STA "
+           "(docs/model.md §1.4b)";
+  return r;
+}
+
+}  // namespace obsverify

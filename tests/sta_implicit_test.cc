@@ -1,0 +1,193 @@
+// The implicit STA of docs/model.md §1.4b and the sup/variation metrics of §2:
+//  - the closed form (M18) solves eo+ + h kps sqrt|eo+| sign(eo+) + h^2 kis s = w with
+//    s in Sign(eo+), to round-off, at random w; s lies in [-1, 1]; z = 0 exactly in the band;
+//  - the loop's observer step satisfies the implicit equations (M16) at random states;
+//  - continuous-time solvers run it as the sign STA, bit for bit, and say so;
+//  - eo_sup, e2_sup and u_tv on a fixed grid equal the sup and the variation of the recorded
+//    samples of the window.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "models/loop_config.h"
+#include "models/sta_implicit_observer.h"
+#include "solvers/simulate.h"
+#include "tests/solver_test_configs.h"
+
+namespace obsverify {
+namespace {
+
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+
+// Residual of the scalar equation (M17)-(M18) reduces to and a bound for its round-off: the
+// solution is formed with a handful of roundings (a square root, a division, a product), each
+// relative eps of the largest term, so 16 eps of the sum of the terms' magnitudes bounds it
+// with room for the worst case of each.
+struct Residual {
+  double value, scale;
+};
+Residual ScalarResidual(double w, double h, double kps, double kis, const ImplicitStaSolution& s) {
+  const double sq = h * kps * std::sqrt(std::abs(s.z)) * Sign(s.z);
+  const double inj = h * h * kis * s.s;
+  return {s.z + sq + inj - w, std::abs(s.z) + std::abs(sq) + std::abs(inj) + std::abs(w)};
+}
+
+TEST(ImplicitStaClosedForm, SolvesTheImplicitEquationAtRandomPoints) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(-1, 1);
+  std::uniform_real_distribution<double> log_h(-5, -2), log_l(0, 3), log_w(-14, 0);
+  int inside = 0, outside = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const double h = std::pow(10.0, log_h(rng));
+    const double L = std::pow(10.0, log_l(rng));
+    const double kps = StaProportionalGain(L), kis = StaIntegralGain(L);
+    const double w = (U(rng) < 0 ? -1 : 1) * std::pow(10.0, log_w(rng));
+    const ImplicitStaSolution s = SolveImplicitSta(w, h, kps, kis);
+    const Residual r = ScalarResidual(w, h, kps, kis, s);
+    EXPECT_LE(std::abs(r.value), 16 * kEps * r.scale) << "w " << w << " h " << h << " L " << L;
+    EXPECT_LE(std::abs(s.s), 1.0);
+    if (std::abs(w) <= h * h * kis) {
+      ++inside;
+      EXPECT_EQ(s.z, 0.0);  // exactly: the step lands on eo = 0
+      EXPECT_EQ(s.s, w / (h * h * kis));
+    } else {
+      ++outside;
+      // s in Sign(z): off the surface the injection is the sign of the new error, and the
+      // new error keeps the sign of w (z sign(w) = r^2 >= 0).
+      EXPECT_EQ(s.s, Sign(w));
+      EXPECT_GE(s.z * Sign(w), 0.0);
+    }
+  }
+  // Both branches sampled many times (the w range spans the band at every h and L).
+  EXPECT_GT(inside, 1000);
+  EXPECT_GT(outside, 1000);
+}
+
+TEST(ImplicitStaClosedForm, BandEdgesAndZero) {
+  const double h = 1e-3, kps = StaProportionalGain(40), kis = StaIntegralGain(40);
+  const double band = h * h * kis;
+  // On the edge |w| = h^2 kis the injection saturates and the error is still exactly 0.
+  for (double sgn : {1.0, -1.0}) {
+    const ImplicitStaSolution s = SolveImplicitSta(sgn * band, h, kps, kis);
+    EXPECT_EQ(s.z, 0.0);
+    EXPECT_EQ(s.s, sgn);
+  }
+  const ImplicitStaSolution zero = SolveImplicitSta(0.0, h, kps, kis);
+  EXPECT_EQ(zero.z, 0.0);
+  EXPECT_EQ(zero.s, 0.0);
+  // Just outside: d = |w| - band small against (h kps)^2, where r ~ d / (h kps); the stable
+  // form keeps its relative accuracy (the textbook form would lose it to cancellation).
+  const double d = 1e-6 * band;
+  const ImplicitStaSolution just = SolveImplicitSta(band + d, h, kps, kis);
+  const double r = d / (h * kps);  // first order in d; the next term is O(d^2 / (h kps)^3)
+  EXPECT_NEAR(std::sqrt(just.z), r, 1e-5 * r);
+}
+
+// The loop's step against (M16) at random states: recover s from the velocity update and
+// check the position update and s in Sign(eo+).
+TEST(ImplicitStaStep, SatisfiesTheImplicitEquationsAtRandomStates) {
+  LoopConfig c = testing::PanelBSign();
+  c.scheme = Scheme::kStaImplicit;
+  const StaImplicitLoop loop = MakeStaImplicitLoop(c);
+  const double kps = loop.observer().kps(), kis = loop.observer().kis();
+  const auto prior = c.EffectivePrior();
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(-1, 1);
+  int on_surface = 0;
+  for (int i = 0; i < 5000; ++i) {
+    const double h = i % 2 == 0 ? 1e-3 : 5e-4;
+    // Errors from far outside the band down to inside it.
+    const double scale = std::pow(10.0, -8 + 7 * (0.5 + 0.5 * U(rng)));
+    const StaImplicitLoop::State x{0.5 * U(rng), 3 * U(rng), 0, 0};
+    StaImplicitLoop::State xs = x;
+    xs[2] = x[0] + scale * U(rng);
+    xs[3] = x[1] + 100 * scale * U(rng);
+    const double u = 200 * U(rng);
+    const double x1_next = xs[0] + h * xs[1];
+    double z[2];
+    loop.ObserverStep(h, xs, u, x1_next, z);
+    const double f = Acceleration(c.plant, std::sin(xs[0]), xs[3], u, prior[0], prior[1]);
+    const double eo_next = z[0] - x1_next;
+    const double s = (xs[3] + h * f - z[1]) / (h * kis);
+    // s is recovered through a difference of O(|xh2|) terms: its error is ~eps |xh2| / (h kis).
+    const double s_tol = 8 * kEps * (std::abs(xs[3]) + h * std::abs(f)) / (h * kis);
+    EXPECT_LE(std::abs(s), 1.0 + s_tol);
+    if (eo_next == 0.0) {
+      ++on_surface;
+      EXPECT_EQ(z[0], x1_next);  // exactly on the measurement
+    } else {
+      EXPECT_NEAR(s, Sign(eo_next), s_tol);
+    }
+    // xh1+ = xh1 + h xh2+ - h kps sqrt|eo+| s. Round-off: 16 eps of the largest terms, plus
+    // two amplified ones. The stored eo+ = (x1+ + z) - x1+ differs from the solved z by the
+    // rounding of xh1+, at most eps |x1+|, and |sqrt a - sqrt b| <= sqrt|a - b| turns that into
+    // h kps sqrt(eps |x1+|) in the square-root term; the recovered s carries s_tol.
+    const double rhs = xs[2] + h * z[1] - h * kps * std::sqrt(std::abs(eo_next)) * s;
+    const double tol =
+        16 * kEps * (std::abs(xs[2]) + std::abs(x1_next) + h * std::abs(z[1])) +
+        h * kps * (s_tol * std::sqrt(std::abs(eo_next)) + std::sqrt(kEps * std::abs(x1_next)));
+    EXPECT_LE(std::abs(z[0] - rhs), tol);
+  }
+  EXPECT_GT(on_surface, 100);
+}
+
+// Every solver but euler and sampled integrates the continuous-time system, the sign STA.
+TEST(ImplicitStaSolvers, ContinuousTimeSolversRunTheSignSta) {
+  for (const char* solver : {"rk4", "cvode-bdf"}) {
+    LoopConfig c = testing::PanelBSign();
+    SimulationOptions o;
+    o.solver = solver;
+    o.dt = 1e-3;
+    o.T = 0.5;
+    const SimulationResult sign = Simulate(c, o);
+    c.scheme = Scheme::kStaImplicit;
+    const SimulationResult implicit = Simulate(c, o);
+    ASSERT_TRUE(sign.ok()) << sign.message;
+    ASSERT_TRUE(implicit.ok()) << implicit.message;
+    EXPECT_EQ(implicit.metrics.ise, sign.metrics.ise) << solver;
+    EXPECT_EQ(implicit.metrics.isc, sign.metrics.isc) << solver;
+    EXPECT_EQ(implicit.path.eo_sup, sign.path.eo_sup) << solver;
+    EXPECT_TRUE(sign.note.empty());
+    EXPECT_NE(implicit.note.find("sign STA"), std::string::npos) << implicit.note;
+  }
+}
+
+// sup and TV (docs/model.md §2, (M31b)) on the Euler grid: the points k0..N of the window.
+TEST(PathMetrics, FixedGridSupAndVariationOfTheWindow) {
+  for (Scheme scheme : {Scheme::kStaSign, Scheme::kStaImplicit, Scheme::kIi}) {
+    LoopConfig c = testing::PanelBSign();
+    c.scheme = scheme;
+    SimulationOptions o;
+    o.dt = 1e-3;
+    o.T = 1.0;
+    o.t_from = 0.25;
+    std::vector<TrajectorySample> all;
+    std::vector<std::vector<double>> states;
+    double eo = 0, e2 = 0, tv = 0, u_prev = 0;
+    long n = 0;
+    Recording rec;
+    rec.sink = [&](const TrajectorySample& s) {
+      if (s.t < o.t_from - 1e-12) return;
+      if (scheme != Scheme::kIi) eo = std::max(eo, std::abs(s.x[2] - s.x[0]));
+      e2 = std::max(e2, std::abs(s.out.v - s.x[1]));
+      if (n++ > 0) tv += std::abs(s.out.u - u_prev);
+      u_prev = s.out.u;
+    };
+    const SimulationResult r = Simulate(c, o, &rec);
+    ASSERT_TRUE(r.ok()) << r.message;
+    EXPECT_EQ(n, 751);  // k = 250..1000
+    if (scheme == Scheme::kIi) {
+      EXPECT_TRUE(std::isnan(r.path.eo_sup));
+    } else {
+      EXPECT_EQ(r.path.eo_sup, eo);
+    }
+    EXPECT_EQ(r.path.e2_sup, e2);
+    EXPECT_EQ(r.path.u_tv, tv / (o.T - o.t_from));
+  }
+}
+
+}  // namespace
+}  // namespace obsverify
