@@ -10,6 +10,7 @@
 #include "cli/cli_util.h"
 #include "cli/commands.h"
 #include "cli/loop_options.h"
+#include "cli/trajectory_file.h"
 #include "reports/result_json.h"
 #include "solvers/simulate.h"
 #include "solvers/solver_registry.h"
@@ -19,6 +20,8 @@ namespace {
 
 struct SimulateArgs : LoopArgs {
   bool json = false;
+  std::optional<std::string> trajectory;
+  std::optional<double> every;
 };
 
 void PrintTable(const LoopConfig& c, const SimulationOptions& o, const SimulationResult& r) {
@@ -50,10 +53,39 @@ void RegisterSimulate(CLI::App& app, Action* action) {
   CLI::App* sub = app.add_subcommand("simulate", "Simulate one closed loop and print its metrics");
   AddLoopOptions(sub, args.get());
   sub->add_flag("--json", args->json, "Print one JSON object instead of a table");
+  sub->add_option("--trajectory", args->trajectory,
+                  "Write the run's samples to this CSV file (t, states, u, u_raw, e1, eo, v)");
+  sub->add_option("--every", args->every,
+                  "With --trajectory: seconds between rows (first sample at or after each "
+                  "multiple) [every sample]");
   sub->callback([args, action] {
     *action = [args]() {
       const auto [config, options] = BuildLoop(*args);
-      const SimulationResult r = Simulate(config, options);
+      if (args->every && !args->trajectory)
+        fmt::print(stderr, "obsverify: note: --every is used with --trajectory only\n");
+      if (args->trajectory) {
+        TrajectoryFile::CheckPath(*args->trajectory);
+        if (args->every && !(std::isfinite(*args->every) && *args->every > 0))
+          throw UsageError("--every must be > 0 (seconds between trajectory rows)");
+      }
+      std::optional<TrajectoryFile> file;
+      SimulationResult r;
+      try {
+        if (args->trajectory) {
+          file.emplace(*args->trajectory, config.scheme);
+          Recording rec;
+          rec.every = args->every.value_or(0.0);
+          rec.sink = [&file](const TrajectorySample& s) { file->Write(s); };
+          r = Simulate(config, options, &rec);
+          file->Commit();
+        } else {
+          r = Simulate(config, options);
+        }
+      } catch (const TrajectoryIoError& e) {
+        // An I/O failure, not bad input: its own message, exit 1 (docs/cli.md §6.2).
+        fmt::print(stderr, "obsverify: error: --trajectory: {}\n", e.what());
+        return 1;
+      }
       // How the scheme was realised (sta-implicit under a continuous-time solver), on stderr
       // like every note; the JSON carries it too.
       if (!r.note.empty()) fmt::print(stderr, "obsverify: note: {}\n", r.note);

@@ -35,6 +35,7 @@ obsverify_add_test(sta_sliding_test sta_sliding_test.cc)
 obsverify_add_test(cross_solver_test cross_solver_test.cc)
 obsverify_add_test(sampled_test sampled_test.cc)
 obsverify_add_test(sta_implicit_test sta_implicit_test.cc)
+obsverify_add_test(trajectory_cli_test trajectory_cli_test.cc)
 obsverify_add_test(solver_cli_test solver_cli_test.cc)
 obsverify_add_test(solver_allocation_test solver_allocation_test.cc)
 

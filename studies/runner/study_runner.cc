@@ -85,6 +85,17 @@ std::optional<double> RunOutcome::Metric(std::string_view name, std::string* why
   if (name == "isc") return result.metrics.isc;
   if (name == "saturated_samples") return static_cast<double>(saturated_samples);
   if (name == "steps") return static_cast<double>(result.stats.steps);
+  // The sup and variation metrics (docs/model.md §2); eo_sup is undefined for the I&I.
+  if (name == "eo_sup" || name == "e2_sup" || name == "u_tv") {
+    const double v = name == "eo_sup"   ? result.path.eo_sup
+                     : name == "e2_sup" ? result.path.e2_sup
+                                        : result.path.u_tv;
+    if (std::isnan(v)) {
+      if (why) *why = "metric '" + std::string(name) + "' is not defined for this run";
+      return std::nullopt;
+    }
+    return v;
+  }
   const auto dot = name.find('.');
   if (dot != std::string_view::npos && ensemble) {
     const std::string_view base = name.substr(0, dot), stat = name.substr(dot + 1);

@@ -17,8 +17,8 @@ const DerivedRow* Study::FindDerived(std::string_view row_id) const {
 }
 
 bool IsRunMetric(std::string_view name, bool has_ensemble) {
-  static constexpr std::array<std::string_view, 5> kPlain{"ise", "itae", "isc", "saturated_samples",
-                                                          "steps"};
+  static constexpr std::array<std::string_view, 8> kPlain{
+      "ise", "itae", "isc", "saturated_samples", "steps", "eo_sup", "e2_sup", "u_tv"};
   for (std::string_view m : kPlain)
     if (name == m) return true;
   if (!has_ensemble) return false;
