@@ -47,7 +47,8 @@ LoopConfig ParseLoopConfig(const LoopArgs& a) {
   LoopConfig c;
   const auto scheme = ParseScheme(a.scheme);
   if (!scheme)
-    throw UsageError("--scheme: unknown scheme '" + a.scheme + "' (ii, sta-sign, sta-bl)");
+    throw UsageError("--scheme: unknown scheme '" + a.scheme +
+                     "' (ii, sta-sign, sta-bl, sta-implicit)");
   c.scheme = *scheme;
   if (a.plant == "rig") {
     c.plant = PlantParams::Rig();
@@ -142,7 +143,8 @@ void AddLoopOptions(CLI::App* sub, LoopArgs* args, bool with_dt,
   // The defaults in the help are the structs' own.
   const LoopConfig c;
   const SimulationOptions o;
-  sub->add_option("--scheme", args->scheme, "Observer: ii | sta-sign | sta-bl")->required();
+  sub->add_option("--scheme", args->scheme, "Observer: ii | sta-sign | sta-bl | sta-implicit")
+      ->required();
   sub->add_option("--kp", args->kp, "Proportional gain of the tracking law")->required();
   sub->add_option("--kv", args->kv, "Derivative gain of the tracking law")->required();
   if (with_dt)

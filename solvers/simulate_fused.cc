@@ -28,11 +28,27 @@
 namespace obsverify {
 long GridSteps(double t, double h);  // solvers/simulation_options.cc, pinned
 }  // namespace obsverify
+#include "models/field_message.h"  // pinned; the renamed unit forwards to it below
 namespace obsverify_pinned = obsverify;
 
 #define obsverify obsverify_fused
+namespace obsverify {
+// Validation messages are text, not arithmetic: the pinned ones, so that the string code they
+// instantiate is not compiled a second time with the fused unit's instruction set.
+std::string FieldMessage(std::string_view f, double v, std::string_view p) {
+  return obsverify_pinned::FieldMessage(f, v, p);
+}
+std::string FieldMessage(std::string_view f, const std::array<double, 2>& v, std::string_view p) {
+  return obsverify_pinned::FieldMessage(f, v, p);
+}
+std::string FieldMessage(std::string_view f, std::string_view v, std::string_view p) {
+  return obsverify_pinned::FieldMessage(f, v, p);
+}
+std::string FieldMessage(std::string_view f, std::string_view p) {
+  return obsverify_pinned::FieldMessage(f, p);
+}
+}  // namespace obsverify
 #include "../models/loop_config.cc"  // NOLINT(build/include): compiled here, renamed
-#include "../models/field_message.cc"  // NOLINT(build/include)
 #include "../models/reference.cc"      // NOLINT(build/include)
 #include "models/loop_config.h"
 #include "solvers/fixed_step_integrator.h"

@@ -26,7 +26,9 @@ const TraceSpec* Study::FindTrace(std::string_view trace_id) const {
 }
 
 bool IsRunMetric(std::string_view name, bool has_ensemble) {
-  if (MetricIndex(name) || name == "saturated_samples" || name == "steps") return true;
+  if (MetricIndex(name) || name == "saturated_samples" || name == "steps" || name == "eo_sup" ||
+      name == "e2_sup" || name == "u_tv")
+    return true;
   if (!has_ensemble) return false;
   static constexpr std::array<std::string_view, 6> kStat{"median", "min",    "max",
                                                          "mean",   "stddev", "spread"};
