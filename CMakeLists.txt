@@ -34,6 +34,7 @@ find_package(Threads REQUIRED)
 # FFTW ships no CMake package on Debian; its pkg-config file is the supported way in.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+include(cmake/ObsverifyPython.cmake)
 
 # The binary lives at build/obsverify (docs/cli.md §6); scripts depend on that path.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
@@ -59,8 +60,11 @@ function(obsverify_layer target layer)
       break()
     endif()
   endforeach()
-  target_include_directories(${target} PUBLIC ${view})
-  target_link_libraries(${target} PUBLIC obsverify_warnings)
+  # Installed, the same include paths are P/include/obsverify/ (cmake/ObsverifyInstall.cmake);
+  # the project's warnings are not imposed on a user's build.
+  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${view}>
+                                              $<INSTALL_INTERFACE:include/obsverify>)
+  target_link_libraries(${target} PUBLIC $<BUILD_INTERFACE:obsverify_warnings>)
 endfunction()
 
 add_subdirectory(models)
@@ -72,6 +76,10 @@ add_subdirectory(studies/runner)
 add_subdirectory(verify)
 add_subdirectory(reports)
 add_subdirectory(cli)
+include(cmake/ObsverifyInstall.cmake)
+if(OBSVERIFY_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(OBSVERIFY_BUILD_TESTS)
   enable_testing()

@@ -6,7 +6,7 @@ ifeq ($(CI),true)
   CMAKE_FLAGS += -DOBSVERIFY_WERROR=ON
 endif
 
-.PHONY: all deps configure build test reproduce bench asan format clean
+.PHONY: all deps configure build test install reproduce bench asan format clean
 
 all: build
 
@@ -21,6 +21,11 @@ build: configure
 
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+# The libraries, public headers, CMake package and Python module (docs/extending.md):
+# `make install PREFIX=/opt/obsverify`; the default is CMake's (/usr/local).
+install: build
+	@cmake --install $(BUILD) $(if $(PREFIX),--prefix $(PREFIX))
 
 reproduce: build
 	@$(BUILD)/obsverify reproduce --out reports/out

@@ -15,6 +15,8 @@ packages=(
   nlohmann-json3-dev   # JSON output
   libfftw3-dev       # control spectra
   gnuplot-nox        # report plots (SVG)
+  pybind11-dev python3-dev python3-numpy  # the Python module (python/)
+  python3-pytest     # its tests
 )
 missing=()
 for p in "${packages[@]}"; do

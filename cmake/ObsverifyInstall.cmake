@@ -1,0 +1,46 @@
+# `cmake --install build --prefix P` (docs/extending.md §1): the libraries, the public headers
+# under P/include/obsverify/<layer>/ (so a user includes "solvers/simulate_system.h" as the
+# project does), and the CMake package P/lib/cmake/obsverify/.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+set(OBSVERIFY_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/obsverify)
+set(OBSVERIFY_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/obsverify)
+
+# Library target -> exported name (obsverify::<name>).
+set(OBSVERIFY_INSTALLED_TARGETS
+    obsverify_models:models obsverify_rosenbrock4:rosenbrock4 obsverify_solvers:solvers
+    obsverify_studies:studies obsverify_replay:replay obsverify_spec:spec
+    obsverify_runner:runner obsverify_verify:verify)
+set(targets)
+foreach(pair IN LISTS OBSVERIFY_INSTALLED_TARGETS)
+  string(REPLACE ":" ";" pair ${pair})
+  list(GET pair 0 target)
+  list(GET pair 1 name)
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${name})
+  list(APPEND targets ${target})
+endforeach()
+install(TARGETS ${targets} EXPORT obsverifyTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(EXPORT obsverifyTargets NAMESPACE obsverify:: DESTINATION ${OBSVERIFY_INSTALL_CMAKEDIR})
+
+# Public headers: every header of the installed layers (the templates a user instantiates pull
+# in most of them) except those only the libraries' own sources include.
+set(OBSVERIFY_PRIVATE_HEADERS
+    solvers/simulate_loop.h  # the per-observer instantiations behind Simulate(LoopConfig)
+    solvers/system_step.h)   # the replay's stepping of a rig plant
+foreach(dir models solvers studies studies/spec studies/runner replay verify)
+  file(GLOB headers RELATIVE ${PROJECT_SOURCE_DIR} CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${dir}/*.h)
+  list(REMOVE_ITEM headers ${OBSVERIFY_PRIVATE_HEADERS})
+  install(FILES ${headers} DESTINATION ${OBSVERIFY_INSTALL_INCLUDEDIR}/${dir})
+endforeach()
+
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/obsverifyConfig.cmake.in
+                              ${PROJECT_BINARY_DIR}/obsverifyConfig.cmake
+                              INSTALL_DESTINATION ${OBSVERIFY_INSTALL_CMAKEDIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/obsverifyConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/obsverifyConfig.cmake
+              ${PROJECT_BINARY_DIR}/obsverifyConfigVersion.cmake
+        DESTINATION ${OBSVERIFY_INSTALL_CMAKEDIR})

@@ -1,0 +1,286 @@
+// obsverify._core: the Python binding (docs/extending.md §3). Every function takes the CLI's
+// option structs, validates through the CLI's own path (cli/loop_options.h BuildLoop), runs
+// with the GIL released and returns the CLI's JSON (reports/) as Python objects, so a result
+// is the `--json` output of the same command, bit for bit. The Pythonic signatures with the
+// CLI's defaults are in obsverify/__init__.py.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "cli/cli_util.h"
+#include "cli/data_dir.h"
+#include "cli/loop_options.h"
+#include "reports/claims_json.h"
+#include "reports/convergence_json.h"
+#include "reports/result_json.h"
+#include "reports/study_json.h"
+#include "solvers/simulate.h"
+#include "solvers/solver_registry.h"
+#include "studies/convergence.h"
+#include "studies/parallel_for.h"
+#include "studies/roundoff.h"
+#include "studies/runner/study_runner.h"
+#include "studies/spec/study_file.h"
+#include "studies/spec/toml_reader.h"
+#include "verify/verifier.h"
+
+namespace py = pybind11;
+
+namespace obsverify::python {
+namespace {
+
+using cli::UsageError;
+
+// JSON -> Python as json.loads would read the CLI's output: a non-finite number is null there
+// (nlohmann dumps it so), hence None here.
+py::object ToPython(const nlohmann::json& j) {
+  switch (j.type()) {
+    case nlohmann::json::value_t::null:
+      return py::none();
+    case nlohmann::json::value_t::boolean:
+      return py::bool_(j.get<bool>());
+    case nlohmann::json::value_t::number_integer:
+      return py::int_(j.get<std::int64_t>());
+    case nlohmann::json::value_t::number_unsigned:
+      return py::int_(j.get<std::uint64_t>());
+    case nlohmann::json::value_t::number_float: {
+      const double x = j.get<double>();
+      return std::isfinite(x) ? py::object(py::float_(x)) : py::object(py::none());
+    }
+    case nlohmann::json::value_t::string:
+      return py::str(j.get_ref<const std::string&>());
+    case nlohmann::json::value_t::array: {
+      py::list l;
+      for (const auto& e : j) l.append(ToPython(e));
+      return l;
+    }
+    case nlohmann::json::value_t::object: {
+      py::dict d;
+      for (const auto& [k, v] : j.items()) d[py::str(k)] = ToPython(v);
+      return d;
+    }
+    default:
+      return py::none();
+  }
+}
+
+template <class T>
+std::optional<T> Opt(const py::dict& kw, const char* key) {
+  if (!kw.contains(key) || kw[key].is_none()) return std::nullopt;
+  return kw[key].cast<T>();
+}
+
+// The keyword arguments of obsverify/__init__.py, named as the CLI's options (--from is
+// t_from, a Python keyword otherwise); lists arrive as the CLI's "a,b" text.
+cli::LoopArgs LoopArgsFrom(const py::dict& kw) {
+  cli::LoopArgs a;
+  a.scheme = kw["scheme"].cast<std::string>();
+  a.kp = kw["kp"].cast<double>();
+  a.kv = kw["kv"].cast<double>();
+  a.dt = Opt<double>(kw, "dt");
+  a.L = Opt<double>(kw, "L");
+  a.nu = Opt<double>(kw, "nu");
+  a.k1 = Opt<double>(kw, "k1");
+  a.T = kw["T"].cast<double>();
+  a.from = kw["t_from"].cast<double>();
+  a.xh2_0 = kw["xh2_0"].cast<double>();
+  a.eo_0 = Opt<double>(kw, "eo_0");
+  a.prior = Opt<std::string>(kw, "prior");
+  a.thh_0 = Opt<std::string>(kw, "thh_0");
+  a.gamma = Opt<std::string>(kw, "gamma");
+  a.solver = kw["solver"].cast<std::string>();
+  a.rtol = Opt<double>(kw, "rtol");
+  a.atol = Opt<double>(kw, "atol");
+  a.plant_solver = Opt<std::string>(kw, "plant_solver");
+  a.max_steps = Opt<long>(kw, "max_steps");
+  a.plant = kw["plant"].cast<std::string>();
+  a.reference = Opt<std::string>(kw, "reference").value_or("");
+  return a;
+}
+
+// One recorded run, column by column; handed to NumPy without a copy (the array keeps the
+// vector alive through a capsule).
+struct Columns {
+  std::vector<double> t, x1, x2, xh, u, e1, eo;
+};
+
+py::array_t<double> Adopt(std::vector<double>&& v) {
+  auto* owned = new std::vector<double>(std::move(v));
+  py::capsule free(owned, [](void* p) { delete static_cast<std::vector<double>*>(p); });
+  return py::array_t<double>(static_cast<py::ssize_t>(owned->size()), owned->data(), free);
+}
+
+py::tuple SimulateLoop(const py::dict& kw, bool trajectory, double every) {
+  const cli::LoopArgs args = LoopArgsFrom(kw);
+  nlohmann::json j;
+  auto columns = std::make_unique<Columns>();
+  {
+    py::gil_scoped_release release;
+    const auto [config, options] = cli::BuildLoop(args);
+    // eo = xh1 - x1 of the STA schemes (the observer's first state, docs/model.md §1); the I&I
+    // observer has no output error.
+    const bool sta = IsSta(config.scheme);
+    Recording rec;
+    rec.every = every;
+    Columns* c = columns.get();
+    rec.sink = [c, sta](const TrajectorySample& s) {
+      c->t.push_back(s.t);
+      c->x1.push_back(s.x[0]);
+      c->x2.push_back(s.x[1]);
+      c->xh.push_back(s.out.v);
+      c->u.push_back(s.out.u);
+      c->e1.push_back(s.out.e1);
+      c->eo.push_back(sta ? s.x[2] - s.x[0] : std::nan(""));
+    };
+    const SimulationResult r = Simulate(config, options, trajectory ? &rec : nullptr);
+    j = cli::SimulationJson(config, options, r);
+  }
+  py::object traj = py::none();
+  if (trajectory) {
+    py::dict d;
+    d["t"] = Adopt(std::move(columns->t));
+    d["x1"] = Adopt(std::move(columns->x1));
+    d["x2"] = Adopt(std::move(columns->x2));
+    d["xh"] = Adopt(std::move(columns->xh));
+    d["u"] = Adopt(std::move(columns->u));
+    d["e1"] = Adopt(std::move(columns->e1));
+    d["eo"] = Adopt(std::move(columns->eo));
+    traj = std::move(d);
+  }
+  return py::make_tuple(ToPython(j), traj);
+}
+
+// obsverify converge --json (cli/converge_command.cc).
+py::object Converge(const py::dict& kw, const std::string& dts, const std::string& reference,
+                    int threads) {
+  cli::LoopArgs args = LoopArgsFrom(kw);
+  args.dt.reset();
+  nlohmann::json j;
+  {
+    py::gil_scoped_release release;
+    if (threads < 0) throw UsageError("--threads must be >= 0");
+    auto [config, options] = cli::BuildLoop(args, /*require_step=*/false);
+    ConvergenceOptions co;
+    co.dts = cli::ParseNumbers("--dts", dts);
+    co.reference_solver = reference == "none" ? "" : reference;
+    co.threads = threads;
+    std::string error;
+    if (!ValidateConvergence(config, options, co, &error)) throw UsageError(error);
+    j = cli::ConvergenceJson(RunConvergence(config, options, co));
+  }
+  return ToPython(j);
+}
+
+// obsverify roundoff --json (cli/roundoff_command.cc), kept to the same few calls.
+py::object Roundoff(const py::dict& kw, int members, double scale, int threads) {
+  const cli::LoopArgs args = LoopArgsFrom(kw);
+  nlohmann::json j;
+  {
+    py::gil_scoped_release release;
+    if (threads < 0) throw UsageError("--threads must be >= 0");
+    if (members < 2 || members % 2 != 0 || members > 10000)
+      throw UsageError("--members must be an even number in [2, 10000]");
+    if (!(std::isfinite(scale) && scale > 0)) throw UsageError("--scale must be > 0");
+    const auto [config, options] = cli::BuildLoop(args);
+    const RoundoffOptions ro{members, scale};
+    const std::vector<LoopConfig> configs = RoundoffMembers(config, ro);
+    std::vector<SimulationResult> results(configs.size() + 1);
+    ParallelFor(static_cast<long>(results.size()), threads,
+                [&](long i) { results[i] = Simulate(i == 0 ? config : configs[i - 1], options); });
+    if (results[0].status == SimulationStatus::kFailed) throw UsageError(results[0].message);
+    const EnsembleSummary e = SummariseEnsemble(results[0], std::span(results).subspan(1));
+    j = cli::EnsembleJson(e);
+    j["config"] = cli::ConfigJson(config, options);
+    j["status"] = std::string(StatusName(results[0].status));
+    nlohmann::json runs = nlohmann::json::array();
+    for (std::size_t i = 1; i < results.size(); ++i) {
+      runs.push_back({{"delta", RoundoffPerturbation(config, ro, static_cast<int>(i - 1))},
+                      {"status", std::string(StatusName(results[i].status))},
+                      {"ise", cli::NumberOrNull(results[i].metrics.ise)},
+                      {"itae", cli::NumberOrNull(results[i].metrics.itae)},
+                      {"isc", cli::NumberOrNull(results[i].metrics.isc)}});
+    }
+    j["runs"] = runs;
+  }
+  return ToPython(j);
+}
+
+// obsverify study --json (cli/study_command.cc).
+py::object RunStudies(const std::vector<std::string>& files, int threads) {
+  nlohmann::json j;
+  {
+    py::gil_scoped_release release;
+    if (threads < 0) throw UsageError("--threads must be >= 0");
+    std::vector<Study> studies;
+    for (const std::string& f : files) studies.push_back(LoadStudy(f));
+    const StudySet set = StudySet::Run(studies, {threads, false});
+    nlohmann::json all = nlohmann::json::array();
+    for (const StudyResults& s : set.results()) all.push_back(cli::StudyResultsJson(s));
+    j = {{"studies", all}};
+  }
+  return ToPython(j);
+}
+
+// obsverify verify --json (cli/verify_command.cc).
+py::object Verify(const std::string& data, int threads) {
+  nlohmann::json j;
+  {
+    py::gil_scoped_release release;
+    if (threads < 0) throw UsageError("--threads must be >= 0");
+    const std::unique_ptr<Verification> v =
+        Verification::Run(data.empty() ? cli::DefaultDataDir() : data, {threads, false});
+    j = cli::ClaimsJson(*v);
+  }
+  return ToPython(j);
+}
+
+py::list SolverList() {
+  py::list l;
+  for (const SolverInfo& s : Solvers()) {
+    py::dict d;
+    d["name"] = std::string(s.name);
+    d["kind"] = s.kind == SolverKind::kFixedStep  ? "fixed-step"
+                : s.kind == SolverKind::kAdaptive ? "adaptive"
+                                                  : "sampled";
+    d["fixed_step"] = s.fixed_step;
+    d["uses_tolerances"] = s.uses_tolerances;
+    d["plant_solver"] = s.advances_intervals;
+    d["description"] = std::string(s.description);
+    l.append(d);
+  }
+  return l;
+}
+
+}  // namespace
+}  // namespace obsverify::python
+
+PYBIND11_MODULE(_core, m) {
+  using namespace obsverify::python;
+  m.doc() = "obsverify's C++ core; use the functions of the obsverify package";
+  // Bad input is what the CLI reports as "obsverify: error: <what>" (exit 2).
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const obsverify::cli::UsageError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const obsverify::DataFileError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+  m.def("simulate", &SimulateLoop, py::arg("kw"), py::arg("trajectory"), py::arg("every"));
+  m.def("converge", &Converge, py::arg("kw"), py::arg("dts"), py::arg("reference"),
+        py::arg("threads"));
+  m.def("roundoff", &Roundoff, py::arg("kw"), py::arg("members"), py::arg("scale"),
+        py::arg("threads"));
+  m.def("study", &RunStudies, py::arg("files"), py::arg("threads"));
+  m.def("verify", &Verify, py::arg("data"), py::arg("threads"));
+  m.def("solvers", &SolverList);
+  m.def("default_data_dir", [] { return obsverify::cli::DefaultDataDir(); });
+}
