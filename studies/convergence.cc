@@ -41,6 +41,18 @@ OrderEstimate ObservedOrder(double f1, double f2, double f3, double r21, double 
   return o;
 }
 
+MetricConvergence ThreeGridConvergence(double f1, double f2, double f3, double r21, double r32,
+                                       double safety_factor) {
+  MetricConvergence mc;
+  mc.order = ObservedOrder(f1, f2, f3, r21, r32);
+  if (mc.order.p && !mc.order.oscillatory && *mc.order.p > 0) {
+    const double denom = std::pow(r21, *mc.order.p) - 1.0;
+    mc.richardson = f1 + (f1 - f2) / denom;
+    mc.gci = safety_factor * std::abs((f2 - f1) / f1) / denom;
+  }
+  return mc;
+}
+
 bool ValidateConvergence(const LoopConfig& config, const SimulationOptions& base,
                          const ConvergenceOptions& options, std::string* error) {
   auto fail = [&](std::string m) {
@@ -139,13 +151,7 @@ ConvergenceReport RunConvergence(const LoopConfig& config, const SimulationOptio
     }
     const double f1 = MetricValue(r1.result.metrics, m), f2 = MetricValue(r2.result.metrics, m),
                  f3 = MetricValue(r3.result.metrics, m);
-    const double r21 = r2.h / r1.h;
-    mc.order = ObservedOrder(f1, f2, f3, r21, r3.h / r2.h);
-    if (mc.order.p && !mc.order.oscillatory && *mc.order.p > 0) {
-      const double denom = std::pow(r21, *mc.order.p) - 1.0;
-      mc.richardson = f1 + (f1 - f2) / denom;
-      mc.gci = options.safety_factor * std::abs((f2 - f1) / f1) / denom;
-    }
+    mc = ThreeGridConvergence(f1, f2, f3, r2.h / r1.h, r3.h / r2.h, options.safety_factor);
   }
   return rep;
 }

@@ -78,4 +78,10 @@ bool ValidateConvergence(const LoopConfig& config, const SimulationOptions& base
 // The three-grid estimates above, exposed for tests: f1 finest.
 OrderEstimate ObservedOrder(double f1, double f2, double f3, double r21, double r32);
 
+// Order, Richardson extrapolate and GCI from any three values on grids h1 < h2 < h3 (f1 on the
+// finest), r21 = h2/h1, r32 = h3/h2: what RunConvergence reports per metric, for a quantity
+// of any system (docs/extending.md).
+MetricConvergence ThreeGridConvergence(double f1, double f2, double f3, double r21, double r32,
+                                       double safety_factor = 1.25);
+
 }  // namespace obsverify

@@ -53,3 +53,11 @@ add_test(NAME Layering.StudiesIncludesStudies
          COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only
                  -I${CMAKE_BINARY_DIR}/layers/obsverify_studies
                  ${CMAKE_CURRENT_SOURCE_DIR}/layering/studies_includes_studies.cc)
+
+# The installed package from outside: examples/own_model built against a temporary prefix.
+add_test(NAME OwnModel.InstalledPackage
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_BINARY_DIR}/tmp -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+                 -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+                 -P ${PROJECT_SOURCE_DIR}/cmake/RunOwnModelExample.cmake)
+set_tests_properties(OwnModel.InstalledPackage PROPERTIES TIMEOUT 900)

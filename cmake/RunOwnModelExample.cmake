@@ -1,0 +1,26 @@
+# ctest's OwnModel.InstalledPackage (docs/extending.md): install this build into a fresh
+# prefix, configure examples/own_model against it as an outside project would
+# (find_package(obsverify) through CMAKE_PREFIX_PATH), build it and run it; the example's own
+# checks decide. Run as cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK_DIR=... -P this file.
+string(RANDOM LENGTH 10 tag)
+set(work ${WORK_DIR}/own_model-${tag})
+file(REMOVE_RECURSE ${work})
+file(MAKE_DIRECTORY ${work})
+
+function(step)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "failed (${rc}): ${ARGN}")
+  endif()
+endfunction()
+
+step(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${work}/prefix)
+set(launcher)
+if(LAUNCHER)
+  set(launcher -DCMAKE_CXX_COMPILER_LAUNCHER=${LAUNCHER})
+endif()
+step(${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples/own_model -B ${work}/build
+     -DCMAKE_PREFIX_PATH=${work}/prefix -DCMAKE_CXX_COMPILER=${CXX_COMPILER} ${launcher})
+step(${CMAKE_COMMAND} --build ${work}/build)
+step(${work}/build/own_model)
+file(REMOVE_RECURSE ${work})
