@@ -15,6 +15,18 @@ function(step)
 endfunction()
 
 step(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${work}/prefix)
+# The private headers stay private (docs/extending.md §1).
+foreach(private cli reports solvers/simulate_loop.h solvers/system_step.h)
+  if(EXISTS ${work}/prefix/include/obsverify/${private})
+    message(FATAL_ERROR "installed a private header: include/obsverify/${private}")
+  endif()
+endforeach()
+foreach(public solvers/simulate_system.h studies/convergence.h models/switching_mode.h
+               verify/verifier.h)
+  if(NOT EXISTS ${work}/prefix/include/obsverify/${public})
+    message(FATAL_ERROR "public header not installed: include/obsverify/${public}")
+  endif()
+endforeach()
 set(launcher)
 if(LAUNCHER)
   set(launcher -DCMAKE_CXX_COMPILER_LAUNCHER=${LAUNCHER})
