@@ -93,9 +93,7 @@ void RegisterSimulate(CLI::App& app, Action* action) {
       // The input was validated in BuildLoop(); a failure here is the solver's (step limit,
       // unresolved chattering, a CVODE error): a result with its time and reason, exit 1.
       if (args->json) {
-        nlohmann::json j = SimulationJson(config, options, r);
-        j["arithmetic"] = std::string(ArithmeticName(options.arithmetic));
-        PrintJson(j);
+        PrintJson(SimulationJson(config, options, r));
       } else {
         PrintTable(config, options, r);
       }

@@ -18,11 +18,13 @@ nlohmann::json ConfigJson(const LoopConfig& c, const SimulationOptions& o) {
   j["kp"] = c.gains.kp;
   j["kv"] = c.gains.kv;
   j["solver"] = o.solver;
-  if (o.solver == "sampled") j["plant_solver"] = o.plant_solver;
-  if (const SolverInfo* info = FindSolver(o.solver); info != nullptr && info->uses_tolerances) {
+  const SolverInfo* info = FindSolver(o.solver);
+  if (info != nullptr && info->kind == SolverKind::kSampled) j["plant_solver"] = o.plant_solver;
+  if (info != nullptr && info->uses_tolerances) {
     j["rtol"] = o.rtol;
     j["atol"] = o.atol;
   }
+  j["arithmetic"] = std::string(ArithmeticName(o.arithmetic));
   j["dt"] = Number(o.dt);
   j["T"] = o.T;
   j["from"] = o.t_from;

@@ -66,3 +66,11 @@ add_test(NAME arithmetic_symbols
                  $<TARGET_FILE:obsverify_replay> $<TARGET_FILE:obsverify_spec>
                  $<TARGET_FILE:obsverify_runner> $<TARGET_FILE:obsverify_verify>
                  $<TARGET_FILE:obsverify_reports> $<TARGET_FILE:obsverify_cli_lib>)
+
+# The installed package from outside: examples/own_model built against a temporary prefix.
+add_test(NAME OwnModel.InstalledPackage
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_BINARY_DIR}/tmp -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+                 -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+                 -P ${PROJECT_SOURCE_DIR}/cmake/RunOwnModelExample.cmake)
+set_tests_properties(OwnModel.InstalledPackage PROPERTIES TIMEOUT 900)
