@@ -1,11 +1,14 @@
 // obsverify roundoff: the round-off ensemble of one configuration (studies/roundoff.h) and the
 // classification of each figure: is it a property of the configuration or of the arithmetic?
+#include "cli/roundoff_command.h"
+
 #include <fmt/format.h>
 
 #include <limits>
 #include <map>
 #include <memory>
 #include <sstream>
+#include <tuple>
 
 #include "cli/cli_util.h"
 #include "cli/commands.h"
@@ -24,28 +27,10 @@ namespace obsverify::cli {
 namespace {
 
 // Without its unperturbed run an ensemble has nothing to be compared with.
-void PrintFailedBase(const LoopConfig& config, const SimulationOptions& options,
-                     const SimulationResult& base, bool json) {
-  if (json) {
-    PrintJson({{"config", ConfigJson(config, options)},
-               {"status", std::string(StatusName(base.status))},
-               {"message", base.message},
-               {"t_end", base.t_end}});
-    return;
-  }
+void PrintFailedBase(const SimulationResult& base) {
   fmt::print("round-off ensemble: the unperturbed run failed at t = {:g} s ({}): no ensemble\n",
              base.t_end, base.message);
 }
-
-struct RoundoffArgs : LoopArgs {
-  std::string realisations = "plain,fused,order-b,order-c";
-  std::string kicks = "eo,x2,xh2";
-  std::string magnitudes = "ulp,1e-15,1e-14,1e-13,1e-12";
-  double scale = 1.0;
-  std::string match;  // "ise=0.02988,isc=3651"
-  int threads = 0;
-  bool json = false;
-};
 
 std::vector<std::string> Split(const std::string& text) {
   std::vector<std::string> out;
@@ -147,45 +132,60 @@ nlohmann::json EnsembleRunsJson(const std::vector<RoundoffMember>& members,
 }
 
 int RunRoundoff(const RoundoffArgs& args) {
-  if (args.threads < 0) throw UsageError(FieldMessage("--threads", args.threads, "must be >= 0"));
-  const auto [config, options] = BuildLoop(args);
-  const RoundoffOptions ro = ParseRoundoffOptions(args);
-  const auto match = ParseMatch(args.match);
-  std::vector<std::string> skipped;
-  const std::vector<RoundoffMember> members = RoundoffMembers(config, options, ro, &skipped);
-  std::vector<SimulationResult> results(members.size() + 1);
-  std::vector<char> on_invariant(members.size() + 1);
-  ParallelFor(static_cast<long>(results.size()), args.threads, [&](long i) {
-    const WatchedRun w =
-        i == 0 ? SimulateWatched(config, options)
-               : SimulateWatched(members[i - 1].Apply(config), members[i - 1].Apply(options));
-    results[i] = w.result;
-    on_invariant[i] = w.on_invariant;
-  });
-  // A numerical outcome, not bad input: reported as a result with exit 1, as simulate does.
-  if (results[0].status == SimulationStatus::kFailed) {
-    PrintFailedBase(config, options, results[0], args.json);
-    return kExitFailure;
+  const RoundoffRun run = ComputeRoundoff(args);
+  const bool failed = run.results[0].status == SimulationStatus::kFailed;
+  if (args.json) {
+    PrintJson(RoundoffJson(run));
+  } else if (failed) {
+    PrintFailedBase(run.results[0]);
+  } else {
+    PrintTable(*run.summary, run.members, run.results, run.match, run.skipped);
   }
-  const EnsembleSummary e = SummariseEnsemble(results[0], std::span(results).subspan(1),
-                                              std::span(on_invariant).subspan(1));
-  if (!args.json) {
-    PrintTable(e, members, results, match, skipped);
-    return 0;
-  }
-  nlohmann::json j = EnsembleJson(e);
-  j["config"] = ConfigJson(config, options);
-  j["status"] = std::string(StatusName(results[0].status));
-  j["skipped"] = skipped;
-  j["invariant"] = on_invariant[0] ? nlohmann::json("eo = 0 throughout") : nlohmann::json();
-  j["runs"] = EnsembleRunsJson(members, results, match);
-  for (std::size_t i = 1; i < results.size(); ++i)
-    j["runs"][i - 1]["on_invariant"] = on_invariant[i] != 0;
-  PrintJson(j);
-  return 0;
+  // A failed exact run is a numerical outcome, not bad input: exit 1, as simulate does.
+  return failed ? kExitFailure : 0;
 }
 
 }  // namespace
+
+RoundoffRun ComputeRoundoff(const RoundoffArgs& args) {
+  if (args.threads < 0) throw UsageError(FieldMessage("--threads", args.threads, "must be >= 0"));
+  RoundoffRun run;
+  std::tie(run.config, run.options) = BuildLoop(args);
+  const RoundoffOptions ro = ParseRoundoffOptions(args);
+  run.match = ParseMatch(args.match);
+  run.members = RoundoffMembers(run.config, run.options, ro, &run.skipped);
+  run.results.resize(run.members.size() + 1);
+  run.on_invariant.resize(run.members.size() + 1);
+  ParallelFor(static_cast<long>(run.results.size()), args.threads, [&](long i) {
+    const WatchedRun w = i == 0 ? SimulateWatched(run.config, run.options)
+                                : SimulateWatched(run.members[i - 1].Apply(run.config),
+                                                  run.members[i - 1].Apply(run.options));
+    run.results[i] = w.result;
+    run.on_invariant[i] = w.on_invariant;
+  });
+  if (run.results[0].status != SimulationStatus::kFailed)
+    run.summary = SummariseEnsemble(run.results[0], std::span(run.results).subspan(1),
+                                    std::span(run.on_invariant).subspan(1));
+  return run;
+}
+
+nlohmann::json RoundoffJson(const RoundoffRun& run) {
+  const SimulationResult& base = run.results[0];
+  if (!run.summary)
+    return {{"config", ConfigJson(run.config, run.options)},
+            {"status", std::string(StatusName(base.status))},
+            {"message", base.message},
+            {"t_end", base.t_end}};
+  nlohmann::json j = EnsembleJson(*run.summary);
+  j["config"] = ConfigJson(run.config, run.options);
+  j["status"] = std::string(StatusName(base.status));
+  j["skipped"] = run.skipped;
+  j["invariant"] = run.on_invariant[0] ? nlohmann::json("eo = 0 throughout") : nlohmann::json();
+  j["runs"] = EnsembleRunsJson(run.members, run.results, run.match);
+  for (std::size_t i = 1; i < run.results.size(); ++i)
+    j["runs"][i - 1]["on_invariant"] = run.on_invariant[i] != 0;
+  return j;
+}
 
 void RegisterRoundoff(CLI::App& app, Action* action) {
   auto args = std::make_shared<RoundoffArgs>();

@@ -18,11 +18,13 @@ nlohmann::json ConfigJson(const LoopConfig& c, const SimulationOptions& o) {
   j["kp"] = c.gains.kp;
   j["kv"] = c.gains.kv;
   j["solver"] = o.solver;
-  if (o.solver == "sampled") j["plant_solver"] = o.plant_solver;
-  if (const SolverInfo* info = FindSolver(o.solver); info != nullptr && info->uses_tolerances) {
+  const SolverInfo* info = FindSolver(o.solver);
+  if (info != nullptr && info->kind == SolverKind::kSampled) j["plant_solver"] = o.plant_solver;
+  if (info != nullptr && info->uses_tolerances) {
     j["rtol"] = o.rtol;
     j["atol"] = o.atol;
   }
+  j["arithmetic"] = std::string(ArithmeticName(o.arithmetic));
   j["dt"] = Number(o.dt);
   j["T"] = o.T;
   j["from"] = o.t_from;
@@ -56,6 +58,13 @@ nlohmann::json SimulationJson(const LoopConfig& c, const SimulationOptions& o,
   j["ise"] = Number(r.metrics.ise);
   j["itae"] = Number(r.metrics.itae);
   j["isc"] = Number(r.metrics.isc);
+  j["eo_sup"] = Number(r.path.eo_sup);
+  j["e2_sup"] = Number(r.path.e2_sup);
+  j["u_tv"] = Number(r.path.u_tv);
+  if (IsSta(c.scheme))
+    j["invariant"] =
+        r.ok() && r.path.on_invariant ? nlohmann::json("eo = 0 throughout") : nlohmann::json();
+  if (!r.note.empty()) j["note"] = r.note;
   j["t_end"] = r.t_end;
   j["diverged_at"] = Number(r.diverged_at);
   j["steps"] = r.stats.steps;

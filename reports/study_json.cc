@@ -73,8 +73,6 @@ nlohmann::json RunsJson(const StudyResults& s) {
     j["label"] = run.label;
     j["saturated_samples"] = o.saturated_samples;
     if (!run.note.empty()) j["note"] = run.note;
-    if (IsSta(run.config.scheme))
-      j["invariant"] = o.on_invariant ? nlohmann::json("eo = 0 throughout") : nlohmann::json();
     if (o.ensemble) j["roundoff"] = EnsembleJson(*o.ensemble);
     nlohmann::json cells = nlohmann::json::object();
     for (const auto& [metric, pub] : run.published) {

@@ -1,0 +1,43 @@
+// obsverify roundoff as a library call (the command and the Python module share it): the
+// round-off ensemble of one configuration (studies/roundoff.h) and its JSON.
+#pragma once
+
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cli/loop_options.h"
+#include "studies/roundoff.h"
+#include "studies/spec/published_value.h"
+
+namespace obsverify::cli {
+
+struct RoundoffArgs : LoopArgs {
+  std::string realisations = "plain,fused,order-b,order-c";
+  std::string kicks = "eo,x2,xh2";
+  std::string magnitudes = "ulp,1e-15,1e-14,1e-13,1e-12";
+  double scale = 1.0;
+  std::string match;  // "ise=0.02988,isc=3651": figures a member must reproduce jointly
+  int threads = 0;
+  bool json = false;
+};
+
+struct RoundoffRun {
+  LoopConfig config;
+  SimulationOptions options;
+  std::vector<RoundoffMember> members;
+  std::vector<SimulationResult> results;  // the exact run, then the members
+  std::vector<char> on_invariant;         // parallel to results
+  std::vector<std::string> skipped;       // realisations left out, with the reason
+  std::map<std::string, PublishedValue> match;
+  std::optional<EnsembleSummary> summary;  // unset when the exact run failed
+};
+
+// Validates (UsageError on bad input) and runs the ensemble over args.threads threads.
+RoundoffRun ComputeRoundoff(const RoundoffArgs& args);
+// `obsverify roundoff --json`.
+nlohmann::json RoundoffJson(const RoundoffRun& run);
+
+}  // namespace obsverify::cli
