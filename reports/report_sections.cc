@@ -519,6 +519,102 @@ void StudySections(ReportContext& ctx) {
     if (!s->runs.empty() || !s->derived.empty() || !s->rig_runs.empty()) StudySection(ctx, *s);
 }
 
+namespace {
+
+// The singular point against the generic plateau: a figure of the run with one initial value
+// kicked by each size of its kick_sweep, the exact run and the paper as lines.
+void KickSweepPlot(ReportContext& ctx, const StudyResults& s, std::size_t i, int metric) {
+  const StudyRun& run = s.study->runs[i];
+  const RunOutcome& o = s.runs[i];
+  const char* name = kMetricNames[metric];
+  Plot p;
+  p.file = "kick_sweep_" + s.study->id + "_" + run.id + "_" + name;
+  p.title = run.label + ": " + name + " against the kick of " +
+            std::string(KickTargetName(run.kick_sweep_target)) + "(0)";
+  p.xlabel = "kick size";
+  p.ylabel = name;
+  p.logx = true;
+  PlotSeries kicked{"kicked runs", {}, {}, "linespoints pt 7 ps 0.6"};
+  for (std::size_t k = 0; k < o.kick_sweep.size(); ++k) {
+    if (!o.kick_sweep[k].ok()) continue;
+    kicked.x.push_back(run.kick_sweep[k]);
+    kicked.y.push_back(MetricValue(o.kick_sweep[k].metrics, metric));
+  }
+  if (kicked.x.empty()) return;
+  const double lo = kicked.x.front(), hi = kicked.x.back();
+  p.series.push_back(kicked);
+  if (o.result.ok())
+    p.series.push_back(
+        {fmt::format("exact run (no kick{})", o.on_invariant ? ", on eo = 0" : ""),
+         {lo, hi},
+         {MetricValue(o.result.metrics, metric), MetricValue(o.result.metrics, metric)},
+         "lines dt 2"});
+  if (const auto it = run.published.find(name); it != run.published.end())
+    p.series.push_back(
+        {"paper " + it->second.text, {lo, hi}, {it->second.value, it->second.value}, "lines dt 3"});
+  p.extra = "set key center right\nset offsets 0, 0, graph 0.08, graph 0.08";
+  AddPlot(ctx, p,
+          "The run with " + std::string(KickTargetName(run.kick_sweep_target)) +
+              "(0) kicked by each size: no kick is the singular exact run; any kick leaves the "
+              "invariant and lands on the generic plateau.");
+}
+
+// The members of a run's ensemble, one point per member at its value (x), one row per
+// arithmetic realisation (y), with the paper's value as a vertical line.
+void StripPlot(ReportContext& ctx, const StudyResults& s, std::size_t i, int metric) {
+  const StudyRun& run = s.study->runs[i];
+  const RunOutcome& o = s.runs[i];
+  const char* name = kMetricNames[metric];
+  Plot p;
+  p.file = "ensemble_" + s.study->id + "_" + run.id + "_" + name;
+  p.title = run.label + ": " + name + " over the round-off ensemble";
+  p.xlabel = name;
+  p.ylabel = "realisation (0 plain, 1 fused, 2 order-b, 3 order-c)";
+  p.height = 300;
+  for (int a = 0; a < 4; ++a) {
+    PlotSeries ps{std::string(ArithmeticName(static_cast<Arithmetic>(a))), {}, {}, "points pt 7"};
+    for (std::size_t m = 0; m < o.members.size(); ++m) {
+      if (static_cast<int>(o.members[m].arithmetic) != a || !o.member_results[m].ok()) continue;
+      ps.x.push_back(MetricValue(o.member_results[m].metrics, metric));
+      ps.y.push_back(a + 0.3 * (static_cast<double>(m % 16) / 16.0 - 0.5));
+    }
+    if (!ps.x.empty()) p.series.push_back(ps);
+  }
+  if (p.series.empty()) return;
+  std::string extra = "set yrange [-0.5:3.5]\nset key outside right";
+  if (const auto it = run.published.find(name); it != run.published.end())
+    extra += fmt::format(
+        "\nset arrow from {0},-0.5 to {0},3.5 nohead dt 3\nset label 'paper {1}' "
+        "at {0},3.3 left offset 0.5,0",
+        it->second.value, it->second.text);
+  if (o.result.ok())
+    p.series.push_back({o.on_invariant ? "exact run (on eo = 0)" : "exact run",
+                        {MetricValue(o.result.metrics, metric)},
+                        {-0.3},
+                        "points pt 4 ps 1.5"});
+  p.extra = extra + "\nset offsets graph 0.05, graph 0.05, 0, 0";
+  AddPlot(ctx, p,
+          "Each point is one member of the round-off ensemble (kicks of eo(0), x2(0), xh2(0) from "
+          "one ulp to 1e-12, in four arithmetic realisations); the square is the exact run, the "
+          "dotted line the paper.");
+}
+
+void RoundoffFigures(ReportContext& ctx) {
+  for (const StudyResults* s : ctx.studies) {
+    for (std::size_t i = 0; i < s->runs.size(); ++i) {
+      const StudyRun& run = s->study->runs[i];
+      for (int m = 0; m < kMetricCount; ++m) {
+        if (!s->runs[i].kick_sweep.empty() && run.published.count(kMetricNames[m]))
+          KickSweepPlot(ctx, *s, i, m);
+        if (run.roundoff_plot && s->runs[i].ensemble && run.published.count(kMetricNames[m]))
+          StripPlot(ctx, *s, i, m);
+      }
+    }
+  }
+}
+
+}  // namespace
+
 void RoundoffSection(ReportContext& ctx) {
   ReportTable t;
   t.caption =
@@ -538,6 +634,7 @@ void RoundoffSection(ReportContext& ctx) {
       RoundoffClassMeaning(RoundoffClass::kMultimodal),
       RoundoffClassMeaning(RoundoffClass::kChaotic), kModeGap, kTightSpread));
   ctx.doc.Table(std::move(t));
+  RoundoffFigures(ctx);
 }
 
 void ConvergenceSection(ReportContext& ctx) {

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "reports/result_json.h"
+#include "solvers/metric_names.h"
 #include "solvers/simulate.h"
 
 namespace obsverify::cli {
@@ -74,6 +75,20 @@ nlohmann::json RunsJson(const StudyResults& s) {
     j["saturated_samples"] = o.saturated_samples;
     if (!run.note.empty()) j["note"] = run.note;
     if (o.ensemble) j["roundoff"] = EnsembleJson(*o.ensemble);
+    if (!o.kick_sweep.empty()) {
+      nlohmann::json sweep = nlohmann::json::array();
+      for (std::size_t k = 0; k < o.kick_sweep.size(); ++k) {
+        nlohmann::json p = {{"target", std::string(KickTargetName(run.kick_sweep_target))},
+                            {"delta", run.kick_sweep[k]},
+                            {"status", std::string(StatusName(o.kick_sweep[k].status))}};
+        for (int m = 0; m < kMetricCount; ++m)
+          p[kMetricNames[m]] = o.kick_sweep[k].ok()
+                                   ? NumberOrNull(MetricValue(o.kick_sweep[k].metrics, m))
+                                   : nlohmann::json();
+        sweep.push_back(p);
+      }
+      j["kick_sweep"] = sweep;
+    }
     nlohmann::json cells = nlohmann::json::object();
     for (const auto& [metric, pub] : run.published) {
       const auto m = o.Metric(metric, nullptr);

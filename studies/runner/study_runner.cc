@@ -20,7 +20,7 @@ namespace {
 
 struct Job {
   std::size_t study, run;
-  int member;  // -1: the run as specified
+  int member;  // -1: the run as specified; >= 0 a round-off member; <= -2 kick sweep point -2-k
   LoopConfig config;
   SimulationOptions options;
 };
@@ -249,6 +249,10 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
     for (std::size_t r = 0; r < studies[s].runs.size(); ++r) {
       const StudyRun& run = studies[s].runs[r];
       jobs.push_back({s, r, -1, run.config, run.options});
+      for (std::size_t k = 0; k < run.kick_sweep.size(); ++k) {
+        RoundoffMember kick{Arithmetic::kPlain, run.kick_sweep_target, run.kick_sweep[k]};
+        jobs.push_back({s, r, -2 - static_cast<int>(k), kick.Apply(run.config), run.options});
+      }
       if (!run.roundoff.Enabled(run.config, run.options)) continue;
       RoundoffOptions ro;
       ro.scale = run.roundoff.scale;
@@ -293,6 +297,7 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
     o.saturated_samples = out[i].saturated;
     o.on_invariant = out[i].on_invariant;
     std::size_t k = i + 1;
+    for (; k < jobs.size() && jobs[k].member <= -2; ++k) o.kick_sweep.push_back(out[k].result);
     for (; k < jobs.size() && jobs[k].member >= 0; ++k) {
       o.member_results.push_back(out[k].result);
       o.member_on_invariant.push_back(out[k].on_invariant);

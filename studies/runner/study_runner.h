@@ -34,6 +34,8 @@ struct RunOutcome {
   std::vector<char> member_on_invariant;         // parallel to members: stayed on eo = 0
   std::vector<std::string> skipped;              // realisations this machine cannot run
   std::optional<EnsembleSummary> ensemble;
+  // The run with its kick_sweep target moved by each size of the study's kick_sweep.
+  std::vector<SimulationResult> kick_sweep;
 
   // "ise", "itae", "isc", "saturated_samples", "steps", or "<metric>.<stat>" of the ensemble;
   // of member `member` (0-based) instead of the exact run when member >= 0.

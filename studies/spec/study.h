@@ -11,6 +11,7 @@
 
 #include "models/loop_config.h"
 #include "solvers/simulation_options.h"
+#include "studies/roundoff.h"
 #include "studies/spec/measure.h"
 #include "studies/spec/published_value.h"
 
@@ -33,6 +34,12 @@ struct StudyRun {
   LoopConfig config;
   SimulationOptions options;
   RoundoffSpec roundoff;
+  // The round-off figures of the report (docs/study_format.md): the run repeated with one
+  // initial value kicked by each size of kick_sweep (the singular point against the generic
+  // plateau), and a strip plot of the run's ensemble.
+  std::vector<double> kick_sweep;
+  KickTarget kick_sweep_target = KickTarget::kEo;
+  bool roundoff_plot = false;
   // Metric name ("ise", "isc.median", ...) -> the value the paper prints for this run.
   std::map<std::string, PublishedValue> published;
   std::string note;

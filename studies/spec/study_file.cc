@@ -461,7 +461,9 @@ Study LoadStudy(const std::string& path) {
     if (!ValidId(run.id)) r.Fail(t->get("id"), ctx + ": id must be letters, digits, '_' or '-'");
     if (!ids.insert(run.id).second) r.Fail(t->get("id"), ctx + ": duplicate id");
     std::vector<std::string_view> keys(kConfigKeys.begin(), kConfigKeys.end());
-    for (std::string_view k : {"id", "label", "published", "note"}) keys.push_back(k);
+    for (std::string_view k :
+         {"id", "label", "published", "note", "kick_sweep", "kick_sweep_target", "roundoff_plot"})
+      keys.push_back(k);
     for (auto&& [k, v] : *t) {
       if (std::find(keys.begin(), keys.end(), k.str()) == keys.end())
         r.Fail(k.source(),
@@ -473,6 +475,17 @@ Study LoadStudy(const std::string& path) {
     ApplyConfig(r, *t, ctx, &run.config, &run.options, &run.roundoff);
     run.label = r.String(*t, "label", ctx).value_or(run.id);
     run.note = r.String(*t, "note", ctx).value_or("");
+    run.kick_sweep = PositiveNumbers(r, *t, "kick_sweep", ctx);
+    if (auto target = r.String(*t, "kick_sweep_target", ctx)) {
+      const auto k = ParseKickTarget(*target);
+      if (!k)
+        r.Fail(t->get("kick_sweep_target"),
+               ctx + ": kick_sweep_target must be 'eo', 'x2' or 'xh2', not '" + *target + "'");
+      run.kick_sweep_target = *k;
+    }
+    run.roundoff_plot = r.Bool(*t, "roundoff_plot", ctx).value_or(false);
+    if (run.roundoff_plot && !run.roundoff.Enabled(run.config, run.options))
+      r.Fail(t->get("roundoff_plot"), ctx + ": roundoff_plot needs the run's round-off ensemble");
     if (!(run.roundoff.scale > 0)) r.Fail(t, ctx + ": roundoff_scale must be > 0");
     if (const toml::table* pub = r.Table(*t, "published", ctx, false))
       ReadPublishedTable(r, *pub, "", ctx, run.roundoff.Enabled(run.config, run.options),
