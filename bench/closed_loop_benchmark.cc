@@ -12,7 +12,9 @@
 
 #include <cstdlib>
 #include <string>
+#include <vector>
 
+#include "reports/process.h"
 #include "solvers/simulate.h"
 #include "solvers/solver_registry.h"
 #include "tests/independent/plain_closed_loop.h"
@@ -99,17 +101,19 @@ double ChildrenCpuSeconds() {
 
 // The `simulate` command as a whole process (start-up, parsing, output included) for a
 // 6-million-step Euler run, h = 10 us over 60 s. The iteration time is the CPU time of the
-// child processes (shell and obsverify), so it compares with PlainLoop6M's CPU time column
-// even when the shared machine is loaded.
+// child process (obsverify, started without a shell), so it compares with PlainLoop6M's CPU time
+// column even when the shared machine is loaded.
 void BM_SimulateProcess(benchmark::State& state, Scheme scheme) {
-  const std::string cmd = std::string(OBSVERIFY_BINARY) + " simulate --scheme " +
-                          std::string(SchemeName(scheme)) + " --kp 1600 --kv 1100 --dt 1e-5" +
-                          (IsSta(scheme) ? " --L 15" : "") + " --json >/dev/null";
+  std::vector<std::string> argv{
+      OBSVERIFY_BINARY, "simulate", "--scheme", std::string(SchemeName(scheme)),
+      "--kp",           "1600",     "--kv",     "1100",
+      "--dt",           "1e-5",     "--json"};
+  if (IsSta(scheme)) argv.insert(argv.end(), {"--L", "15"});
   for (auto _ : state) {
     const double t0 = ChildrenCpuSeconds();
-    const int rc = std::system(cmd.c_str());
+    const cli::ProcessResult run = cli::RunProcess(argv);
     const double t1 = ChildrenCpuSeconds();
-    if (!WIFEXITED(rc) || WEXITSTATUS(rc) != 0) state.SkipWithError("simulate failed");
+    if (!run.ok()) state.SkipWithError(("simulate failed: " + run.error).c_str());
     state.SetIterationTime(t1 - t0);
   }
   SolverStatistics s;

@@ -4,13 +4,14 @@
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <fstream>
+
+#include "reports/process.h"
 
 namespace obsverify::cli {
 
 bool GnuplotAvailable() {
-  static const bool available = std::system("gnuplot --version >/dev/null 2>&1") == 0;
+  static const bool available = FoundInPath("gnuplot");
   return available;
 }
 
@@ -52,10 +53,13 @@ std::string RenderPlot(const Plot& plot, const std::string& dir) {
     out << script;
     if (!out) return "cannot write " + script_file;
   }
-  const std::string cmd =
-      fmt::format("cd '{}' && gnuplot '{}.gp' 2>'{}.log'", dir, plot.file, plot.file);
-  if (std::system(cmd.c_str()) != 0)
-    return fmt::format("gnuplot failed (see {}/{}.log)", dir, plot.file);
+  // An argument vector and a working directory, never a shell: the folder is user text. The
+  // script is named "./<file>.gp" so that gnuplot cannot read it as an option.
+  const ProcessResult run =
+      RunProcess({"gnuplot", "./" + plot.file + ".gp"}, dir, "", plot.file + ".log");
+  if (!run.started) return "gnuplot did not start: " + run.error;
+  if (!run.ok())
+    return fmt::format("gnuplot failed ({}; see {}/{}.log)", run.error, dir, plot.file);
   return "";
 }
 

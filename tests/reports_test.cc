@@ -7,6 +7,8 @@
 #include <fstream>
 #include <string>
 
+#include "reports/gnuplot.h"
+#include "reports/process.h"
 #include "reports/report_document.h"
 #include "reports/report_writer.h"
 #include "studies/runner/study_runner.h"
@@ -250,6 +252,47 @@ TEST(Reproduce, ASpectrumNamingAMissingClaimIsBadDataAndLeavesNothing) {
         << e.what();
   }
   for (const auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path().filename(), "data");
+  fs::remove_all(dir);
+}
+
+// User text never reaches a shell: a plot folder named like a shell injection is just a name.
+TEST(Gnuplot, FolderNamesAreNotCommands) {
+  const fs::path base = TempDir();
+  const fs::path dir = base / "r';touch PWNED;'";
+  fs::create_directories(dir);
+  Plot p;
+  p.file = "line";
+  p.title = "t";
+  p.series.push_back({"y = x", {0.0, 1.0}, {0.0, 1.0}, "lines"});
+  const std::string err = RenderPlot(p, dir.string());
+  EXPECT_FALSE(fs::exists(base / "PWNED"));
+  EXPECT_FALSE(fs::exists("PWNED"));
+  if (GnuplotAvailable()) {
+    EXPECT_EQ(err, "");
+    EXPECT_TRUE(fs::exists(dir / "line.svg"));
+  }
+  fs::remove_all(base);
+}
+
+TEST(Process, ReportsWhyAProgramDidNotRunOrFailed) {
+  EXPECT_TRUE(RunProcess({"true"}).ok());
+  const ProcessResult f = RunProcess({"false"});
+  EXPECT_TRUE(f.started);
+  EXPECT_EQ(f.exit_status, 1);
+  const ProcessResult missing = RunProcess({"obsverify-no-such-program"});
+  EXPECT_FALSE(missing.started);
+  EXPECT_NE(missing.error.find("cannot run obsverify-no-such-program"), std::string::npos)
+      << missing.error;
+  const ProcessResult nodir = RunProcess({"true"}, "/nonexistent/obsverify");
+  EXPECT_FALSE(nodir.started);
+  EXPECT_NE(nodir.error.find("cannot enter /nonexistent/obsverify"), std::string::npos);
+  // Arguments are passed as they are, spaces and quotes included.
+  const fs::path dir = TempDir();
+  EXPECT_TRUE(
+      RunProcess({"sh", "-c", "printf '%s' \"$1\"", "sh", "a b';c"}, dir.string(), "out.txt").ok());
+  std::ifstream in(dir / "out.txt");
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_EQ(text, "a b';c");
   fs::remove_all(dir);
 }
 
