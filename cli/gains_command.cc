@@ -23,7 +23,10 @@ void RegisterGains(CLI::App& app, Action* action) {
   sub->callback([args, action] {
     *action = [args]() {
       std::string error;
-      if (!ValidGainPair(args->alpha1, args->alpha2, &error)) throw UsageError(error);
+      static constexpr FieldFlag kFlags[] = {{"GainPair::alpha1", "--alpha1"},
+                                             {"GainPair::alpha2", "--alpha2"}};
+      if (!ValidGainPair(args->alpha1, args->alpha2, &error))
+        throw UsageError(InFlagWords(error, kFlags));
       const GainRatioCheck g = CheckGainPair(args->alpha1, args->alpha2);
       if (args->json) {
         PrintJson({{"alpha1", g.alpha1},

@@ -38,7 +38,9 @@ void RegisterPoles(CLI::App& app, Action* action) {
       in.kp = args->kp;
       in.kv = args->kv;
       std::string error;
-      if (!in.IsValid(&error)) throw UsageError(error);
+      static constexpr FieldFlag kFlags[] = {{"PoleAnalysisInput::kp", "--kp"},
+                                             {"PoleAnalysisInput::kv", "--kv"}};
+      if (!in.IsValid(&error)) throw UsageError(InFlagWords(error, kFlags));
       const PoleAnalysis a = AnalysePoles(in);
       if (args->json) {
         PrintJson({{"kp", in.kp},

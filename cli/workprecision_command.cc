@@ -45,7 +45,11 @@ WorkPrecisionOptions BuildWorkPrecision(const WorkPrecisionArgs& a) {
   if (!a.dts.empty()) o.dts = ParseNumbers("--dts", a.dts);
   if (!a.rtols.empty()) o.rtols = ParseNumbers("--rtols", a.rtols);
   std::string error;
-  if (!o.IsValid(&error)) throw UsageError(error);
+  static constexpr FieldFlag kFlags[] = {{"WorkPrecisionOptions::repeats", "--repeats"},
+                                         {"WorkPrecisionOptions::dts", "--dts"},
+                                         {"WorkPrecisionOptions::rtols", "--rtols"},
+                                         {"WorkPrecisionOptions::T", "--T"}};
+  if (!o.IsValid(&error)) throw UsageError(InFlagWords(error, kFlags));
   return o;
 }
 

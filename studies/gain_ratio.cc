@@ -17,7 +17,7 @@ GainRatioCheck CheckGainPair(double alpha1, double alpha2) {
 
 bool ValidGainPair(double alpha1, double alpha2, std::string* error) {
   if (std::isfinite(alpha1) && std::isfinite(alpha2) && alpha1 > 0 && alpha2 > 0) return true;
-  if (error) *error = "--alpha1 and --alpha2 must be finite numbers > 0";
+  if (error) *error = "GainPair::alpha1 and GainPair::alpha2 must be finite numbers > 0";
   return false;
 }
 

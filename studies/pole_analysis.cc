@@ -7,7 +7,9 @@ namespace obsverify {
 
 bool PoleAnalysisInput::IsValid(std::string* error) const {
   if (!(std::isfinite(kp) && kp > 0 && std::isfinite(kv) && kv > 0)) {
-    if (error) *error = "--kp and --kv must be > 0 (a stable error polynomial)";
+    if (error)
+      *error =
+          "PoleAnalysisInput::kp and PoleAnalysisInput::kv must be > 0 (a stable error polynomial)";
     return false;
   }
   if (!(std::isfinite(e0) && std::isfinite(de0))) {

@@ -17,11 +17,12 @@ bool WorkPrecisionOptions::IsValid(std::string* error) const {
   };
   for (const std::string& s : solvers)
     if (FindSolver(s) == nullptr) return fail("unknown solver '" + s + "'");
-  if (repeats < 1) return fail("--repeats must be >= 1");
+  if (repeats < 1) return fail("WorkPrecisionOptions::repeats must be >= 1");
   for (double h : dts)
-    if (!(h > 0) || GridSteps(T, h) < 1) return fail("every --dts step must divide --T");
+    if (!(h > 0) || GridSteps(T, h) < 1)
+      return fail("every WorkPrecisionOptions::dts step must divide WorkPrecisionOptions::T");
   for (double r : rtols)
-    if (!(r > 0 && r < 1)) return fail("every --rtols value must be in (0, 1)");
+    if (!(r > 0 && r < 1)) return fail("every WorkPrecisionOptions::rtols value must be in (0, 1)");
   if (dts.empty() && rtols.empty()) return fail("empty ladder");
   LoopConfig c = config;
   if (IsSta(c.scheme) && std::isnan(c.layer_h)) c.layer_h = 1e-3;

@@ -11,6 +11,7 @@
 
 #include "models/loop_config.h"
 #include "solvers/simulation_options.h"
+#include "solvers/solver_registry.h"
 #include "studies/roundoff.h"
 #include "studies/spec/measure.h"
 #include "studies/spec/published_value.h"
@@ -24,7 +25,7 @@ struct RoundoffSpec {
   std::optional<bool> enabled;  // unset: the default above
   double scale = 1.0;           // the unit of a one-ulp kick, eps max(|value|, scale)
   bool Enabled(const LoopConfig& c, const SimulationOptions& o) const {
-    return enabled.value_or(IsSta(c.scheme) && o.solver == "euler");
+    return enabled.value_or(IsSta(c.scheme) && ParseSolver(o.solver) == SolverId::kEuler);
   }
 };
 
