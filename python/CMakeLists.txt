@@ -23,6 +23,33 @@ set(OBSVERIFY_PYTHON_INSTALL_DIR ${relative} CACHE STRING
     "Where `cmake --install` puts the obsverify package, relative to the prefix")
 install(TARGETS obsverify_python LIBRARY DESTINATION ${OBSVERIFY_PYTHON_INSTALL_DIR}/obsverify)
 install(FILES obsverify/__init__.py DESTINATION ${OBSVERIFY_PYTHON_INSTALL_DIR}/obsverify)
+# The `python3` first on PATH may be another interpreter of the same version (a pyenv one, say)
+# that does not read the system's dist-packages: a path file in its own site-packages lets it
+# import the installed package too. Only for a plain install into the configured prefix (no
+# DESTDIR, no --prefix elsewhere such as the tests' temporary one), and only when the versions
+# match, since the extension is built for this ABI.
+install(CODE "
+  find_program(obsverify_path_python python3 NO_CACHE)
+  set(dir \"\${CMAKE_INSTALL_PREFIX}/${OBSVERIFY_PYTHON_INSTALL_DIR}\")
+  if(obsverify_path_python AND \"\$ENV{DESTDIR}\" STREQUAL \"\"
+     AND \"\${CMAKE_INSTALL_PREFIX}\" STREQUAL \"${CMAKE_INSTALL_PREFIX}\")
+    execute_process(COMMAND \${obsverify_path_python} -c
+      \"import site, sys; print(sys.version_info[0], sys.version_info[1], site.getsitepackages()[0])\"
+      OUTPUT_VARIABLE out OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE rc)
+    separate_arguments(out)
+    list(LENGTH out n)
+    if(rc EQUAL 0 AND n EQUAL 3)
+      list(GET out 0 major)
+      list(GET out 1 minor)
+      list(GET out 2 site)
+      if(major EQUAL ${Python3_VERSION_MAJOR} AND minor EQUAL ${Python3_VERSION_MINOR}
+         AND NOT site STREQUAL dir AND IS_DIRECTORY \"\${site}\")
+        message(STATUS \"Installing: \${site}/obsverify.pth (for \${obsverify_path_python})\")
+        file(WRITE \"\${site}/obsverify.pth\" \"\${dir}\\n\")
+      endif()
+    endif()
+  endif()
+")
 
 if(OBSVERIFY_BUILD_TESTS)
   enable_testing()
