@@ -37,6 +37,22 @@ inline ImplicitStaSolution SolveImplicitSta(double w, double h, double kps, doub
   return {s * (r * r), s};
 }
 
+// The observer's step (M16)-(M18) from t_k to t_k + h: x1 the measurement and (xh1, xh2) the
+// observer states at t_k, u the input applied over the step, x1_next the measurement at t_k + h.
+// f is the observer's model acceleration at t_k on the plant model `model` (M11 without the
+// injection). Writes (xh1+, xh2+) to z_next. The closed loop below and the rig replay
+// (replay/replay.cc) both step with this function.
+inline void ImplicitStaStep(const StaObserver& obs, const PlantParams& model, double h, double x1,
+                            double xh1, double xh2, double u, double x1_next, double* z_next) {
+  const auto& prior = obs.params().prior;
+  const double f = Acceleration(model, std::sin(x1), xh2, u, prior[0], prior[1]);
+  // (M17): where eo would land without injection.
+  const double w = xh1 + h * xh2 + h * h * f - x1_next;
+  const ImplicitStaSolution sol = SolveImplicitSta(w, h, obs.kps(), obs.kis());
+  z_next[1] = xh2 + h * f - h * obs.kis() * sol.s;
+  z_next[0] = x1_next + sol.z;
+}
+
 // The sign-STA closed loop (ClosedLoop<StaObserver> with Switching::kSign) plus the discrete
 // implicit observer update.
 class StaImplicitLoop : public ClosedLoop<StaObserver> {
@@ -49,15 +65,7 @@ class StaImplicitLoop : public ClosedLoop<StaObserver> {
   // t_k + h. f is the observer's model acceleration at t_k, the same one the explicit scheme
   // uses (M11 without the injection). Writes (xh1+, xh2+) to z_next.
   void ObserverStep(double h, const State& x, double u, double x1_next, double* z_next) const {
-    const StaObserver& obs = observer();
-    const double x1 = x[0], xh1 = x[2], xh2 = x[3];
-    const auto& prior = obs.params().prior;
-    const double f = Acceleration(plant(), std::sin(x1), xh2, u, prior[0], prior[1]);
-    // (M17): where eo would land without injection.
-    const double w = xh1 + h * xh2 + h * h * f - x1_next;
-    const ImplicitStaSolution sol = SolveImplicitSta(w, h, obs.kps(), obs.kis());
-    z_next[1] = xh2 + h * f - h * obs.kis() * sol.s;
-    z_next[0] = x1_next + sol.z;
+    ImplicitStaStep(observer(), plant(), h, x[0], x[2], x[3], u, x1_next, z_next);
   }
 };
 

@@ -13,6 +13,7 @@
 #include "models/loop_config.h"
 #include "models/rig_parameters.h"
 #include "models/sampled_observer.h"
+#include "models/sta_implicit_observer.h"
 #include "models/sta_observer.h"
 #include "replay/rig_metrics.h"
 #include "solvers/solver_registry.h"
@@ -22,7 +23,7 @@
 namespace obsverify {
 namespace {
 
-const std::vector<std::string> kObservers{"sta-sign", "sta-bl", "ii", "fd"};
+const std::vector<std::string> kObservers{"sta-sign", "sta-bl", "sta-implicit", "ii", "fd"};
 
 // Advances a held-input system over one sample interval [t0, t0 + h] with the solver `id`
 // (parsed once by the registry, solvers/solver_registry.h): euler and rk4 take one step of h, the
@@ -205,6 +206,35 @@ ReplayRun RunObserver(const Context& ctx, const std::string& name, const Observe
   return run;
 }
 
+// The implicit STA (docs/model.md §1.4b) as the rig would run it: a discrete map, not an ODE,
+// so it has no solver. Each sample's update takes the next logged position as x1+ and the duty
+// held over the interval, exactly the sampled-data step (M16)-(M18).
+ReplayRun RunImplicitSta(const Context& ctx, const StaObserver& obs) {
+  ReplayRun run;
+  run.observer = "sta-implicit";
+  run.solver = "none";
+  const std::size_t n = ctx.log.size();
+  const auto z0 = obs.InitialState(ctx.y[0], 0.0);
+  std::array<double, 2> z{z0[0], z0[1]};
+  std::vector<double> v(n), u(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const ObserverEstimate est = obs.Estimate(ctx.y[k], std::span<const double, 2>(z));
+    v[k] = est.v;
+    u[k] = Control(ctx, k, est);
+    if (k + 1 == n) break;
+    std::array<double, 2> next{};
+    ImplicitStaStep(obs, ctx.resolved.model, ctx.log.t[k + 1] - ctx.log.t[k], ctx.y[k], z[0], z[1],
+                    ctx.log.duty[k], ctx.y[k + 1], next.data());
+    z = next;
+  }
+  run.status = SimulationStatus::kOk;
+  run.message = "ok";
+  run.stats.steps = static_cast<long>(n);
+  CompareVelocity(ctx, v, &run);
+  FinishControl(ctx, u, &run);
+  return run;
+}
+
 ReplayRun RunFiniteDifference(const Context& ctx) {
   ReplayRun run;
   run.observer = "fd";
@@ -314,7 +344,7 @@ bool ReplayOptions::IsValid(std::string* error) const {
   for (const std::string& o : observers)
     if (std::find(kObservers.begin(), kObservers.end(), o) == kObservers.end())
       return fail(FieldMessage("ReplayOptions::observers", o,
-                               "unknown observer (sta-sign, sta-bl, ii, fd)"));
+                               "unknown observer (sta-sign, sta-bl, sta-implicit, ii, fd)"));
   const std::vector<std::string> known = ReplaySolvers();
   for (const std::string& s : solvers) {
     if (std::find(known.begin(), known.end(), s) == known.end()) {
@@ -370,6 +400,10 @@ ReplayResult Replay(const RigLog& log, const ReplayOptions& options) {
     }
     const Scheme scheme = *ParseScheme(name);
     const LoopConfig c = ObserverConfig(resolved, scheme, dt);
+    if (scheme == Scheme::kStaImplicit) {
+      result.runs.push_back(RunImplicitSta(ctx, MakeStaObserver(c)));
+      continue;
+    }
     for (SolverId solver : solvers) {
       if (IsSta(scheme)) {
         const StaObserver obs = MakeStaObserver(c);

@@ -43,7 +43,7 @@ struct ReplayOptions {
   // rig (kPaperRig, models/rig_parameters.h).
   std::optional<double> J, b, c, vt, kp, kv, L, nu, k1;
   std::optional<std::array<double, 2>> gamma, thh_0, prior;
-  std::vector<std::string> observers{"sta-sign", "sta-bl", "ii", "fd"};
+  std::vector<std::string> observers{"sta-sign", "sta-bl", "sta-implicit", "ii", "fd"};
   std::vector<std::string> solvers;  // empty: DefaultReplaySolvers()
   // Model runs start from the logged position and this velocity; default the smoothed
   // derivative at t_0 (one-sided there, so only approximate; a log known to start at rest
@@ -64,7 +64,7 @@ std::vector<std::string> ReplaySolvers();
 std::vector<std::string> DefaultReplaySolvers();
 
 struct ReplayRun {
-  std::string observer;  // sta-sign, sta-bl, ii, fd, model
+  std::string observer;  // sta-sign, sta-bl, sta-implicit, ii, fd, model
   std::string solver;    // euler, rk4, ...; "none" for fd
   SimulationStatus status = SimulationStatus::kNotRun;
   std::string message;

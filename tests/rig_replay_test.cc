@@ -87,11 +87,41 @@ TEST(ReplayTest, EveryObserverOverEverySolver) {
     EXPECT_TRUE(run->position_rms_error.has_value());
   }
   EXPECT_NE(Find(r, "fd", "none"), nullptr);
-  EXPECT_EQ(r.runs.size(), 3 * solvers.size() + 1 + solvers.size());
+  // The implicit STA is a discrete map (docs/model.md §1.4b): one run, no solver.
+  const ReplayRun* implicit = Find(r, "sta-implicit", "none");
+  ASSERT_NE(implicit, nullptr);
+  EXPECT_EQ(implicit->status, SimulationStatus::kOk) << implicit->message;
+  EXPECT_EQ(r.runs.size(), 3 * solvers.size() + 2 + solvers.size());
   // The log's own metrics, as the synthesiser computed them.
   const auto m = LogTrackingMetrics(log);
   ASSERT_TRUE(r.log_metrics.has_value());
   EXPECT_EQ(r.log_metrics->ise, m->ise);
+}
+
+// The implicit STA is accepted by name and replayed beside the sign STA: its velocity estimate
+// tracks the log as closely as the sign STA's at the rig's Euler step (within a factor of two),
+// and its replayed control differs from the logged one (the log was made with the sign STA).
+TEST(ReplayTest, ImplicitStaIsReplayedBesideTheOthers) {
+  const RigLog log = SynthesiseRigLog(Tracking(Scheme::kStaSign, 4));
+  ReplayOptions o;
+  o.observers = {"sta-implicit", "sta-sign"};
+  o.solvers = {"euler"};
+  std::string error;
+  ASSERT_TRUE(o.IsValid(&error)) << error;
+  const ReplayResult r = Replay(log, o);
+  const ReplayRun* implicit = Find(r, "sta-implicit", "none");
+  const ReplayRun* sign = Find(r, "sta-sign", "euler");
+  ASSERT_NE(implicit, nullptr);
+  ASSERT_NE(sign, nullptr);
+  ASSERT_EQ(implicit->status, SimulationStatus::kOk) << implicit->message;
+  EXPECT_EQ(implicit->stats.steps, static_cast<long>(log.size()));
+  EXPECT_TRUE(std::isfinite(implicit->velocity_rms_error));
+  EXPECT_LT(implicit->velocity_rms_error, 2 * sign->velocity_rms_error);
+  ASSERT_TRUE(implicit->control_rms_vs_log.has_value());
+  EXPECT_GT(*implicit->control_rms_vs_log, 0.0);
+  o.observers = {"sta-implicitx"};
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("sta-implicit"), std::string::npos) << error;
 }
 
 // On a log of the ideal plant with an almost exact encoder and no disturbance, the model IS
@@ -150,7 +180,8 @@ TEST(ReplayTest, CommandLineJsonHasRuns) {
     observers.insert(run["observer"].get<std::string>());
     EXPECT_GT(run["ise"].get<double>(), 0);
   }
-  EXPECT_EQ(observers, (std::set<std::string>{"sta-sign", "sta-bl", "ii", "fd", "model"}));
+  EXPECT_EQ(observers,
+            (std::set<std::string>{"sta-sign", "sta-bl", "sta-implicit", "ii", "fd", "model"}));
 
   const testing_rig::CliRun table = testing_rig::RunCli("replay " + path, "table");
   ASSERT_EQ(table.status, 0) << table.err;
