@@ -16,9 +16,9 @@ namespace {
 
 // Keys a run (or [defaults]) may set; docs/study_format.md lists them with their meaning.
 // clang-format off
-constexpr std::array<std::string_view, 21> kConfigKeys = {
+constexpr std::array<std::string_view, 22> kConfigKeys = {
     "scheme", "kp", "kv", "dt", "T", "from", "L", "nu", "xh2_0", "eo_0", "prior", "thh_0", "k1",
-    "gamma", "solver", "rtol", "atol", "plant", "reference", "roundoff",
+    "gamma", "solver", "plant_solver", "rtol", "atol", "plant", "reference", "roundoff",
     "roundoff_scale"};
 // clang-format on
 
@@ -26,6 +26,7 @@ constexpr std::array<std::string_view, 21> kConfigKeys = {
 // (models/field_message.h): a study file's errors name the file's key, not the struct's field.
 constexpr FieldName kFieldKeys[] = {
     {"SimulationOptions::solver", "solver"},
+    {"SimulationOptions::plant_solver", "plant_solver"},
     {"SimulationOptions::dt", "dt"},
     {"SimulationOptions::T", "T"},
     {"SimulationOptions::t_from", "from"},
@@ -102,6 +103,7 @@ void ApplyConfig(const TomlReader& r, const toml::table& t, std::string_view ctx
   if (auto p = r.Pair(t, "thh_0", ctx)) c->thh_0 = {p->first, p->second};
   if (auto p = r.Pair(t, "gamma", ctx)) c->gamma = {p->first, p->second};
   if (auto s = r.String(t, "solver", ctx)) o->solver = *s;
+  if (auto s = r.String(t, "plant_solver", ctx)) o->plant_solver = *s;
   if (auto v = r.Number(t, "dt", ctx)) o->dt = *v;
   if (auto v = r.Number(t, "T", ctx)) o->T = *v;
   if (auto v = r.Number(t, "from", ctx)) o->t_from = *v;
