@@ -3,6 +3,7 @@
 // ratio of our layers to the bare arithmetic is measured side by side in one run.
 //
 //   build/obsverify-bench --benchmark_filter='Euler|Plain'   # our layers' 1.3x budget
+//   build/obsverify-bench --benchmark_filter='StaStep'       # implicit vs explicit sign STA
 //
 // Counters: steps, rhs_evals, rejected (per run), time_per_step and max_rss_kB.
 #include <benchmark/benchmark.h>
@@ -90,6 +91,33 @@ void BM_Solver(benchmark::State& state, Scheme scheme, std::string solver, doubl
   state.counters["max_rss_kB"] = static_cast<double>(MaxRssKb());
 }
 
+// Panel B of Table 6: the STA at its own poles (6400, 160), L = 40, with the handicapped start
+// xh2(0) = 2 and prior (0.01, 0.01): the observer leaves eo = 0.
+LoopConfig PanelB(Scheme scheme) {
+  LoopConfig c;
+  c.scheme = scheme;
+  c.gains = {6400, 160};
+  c.L = 40;
+  c.xh2_0 = 2;
+  c.prior = std::array<double, 2>{0.01, 0.01};
+  return c;
+}
+
+// The implicit STA's step (docs/model.md §1.4b) against the explicit sign step, same loop,
+// same Euler plant, same grid: the cost ratio per step is read off one benchmark run.
+void BM_StaStep(benchmark::State& state, LoopConfig c, double h) {
+  SimulationOptions o;
+  o.solver = "euler";
+  o.dt = h;
+  SimulationResult r;
+  for (auto _ : state) {
+    r = Simulate(c, o);
+    benchmark::DoNotOptimize(r.metrics.ise);
+  }
+  if (!r.ok()) state.SkipWithError(r.message.c_str());
+  SetCounters(state, r.stats);
+}
+
 double ChildrenCpuSeconds() {
   rusage u{};
   getrusage(RUSAGE_CHILDREN, &u);
@@ -151,6 +179,13 @@ const bool kRegistered = [] {
                                    scheme, std::string("euler"), h, 60.0)
           ->Unit(benchmark::kMillisecond);
   }
+  for (const char* panel : {"A", "B"})
+    for (Scheme scheme : {Scheme::kStaSign, Scheme::kStaImplicit}) {
+      const LoopConfig c = std::string(panel) == "A" ? Config(scheme) : PanelB(scheme);
+      benchmark::RegisterBenchmark(fmt::format("StaStep/{}/{}", panel, SchemeName(scheme)).c_str(),
+                                   BM_StaStep, c, kFixedStep)
+          ->Unit(benchmark::kMillisecond);
+    }
   return true;
 }();
 

@@ -584,6 +584,80 @@ void FigureSections(ReportContext& ctx) {
     for (const FigureSpec& f : s->study->figures) FigureSection(ctx, *s, f);
 }
 
+namespace {
+
+double SweepParameter(const StudyRun& run, const std::string& x) {
+  if (x == "dt") return run.options.dt;
+  if (x == "kp") return run.config.gains.kp;
+  if (x == "kv") return run.config.gains.kv;
+  if (x == "L") return run.config.L;
+  return run.config.nu;  // "nu": the parser admits no other name
+}
+
+std::optional<double> SweepMetric(const StudyResults& s, const std::string& id,
+                                  const std::string& y) {
+  for (std::size_t i = 0; i < s.study->runs.size(); ++i)
+    if (s.study->runs[i].id == id) return s.runs[i].Metric(y, nullptr);
+  return std::nullopt;
+}
+
+// A value a log axis cannot show (a sup that is exactly 0, for instance) is left out, and the
+// caption says how many were.
+void SweepPlotSection(ReportContext& ctx, const StudyResults& s, const SweepPlotSpec& sp) {
+  SectionHeading(ctx, sp.section);
+  if (!sp.description.empty()) ctx.doc.Paragraph(sp.description);
+  Plot p;
+  p.file = sp.id;
+  p.title = sp.title;
+  p.xlabel = sp.xlabel.empty() ? sp.x : sp.xlabel;
+  p.ylabel = sp.ylabel.empty() ? sp.y : sp.ylabel;
+  p.logx = sp.logx;
+  p.logy = sp.logy;
+  int left_out = 0;
+  double lo = 0, hi = 0;
+  for (std::size_t i = 0; i < sp.series.size(); ++i) {
+    PlotSeries ps;
+    ps.title = sp.labels.empty() ? s.study->FindRun(sp.series[i].front())->label : sp.labels[i];
+    ps.style = "linespoints";
+    for (const std::string& id : sp.series[i]) {
+      const double x = SweepParameter(*s.study->FindRun(id), sp.x);
+      const std::optional<double> y = SweepMetric(s, id, sp.y);
+      if (!y || !std::isfinite(*y) || (sp.logy && !(*y > 0)) || (sp.logx && !(x > 0))) {
+        ++left_out;
+        continue;
+      }
+      lo = (lo == 0 && hi == 0) ? x : std::min(lo, x);
+      hi = std::max(hi, x);
+      ps.x.push_back(x);
+      ps.y.push_back(*y);
+    }
+    p.series.push_back(std::move(ps));
+  }
+  if (!sp.reference.empty()) {
+    const std::optional<double> y = SweepMetric(s, sp.reference, sp.y);
+    if (y && std::isfinite(*y) && (!sp.logy || *y > 0) && hi > 0) {
+      PlotSeries ref;
+      ref.title = s.study->FindRun(sp.reference)->label;
+      ref.x = {lo, hi};
+      ref.y = {*y, *y};
+      ref.style = "lines dashtype 2 linecolor rgb 'black'";
+      p.series.push_back(std::move(ref));
+    }
+  }
+  std::string caption = sp.caption;
+  if (left_out > 0)
+    caption += (caption.empty() ? "" : " ") + std::to_string(left_out) +
+               " point(s) not shown: no value, or not positive on a log axis.";
+  AddPlot(ctx, p, caption);
+}
+
+}  // namespace
+
+void SweepPlotSections(ReportContext& ctx) {
+  for (const StudyResults* s : ctx.studies)
+    for (const SweepPlotSpec& sp : s->study->sweep_plots) SweepPlotSection(ctx, *s, sp);
+}
+
 void SpectrumSections(ReportContext& ctx) {
   for (const StudyResults* s : ctx.studies)
     for (std::size_t i = 0; i < s->spectra.size(); ++i)

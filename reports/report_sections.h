@@ -39,6 +39,8 @@ void RoundoffSection(ReportContext& ctx);
 void ConvergenceSection(ReportContext& ctx);
 void WorkPrecisionSections(ReportContext& ctx);
 void FigureSections(ReportContext& ctx);
+// The [[sweep_plot]] entries: a metric of runs against a run parameter.
+void SweepPlotSections(ReportContext& ctx);
 void SpectrumSections(ReportContext& ctx);
 void HardwareSection(ReportContext& ctx);
 void ClaimsSection(ReportContext& ctx);

@@ -59,6 +59,7 @@ void BuildDocument(ReportContext& ctx) {
   ConvergenceSection(ctx);
   WorkPrecisionSections(ctx);
   FigureSections(ctx);
+  SweepPlotSections(ctx);
   SpectrumSections(ctx);
   HardwareSection(ctx);
   ClaimsSection(ctx);

@@ -89,4 +89,45 @@ for pn in PAN:
                     w(f'id = "{pn}_{sk}_{sv}_{hk}_d{m}"')
                     w(f'label = "{pn}. {sl}, {sv}, h = {h:g}: {m.upper()} relative to the h -> 0 reference"')
                     w(f'expr = "[{S}/{pn}_{sk}_{sv}_{hk}.{m}] / [{S}/{pn}_ref.{m}] - 1"\n')
+DESC=("Each STA discretisation over h = 1 ms .. 62.5 us (sampled-data: .. 0.25 ms), against the sign "
+"STA under cvode-bdf, the h -> 0 limit (dashed). Two settings, both shown, neither preferred. "
+"All-Euler (solver euler, the paper's semantics, (M30)): plant and observer take one explicit "
+"Euler step each. The implicit observer's position update uses its new velocity xh2+, the Euler "
+"plant's the old x2, so on the invariant it lags the plant by one step: the residual is "
+"w = h^2 f, and where |f| exceeds kis the step leaves the band |w| <= h^2 kis of (M18) and "
+"chatters (Panel A at 1 ms and 0.5 ms, kis = 16.5). Sampled-data (solver sampled, the physical "
+"setting): the plant is integrated accurately under the held input and the observer is a "
+"discrete map between samples, as on a rig; the implicit residual is then about h^2 f/2, an "
+"ordinary first-order error, and the implicit STA stays on eo = 0. For the explicit sign STA, "
+"Levant's homogeneity result predicts eo = O(h^2) and e2 = O(h); the observed powers (derived "
+"rows *_p_eo_sup, *_p_e2_sup) measure it. The b.l. STA's layer width nu h shrinks with h, so "
+"its figures converge to the limit as well, but slowly. Round-off: the 1 ms all-Euler runs "
+"carry the default ensemble (Round-off section); the implicit Panel B figure at 1 ms under "
+"all-Euler is one mode of a multimodal ensemble, its sampled-data figures are robust.")
+PLOTS=[("isc","ISC","ISC against h"),("itae","ITAE","ITAE against h"),("u_tv","u_tv (1/s)","u_tv: total variation of u per second"),
+       ("eo_sup","eo_sup over [10, 60] (rad)","eo_sup over [10, 60] against h"),("e2_sup","e2_sup over [10, 60] (rad/s)","e2_sup over [10, 60] against h")]
+first=True
+for pn in PAN:
+    for m,yl,title in PLOTS:
+        win="_w" if m in ("eo_sup","e2_sup") else ""
+        series=[];labels=[]
+        for sv,ladder in SOLV:
+            for sk,sch,sl in SCH:
+                ids=[f"{pn}_{sk}_{sv}_{hk}{win}" for hk,h in ladder if not (win and sv=="sampled" and hk=="05")]
+                series.append("["+", ".join(f'"{i}"' for i in ids)+"]"); labels.append(f'"{sl}, {sv}"')
+        w("[[sweep_plot]]")
+        w(f'id = "disc_{pn}_{m}"')
+        w('x = "dt"'); w(f'y = "{m}"')
+        w("series = [\n  "+",\n  ".join(series)+"]")
+        w("labels = ["+", ".join(labels)+"]")
+        w(f'reference = "{pn}_ref{win}"')
+        if first:
+            w('section = "What a proper discretisation changes"')
+            w(f'description = "{DESC}"')
+            first=False
+        w(f'title = "Panel {pn}: {title}"')
+        w('xlabel = "h (s)"')
+        w(f'ylabel = "{yl}"')
+        cap="Panel A: (1600, 1100), L = 15, exact prior and start." if pn=="A" else "Panel B: (6400, 160), L = 40, xh2(0) = 2, prior (0.01, 0.01)."
+        w(f'caption = "{cap} Dashed: the sign STA under cvode-bdf (rtol 1e-10), h -> 0."\n')
 open("data/studies/discretisation.toml","w").write("\n".join(out))

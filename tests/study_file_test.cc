@@ -62,6 +62,23 @@ published = "1.01"
 [[derived]]
 id = "ratio"
 expr = "[mine/a.ise] / [mine/b.ise.median]"
+
+[[run]]
+id = "c"
+dt = 1e-4
+solver = "sampled"
+plant_solver = "dopri5"
+
+[[sweep_plot]]
+id = "isc_h"
+x = "dt"
+y = "u_tv"
+series = [["a", "c"], ["b"]]
+labels = ["b.l.", "I&I"]
+reference = "b"
+logy = false
+section = "Sweeps"
+description = "text"
 )";
 
 TEST(StudyFile, RepositoryStudiesLoad) {
@@ -77,7 +94,18 @@ TEST(StudyFile, RepositoryStudiesLoad) {
 TEST(StudyFile, UserStudyLoadsWithDefaultsAndOverrides) {
   const Study s = LoadStudy(Write("good.toml", kGood));
   EXPECT_EQ(s.id, "mine");
-  ASSERT_EQ(s.runs.size(), 2u);
+  ASSERT_EQ(s.runs.size(), 3u);
+  EXPECT_EQ(s.runs[2].options.plant_solver, "dopri5");
+  ASSERT_EQ(s.sweep_plots.size(), 1u);
+  const SweepPlotSpec& sp = s.sweep_plots[0];
+  EXPECT_EQ(sp.x, "dt");
+  EXPECT_EQ(sp.y, "u_tv");
+  EXPECT_EQ(sp.series, (std::vector<std::vector<std::string>>{{"a", "c"}, {"b"}}));
+  EXPECT_EQ(sp.labels, (std::vector<std::string>{"b.l.", "I&I"}));
+  EXPECT_EQ(sp.reference, "b");
+  EXPECT_TRUE(sp.logx);
+  EXPECT_FALSE(sp.logy);
+  EXPECT_EQ(sp.section, "Sweeps");
   EXPECT_EQ(s.runs[0].config.scheme, Scheme::kStaBoundaryLayer);
   EXPECT_EQ(s.runs[0].config.gains.kp, 2000);
   EXPECT_EQ(s.runs[0].options.dt, 2e-4);
@@ -123,6 +151,7 @@ TEST_P(MalformedStudy, IsRefusedWithFileAndLine) {
 }
 
 const std::string kHead = "[study]\nid = \"x\"\n";
+const std::string kSweepRun = "[[run]]\nid = \"a\"\n[[sweep_plot]]\nid = \"p\"\n";
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, MalformedStudy,
@@ -150,7 +179,22 @@ INSTANTIATE_TEST_SUITE_P(
                   "must be true or false"},
         Malformed{"empty", kHead, "no [[run]]"},
         Malformed{"rig_seeds", kHead + "[[rig_run]]\nid = \"r\"\nseeds = [-1]\n", "seeds"},
-        Malformed{"rig_key", kHead + "[[rig_run]]\nid = \"r\"\ndt = 1e-3\n", "unknown key 'dt'"}),
+        Malformed{"rig_key", kHead + "[[rig_run]]\nid = \"r\"\ndt = 1e-3\n", "unknown key 'dt'"},
+        Malformed{"sweep_x", kHead + kSweepRun + "x = \"T\"\ny = \"isc\"\nseries = [[\"a\"]]\n",
+                  "sweep_plot 'p': unknown run parameter 'T'"},
+        Malformed{"sweep_y", kHead + kSweepRun + "x = \"dt\"\ny = \"iscx\"\nseries = [[\"a\"]]\n",
+                  "sweep_plot 'p': unknown metric 'iscx'"},
+        Malformed{"sweep_run", kHead + kSweepRun + "x = \"dt\"\ny = \"isc\"\nseries = [[\"zz\"]]\n",
+                  "sweep_plot 'p': no [[run]] 'zz'"},
+        Malformed{"sweep_flat", kHead + kSweepRun + "x = \"dt\"\ny = \"isc\"\nseries = [\"a\"]\n",
+                  "every entry of 'series' must be a non-empty array"},
+        Malformed{"sweep_labels",
+                  kHead + kSweepRun +
+                      "x = \"dt\"\ny = \"isc\"\nseries = [[\"a\"]]\nlabels = [\"1\", \"2\"]\n",
+                  "one entry per series"},
+        Malformed{"plant_solver",
+                  kHead + "[[run]]\nid = \"a\"\nsolver = \"sampled\"\nplant_solver = \"euler\"\n",
+                  "plant_solver"}),
     [](const auto& param_info) { return std::string(param_info.param.name); });
 
 TEST(StudyFile, MissingFileIsOneLine) {

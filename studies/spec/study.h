@@ -116,6 +116,20 @@ struct FigureSpec {
   std::string section, title, ylabel, caption;
 };
 
+// A metric of some runs against one of their parameters (plots/<id>.svg): each series is a list
+// of run ids, plotted at (parameter of the run, metric of the run); `reference`, when set, is a
+// run whose metric is drawn as a horizontal line (an h -> 0 limit, for instance).
+struct SweepPlotSpec {
+  std::string id;
+  std::string x;  // dt, kp, kv, L, nu
+  std::string y;  // a run metric (ise, itae, isc, eo_sup, e2_sup, u_tv, ...)
+  std::vector<std::vector<std::string>> series;
+  std::vector<std::string> labels;  // parallel to series
+  std::string reference;            // a run id, or empty
+  bool logx = true, logy = true;
+  std::string section, description, title, xlabel, ylabel, caption;
+};
+
 // A work-precision sweep of one configuration (studies/work_precision.h).
 struct WorkPrecisionSpec {
   std::string id;
@@ -141,6 +155,7 @@ struct Study {
   std::vector<TraceSpec> traces;
   std::vector<SpectrumSpec> spectra;
   std::vector<FigureSpec> figures;
+  std::vector<SweepPlotSpec> sweep_plots;
   std::vector<WorkPrecisionSpec> work_precision;
 
   const StudyRun* FindRun(std::string_view id) const;

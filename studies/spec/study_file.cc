@@ -367,6 +367,59 @@ FigureSpec ReadFigure(const TomlReader& r, const toml::table& t, const Study& s,
   return f;
 }
 
+// The run parameters a [[sweep_plot]] may put on its x axis.
+constexpr std::array<std::string_view, 5> kSweepParameters = {"dt", "kp", "kv", "L", "nu"};
+
+SweepPlotSpec ReadSweepPlot(const TomlReader& r, const toml::table& t, const Study& s,
+                            std::set<std::string>* ids) {
+  SweepPlotSpec p;
+  p.id = EntryId(r, t, "sweep_plot", ids);
+  const std::string ctx = "sweep_plot '" + p.id + "'";
+  r.AllowOnly(t,
+              {"id", "x", "y", "series", "labels", "reference", "logx", "logy", "section",
+               "description", "title", "xlabel", "ylabel", "caption"},
+              ctx);
+  p.x = *r.String(t, "x", ctx, true);
+  if (std::find(kSweepParameters.begin(), kSweepParameters.end(), p.x) == kSweepParameters.end())
+    r.Fail(t.get("x"), ctx + ": unknown run parameter '" + p.x + "' (dt, kp, kv, L, nu)");
+  p.y = *r.String(t, "y", ctx, true);
+  if (!IsRunMetric(p.y, false))
+    r.Fail(t.get("y"), ctx + ": unknown metric '" + p.y +
+                           "' (ise, itae, isc, eo_sup, e2_sup, u_tv, saturated_samples, steps)");
+  const toml::node* series = t.get("series");
+  if (series == nullptr) r.Fail(&t, ctx + ": missing key 'series'");
+  const toml::array* a = series->as_array();
+  if (a == nullptr || a->empty())
+    r.Fail(series, ctx + ": 'series' must be a non-empty array of arrays of run ids");
+  auto check_run = [&](const toml::node& e) {
+    if (!e.is_string()) r.Fail(&e, ctx + ": a series holds run ids (strings) only");
+    const std::string id(*e.value<std::string_view>());
+    if (s.FindRun(id) == nullptr) r.Fail(&e, ctx + ": no [[run]] '" + id + "' in this study");
+    return id;
+  };
+  for (const toml::node& e : *a) {
+    const toml::array* ids_of_series = e.as_array();
+    if (ids_of_series == nullptr || ids_of_series->empty())
+      r.Fail(&e, ctx + ": every entry of 'series' must be a non-empty array of run ids");
+    std::vector<std::string> runs;
+    for (const toml::node& id : *ids_of_series) runs.push_back(check_run(id));
+    p.series.push_back(std::move(runs));
+  }
+  p.labels = Strings(r, t, "labels", ctx, false);
+  if (!p.labels.empty() && p.labels.size() != p.series.size())
+    r.Fail(t.get("labels"), ctx + ": 'labels' must have one entry per series");
+  if (const toml::node* ref = t.get("reference")) p.reference = check_run(*ref);
+  p.logx = r.Bool(t, "logx", ctx).value_or(true);
+  p.logy = r.Bool(t, "logy", ctx).value_or(true);
+  p.section = Text(r, t, "section", ctx);
+  p.description = Text(r, t, "description", ctx);
+  p.title = Text(r, t, "title", ctx);
+  p.xlabel = Text(r, t, "xlabel", ctx);
+  p.ylabel = Text(r, t, "ylabel", ctx);
+  p.caption = Text(r, t, "caption", ctx);
+  return p;
+}
+
 WorkPrecisionSpec ReadWorkPrecision(const TomlReader& r, const toml::table& t,
                                     const LoopConfig& base, std::set<std::string>* ids) {
   WorkPrecisionSpec w;
@@ -410,6 +463,8 @@ void ReadFigureEntries(const TomlReader& r, const toml::table& root, const LoopC
     s->spectra.push_back(ReadSpectrum(r, *t, *s, ids));
   for (const toml::table* t : r.Tables(root, "figure"))
     s->figures.push_back(ReadFigure(r, *t, *s, ids));
+  for (const toml::table* t : r.Tables(root, "sweep_plot"))
+    s->sweep_plots.push_back(ReadSweepPlot(r, *t, *s, ids));
   for (const toml::table* t : r.Tables(root, "work_precision"))
     s->work_precision.push_back(ReadWorkPrecision(r, *t, base, ids));
 }
@@ -432,7 +487,7 @@ Study LoadStudy(const std::string& path) {
   const toml::table& root = r.root();
   r.AllowOnly(root,
               {"study", "defaults", "run", "derived", "convergence", "rig_run", "trace", "spectrum",
-               "figure", "work_precision"},
+               "figure", "sweep_plot", "work_precision"},
               "top level");
   const toml::table* head = r.Table(root, "study", "top level", true);
   r.AllowOnly(*head, {"id", "title", "where", "description", "order"}, "[study]");
