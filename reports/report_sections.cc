@@ -631,7 +631,7 @@ void SweepPlotSection(ReportContext& ctx, const StudyResults& s, const SweepPlot
       ps.x.push_back(x);
       ps.y.push_back(*y);
     }
-    p.series.push_back(std::move(ps));
+    if (!ps.x.empty()) p.series.push_back(std::move(ps));  // gnuplot refuses an empty series
   }
   if (!sp.reference.empty()) {
     const std::optional<double> y = SweepMetric(s, sp.reference, sp.y);

@@ -5,8 +5,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
+#include "reports/gnuplot.h"
 #include "reports/report_document.h"
 #include "reports/report_writer.h"
 #include "studies/runner/study_runner.h"
@@ -250,6 +252,62 @@ TEST(Reproduce, ASpectrumNamingAMissingClaimIsBadDataAndLeavesNothing) {
         << e.what();
   }
   for (const auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path().filename(), "data");
+  fs::remove_all(dir);
+}
+
+// A [[sweep_plot]] becomes a section (its heading and paragraph from the study file) and a
+// plot whose series are the runs' metric against their step; a value a log axis cannot show is
+// left out and counted in the caption.
+TEST(Reproduce, SweepPlotRendersASectionAndSaysWhatItLeftOut) {
+  const fs::path dir = TempDir();
+  fs::create_directories(dir / "data" / "studies");
+  std::ofstream(dir / "data" / "studies" / "mine.toml") << R"([study]
+id = "mine"
+[defaults]
+scheme = "sta-bl"
+T = 1
+eo_0 = 1e-3
+roundoff = false
+[[run]]
+id = "a"
+dt = 1e-3
+[[run]]
+id = "b"
+dt = 5e-4
+[[run]]
+id = "c"
+scheme = "ii"
+dt = 1e-3
+[[sweep_plot]]
+id = "p"
+x = "dt"
+y = "eo_sup"
+series = [["a", "b"], ["c"]]
+labels = ["b.l.", "I&I"]
+reference = "b"
+section = "Sweep section"
+description = "Why the sweep."
+caption = "Cap."
+)";
+  std::ofstream(dir / "data" / "claims.toml")
+      << "[[claim]]\nid = \"c\"\nwhere = \"here\"\nquantity = \"q\"\npublished = \"1\"\n"
+         "expect = \"not-checkable\"\nreason = \"none\"\n";
+  ReproduceOptions o;
+  o.data_dir = (dir / "data").string();
+  o.out_dir = (dir / "out").string();
+  o.threads = 1;
+  Reproduce(o);
+  std::ifstream in(dir / "out" / "report.md");
+  const std::string md((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(md.find("## Sweep section"), std::string::npos) << md;
+  EXPECT_NE(md.find("Why the sweep."), std::string::npos);
+  // The I&I has no eo: its point is left out, and the caption says so.
+  EXPECT_NE(md.find("Cap. 1 point(s) not shown"), std::string::npos) << md;
+  if (GnuplotAvailable()) {
+    std::ifstream svg(dir / "out" / "plots" / "p.svg");
+    const std::string text((std::istreambuf_iterator<char>(svg)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find("b.l."), std::string::npos);
+  }
   fs::remove_all(dir);
 }
 
