@@ -19,19 +19,20 @@ w('''# What a proper discretisation changes: the step-size sensitivity of the th
 #             cost of reproduce (a sampled run costs ~1/h, the 6.25e-5 run ~0.8 s).
 # Every run comes twice: over [0, 60] (ISE, ITAE, ISC, u_tv) and, id suffix _w, over [10, 60]
 # for eo_sup and e2_sup (the transient of xh2(0) = 2 would otherwise be the sup); under
-# sampled only at the two ends of the ladder, which is all the observed power needs.
+# sampled only at the two ends of the ladder, which is all the observed power needs (and the
+# 0.5 ms rung only for the implicit STA, the cheap one: a sampled run costs ~1/h).
 # The h -> 0 reference is the sign STA under cvode-bdf (rtol 1e-10, atol 1e-12): the Filippov
 # solution that all three discretisations approach (the b.l. width nu h and the implicit
 # residual both vanish with h).
-# Round-off: the STA runs under euler get the default ensemble at 1 ms only (roundoff = false
-# below that and on the window runs), to keep reproduce's cost bounded; the
-# sampled runs do not, except the implicit STA at 1 ms (roundoff = true: the initial-value kicks
-# only, since the other arithmetic realisations are Euler's; cheap, because the implicit
-# observer is a discrete map and the plant alone is integrated).
+# Round-off: the sign and implicit STA runs under euler get the default ensemble at 1 ms only
+# (the b.l. runs' ensembles are Tables 3, 5 and 6's); roundoff = false below 1 ms and on the
+# window runs, to keep reproduce's cost bounded. The sampled runs get none, except the implicit
+# STA at 1 ms (roundoff = true: the initial-value kicks only, since the other arithmetic
+# realisations are Euler's; cheap, because the implicit observer is a discrete map).
 # Observed powers: slope of log sup against log h between the coarsest and the finest h. None
 # for a sup that is exactly 0 at every h: the implicit STA (inside the band of (M18) it
 # stores eo = 0 exactly) and Panel A's sign and b.l. runs under euler (exact start: the exact
-# invariant eo = 0 of §1.4; the 1 ms ensembles show the generic value).
+# invariant eo = 0 of §1.4; the 1 ms sign ensemble shows the generic value).
 # The claims about these results are ours, not the paper's (data/claims.toml, "obsverify:").
 [study]
 id = "discretisation"
@@ -48,7 +49,7 @@ for pn,p in PAN.items():
         for sk,sch,sl in SCH:
             for hk,h in ladder:
                 for win in ("","_w"):
-                    if win and sv=="sampled" and hk=="05": continue
+                    if sv=="sampled" and hk=="05" and (win or sk!="imp"): continue
                     rid=f"{pn}_{sk}_{sv}_{hk}{win}"
                     w("[[run]]")
                     w(f'id = "{rid}"')
@@ -60,7 +61,7 @@ for pn,p in PAN.items():
                     if win: w("from = 10")
                     w(f'solver = "{sv}"')
                     if sv=="sampled": w('plant_solver = "dopri5"')
-                    if sv=="euler" and (win or h<9e-4): w("roundoff = false")
+                    if sv=="euler" and (win or h<9e-4 or sk=="bl"): w("roundoff = false")
                     if sv=="sampled" and sk=="imp" and hk=="1ms" and not win: w("roundoff = true")
                     w("")
     for win in ("","_w"):
@@ -113,7 +114,7 @@ for pn in PAN:
         series=[];labels=[]
         for sv,ladder in SOLV:
             for sk,sch,sl in SCH:
-                ids=[f"{pn}_{sk}_{sv}_{hk}{win}" for hk,h in ladder if not (win and sv=="sampled" and hk=="05")]
+                ids=[f"{pn}_{sk}_{sv}_{hk}{win}" for hk,h in ladder if not (sv=="sampled" and hk=="05" and (win or sk!="imp"))]
                 series.append("["+", ".join(f'"{i}"' for i in ids)+"]"); labels.append(f'"{sl}, {sv}"')
         w("[[sweep_plot]]")
         w(f'id = "disc_{pn}_{m}"')
