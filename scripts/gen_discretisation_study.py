@@ -82,7 +82,9 @@ for pn in PAN:
                 if (m=="eo_sup" and sk=="imp") or (pn=="A" and sv=="euler" and sk!="imp"): continue
                 w("[[derived]]")
                 w(f'id = "{pn}_{sk}_{sv}_p_{m}"')
-                w(f'label = "{pn}. {sl}, {sv}: observed power of h in {m} (h = {c[1]:g} .. {f[1]:g})"')
+                what = "log-slope of" if sk=="imp" else "observed power of h in"
+                w(f'label = "{pn}. {sl}, {sv}: {what} {m} (h = {c[1]:g} .. {f[1]:g})"')
+                if sk=="imp": w('note = "not a power law: the finer steps sit in the band of (M18), where e2_sup is round-off and plant-solver error (~1e-11)"')
                 w(f'expr = "log([{S}/{pn}_{sk}_{sv}_{c[0]}_w.{m}] / [{S}/{pn}_{sk}_{sv}_{f[0]}_w.{m}]) / log({ratio:g})"\n')
             for hk,h in (ladder[0],ladder[-1]):
                 for m in ("ise","itae","isc"):
