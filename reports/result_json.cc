@@ -28,6 +28,7 @@ nlohmann::json ConfigJson(const LoopConfig& c, const SimulationOptions& o) {
   j["dt"] = Number(o.dt);
   j["T"] = o.T;
   j["from"] = o.t_from;
+  if (!std::isnan(o.sup_from)) j["sup_from"] = o.sup_from;
   j["xh2_0"] = c.xh2_0;
   j["reference"] = std::string(ReferenceKindName(c.reference));
   if (IsSta(c.scheme)) {

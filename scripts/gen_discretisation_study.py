@@ -17,10 +17,10 @@ w('''# What a proper discretisation changes: the step-size sensitivity of the th
 #             (rtol 1e-8, atol 1e-10): it agrees with cvode-bdf to ~1e-5 relative in every
 #             metric at 1 ms and costs a tenth; the sampled ladder stops at 2.5e-4 to bound the
 #             cost of reproduce (a sampled run costs ~1/h, the 6.25e-5 run ~0.8 s).
-# Every run comes twice: over [0, 60] (ISE, ITAE, ISC, u_tv) and, id suffix _w, over [10, 60]
-# for eo_sup and e2_sup (the transient of xh2(0) = 2 would otherwise be the sup); under
-# sampled only at the two ends of the ladder, which is all the observed power needs (and the
-# 0.5 ms rung only for the implicit STA, the cheap one: a sampled run costs ~1/h).
+# Every run takes ISE, ITAE, ISC and u_tv over [0, 60] and eo_sup, e2_sup over [10, 60]
+# (sup_from = 10: the transient of xh2(0) = 2 would otherwise be the sup); under sampled the
+# ladder keeps the 0.5 ms rung only for the implicit STA, the cheap one (a sampled run costs
+# ~1/h).
 # The h -> 0 reference is the sign STA under cvode-bdf (rtol 1e-10, atol 1e-12): the Filippov
 # solution that all three discretisations approach (the b.l. width nu h and the implicit
 # residual both vanish with h).
@@ -48,7 +48,7 @@ for pn,p in PAN.items():
     for sv,ladder in SOLV:
         for sk,sch,sl in SCH:
             for hk,h in ladder:
-                for win in ("","_w"):
+                for win in ("",):
                     if sv=="sampled" and hk=="05" and (win or sk!="imp"): continue
                     rid=f"{pn}_{sk}_{sv}_{hk}{win}"
                     w("[[run]]")
@@ -58,19 +58,19 @@ for pn,p in PAN.items():
                     w(f'scheme = "{sch}"\nkp = {p["kp"]}\nkv = {p["kv"]}\nL = {p["L"]}')
                     if p["extra"]: w(p["extra"].rstrip())
                     w(f"dt = {h:g}")
-                    if win: w("from = 10")
+                    w("sup_from = 10")
                     w(f'solver = "{sv}"')
                     if sv=="sampled": w('plant_solver = "dopri5"')
                     if sv=="euler" and (win or h<9e-4 or sk=="bl"): w("roundoff = false")
                     if sv=="sampled" and sk=="imp" and hk=="1ms" and not win: w("roundoff = true")
                     w("")
-    for win in ("","_w"):
+    for win in ("",):
         w("[[run]]")
         w(f'id = "{pn}_ref{win}"')
         w(f'label = "{pn}. STA + sign, cvode-bdf (h -> 0)' + (', [10, 60]"' if win else '"'))
         w(f'scheme = "sta-sign"\nkp = {p["kp"]}\nkv = {p["kv"]}\nL = {p["L"]}')
         if p["extra"]: w(p["extra"].rstrip())
-        if win: w("from = 10")
+        w("sup_from = 10")
         w('solver = "cvode-bdf"\nrtol = 1e-10\natol = 1e-12\n')
 S="discretisation"
 for pn in PAN:
@@ -85,7 +85,7 @@ for pn in PAN:
                 what = "log-slope of" if sk=="imp" else "observed power of h in"
                 w(f'label = "{pn}. {sl}, {sv}: {what} {m} (h = {c[1]:g} .. {f[1]:g})"')
                 if sk=="imp": w('note = "not a power law: the finer steps sit in the band of (M18), where e2_sup is round-off and plant-solver error (~1e-11)"')
-                w(f'expr = "log([{S}/{pn}_{sk}_{sv}_{c[0]}_w.{m}] / [{S}/{pn}_{sk}_{sv}_{f[0]}_w.{m}]) / log({ratio:g})"\n')
+                w(f'expr = "log([{S}/{pn}_{sk}_{sv}_{c[0]}.{m}] / [{S}/{pn}_{sk}_{sv}_{f[0]}.{m}]) / log({ratio:g})"\n')
             for hk,h in (ladder[0],ladder[-1]):
                 for m in ("ise","itae","isc"):
                     w("[[derived]]")
@@ -112,7 +112,7 @@ PLOTS=[("isc","ISC","ISC against h"),("itae","ITAE","ITAE against h"),("u_tv","u
 first=True
 for pn in PAN:
     for m,yl,title in PLOTS:
-        win="_w" if m in ("eo_sup","e2_sup") else ""
+        win=""
         series=[];labels=[]
         for sv,ladder in SOLV:
             for sk,sch,sl in SCH:

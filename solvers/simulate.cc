@@ -32,7 +32,9 @@ SimulationResult Simulate(const LoopConfig& config, const SimulationOptions& opt
   // The sup and variation metrics (docs/model.md §2) need every sample of the run, so the run
   // always records every grid point, sample or accepted step; the caller's recording is fed
   // from it, thinned to the first sample at or after each multiple of its `every`.
-  PathMetricsAccumulator path(options.t_from, options.T, IsSta(c.scheme));
+  PathMetricsAccumulator path(options.t_from,
+                              std::isnan(options.sup_from) ? options.t_from : options.sup_from,
+                              options.T, IsSta(c.scheme));
   const Recording* user = recording != nullptr && recording->sink ? recording : nullptr;
   const double every = user != nullptr ? user->every : 0;
   const double tol = 1e-9 * every;
@@ -49,12 +51,11 @@ SimulationResult Simulate(const LoopConfig& config, const SimulationOptions& opt
       while (next <= s.t + tol) next += every;
     }
   };
-  SimulationResult r =
-      options.arithmetic != Arithmetic::kPlain
-          ? SimulateRealisation(c, options, &all)
-          : VisitClosedLoop(c, [&](const auto& loop) -> SimulationResult {
-              return SimulateLoop(loop, options, &all);
-            });
+  SimulationResult r = options.arithmetic != Arithmetic::kPlain
+                           ? SimulateRealisation(c, options, &all)
+                           : VisitClosedLoop(c, [&](const auto& loop) -> SimulationResult {
+                               return SimulateLoop(loop, options, &all);
+                             });
   if (r.ok()) r.path = path.Result();
   return r;
 }

@@ -32,6 +32,9 @@ bool SimulationOptions::IsValid(std::string* error) const {
   if (!(std::isfinite(t_from) && t_from >= 0 && t_from < T))
     return fail(FieldMessage("SimulationOptions::t_from", t_from,
                              "must be >= 0 and < SimulationOptions::T = " + ShortestNumber(T)));
+  if (!std::isnan(sup_from) && !(std::isfinite(sup_from) && sup_from >= 0 && sup_from < T))
+    return fail(FieldMessage("SimulationOptions::sup_from", sup_from,
+                             "must be >= 0 and < SimulationOptions::T = " + ShortestNumber(T)));
   if (!(divergence_bound > 0))
     return fail(
         FieldMessage("SimulationOptions::divergence_bound", divergence_bound, "must be > 0"));

@@ -14,7 +14,10 @@ struct SimulationOptions {
   double dt = std::numeric_limits<double>::quiet_NaN();  // fixed step h (fixed-step solvers)
   double T = 60;                                         // horizon
   double t_from = 0;                                     // metric window start
-  double rtol = 1e-8;                                    // adaptive solvers, plant solver
+  // Window start of the sup metrics eo_sup, e2_sup (docs/model.md §2); unset: t_from. A run
+  // can so take its integrals from 0 and its sups after the transient at once.
+  double sup_from = std::numeric_limits<double>::quiet_NaN();
+  double rtol = 1e-8;  // adaptive solvers, plant solver
   double atol = 1e-10;
   // The plant solver of `sampled` (solvers/system_advancer.h): cvode-bdf, cvode-adams, dopri5,
   // cash-karp54.

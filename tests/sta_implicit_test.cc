@@ -189,5 +189,35 @@ TEST(PathMetrics, FixedGridSupAndVariationOfTheWindow) {
   }
 }
 
+// sup_from moves the window of the sups only: the integrals and the variation stay those of
+// [t_from, T], and the sups equal the maxima over the grid points k h >= sup_from.
+TEST(PathMetrics, SupWindowOfItsOwn) {
+  const LoopConfig c = testing::PanelBSign();
+  SimulationOptions o;
+  o.dt = 1e-3;
+  o.T = 1.0;
+  const SimulationResult whole = Simulate(c, o);
+  double eo = 0, e2 = 0;
+  Recording rec;
+  rec.sink = [&](const TrajectorySample& s) {
+    if (s.t < 0.5 - 1e-12) return;
+    eo = std::max(eo, std::abs(s.x[2] - s.x[0]));
+    e2 = std::max(e2, std::abs(s.out.v - s.x[1]));
+  };
+  o.sup_from = 0.5;
+  const SimulationResult late = Simulate(c, o, &rec);
+  ASSERT_TRUE(whole.ok() && late.ok());
+  EXPECT_EQ(late.metrics.ise, whole.metrics.ise);
+  EXPECT_EQ(late.metrics.isc, whole.metrics.isc);
+  EXPECT_EQ(late.path.u_tv, whole.path.u_tv);
+  EXPECT_EQ(late.path.eo_sup, eo);
+  EXPECT_EQ(late.path.e2_sup, e2);
+  EXPECT_LT(late.path.e2_sup, whole.path.e2_sup);  // the xh2(0) = 2 transient is left out
+  o.sup_from = 1.0;                                // not < T
+  std::string error;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_EQ(error, "SimulationOptions::sup_from = 1: must be >= 0 and < SimulationOptions::T = 1");
+}
+
 }  // namespace
 }  // namespace obsverify

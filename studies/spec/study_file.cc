@@ -16,8 +16,8 @@ namespace {
 
 // Keys a run (or [defaults]) may set; docs/study_format.md lists them with their meaning.
 // clang-format off
-constexpr std::array<std::string_view, 22> kConfigKeys = {
-    "scheme", "kp", "kv", "dt", "T", "from", "L", "nu", "xh2_0", "eo_0", "prior", "thh_0", "k1",
+constexpr std::array<std::string_view, 23> kConfigKeys = {
+    "scheme", "kp", "kv", "dt", "T", "from", "sup_from", "L", "nu", "xh2_0", "eo_0", "prior", "thh_0", "k1",
     "gamma", "solver", "plant_solver", "rtol", "atol", "plant", "reference", "roundoff",
     "roundoff_scale"};
 // clang-format on
@@ -30,6 +30,7 @@ constexpr FieldName kFieldKeys[] = {
     {"SimulationOptions::dt", "dt"},
     {"SimulationOptions::T", "T"},
     {"SimulationOptions::t_from", "from"},
+    {"SimulationOptions::sup_from", "sup_from"},
     {"SimulationOptions::rtol", "rtol"},
     {"SimulationOptions::atol", "atol"},
     {"LoopConfig::gains.kp", "kp"},
@@ -107,6 +108,7 @@ void ApplyConfig(const TomlReader& r, const toml::table& t, std::string_view ctx
   if (auto v = r.Number(t, "dt", ctx)) o->dt = *v;
   if (auto v = r.Number(t, "T", ctx)) o->T = *v;
   if (auto v = r.Number(t, "from", ctx)) o->t_from = *v;
+  if (auto v = r.Number(t, "sup_from", ctx)) o->sup_from = *v;
   if (auto v = r.Number(t, "rtol", ctx)) o->rtol = *v;
   if (auto v = r.Number(t, "atol", ctx)) o->atol = *v;
   if (auto v = r.Bool(t, "roundoff", ctx)) ro->enabled = *v;
