@@ -39,11 +39,11 @@ class DiscreteObserverEulerIntegrator final
  protected:
   Outputs DoStep(double t, double h, State& x) {
     State d;
-    const Outputs out = this->system().Evaluate(t, x, &d);
+    const Outputs out = this->dynamics().Evaluate(t, x, &d);
     this->CountRhs();
     const double x1_next = x[0] + h * d[0];
     // The observer step reads the state at t_k, so it goes before the plant update.
-    this->system().ObserverStep(h, x, out.u, x1_next, x.data() + 2);
+    this->dynamics().ObserverStep(h, x, out.u, x1_next, x.data() + 2);
     x[0] = x1_next;
     x[1] += h * d[1];
     return out;

@@ -24,7 +24,7 @@ class FixedStepIntegrator {
   }
 
   const SolverStatistics& statistics() const { return stats_; }
-  const System& system() const { return system_; }
+  const System& dynamics() const { return system_; }
 
  protected:
   void CountRhs(long n = 1) { stats_.rhs_evals += n; }
@@ -50,7 +50,7 @@ class EulerIntegrator final : public FixedStepIntegrator<EulerIntegrator<System>
  protected:
   Outputs DoStep(double t, double h, State& x) {
     State d;
-    const Outputs out = this->system().Evaluate(t, x, &d);
+    const Outputs out = this->dynamics().Evaluate(t, x, &d);
     this->CountRhs();
     for (int i = 0; i < System::kSize; ++i) x[i] += h * d[i];
     return out;

@@ -86,7 +86,7 @@ class QuadratureAugmented {
     }
   }
 
-  const System& system() const { return *system_; }
+  const System& dynamics() const { return *system_; }
   const Integrand& integrand() const { return integrand_; }
 
  private:

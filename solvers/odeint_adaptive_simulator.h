@@ -117,7 +117,7 @@ IntegrationResult<Aug::kQuad> RunAdaptive(Aug& aug, Stepper& stepper, const Simu
   using State = typename Aug::State;
   constexpr int kQ = Aug::kQuad;
   RecordSchedule<typename Aug::Outputs> schedule(rec);
-  State x = aug.Augment(aug.system().initial_state());
+  State x = aug.Augment(aug.dynamics().initial_state());
   double t = 0;
   // A first trial step; the controllers correct it within a few attempts.
   double dt = std::min(1e-6, opt.T);

@@ -31,7 +31,7 @@ class OdeintFixedStepIntegrator final
  protected:
   Outputs DoStep(double t, double h, State& x) {
     State d;
-    const System* sys = &this->system();
+    const System* sys = &this->dynamics();
     const Outputs out = sys->Evaluate(t, x, &d);
     this->CountRhs(kStages);
     // A pointer-sized functor: odeint takes the system by value.
