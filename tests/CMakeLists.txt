@@ -68,6 +68,8 @@ add_test(NAME arithmetic_symbols
                  $<TARGET_FILE:obsverify_runner> $<TARGET_FILE:obsverify_verify>
                  $<TARGET_FILE:obsverify_reports> $<TARGET_FILE:obsverify_cli_lib>)
 
+# (Not in the sanitizer build: the installed package carries no sanitizer flags for its users.)
+if(NOT OBSVERIFY_SANITIZE)
 # The installed package from outside: examples/own_model built against a temporary prefix.
 add_test(NAME OwnModel.InstalledPackage
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
@@ -75,3 +77,4 @@ add_test(NAME OwnModel.InstalledPackage
                  -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
                  -P ${PROJECT_SOURCE_DIR}/cmake/RunOwnModelExample.cmake)
 set_tests_properties(OwnModel.InstalledPackage PROPERTIES TIMEOUT 900)
+endif()
