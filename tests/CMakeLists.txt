@@ -60,6 +60,9 @@ add_test(NAME Layering.StudiesIncludesStudies
 
 # The pinned arithmetic and its run-time realisations (docs/model.md §4).
 obsverify_add_test(arithmetic_test arithmetic_test.cc)
+# The symbol check belongs to the optimised builds the realisations are measured in; the
+# sanitizer build (-O2, instrumented) leaves std::string helpers out of line in the fused unit.
+if(NOT OBSVERIFY_SANITIZE)
 add_test(NAME arithmetic_symbols
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/arithmetic_symbols.sh ${CMAKE_NM}
                  $<TARGET_FILE:obsverify_solvers> $<TARGET_FILE:obsverify_models>
@@ -67,6 +70,7 @@ add_test(NAME arithmetic_symbols
                  $<TARGET_FILE:obsverify_replay> $<TARGET_FILE:obsverify_spec>
                  $<TARGET_FILE:obsverify_runner> $<TARGET_FILE:obsverify_verify>
                  $<TARGET_FILE:obsverify_reports> $<TARGET_FILE:obsverify_cli_lib>)
+endif()
 
 # (Not in the sanitizer build: the installed package carries no sanitizer flags for its users.)
 if(NOT OBSVERIFY_SANITIZE)

@@ -127,7 +127,11 @@ TEST(Realisations, AreDeterministicAndDifferFromPlain) {
     EXPECT_EQ(r1.metrics.ise, r2.metrics.ise) << ArithmeticName(a);
     EXPECT_EQ(r1.metrics.itae, r2.metrics.itae) << ArithmeticName(a);
     EXPECT_EQ(r1.metrics.isc, r2.metrics.isc) << ArithmeticName(a);
-    EXPECT_NE(r1.metrics.ise, plain.metrics.ise) << ArithmeticName(a);
+    // Another rounding: some figure moves, at least in its last bits (whether the run also
+    // leaves eo = 0 depends on how the compiler contracted plant and observer).
+    EXPECT_TRUE(r1.metrics.ise != plain.metrics.ise || r1.metrics.itae != plain.metrics.itae ||
+                r1.metrics.isc != plain.metrics.isc)
+        << ArithmeticName(a);
     EXPECT_EQ(r1.stats.steps, plain.stats.steps);
   }
 }

@@ -73,8 +73,15 @@ TEST(VerifyCommand, JsonHasEveryClaimWithAVerdict) {
       {"s7.itae_bl", "reproduced-generic"},
       {"t1.L500", "reproduced-generic"}};
   // The paper's sign figures at (1600, 1100), 1 ms, sit in the minority mode that the fused
-  // realisation lands in; without FMA that member is not run.
-  if (CpuHasFma()) {
+  // realisation lands in; without FMA that member is not run. The sanitizer build (-O2 with
+  // instrumentation) contracts the plant and the observer alike, so its fused member stays on
+  // eo = 0 and there is no such mode: a property of that build, measured, not a memory error.
+#if !defined(__SANITIZE_ADDRESS__)
+  const bool fused_leaves_invariant = CpuHasFma();
+#else
+  const bool fused_leaves_invariant = false;
+#endif
+  if (fused_leaves_invariant) {
     expected["t3.sign.1600.1ms.isc"] = "realisation";
     expected["t6.A_sign.isc"] = "realisation";
     expected["t6.A_sign.itae"] = "realisation";
