@@ -20,7 +20,6 @@
 #include "solvers/simulate.h"
 #include "studies/parallel_for.h"
 #include "studies/roundoff.h"
-#include "studies/watched_run.h"
 #include "verify/verdict.h"
 
 namespace obsverify::cli {
@@ -157,11 +156,11 @@ RoundoffRun ComputeRoundoff(const RoundoffArgs& args) {
   run.results.resize(run.members.size() + 1);
   run.on_invariant.resize(run.members.size() + 1);
   ParallelFor(static_cast<long>(run.results.size()), args.threads, [&](long i) {
-    const WatchedRun w = i == 0 ? SimulateWatched(run.config, run.options)
-                                : SimulateWatched(run.members[i - 1].Apply(run.config),
-                                                  run.members[i - 1].Apply(run.options));
-    run.results[i] = w.result;
-    run.on_invariant[i] = w.on_invariant;
+    // The invariant is a path fact of every run (solvers/path_metrics.h): no recording needed.
+    run.results[i] = i == 0 ? Simulate(run.config, run.options)
+                            : Simulate(run.members[i - 1].Apply(run.config),
+                                       run.members[i - 1].Apply(run.options));
+    run.on_invariant[i] = run.results[i].ok() && run.results[i].path.on_invariant;
   });
   if (run.results[0].status != SimulationStatus::kFailed)
     run.summary = SummariseEnsemble(run.results[0], std::span(run.results).subspan(1),

@@ -31,8 +31,15 @@ struct JobResult {
   bool on_invariant = false;
 };
 
-JobResult RunJob(const LoopConfig& c, const SimulationOptions& o) {
+// Only the run as specified needs the per-sample saturation count (a second recording); its
+// round-off members and kicks need their metrics and path facts, which every run carries.
+JobResult RunJob(const LoopConfig& c, const SimulationOptions& o, bool exact) {
   JobResult out;
+  if (!exact) {
+    out.result = Simulate(c, o);
+    out.on_invariant = out.result.ok() && out.result.path.on_invariant;
+    return out;
+  }
   const WatchedRun w = SimulateWatched(c, o);
   out.result = w.result;
   out.saturated = w.saturated_samples;
@@ -278,7 +285,7 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
       n, options.threads,
       [&](long i) {
         const Job& j = jobs[i];
-        out[i] = RunJob(j.config, j.options);
+        out[i] = RunJob(j.config, j.options, j.member == -1);
       },
       on_done);
 
