@@ -92,6 +92,7 @@ constexpr FieldFlag kSynthFlags[] = {
     {"RigSynthOptions::counts_per_rev", "--counts-per-rev"},
     {"RigSynthOptions::latency_samples", "--latency-samples"},
     {"RigSynthOptions::disturbance_std", "--disturbance"},
+    {"RigSynthOptions::duty_noise_std", "--duty-noise"},
     {"RigSynthOptions::substeps", "--substeps"},
     {"RigSynthOptions::T", "--T"},
     {"RigSynthOptions::levels", "--levels"},
@@ -125,7 +126,8 @@ struct SynthArgs {
   std::optional<std::string> scheme, gamma, thh_0, prior;
   std::uint64_t seed = RigSynthOptions{}.seed;
   bool ideal = false;
-  std::optional<double> counts_per_rev, disturbance, asymmetry, stribeck_ratio, backlash_deg;
+  std::optional<double> counts_per_rev, disturbance, duty_noise, asymmetry, stribeck_ratio,
+      backlash_deg;
   std::optional<int> latency_samples, substeps, levels;
   std::optional<double> hold, phase_b_duration;
   bool json = false;
@@ -166,6 +168,7 @@ void ApplySynthPlant(const SynthArgs& a, RigSynthOptions* o) {
 void ApplySynthSampling(const SynthArgs& a, RigSynthOptions* o) {
   if (a.counts_per_rev) o->counts_per_rev = *a.counts_per_rev;
   if (a.disturbance) o->disturbance_std = *a.disturbance;
+  if (a.duty_noise) o->duty_noise_std = *a.duty_noise;
   if (a.latency_samples) o->latency_samples = *a.latency_samples;
   if (a.substeps) o->substeps = *a.substeps;
   if (a.levels) o->levels = *a.levels;
@@ -240,6 +243,9 @@ void AddSynthOptions(CLI::App* sub, SynthArgs* a) {
                   "Input latency in samples" + HelpDefault(d.latency_samples));
   sub->add_option("--disturbance", a->disturbance,
                   "Torque noise std, duty units" + HelpDefault(d.disturbance_std));
+  sub->add_option(
+      "--duty-noise", a->duty_noise,
+      "Noise std of the logged (measured) duty around the command" + HelpDefault(d.duty_noise_std));
   sub->add_option("--asymmetry", a->asymmetry,
                   "Coulomb asymmetry (c+ - c-)/c" + HelpDefault(d.plant.coulomb_asymmetry));
   sub->add_option("--stribeck-ratio", a->stribeck_ratio,
@@ -329,6 +335,8 @@ nlohmann::json IdentificationJson(const std::string& file, const IdentificationR
           {"c_neg", Optional(r.c_neg)},
           {"asymmetry", Optional(r.asymmetry)},
           {"latency_samples", r.latency_samples},
+          {"duty_noise_sigma", r.duty_noise_sigma},
+          {"level_tolerance", r.level_tolerance},
           {"phase_a_segments_used", r.segments_used},
           {"phase_a_rms_residual", r.phase_a_rms_residual},
           {"phase_b_start", r.phase_b_start},
@@ -346,6 +354,9 @@ void PrintIdentification(const std::string& file, const IdentificationResult& r)
   fmt::print("{}: two-phase identification of J q'' + b q' + c tanh({:g} q') = u\n", file, r.vt);
   fmt::print("  Phase A ({} of {} constant-duty segments used, position endpoints)\n",
              r.segments_used, r.segments.size());
+  if (r.level_tolerance > 0)
+    fmt::print("    levels            duty noise sigma {:.3g}, tolerance {:.3g}\n",
+               r.duty_noise_sigma, r.level_tolerance);
   fmt::print("    b                 {:.6g}\n", r.b);
   fmt::print("    c                 {:.6g}\n", r.c);
   if (r.asymmetry)

@@ -8,6 +8,7 @@
 
 #include "models/held_input_plant.h"
 #include "models/rig_parameters.h"
+#include "replay/level_segments.h"
 #include "solvers/system_step.h"
 
 namespace obsverify {
@@ -18,23 +19,6 @@ std::vector<double> AppliedInput(const RigLog& log, long m) {
   std::vector<double> u(log.size(), std::nan(""));
   for (std::size_t k = static_cast<std::size_t>(m); k < log.size(); ++k) u[k] = log.duty[k - m];
   return u;
-}
-
-struct Run {
-  std::size_t begin, end;  // samples [begin, end): applied input constant over [t_begin, t_end)
-};
-
-// Maximal runs of identical applied input (exact equality: a staircase holds its value).
-std::vector<Run> ConstantRuns(const std::vector<double>& u, std::size_t first, std::size_t last) {
-  std::vector<Run> runs;
-  std::size_t k = first;
-  while (k < last) {
-    std::size_t j = k + 1;
-    while (j < last && u[j] == u[k]) ++j;
-    runs.push_back({k, j});
-    k = j;
-  }
-  return runs;
 }
 
 }  // namespace
@@ -52,9 +36,9 @@ IdentificationResult Identify(const RigLog& log, const IdentificationOptions& op
   const double quantum = log.radians_per_count();
   const std::size_t min_len = std::max<std::size_t>(8, std::lround(opt.min_segment / dt));
 
-  // Where Phase B starts: the metadata, else after the leading runs of constant input.
-  // The last sample has no interval after it, so intervals are [m, n - 1).
-  const std::vector<Run> all_runs = ConstantRuns(u, m, n - 1);
+  // Where Phase B starts: the metadata, else after the leading segments of constant input
+  // (docs/model.md §5.1: levels with the tolerance k sigma of a measured duty; exact runs for a
+  // noise-free one). The last sample has no interval after it, so intervals are [m, n - 1).
   std::size_t kb = n - 1;
   if (log.meta.phase_b_start) {
     kb = static_cast<std::size_t>(
@@ -62,19 +46,24 @@ IdentificationResult Identify(const RigLog& log, const IdentificationOptions& op
         log.t.begin());
     kb = std::min(n - 1, kb + m);  // the input change reaches the plant m samples later
   } else {
-    for (const Run& run : all_runs) {
-      if (run.end - run.begin < min_len) {
-        kb = run.begin;
+    const double tau = kLevelThresholdSigmas * DifferenceNoiseSigma(u, m, n - 1);
+    for (const LevelSegment& seg : LevelSegments(u, m, n - 1, tau)) {
+      if (seg.end - seg.begin < min_len) {
+        kb = seg.begin;
         break;
       }
     }
   }
   r.phase_b_start = log.t[std::min(kb, n - 1)];
 
-  // Phase A: steady velocities from position endpoints.
-  for (const Run& run : ConstantRuns(u, m, std::max(m, kb))) {
+  // Phase A: steady velocities from position endpoints, in the levels of the staircase alone
+  // (its noise estimated there, not in the sinusoids').
+  const std::size_t ka = std::max(m, kb);
+  r.duty_noise_sigma = DifferenceNoiseSigma(u, m, ka);
+  r.level_tolerance = kLevelThresholdSigmas * r.duty_noise_sigma;
+  for (const LevelSegment& run : LevelSegments(u, m, ka, r.level_tolerance)) {
     const std::size_t len = run.end - run.begin;
-    const double duty = u[run.begin];
+    const double duty = run.mean;
     if (len < min_len || duty == 0) continue;
     const std::size_t mid = run.begin + len / 2, q3 = run.begin + (3 * len) / 4, e = run.end;
     SteadySegment s;

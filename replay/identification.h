@@ -3,7 +3,10 @@
 //
 // The input the plant saw over [t_k, t_{k+1}) is duty_{k-m}, m = latency / sample_period.
 //
-// Phase A (staircase of constant duty in both directions): in each constant-input segment the
+// Phase A (staircase of constant duty in both directions): the applied input is cut into levels
+// by the change-point rule of replay/level_segments.h (a measured duty is level + noise; the
+// tolerance is k times the noise estimated from the staircase's first differences, 0 for a
+// noise-free log, docs/model.md §5.1). In each constant-input segment the
 // steady velocity is taken from POSITION ENDPOINTS only, v = (q_end - q_mid) / (t_end - t_mid)
 // over the segment's second half. At steady state q'' = 0 and tanh(vt v) = sign(v), so
 //   |u| = b |v| + c_dir,   dir = sign(u),
@@ -44,16 +47,18 @@ struct IdentificationOptions {
 
 struct SteadySegment {
   double t_begin = 0, t_end = 0;  // the segment of constant applied input
-  double duty = 0;
-  double velocity = 0;  // second-half endpoint velocity, rad/s
-  double drift = 0;     // (v 4th quarter - v 3rd quarter) / |v|: is it steady?
-  bool used = false;    // moved in the input's direction
+  double duty = 0;                // the segment's mean applied input
+  double velocity = 0;            // second-half endpoint velocity, rad/s
+  double drift = 0;               // (v 4th quarter - v 3rd quarter) / |v|: is it steady?
+  bool used = false;              // moved in the input's direction
 };
 
 struct IdentificationResult {
   double vt = 20;
   long latency_samples = 0;
   // Phase A.
+  double duty_noise_sigma = 0;  // sigma estimated from the staircase's first differences
+  double level_tolerance = 0;   // k sigma: how far a sample may leave its level's mean
   std::vector<SteadySegment> segments;
   int segments_used = 0;
   double b = 0, c = 0;

@@ -18,6 +18,8 @@
 #include <numbers>
 #include <system_error>
 
+#include "replay/atomic_file.h"
+
 namespace obsverify {
 namespace {
 
@@ -519,24 +521,7 @@ std::string FormatRigLog(const RigLog& log) {
 }
 
 void WriteRigLog(const RigLog& log, const std::string& path) {
-  const std::string text = FormatRigLog(log);
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw std::runtime_error("cannot write " + tmp);
-    f.write(text.data(), static_cast<std::streamsize>(text.size()));
-    f.close();
-    if (!f) {
-      std::remove(tmp.c_str());
-      throw std::runtime_error("cannot write " + tmp);
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("cannot write " + path + ": " + ec.message());
-  }
+  WriteFileAtomically(path, FormatRigLog(log));
 }
 
 }  // namespace obsverify

@@ -97,8 +97,9 @@ RigLog ReadRigLog(const std::string& path);
 // The exact text of a log: metadata entries, header, rows. Doubles are written in their
 // shortest round-trip form, so reading the text back gives the same numbers bit for bit.
 std::string FormatRigLog(const RigLog& log);
-// Writes FormatRigLog to path via a temporary file and a rename: nothing is half-written.
-// Throws std::runtime_error if the file cannot be written.
+// Writes FormatRigLog to path via a unique temporary file and a rename (replay/atomic_file.h):
+// nothing is half-written, no other file is touched, a symbolic link is written through.
+// Throws FileWriteError (a std::runtime_error) if the file cannot be written.
 void WriteRigLog(const RigLog& log, const std::string& path);
 
 }  // namespace obsverify

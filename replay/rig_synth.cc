@@ -137,6 +137,21 @@ class SampledRig {
   std::size_t head_ = 0;
 };
 
+// The driver's measurement of the duty it applied: the command plus n_k ~ N(0, s^2), drawn
+// from a stream of its own so that the plant and its other random draws do not change.
+class MeasuredDuty {
+ public:
+  explicit MeasuredDuty(const RigSynthOptions& o)
+      : std_(o.duty_noise_std), random_(o.seed ^ 0xd1b54a32d192ed03ULL) {}
+  double operator()(double commanded) {
+    return std_ > 0 ? commanded + std_ * random_.Normal() : commanded;
+  }
+
+ private:
+  double std_;
+  Random random_;
+};
+
 LoopConfig ControllerConfig(const RigSynthOptions& o) {
   LoopConfig c;
   c.scheme = o.scheme;
@@ -161,6 +176,7 @@ void RunTracking(const RigSynthOptions& o, const LoopConfig& c, const Observer& 
   const long n = std::lround(o.T / dt);
   const Reference reference(ReferenceKind::kMultisine);
   SampledObserver<Observer> so(observer);
+  MeasuredDuty measured(o);
   for (long k = 0; k <= n; ++k) {
     const double t = SampleTime(k, dt);
     const std::int64_t counts = rig.Counts();
@@ -169,7 +185,7 @@ void RunTracking(const RigSynthOptions& o, const LoopConfig& c, const Observer& 
     const double duty = ControlAt(c.plant, c.gains, y, so.Estimate(y, z), r);
     log.t.push_back(t);
     log.counts.push_back(counts);
-    log.duty.push_back(duty);
+    log.duty.push_back(measured(duty));
     log.ref.push_back(r.xd);
     if (k == n) break;
     so.set_inputs(y, duty);
@@ -225,6 +241,8 @@ bool RigSynthOptions::IsValid(std::string* error) const {
       !check(latency_samples >= 0 && latency_samples <= 1000, "RigSynthOptions::latency_samples",
              latency_samples, "must be in [0, 1000]") ||
       !non_negative("RigSynthOptions::disturbance_std", disturbance_std) ||
+      !check(Finite(duty_noise_std) && duty_noise_std >= 0 && duty_noise_std <= 1,
+             "RigSynthOptions::duty_noise_std", duty_noise_std, "must be in [0, 1]") ||
       !check(substeps >= 1 && substeps <= 10000, "RigSynthOptions::substeps", substeps,
              "must be in [1, 10000]"))
     return false;
@@ -308,6 +326,7 @@ RigLog SynthesiseRigLog(const RigSynthOptions& o) {
   add("gear_resonance_hz", Num(p.gear_resonance_hz));
   add("gear_damping_ratio", Num(p.gear_damping_ratio));
   add("disturbance_std", Num(o.disturbance_std));
+  if (o.duty_noise_std > 0) add("duty_noise_std", Num(o.duty_noise_std));
   add("substeps", fmt::format("{}", o.substeps));
 
   if (tracking) {
@@ -357,11 +376,12 @@ RigLog SynthesiseRigLog(const RigSynthOptions& o) {
   log.t.reserve(n);
   log.counts.reserve(n);
   log.duty.reserve(n);
+  MeasuredDuty measured(o);
   for (long k = 0; k < n; ++k) {
     const double t = SampleTime(k, dt);
     log.t.push_back(t);
     log.counts.push_back(rig.Counts());
-    log.duty.push_back(s.duty[k]);
+    log.duty.push_back(measured(s.duty[k]));
     if (k + 1 < n) rig.Advance(t, s.duty[k]);
   }
   return log;

@@ -8,9 +8,13 @@
 //              one explicit Euler step of the observer with (y_k, duty_k) (the rig's 500 Hz loop)
 //   the plant receives duty_{k - latency} + d_k over [t_k, t_{k+1})   latency, disturbance
 //   and is integrated with `substeps` RK4 steps per sample.
+//   logged duty_k = duty_k + n_k, n_k ~ N(0, duty_noise_std^2)   what a driver that logs the
+//              MEASURED duty records (0: the commanded duty itself); the plant still receives
+//              the commanded duty_{k - latency}, so the log's `latency` keeps its meaning.
 // Everything random (encoder phase, initial backlash position, d_k ~ N(0, s^2)) comes from one
 // mt19937_64 seeded with `seed` and a Box–Muller transform written out here, so a seed gives the
-// same bytes on every platform with the same libm.
+// same bytes on every platform with the same libm. The measured-duty noise n_k has a stream of
+// its own (seeded from `seed`), so adding it changes the logged duty and nothing else.
 #pragma once
 
 #include <array>
@@ -40,6 +44,7 @@ struct RigSynthOptions {
   double counts_per_rev = 8384;    // Pololu 37D, 131:1
   int latency_samples = 1;         // paper: 2.000 +- 0.057 ms round trip
   double disturbance_std = 0.002;  // duty-equivalent torque noise per sample
+  double duty_noise_std = 0;       // noise of the logged (measured) duty around the command
   int substeps = 20;               // RK4 steps of the plant per sample (0.1 ms at 500 Hz)
   std::uint64_t seed = 1;
 

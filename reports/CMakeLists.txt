@@ -1,8 +1,10 @@
 # The report library: renders finished results (JSON, tables, HTML/Markdown/CSV documents,
 # gnuplot figures).
 add_library(obsverify_reports result_json.cc study_json.cc convergence_json.cc claims_json.cc
-                              report_document.cc report_sections.cc report_writer.cc
-                              gnuplot.cc process.cc)
+                              report_document.cc report_sections.cc report_folder.cc
+                              report_writer.cc gnuplot.cc process.cc)
 obsverify_layer(obsverify_reports reports)
 target_link_libraries(obsverify_reports PUBLIC obsverify_verify fmt::fmt
                                                nlohmann_json::nlohmann_json)
+# The version a report folder's marker names (reports/report_folder.h).
+target_compile_definitions(obsverify_reports PRIVATE OBSVERIFY_VERSION="${PROJECT_VERSION}")

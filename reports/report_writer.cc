@@ -1,7 +1,6 @@
 #include "reports/report_writer.h"
 
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
@@ -19,36 +18,6 @@ void WriteFile(const fs::path& p, const std::string& text) {
   std::ofstream out(p, std::ios::binary);
   out << text;
   if (!out) throw OutputError("cannot write " + p.string());
-}
-
-void PrepareDir(const fs::path& out) {
-  std::error_code ec;
-  if (!fs::exists(out, ec)) return;
-  if (!fs::is_directory(out, ec)) throw OutputError(out.string() + " exists and is not a folder");
-  const bool ours = fs::exists(out / "report.md", ec) || fs::is_empty(out, ec);
-  if (!ours)
-    throw OutputError("refusing to replace " + out.string() +
-                      ": it is not an obsverify report folder (no report.md)");
-}
-
-// Staging folder beside the target, renamed into place when complete.
-fs::path MakeStage(const fs::path& out) {
-  const fs::path stage =
-      out.parent_path() / (out.filename().string() + ".partial-" + std::to_string(getpid()));
-  std::error_code ec;
-  fs::remove_all(stage, ec);
-  fs::create_directories(stage / "tables", ec);
-  if (!ec) fs::create_directories(stage / "plots", ec);
-  if (ec) throw OutputError("cannot create " + stage.string() + ": " + ec.message());
-  return stage;
-}
-
-void MoveIntoPlace(const fs::path& stage, const fs::path& out) {
-  std::error_code ec;
-  fs::remove_all(out, ec);
-  if (!out.parent_path().empty()) fs::create_directories(out.parent_path(), ec);
-  fs::rename(stage, out, ec);
-  if (ec) throw OutputError("cannot move the report into " + out.string() + ": " + ec.message());
 }
 
 // The report's sections in order; each renders results computed by the runner.
@@ -82,33 +51,37 @@ void WriteReport(const ReportContext& ctx, const fs::path& stage, double seconds
 
 ReproduceSummary Reproduce(const ReproduceOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  const fs::path out = options.out_dir;
-  PrepareDir(out);
+  // Checked before any work: a folder that may not be replaced is refused untouched.
+  ReportFolder folder(options.out_dir);
   RunnerOptions runner{options.threads, options.progress};
   runner.figures = true;
   std::unique_ptr<Verification> v = Verification::Run(options.data_dir, runner);
   CheckSpectrumClaims(*v);
 
-  const fs::path stage = MakeStage(out);
+  const fs::path stage = folder.CreateStage();
   ReportContext ctx;
   ctx.verification = v.get();
   ctx.studies = ReportOrder(v->study_set());
   ctx.plots_dir = stage / "plots";
   double seconds = 0;
   try {
+    for (const char* sub : {"tables", "plots"}) {
+      std::error_code ec;
+      if (!fs::create_directory(stage / sub, ec))
+        throw OutputError("cannot create " + (stage / sub).string() + ": " + ec.message());
+    }
     BuildDocument(ctx);
     seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     WriteReport(ctx, stage, seconds, ResolveThreads(options.threads));
-    MoveIntoPlace(stage, out);
+    folder.Commit(stage);
   } catch (...) {
-    std::error_code ec;
-    fs::remove_all(stage, ec);  // a failed run leaves nothing half-written
+    ReportFolder::Discard(stage);  // a failed run leaves nothing half-written
     throw;
   }
 
   const VerificationSummary sum = v->Summary();
   ReproduceSummary r;
-  r.out_dir = out.string();
+  r.out_dir = folder.path().string();
   r.tables = ctx.doc.tables();
   r.figures = ctx.doc.figures();
   r.plots_failed = ctx.plots_failed;

@@ -4,17 +4,12 @@
 // beside the tables is data too (docs/study_format.md); this file only lays it out.
 #pragma once
 
-#include <stdexcept>
 #include <string>
 #include <vector>
 
-namespace obsverify::cli {
+#include "reports/report_folder.h"
 
-// The report folder could not be written (exit status 1, not bad input).
-class OutputError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+namespace obsverify::cli {
 
 struct ReproduceOptions {
   std::string data_dir;
@@ -30,9 +25,10 @@ struct ReproduceSummary {
   double seconds = 0;
 };
 
-// Writes into a fresh folder next to out_dir and moves it into place at the end, so a failed
-// run leaves no half-written report. Throws DataFileError (malformed data) or OutputError
-// (out_dir exists and is not a report folder, or a file cannot be written).
+// Writes into a staging folder next to out_dir and moves it into place at the end, so a failed
+// run leaves no half-written report; an existing out_dir is replaced only under the rules of
+// reports/report_folder.h. Throws DataFileError (malformed data) or OutputError (out_dir may not
+// be replaced, or a file cannot be written).
 ReproduceSummary Reproduce(const ReproduceOptions& options);
 
 }  // namespace obsverify::cli

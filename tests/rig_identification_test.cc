@@ -1,12 +1,16 @@
 // Two-phase identification (paper section "Identification") on synthesised logs whose
-// parameters are NOT the paper's: noise-free, quantised, and with every non-ideality.
+// parameters are NOT the paper's: noise-free, quantised, with every non-ideality, and with the
+// measured (noisy) duty a real driver logs.
 // The logs' own J, b, c metadata are removed first, so the fit can only use the data.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <random>
 
+#include "models/rig_parameters.h"
 #include "replay/identification.h"
+#include "replay/level_segments.h"
 #include "replay/rig_synth.h"
 #include "tests/rig_test_util.h"
 
@@ -85,6 +89,33 @@ TEST_P(IdentificationTest, QuantisedWithEveryNonIdeality) {
   EXPECT_NEAR(*r.asymmetry, o.plant.coulomb_asymmetry, 0.01);
 }
 
+// A driver that logs the MEASURED duty (issue 13, defect 6): every level of the staircase is
+// level + N(0, 0.002^2), with one sample of latency, the 10.6% Coulomb asymmetry, the Stribeck
+// peak and the rest of the non-ideal plant. Phase A finds its levels by the change-point rule
+// (docs/model.md §5.1) and J, b, c come within 10% (the issue's figure; measured errors in the
+// report: below 1%).
+RigSynthOptions MeasuredDuty(const Truth& p, std::uint64_t seed) {
+  RigSynthOptions o = Identification(p, false, 8384, seed);
+  o.duty_noise_std = 0.002;
+  return o;
+}
+
+TEST_P(IdentificationTest, MeasuredDutyWithNoise) {
+  const Truth p = GetParam();
+  const RigSynthOptions o = MeasuredDuty(p, 6);
+  ASSERT_EQ(o.latency_samples, 1);
+  ASSERT_EQ(o.plant.coulomb_asymmetry, 0.106);
+  ASSERT_GT(o.plant.stribeck_ratio, 1);
+  const RigLog log = WithoutParameters(SynthesiseRigLog(o));
+  const IdentificationResult r = Identify(log);
+  ExpectRecovered(r, p, 0.10);
+  // Every level of the staircase, in both directions, is one segment.
+  EXPECT_EQ(r.segments.size(), static_cast<std::size_t>(2 * o.levels));
+  EXPECT_NEAR(r.duty_noise_sigma, 0.002, 0.0002);
+  ASSERT_TRUE(r.asymmetry.has_value());
+  EXPECT_NEAR(*r.asymmetry, o.plant.coulomb_asymmetry, 0.02);
+}
+
 INSTANTIATE_TEST_SUITE_P(NotThePapers, IdentificationTest,
                          ::testing::Values(Truth{0.05, 0.2, 0.1, "J005_b02_c01"},
                                            Truth{0.012, 0.05, 0.22, "J0012_b005_c022"}),
@@ -101,6 +132,88 @@ TEST(IdentificationTest, PhaseBFoundWithoutItsMetadata) {
   const IdentificationResult a = Identify(log), b = Identify(bare);
   EXPECT_EQ(a.phase_b_start, b.phase_b_start);
   EXPECT_EQ(a.J, b.J);
+}
+
+// The paper's rig itself under the measured-duty noise, over a few seeds.
+TEST(IdentificationTest, MeasuredDutyOnThePapersRig) {
+  const Truth p{kPaperRig.J, kPaperRig.b, kPaperRig.c};
+  for (std::uint64_t seed : {1, 2, 3}) {
+    SCOPED_TRACE(seed);
+    ExpectRecovered(Identify(WithoutParameters(SynthesiseRigLog(MeasuredDuty(p, seed)))), p, 0.10);
+  }
+}
+
+// The measured-duty noise is a measurement: the plant's motion (and so the encoder counts) is
+// that of the noise-free log, the logged duty differs by the noise, and a seed gives the same
+// log twice.
+TEST(IdentificationTest, DutyNoiseChangesOnlyTheLoggedDuty) {
+  RigSynthOptions clean = Identification({0.05, 0.2, 0.1}, false, 8384, 7);
+  RigSynthOptions noisy = clean;
+  noisy.duty_noise_std = 0.002;
+  const RigLog a = SynthesiseRigLog(clean), b = SynthesiseRigLog(noisy);
+  EXPECT_EQ(a.counts, b.counts);
+  ASSERT_EQ(a.duty.size(), b.duty.size());
+  double sum2 = 0;
+  for (std::size_t k = 0; k < a.duty.size(); ++k)
+    sum2 += (b.duty[k] - a.duty[k]) * (b.duty[k] - a.duty[k]);
+  EXPECT_NEAR(std::sqrt(sum2 / static_cast<double>(a.duty.size())), 0.002, 0.0001);
+  EXPECT_EQ(FormatRigLog(b), FormatRigLog(SynthesiseRigLog(noisy)));
+  ASSERT_TRUE(b.meta.Find("duty_noise_std") != nullptr);
+  EXPECT_TRUE(a.meta.Find("duty_noise_std") == nullptr);  // a noise-free log is as before
+  // Without its phase_b_start the noisy log's Phase B is found where the metadata put it.
+  std::vector<RigLogMetaEntry> kept;
+  for (const RigLogMetaEntry& e : b.meta.entries)
+    if (e.key != "phase_b_start") kept.push_back(e);
+  RigLog bare = b;
+  bare.meta = RigLogMetadata::FromEntries(kept, "bare");
+  EXPECT_EQ(Identify(b).phase_b_start, Identify(bare).phase_b_start);
+}
+
+// Regression (issue 13, defect 6): a rule of exact equality found "0 steady constant-duty
+// segments" once the logged duty carried measurement noise. The noise is added here by the test
+// itself, to a log synthesised without it.
+TEST(IdentificationTest, NoisyLoggedDutyStillHasItsLevels) {
+  const Truth p{0.05, 0.2, 0.1};
+  RigLog log = WithoutParameters(SynthesiseRigLog(Identification(p, false, 8384, 8)));
+  const std::size_t levels = Identify(log).segments.size();
+  std::mt19937_64 engine(8);
+  std::normal_distribution<double> noise(0.0, 0.002);
+  for (double& d : log.duty) d += noise(engine);
+  IdentificationResult r;
+  ASSERT_NO_THROW(r = Identify(log));
+  EXPECT_EQ(r.segments.size(), levels);
+  EXPECT_EQ(r.segments_used, static_cast<int>(levels));
+  ExpectRecovered(r, p, 0.10);
+}
+
+// The change-point rule itself (replay/level_segments.h).
+TEST(LevelSegments, ExactWithoutNoise) {
+  const std::vector<double> u{1, 1, 1, 2, 2, 2, 2, 0.5};
+  EXPECT_EQ(DifferenceNoiseSigma(u, 0, u.size()), 0.0);
+  const std::vector<LevelSegment> s = LevelSegments(u, 0, u.size(), 0.0);
+  ASSERT_EQ(s.size(), 3u);
+  EXPECT_EQ(s[0].end, 3u);
+  EXPECT_EQ(s[0].mean, 1.0);
+  EXPECT_EQ(s[1].begin, 3u);
+  EXPECT_EQ(s[1].mean, 2.0);
+  EXPECT_EQ(s[2].begin, 7u);  // the last sample alone
+}
+
+TEST(LevelSegments, NoisyLevelsAndALoneOutlier) {
+  std::mt19937_64 engine(1);
+  std::normal_distribution<double> noise(0.0, 0.002);
+  std::vector<double> u;
+  for (int k = 0; k < 400; ++k) u.push_back((k < 200 ? 0.5 : 0.6) + noise(engine));
+  u[100] = 0.53;  // 15 sigma: one sample, not a level
+  const double sigma = DifferenceNoiseSigma(u, 0, u.size());
+  EXPECT_NEAR(sigma, 0.002, 0.0003);
+  const std::vector<LevelSegment> s = LevelSegments(u, 0, u.size(), kLevelThresholdSigmas * sigma);
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_EQ(s[1].begin, 200u);  // the step, at its first sample
+  EXPECT_NEAR(s[0].mean, 0.5, 0.001);
+  EXPECT_NEAR(s[1].mean, 0.6, 0.001);
+  // The exact rule (no tolerance) on the same samples cuts them into scraps.
+  EXPECT_GT(LevelSegments(u, 0, u.size(), 0.0).size(), 100u);
 }
 
 TEST(IdentificationTest, TrackingLogIsRefused) {
@@ -124,6 +237,30 @@ TEST(IdentificationTest, CommandLineJson) {
   const testing_rig::CliRun table = testing_rig::RunCli("identify " + path, "table");
   ASSERT_EQ(table.status, 0) << table.err;
   EXPECT_NE(table.out.find("asymmetry"), std::string::npos);
+
+  // The measured-duty option from the command line, and the noise identify finds in it.
+  const std::string noisy = testing_rig::TempPath("noisy.csv");
+  const testing_rig::CliRun synth = testing_rig::RunCli(
+      "rig-synth --experiment identification --J 0.05 --b 0.2 --c 0.1 --duty-noise 0.002 --out " +
+          noisy,
+      "synth");
+  ASSERT_EQ(synth.status, 0) << synth.err;
+  const testing_rig::CliRun id = testing_rig::RunCli("identify " + noisy + " --json", "noisy");
+  ASSERT_EQ(id.status, 0) << id.err;
+  const auto jn = nlohmann::json::parse(id.out);
+  EXPECT_NEAR(jn["duty_noise_sigma"].get<double>(), 0.002, 0.0002);
+  EXPECT_DOUBLE_EQ(jn["level_tolerance"].get<double>(),
+                   kLevelThresholdSigmas * jn["duty_noise_sigma"].get<double>());
+  EXPECT_NEAR(jn["J"].get<double>(), 0.05, 0.05 * 0.1);
+  EXPECT_DOUBLE_EQ(j["duty_noise_sigma"].get<double>(), 0.0);
+  for (const char* bad : {"-0.1", "2", "nan"}) {
+    const testing_rig::CliRun e =
+        testing_rig::RunCli("rig-synth --experiment identification --duty-noise " +
+                                std::string(bad) + " --out " + noisy,
+                            "bad_noise");
+    EXPECT_EQ(e.status, 2) << bad;
+    EXPECT_EQ(testing_rig::Lines(e.err), 1) << e.err;
+  }
 
   RigSynthOptions t;
   t.T = 1;
