@@ -16,7 +16,7 @@ namespace {
 namespace fs = std::filesystem;
 
 [[noreturn]] void Fail(const std::string& path, const std::string& why) {
-  throw FileWriteError("cannot write '" + path + "': " + why);
+  throw FileWriteError("cannot write " + path + ": " + why);
 }
 
 std::string Errno() { return std::strerror(errno); }
@@ -53,6 +53,7 @@ std::string WriteTarget(const std::string& path) {
 
 void WriteFileAtomically(const std::string& path, std::string_view contents) {
   const fs::path target = WriteTarget(path);
+  if (!target.has_filename()) Fail(path, "it names a directory");
   const fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
   // A fresh name beside the target (same file system, so rename() is atomic), created
   // exclusively: whatever else is in the directory is never touched.

@@ -196,7 +196,7 @@ TEST(SafeOutput, DotSlashNamesTheNormalisedFolder) {
 TEST(SafeOutput, AKilledRunsStagingFolderIsCleanedByTheNextRun) {
   const fs::path root = TempDir("root");
   const fs::path data = TinyData(root), out = root / "report";
-  // What a killed run leaves: a staging folder of a dead process with the tool's marker in it
+  // What a killed run leaves: a staging folder of a dead process with the tool's partial marker
   // (here a finished report moved to that name), and beside it two that are not to be touched:
   // a live process's (this test's) and a user's folder without the marker.
   ASSERT_EQ(Reproduce((root / "made").string(), data).status, 0);
@@ -205,6 +205,12 @@ TEST(SafeOutput, AKilledRunsStagingFolderIsCleanedByTheNextRun) {
   const std::string user = "report.partial-" + std::to_string(DeadPid());
   fs::copy(root / "made", root / live, fs::copy_options::recursive);
   fs::rename(root / "made", root / dead);
+  // A killed run's marker is still the partial one the staging folder starts with (no manifest).
+  auto marker = nlohmann::json::parse(Slurp((root / dead / cli::kReportMarker).string()));
+  marker.erase("files");
+  marker.erase("folders");
+  marker["partial"] = true;
+  Put(root / dead / cli::kReportMarker, marker.dump());
   Put(root / user / "notes.txt", "mine\n");
   const CliRun r = Reproduce(out.string(), data);
   ASSERT_EQ(r.status, 0) << r.err;
