@@ -92,8 +92,8 @@ TEST_P(IdentificationTest, QuantisedWithEveryNonIdeality) {
 // A driver that logs the MEASURED duty (issue 13, defect 6): every level of the staircase is
 // level + N(0, 0.002^2), with one sample of latency, the 10.6% Coulomb asymmetry, the Stribeck
 // peak and the rest of the non-ideal plant. Phase A finds its levels by the change-point rule
-// (docs/model.md §5.1) and J, b, c come within 10% (the issue's figure; measured errors in the
-// report: below 1%).
+// (docs/model.md §5.1) and J, b, c come within 10% (the issue's figure; measured: J within
+// 1.5%, b and c within 0.1%, for these two plants and the paper's rig).
 RigSynthOptions MeasuredDuty(const Truth& p, std::uint64_t seed) {
   RigSynthOptions o = Identification(p, false, 8384, seed);
   o.duty_noise_std = 0.002;
