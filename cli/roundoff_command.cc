@@ -18,6 +18,7 @@
 #include "reports/study_json.h"
 #include "solvers/metric_names.h"
 #include "solvers/simulate.h"
+#include "studies/member_batches.h"
 #include "studies/parallel_for.h"
 #include "studies/roundoff.h"
 #include "verify/verdict.h"
@@ -155,13 +156,20 @@ RoundoffRun ComputeRoundoff(const RoundoffArgs& args) {
   run.members = RoundoffMembers(run.config, run.options, ro, &run.skipped);
   run.results.resize(run.members.size() + 1);
   run.on_invariant.resize(run.members.size() + 1);
-  ParallelFor(static_cast<long>(run.results.size()), args.threads, [&](long i) {
-    // The invariant is a path fact of every run (solvers/path_metrics.h): no recording needed.
-    run.results[i] = i == 0 ? Simulate(run.config, run.options)
-                            : Simulate(run.members[i - 1].Apply(run.config),
-                                       run.members[i - 1].Apply(run.options));
-    run.on_invariant[i] = run.results[i].ok() && run.results[i].path.on_invariant;
+  // The exact run, then the members batch by batch (studies/member_batches.h: lanes where they
+  // are bit-identical to the scalar loop). The invariant is a path fact of every run
+  // (solvers/path_metrics.h): no recording needed.
+  const std::vector<MemberBatch> batches = BatchMembers(run.config, run.options, run.members);
+  const std::span<SimulationResult> member_results = std::span(run.results).subspan(1);
+  ParallelFor(static_cast<long>(batches.size()) + 1, args.threads, [&](long i) {
+    if (i == 0) {
+      run.results[0] = Simulate(run.config, run.options);
+    } else {
+      RunMemberBatch(run.config, run.options, run.members, batches[i - 1], member_results);
+    }
   });
+  for (std::size_t i = 0; i < run.results.size(); ++i)
+    run.on_invariant[i] = run.results[i].ok() && run.results[i].path.on_invariant;
   if (run.results[0].status != SimulationStatus::kFailed)
     run.summary = SummariseEnsemble(run.results[0], std::span(run.results).subspan(1),
                                     std::span(run.on_invariant).subspan(1));

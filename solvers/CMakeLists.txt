@@ -8,7 +8,7 @@ target_link_libraries(obsverify_rosenbrock4 PRIVATE $<BUILD_INTERFACE:obsverify_
 add_library(obsverify_solvers simulate.cc simulate_ii.cc simulate_sta.cc simulate_sta_implicit.cc
                               simulation_options.cc
                               solver_registry.cc cvode_session.cc arithmetic.cc simulate_arith.cc
-                              simulate_fused.cc)
+                              simulate_fused.cc lane_euler_sta.cc vector_math.cc)
 # The fused realisation (docs/model.md §4): this one translation unit contracts a*b + c into
 # FMA; it renames the project's namespace (see the file) so it shares no symbol with the pinned
 # build, and runs only where CpuHasFma(). x86-64 needs -mfma for the instruction; AArch64 has
@@ -22,9 +22,22 @@ else()
 endif()
 set_source_files_properties(simulate_fused.cc PROPERTIES COMPILE_OPTIONS
                             "${OBSVERIFY_FUSED_FLAGS}")
+# The vector realisation (solvers/vector_math.h): glibc's libmvec on x86-64; vector_math.cc alone
+# is built with -mavx2 (for the __m256d argument of its calls) and includes no project header.
+include(CheckLibraryExists)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  check_library_exists(mvec _ZGVdN4v_tanh "" OBSVERIFY_HAVE_LIBMVEC)
+endif()
+if(OBSVERIFY_HAVE_LIBMVEC)
+  set_source_files_properties(vector_math.cc PROPERTIES COMPILE_OPTIONS "-mavx2"
+                              COMPILE_DEFINITIONS OBSVERIFY_HAVE_LIBMVEC)
+endif()
 obsverify_layer(obsverify_solvers solvers)
 target_include_directories(obsverify_rosenbrock4 PUBLIC
   $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/layers/obsverify_solvers>)
 target_link_libraries(obsverify_solvers PUBLIC obsverify_models obsverify_rosenbrock4 fmt::fmt
                       Boost::boost SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared
                       SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
+if(OBSVERIFY_HAVE_LIBMVEC)
+  target_link_libraries(obsverify_solvers PRIVATE mvec)
+endif()

@@ -4,13 +4,16 @@
 #include <string>
 #include <utility>
 
+#include "solvers/vector_math.h"
+
 namespace obsverify {
 namespace {
-constexpr std::array<std::pair<Arithmetic, std::string_view>, 4> kNames{{
+constexpr std::array<std::pair<Arithmetic, std::string_view>, 5> kNames{{
     {Arithmetic::kPlain, "plain"},
     {Arithmetic::kFused, "fused"},
     {Arithmetic::kObserverOrderB, "order-b"},
     {Arithmetic::kObserverOrderC, "order-c"},
+    {Arithmetic::kVector, "vector"},
 }};
 }  // namespace
 
@@ -56,6 +59,10 @@ bool ArithmeticIsValid(Arithmetic a, std::string_view solver, std::string* error
   }
   if (a == Arithmetic::kFused && !CpuHasFma())
     return fail("--arith fused needs a CPU with FMA instructions; this one has none");
+  if (a == Arithmetic::kVector && !vector_abi::Available())
+    return fail(
+        "--arith vector needs glibc's libmvec (x86-64) and a CPU with AVX2 and FMA; this build "
+        "or CPU has none");
   return true;
 }
 

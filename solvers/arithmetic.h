@@ -15,11 +15,12 @@ enum class Arithmetic {
   kFused,           // "fused": the same source compiled with FMA contraction (CPU with FMA)
   kObserverOrderB,  // "order-b": the observer's model acceleration in a second operation order
   kObserverOrderC,  // "order-c": ... and in a third
+  kVector,          // "vector": sin and tanh of the STA loop from glibc's libmvec (AVX2)
 };
 
 std::optional<Arithmetic> ParseArithmetic(std::string_view name);
 std::string_view ArithmeticName(Arithmetic a);
-// "plain, fused, order-b, order-c", for messages and help texts.
+// "plain, fused, order-b, order-c, vector", for messages and help texts.
 std::string ArithmeticNames();
 
 // Whether this CPU executes the fused realisation's instructions: FMA (and the AVX state it
@@ -28,7 +29,8 @@ bool CpuHasFma();
 
 // The realisations are defined for the paper's scheme, one explicit Euler step of the loop
 // (docs/model.md §2, §4): any other solver with a realisation other than plain, and fused on a
-// CPU without FMA, are refused with a message naming --arith. Never a silent fallback to plain.
+// CPU without FMA, and vector without libmvec and AVX2 (solvers/vector_math.h), are refused
+// with a message naming --arith. Never a silent fallback to plain.
 bool ArithmeticIsValid(Arithmetic a, std::string_view solver, std::string* error);
 
 }  // namespace obsverify

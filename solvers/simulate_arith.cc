@@ -6,9 +6,10 @@
 #include "models/observer_order.h"
 #include "solvers/fixed_step_integrator.h"
 #include "solvers/fixed_step_simulator.h"
-#include "solvers/integrand.h"
-#include "solvers/run_outcome.h"
 #include "solvers/fused_realisation.h"
+#include "solvers/integrand.h"
+#include "solvers/lane_euler_sta.h"
+#include "solvers/run_outcome.h"
 #include "solvers/simulate_realisation.h"
 
 namespace obsverify {
@@ -81,6 +82,8 @@ SimulationResult SimulateRealisation(const LoopConfig& c, const SimulationOption
       return RunOrder<ObserverOrderB>(c, o, rec);
     case Arithmetic::kObserverOrderC:
       return RunOrder<ObserverOrderC>(c, o, rec);
+    case Arithmetic::kVector:
+      return SimulateVector(c, o, rec);  // the lane kernel with libmvec (lane_euler_sta.h)
     case Arithmetic::kPlain:
       break;
   }

@@ -111,6 +111,10 @@ std::vector<RoundoffMember> RoundoffMembers(const LoopConfig& base,
   std::vector<RoundoffMember> out;
   for (Arithmetic a : o.realisations) {
     std::string why;
+    if (a == Arithmetic::kVector && !IsSta(base.scheme)) {
+      if (skipped) skipped->push_back("--arith vector is defined for the STA schemes only");
+      continue;
+    }
     if (!ArithmeticIsValid(a, base_options.solver, &why)) {
       if (skipped) skipped->push_back(why);
       continue;

@@ -60,6 +60,8 @@ add_test(NAME Layering.StudiesIncludesStudies
 
 # The pinned arithmetic and its run-time realisations (docs/model.md §4).
 obsverify_add_test(arithmetic_test arithmetic_test.cc)
+# Batched members in lanes against the scalar loop, and the vector realisation.
+obsverify_add_test(lanes_test lanes_test.cc)
 # The symbol check belongs to the optimised builds the realisations are measured in; the
 # sanitizer build (-O2, instrumented) leaves std::string helpers out of line in the fused unit.
 if(NOT OBSVERIFY_SANITIZE)

@@ -162,7 +162,7 @@ TEST(Realisations, NamesRoundTrip) {
     EXPECT_EQ(ParseArithmetic(ArithmeticName(a)), a);
   }
   EXPECT_FALSE(ParseArithmetic("fma").has_value());
-  EXPECT_EQ(ArithmeticNames(), "plain, fused, order-b, order-c");
+  EXPECT_EQ(ArithmeticNames(), "plain, fused, order-b, order-c, vector");
 }
 
 // Realisations are Euler-only; anything else is refused with the option named, never run

@@ -11,6 +11,7 @@
 #include "replay/rig_synth.h"
 #include "solvers/metric_names.h"
 #include "solvers/simulate.h"
+#include "studies/member_batches.h"
 #include "studies/parallel_for.h"
 #include "studies/spec/measure.h"
 #include "studies/watched_run.h"
@@ -23,6 +24,11 @@ struct Job {
   int member;  // -1: the run as specified; >= 0 a round-off member; <= -2 kick sweep point -2-k
   LoopConfig config;
   SimulationOptions options;
+  // Round-off members run in batches (studies/member_batches.h): the batch's first member runs
+  // them all into their own slots, the batch's other members' jobs do nothing.
+  const MemberBatch* batch = nullptr;
+  bool in_batch = false;
+  long member0 = 0;  // the job index of member 0 of the run
 };
 
 struct JobResult {
@@ -251,6 +257,7 @@ std::optional<double> RunOutcome::Metric(std::string_view name, std::string* why
 StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& options) {
   std::vector<Job> jobs;
   std::vector<std::vector<RunOutcome>> pending(studies.size());
+  std::vector<std::vector<MemberBatch>> batches;  // per ensemble; stable once all are planned
   for (std::size_t s = 0; s < studies.size(); ++s) pending[s].resize(studies[s].runs.size());
   for (std::size_t s = 0; s < studies.size(); ++s) {
     for (std::size_t r = 0; r < studies[s].runs.size(); ++r) {
@@ -265,9 +272,22 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
       ro.scale = run.roundoff.scale;
       RunOutcome& o = pending[s][r];
       o.members = RoundoffMembers(run.config, run.options, ro, &o.skipped);
+      const long member0 = static_cast<long>(jobs.size());
       for (int m = 0; m < static_cast<int>(o.members.size()); ++m)
         jobs.push_back({s, r, m, o.members[m].Apply(run.config), o.members[m].Apply(run.options)});
+      if (o.members.empty()) continue;
+      batches.push_back(BatchMembers(run.config, run.options, o.members));
+      for (int m = 0; m < static_cast<int>(o.members.size()); ++m) {
+        jobs[member0 + m].member0 = member0;
+        jobs[member0 + m].in_batch = true;
+      }
     }
+  }
+  // The batches' leaders, once the batch lists no longer move.
+  for (std::size_t i = 0, e = 0; i < jobs.size(); ++i) {
+    if (jobs[i].member != 0) continue;
+    for (const MemberBatch& b : batches[e]) jobs[jobs[i].member0 + b.members.front()].batch = &b;
+    ++e;
   }
   std::vector<JobResult> out(jobs.size());
   std::mutex progress_mutex;
@@ -285,6 +305,19 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
       n, options.threads,
       [&](long i) {
         const Job& j = jobs[i];
+        if (j.in_batch) {
+          if (j.batch == nullptr) return;  // run by its batch's leader
+          const RunOutcome& o = pending[j.study][j.run];
+          const StudyRun& run = studies[j.study].runs[j.run];
+          std::vector<SimulationResult> r(o.members.size());
+          RunMemberBatch(run.config, run.options, o.members, *j.batch, r);
+          for (int m : j.batch->members) {
+            JobResult& slot = out[j.member0 + m];
+            slot.result = std::move(r[m]);
+            slot.on_invariant = slot.result.ok() && slot.result.path.on_invariant;
+          }
+          return;
+        }
         out[i] = RunJob(j.config, j.options, j.member == -1);
       },
       on_done);

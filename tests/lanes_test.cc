@@ -1,0 +1,263 @@
+// Batched members (solvers/lane_euler_sta.h, studies/member_batches.h): every lane is bit for
+// bit the scalar Simulate() of its configuration, every field of the result (status, message,
+// times, metrics, path facts, statistics), for the realisations plain, order-b and order-c on
+// the schemes that get round-off ensembles (sta-sign, sta-bl, sta-implicit under euler); and the
+// vector realisation is a realisation of its own (docs/model.md §4).
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "solvers/lane_euler_sta.h"
+#include "solvers/simulate.h"
+#include "solvers/vector_math.h"
+#include "studies/member_batches.h"
+#include "studies/roundoff.h"
+
+namespace obsverify {
+namespace {
+
+bool SameBits(double a, double b) {
+  return (std::isnan(a) && std::isnan(b)) ||
+         std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
+
+void ExpectSame(const SimulationResult& lane, const SimulationResult& scalar,
+                const std::string& what) {
+  EXPECT_EQ(lane.status, scalar.status) << what;
+  EXPECT_EQ(lane.message, scalar.message) << what;
+  EXPECT_EQ(lane.note, scalar.note) << what;
+  EXPECT_TRUE(SameBits(lane.t_end, scalar.t_end)) << what;
+  EXPECT_TRUE(SameBits(lane.diverged_at, scalar.diverged_at)) << what;
+  EXPECT_TRUE(SameBits(lane.metrics.ise, scalar.metrics.ise))
+      << what << ": ise " << lane.metrics.ise << " vs " << scalar.metrics.ise;
+  EXPECT_TRUE(SameBits(lane.metrics.itae, scalar.metrics.itae))
+      << what << ": itae " << lane.metrics.itae << " vs " << scalar.metrics.itae;
+  EXPECT_TRUE(SameBits(lane.metrics.isc, scalar.metrics.isc))
+      << what << ": isc " << lane.metrics.isc << " vs " << scalar.metrics.isc;
+  EXPECT_TRUE(SameBits(lane.path.eo_sup, scalar.path.eo_sup)) << what;
+  EXPECT_TRUE(SameBits(lane.path.e2_sup, scalar.path.e2_sup)) << what;
+  EXPECT_TRUE(SameBits(lane.path.u_tv, scalar.path.u_tv)) << what;
+  EXPECT_EQ(lane.path.on_invariant, scalar.path.on_invariant) << what;
+  EXPECT_EQ(lane.stats.steps, scalar.stats.steps) << what;
+  EXPECT_EQ(lane.stats.rhs_evals, scalar.stats.rhs_evals) << what;
+  EXPECT_EQ(lane.stats.rejected_steps, scalar.stats.rejected_steps) << what;
+  EXPECT_EQ(lane.stats.roots, scalar.stats.roots) << what;
+}
+
+LoopConfig PanelA(Scheme s) {
+  LoopConfig c;
+  c.scheme = s;
+  c.gains = {1600, 1100};
+  c.L = 15;
+  return c;
+}
+
+// Panel B of the discretisation study: (6400, 160), L = 40, xh2(0) = 2, prior (0.01, 0.01).
+LoopConfig PanelB(Scheme s) {
+  LoopConfig c = PanelA(s);
+  c.gains = {6400, 160};
+  c.L = 40;
+  c.xh2_0 = 2;
+  c.prior = std::array<double, 2>{0.01, 0.01};
+  return c;
+}
+
+SimulationOptions Euler(double dt = 1e-3, double T = 60) {
+  SimulationOptions o;
+  o.solver = "euler";
+  o.dt = dt;
+  o.T = T;
+  return o;
+}
+
+struct EnsembleCase {
+  const char* name;
+  LoopConfig config;
+};
+
+class DefaultEnsemble : public testing::TestWithParam<EnsembleCase> {};
+
+// The default ensemble of the run, batched at 8 and 16 lanes, against every member run alone.
+TEST_P(DefaultEnsemble, EveryMemberIsTheScalarRunBitForBit) {
+  const LoopConfig& base = GetParam().config;
+  const SimulationOptions o = Euler();
+  const std::vector<RoundoffMember> members = RoundoffMembers(base, o, RoundoffOptions{});
+  ASSERT_GE(members.size(), 48u);
+  std::vector<SimulationResult> scalar;
+  for (const RoundoffMember& m : members) scalar.push_back(Simulate(m.Apply(base), m.Apply(o)));
+  for (int lanes : {8, 16}) {
+    const std::vector<MemberBatch> batches = BatchMembers(base, o, members, lanes);
+    std::vector<SimulationResult> batched(members.size());
+    int in_lanes = 0;
+    for (const MemberBatch& b : batches) {
+      if (b.lanes) in_lanes += static_cast<int>(b.members.size());
+      EXPECT_LE(static_cast<int>(b.members.size()), lanes);
+      RunMemberBatch(base, o, members, b, batched, lanes);
+    }
+    // The plain members always run in lanes, order-b and order-c too except under sta-implicit.
+    EXPECT_GE(in_lanes, base.scheme == Scheme::kStaImplicit ? 16 : 48) << lanes;
+    int off_invariant = 0;
+    for (std::size_t m = 0; m < members.size(); ++m) {
+      ExpectSame(batched[m], scalar[m],
+                 std::string(GetParam().name) + " " + members[m].Label() + " at " +
+                     std::to_string(lanes) + " lanes");
+      off_invariant += scalar[m].ok() && !scalar[m].path.on_invariant;
+    }
+    EXPECT_GT(off_invariant, 0);  // the kicks leave eo = 0: the test sees generic runs
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Schemes, DefaultEnsemble,
+                         testing::Values(EnsembleCase{"sign_a", PanelA(Scheme::kStaSign)},
+                                         EnsembleCase{"bl_a", PanelA(Scheme::kStaBoundaryLayer)},
+                                         EnsembleCase{"implicit_a", PanelA(Scheme::kStaImplicit)},
+                                         EnsembleCase{"sign_b", PanelB(Scheme::kStaSign)},
+                                         EnsembleCase{"bl_b", PanelB(Scheme::kStaBoundaryLayer)},
+                                         EnsembleCase{"implicit_b", PanelB(Scheme::kStaImplicit)}),
+                         [](const testing::TestParamInfo<EnsembleCase>& i) {
+                           return std::string(i.param.name);
+                         });
+
+// Lanes are independent: they may differ in gains, L, plant and start; one lane on the exact
+// invariant, one diverging, one invalid, with a metric window and a sup window.
+TEST(Lanes, MixedLanesWindowsDivergenceAndInvalidConfigs) {
+  for (Scheme s : {Scheme::kStaSign, Scheme::kStaBoundaryLayer, Scheme::kStaImplicit}) {
+    std::vector<LoopConfig> configs;
+    configs.push_back(PanelA(s));  // exact: stays on eo = 0
+    LoopConfig kicked = PanelA(s);
+    kicked.eo_0 = 1e-13;
+    configs.push_back(kicked);
+    configs.push_back(PanelB(s));
+    LoopConfig unstable = PanelA(s);
+    unstable.gains.kp = -1600;  // a positive-feedback position loop without saturation
+    unstable.plant.u_max = 1e12;
+    configs.push_back(unstable);
+    LoopConfig invalid = PanelA(s);
+    invalid.L = -1;
+    configs.push_back(invalid);
+    LoopConfig other = PanelB(s);
+    other.L = 25;
+    other.x0 = {0.1, -0.2};
+    other.plant.J = 0.8;
+    configs.push_back(other);
+    SimulationOptions o = Euler(1e-3, 20);
+    o.t_from = 5;
+    o.sup_from = 10;
+    o.divergence_bound = 1e3;
+    const std::vector<SimulationResult> lanes8 = SimulateLanes<8>(configs, o);
+    int ok = 0, diverged = 0, failed = 0, invariant = 0;
+    for (std::size_t i = 0; i < configs.size(); ++i) {
+      const SimulationResult scalar = Simulate(configs[i], o);
+      ExpectSame(lanes8[i], scalar, std::string(SchemeName(s)) + " lane " + std::to_string(i));
+      ok += scalar.ok();
+      diverged += scalar.status == SimulationStatus::kDiverged;
+      failed += scalar.status == SimulationStatus::kFailed;
+      invariant += scalar.ok() && scalar.path.on_invariant;
+    }
+    EXPECT_EQ(diverged, 1) << SchemeName(s);
+    EXPECT_GT(lanes8[3].diverged_at, 0.01) << "diverges during the run, not at its start";
+    EXPECT_EQ(failed, 1) << SchemeName(s);
+    EXPECT_EQ(ok, 4) << SchemeName(s);
+    EXPECT_GE(invariant, s == Scheme::kStaImplicit ? 0 : 1) << SchemeName(s);
+    // More configurations than lanes of one batch at 16: the lanes are the 16-wide kernel's.
+    std::vector<LoopConfig> many;
+    for (int k = 0; k < 16; ++k) {
+      LoopConfig c = configs[k % configs.size()];
+      c.xh2_0 += 1e-3 * k;
+      many.push_back(c);
+    }
+    const std::vector<SimulationResult> lanes16 = SimulateLanes<16>(many, o);
+    for (std::size_t i = 0; i < many.size(); ++i)
+      ExpectSame(lanes16[i], Simulate(many[i], o),
+                 std::string(SchemeName(s)) + " 16 lanes, lane " + std::to_string(i));
+  }
+}
+
+// A lane feeds its recording as the scalar loop does: every sample, same bits.
+TEST(Lanes, RecordsLikeTheScalarLoop) {
+  for (double every : {0.0, 0.01}) {
+    std::vector<std::vector<double>> rows[2];
+    Recording rec[2];
+    for (int k = 0; k < 2; ++k) {
+      rec[k].every = every;
+      rec[k].sink = [&rows, k](const TrajectorySample& s) {
+        std::vector<double> row{s.t, s.out.e1, s.out.u, s.out.u_raw, s.out.v};
+        row.insert(row.end(), s.x.begin(), s.x.end());
+        rows[k].push_back(row);
+      };
+    }
+    LoopConfig c = PanelB(Scheme::kStaBoundaryLayer);
+    c.eo_0 = 1e-12;
+    const SimulationOptions o = Euler(1e-3, 5);
+    const Recording* const lane_rec[] = {&rec[0]};
+    const std::vector<SimulationResult> lanes = SimulateLanes<8>(std::span(&c, 1), o, lane_rec);
+    const SimulationResult scalar = Simulate(c, o, &rec[1]);
+    ExpectSame(lanes[0], scalar, "recorded");
+    ASSERT_EQ(rows[0].size(), every > 0 ? 501u : 5001u);
+    ASSERT_EQ(rows[0].size(), rows[1].size());
+    for (std::size_t i = 0; i < rows[0].size(); ++i)
+      for (std::size_t j = 0; j < rows[0][i].size(); ++j)
+        ASSERT_TRUE(SameBits(rows[0][i][j], rows[1][i][j])) << "sample " << i << " column " << j;
+  }
+}
+
+// The vector realisation: libmvec's sin and tanh. Deterministic, independent of the lane it runs
+// in and of its neighbours, close to plain on a robust figure but not bit-identical to it.
+TEST(VectorRealisation, IsDeterministicLaneIndependentAndNotPlain) {
+  if (!vector_abi::Available()) {
+    std::string why;
+    EXPECT_FALSE(ArithmeticIsValid(Arithmetic::kVector, "euler", &why));
+    EXPECT_NE(why.find("--arith vector"), std::string::npos);
+    GTEST_SKIP() << "no libmvec or AVX2: --arith vector is refused (" << why << ")";
+  }
+  LoopConfig c = PanelA(Scheme::kStaBoundaryLayer);
+  c.eo_0 = 1e-12;  // off the invariant: the generic plateau, ISC near 2081
+  SimulationOptions o = Euler();
+  o.arithmetic = Arithmetic::kVector;
+  const SimulationResult v1 = Simulate(c, o);
+  const SimulationResult v2 = Simulate(c, o);
+  ASSERT_TRUE(v1.ok()) << v1.message;
+  ExpectSame(v1, v2, "vector, twice");
+  // In lane 5 of 8 beside other configurations: the same bits.
+  std::vector<LoopConfig> configs(8, PanelB(Scheme::kStaBoundaryLayer));
+  for (int l = 0; l < 8; ++l) configs[l].xh2_0 += 0.1 * l;
+  configs[5] = c;
+  ExpectSame(SimulateLanes<8>(configs, o)[5], v1, "vector in lane 5");
+  SimulationOptions plain_o = o;
+  plain_o.arithmetic = Arithmetic::kPlain;
+  const SimulationResult plain = Simulate(c, plain_o);
+  EXPECT_FALSE(SameBits(v1.metrics.isc, plain.metrics.isc) &&
+               SameBits(v1.metrics.ise, plain.metrics.ise) &&
+               SameBits(v1.metrics.itae, plain.metrics.itae));
+  EXPECT_NEAR(v1.metrics.isc, plain.metrics.isc, 1e-2 * plain.metrics.isc);
+  EXPECT_NEAR(v1.metrics.ise, plain.metrics.ise, 1e-2 * plain.metrics.ise);
+}
+
+TEST(VectorRealisation, IsRefusedWhereItIsNotDefined) {
+  LoopConfig ii = PanelA(Scheme::kIi);
+  SimulationOptions o = Euler();
+  o.arithmetic = Arithmetic::kVector;
+  const SimulationResult r = Simulate(ii, o);
+  EXPECT_EQ(r.status, SimulationStatus::kFailed);
+  EXPECT_NE(r.message.find("--arith vector"), std::string::npos) << r.message;
+  SimulationOptions rk4 = o;
+  rk4.solver = "rk4";
+  std::string why;
+  EXPECT_FALSE(rk4.IsValid(&why));
+  EXPECT_NE(why.find("--arith vector"), std::string::npos) << why;
+  // Not a default ensemble member; an explicit axis value of `roundoff` only.
+  const RoundoffOptions defaults;
+  for (Arithmetic a : defaults.realisations) EXPECT_NE(a, Arithmetic::kVector);
+  RoundoffOptions with_vector;
+  with_vector.realisations = {Arithmetic::kVector};
+  std::vector<std::string> skipped;
+  EXPECT_TRUE(RoundoffMembers(ii, Euler(), with_vector, &skipped).empty());
+  ASSERT_EQ(skipped.size(), 1u);
+}
+
+}  // namespace
+}  // namespace obsverify
