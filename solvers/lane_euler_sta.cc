@@ -17,10 +17,8 @@
 #include <cstdio>
 #include <limits>
 #include <memory>
-#include <optional>
 
 #include "models/observer_order.h"
-#include "solvers/path_metrics.h"
 #include "solvers/simulate.h"
 #include "solvers/solver_registry.h"
 #include "solvers/vector_math.h"
@@ -57,10 +55,65 @@ enum class LaneScheme { kSign, kBoundaryLayer, kImplicit };
 // MakeStaLoop), so that every constant is the scalar run's bit for bit.
 template <int W>
 struct LaneParams {
-  alignas(64) std::array<PlantParams, W> plant;
-  std::array<ControlGains, W> gains;
+  alignas(64) double J[W], th1[W], th2[W], mlg[W], vt[W], u_max[W];
+  alignas(64) double kp[W], kv[W];
   alignas(64) double kps[W], kis[W], width[W], prior0[W], prior1[W];
   alignas(64) double x0[4][W];
+  // Lane l's plant and gains as the model's structs (for the model's inline functions; the
+  // compiler keeps their fields in registers).
+  PlantParams Plant(int l) const { return {J[l], th1[l], th2[l], mlg[l], vt[l], u_max[l]}; }
+  ControlGains Gains(int l) const { return {kp[l], kv[l]}; }
+};
+
+// PathMetricsAccumulator (solvers/path_metrics.h) for W lanes at once, field for field: every
+// sample goes through Add(); the windows depend on t only and are taken once for all lanes.
+template <int W>
+class LanePathMetrics {
+ public:
+  LanePathMetrics(double t_from, double sup_from, double T)
+      : t_from_(t_from), sup_from_(sup_from), T_(T) {
+    for (int l = 0; l < W; ++l) {
+      eo_zero_[l] = 1;
+      eo_sup_[l] = e2_sup_[l] = tv_[l] = u_prev_[l] = 0;
+    }
+  }
+
+  void Add(double t, const double* x1, const double* x2, const double* xh1, const double* v,
+           const double* u) {
+    for (int l = 0; l < W; ++l) eo_zero_[l] &= static_cast<int>(xh1[l] == x1[l]);
+    if (InWindow(t, sup_from_)) {
+      for (int l = 0; l < W; ++l) {
+        eo_sup_[l] = std::max(eo_sup_[l], std::abs(xh1[l] - x1[l]));
+        e2_sup_[l] = std::max(e2_sup_[l], std::abs(v[l] - x2[l]));
+      }
+      ++sup_count_;
+    }
+    if (!InWindow(t, t_from_)) return;
+    if (count_ > 0)
+      for (int l = 0; l < W; ++l) tv_[l] += std::abs(u[l] - u_prev_[l]);
+    for (int l = 0; l < W; ++l) u_prev_[l] = u[l];
+    ++count_;
+  }
+
+  PathMetrics Result(int l) const {
+    PathMetrics m;
+    if (count_ == 0) return m;
+    if (sup_count_ > 0) m.eo_sup = eo_sup_[l];
+    m.on_invariant = eo_zero_[l] != 0;
+    if (sup_count_ > 0) m.e2_sup = e2_sup_[l];
+    m.u_tv = tv_[l] / (T_ - t_from_);
+    return m;
+  }
+
+ private:
+  static bool InWindow(double t, double from) {
+    return !(t < from) || from - t <= 1e-12 * std::max(1.0, from);
+  }
+
+  double t_from_, sup_from_, T_;
+  alignas(64) int eo_zero_[W];
+  alignas(64) double eo_sup_[W], e2_sup_[W], tv_[W], u_prev_[W];
+  long count_ = 0, sup_count_ = 0;
 };
 
 // Where a lane stands: running, or finished with its result.
@@ -86,15 +139,16 @@ void RunLanes(const LaneParams<W>& p, const Reference& reference, const Simulati
   alignas(64) double s1[W], a2[W], ah2[W], th2[W], thh2[W], eo[W], arg[W], sigma[W];
   alignas(64) double e1[W], u[W], u_raw[W], d1[W], dz0[W], dz1[W];
   alignas(64) double q0[W] = {}, q1[W] = {}, q2[W] = {};
-  std::array<std::optional<PathMetricsAccumulator>, W> path;
-  const double sup_from = std::isnan(o.sup_from) ? o.t_from : o.sup_from;
-  for (int l = 0; l < active; ++l) path[l].emplace(o.t_from, sup_from, o.T, true);
+  LanePathMetrics<W> path(o.t_from, std::isnan(o.sup_from) ? o.t_from : o.sup_from, o.T);
   std::array<long, W> stride;
   stride.fill(0);  // 0: no recording
+  bool recording = false;
   for (int l = 0; l < active && l < static_cast<int>(recordings.size()); ++l) {
     const Recording* rec = recordings[l];
-    if (rec != nullptr && rec->sink)
+    if (rec != nullptr && rec->sink) {
       stride[l] = rec->every > 0 ? std::max(1L, std::lround(rec->every / h)) : 1;
+      recording = true;
+    }
   }
   int running = active;
 
@@ -102,22 +156,21 @@ void RunLanes(const LaneParams<W>& p, const Reference& reference, const Simulati
   auto evaluate = [&](double t, bool derivs) {
     const ReferenceSample r = reference.At(t);
     for (int l = 0; l < W; ++l) {
-      a2[l] = p.plant[l].vt * x2[l];
-      ah2[l] = p.plant[l].vt * xh2[l];
+      a2[l] = p.vt[l] * x2[l];
+      ah2[l] = p.vt[l] * xh2[l];
     }
     Math::template Sin<W>(x1, s1);
     Math::template Tanh<W>(ah2, thh2);
     for (int l = 0; l < W; ++l) {
       const ObserverEstimate est{xh2[l], p.prior0[l], p.prior1[l], thh2[l]};
       e1[l] = x1[l] - r.xd;
-      u_raw[l] = CertaintyEquivalentControl(p.plant[l], p.gains[l], x1[l], s1[l], est, r);
-      u[l] = Saturate(u_raw[l], p.plant[l].u_max);
+      u_raw[l] = CertaintyEquivalentControl(p.Plant(l), p.Gains(l), x1[l], s1[l], est, r);
+      u[l] = Saturate(u_raw[l], p.u_max[l]);
     }
     if (!derivs) return;
     Math::template Tanh<W>(a2, th2);
     for (int l = 0; l < W; ++l) {
-      const PlantParams& pl = p.plant[l];
-      d1[l] = Acceleration(pl, s1[l], x2[l], th2[l], u[l], pl.th1, pl.th2);
+      d1[l] = Acceleration(p.Plant(l), s1[l], x2[l], th2[l], u[l], p.th1[l], p.th2[l]);
       eo[l] = xh1[l] - x1[l];
     }
     if constexpr (kScheme == LaneScheme::kBoundaryLayer) {
@@ -129,7 +182,7 @@ void RunLanes(const LaneParams<W>& p, const Reference& reference, const Simulati
     if constexpr (kScheme != LaneScheme::kImplicit) {
       for (int l = 0; l < W; ++l) {
         dz0[l] = xh2[l] - p.kps[l] * std::sqrt(std::abs(eo[l])) * Sign(eo[l]);
-        dz1[l] = Order::Acceleration(p.plant[l], s1[l], xh2[l], thh2[l], u[l], p.prior0[l],
+        dz1[l] = Order::Acceleration(p.Plant(l), s1[l], xh2[l], thh2[l], u[l], p.prior0[l],
                                      p.prior1[l]) -
                  p.kis[l] * sigma[l];
       }
@@ -145,12 +198,12 @@ void RunLanes(const LaneParams<W>& p, const Reference& reference, const Simulati
         q2[l] += w * (u[l] * u[l]);
       }
     }
+    path.Add(t, x1, x2, xh1, xh2, u);  // v = xh2
+    if (!recording) return;
     for (int l = 0; l < active; ++l) {
-      if ((*ends)[l].done) continue;
+      if ((*ends)[l].done || stride[l] == 0 || k % stride[l] != 0) continue;
       const std::array<double, 4> x{x1[l], x2[l], xh1[l], xh2[l]};
-      const TrajectorySample s{t, {e1[l], u[l], u_raw[l], xh2[l]}, x};
-      path[l]->Add(s);
-      if (stride[l] > 0 && k % stride[l] == 0) recordings[l]->sink(s);
+      recordings[l]->sink({t, {e1[l], u[l], u_raw[l], xh2[l]}, x});
     }
   };
 
@@ -164,7 +217,7 @@ void RunLanes(const LaneParams<W>& p, const Reference& reference, const Simulati
         // tanh(vt xh2) is thh2: the same libm calls on the same arguments).
         const double x1_next = x1[l] + h * x2[l];
         const double f =
-            Acceleration(p.plant[l], s1[l], xh2[l], thh2[l], u[l], p.prior0[l], p.prior1[l]);
+            Acceleration(p.Plant(l), s1[l], xh2[l], thh2[l], u[l], p.prior0[l], p.prior1[l]);
         const double w = xh1[l] + h * xh2[l] + h * h * f - x1_next;
         const ImplicitStaSolution sol = SolveImplicitSta(w, h, p.kps[l], p.kis[l]);
         xh2[l] = xh2[l] + h * f - h * p.kis[l] * sol.s;
@@ -181,6 +234,12 @@ void RunLanes(const LaneParams<W>& p, const Reference& reference, const Simulati
       }
     }
     const double bound = o.divergence_bound;
+    int bounded = 1;
+    for (int l = 0; l < W; ++l)
+      bounded &=
+          static_cast<int>(std::abs(x1[l]) <= bound) & static_cast<int>(std::abs(x2[l]) <= bound) &
+          static_cast<int>(std::abs(xh1[l]) <= bound) & static_cast<int>(std::abs(xh2[l]) <= bound);
+    if (bounded) continue;
     for (int l = 0; l < active; ++l) {
       if ((*ends)[l].done) continue;
       // internal::StateIsBounded: !(|x| <= bound) is unbounded, NaN included.
@@ -212,7 +271,7 @@ void RunLanes(const LaneParams<W>& p, const Reference& reference, const Simulati
     r.t_end = t_n;
     r.metrics = {h * q0[l], h * q1[l], h * q2[l]};  // TrapezoidQuadrature::Result
     r.stats.steps = r.stats.rhs_evals = n;
-    r.path = path[l]->Result();
+    r.path = path.Result(l);
     (*ends)[l].done = true;
   }
 }
@@ -313,8 +372,15 @@ std::vector<SimulationResult> SimulateLanes(std::span<const LoopConfig> configs,
     const LoopConfig c = ResolveConfig(configs[i], options);
     const StaObserver obs = MakeStaObserver(c);
     const ClosedLoop<StaObserver> loop = MakeStaLoop(c);
-    p.plant[l] = loop.plant();
-    p.gains[l] = loop.gains();
+    const PlantParams& pl = loop.plant();
+    p.J[l] = pl.J;
+    p.th1[l] = pl.th1;
+    p.th2[l] = pl.th2;
+    p.mlg[l] = pl.mlg;
+    p.vt[l] = pl.vt;
+    p.u_max[l] = pl.u_max;
+    p.kp[l] = loop.gains().kp;
+    p.kv[l] = loop.gains().kv;
     p.kps[l] = obs.kps();
     p.kis[l] = obs.kis();
     p.width[l] = obs.params().layer_width;
