@@ -128,6 +128,12 @@ std::pair<LoopConfig, SimulationOptions> BuildLoop(const LoopArgs& a, bool requi
   LoopConfig c = ParseLoopConfig(a);
   ApplyObserverOptions(a, &c);
   const SimulationOptions o = ParseSimulationOptions(a);
+  // The vector realisation is the STA lane kernel's (solvers/lane_euler_sta.h).
+  if (o.arithmetic == Arithmetic::kVector && !IsSta(c.scheme))
+    throw UsageError(
+        "--arith vector is defined for the STA schemes (sta-sign, sta-bl, "
+        "sta-implicit), not for --scheme " +
+        std::string(SchemeName(c.scheme)));
   // Without a step of its own, the command validates the whole configuration once per step
   // it runs (the grid and the boundary-layer width depend on the step).
   if (!require_step && std::isnan(o.dt)) return {c, o};

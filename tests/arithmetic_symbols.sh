@@ -38,5 +38,17 @@ if [ -n "$shared" ]; then
   echo "$shared" >&2
   status=1
 fi
+# The vector realisation's object (solvers/vector_math.cc, built with -mavx2) defines no weak
+# symbol at all: no inline or template code compiled with AVX2 can reach the pinned build.
+if ! grep -q 'vector_math\.cc\.o:' "$tmp/all"; then
+  echo "vector_math.cc.o not found in $1" >&2
+  status=1
+fi
+weak_vector=$(grep 'vector_math\.cc\.o:' "$tmp/all" | awk '$2 ~ /^[WV]$/' || true)
+if [ -n "$weak_vector" ]; then
+  echo "weak symbols in the vector object" >&2
+  echo "$weak_vector" >&2
+  status=1
+fi
 echo "fused object: $(wc -l <"$tmp/fused_names") global or weak symbols, none shared"
 exit $status

@@ -8,6 +8,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@
 #include "solvers/vector_math.h"
 #include "studies/member_batches.h"
 #include "studies/roundoff.h"
+#include "tests/cli_run.h"
 
 namespace obsverify {
 namespace {
@@ -78,6 +80,8 @@ struct EnsembleCase {
   const char* name;
   LoopConfig config;
 };
+
+void PrintTo(const EnsembleCase& c, std::ostream* os) { *os << c.name; }
 
 class DefaultEnsemble : public testing::TestWithParam<EnsembleCase> {};
 
@@ -257,6 +261,27 @@ TEST(VectorRealisation, IsRefusedWhereItIsNotDefined) {
   std::vector<std::string> skipped;
   EXPECT_TRUE(RoundoffMembers(ii, Euler(), with_vector, &skipped).empty());
   ASSERT_EQ(skipped.size(), 1u);
+}
+
+// The CLI: `simulate --arith vector` runs where it is defined and is a usage error elsewhere
+// (one line on stderr, exit 2, nothing on stdout).
+TEST(VectorRealisation, Cli) {
+  using test_support::CliRun;
+  using test_support::RunCli;
+  const CliRun ii = RunCli("simulate --scheme ii --kp 1600 --kv 1100 --dt 1e-3 --arith vector");
+  EXPECT_EQ(ii.status, 2);
+  EXPECT_TRUE(ii.out.empty());
+  EXPECT_EQ(ii.err.rfind("obsverify: error: --arith vector is defined for the STA schemes", 0), 0u)
+      << ii.err;
+  const CliRun r = RunCli(
+      "simulate --scheme sta-bl --kp 1600 --kv 1100 --L 15 --dt 1e-3 --T 5 --eo-0 1e-12 --arith "
+      "vector --json");
+  if (!vector_abi::Available()) {
+    EXPECT_EQ(r.status, 2) << r.err;
+    return;
+  }
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("\"arithmetic\": \"vector\""), std::string::npos) << r.out;
 }
 
 }  // namespace
