@@ -18,6 +18,7 @@ void RegisterConverge(CLI::App& app, Action* action);
 void RegisterRoundoff(CLI::App& app, Action* action);
 void RegisterVerify(CLI::App& app, Action* action);
 void RegisterWorkPrecision(CLI::App& app, Action* action);
+void RegisterMap(CLI::App& app, Action* action);
 // Rig logs (cli/rig_commands.cc).
 void RegisterRigSynth(CLI::App& app, Action* action);
 void RegisterIdentify(CLI::App& app, Action* action);

@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   RegisterRoundoff(app, &action);
   RegisterVerify(app, &action);
   RegisterWorkPrecision(app, &action);
+  RegisterMap(app, &action);
   RegisterRigSynth(app, &action);
   RegisterIdentify(app, &action);
   RegisterReplay(app, &action);

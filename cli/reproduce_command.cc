@@ -50,6 +50,7 @@ void PrintSummary(const ReproduceSummary& s) {
 void RegisterReproduce(CLI::App& app, Action* action) {
   auto opt = std::make_shared<ReproduceOptions>();
   auto json = std::make_shared<bool>(false);
+  auto no_progress = std::make_shared<bool>(false);
   opt->data_dir = DefaultDataDir();
   CLI::App* sub =
       app.add_subcommand("reproduce", "Recompute the paper's tables beside the published values");
@@ -57,12 +58,13 @@ void RegisterReproduce(CLI::App& app, Action* action) {
   sub->add_option("--data", opt->data_dir, "Folder with claims.toml and studies/");
   sub->add_option("--threads", opt->threads, "Worker threads [hardware concurrency]");
   sub->add_flag("--json", *json, "Print one JSON object (where the report is, what it holds)");
-  sub->callback([opt, json, action] {
-    *action = [opt, json] {
+  sub->add_flag("--no-progress", *no_progress, "No progress line on stderr");
+  sub->callback([opt, json, no_progress, action] {
+    *action = [opt, json, no_progress] {
       if (opt->threads < 0) throw UsageError("--threads must be >= 0");
       if (opt->out_dir.empty()) throw UsageError("--out must name a folder");
       ReproduceOptions o = *opt;
-      o.progress = StderrIsTerminal();
+      o.progress = !*no_progress && StderrIsTerminal();
       ReproduceSummary s;
       try {
         s = Reproduce(o);

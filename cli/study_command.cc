@@ -17,13 +17,14 @@ void RegisterStudy(CLI::App& app, Action* action) {
   struct Args {
     std::vector<std::string> files;
     int threads = 0;
-    bool json = false;
+    bool json = false, no_progress = false;
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand("study", "Run study files and compare with the paper");
   sub->add_option("files", args->files, "Study files (TOML)")->required();
   sub->add_option("--threads", args->threads, "Worker threads [hardware concurrency]");
   sub->add_flag("--json", args->json, "Print one JSON object instead of tables");
+  sub->add_flag("--no-progress", args->no_progress, "No progress line on stderr");
   sub->callback([args, action] {
     *action = [args]() {
       if (args->threads < 0) throw UsageError("--threads must be >= 0");
@@ -33,7 +34,8 @@ void RegisterStudy(CLI::App& app, Action* action) {
       } catch (const DataFileError& e) {
         throw UsageError(e.what());
       }
-      const StudySet set = StudySet::Run(studies, {args->threads, StderrIsTerminal()});
+      const StudySet set =
+          StudySet::Run(studies, {args->threads, !args->no_progress && StderrIsTerminal()});
       if (args->json) {
         nlohmann::json all = nlohmann::json::array();
         for (const StudyResults& s : set.results()) all.push_back(StudyResultsJson(s));

@@ -16,7 +16,7 @@ void RegisterVerify(CLI::App& app, Action* action) {
   struct Args {
     std::string data = DefaultDataDir();
     int threads = 0;
-    bool json = false, strict = false;
+    bool json = false, strict = false, no_progress = false;
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand("verify", "Every claim of the paper with its verdict");
@@ -25,12 +25,14 @@ void RegisterVerify(CLI::App& app, Action* action) {
   sub->add_option("--threads", args->threads, "Worker threads [hardware concurrency]");
   sub->add_flag("--json", args->json, "Print one JSON object instead of a table");
   sub->add_flag("--strict", args->strict, "Exit 1 if a claim expected to reproduce does not");
+  sub->add_flag("--no-progress", args->no_progress, "No progress line on stderr");
   sub->callback([args, action] {
     *action = [args]() {
       if (args->threads < 0) throw UsageError("--threads must be >= 0");
       std::unique_ptr<Verification> v;
       try {
-        v = Verification::Run(args->data, {args->threads, StderrIsTerminal()});
+        v = Verification::Run(args->data,
+                              {args->threads, !args->no_progress && StderrIsTerminal()});
       } catch (const DataFileError& e) {
         throw UsageError(e.what());
       }

@@ -42,6 +42,8 @@ void FigureSections(ReportContext& ctx);
 // The [[sweep_plot]] entries: a metric of runs against a run parameter.
 void SweepPlotSections(ReportContext& ctx);
 void SpectrumSections(ReportContext& ctx);
+// The [[map]] entries (reports/map_sections.cc): heatmaps, a grid table, CSV and JSON.
+void MapSections(ReportContext& ctx);
 void HardwareSection(ReportContext& ctx);
 void ClaimsSection(ReportContext& ctx);
 

@@ -60,6 +60,7 @@ void BuildDocument(ReportContext& ctx) {
   WorkPrecisionSections(ctx);
   FigureSections(ctx);
   SweepPlotSections(ctx);
+  MapSections(ctx);
   SpectrumSections(ctx);
   HardwareSection(ctx);
   ClaimsSection(ctx);

@@ -4,14 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
-#include <mutex>
 
 #include "replay/rig_synth.h"
 #include "solvers/metric_names.h"
 #include "solvers/simulate.h"
 #include "studies/parallel_for.h"
+#include "studies/progress.h"
 #include "studies/spec/measure.h"
 #include "studies/watched_run.h"
 
@@ -172,24 +171,61 @@ void StudySet::RunFigures(const RunnerOptions& options) {
     for (std::size_t i = 0; i < st.convergence.size(); ++i) ladders.push_back({s, i});
     for (std::size_t i = 0; i < st.traces.size(); ++i) traces.push_back({s, i});
   }
-  ParallelFor(static_cast<long>(ladders.size()), options.threads, [&](long i) {
-    const ConvergenceSpec& c = results_[ladders[i].study].study->convergence[ladders[i].entry];
-    ConvergenceOptions co;
-    co.dts = c.dts;
-    co.reference_solver = c.reference_solver;
-    co.threads = 1;  // the ladders themselves run in parallel
-    results_[ladders[i].study].convergence[ladders[i].entry] =
-        RunConvergence(c.config, c.options, co);
-  });
-  ParallelFor(static_cast<long>(traces.size()), options.threads, [&](long i) {
-    StudyResults& s = results_[traces[i].study];
-    s.traces[traces[i].entry] = RecordTrace(*s.study, s.study->traces[traces[i].entry]);
-  });
+  {
+    ProgressLine progress = ProgressLine::OnStderr(
+        "convergence ladders", static_cast<long>(ladders.size()), options.progress);
+    ParallelFor(
+        static_cast<long>(ladders.size()), options.threads,
+        [&](long i) {
+          const ConvergenceSpec& c =
+              results_[ladders[i].study].study->convergence[ladders[i].entry];
+          ConvergenceOptions co;
+          co.dts = c.dts;
+          co.reference_solver = c.reference_solver;
+          co.threads = 1;  // the ladders themselves run in parallel
+          results_[ladders[i].study].convergence[ladders[i].entry] =
+              RunConvergence(c.config, c.options, co);
+        },
+        progress.Callback());
+  }
+  {
+    ProgressLine progress =
+        ProgressLine::OnStderr("traces", static_cast<long>(traces.size()), options.progress);
+    ParallelFor(
+        static_cast<long>(traces.size()), options.threads,
+        [&](long i) {
+          StudyResults& s = results_[traces[i].study];
+          s.traces[traces[i].entry] = RecordTrace(*s.study, s.study->traces[traces[i].entry]);
+        },
+        progress.Callback());
+  }
+  RunMaps(options);
   for (StudyResults& s : results_)
     for (const SpectrumSpec& sp : s.study->spectra) s.spectra.push_back(Analyse(sp, s));
   // Last and one at a time: the sweeps time their runs (studies/work_precision.h).
   for (StudyResults& s : results_)
     for (const WorkPrecisionSpec& w : s.study->work_precision) s.work_precision.push_back(Sweep(w));
+}
+
+// Each map's simulations are independent jobs through ParallelFor (studies/map.h).
+void StudySet::RunMaps(const RunnerOptions& options) {
+  for (StudyResults& s : results_) {
+    s.maps.resize(s.study->maps.size());
+    for (std::size_t i = 0; i < s.study->maps.size(); ++i) {
+      const MapSpec& spec = s.study->maps[i];
+      if (!spec.report) {
+        s.maps[i].reason =
+            "not in the report (report = false): run it with obsverify map " + s.study->path;
+        continue;
+      }
+      MapOptions o = spec.options;
+      o.threads = options.threads;
+      const MapPlan plan = PlanMap(o);
+      ProgressLine progress = ProgressLine::OnStderr(
+          "map " + spec.id, static_cast<long>(plan.jobs.size()), options.progress);
+      s.maps[i] = RunMap(o, plan, progress.Callback());
+    }
+  }
 }
 
 bool StderrIsTerminal() { return isatty(STDERR_FILENO) == 1; }
@@ -270,24 +306,17 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
     }
   }
   std::vector<JobResult> out(jobs.size());
-  std::mutex progress_mutex;
   const long n = static_cast<long>(jobs.size());
-  std::function<void(long)> on_done;
-  if (options.progress) {
-    on_done = [&](long done) {
-      std::lock_guard lock(progress_mutex);
-      std::fprintf(stderr, "\robsverify: %ld/%ld simulations", done, n);
-      if (done == n) std::fputc('\n', stderr);
-      std::fflush(stderr);
-    };
+  {
+    ProgressLine progress = ProgressLine::OnStderr("simulations", n, options.progress);
+    ParallelFor(
+        n, options.threads,
+        [&](long i) {
+          const Job& j = jobs[i];
+          out[i] = RunJob(j.config, j.options, j.member == -1);
+        },
+        progress.Callback());
   }
-  ParallelFor(
-      n, options.threads,
-      [&](long i) {
-        const Job& j = jobs[i];
-        out[i] = RunJob(j.config, j.options, j.member == -1);
-      },
-      on_done);
 
   StudySet set;
   set.results_.resize(studies.size());

@@ -13,6 +13,7 @@
 
 #include "solvers/simulation_result.h"
 #include "studies/convergence.h"
+#include "studies/map.h"
 #include "studies/roundoff.h"
 #include "studies/spec/study.h"
 #include "studies/spectrum.h"
@@ -79,15 +80,19 @@ struct StudyResults {
   std::vector<TraceOutcome> traces;
   std::vector<SpectrumOutcome> spectra;
   std::vector<WorkPrecisionResult> work_precision;
+  // The [[map]] entries with report = true (the others stay "not run").
+  std::vector<MapResult> maps;
 
   const TraceOutcome* FindTrace(std::string_view id) const;
 };
 
 struct RunnerOptions {
-  int threads = 0;        // 0: std::thread::hardware_concurrency()
-  bool progress = false;  // a progress line on stderr (callers pass isatty(stderr))
-  // Also run the ladders, traces, spectra and work-precision sweeps (what the report shows
-  // beside the tables; no claim measures them).
+  int threads = 0;  // 0: std::thread::hardware_concurrency()
+  // A progress line on stderr (studies/progress.h); callers pass isatty(stderr) unless the
+  // user asked for none.
+  bool progress = false;
+  // Also run the ladders, traces, spectra, maps and work-precision sweeps (what the report
+  // shows beside the tables; no claim measures them).
   bool figures = false;
 };
 
@@ -121,6 +126,7 @@ class StudySet {
 
  private:
   void RunFigures(const RunnerOptions& options);
+  void RunMaps(const RunnerOptions& options);
   std::optional<double> EvaluateDerived(const StudyResults& s, std::size_t i, int depth,
                                         std::string* why, int member, MemberInfo* info) const;
   std::vector<StudyResults> results_;

@@ -13,6 +13,7 @@
 #include "solvers/simulation_options.h"
 #include "solvers/solver_registry.h"
 #include "studies/roundoff.h"
+#include "studies/spec/map_spec.h"
 #include "studies/spec/measure.h"
 #include "studies/spec/published_value.h"
 
@@ -164,6 +165,7 @@ struct Study {
   std::vector<SpectrumSpec> spectra;
   std::vector<FigureSpec> figures;
   std::vector<SweepPlotSpec> sweep_plots;
+  std::vector<MapSpec> maps;
   std::vector<WorkPrecisionSpec> work_precision;
 
   const StudyRun* FindRun(std::string_view id) const;

@@ -9,6 +9,8 @@
 #include "models/field_message.h"
 #include "solvers/metric_names.h"
 #include "solvers/simulate.h"
+#include "studies/spec/map_spec.h"
+#include "studies/spec/study_config.h"
 #include "studies/work_precision.h"
 
 namespace obsverify {
@@ -473,6 +475,29 @@ void ReadFigureEntries(const TomlReader& r, const toml::table& root, const LoopC
 
 }  // namespace
 
+// Shared with the [[map]] reader (studies/spec/study_config.h).
+std::span<const std::string_view> StudyConfigKeys() { return kConfigKeys; }
+
+void ApplyStudyConfig(const TomlReader& r, const toml::table& t, std::string_view ctx,
+                      LoopConfig* c, SimulationOptions* o, RoundoffSpec* ro) {
+  ApplyConfig(r, t, ctx, c, o, ro);
+}
+
+std::string StudyConfigMessage(const std::string& error, std::string* key) {
+  key->clear();
+  for (const FieldName& f : kFieldKeys)
+    if (error.rfind(f.field, 0) == 0) {
+      *key = f.name;
+      break;
+    }
+  return RenameFields(error, kFieldKeys);
+}
+
+std::string ReadStudyEntryId(const TomlReader& r, const toml::table& t, std::string_view kind,
+                             std::set<std::string>* ids) {
+  return EntryId(r, t, kind, ids);
+}
+
 // Shared with the claims loader through this declaration (verify/ depends on studies/).
 Measure ReadMeasureFromToml(const TomlReader& r, const toml::table& t, std::string_view ctx,
                             bool required) {
@@ -489,7 +514,7 @@ Study LoadStudy(const std::string& path) {
   const toml::table& root = r.root();
   r.AllowOnly(root,
               {"study", "defaults", "run", "derived", "convergence", "rig_run", "trace", "spectrum",
-               "figure", "sweep_plot", "work_precision"},
+               "figure", "sweep_plot", "work_precision", "map"},
               "top level");
   const toml::table* head = r.Table(root, "study", "top level", true);
   r.AllowOnly(*head, {"id", "title", "where", "description", "order"}, "[study]");
@@ -646,11 +671,12 @@ Study LoadStudy(const std::string& path) {
     s.rig_runs.push_back(std::move(g));
   }
   ReadFigureEntries(r, root, base_config, &ids, &s);
+  ReadMapSpecs(r, root, base_config, base_options, base_roundoff, &ids, &s.maps);
   if (s.runs.empty() && s.derived.empty() && s.convergence.empty() && s.rig_runs.empty() &&
-      s.work_precision.empty())
+      s.work_precision.empty() && s.maps.empty())
     r.Fail(&root,
-           "the study has no [[run]], [[derived]], [[convergence]], [[rig_run]] or "
-           "[[work_precision]] entries");
+           "the study has no [[run]], [[derived]], [[convergence]], [[rig_run]], "
+           "[[work_precision]] or [[map]] entries");
   return s;
 }
 

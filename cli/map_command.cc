@@ -1,0 +1,92 @@
+// obsverify map FILE: the [[map]] entries of a study file (docs/study_format.md, "Maps"), each a
+// figure over a grid of two run parameters, as text grids, JSON, or CSV.
+#include <fmt/format.h>
+
+#include <fstream>
+#include <memory>
+#include <vector>
+
+#include "cli/cli_util.h"
+#include "cli/commands.h"
+#include "reports/map_report.h"
+#include "studies/progress.h"
+#include "studies/runner/study_runner.h"
+#include "studies/spec/study_file.h"
+
+namespace obsverify::cli {
+namespace {
+
+struct MapArgs {
+  std::string file, csv, only;
+  int threads = 0;
+  bool json = false, no_progress = false;
+};
+
+std::vector<const MapSpec*> Selected(const Study& s, const MapArgs& a) {
+  std::vector<const MapSpec*> out;
+  for (const MapSpec& m : s.maps)
+    if (a.only.empty() || m.id == a.only) out.push_back(&m);
+  if (s.maps.empty()) throw UsageError(a.file + ": the study has no [[map]] entries");
+  if (out.empty()) throw UsageError("--map: no [[map]] '" + a.only + "' in " + a.file);
+  return out;
+}
+
+void WriteCsv(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  out.close();
+  if (!out) throw IoError("cannot write " + path);
+}
+
+int RunMaps(const MapArgs& a) {
+  if (a.threads < 0) throw UsageError("--threads must be >= 0");
+  Study study;
+  try {
+    study = LoadStudy(a.file);
+  } catch (const DataFileError& e) {
+    throw UsageError(e.what());
+  }
+  const std::vector<const MapSpec*> specs = Selected(study, a);
+  std::vector<MapResult> results;
+  for (const MapSpec* spec : specs) {
+    MapOptions o = spec->options;
+    o.threads = a.threads;
+    const MapPlan plan = PlanMap(o);
+    ProgressLine progress =
+        ProgressLine::OnStderr("map " + spec->id, static_cast<long>(plan.jobs.size()),
+                               !a.no_progress && StderrIsTerminal());
+    results.push_back(RunMap(o, plan, progress.Callback()));
+  }
+  if (!a.csv.empty()) {
+    std::vector<std::pair<const MapSpec*, const MapResult*>> rows;
+    for (std::size_t i = 0; i < specs.size(); ++i) rows.push_back({specs[i], &results[i]});
+    WriteCsv(a.csv, Csv(MapPointsTable(rows)));
+  }
+  if (a.json) {
+    nlohmann::json all = nlohmann::json::array();
+    for (std::size_t i = 0; i < specs.size(); ++i)
+      all.push_back(MapJson(study.id, *specs[i], results[i]));
+    PrintJson({{"maps", all}});
+    return 0;
+  }
+  for (std::size_t i = 0; i < specs.size(); ++i)
+    fmt::print("{}{}", i > 0 ? "\n" : "", MapText(*specs[i], results[i]));
+  return 0;
+}
+
+}  // namespace
+
+void RegisterMap(CLI::App& app, Action* action) {
+  auto args = std::make_shared<MapArgs>();
+  CLI::App* sub =
+      app.add_subcommand("map", "Run the [[map]] entries of a study file (a figure over a grid)");
+  sub->add_option("file", args->file, "Study file (TOML) with [[map]] entries")->required();
+  sub->add_option("--map", args->only, "Only the map with this id");
+  sub->add_option("--csv", args->csv, "Also write every point as CSV to this file");
+  sub->add_option("--threads", args->threads, "Worker threads [hardware concurrency]");
+  sub->add_flag("--json", args->json, "Print one JSON object instead of text grids");
+  sub->add_flag("--no-progress", args->no_progress, "No progress line on stderr");
+  sub->callback([args, action] { *action = [args] { return RunMaps(*args); }; });
+}
+
+}  // namespace obsverify::cli
