@@ -45,6 +45,8 @@ obsverify_add_test(study_file_test study_file_test.cc)
 obsverify_add_test(roundoff_test roundoff_test.cc)
 obsverify_add_test(cli_studies_test cli_studies_test.cc)
 obsverify_add_test(reports_test reports_test.cc)
+obsverify_add_test(map_test map_test.cc)
+obsverify_add_test(progress_test progress_test.cc)
 
 # The layers are enforced by the include views (top-level CMakeLists.txt): a lower layer that
 # includes a higher one does not compile; the same include from the right layer does.
