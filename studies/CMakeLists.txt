@@ -2,7 +2,8 @@
 # round-off ensembles, spectra. The study-file language is studies/spec/, the runner
 # studies/runner/.
 add_library(obsverify_studies pole_analysis.cc gain_ratio.cc work_precision.cc spectrum.cc
-                              roundoff.cc convergence.cc watched_run.cc)
+                              roundoff.cc convergence.cc watched_run.cc
+                              distributed_for.cc result_codec.cc)
 obsverify_layer(obsverify_studies studies)
 target_link_libraries(obsverify_studies PUBLIC obsverify_solvers fmt::fmt Threads::Threads
                                         PRIVATE Eigen3::Eigen PkgConfig::FFTW3)
