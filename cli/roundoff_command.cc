@@ -18,7 +18,8 @@
 #include "reports/study_json.h"
 #include "solvers/metric_names.h"
 #include "solvers/simulate.h"
-#include "studies/parallel_for.h"
+#include "studies/distributed_for.h"
+#include "studies/result_codec.h"
 #include "studies/roundoff.h"
 #include "verify/verdict.h"
 
@@ -153,15 +154,16 @@ RoundoffRun ComputeRoundoff(const RoundoffArgs& args) {
   const RoundoffOptions ro = ParseRoundoffOptions(args);
   run.match = ParseMatch(args.match);
   run.members = RoundoffMembers(run.config, run.options, ro, &run.skipped);
-  run.results.resize(run.members.size() + 1);
-  run.on_invariant.resize(run.members.size() + 1);
-  ParallelFor(static_cast<long>(run.results.size()), args.threads, [&](long i) {
-    // The invariant is a path fact of every run (solvers/path_metrics.h): no recording needed.
-    run.results[i] = i == 0 ? Simulate(run.config, run.options)
-                            : Simulate(run.members[i - 1].Apply(run.config),
-                                       run.members[i - 1].Apply(run.options));
-    run.on_invariant[i] = run.results[i].ok() && run.results[i].path.on_invariant;
+  // Over the ranks of an MPI run too (studies/distributed_for.h).
+  DistributedFor(static_cast<long>(run.members.size()) + 1, args.threads, run.results, [&](long i) {
+    return i == 0 ? Simulate(run.config, run.options)
+                  : Simulate(run.members[i - 1].Apply(run.config),
+                             run.members[i - 1].Apply(run.options));
   });
+  // The invariant is a path fact of every run (solvers/path_metrics.h): no recording needed.
+  run.on_invariant.resize(run.results.size());
+  for (std::size_t i = 0; i < run.results.size(); ++i)
+    run.on_invariant[i] = run.results[i].ok() && run.results[i].path.on_invariant;
   if (run.results[0].status != SimulationStatus::kFailed)
     run.summary = SummariseEnsemble(run.results[0], std::span(run.results).subspan(1),
                                     std::span(run.on_invariant).subspan(1));

@@ -11,7 +11,9 @@
 #include "replay/rig_synth.h"
 #include "solvers/metric_names.h"
 #include "solvers/simulate.h"
+#include "studies/distributed_for.h"
 #include "studies/parallel_for.h"
+#include "studies/result_codec.h"
 #include "studies/spec/measure.h"
 #include "studies/watched_run.h"
 
@@ -33,6 +35,19 @@ struct JobResult {
 
 // Only the run as specified needs the per-sample saturation count (a second recording); its
 // round-off members and kicks need their metrics and path facts, which every run carries.
+void Encode(ByteWriter& w, const JobResult& j) {
+  Encode(w, j.result);
+  w.I64(j.saturated);
+  w.Bool(j.on_invariant);
+}
+
+void Decode(ByteReader& r, JobResult* j) {
+  Decode(r, &j->result);
+  j->saturated = static_cast<long>(r.I64());
+  j->on_invariant = r.Bool();
+}
+static_assert(AggregateFieldCount<JobResult>() == 3, "update Encode/Decode(JobResult)");
+
 JobResult RunJob(const LoopConfig& c, const SimulationOptions& o, bool exact) {
   JobResult out;
   if (!exact) {
@@ -269,7 +284,7 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
         jobs.push_back({s, r, m, o.members[m].Apply(run.config), o.members[m].Apply(run.options)});
     }
   }
-  std::vector<JobResult> out(jobs.size());
+  std::vector<JobResult> out;
   std::mutex progress_mutex;
   const long n = static_cast<long>(jobs.size());
   std::function<void(long)> on_done;
@@ -281,11 +296,13 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
       std::fflush(stderr);
     };
   }
-  ParallelFor(
-      n, options.threads,
+  // Over the ranks of an MPI run too (studies/distributed_for.h); the progress line is the
+  // threads-only path's.
+  DistributedFor(
+      n, options.threads, out,
       [&](long i) {
         const Job& j = jobs[i];
-        out[i] = RunJob(j.config, j.options, j.member == -1);
+        return RunJob(j.config, j.options, j.member == -1);
       },
       on_done);
 
@@ -326,7 +343,8 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
         rig_jobs.push_back({s, r, k});
     }
   }
-  ParallelFor(static_cast<long>(rig_jobs.size()), options.threads, [&](long i) {
+  std::vector<Metrics> rig_metrics;
+  DistributedFor(static_cast<long>(rig_jobs.size()), options.threads, rig_metrics, [&](long i) {
     const RigJob& j = rig_jobs[i];
     const RigRunSpec& spec = studies[j.study].rig_runs[j.run];
     RigSynthOptions o;
@@ -335,8 +353,12 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
     o.gains = spec.gains;
     o.L = spec.L;
     o.seed = spec.seeds[j.seed];
-    set.results_[j.study].rig_runs[j.run].per_seed[j.seed] = SynthesiseTrackingRun(o).metrics;
+    return SynthesiseTrackingRun(o).metrics;
   });
+  for (std::size_t i = 0; i < rig_jobs.size(); ++i) {
+    const RigJob& j = rig_jobs[i];
+    set.results_[j.study].rig_runs[j.run].per_seed[j.seed] = rig_metrics[i];
+  }
   for (StudyResults& s : set.results_) {
     for (RigRunOutcome& g : s.rig_runs) {
       const double seeds = static_cast<double>(g.per_seed.size());

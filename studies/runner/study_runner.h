@@ -1,7 +1,7 @@
 // Runs studies: every simulation of every run (and of its round-off ensemble) is one job;
-// the jobs of all studies are spread over the threads together (studies/parallel_for.h), each
-// writes its own slot, so results do not depend on the thread count. Derived rows are then
-// evaluated from the results.
+// the jobs of all studies are spread over the threads (and the ranks of an MPI run) together
+// (studies/distributed_for.h), each writes its own slot, so results do not depend on the
+// thread or rank count. Derived rows are then evaluated from the results.
 #pragma once
 
 #include <map>
