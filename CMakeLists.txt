@@ -12,6 +12,10 @@ option(OBSVERIFY_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
 option(OBSVERIFY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(OBSVERIFY_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(OBSVERIFY_BUILD_BENCH "Build the Google Benchmark suite" ON)
+# MPI (docs/mpi.md): AUTO uses it when found, ON requires it, OFF never looks. Without it the
+# program builds and runs exactly as with threads alone.
+set(OBSVERIFY_MPI AUTO CACHE STRING "Distribute study, verify and roundoff over MPI ranks: AUTO, ON, OFF")
+set_property(CACHE OBSVERIFY_MPI PROPERTY STRINGS AUTO ON OFF)
 
 # Every target of the project gets the same warnings; third-party headers are SYSTEM.
 add_library(obsverify_warnings INTERFACE)
@@ -35,6 +39,25 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(Threads REQUIRED)
+# The C bindings of MPI (the C++ ones left OpenMPI long ago); FindMPI's C component needs the
+# C language, which the project otherwise does not use.
+set(OBSVERIFY_HAVE_MPI OFF)
+if(OBSVERIFY_MPI STREQUAL "ON")
+  enable_language(C)
+  find_package(MPI REQUIRED COMPONENTS C)
+  set(OBSVERIFY_HAVE_MPI ON)
+elseif(OBSVERIFY_MPI STREQUAL "AUTO")
+  include(CheckLanguage)
+  check_language(C)
+  if(CMAKE_C_COMPILER)
+    enable_language(C)
+    find_package(MPI QUIET COMPONENTS C)
+    set(OBSVERIFY_HAVE_MPI ${MPI_C_FOUND})
+  endif()
+elseif(NOT OBSVERIFY_MPI STREQUAL "OFF")
+  message(FATAL_ERROR "OBSVERIFY_MPI must be AUTO, ON or OFF, not '${OBSVERIFY_MPI}'")
+endif()
+message(STATUS "obsverify: MPI ranks (OBSVERIFY_MPI=${OBSVERIFY_MPI}): ${OBSVERIFY_HAVE_MPI}")
 # FFTW ships no CMake package on Debian; its pkg-config file is the supported way in.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)

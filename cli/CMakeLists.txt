@@ -7,5 +7,11 @@ target_link_libraries(obsverify_cli_lib PUBLIC obsverify_reports fmt::fmt CLI11:
                                                nlohmann_json::nlohmann_json)
 target_compile_definitions(obsverify_cli_lib PUBLIC
   OBSVERIFY_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
-add_executable(obsverify main.cc)
+# MPI (docs/mpi.md) is the executable's alone: the libraries, and a user's build against the
+# installed package, never need it.
+add_executable(obsverify main.cc mpi_session.cc)
 target_link_libraries(obsverify PRIVATE obsverify_cli_lib)
+if(OBSVERIFY_HAVE_MPI)
+  target_link_libraries(obsverify PRIVATE MPI::MPI_C)
+  target_compile_definitions(obsverify PRIVATE OBSVERIFY_HAVE_MPI=1)
+endif()

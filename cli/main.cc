@@ -5,6 +5,7 @@
 
 #include "cli/cli_util.h"
 #include "cli/commands.h"
+#include "cli/mpi_session.h"
 
 namespace {
 
@@ -20,9 +21,7 @@ int Fail(const std::string& what) {
   return obsverify::cli::kExitUsage;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int Run(int argc, char** argv, obsverify::cli::MpiSession& mpi) {
   using namespace obsverify::cli;
   CLI::App app{"obsverify: numerical verification of observer-based control studies"};
   app.require_subcommand(1);
@@ -51,14 +50,31 @@ int main(int argc, char** argv) {
     return Fail(e.what());
   }
   try {
+    // Under mpirun (docs/mpi.md): the distributed commands run on every rank, the others on
+    // rank 0 alone.
+    const auto subcommands = app.get_subcommands();
+    if (!mpi.Begin(!subcommands.empty() && DistributesCommand(subcommands.front()->get_name())))
+      return 0;
     return action ? action() : Fail("no subcommand given");
   } catch (const UsageError& e) {
     return Fail(e.what());
   } catch (const IoError& e) {
     std::cerr << "obsverify: I/O error: " << OneLine(e.what()) << '\n';
     return kExitFailure;
+  } catch (const obsverify::DistributedStop& e) {
+    // A rank failed; rank 0 names it, the others have nothing to add.
+    if (*e.what() != '\0') std::cerr << "obsverify: error: " << OneLine(e.what()) << '\n';
+    return e.status();
   } catch (const std::exception& e) {
     std::cerr << "obsverify: internal error: " << OneLine(e.what()) << '\n';
     return 1;
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // MPI is initialised only when an MPI launcher started the program (cli/mpi_session.h).
+  obsverify::cli::MpiSession mpi(&argc, &argv);
+  return mpi.Finish(Run(argc, argv, mpi));
 }

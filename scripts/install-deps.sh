@@ -14,6 +14,7 @@ packages=(
   libtomlplusplus-dev  # study and claim files
   nlohmann-json3-dev   # JSON output
   libfftw3-dev       # control spectra
+  libopenmpi-dev openmpi-bin  # mpirun -n N: runs dealt over ranks (docs/mpi.md)
   gnuplot-nox        # report plots (SVG)
   pybind11-dev python3-dev python3-numpy  # the Python module (python/)
   python3-pytest     # its tests

@@ -46,6 +46,14 @@ obsverify_add_test(roundoff_test roundoff_test.cc)
 obsverify_add_test(cli_studies_test cli_studies_test.cc)
 obsverify_add_test(reports_test reports_test.cc)
 
+# MPI (docs/mpi.md): the distributed loop on in-process ranks everywhere; the binary under
+# mpirun where MPI was found.
+obsverify_add_test(distributed_for_test distributed_for_test.cc)
+if(OBSVERIFY_HAVE_MPI)
+  obsverify_add_test(mpi_cli_test mpi_cli_test.cc)
+  target_compile_definitions(mpi_cli_test PRIVATE OBSVERIFY_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
+
 # The layers are enforced by the include views (top-level CMakeLists.txt): a lower layer that
 # includes a higher one does not compile; the same include from the right layer does.
 add_test(NAME Layering.SolversCannotIncludeStudies

@@ -1,0 +1,213 @@
+// build/obsverify under mpirun (docs/mpi.md): the distributed commands give the threaded run's
+// output byte for byte whatever the rank count, only rank 0 writes, and a failed or silent
+// rank is reported by rank number instead of hanging. Built only where MPI was found.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "tests/cli_run.h"
+
+namespace obsverify {
+namespace {
+
+using test_support::CliRun;
+using test_support::RunCli;
+using test_support::Slurp;
+using test_support::TempPath;
+
+// mpirun -n ranks obsverify args, with `env` set in mpirun's environment (which the ranks of
+// one machine inherit). CI runs as root: OpenMPI refuses that without --allow-run-as-root.
+CliRun RunMpi(int ranks, const std::vector<std::string>& args,
+              const std::vector<std::pair<std::string, std::string>>& env = {},
+              const std::string& tag = "mpi") {
+  const std::string out = TempPath(tag + ".out"), err = TempPath(tag + ".err");
+  std::vector<std::string> argv_storage{OBSVERIFY_MPIEXEC,     "--oversubscribe",
+                                        "--allow-run-as-root", "-n",
+                                        std::to_string(ranks), OBSVERIFY_BINARY};
+  argv_storage.insert(argv_storage.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : argv_storage) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  CliRun r;
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    for (const auto& [k, v] : env) ::setenv(k.c_str(), v.c_str(), 1);
+    const int in = ::open("/dev/null", O_RDONLY);
+    const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (in < 0 || o < 0 || e < 0) ::_exit(127);
+    ::dup2(in, 0);
+    ::dup2(o, 1);
+    ::dup2(e, 2);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  int raw = 0;
+  if (pid < 0 || ::waitpid(pid, &raw, 0) != pid) return r;
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  r.out = Slurp(out);
+  r.err = Slurp(err);
+  std::filesystem::remove(out);
+  std::filesystem::remove(err);
+  return r;
+}
+
+// The lines obsverify itself wrote to stderr (mpirun may add its own notices).
+std::vector<std::string> ObsverifyLines(const std::string& err) {
+  std::vector<std::string> lines;
+  std::istringstream in(err);
+  for (std::string line; std::getline(in, line);)
+    if (line.starts_with("obsverify:")) lines.push_back(line);
+  return lines;
+}
+
+// A small study with every kind of job: exact runs, their round-off ensembles, rig runs over
+// seeds, and derived rows over them; short horizons keep it at about a second.
+std::string SmallStudy() {
+  const std::string path = TempPath("small.toml");
+  std::ofstream(path) << R"([study]
+id = "small"
+title = "distributed"
+
+[defaults]
+kp = 1600
+kv = 1100
+dt = 1e-3
+L = 20
+T = 2
+
+[[run]]
+id = "bl"
+scheme = "sta-bl"
+published = { ise = "0.0005" }
+
+[[run]]
+id = "sign"
+scheme = "sta-sign"
+
+[[run]]
+id = "ii"
+scheme = "ii"
+
+[[rig_run]]
+id = "rig"
+scheme = "ii"
+kp = 400
+kv = 40
+seeds = [1, 2, 3]
+
+[[derived]]
+id = "ratio"
+expr = "[small/bl.ise] / [small/ii.ise]"
+)";
+  return path;
+}
+
+TEST(MpiCli, StudyIsByteIdenticalForEveryRankCount) {
+  const std::string study = SmallStudy();
+  const CliRun threaded = RunCli({"study", study, "--json"});
+  ASSERT_EQ(threaded.status, 0) << threaded.err;
+  ASSERT_GT(threaded.out.size(), 1000u);
+  for (int n : {1, 2, 3}) {
+    const CliRun r = RunMpi(n, {"study", study, "--json"});
+    EXPECT_EQ(r.status, 0) << n << ": " << r.err;
+    EXPECT_TRUE(r.out == threaded.out) << n << " ranks: the output differs";
+    EXPECT_TRUE(ObsverifyLines(r.err).empty()) << r.err;
+  }
+  // The readable table too (rank 0 prints it once).
+  const CliRun table = RunCli({"study", study, "--threads", "1"});
+  EXPECT_EQ(RunMpi(3, {"study", study, "--threads", "1"}).out, table.out);
+  std::filesystem::remove(study);
+}
+
+TEST(MpiCli, RoundoffIsByteIdenticalForEveryRankCount) {
+  const std::vector<std::string> args{"roundoff", "--scheme", "sta-sign", "--kp",  "1600",
+                                      "--kv",     "1100",     "--L",      "20",    "--dt",
+                                      "1e-3",     "--T",      "3",        "--json"};
+  const CliRun threaded = RunCli(args);
+  ASSERT_EQ(threaded.status, 0) << threaded.err;
+  for (int n : {2, 3}) {
+    const CliRun r = RunMpi(n, args);
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_TRUE(r.out == threaded.out) << n << " ranks: the output differs";
+  }
+}
+
+TEST(MpiCli, AnotherCommandRunsOnRankZeroAlone) {
+  const std::vector<std::string> args{"simulate", "--scheme", "ii",   "--kp", "1600", "--kv",
+                                      "1100",     "--dt",     "1e-3", "--T",  "1",    "--json"};
+  const CliRun plain = RunCli(args);
+  const CliRun r = RunMpi(3, args);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out, plain.out);
+}
+
+TEST(MpiCli, BadInputIsOneLineFromRankZero) {
+  const CliRun r = RunMpi(3, {"study", "no_such_study.toml"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.out, "");
+  const auto lines = ObsverifyLines(r.err);
+  ASSERT_EQ(lines.size(), 1u) << r.err;
+  EXPECT_TRUE(lines[0].starts_with("obsverify: error: ")) << lines[0];
+  const CliRun t = RunMpi(2, {"study", "x.toml"}, {{"OBSVERIFY_MPI_TIMEOUT", "soon"}});
+  EXPECT_EQ(t.status, 2);
+  ASSERT_EQ(ObsverifyLines(t.err).size(), 1u) << t.err;
+  EXPECT_EQ(ObsverifyLines(t.err)[0],
+            "obsverify: error: OBSVERIFY_MPI_TIMEOUT = 'soon': must be a number of seconds > 0");
+}
+
+TEST(MpiCli, AFailedRankIsNamedByRankZero) {
+  const std::string study = SmallStudy();
+  const CliRun r =
+      RunMpi(3, {"study", study, "--json"}, {{"OBSVERIFY_MPI_TEST_FAIL_RANK", "1"}}, "fail");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.out, "");
+  const auto lines = ObsverifyLines(r.err);
+  ASSERT_EQ(lines.size(), 1u) << r.err;
+  EXPECT_EQ(lines[0],
+            "obsverify: error: rank 1: failed on purpose (test hook OBSVERIFY_MPI_TEST_FAIL_RANK)");
+  std::filesystem::remove(study);
+}
+
+TEST(MpiCli, ASilentRankIsReportedAfterTheTimeout) {
+  const std::string study = SmallStudy();
+  const auto start = std::chrono::steady_clock::now();
+  const CliRun r =
+      RunMpi(3, {"study", study, "--json"},
+             {{"OBSVERIFY_MPI_TEST_HANG_RANK", "2"}, {"OBSVERIFY_MPI_TIMEOUT", "2"}}, "hang");
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(r.out, "");
+  const auto lines = ObsverifyLines(r.err);
+  ASSERT_GE(lines.size(), 1u) << r.err;
+  EXPECT_EQ(lines[0],
+            "obsverify: error: rank 2: sent no results within 2 s (OBSVERIFY_MPI_TIMEOUT); "
+            "stopping every rank");
+  EXPECT_LT(seconds, 120);  // reported, not hung on
+  std::filesystem::remove(study);
+}
+
+TEST(MpiCli, WithoutALauncherMpiIsNotStarted) {
+  // The test hooks act only on a rank; started directly, the program is its threaded self.
+  const std::string study = SmallStudy();
+  ::setenv("OBSVERIFY_MPI_TEST_FAIL_RANK", "0", 1);
+  const CliRun r = RunCli({"study", study, "--json"});
+  ::unsetenv("OBSVERIFY_MPI_TEST_FAIL_RANK");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_EQ(r.out, RunCli({"study", study, "--json"}).out);
+  std::filesystem::remove(study);
+}
+
+}  // namespace
+}  // namespace obsverify
