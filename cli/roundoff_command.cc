@@ -18,8 +18,9 @@
 #include "reports/study_json.h"
 #include "solvers/metric_names.h"
 #include "solvers/simulate.h"
+#include "studies/distributed_for.h"
 #include "studies/member_batches.h"
-#include "studies/parallel_for.h"
+#include "studies/result_codec.h"
 #include "studies/roundoff.h"
 #include "verify/verdict.h"
 
@@ -154,20 +155,26 @@ RoundoffRun ComputeRoundoff(const RoundoffArgs& args) {
   const RoundoffOptions ro = ParseRoundoffOptions(args);
   run.match = ParseMatch(args.match);
   run.members = RoundoffMembers(run.config, run.options, ro, &run.skipped);
-  run.results.resize(run.members.size() + 1);
-  run.on_invariant.resize(run.members.size() + 1);
   // The exact run, then the members batch by batch (studies/member_batches.h: lanes where they
-  // are bit-identical to the scalar loop). The invariant is a path fact of every run
+  // are bit-identical to the scalar loop), over the ranks of an MPI run too
+  // (studies/distributed_for.h). The invariant is a path fact of every run
   // (solvers/path_metrics.h): no recording needed.
   const std::vector<MemberBatch> batches = BatchMembers(run.config, run.options, run.members);
-  const std::span<SimulationResult> member_results = std::span(run.results).subspan(1);
-  ParallelFor(static_cast<long>(batches.size()) + 1, args.threads, [&](long i) {
-    if (i == 0) {
-      run.results[0] = Simulate(run.config, run.options);
-    } else {
-      RunMemberBatch(run.config, run.options, run.members, batches[i - 1], member_results);
-    }
+  std::vector<std::vector<SimulationResult>> unit_out;
+  DistributedFor(static_cast<long>(batches.size()) + 1, args.threads, unit_out, [&](long i) {
+    if (i == 0) return std::vector<SimulationResult>{Simulate(run.config, run.options)};
+    const MemberBatch& b = batches[i - 1];
+    std::vector<SimulationResult> all(run.members.size()), r;
+    RunMemberBatch(run.config, run.options, run.members, b, all);
+    for (int m : b.members) r.push_back(std::move(all[m]));
+    return r;
   });
+  run.results.resize(run.members.size() + 1);
+  run.results[0] = std::move(unit_out[0][0]);
+  for (std::size_t u = 0; u < batches.size(); ++u)
+    for (std::size_t k = 0; k < batches[u].members.size(); ++k)
+      run.results[1 + batches[u].members[k]] = std::move(unit_out[u + 1][k]);
+  run.on_invariant.resize(run.results.size());
   for (std::size_t i = 0; i < run.results.size(); ++i)
     run.on_invariant[i] = run.results[i].ok() && run.results[i].path.on_invariant;
   if (run.results[0].status != SimulationStatus::kFailed)

@@ -9,9 +9,11 @@
 #include "replay/rig_synth.h"
 #include "solvers/metric_names.h"
 #include "solvers/simulate.h"
+#include "studies/distributed_for.h"
 #include "studies/member_batches.h"
 #include "studies/parallel_for.h"
 #include "studies/progress.h"
+#include "studies/result_codec.h"
 #include "studies/spec/measure.h"
 #include "studies/watched_run.h"
 
@@ -23,9 +25,7 @@ struct Job {
   int member;  // -1: the run as specified; >= 0 a round-off member; <= -2 kick sweep point -2-k
   LoopConfig config;
   SimulationOptions options;
-  // Round-off members run in batches (studies/member_batches.h): the batch's first member runs
-  // them all into their own slots, the batch's other members' jobs do nothing.
-  const MemberBatch* batch = nullptr;
+  // Round-off members run in batches (studies/member_batches.h), a unit of work each.
   bool in_batch = false;
   long member0 = 0;  // the job index of member 0 of the run
 };
@@ -38,6 +38,19 @@ struct JobResult {
 
 // Only the run as specified needs the per-sample saturation count (a second recording); its
 // round-off members and kicks need their metrics and path facts, which every run carries.
+void Encode(ByteWriter& w, const JobResult& j) {
+  Encode(w, j.result);
+  w.I64(j.saturated);
+  w.Bool(j.on_invariant);
+}
+
+void Decode(ByteReader& r, JobResult* j) {
+  Decode(r, &j->result);
+  j->saturated = static_cast<long>(r.I64());
+  j->on_invariant = r.Bool();
+}
+static_assert(AggregateFieldCount<JobResult>() == 3, "update Encode/Decode(JobResult)");
+
 JobResult RunJob(const LoopConfig& c, const SimulationOptions& o, bool exact) {
   JobResult out;
   if (!exact) {
@@ -319,37 +332,55 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
       }
     }
   }
-  // The batches' leaders, once the batch lists no longer move.
+  // The units of work: a job of its own, or a batch of round-off members run together (its
+  // members' jobs in member order). A unit is what a thread or an MPI rank runs
+  // (studies/distributed_for.h); its results are scattered back into the jobs' slots.
+  std::vector<std::vector<long>> units;
+  std::vector<const MemberBatch*> unit_batch;
   for (std::size_t i = 0, e = 0; i < jobs.size(); ++i) {
+    if (!jobs[i].in_batch) {
+      units.push_back({static_cast<long>(i)});
+      unit_batch.push_back(nullptr);
+      continue;
+    }
     if (jobs[i].member != 0) continue;
-    for (const MemberBatch& b : batches[e]) jobs[jobs[i].member0 + b.members.front()].batch = &b;
+    for (const MemberBatch& b : batches[e]) {
+      std::vector<long> unit;
+      for (int m : b.members) unit.push_back(jobs[i].member0 + m);
+      units.push_back(std::move(unit));
+      unit_batch.push_back(&b);
+    }
     ++e;
   }
-  std::vector<JobResult> out(jobs.size());
-  const long n = static_cast<long>(jobs.size());
+  std::vector<std::vector<JobResult>> unit_out;
   {
-    ProgressLine progress = ProgressLine::OnStderr("simulations", n, options.progress);
-    ParallelFor(
-        n, options.threads,
-        [&](long i) {
-          const Job& j = jobs[i];
-          if (j.in_batch) {
-            if (j.batch == nullptr) return;  // run by its batch's leader
-            const RunOutcome& o = pending[j.study][j.run];
-            const StudyRun& run = studies[j.study].runs[j.run];
-            std::vector<SimulationResult> r(o.members.size());
-            RunMemberBatch(run.config, run.options, o.members, *j.batch, r);
-            for (int m : j.batch->members) {
-              JobResult& slot = out[j.member0 + m];
-              slot.result = std::move(r[m]);
-              slot.on_invariant = slot.result.ok() && slot.result.path.on_invariant;
-            }
-            return;
+    ProgressLine progress =
+        ProgressLine::OnStderr("simulations", static_cast<long>(units.size()), options.progress);
+    DistributedFor(
+        static_cast<long>(units.size()), options.threads, unit_out,
+        [&](long u) {
+          std::vector<JobResult> r(units[u].size());
+          const Job& first = jobs[units[u].front()];
+          if (unit_batch[u] == nullptr) {
+            r[0] = RunJob(first.config, first.options, first.member == -1);
+            return r;
           }
-          out[i] = RunJob(j.config, j.options, j.member == -1);
+          const RunOutcome& o = pending[first.study][first.run];
+          const StudyRun& run = studies[first.study].runs[first.run];
+          std::vector<SimulationResult> sims(o.members.size());
+          RunMemberBatch(run.config, run.options, o.members, *unit_batch[u], sims);
+          const std::vector<int>& members = unit_batch[u]->members;
+          for (std::size_t k = 0; k < members.size(); ++k) {
+            r[k].result = std::move(sims[members[k]]);
+            r[k].on_invariant = r[k].result.ok() && r[k].result.path.on_invariant;
+          }
+          return r;
         },
         progress.Callback());
   }
+  std::vector<JobResult> out(jobs.size());
+  for (std::size_t u = 0; u < units.size(); ++u)
+    for (std::size_t k = 0; k < units[u].size(); ++k) out[units[u][k]] = std::move(unit_out[u][k]);
 
   StudySet set;
   set.results_.resize(studies.size());
@@ -388,7 +419,8 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
         rig_jobs.push_back({s, r, k});
     }
   }
-  ParallelFor(static_cast<long>(rig_jobs.size()), options.threads, [&](long i) {
+  std::vector<Metrics> rig_metrics;
+  DistributedFor(static_cast<long>(rig_jobs.size()), options.threads, rig_metrics, [&](long i) {
     const RigJob& j = rig_jobs[i];
     const RigRunSpec& spec = studies[j.study].rig_runs[j.run];
     RigSynthOptions o;
@@ -397,8 +429,12 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
     o.gains = spec.gains;
     o.L = spec.L;
     o.seed = spec.seeds[j.seed];
-    set.results_[j.study].rig_runs[j.run].per_seed[j.seed] = SynthesiseTrackingRun(o).metrics;
+    return SynthesiseTrackingRun(o).metrics;
   });
+  for (std::size_t i = 0; i < rig_jobs.size(); ++i) {
+    const RigJob& j = rig_jobs[i];
+    set.results_[j.study].rig_runs[j.run].per_seed[j.seed] = rig_metrics[i];
+  }
   for (StudyResults& s : set.results_) {
     for (RigRunOutcome& g : s.rig_runs) {
       const double seeds = static_cast<double>(g.per_seed.size());
