@@ -6,6 +6,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <charconv>
@@ -16,7 +17,10 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <optional>
 #include <system_error>
+
+#include "replay/input_file.h"
 
 namespace obsverify {
 namespace {
@@ -29,6 +33,15 @@ constexpr double kTimeStepTolerance = 1e-3;
 [[noreturn]] void Fail(std::string_view name, long line, const std::string& what) {
   if (line > 0) throw RigLogError(fmt::format("{}:{}: {}", name, line, what), line);
   throw RigLogError(fmt::format("{}: {}", name, what), line);
+}
+
+// Checked before a line is split: the header's column count and a line's length, so a hostile
+// header cannot make the reader allocate per column, and the duplicate-name check stays cheap.
+void CheckLineLength(std::string_view name, long line_no, std::string_view line) {
+  if (line.size() > kMaxRigLogLineBytes)
+    Fail(name, line_no,
+         fmt::format("line of {} bytes, longer than the limit of {}", line.size(),
+                     kMaxRigLogLineBytes));
 }
 
 std::string_view Trim(std::string_view s) {
@@ -331,8 +344,13 @@ RigLog ParseRigLog(std::string_view text, std::string_view name) {
   while (next_line(&line)) {
     if (!line.empty() && line.front() == '#') {
       std::string_view key, value;
-      if (SplitMetadata(line, &key, &value))
+      CheckLineLength(name, line_no, line);
+      if (SplitMetadata(line, &key, &value)) {
+        if (entries.size() == kMaxRigLogMetadata)
+          Fail(name, line_no,
+               fmt::format("more than {} metadata lines before the header", kMaxRigLogMetadata));
         entries.push_back({std::string(key), std::string(value), line_no});
+      }
       continue;
     }
     if (Trim(line).empty()) Fail(name, line_no, "empty line before the header row");
@@ -347,6 +365,11 @@ RigLog ParseRigLog(std::string_view text, std::string_view name) {
   const double dt = log.meta.sample_period;
 
   // Header: column names; t, counts, duty required, ref optional, others kept.
+  CheckLineLength(name, header_line, line);
+  if (const auto n = std::count(line.begin(), line.end(), ',') + 1;
+      n > static_cast<long>(kMaxRigLogColumns))
+    Fail(name, header_line,
+         fmt::format("header has {} columns, more than the limit of {}", n, kMaxRigLogColumns));
   std::vector<std::string> columns;
   {
     std::size_t start = 0;
@@ -392,7 +415,12 @@ RigLog ParseRigLog(std::string_view text, std::string_view name) {
 
   // Rows. One memchr pass counts them, so every column is sized once; the cells are then
   // parsed in place (from_chars stops at the comma) and only a row that fails the fast path is
-  // split again, by RowError, to say exactly what is wrong with it.
+  // split again, by RowError, to say exactly what is wrong with it. A row of ncol cells takes
+  // at least 2 ncol bytes (a digit and a comma or newline each), so at most rest / (2 ncol) + 1
+  // rows fit in the rest of the text: the columns never take more than ~4 bytes per byte of the
+  // file, however many empty lines follow a wide header.
+  const std::size_t ncol = columns.size();
+  const std::size_t rest = text.size() - std::min(pos, text.size());
   std::size_t max_rows = 1;
   for (const char* p = text.data() + std::min(pos, text.size()); p < text.data() + text.size();
        ++max_rows) {
@@ -400,7 +428,7 @@ RigLog ParseRigLog(std::string_view text, std::string_view name) {
     if (p == nullptr) break;
     ++p;
   }
-  const std::size_t ncol = columns.size();
+  max_rows = std::min(max_rows, rest / (2 * ncol) + 1);
   std::vector<Kind> kind(ncol, Kind::kExtra);
   std::vector<double*> dest(ncol, nullptr);
   SizeColumn(log.t, max_rows);
@@ -432,6 +460,9 @@ RigLog ParseRigLog(std::string_view text, std::string_view name) {
       Fail(name, line_no, "empty line in the data");
     }
     if (line.front() == '#') Fail(name, line_no, "comment or metadata line after the header");
+    CheckLineLength(name, line_no, line);
+    // Cannot be reached by a well-formed row (the bound above); a malformed one fails below.
+    if (row == max_rows) RowError(name, line_no, line, columns, i_counts);
     const char* p = line.data();
     const char* end = line.data() + line.size();
     for (std::size_t c = 0; c < ncol; ++c) {
@@ -476,21 +507,18 @@ RigLog ParseRigLog(std::string_view text, std::string_view name) {
 
 // The file is mapped rather than copied: an hour at 500 Hz is ~100 MB, and copying it into a
 // string costs a page fault per 4 kB on top of the copy (MAP_POPULATE maps it in one go).
+// InputFile refuses anything but a regular file of at most kMaxRigLogBytes first.
 RigLog ReadRigLog(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) Fail(path, 0, fmt::format("cannot open: {}", std::strerror(errno)));
-  struct stat st {};
-  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-    ::close(fd);
-    Fail(path, 0, "cannot read: not a regular file");
+  std::optional<InputFile> file;
+  try {
+    file.emplace(path, kMaxRigLogBytes);
+  } catch (const InputFileError& e) {
+    throw RigLogError(e.what(), 0);
   }
-  const std::size_t size = static_cast<std::size_t>(st.st_size);
-  if (size == 0) {
-    ::close(fd);
-    return ParseRigLog({}, path);
-  }
-  void* map = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
-  ::close(fd);
+  const std::size_t size = file->size();
+  if (size == 0) return ParseRigLog({}, path);
+  void* map = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, file->fd(), 0);
+  file.reset();
   if (map == MAP_FAILED) Fail(path, 0, fmt::format("cannot read: {}", std::strerror(errno)));
   struct Unmap {
     void* p;

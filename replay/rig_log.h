@@ -10,6 +10,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
@@ -22,6 +23,13 @@
 #include "models/reference.h"
 
 namespace obsverify {
+
+// Bounds on what a log may hold, so that a malformed or hostile file is refused before it
+// costs memory or time (docs/rig_log_format.md). The file size is bounded by kMaxRigLogBytes
+// (replay/input_file.h).
+inline constexpr std::size_t kMaxRigLogColumns = 256;         // header columns
+inline constexpr std::size_t kMaxRigLogLineBytes = 64 << 10;  // one line, 64 KiB
+inline constexpr std::size_t kMaxRigLogMetadata = 1000;       // "# key: value" lines
 
 class RigLogError : public std::runtime_error {
  public:

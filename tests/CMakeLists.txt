@@ -43,6 +43,8 @@ obsverify_add_test(solver_allocation_test solver_allocation_test.cc)
 obsverify_add_test(study_machinery_test study_machinery_test.cc)
 obsverify_add_test(study_file_test study_file_test.cc)
 obsverify_add_test(roundoff_test roundoff_test.cc)
+# The parsers' limits: nesting, file kinds and sizes, rig-log memory, TOML pre-checks.
+obsverify_add_test(parser_limits_test parser_limits_test.cc)
 obsverify_add_test(cli_studies_test cli_studies_test.cc)
 obsverify_add_test(reports_test reports_test.cc)
 

@@ -52,7 +52,10 @@ inline std::filesystem::path TempDir(const std::string& suffix) {
 }
 
 // Runs the binary with `args`; the captured streams go through files named after `tag`.
-inline CliRun RunCli(const std::vector<std::string>& args, const std::string& tag = "cli") {
+// With timeout_seconds > 0 the child is killed by SIGALRM after that long (status -1), so a
+// test of something that must not block fails instead of hanging.
+inline CliRun RunCli(const std::vector<std::string>& args, const std::string& tag = "cli",
+                     unsigned timeout_seconds = 0) {
   const std::string out = TempPath(tag + ".out"), err = TempPath(tag + ".err");
   std::vector<std::string> argv_storage{OBSVERIFY_BINARY};
   argv_storage.insert(argv_storage.end(), args.begin(), args.end());
@@ -69,6 +72,7 @@ inline CliRun RunCli(const std::vector<std::string>& args, const std::string& ta
     ::dup2(in, 0);
     ::dup2(o, 1);
     ::dup2(e, 2);
+    if (timeout_seconds > 0) ::alarm(timeout_seconds);  // survives execv
     ::execv(argv[0], argv.data());
     ::_exit(127);
   }

@@ -208,7 +208,7 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(StudyFile, MissingFileIsOneLine) {
   const test_support::CliRun r = test_support::RunCli({"study", "/nonexistent/x.toml"});
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("cannot read"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("cannot open"), std::string::npos) << r.err;
 }
 
 TEST(ClaimsFile, HasAtLeastFortyClaimsWithValidFields) {

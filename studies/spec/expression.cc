@@ -44,7 +44,7 @@ class Parser {
       return std::nullopt;
     }
     if (resolve_ != nullptr && !std::isfinite(v)) {
-      if (error != nullptr) *error = "expression '" + std::string(s_) + "' is not finite";
+      if (error != nullptr) *error = "expression '" + Shown() + "' is not finite";
       return std::nullopt;
     }
     return v;
@@ -53,8 +53,26 @@ class Parser {
  private:
   void Fail(const std::string& why) {
     if (error_.empty())
-      error_ = "expression '" + std::string(s_) + "' at " + std::to_string(pos_ + 1) + ": " + why;
+      error_ = "expression '" + Shown() + "' at " + std::to_string(pos_ + 1) + ": " + why;
   }
+  // The expression as quoted in an error: a long one is cut, so the error stays one short line.
+  std::string Shown() const {
+    constexpr std::size_t kShown = 60;
+    if (s_.size() <= kShown) return std::string(s_);
+    return std::string(s_.substr(0, kShown)) + "...";
+  }
+  // One more level of nesting (a parenthesis, a unary minus, a power or a function call):
+  // false, with the error set, past kMaxExpressionDepth, so that no input can exhaust the stack.
+  bool Enter() {
+    if (depth_ < kMaxExpressionDepth) {
+      ++depth_;
+      return true;
+    }
+    Fail("nested deeper than " + std::to_string(kMaxExpressionDepth) +
+         " levels (parentheses, unary minus signs, powers and function calls)");
+    return false;
+  }
+  void Leave() { --depth_; }
   void Skip() {
     while (pos_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[pos_]))) ++pos_;
   }
@@ -95,12 +113,17 @@ class Parser {
   }
   double Power() {
     const double base = Unary();
-    if (Eat('^')) return std::pow(base, Power());
-    return base;
+    if (!Eat('^') || !Enter()) return base;
+    const double v = std::pow(base, Power());
+    Leave();
+    return v;
   }
   double Unary() {
-    if (Eat('-')) return -Unary();
-    return Primary();
+    if (!Eat('-')) return Primary();
+    if (!Enter()) return 0;
+    const double v = -Unary();
+    Leave();
+    return v;
   }
   double Primary() {
     Skip();
@@ -111,7 +134,9 @@ class Parser {
     const char c = s_[pos_];
     if (c == '(') {
       ++pos_;
+      if (!Enter()) return 0;
       const double v = Expr();
+      Leave();
       if (!Eat(')')) Fail("missing ')'");
       return v;
     }
@@ -167,8 +192,10 @@ class Parser {
       if (!v) Fail("unknown name '" + name + "'");
       return v.value_or(0);
     }
+    if (!Enter()) return 0;
     std::vector<double> args{Expr()};
     while (error_.empty() && Eat(',')) args.push_back(Expr());
+    Leave();
     if (!Eat(')')) Fail("missing ')' after the arguments of " + name);
     return Call(name, args);
   }
@@ -208,6 +235,7 @@ class Parser {
   const ReferenceResolver* resolve_;
   std::vector<ExpressionReference>* refs_;
   std::size_t pos_ = 0;
+  int depth_ = 0;
   std::string error_;
 };
 

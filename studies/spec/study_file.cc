@@ -179,7 +179,13 @@ Measure ReadMeasure(const TomlReader& r, const toml::table& t, std::string_view 
     }
   }
   std::string error;
-  if (!CheckMeasure(m, &error)) r.Fail(&t, std::string(ctx) + ": " + error);
+  if (!CheckMeasure(m, &error)) {
+    // At the key's own line where there is one (an expression of many lines is one string).
+    const toml::node* at = t.get(m.kind == Measure::Kind::kExpression ? "expr"
+                                 : m.kind == Measure::Kind::kFormula  ? "formula"
+                                                                      : "ref");
+    r.Fail(at != nullptr ? at : &t, std::string(ctx) + ": " + error);
+  }
   return m;
 }
 

@@ -1,18 +1,25 @@
 #include "studies/spec/toml_reader.h"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
+
+#include "replay/input_file.h"
+#include "studies/spec/toml_text.h"
 
 namespace obsverify {
 
 TomlReader::TomlReader(std::string path) : path_(std::move(path)) {
-  std::ifstream in(path_, std::ios::binary);
-  if (!in) throw DataFileError(path_ + ": cannot read the file");
-  std::stringstream ss;
-  ss << in.rdbuf();
+  std::string text;
   try {
-    root_ = toml::parse(ss.str(), path_);
+    text = ReadInputFile(path_, kMaxTomlFileBytes);
+  } catch (const InputFileError& e) {
+    throw DataFileError(e.what());
+  }
+  long line = 0;
+  std::string why;
+  if (!CheckTomlText(text, &line, &why))
+    throw DataFileError(path_ + ":" + std::to_string(line) + ": TOML syntax error: " + why);
+  try {
+    root_ = toml::parse(text, path_);
   } catch (const toml::parse_error& e) {
     std::string what(e.description());
     for (char& c : what)

@@ -1,0 +1,156 @@
+#include "studies/spec/toml_text.h"
+
+#include <cstddef>
+#include <cstdint>
+
+namespace obsverify {
+namespace {
+
+// Length of the UTF-8 sequence at s[i], or 0 if it is not a valid one (overlong forms,
+// surrogates and code points past U+10FFFF are invalid, as in RFC 3629).
+std::size_t Utf8Length(std::string_view s, std::size_t i) {
+  const auto b = [&](std::size_t k) { return static_cast<unsigned char>(s[i + k]); };
+  const unsigned char c = b(0);
+  std::size_t n = 0;
+  std::uint32_t cp = 0;
+  if (c < 0x80) return 1;
+  if (c >= 0xC2 && c <= 0xDF) {
+    n = 2;
+    cp = c & 0x1F;
+  } else if (c >= 0xE0 && c <= 0xEF) {
+    n = 3;
+    cp = c & 0x0F;
+  } else if (c >= 0xF0 && c <= 0xF4) {
+    n = 4;
+    cp = c & 0x07;
+  } else {
+    return 0;
+  }
+  if (i + n > s.size()) return 0;
+  for (std::size_t k = 1; k < n; ++k) {
+    if ((b(k) & 0xC0) != 0x80) return 0;
+    cp = (cp << 6) | (b(k) & 0x3F);
+  }
+  if ((n == 3 && cp < 0x800) || (n == 4 && cp < 0x10000) || cp > 0x10FFFF ||
+      (cp >= 0xD800 && cp <= 0xDFFF))
+    return 0;
+  return n;
+}
+
+bool IsKeyStart(char c) {
+  return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
+         c == '-' || c == '"' || c == '\'';
+}
+
+}  // namespace
+
+bool CheckTomlText(std::string_view text, long* line, std::string* why) {
+  long ln = 1;
+  auto fail = [&](const char* what) {
+    *line = ln;
+    *why = what;
+    return false;
+  };
+  for (std::size_t i = 0; i < text.size();) {
+    const std::size_t n = Utf8Length(text, i);
+    if (n == 0) return fail("not valid UTF-8");
+    if (text[i] == '\n') ++ln;
+    i += n;
+  }
+
+  enum class State { kCode, kComment, kBasic, kLiteral, kMultiBasic, kMultiLiteral };
+  State state = State::kCode;
+  ln = 1;
+  int depth = 0;           // open '[' and '{' of the current value
+  bool in_value = false;   // after the '=' of a key/value pair, until its line ends
+  bool line_start = true;  // only whitespace so far on this line (outside a value)
+  std::size_t i = 0;
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") i = 3;  // a byte order mark is allowed
+  auto at = [&](std::string_view s) { return text.substr(i, s.size()) == s; };
+  while (i < text.size()) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++ln;
+      if (state == State::kComment || state == State::kBasic || state == State::kLiteral)
+        state = State::kCode;  // (an open single-line string is toml++'s error to report)
+      if (state == State::kCode && depth == 0) {
+        in_value = false;
+        line_start = true;
+      }
+      ++i;
+      continue;
+    }
+    switch (state) {
+      case State::kComment:
+        break;
+      case State::kBasic:
+        if (c == '\\') {
+          if (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+        } else if (c == '"') {
+          state = State::kCode;
+        }
+        break;
+      case State::kLiteral:
+        if (c == '\'') state = State::kCode;
+        break;
+      case State::kMultiBasic:
+        if (c == '\\') {
+          if (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+        } else if (at("\"\"\"")) {
+          // Up to two more quotes belong to the content: """a""""" is a"".
+          i += 3;
+          for (int k = 0; k < 2 && i < text.size() && text[i] == '"'; ++k) ++i;
+          state = State::kCode;
+          continue;
+        }
+        break;
+      case State::kMultiLiteral:
+        if (at("'''")) {
+          i += 3;
+          for (int k = 0; k < 2 && i < text.size() && text[i] == '\''; ++k) ++i;
+          state = State::kCode;
+          continue;
+        }
+        break;
+      case State::kCode: {
+        if (static_cast<unsigned char>(c) >= 0x80)
+          return fail("a non-ASCII character outside a string or comment");
+        const bool first = line_start && c != ' ' && c != '\t' && c != '\r';
+        if (first) line_start = false;
+        if (first && c == '[' && !in_value) {
+          // A table header, [key] or [[key]]: a key must follow.
+          std::size_t j = i + 1;
+          while (j < text.size() && (text[j] == ' ' || text[j] == '\t')) ++j;
+          if (j == i + 1 && j < text.size() && text[j] == '[') {
+            ++j;
+            while (j < text.size() && (text[j] == ' ' || text[j] == '\t')) ++j;
+          }
+          if (j < text.size() && !IsKeyStart(text[j]) && text[j] != ']')
+            return fail("a table header must start with a key");
+          i = j;
+          continue;
+        }
+        if (c == '#') {
+          state = State::kComment;
+        } else if (c == '"') {
+          state = at("\"\"\"") ? State::kMultiBasic : State::kBasic;
+          if (state == State::kMultiBasic) i += 2;
+        } else if (c == '\'') {
+          state = at("'''") ? State::kMultiLiteral : State::kLiteral;
+          if (state == State::kMultiLiteral) i += 2;
+        } else if (c == '=' && depth == 0) {
+          in_value = true;
+        } else if (in_value && (c == '[' || c == '{')) {
+          ++depth;
+        } else if (in_value && (c == ']' || c == '}') && depth > 0) {
+          --depth;
+        }
+        break;
+      }
+    }
+    ++i;
+  }
+  return true;
+}
+
+}  // namespace obsverify

@@ -1,0 +1,20 @@
+// A check of a TOML file's text before toml++ parses it. The Debian build of toml++ (3.3.0)
+// reaches an unreachable point on a non-ASCII character outside a string or comment (its
+// non-ASCII whitespace test has holes: the 2-byte file "\xcb\x95") and breaks an assumption
+// on a table header that does not start with a key ("[#"): undefined behaviour, an abort in
+// a build with assertions. Both are errors in TOML 1.0 anyway, which allows non-ASCII only in
+// strings and comments and a table header only around a key, so they are refused here first,
+// with the line (docs/study_format.md).
+#pragma once
+
+#include <string>
+#include <string_view>
+
+namespace obsverify {
+
+// True when the text is valid UTF-8, has non-ASCII only inside strings and comments and every
+// table header starts with a key (or ']', which toml++ reports itself). Otherwise false with
+// *line (1-based) and *why set. It does not check the rest of the syntax: toml++ does.
+bool CheckTomlText(std::string_view text, long* line, std::string* why);
+
+}  // namespace obsverify
