@@ -12,6 +12,9 @@ option(OBSVERIFY_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
 option(OBSVERIFY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(OBSVERIFY_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(OBSVERIFY_BUILD_BENCH "Build the Google Benchmark suite" ON)
+# libFuzzer harnesses (fuzz/, `make fuzz`): clang only, every library instrumented for the
+# fuzzer with ASan and UBSan, toml++ header-only with its assertions on.
+option(OBSVERIFY_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang)" OFF)
 
 # Every target of the project gets the same warnings; third-party headers are SYSTEM.
 add_library(obsverify_warnings INTERFACE)
@@ -26,6 +29,17 @@ if(OBSVERIFY_SANITIZE)
                          -fno-omit-frame-pointer -fno-sanitize-recover=all)
   target_link_options(obsverify_warnings INTERFACE -fsanitize=address,undefined)
 endif()
+if(OBSVERIFY_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "OBSVERIFY_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  # The libraries get the fuzzer's coverage instrumentation without its main; the harnesses
+  # link -fsanitize=fuzzer (fuzz/CMakeLists.txt). NDEBUG is undone so that assertions, ours
+  # and toml++'s, are findings too.
+  target_compile_options(obsverify_warnings INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+                         -fno-omit-frame-pointer -fno-sanitize-recover=all -UNDEBUG)
+  target_link_options(obsverify_warnings INTERFACE -fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.70 REQUIRED)
@@ -34,6 +48,17 @@ find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(tomlplusplus REQUIRED)
+# Debian's toml++ is a compiled library; the fuzz build uses the same headers header-only
+# instead (studies/spec/CMakeLists.txt), so that the parser is instrumented and its assertions
+# are on.
+if(OBSVERIFY_FUZZ)
+  add_library(obsverify_toml_header_only INTERFACE)
+  get_target_property(toml_include tomlplusplus::tomlplusplus INTERFACE_INCLUDE_DIRECTORIES)
+  if(toml_include)
+    target_include_directories(obsverify_toml_header_only SYSTEM INTERFACE ${toml_include})
+  endif()
+  target_compile_definitions(obsverify_toml_header_only INTERFACE TOML_HEADER_ONLY=1)
+endif()
 find_package(Threads REQUIRED)
 # FFTW ships no CMake package on Debian; its pkg-config file is the supported way in.
 find_package(PkgConfig REQUIRED)
@@ -80,7 +105,11 @@ add_subdirectory(studies/runner)
 add_subdirectory(verify)
 add_subdirectory(reports)
 add_subdirectory(cli)
-include(cmake/ObsverifyInstall.cmake)
+if(OBSVERIFY_FUZZ)
+  add_subdirectory(fuzz)
+else()
+  include(cmake/ObsverifyInstall.cmake)  # (the fuzz build's libraries are not for installing)
+endif()
 if(OBSVERIFY_PYTHON)
   add_subdirectory(python)
 endif()

@@ -6,7 +6,7 @@ ifeq ($(CI),true)
   CMAKE_FLAGS += -DOBSVERIFY_WERROR=ON
 endif
 
-.PHONY: all deps configure build test install reproduce bench asan format clean
+.PHONY: all deps configure build test install reproduce bench asan fuzz format clean
 
 all: build
 
@@ -40,8 +40,20 @@ asan: deps
 	@cmake --build build-asan -j $(JOBS)
 	@cd build-asan && ctest --output-on-failure -j $(JOBS)
 
+# libFuzzer harnesses (fuzz/), built by clang in their own folder with ASan and UBSan; each runs
+# FUZZ_SECONDS and any finding fails: `make fuzz FUZZ_SECONDS=600`. (Warnings are errors in the
+# gcc builds; clang's differ, so they are not here.)
+FUZZ_SECONDS ?= 60
+FUZZERS := rig_log study_file claims
+fuzz: deps
+	@cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
+	  -DOBSVERIFY_FUZZ=ON -DOBSVERIFY_BUILD_TESTS=OFF -DOBSVERIFY_BUILD_BENCH=OFF \
+	  -DOBSVERIFY_PYTHON=OFF -DOBSVERIFY_WERROR=OFF >/dev/null
+	@cmake --build build-fuzz -j $(JOBS) --target $(addsuffix _fuzzer,$(FUZZERS))
+	@bash fuzz/run.sh build-fuzz $(FUZZ_SECONDS) $(FUZZERS)
+
 format:
 	@git ls-files '*.h' '*.cc' | xargs clang-format -i
 
 clean:
-	@rm -rf $(BUILD) build-asan
+	@rm -rf $(BUILD) build-asan build-fuzz

@@ -17,6 +17,7 @@ packages=(
   gnuplot-nox        # report plots (SVG)
   pybind11-dev python3-dev python3-numpy  # the Python module (python/)
   python3-pytest     # its tests
+  clang libclang-rt-14-dev  # fuzz/ (libFuzzer, ASan, UBSan runtimes): make fuzz
 )
 missing=()
 for p in "${packages[@]}"; do

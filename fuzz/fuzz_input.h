@@ -1,0 +1,27 @@
+// The harnesses' shared piece: the loaders under test take a path, so an input is written to a
+// file of this process first and read back through the real path (replay/input_file.h), as
+// the tool reads it.
+#pragma once
+
+#include <unistd.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <string>
+
+namespace obsverify::fuzz {
+
+// The input as a file; the same name for every input of this process (it is rewritten).
+inline const std::string& WriteInput(const std::uint8_t* data, std::size_t size,
+                                     const char* suffix) {
+  static const std::string path =
+      "/tmp/obsverify_fuzz_" + std::to_string(::getpid()) + "_" + suffix;
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (f == nullptr) __builtin_trap();  // cannot test anything without the file
+  if (size > 0 && std::fwrite(data, 1, size, f) != size) __builtin_trap();
+  std::fclose(f);
+  return path;
+}
+
+}  // namespace obsverify::fuzz
