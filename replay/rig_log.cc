@@ -35,8 +35,8 @@ constexpr double kTimeStepTolerance = 1e-3;
   throw RigLogError(fmt::format("{}: {}", name, what), line);
 }
 
-// Checked before a line is split: the header's column count and a line's length, so a hostile
-// header cannot make the reader allocate per column, and the duplicate-name check stays cheap.
+// Every line's length is checked before it is split or stored, so that no single line (a
+// metadata value, the header, a row) costs more than kMaxRigLogLineBytes.
 void CheckLineLength(std::string_view name, long line_no, std::string_view line) {
   if (line.size() > kMaxRigLogLineBytes)
     Fail(name, line_no,
@@ -518,8 +518,9 @@ RigLog ReadRigLog(const std::string& path) {
   const std::size_t size = file->size();
   if (size == 0) return ParseRigLog({}, path);
   void* map = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, file->fd(), 0);
+  const int mmap_errno = errno;  // (the close may set errno)
   file.reset();
-  if (map == MAP_FAILED) Fail(path, 0, fmt::format("cannot read: {}", std::strerror(errno)));
+  if (map == MAP_FAILED) Fail(path, 0, fmt::format("cannot read: {}", std::strerror(mmap_errno)));
   struct Unmap {
     void* p;
     std::size_t n;
