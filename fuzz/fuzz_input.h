@@ -15,8 +15,12 @@ namespace obsverify::fuzz {
 // The input as a file; the same name for every input of this process (it is rewritten).
 inline const std::string& WriteInput(const std::uint8_t* data, std::size_t size,
                                      const char* suffix) {
-  static const std::string path =
-      "/tmp/obsverify_fuzz_" + std::to_string(::getpid()) + "_" + suffix;
+  // The file is the harness's own: it is removed when the process ends.
+  static const struct Owned {
+    std::string path;
+    ~Owned() { std::remove(path.c_str()); }
+  } file{"/tmp/obsverify_fuzz_" + std::to_string(::getpid()) + "_" + suffix};
+  const std::string& path = file.path;
   std::FILE* f = std::fopen(path.c_str(), "wb");
   if (f == nullptr) __builtin_trap();  // cannot test anything without the file
   if (size > 0 && std::fwrite(data, 1, size, f) != size) __builtin_trap();
