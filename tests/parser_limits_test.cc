@@ -186,8 +186,18 @@ std::string WideHeader(std::size_t extra) {
   return h + "\n";
 }
 
-// Peak resident memory (kB) of a child that parses `text` (and fails or not).
-long ParsePeakKb(const std::string& text) {
+// Resident memory of this process now, kB.
+long ResidentKb() {
+  long pages = 0, resident = 0;
+  std::ifstream("/proc/self/statm") >> pages >> resident;
+  return resident * (::sysconf(_SC_PAGESIZE) / 1024);
+}
+
+// What a child that parses `text` (and fails or not) adds to the resident memory it starts
+// with (a forked child starts with this process's pages; a sanitizer build has many), kB.
+// False if the child could not be run.
+bool ParseAddedKb(const std::string& text, long* added_kb) {
+  const long before = ResidentKb();
   const pid_t pid = ::fork();
   if (pid == 0) {
     try {
@@ -198,8 +208,9 @@ long ParsePeakKb(const std::string& text) {
   }
   int status = 0;
   struct rusage ru {};
-  if (::wait4(pid, &status, 0, &ru) != pid || !WIFEXITED(status)) return -1;
-  return ru.ru_maxrss;
+  if (pid < 0 || ::wait4(pid, &status, 0, &ru) != pid || !WIFEXITED(status)) return false;
+  *added_kb = ru.ru_maxrss - before;
+  return true;
 }
 
 TEST(RigLogLimits, WideHeaderOverEmptyLinesTakesLittleMemory) {
@@ -207,9 +218,9 @@ TEST(RigLogLimits, WideHeaderOverEmptyLinesTakesLittleMemory) {
   // newline count first, 253 x 200,000 x 8 bytes = 405 MB; now at most ~4 bytes per byte.
   const std::string text = kRigHead + WideHeader(250) + "0,0,0" + std::string(200000, '\n');
   EXPECT_THROW(ParseRigLog(text, "wide.csv"), RigLogError);
-  const long kb = ParsePeakKb(text);
-  ASSERT_GT(kb, 0);
-  EXPECT_LT(kb, 150 * 1024) << "peak " << kb << " kB";
+  long kb = 0;
+  ASSERT_TRUE(ParseAddedKb(text, &kb));
+  EXPECT_LT(kb, 100 * 1024) << "the parse took " << kb << " kB more";
 }
 
 TEST(RigLogLimits, RowsAtTheBoundStillParse) {
