@@ -16,6 +16,9 @@ option(OBSVERIFY_BUILD_BENCH "Build the Google Benchmark suite" ON)
 # program builds and runs exactly as with threads alone.
 set(OBSVERIFY_MPI AUTO CACHE STRING "Distribute study, verify and roundoff over MPI ranks: AUTO, ON, OFF")
 set_property(CACHE OBSVERIFY_MPI PROPERTY STRINGS AUTO ON OFF)
+# libFuzzer harnesses (fuzz/, `make fuzz`): clang only, every library instrumented for the
+# fuzzer with ASan and UBSan, toml++ header-only with its assertions on.
+option(OBSVERIFY_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang)" OFF)
 
 # Every target of the project gets the same warnings; third-party headers are SYSTEM.
 add_library(obsverify_warnings INTERFACE)
@@ -30,6 +33,17 @@ if(OBSVERIFY_SANITIZE)
                          -fno-omit-frame-pointer -fno-sanitize-recover=all)
   target_link_options(obsverify_warnings INTERFACE -fsanitize=address,undefined)
 endif()
+if(OBSVERIFY_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "OBSVERIFY_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  # The libraries get the fuzzer's coverage instrumentation without its main; the harnesses
+  # link -fsanitize=fuzzer (fuzz/CMakeLists.txt). NDEBUG is undone so that assertions, ours
+  # and toml++'s, are findings too.
+  target_compile_options(obsverify_warnings INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+                         -fno-omit-frame-pointer -fno-sanitize-recover=all -UNDEBUG)
+  target_link_options(obsverify_warnings INTERFACE -fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.70 REQUIRED)
@@ -38,6 +52,17 @@ find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(tomlplusplus REQUIRED)
+# Debian's toml++ is a compiled library; the fuzz build uses the same headers header-only
+# instead (studies/spec/CMakeLists.txt), so that the parser is instrumented and its assertions
+# are on.
+if(OBSVERIFY_FUZZ)
+  add_library(obsverify_toml_header_only INTERFACE)
+  get_target_property(toml_include tomlplusplus::tomlplusplus INTERFACE_INCLUDE_DIRECTORIES)
+  if(toml_include)
+    target_include_directories(obsverify_toml_header_only SYSTEM INTERFACE ${toml_include})
+  endif()
+  target_compile_definitions(obsverify_toml_header_only INTERFACE TOML_HEADER_ONLY=1)
+endif()
 find_package(Threads REQUIRED)
 # The C bindings of MPI (the C++ ones left OpenMPI long ago); FindMPI's C component needs the
 # C language, which the project otherwise does not use.
@@ -103,7 +128,11 @@ add_subdirectory(studies/runner)
 add_subdirectory(verify)
 add_subdirectory(reports)
 add_subdirectory(cli)
-include(cmake/ObsverifyInstall.cmake)
+if(OBSVERIFY_FUZZ)
+  add_subdirectory(fuzz)
+else()
+  include(cmake/ObsverifyInstall.cmake)  # (the fuzz build's libraries are not for installing)
+endif()
 if(OBSVERIFY_PYTHON)
   add_subdirectory(python)
 endif()
