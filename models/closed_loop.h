@@ -37,6 +37,9 @@ class ClosedLoop {
   const PlantParams& plant() const { return plant_; }
   const ControlGains& gains() const { return gains_; }
   const Reference& reference() const { return reference_; }
+  // The same loop with another reference object (a table of its samples, or the evaluation
+  // without the skip for a benchmark; models/reference.h): the same function of t.
+  void set_reference(const Reference& reference) { reference_ = reference; }
   const Observer& observer() const { return observer_; }
   const State& initial_state() const { return x0_; }
 

@@ -27,17 +27,17 @@ bool StateIsBounded(const State& x, double bound) {
   return ok;
 }
 
-template <class Integrator, bool kRecord, class System, class Integrand>
+// sink: any callable on BasicTrajectorySample (a std::function, or a concrete type that then
+// inlines into the loop), called at every stride-th grid point.
+template <class Integrator, bool kRecord, class System, class Integrand, class Sink>
 IntegrationResult<Integrand::kSize> RunFixedStep(const System& system, const SimulationOptions& opt,
-                                                 const Integrand& integrand,
-                                                 const BasicRecording<OutputsOf<System>>* rec) {
+                                                 const Integrand& integrand, Sink* sink,
+                                                 long stride) {
   using State = typename System::State;
   using Outputs = OutputsOf<System>;
   const double h = opt.dt;
   const long n = GridSteps(opt.T, h);
   const long k0 = GridSteps(opt.t_from, h);
-  long stride = 1;
-  if constexpr (kRecord) stride = rec->every > 0 ? std::max(1L, std::lround(rec->every / h)) : 1;
 
   Integrator integrator(system);
   TrapezoidQuadrature<Integrand::kSize> quadrature(h, k0, n);
@@ -55,7 +55,8 @@ IntegrationResult<Integrand::kSize> RunFixedStep(const System& system, const Sim
         const State x_k = x;
         const Outputs out = integrator.Step(t, h, x);
         add(k, out);
-        rec->sink({t, out, std::span<const double>(x_k.data(), x_k.size())});
+        (*sink)(BasicTrajectorySample<Outputs>{t, out,
+                                               std::span<const double>(x_k.data(), x_k.size())});
       } else {
         add(k, integrator.Step(t, h, x));
       }
@@ -78,7 +79,10 @@ IntegrationResult<Integrand::kSize> RunFixedStep(const System& system, const Sim
   const Outputs last = system.Evaluate(static_cast<double>(n) * h, x, nullptr);
   add(n, last);
   if constexpr (kRecord) {
-    if (n % stride == 0) rec->sink({static_cast<double>(n) * h, last, {x.data(), x.size()}});
+    if (n % stride == 0) {
+      (*sink)(
+          BasicTrajectorySample<Outputs>{static_cast<double>(n) * h, last, {x.data(), x.size()}});
+    }
   }
   result.status = SimulationStatus::kOk;
   result.message = "ok";
@@ -96,9 +100,22 @@ IntegrationResult<Integrand::kSize> SimulateFixedStep(
     const System& system, const SimulationOptions& opt, const Integrand& integrand,
     const BasicRecording<OutputsOf<System>>* rec = nullptr) {
   if (rec != nullptr && rec->sink) {
-    return internal::RunFixedStep<IntegratorT<System>, true>(system, opt, integrand, rec);
+    const long stride = rec->every > 0 ? std::max(1L, std::lround(rec->every / opt.dt)) : 1;
+    return internal::RunFixedStep<IntegratorT<System>, true>(system, opt, integrand, &rec->sink,
+                                                             stride);
   }
-  return internal::RunFixedStep<IntegratorT<System>, false>(system, opt, integrand, nullptr);
+  return internal::RunFixedStep<IntegratorT<System>, false>(
+      system, opt, integrand, static_cast<const decltype(rec->sink)*>(nullptr), 1);
+}
+
+// Every grid point's sample to sink (a callable on BasicTrajectorySample<Outputs>), called
+// directly so that a concrete sink inlines into the loop (solvers/run_sample_tap.h).
+template <template <class> class IntegratorT, class System, class Integrand, class Sink>
+IntegrationResult<Integrand::kSize> SimulateFixedStepEverySample(const System& system,
+                                                                 const SimulationOptions& opt,
+                                                                 const Integrand& integrand,
+                                                                 Sink& sink) {
+  return internal::RunFixedStep<IntegratorT<System>, true>(system, opt, integrand, &sink, 1);
 }
 
 }  // namespace obsverify

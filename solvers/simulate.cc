@@ -1,11 +1,15 @@
 #include "solvers/simulate.h"
 
 #include <cmath>
+#include <memory>
 #include <string>
 
 #include "solvers/path_metrics.h"
+#include "solvers/reference_sample_cache.h"
+#include "solvers/run_sample_tap.h"
 #include "solvers/simulate_loop.h"
 #include "solvers/simulate_realisation.h"
+#include "solvers/solver_registry.h"
 
 namespace obsverify {
 
@@ -35,27 +39,27 @@ SimulationResult Simulate(const LoopConfig& config, const SimulationOptions& opt
   PathMetricsAccumulator path(options.t_from,
                               std::isnan(options.sup_from) ? options.t_from : options.sup_from,
                               options.T, IsSta(c.scheme));
-  const Recording* user = recording != nullptr && recording->sink ? recording : nullptr;
-  const double every = user != nullptr ? user->every : 0;
-  const double tol = 1e-9 * every;
-  double next = 0;
-  Recording all;
-  all.every = 0;
-  all.sink = [&](const TrajectorySample& s) {
-    path.Add(s);
-    if (user == nullptr) return;
-    if (!(every > 0)) {
-      user->sink(s);
-    } else if (s.t >= next - tol) {
-      user->sink(s);
-      while (next <= s.t + tol) next += every;
+  RunSampleTap tap(&path, recording);
+  SimulationResult r;
+  if (options.arithmetic != Arithmetic::kPlain) {
+    const Recording all = tap.AsRecording();
+    r = SimulateRealisation(c, options, &all);
+  } else {
+    // Under euler every evaluation is at a grid point t_k = k h: the reference comes from the
+    // grid's shared table (bit-identical, models/reference_samples.h). Other solvers evaluate
+    // between grid points and keep the formula.
+    std::shared_ptr<const ReferenceSamples> samples;
+    if (*ParseSolver(options.solver) == SolverId::kEuler) {
+      samples = ReferenceSampleCache::Shared().Get(c.reference, options.dt,
+                                                   GridSteps(options.T, options.dt));
     }
-  };
-  SimulationResult r = options.arithmetic != Arithmetic::kPlain
-                           ? SimulateRealisation(c, options, &all)
-                           : VisitClosedLoop(c, [&](const auto& loop) -> SimulationResult {
-                               return SimulateLoop(loop, options, &all);
-                             });
+    r = VisitClosedLoop(c, [&](const auto& loop) -> SimulationResult {
+      if (samples == nullptr) return SimulateLoop(loop, options, &tap);
+      auto shared = loop;
+      shared.set_reference(Reference(c.reference, samples.get()));
+      return SimulateLoop(shared, options, &tap);
+    });
+  }
   if (r.ok()) r.path = path.Result();
   return r;
 }

@@ -2,12 +2,18 @@
 #include "models/closed_loop_jacobian.h"  // Linearize(), found by the solvers through ADL
 #include "solvers/simulate_loop.h"
 #include "solvers/simulate_system.h"
+#include "solvers/solver_registry.h"
 
 namespace obsverify {
 
 SimulationResult SimulateLoop(const ClosedLoop<StaObserver>& loop, const SimulationOptions& o,
-                              const Recording* recording) {
-  return SimulateSystem(loop, o, recording);
+                              RunSampleTap* tap) {
+  if (*ParseSolver(o.solver) == SolverId::kEuler) {
+    return ToSimulationResult(
+        SimulateFixedStepEverySample<EulerIntegrator>(loop, o, LoopMetricIntegrand{}, *tap));
+  }
+  const Recording all = tap->AsRecording();
+  return SimulateSystem(loop, o, &all);
 }
 
 }  // namespace obsverify

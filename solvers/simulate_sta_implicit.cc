@@ -12,18 +12,20 @@
 namespace obsverify {
 
 SimulationResult SimulateLoop(const StaImplicitLoop& loop, const SimulationOptions& o,
-                              const Recording* recording) {
+                              RunSampleTap* tap) {
   // Simulate() validated the options, so the name parses.
   switch (*ParseSolver(o.solver)) {
     case SolverId::kEuler:
-      return ToSimulationResult(SimulateFixedStep<DiscreteObserverEulerIntegrator>(
-          loop, o, LoopMetricIntegrand{}, recording));
-    case SolverId::kSampled:
-      return ToSimulationResult(SimulateSampled(loop, o, LoopMetricIntegrand{}, recording));
+      return ToSimulationResult(SimulateFixedStepEverySample<DiscreteObserverEulerIntegrator>(
+          loop, o, LoopMetricIntegrand{}, *tap));
+    case SolverId::kSampled: {
+      const Recording all = tap->AsRecording();
+      return ToSimulationResult(SimulateSampled(loop, o, LoopMetricIntegrand{}, &all));
+    }
     default:
       break;
   }
-  SimulationResult r = SimulateLoop(static_cast<const StaImplicitLoop::Base&>(loop), o, recording);
+  SimulationResult r = SimulateLoop(static_cast<const StaImplicitLoop::Base&>(loop), o, tap);
   r.note = "solver " + o.solver +
            " integrates the continuous-time system, which for sta-implicit is the sign STA "
            "(docs/model.md §1.4b)";

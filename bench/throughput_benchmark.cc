@@ -1,0 +1,175 @@
+// Throughput of the bit-identical exact path (docs/model.md §2) against main's loop path, in one
+// run. "Main's path" is rebuilt from the same sources: the reference evaluated at every step
+// without the skip of exp(-2t^3) = +0 (Reference(kind, nullptr, false)), no shared table, and
+// every sample sent through a std::function to the path metrics, as Simulate() did before
+// solvers/run_sample_tap.h. The new path is Simulate() itself, with the process's table cache
+// warm (the situation of an ensemble's or a sweep's second and later runs).
+//
+//   build/obsverify-bench --benchmark_filter='Throughput|ReferenceTable'
+//
+// Throughput/<scheme>: each iteration runs the same sweep of kSweep configurations both ways,
+// interleaved, timing each with the thread's CPU clock; the counter `ratio` is main's CPU time
+// over the new one (per core, since both run on this thread), `runs_per_s_*` the rates.
+// ReferenceTable/h: the memory one table takes against the time it saves per run.
+#include <benchmark/benchmark.h>
+#include <fmt/format.h>
+
+#include <array>
+#include <bit>
+#include <ctime>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "models/loop_config.h"
+#include "models/reference_samples.h"
+#include "solvers/discrete_observer_euler.h"
+#include "solvers/path_metrics.h"
+#include "solvers/reference_sample_cache.h"
+#include "solvers/simulate.h"
+#include "solvers/simulate_system.h"
+
+namespace obsverify {
+namespace {
+
+double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+constexpr int kSweep = 4;
+
+std::vector<LoopConfig> Sweep(Scheme scheme) {
+  std::vector<LoopConfig> cs;
+  for (int i = 0; i < kSweep; ++i) {
+    LoopConfig c;
+    c.scheme = scheme;
+    c.L = 15;
+    c.gains.kp = 1600 + 100 * i;
+    cs.push_back(c);
+  }
+  return cs;
+}
+
+// Main's Simulate() path: VisitClosedLoop -> SimulateSystem with a std::function recording
+// of every sample feeding the path metrics; the reference recomputed without the skip.
+SimulationResult MainPath(const LoopConfig& config, const SimulationOptions& o) {
+  const LoopConfig c = ResolveConfig(config, o);
+  PathMetricsAccumulator path(o.t_from, o.t_from, o.T, IsSta(c.scheme));
+  Recording all;
+  all.every = 0;
+  all.sink = [&](const TrajectorySample& s) { path.Add(s); };
+  SimulationResult r = VisitClosedLoop(c, [&](const auto& loop) -> SimulationResult {
+    auto l = loop;
+    l.set_reference(Reference(c.reference, nullptr, /*skip_exp_zero=*/false));
+    if constexpr (std::is_same_v<decltype(l), StaImplicitLoop>) {
+      return ToSimulationResult(
+          SimulateFixedStep<DiscreteObserverEulerIntegrator>(l, o, LoopMetricIntegrand{}, &all));
+    } else {
+      return SimulateSystem(l, o, &all);
+    }
+  });
+  if (r.ok()) r.path = path.Result();
+  return r;
+}
+
+void BM_Throughput(benchmark::State& state, Scheme scheme, double h) {
+  const std::vector<LoopConfig> sweep = Sweep(scheme);
+  SimulationOptions o;
+  o.dt = h;
+  o.T = 60;
+  double main_cpu = 0, new_cpu = 0;
+  long runs = 0;
+  bool identical = true;
+  for (auto _ : state) {
+    for (const LoopConfig& c : sweep) {
+      const double t0 = ThreadCpuSeconds();
+      const SimulationResult a = MainPath(c, o);
+      const double t1 = ThreadCpuSeconds();
+      const SimulationResult b = Simulate(c, o);
+      const double t2 = ThreadCpuSeconds();
+      main_cpu += t1 - t0;
+      new_cpu += t2 - t1;
+      ++runs;
+      identical =
+          identical && a.ok() && b.ok() &&
+          std::bit_cast<std::uint64_t>(a.metrics.isc) ==
+              std::bit_cast<std::uint64_t>(b.metrics.isc) &&
+          std::bit_cast<std::uint64_t>(a.metrics.ise) ==
+              std::bit_cast<std::uint64_t>(b.metrics.ise) &&
+          std::bit_cast<std::uint64_t>(a.path.u_tv) == std::bit_cast<std::uint64_t>(b.path.u_tv);
+    }
+  }
+  if (!identical) state.SkipWithError("the two paths differ in a figure");
+  state.counters["ratio"] = main_cpu / new_cpu;
+  state.counters["runs_per_s_main"] = runs / main_cpu;
+  state.counters["runs_per_s_new"] = runs / new_cpu;
+  state.counters["ns_per_step_main"] = 1e9 * main_cpu / (runs * (o.T / h));
+  state.counters["ns_per_step_new"] = 1e9 * new_cpu / (runs * (o.T / h));
+}
+
+// One table: its bytes (and those of the same samples stored in full), the time to build it
+// and the time main's evaluation takes for the same points (what one run recomputes).
+void BM_ReferenceTable(benchmark::State& state, ReferenceKind kind, double h) {
+  const long n = GridSteps(60.0, h);
+  const Reference ref(kind, nullptr, false);
+  double build_cpu = 0, eval_cpu = 0, skip_cpu = 0, lookup_cpu = 0;
+  std::size_t bytes = 0;
+  long head = 0;
+  for (auto _ : state) {
+    const double t0 = ThreadCpuSeconds();
+    const auto table = ReferenceSamples::Build(Reference(kind), h, n);
+    const double t1 = ThreadCpuSeconds();
+    double sum = 0;
+    for (long k = 0; k <= n; ++k) sum += ref.Evaluate(static_cast<double>(k) * h).xd_dot;
+    const double t2 = ThreadCpuSeconds();
+    const Reference skipping(kind);
+    for (long k = 0; k <= n; ++k) sum += skipping.Evaluate(static_cast<double>(k) * h).xd_dot;
+    const double t3 = ThreadCpuSeconds();
+    const Reference tabled(kind, &*table);
+    for (long k = 0; k <= n; ++k) sum += tabled.At(static_cast<double>(k) * h).xd_dot;
+    const double t4 = ThreadCpuSeconds();
+    benchmark::DoNotOptimize(sum);
+    build_cpu += t1 - t0;
+    eval_cpu += t2 - t1;
+    skip_cpu += t3 - t2;
+    lookup_cpu += t4 - t3;
+    bytes = table->Bytes();
+    head = table->head_size();
+  }
+  const double it = static_cast<double>(state.iterations());
+  state.counters["table_MB"] = static_cast<double>(bytes) / 1e6;
+  state.counters["full_MB"] = static_cast<double>(n + 1) * sizeof(ReferenceSample) / 1e6;
+  state.counters["head_points"] = static_cast<double>(head);
+  state.counters["build_ms"] = 1e3 * build_cpu / it;
+  state.counters["main_eval_ms"] = 1e3 * eval_cpu / it;
+  state.counters["skip_eval_ms"] = 1e3 * skip_cpu / it;
+  state.counters["lookup_ms"] = 1e3 * lookup_cpu / it;
+}
+
+const bool kRegistered = [] {
+  for (Scheme scheme :
+       {Scheme::kIi, Scheme::kStaSign, Scheme::kStaBoundaryLayer, Scheme::kStaImplicit}) {
+    for (double h : {1e-4, 1e-5}) {
+      benchmark::RegisterBenchmark(
+          fmt::format("Throughput/{}/h={:g}", SchemeName(scheme), h).c_str(), BM_Throughput, scheme,
+          h)
+          ->Unit(benchmark::kMillisecond)
+          ->Iterations(h < 1e-4 ? 1 : 3);
+    }
+  }
+  for (ReferenceKind kind : {ReferenceKind::kPaper, ReferenceKind::kMultisine}) {
+    for (double h : {1e-3, 1e-4, 1e-5}) {
+      benchmark::RegisterBenchmark(
+          fmt::format("ReferenceTable/{}/h={:g}", ReferenceKindName(kind), h).c_str(),
+          BM_ReferenceTable, kind, h)
+          ->Unit(benchmark::kMillisecond)
+          ->Iterations(2);
+    }
+  }
+  return true;
+}();
+
+}  // namespace
+}  // namespace obsverify
