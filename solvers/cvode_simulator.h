@@ -28,8 +28,9 @@
 //
 // Statistics (reset at the start of every run): steps and rejected steps (error-test plus
 // convergence failures) from CVODE, summed over restarts; rhs_evals counts model evaluations
-// (right-hand side and quadrature integrand); jac_evals the analytic Jacobians; roots every located
-// switching; and sliding_intervals the entries into sliding.
+// (right-hand side and quadrature integrand, difference quotients included); jac_evals the
+// Jacobians (analytic, or CVODE's difference quotients under JacobianSource::kDifferenceQuotient);
+// roots every located switching; and sliding_intervals the entries into sliding.
 #pragma once
 
 #include <fmt/format.h>
@@ -147,7 +148,9 @@ class CvodeSimulator {
     s.rhs = &CvodeSimulator::Rhs;
     s.quad_rhs = &CvodeSimulator::Quad;
     if constexpr (kRoots > 0) s.roots = &CvodeSimulator::Roots;
-    if constexpr (LinearizableSystem<System>) s.jacobian = &CvodeSimulator::Jac;
+    if constexpr (LinearizableSystem<System>) {
+      if (opt_.jacobian == JacobianSource::kAnalytic) s.jacobian = &CvodeSimulator::Jac;
+    }
     s.user_data = this;
     session_.emplace(s, run_.t, run_.x, run_.q);
     if (!session_->ok()) return Fail(run_.t, session_->error());

@@ -14,6 +14,16 @@ long GridSteps(double t, double h) {
   return static_cast<long>(n);
 }
 
+std::optional<JacobianSource> ParseJacobianSource(std::string_view name) {
+  if (name == "analytic") return JacobianSource::kAnalytic;
+  if (name == "dq") return JacobianSource::kDifferenceQuotient;
+  return std::nullopt;
+}
+
+std::string_view JacobianSourceName(JacobianSource source) {
+  return source == JacobianSource::kDifferenceQuotient ? "dq" : "analytic";
+}
+
 bool SimulationOptions::IsValid(std::string* error) const {
   auto fail = [&](std::string m) {
     if (error != nullptr) *error = std::move(m);

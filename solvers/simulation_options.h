@@ -3,11 +3,23 @@
 #pragma once
 
 #include <limits>
+#include <optional>
 #include <string>
+#include <string_view>
 
 #include "solvers/arithmetic.h"
 
 namespace obsverify {
+
+// Where CVODE's Newton iteration takes its Jacobian from (cvode-bdf, cvode-adams): the model's
+// analytic one (models/closed_loop_jacobian.h, the held mode's, with the Filippov rows while
+// sliding) where it has one, else, or when asked for, CVODE's difference quotients of the
+// right-hand side (kSize extra evaluations per Jacobian). The `sampled` plant solver and
+// systems without Linearize() always use difference quotients.
+enum class JacobianSource { kAnalytic, kDifferenceQuotient };
+// "analytic", "dq"
+std::optional<JacobianSource> ParseJacobianSource(std::string_view name);
+std::string_view JacobianSourceName(JacobianSource source);
 
 struct SimulationOptions {
   std::string solver = "euler";
@@ -30,6 +42,7 @@ struct SimulationOptions {
   // The floating-point realisation of the loop (solvers/arithmetic.h); kPlain is the default
   // and the exact run of every study.
   Arithmetic arithmetic = Arithmetic::kPlain;
+  JacobianSource jacobian = JacobianSource::kAnalytic;
 
   bool IsValid(std::string* error) const;
 };

@@ -38,6 +38,8 @@ obsverify_add_test(sta_implicit_test sta_implicit_test.cc)
 obsverify_add_test(trajectory_cli_test trajectory_cli_test.cc)
 obsverify_add_test(solver_cli_test solver_cli_test.cc)
 obsverify_add_test(solver_allocation_test solver_allocation_test.cc)
+obsverify_add_test(cvode_jacobian_test cvode_jacobian_test.cc)
+obsverify_add_test(reference_samples_test reference_samples_test.cc)
 
 # Studies, claims and the report.
 obsverify_add_test(study_machinery_test study_machinery_test.cc)
