@@ -8,6 +8,17 @@
 #include "models/reference_sample.h"
 #include "models/reference_samples.h"
 
+// The fused realisation (solvers/simulate_fused.cc) compiles this header with FMA contraction.
+// Inlined into its loop, the reference's products would contract with the loop's sums
+// (x1 - 0.3 w into one fma) and change that realisation's bits; it defines
+// OBSVERIFY_REFERENCE_NOINLINE so that At() stays a call there, as it was when the reference
+// lived in reference.cc.
+#ifdef OBSVERIFY_REFERENCE_NOINLINE
+#define OBSVERIFY_REFERENCE_AT [[gnu::noinline]]
+#else
+#define OBSVERIFY_REFERENCE_AT
+#endif
+
 namespace obsverify {
 
 enum class ReferenceKind {
@@ -78,7 +89,7 @@ class Reference {
   ReferenceKind kind() const { return kind_; }
   const ReferenceSamples* samples() const { return samples_; }
 
-  ReferenceSample At(double t) const {
+  OBSVERIFY_REFERENCE_AT ReferenceSample At(double t) const {
     if (samples_ != nullptr) {
       ReferenceSample r;
       if (samples_->Find(t, &r)) return r;

@@ -32,6 +32,8 @@ long GridSteps(double t, double h);  // solvers/simulation_options.cc, pinned
 namespace obsverify_pinned = obsverify;
 
 #define obsverify obsverify_fused
+// The reference stays a call here, its contraction confined to it (models/reference.h).
+#define OBSVERIFY_REFERENCE_NOINLINE
 namespace obsverify {
 // Validation messages are text, not arithmetic: the pinned ones, so that the string code they
 // instantiate is not compiled a second time with the fused unit's instruction set.
@@ -49,7 +51,7 @@ std::string FieldMessage(std::string_view f, std::string_view p) {
 }
 }  // namespace obsverify
 #include "../models/loop_config.cc"  // NOLINT(build/include): compiled here, renamed
-#include "../models/reference.cc"      // NOLINT(build/include)
+#include "../models/reference.cc"    // NOLINT(build/include)
 #include "models/loop_config.h"
 #include "solvers/fixed_step_integrator.h"
 #include "solvers/fixed_step_simulator.h"
