@@ -70,7 +70,8 @@ def make_rhs(budget, reached):
 
 
 def cvode_reference(binary, T):
-    argv = [binary, "simulate", "--scheme", "ii", "--solver", "cvode-bdf", "--rtol", "1e-12",
+    argv = [binary, "simulate", "--scheme", "ii", "--kp", "1600", "--kv", "1100", "--solver",
+            "cvode-bdf", "--rtol", "1e-12",
             "--atol", "1e-14", "--T", str(T), "--json"]
     out = subprocess.run(argv, check=True, capture_output=True, text=True).stdout
     return json.loads(out)
