@@ -1,6 +1,7 @@
 #include "models/reference_samples.h"
 
 #include <bit>
+#include <cmath>
 
 #include "models/reference.h"
 
@@ -17,8 +18,17 @@ std::optional<ReferenceSamples> ReferenceSamples::Build(const Reference& referen
     return std::bit_cast<std::uint64_t>(r.xd) == std::bit_cast<std::uint64_t>(kTailXd) &&
            r.xd_dot == 0.0 && r.xd_ddot == 0.0;
   };
+  // Reserved up front, so the number of allocations does not depend on n (the paper's head
+  // ends by kPaperExpZero; tests/solver_allocation_test.cc).
+  const long points = n + 1;
+  const double full_bound = std::ceil(reference_internal::kPaperExpZero / h) + 2.0;
   std::vector<ReferenceSample> head;
+  head.reserve(static_cast<std::size_t>(reference.kind() == ReferenceKind::kPaper &&
+                                                full_bound < static_cast<double>(points)
+                                            ? static_cast<long>(full_bound)
+                                            : points));
   std::vector<std::uint64_t> signs;
+  signs.reserve(static_cast<std::size_t>((2 * points + 63) / 64));
   long pending = 0;
   auto bit = [&](long i) { return (signs[static_cast<std::size_t>(i >> 6)] >> (i & 63)) & 1; };
   for (long k = 0; k <= n; ++k) {

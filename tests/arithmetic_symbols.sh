@@ -24,7 +24,9 @@ strip() { sed -E 's/^[^ ]+ +[A-Za-z] +//' "$1" | sort -u; }
 strip "$tmp/fused" >"$tmp/fused_names"
 strip "$tmp/rest" >"$tmp/rest_names"
 # The personality routine's reference is a standard, identical datum of every C++ object.
-bad_ns=$(grep -v -e '^obsverify_fused::' -e '^obsverify::fused_abi::RunFusedEuler(' \
+# (A function template's demangled name starts with its return type.)
+bad_ns=$(grep -v -E -e '^([A-Za-z_][A-Za-z0-9_:]* )?obsverify_fused::' \
+  -e '^obsverify::fused_abi::RunFusedEuler\(' \
   -e '^DW\.ref\.__gxx_personality_v0$' "$tmp/fused_names" || true)
 shared=$(comm -12 "$tmp/fused_names" "$tmp/rest_names" | grep -v '^DW\.ref\.__gxx_personality_v0$' || true)
 status=0
