@@ -2,6 +2,7 @@
 // in flag words, strict list parsing, output.
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <array>
 #include <nlohmann/json.hpp>
 #include <span>
@@ -39,13 +40,35 @@ std::string InFlagWords(std::string message, std::span<const FieldFlag> flags);
 // Throws UsageError(InFlagWords(error, flags)) unless valid.
 void CheckValid(bool valid, const std::string& error, std::span<const FieldFlag> flags);
 
+// The one number syntax of the command line (docs/cli.md §6.1): a finite decimal number as
+// std::from_chars reads it, an optional leading '+', nothing else (no spaces, no hex, no inf or
+// nan, no empty value). Throws UsageError naming the option otherwise.
+double ParseNumber(std::string_view option, std::string_view text);
+// The same check without the throw: the empty string if `text` is a finite number, else why not.
+std::string NumberSyntaxError(std::string_view text);
+// An integer option: an optional sign and decimal digits only (no 1e3, no 1.0, no 0x10); the
+// range is the option type's (CLI11 refuses what does not fit). Empty if `text` is one.
+std::string IntegerSyntaxError(std::string_view text, bool allow_sign);
+
+// Applies the number syntax to every numeric option of `app` and its subcommands (by CLI11's
+// type name FLOAT, INT, UINT), and to every option refuses a value that starts with "--": a
+// value left out must not swallow the next flag ("--thh-0 --json"). Call after every option is
+// registered.
+void MakeStrict(CLI::App* app);
+
+// Notes ("--nu is used by --scheme sta-bl only") are held until the command has run: an error is
+// exactly one line on stderr, so main() prints the notes only when the action returned.
+void Note(const std::string& what);
+void FlushNotes();
+// An action that prints its own one-line error and returns (exit 1) drops its notes.
+void DiscardNotes();
+
 // Parses exactly N comma-separated finite numbers ("a,b"); throws UsageError naming the
 // option otherwise.
 template <std::size_t N>
 std::array<double, N> ParseList(std::string_view option, const std::string& text);
 // Parses one or more comma-separated finite numbers (a ladder such as --dts).
 std::vector<double> ParseNumbers(std::string_view option, const std::string& text);
-double ParseNumber(std::string_view option, std::string_view text);
 
 // " [x]": a default for a help text, printed from the struct that holds it.
 std::string HelpDefault(double x);

@@ -1,7 +1,6 @@
 #include "cli/loop_options.h"
 
 #include <cmath>
-#include <iostream>
 
 #include "cli/cli_util.h"
 #include "models/field_message.h"
@@ -10,8 +9,6 @@
 
 namespace obsverify::cli {
 namespace {
-
-void Note(const std::string& what) { std::cerr << "obsverify: note: " << what << '\n'; }
 
 // The fields of LoopConfig and SimulationOptions a loop option sets (models/field_message.h).
 constexpr FieldFlag kLoopFlags[] = {
@@ -41,6 +38,7 @@ constexpr FieldFlag kLadderFlags[] = {
     {"SimulationOptions::dt", "--dts step"},
     {"LoopConfig::layer_h", "--dts step"},
     {"ConvergenceOptions::dts", "--dts"},
+    {"ConvergenceOptions::reference_solver", "--reference"},
 };
 
 LoopConfig ParseLoopConfig(const LoopArgs& a) {

@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   RegisterRigSynth(app, &action);
   RegisterIdentify(app, &action);
   RegisterReplay(app, &action);
+  MakeStrict(&app);  // one number syntax, no swallowed flags (docs/cli.md §6.1)
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -51,7 +52,10 @@ int main(int argc, char** argv) {
     return Fail(e.what());
   }
   try {
-    return action ? action() : Fail("no subcommand given");
+    if (!action) return Fail("no subcommand given");
+    const int code = action();
+    FlushNotes();  // only now: an error is exactly one line
+    return code;
   } catch (const UsageError& e) {
     return Fail(e.what());
   } catch (const IoError& e) {

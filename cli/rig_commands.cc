@@ -260,7 +260,12 @@ void AddSynthOptions(CLI::App* sub, SynthArgs* a) {
 
 int RunSynth(const SynthArgs& a) {
   const RigSynthOptions o = BuildSynth(a);
-  const RigLog log = SynthesiseRigLog(o);
+  RigLog log;
+  try {
+    log = SynthesiseRigLog(o);
+  } catch (const RigSynthError& e) {
+    throw UsageError(e.what());  // no log is written
+  }
   try {
     WriteRigLog(log, a.out);
   } catch (const std::runtime_error& e) {

@@ -7,7 +7,6 @@
 #include <limits>
 #include <map>
 #include <memory>
-#include <sstream>
 #include <tuple>
 
 #include "cli/cli_util.h"
@@ -25,16 +24,32 @@
 namespace obsverify::cli {
 namespace {
 
-// Without its unperturbed run an ensemble has nothing to be compared with.
-void PrintFailedBase(const SimulationResult& base) {
-  fmt::print("round-off ensemble: the unperturbed run failed at t = {:g} s ({}): no ensemble\n",
-             base.t_end, base.message);
+// Why an ensemble has no summary: without its unperturbed run, or without a single member that
+// finished, it has nothing to compare (and no class: "round-off sensitive" would be made up).
+std::string NoEnsembleReason(const std::vector<SimulationResult>& results) {
+  const SimulationResult& base = results[0];
+  if (base.status == SimulationStatus::kDiverged)
+    return fmt::format("the unperturbed run diverged at t = {:g} s ({})", base.diverged_at,
+                       base.message);
+  if (!base.ok())
+    return fmt::format("the unperturbed run {} at t = {:g} s ({})", StatusName(base.status),
+                       base.t_end, base.message);
+  for (std::size_t i = 1; i < results.size(); ++i)
+    if (results[i].ok()) return {};
+  return fmt::format("all {} members failed or diverged", results.size() - 1);
 }
 
+// Every comma-separated entry, empty ones included ("ulp," has two, the second refused), as
+// the number lists are split (docs/cli.md §6.1).
 std::vector<std::string> Split(const std::string& text) {
   std::vector<std::string> out;
-  std::stringstream in(text);
-  for (std::string item; std::getline(in, item, ',');) out.push_back(item);
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    out.push_back(text.substr(start, comma == std::string::npos ? comma : comma - start));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
   return out;
 }
 
@@ -132,15 +147,16 @@ nlohmann::json EnsembleRunsJson(const std::vector<RoundoffMember>& members,
 
 int RunRoundoff(const RoundoffArgs& args) {
   const RoundoffRun run = ComputeRoundoff(args);
-  const bool failed = run.results[0].status == SimulationStatus::kFailed;
+  const bool failed = !run.summary;
   if (args.json) {
     PrintJson(RoundoffJson(run));
   } else if (failed) {
-    PrintFailedBase(run.results[0]);
+    fmt::print("round-off ensemble: failed: {}: no ensemble\n", run.failure);
   } else {
     PrintTable(*run.summary, run.members, run.results, run.match, run.skipped);
   }
-  // A failed exact run is a numerical outcome, not bad input: exit 1, as simulate does.
+  // An ensemble without a summary is a numerical outcome, not bad input: exit 1, as a failed
+  // simulate run.
   return failed ? kExitFailure : 0;
 }
 
@@ -162,7 +178,8 @@ RoundoffRun ComputeRoundoff(const RoundoffArgs& args) {
                                        run.members[i - 1].Apply(run.options));
     run.on_invariant[i] = run.results[i].ok() && run.results[i].path.on_invariant;
   });
-  if (run.results[0].status != SimulationStatus::kFailed)
+  run.failure = NoEnsembleReason(run.results);
+  if (run.failure.empty())
     run.summary = SummariseEnsemble(run.results[0], std::span(run.results).subspan(1),
                                     std::span(run.on_invariant).subspan(1));
   return run;
@@ -172,8 +189,9 @@ nlohmann::json RoundoffJson(const RoundoffRun& run) {
   const SimulationResult& base = run.results[0];
   if (!run.summary)
     return {{"config", ConfigJson(run.config, run.options)},
-            {"status", std::string(StatusName(base.status))},
-            {"message", base.message},
+            {"status", "failed"},
+            {"base_status", std::string(StatusName(base.status))},
+            {"message", run.failure},
             {"t_end", base.t_end}};
   nlohmann::json j = EnsembleJson(*run.summary);
   j["config"] = ConfigJson(run.config, run.options);

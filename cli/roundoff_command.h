@@ -32,7 +32,10 @@ struct RoundoffRun {
   std::vector<char> on_invariant;         // parallel to results
   std::vector<std::string> skipped;       // realisations left out, with the reason
   std::map<std::string, PublishedValue> match;
-  std::optional<EnsembleSummary> summary;  // unset when the exact run failed
+  // Unset when there is nothing to compare: the exact run did not finish ok (failed or
+  // diverged: its metrics are not numbers) or no member did; `failure` says which.
+  std::optional<EnsembleSummary> summary;
+  std::string failure;
 };
 
 // Validates (UsageError on bad input) and runs the ensemble over args.threads threads.

@@ -62,8 +62,7 @@ void RegisterSimulate(CLI::App& app, Action* action) {
   sub->callback([args, action] {
     *action = [args]() {
       const auto [config, options] = BuildLoop(*args);
-      if (args->every && !args->trajectory)
-        fmt::print(stderr, "obsverify: note: --every is used with --trajectory only\n");
+      if (args->every && !args->trajectory) Note("--every is used with --trajectory only");
       if (args->trajectory) {
         TrajectoryFile::CheckPath(*args->trajectory);
         if (args->every && !(std::isfinite(*args->every) && *args->every > 0))
@@ -84,12 +83,13 @@ void RegisterSimulate(CLI::App& app, Action* action) {
         }
       } catch (const TrajectoryIoError& e) {
         // An I/O failure, not bad input: its own message, exit 1 (docs/cli.md §6.2).
+        DiscardNotes();
         fmt::print(stderr, "obsverify: error: --trajectory: {}\n", e.what());
         return 1;
       }
       // How the scheme was realised (sta-implicit under a continuous-time solver), on stderr
       // like every note; the JSON carries it too.
-      if (!r.note.empty()) fmt::print(stderr, "obsverify: note: {}\n", r.note);
+      if (!r.note.empty()) Note(r.note);
       // The input was validated in BuildLoop(); a failure here is the solver's (step limit,
       // unresolved chattering, a CVODE error): a result with its time and reason, exit 1.
       if (args->json) {

@@ -57,6 +57,10 @@ nlohmann::json WorkPrecisionJson(const std::string& scheme, const WorkPrecisionR
   nlohmann::json j;
   j["scheme"] = scheme;
   j["reference"] = r.reference;
+  const bool ok = r.reference_status == SimulationStatus::kOk;
+  j["status"] = ok ? "ok" : "failed";
+  j["reference_status"] = std::string(StatusName(r.reference_status));
+  if (!ok) j["message"] = "the reference failed: " + r.reference_message;
   j["reference_ise"] = Num(r.reference_metrics.ise);
   j["reference_isc"] = Num(r.reference_metrics.isc);
   j["points"] = nlohmann::json::array();
@@ -80,6 +84,11 @@ nlohmann::json WorkPrecisionJson(const std::string& scheme, const WorkPrecisionR
 void PrintWorkPrecision(const WorkPrecisionArgs& a, const WorkPrecisionResult& r) {
   fmt::print("work-precision, scheme {}, (kp, kv) = ({:g}, {:g}), T = {:g} s\n", a.scheme, a.kp,
              a.kv, a.T);
+  if (r.reference_status != SimulationStatus::kOk) {
+    fmt::print("reference: {}  {}: {}\nfailed: no reference, no errors to measure\n", r.reference,
+               StatusName(r.reference_status), r.reference_message);
+    return;
+  }
   fmt::print("reference: {}  ISE {:.10g}  ISC {:.10g}\n", r.reference, r.reference_metrics.ise,
              r.reference_metrics.isc);
   fmt::print("{:<14} {:>10} {:>10} {:>11} {:>11} {:>11} {:>10} {:>9}\n", "solver", "h", "rtol",
@@ -98,7 +107,8 @@ int RunWorkPrecisionCommand(const WorkPrecisionArgs& a) {
   } else {
     PrintWorkPrecision(a, r);
   }
-  return 0;
+  // Without its reference the comparison did not happen: a numerical outcome, exit 1.
+  return r.reference_status == SimulationStatus::kOk ? 0 : kExitFailure;
 }
 
 }  // namespace

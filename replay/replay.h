@@ -25,6 +25,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -70,7 +71,9 @@ struct ReplayRun {
   std::string message;
   // Velocity against the smoothed derivative of the logged position (samples away from the
   // smoothing window's reach of the ends).
-  double velocity_rms_error = 0, velocity_max_error = 0;
+  // NaN (null in JSON) until a run completes: a failed run has no metrics.
+  double velocity_rms_error = std::numeric_limits<double>::quiet_NaN(),
+         velocity_max_error = std::numeric_limits<double>::quiet_NaN();
   // Model runs: position against the log.
   std::optional<double> position_rms_error, position_max_error;
   // Observer runs with a reference: the replayed control.

@@ -26,6 +26,10 @@ namespace {
 // refuse a dropped or duplicated sample.
 constexpr double kTimeStepTolerance = 1e-3;
 
+// The shortest sample period a log may declare (1 MHz), and the longest latency in samples.
+constexpr double kMinSamplePeriod = 1e-6;
+constexpr double kMaxLatencySamples = 1e6;
+
 [[noreturn]] void Fail(std::string_view name, long line, const std::string& what) {
   if (line > 0) throw RigLogError(fmt::format("{}:{}: {}", name, line, what), line);
   throw RigLogError(fmt::format("{}: {}", name, what), line);
@@ -280,11 +284,26 @@ RigLogMetadata RigLogMetadata::FromEntries(std::vector<RigLogMetaEntry> entries,
       m.prior = p.Pair();
     }
   }
+  auto line_of = [&](std::string_view key) {
+    for (const RigLogMetaEntry& e : entries)
+      if (e.key == key) return e.line;
+    return header_line;
+  };
   if (m.sample_period == 0)
     Fail(name, header_line, "no '# sample_period: <s>' metadata line before the header");
   if (m.counts_per_rev == 0)
     Fail(name, header_line, "no '# counts_per_rev: <n>' metadata line before the header");
+  if (m.sample_period < kMinSamplePeriod)
+    Fail(name, line_of("sample_period"),
+         fmt::format("metadata sample_period {} s is below {} s (a 1 MHz rig)", m.sample_period,
+                     kMinSamplePeriod));
   const double samples = m.latency / m.sample_period;
+  // latency_samples() rounds to a long: a held input delayed by more than kMaxLatencySamples is
+  // no latency a rig has, and beyond it the count would not be representable.
+  if (!(samples <= kMaxLatencySamples))
+    Fail(name, line_of("latency"),
+         fmt::format("metadata latency {} s is more than {} sample periods", m.latency,
+                     kMaxLatencySamples));
   if (std::abs(samples - std::round(samples)) > 1e-6 * std::max(1.0, samples)) {
     long line = header_line;
     for (const RigLogMetaEntry& e : entries)

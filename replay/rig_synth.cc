@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -59,6 +60,9 @@ double SampleTime(long k, double dt) {
 
 std::string Num(double x) { return fmt::format("{}", x); }
 
+// The most samples a synthesised log may have: 1e7 (5.5 h at 500 Hz) is 240 MB of columns.
+constexpr double kMaxSynthSamples = 1e7;
+
 // Duty magnitudes of Phase A: evenly spaced from 1.5x the largest breakaway friction to 0.9.
 double LowestLevel(const RigSynthOptions& o) {
   const RigPlantParams& p = o.plant;
@@ -108,8 +112,13 @@ class SampledRig {
         x_(plant_.RestState(0.0, 2.0 * random.Uniform() - 1.0)),
         pending_(static_cast<std::size_t>(o.latency_samples), 0.0) {}
 
+  // Throws RigSynthError where the encoder reading is not an int64 (a plant that blew up):
+  // a non-finite position must not become a count.
   std::int64_t Counts() const {
-    return static_cast<std::int64_t>(std::floor(x_[0] * counts_per_rad_ + phase_));
+    const double c = std::floor(x_[0] * counts_per_rad_ + phase_);
+    if (!(std::abs(c) < 9e18))
+      throw RigSynthError(fmt::format("the synthesised plant diverged: position {} rad", x_[0]));
+    return static_cast<std::int64_t>(c);
   }
   double Radians(std::int64_t counts) const { return CountsToRadians(counts, o_.counts_per_rev); }
 
@@ -167,6 +176,9 @@ void RunTracking(const RigSynthOptions& o, const LoopConfig& c, const Observer& 
     const double y = rig.Radians(counts);
     const ReferenceSample r = reference.At(t);
     const double duty = ControlAt(c.plant, c.gains, y, so.Estimate(y, z), r);
+    if (!std::isfinite(duty))
+      throw RigSynthError(
+          fmt::format("the synthesised loop diverged: duty {} at t = {} s", duty, t));
     log.t.push_back(t);
     log.counts.push_back(counts);
     log.duty.push_back(duty);
@@ -235,21 +247,29 @@ bool RigSynthOptions::IsValid(std::string* error) const {
   const double friction_rate =
       p.c * (1 + 0.5 * p.coulomb_asymmetry) * p.stribeck_ratio / (p.friction_velocity * jm);
   const double gear_rate = p.rigid() ? 0.0 : 2.0 * std::numbers::pi * p.gear_resonance_hz;
+  // The viscous modes b_m / J_m and b_l / J_l (models/rig_plant.h): a large b makes them the
+  // fastest, and an RK4 step beyond its stability bound would write non-finite samples.
+  const double viscous_rate =
+      p.rigid() ? p.b / p.J
+                : std::max(p.b * (1.0 - p.load_viscous_fraction) / jm,
+                           p.b * p.load_viscous_fraction / (p.J * p.load_inertia_fraction));
   if (!positive("RigSynthOptions::plant.gear_resonance_hz", p.gear_resonance_hz) ||
       !non_negative("RigSynthOptions::plant.gear_damping_ratio", p.gear_damping_ratio))
     return false;
-  if (h * std::max(friction_rate, gear_rate) > 1.0)
+  const double fastest = std::max({friction_rate, gear_rate, viscous_rate});
+  if (!(h * fastest <= 1.0))
     return Fail(error, FieldMessage("RigSynthOptions::substeps", substeps,
                                     fmt::format("too few for the plant's fastest mode "
                                                 "({:.0f} 1/s): need h * rate <= 1",
-                                                std::max(friction_rate, gear_rate))));
+                                                fastest)));
   if (experiment == RigExperiment::kTracking) {
     if (!positive("RigSynthOptions::T", T)) return false;
     if (GridSteps(T, sample_period) < 1)
       return Fail(error,
                   FieldMessage("RigSynthOptions::T", T, "must be a whole number of samples"));
-    if (T / sample_period > 1e8)
-      return Fail(error, FieldMessage("RigSynthOptions::T", T, "is more than 1e8 samples"));
+    if (T / sample_period > kMaxSynthSamples)
+      return Fail(error, FieldMessage("RigSynthOptions::T", T,
+                                      fmt::format("is more than {:g} samples", kMaxSynthSamples)));
     std::string loop_error;
     if (!ControllerConfig(*this).IsValid(&loop_error)) return Fail(error, loop_error);
   } else {
@@ -271,6 +291,16 @@ bool RigSynthOptions::IsValid(std::string* error) const {
       if (!check(Finite(f) && f > 0 && f < 0.25 / sample_period, "RigSynthOptions::phase_b_hz", f,
                  "must be in (0, f_Nyquist / 2)"))
         return false;
+    // IdentificationSchedule(): each level held in both directions, then the Phase B sinusoids.
+    const double samples =
+        2.0 * levels * std::max(1.0, HoldTime(*this) / sample_period) +
+        static_cast<double>(phase_b_hz.size()) * (phase_b_duration / sample_period) + 1;
+    if (!(samples <= kMaxSynthSamples))
+      return Fail(error, FieldMessage("RigSynthOptions::hold", HoldTime(*this),
+                                      fmt::format("the experiment would be {:.3g} samples, more "
+                                                  "than {:g} (--levels, --hold, "
+                                                  "--phase-b-duration)",
+                                                  samples, kMaxSynthSamples)));
   }
   return true;
 }

@@ -16,6 +16,7 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -67,7 +68,14 @@ struct RigSynthOptions {
   PlantParams Model() const;
 };
 
-// Precondition: options.IsValid().
+// A synthesis whose plant or loop left the finite numbers (IsValid() bounds the step against
+// the plant's fastest mode, so this is a safety net): no log is written from it.
+class RigSynthError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Precondition: options.IsValid(). Throws RigSynthError on a non-finite sample.
 RigLog SynthesiseRigLog(const RigSynthOptions& options);
 
 // For the hardware tables (paper Tables 7 and 8) computed from synthesised logs: one tracking

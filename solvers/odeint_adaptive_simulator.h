@@ -134,7 +134,8 @@ IntegrationResult<Aug::kQuad> RunAdaptive(Aug& aug, Stepper& stepper, const Simu
     long consecutive_rejects = 0;
     while (!SameTime(t, te)) {
       if (stats->steps + stats->rejected_steps >= opt.max_steps) {
-        return EndFailed<kQ>(t, StepLimitMessage(opt.max_steps, t), *stats);
+        return EndFailed<kQ>(
+            t, StepLimitMessage(opt.max_steps, t, stats->steps, stats->rejected_steps), *stats);
       }
       const double target = std::min(te, schedule.next());
       const bool clamped = dt >= target - t;

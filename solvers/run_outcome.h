@@ -76,8 +76,17 @@ IntegrationResult<kSize> EndDiverged(double t, double bound, const SolverStatist
   return r;
 }
 
+// The limit counts step attempts, accepted and rejected alike (SimulationOptions::max_steps):
+// the message says so, so that it agrees with the statistics' accepted `steps`.
 inline std::string StepLimitMessage(long limit, double t) {
-  return fmt::format("step limit of {} steps reached at t = {:.9g} s without finishing", limit, t);
+  return fmt::format("step limit of {} step attempts reached at t = {:.9g} s without finishing",
+                     limit, t);
+}
+inline std::string StepLimitMessage(long limit, double t, long accepted, long rejected) {
+  return fmt::format(
+      "step limit of {} step attempts ({} accepted, {} rejected) reached at t = {:.9g} s "
+      "without finishing",
+      limit, accepted, rejected, t);
 }
 
 template <class Range>

@@ -10,6 +10,8 @@ namespace obsverify {
 long GridSteps(double t, double h) {
   if (!(h > 0) || !std::isfinite(t / h)) return -1;
   const double n = std::round(t / h);
+  // Checked before the conversion: a double beyond the range of long has no long value.
+  if (!(std::abs(n) <= static_cast<double>(kMaxGridSteps))) return -1;
   if (std::abs(n * h - t) > 1e-9 * std::max(1.0, std::abs(t))) return -1;
   return static_cast<long>(n);
 }
@@ -57,15 +59,15 @@ bool SimulationOptions::IsValid(std::string* error) const {
                                "solver '" + solver + "' is fixed-step and needs a step"));
     if (!(std::isfinite(dt) && dt > 0))
       return fail(FieldMessage("SimulationOptions::dt", dt, "must be > 0"));
+    if (!(T / dt <= static_cast<double>(kMaxGridSteps)))
+      return fail(
+          FieldMessage("SimulationOptions::T", T,
+                       "is more than 2e9 steps SimulationOptions::dt = " + ShortestNumber(dt)));
     const long n = GridSteps(T, dt);
     if (n < 1)
       return fail(FieldMessage(
           "SimulationOptions::T", T,
           "must be a whole number of steps SimulationOptions::dt = " + ShortestNumber(dt)));
-    if (n > 2'000'000'000L)
-      return fail(
-          FieldMessage("SimulationOptions::T", T,
-                       "is more than 2e9 steps SimulationOptions::dt = " + ShortestNumber(dt)));
     if (GridSteps(t_from, dt) < 0)
       return fail(FieldMessage(
           "SimulationOptions::t_from", t_from,

@@ -34,8 +34,12 @@ struct SimulationOptions {
   bool IsValid(std::string* error) const;
 };
 
+// The most steps a fixed-step grid may have (IsValid() refuses a longer one): the step count
+// stays a long, and a run of 2e9 steps is hours already.
+inline constexpr long kMaxGridSteps = 2'000'000'000L;
+
 // Number of steps of size h that fit exactly in [0, t]; -1 if t is not on the grid
-// (to a relative 1e-9, so that 60 / 1e-3 counts as 60000).
+// (to a relative 1e-9, so that 60 / 1e-3 counts as 60000) or needs more than kMaxGridSteps.
 long GridSteps(double t, double h);
 
 }  // namespace obsverify

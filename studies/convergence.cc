@@ -68,6 +68,19 @@ bool ValidateConvergence(const LoopConfig& config, const SimulationOptions& base
     for (std::size_t j = i + 1; j < options.dts.size(); ++j)
       if (options.dts[i] == options.dts[j])
         return fail(FieldMessage("ConvergenceOptions::dts", options.dts[i], "listed twice"));
+  // A ladder is written coarsest first, h_1 > h_2 > ... (docs/cli.md §6.8): one in another
+  // order is refused, not sorted silently, so the rows are the ladder as typed.
+  for (std::size_t i = 1; i < options.dts.size(); ++i)
+    if (!(options.dts[i] < options.dts[i - 1]))
+      return fail(FieldMessage(
+          "ConvergenceOptions::dts", options.dts[i],
+          "the ladder must decrease strictly (after " + ShortestNumber(options.dts[i - 1]) + ")"));
+  if (!options.reference_solver.empty() && FindSolver(options.reference_solver) == nullptr) {
+    std::string names;
+    for (const SolverInfo& s : Solvers()) names += std::string(s.name) + ", ";
+    return fail(FieldMessage("ConvergenceOptions::reference_solver", options.reference_solver,
+                             "unknown solver (known: " + names + "or none)"));
+  }
   for (double h : options.dts) {
     SimulationOptions o = base;
     o.dt = h;

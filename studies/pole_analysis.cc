@@ -4,12 +4,27 @@
 #include <string>
 
 namespace obsverify {
+namespace {
+
+constexpr double kMinGain = 1e-50, kMaxGain = 1e50;
+
+}  // namespace
 
 bool PoleAnalysisInput::IsValid(std::string* error) const {
   if (!(std::isfinite(kp) && kp > 0 && std::isfinite(kv) && kv > 0)) {
     if (error)
       *error =
           "PoleAnalysisInput::kp and PoleAnalysisInput::kv must be > 0 (a stable error polynomial)";
+    return false;
+  }
+  // Products and ratios of the gains and poles (kv^2, kp kv, |p1|^2 ~ (kp / kv)^2) stay normal
+  // doubles for gains in [kMinGain, kMaxGain]: beyond, ISE_nom and the poles would be overflow
+  // or round-off.
+  if (!(kp >= kMinGain && kp <= kMaxGain && kv >= kMinGain && kv <= kMaxGain)) {
+    if (error)
+      *error =
+          "PoleAnalysisInput::kp and PoleAnalysisInput::kv must be in [1e-50, 1e50] (the "
+          "analysis would leave the double range)";
     return false;
   }
   if (!(std::isfinite(e0) && std::isfinite(de0))) {

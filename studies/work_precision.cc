@@ -17,7 +17,9 @@ bool WorkPrecisionOptions::IsValid(std::string* error) const {
   };
   for (const std::string& s : solvers)
     if (FindSolver(s) == nullptr) return fail("unknown solver '" + s + "'");
-  if (repeats < 1) return fail("WorkPrecisionOptions::repeats must be >= 1");
+  // More repeats sharpen a median that two shared cores make noisy anyway; 100 is plenty.
+  if (repeats < 1 || repeats > 100)
+    return fail("WorkPrecisionOptions::repeats must be in [1, 100]");
   for (double h : dts)
     if (!(h > 0) || GridSteps(T, h) < 1)
       return fail("every WorkPrecisionOptions::dts step must divide WorkPrecisionOptions::T");
@@ -61,7 +63,10 @@ WorkPrecisionResult RunWorkPrecision(const WorkPrecisionOptions& options) {
     out.reference = ref.solver + " at rtol = " + label;
   }
   const SimulationResult r = Simulate(config, ref);
+  out.reference_status = r.status;
+  out.reference_message = r.message;
   out.reference_metrics = r.metrics;
+  if (!r.ok()) return out;  // nothing to measure the errors against
 
   std::vector<std::string> names = options.solvers;
   if (names.empty())
@@ -98,8 +103,10 @@ WorkPrecisionResult RunWorkPrecision(const WorkPrecisionOptions& options) {
       p.message = run.message;
       p.metrics = run.metrics;
       p.stats = run.stats;
-      p.ise_error = RelativeError(run.metrics.ise, out.reference_metrics.ise);
-      p.isc_error = RelativeError(run.metrics.isc, out.reference_metrics.isc);
+      if (run.ok()) {
+        p.ise_error = RelativeError(run.metrics.ise, out.reference_metrics.ise);
+        p.isc_error = RelativeError(run.metrics.isc, out.reference_metrics.isc);
+      }
       out.points.push_back(std::move(p));
     }
   }

@@ -3,6 +3,7 @@
 // loop, error of each metric against a tight reference, median wall time and RHS evaluations.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -34,14 +35,19 @@ struct WorkPrecisionPoint {
   SimulationStatus status = SimulationStatus::kNotRun;
   std::string message;
   Metrics metrics;
-  double ise_error = 0;  // |ISE - ISE_ref| / ISE_ref
-  double isc_error = 0;
+  // |ISE - ISE_ref| / ISE_ref; NaN for a run that did not finish ok.
+  double ise_error = std::numeric_limits<double>::quiet_NaN();
+  double isc_error = std::numeric_limits<double>::quiet_NaN();
   double median_seconds = 0;
   SolverStatistics stats;
 };
 
 struct WorkPrecisionResult {
   std::string reference;  // how the reference was computed
+  // The reference run's outcome: unless ok, its metrics are no reference, no point is run and
+  // the result is failed with reference_message as the reason.
+  SimulationStatus reference_status = SimulationStatus::kNotRun;
+  std::string reference_message;
   Metrics reference_metrics;
   std::vector<WorkPrecisionPoint> points;
 };
