@@ -65,8 +65,12 @@ LoopConfig ParseLoopConfig(const LoopArgs& a) {
   return c;
 }
 
-// Observer options: the scheme's own are applied, the others' noted as ignored.
+// Observer options: the scheme's own are applied, the others' noted as ignored. An ignored
+// list is parsed all the same: a malformed value is an error whatever the scheme.
 void ApplyObserverOptions(const LoopArgs& a, LoopConfig* c) {
+  const auto prior = a.prior ? std::optional(ParseList<2>("--prior", *a.prior)) : std::nullopt;
+  const auto thh_0 = a.thh_0 ? std::optional(ParseList<2>("--thh-0", *a.thh_0)) : std::nullopt;
+  const auto gamma = a.gamma ? std::optional(ParseList<2>("--gamma", *a.gamma)) : std::nullopt;
   if (IsSta(c->scheme)) {
     if (!a.L) throw UsageError("--L is required for --scheme " + a.scheme);
     c->L = *a.L;
@@ -74,7 +78,7 @@ void ApplyObserverOptions(const LoopArgs& a, LoopConfig* c) {
       if (c->scheme != Scheme::kStaBoundaryLayer) Note("--nu is used by --scheme sta-bl only");
       c->nu = *a.nu;
     }
-    if (a.prior) c->prior = ParseList<2>("--prior", *a.prior);
+    if (prior) c->prior = *prior;
     if (a.eo_0) c->eo_0 = *a.eo_0;
     if (a.thh_0) Note("--thh-0 is used by --scheme ii only");
     if (a.k1) Note("--k1 is used by --scheme ii only");
@@ -85,9 +89,9 @@ void ApplyObserverOptions(const LoopArgs& a, LoopConfig* c) {
   if (a.nu) Note("--nu is used by --scheme sta-bl only");
   if (a.prior) Note("--prior is used by the STA schemes only (the I&I start is --thh-0)");
   if (a.eo_0) Note("--eo-0 is used by the STA schemes only");
-  if (a.thh_0) c->thh_0 = ParseList<2>("--thh-0", *a.thh_0);
+  if (thh_0) c->thh_0 = *thh_0;
   if (a.k1) c->k1 = *a.k1;
-  if (a.gamma) c->gamma = ParseList<2>("--gamma", *a.gamma);
+  if (gamma) c->gamma = *gamma;
 }
 
 SimulationOptions ParseSimulationOptions(const LoopArgs& a) {

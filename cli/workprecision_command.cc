@@ -18,7 +18,8 @@ nlohmann::json Num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlo
 struct WorkPrecisionArgs {
   std::string scheme = "ii";
   double kp = 1600, kv = 1100, L = 15, T = 60, layer_h = 1e-3;
-  std::string solvers, dts, rtols;
+  // Unset: the defaults; given, parsed (an empty value is refused, not read as the default).
+  std::optional<std::string> solvers, dts, rtols;
   int repeats = 3;
   bool json = false;
 };
@@ -33,17 +34,17 @@ WorkPrecisionOptions BuildWorkPrecision(const WorkPrecisionArgs& a) {
   o.config.layer_h = a.layer_h;
   o.T = a.T;
   o.repeats = a.repeats;
-  if (!a.solvers.empty()) {
+  if (a.solvers) {
     std::size_t start = 0;
     while (true) {
-      const std::size_t comma = a.solvers.find(',', start);
-      o.solvers.push_back(a.solvers.substr(start, comma - start));
+      const std::size_t comma = a.solvers->find(',', start);
+      o.solvers.push_back(a.solvers->substr(start, comma - start));
       if (comma == std::string::npos) break;
       start = comma + 1;
     }
   }
-  if (!a.dts.empty()) o.dts = ParseNumbers("--dts", a.dts);
-  if (!a.rtols.empty()) o.rtols = ParseNumbers("--rtols", a.rtols);
+  if (a.dts) o.dts = ParseNumbers("--dts", *a.dts);
+  if (a.rtols) o.rtols = ParseNumbers("--rtols", *a.rtols);
   std::string error;
   static constexpr FieldFlag kFlags[] = {{"WorkPrecisionOptions::repeats", "--repeats"},
                                          {"WorkPrecisionOptions::dts", "--dts"},

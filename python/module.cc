@@ -8,6 +8,7 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <exception>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <span>
@@ -36,6 +37,21 @@ namespace py = pybind11;
 
 namespace obsverify::python {
 namespace {
+
+// The CLI holds its notes until a command has run (cli/cli_util.h): a call prints them when it
+// returns, and drops them when it raises, as the command line does.
+struct Notes {
+  Notes() = default;
+  Notes(const Notes&) = delete;
+  Notes& operator=(const Notes&) = delete;
+  ~Notes() {
+    if (std::uncaught_exceptions() > 0) {
+      cli::DiscardNotes();
+    } else {
+      cli::FlushNotes();
+    }
+  }
+};
 
 using cli::UsageError;
 
@@ -124,6 +140,7 @@ py::tuple SimulateLoop(const py::dict& kw, bool trajectory, double every) {
   auto columns = std::make_unique<Columns>();
   {
     py::gil_scoped_release release;
+    const Notes notes;
     const auto [config, options] = cli::BuildLoop(args);
     // eo = xh1 - x1 of the STA schemes (the observer's first state, docs/model.md §1); the I&I
     // observer has no output error.
@@ -166,6 +183,7 @@ py::object Converge(const py::dict& kw, const std::string& dts, const std::strin
   nlohmann::json j;
   {
     py::gil_scoped_release release;
+    const Notes notes;
     if (threads < 0) throw UsageError("--threads must be >= 0");
     auto [config, options] = cli::BuildLoop(args, /*require_step=*/false);
     ConvergenceOptions co;
@@ -194,6 +212,7 @@ py::object Roundoff(const py::dict& kw, const std::string& realisations, const s
   nlohmann::json j;
   {
     py::gil_scoped_release release;
+    const Notes notes;
     j = cli::RoundoffJson(cli::ComputeRoundoff(args));
   }
   return ToPython(j);

@@ -6,6 +6,7 @@
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -21,7 +22,8 @@
 namespace obsverify::test_support {
 
 struct CliRun {
-  int status = -1;
+  int status = -1;  // the exit status; -1 when killed by a signal
+  bool timed_out = false;
   std::string out, err;
 };
 
@@ -51,8 +53,10 @@ inline std::filesystem::path TempDir(const std::string& suffix) {
   return dir;
 }
 
-// Runs the binary with `args`; the captured streams go through files named after `tag`.
-inline CliRun RunCli(const std::vector<std::string>& args, const std::string& tag = "cli") {
+// Runs the binary with `args`; the captured streams go through files named after `tag`. With
+// timeout_seconds > 0 the child is killed by SIGALRM after that long (status -1, timed_out).
+inline CliRun RunCli(const std::vector<std::string>& args, const std::string& tag = "cli",
+                     unsigned timeout_seconds = 0) {
   const std::string out = TempPath(tag + ".out"), err = TempPath(tag + ".err");
   std::vector<std::string> argv_storage{OBSVERIFY_BINARY};
   argv_storage.insert(argv_storage.end(), args.begin(), args.end());
@@ -69,12 +73,14 @@ inline CliRun RunCli(const std::vector<std::string>& args, const std::string& ta
     ::dup2(in, 0);
     ::dup2(o, 1);
     ::dup2(e, 2);
+    if (timeout_seconds > 0) ::alarm(timeout_seconds);  // survives execv; default: terminate
     ::execv(argv[0], argv.data());
     ::_exit(127);
   }
   int raw = 0;
   if (pid < 0 || ::waitpid(pid, &raw, 0) != pid) return r;
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  r.timed_out = WIFSIGNALED(raw) && WTERMSIG(raw) == SIGALRM;
   r.out = Slurp(out);
   r.err = Slurp(err);
   std::filesystem::remove(out);

@@ -1,0 +1,534 @@
+// Malformed command lines over every subcommand (issue 13, "a CLI contract test"): the built
+// binary must answer each with exit 2, exactly one stderr line "obsverify: error: ..." and an
+// empty stdout, or with a valid result (exit 0, or exit 1 for a run that failed numerically,
+// stdout a JSON object under --json, stderr notes only). The lines are generated
+// deterministically: every option with every value of its kind's pool, each option left without
+// its value, given twice and in the --opt=value form, unknown flags, and fixed-seed mixtures of
+// several malformed values. The commands run cheap (short horizons, one solver, a short log);
+// `verify` and `reproduce` get a data folder that does not exist, so that no line starts a full
+// run whatever its option says.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdint>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include "tests/cli_run.h"
+
+namespace obsverify {
+namespace {
+
+using test_support::CliRun;
+using test_support::RunCli;
+using test_support::TempPath;
+
+enum class Kind { kNumber, kInteger, kPair, kLadder, kText, kPath };
+
+struct Option {
+  std::string name;
+  Kind kind;
+};
+
+struct Command {
+  std::string label;
+  std::vector<std::string> prefix;                        // subcommand and positionals
+  std::vector<std::pair<std::string, std::string>> base;  // a cheap valid configuration
+  std::vector<Option> options;
+};
+
+// The value pools: malformed (empty, spaces, hex, NaN, inf, out of range, a flag in place of the
+// value) and extreme but well-formed (huge, tiny, zero, negative).
+const std::vector<std::string> kNumbers = {"",       "--json",
+                                           "nan",    "inf",
+                                           "-inf",   "0x10",
+                                           " 1",     "1 ",
+                                           "1e400",  "+-1",
+                                           "1,2",    "abc",
+                                           "1e",     "1e20",
+                                           "-1e20",  "1e308",
+                                           "5e-324", "0",
+                                           "-1",     "+1",
+                                           "2.5",    "9223372036854775808"};
+const std::vector<std::string> kIntegers = {"",
+                                            "--json",
+                                            "nan",
+                                            "0x10",
+                                            "1e3",
+                                            "1.0",
+                                            " 1",
+                                            "+-1",
+                                            "abc",
+                                            "0",
+                                            "-1",
+                                            "+2",
+                                            "2147483648",
+                                            "9223372036854775807",
+                                            "99999999999999999999",
+                                            "-9223372036854775809"};
+const std::vector<std::string> kPairs = {
+    "",      "--json", "1",    "1,",      ",1",  "1,,2",  "1,2,3",       "1;2",     "nan,1",
+    "1,inf", "0x1,2",  " 1,2", "1e400,1", "0,0", "-1,-1", "1e308,1e308", "5e-324,1"};
+const std::vector<std::string> kLadders = {"",           "--json",    ",",         "1e-3,", ",1e-3",
+                                           "1e-3,,5e-4", "nan",       "1e-3,inf",  "0x1",   " 1e-3",
+                                           "1e-3;5e-4",  "5e-4,1e-3", "5e-4,5e-4", "0",     "-1e-3",
+                                           "1e400",      "5e-324",    "1e20"};
+const std::vector<std::string> kTexts = {"",    " ", "--json", "-",       "bogus",
+                                         "a,b", ",", "none",   "\xff\xfe"};
+// Paths: never a relative name (a valid run would write it into the working directory).
+const std::vector<std::string> kPaths = {"", "--json", "/nonexistent-obsverify-dir/x.csv", "/"};
+
+// Syntactically bad in every kind: the mixtures draw from these.
+const std::vector<std::string> kBad = {"", "--json", "nan", "0x10", " 1", "1e400", "+-1", "abc"};
+
+const std::vector<std::string>& Pool(Kind k) {
+  switch (k) {
+    case Kind::kNumber:
+      return kNumbers;
+    case Kind::kInteger:
+      return kIntegers;
+    case Kind::kPair:
+      return kPairs;
+    case Kind::kLadder:
+      return kLadders;
+    case Kind::kText:
+      return kTexts;
+    case Kind::kPath:
+      return kPaths;
+  }
+  return kTexts;
+}
+
+std::vector<Option> LoopOptions(bool with_dt, const std::string& trajectory_flag) {
+  std::vector<Option> o = {
+      {"--scheme", Kind::kText}, {"--kp", Kind::kNumber},        {"--kv", Kind::kNumber},
+      {"--L", Kind::kNumber},    {"--nu", Kind::kNumber},        {"--T", Kind::kNumber},
+      {"--from", Kind::kNumber}, {"--xh2-0", Kind::kNumber},     {"--eo-0", Kind::kNumber},
+      {"--prior", Kind::kPair},  {"--thh-0", Kind::kPair},       {"--k1", Kind::kNumber},
+      {"--gamma", Kind::kPair},  {"--solver", Kind::kText},      {"--plant-solver", Kind::kText},
+      {"--rtol", Kind::kNumber}, {"--atol", Kind::kNumber},      {"--max-steps", Kind::kInteger},
+      {"--plant", Kind::kText},  {trajectory_flag, Kind::kText}, {"--arith", Kind::kText}};
+  if (with_dt) o.push_back({"--dt", Kind::kNumber});
+  return o;
+}
+
+std::vector<std::pair<std::string, std::string>> LoopBase(bool with_dt) {
+  std::vector<std::pair<std::string, std::string>> b = {
+      {"--scheme", "sta-bl"}, {"--L", "15"}, {"--kp", "1600"}, {"--kv", "1100"}, {"--T", "0.1"}};
+  if (with_dt) b.push_back({"--dt", "1e-3"});
+  return b;
+}
+
+std::vector<Option> Concat(std::vector<Option> a, const std::vector<Option>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+std::vector<Command> Commands(const std::string& synth_out, const std::string& short_log) {
+  const std::string data = OBSVERIFY_SOURCE_DIR "/data";
+  const std::string missing_data = "/nonexistent-obsverify-data";
+  std::vector<Command> c;
+  {
+    Command s{"simulate", {"simulate"}, LoopBase(true), LoopOptions(true, "--reference")};
+    s.options.push_back({"--trajectory", Kind::kPath});
+    s.options.push_back({"--every", Kind::kNumber});
+    c.push_back(s);
+  }
+  {
+    Command s{"converge", {"converge"}, LoopBase(false), LoopOptions(false, "--trajectory")};
+    for (auto kv : std::vector<std::pair<std::string, std::string>>{
+             {"--dts", "1e-3,5e-4"}, {"--reference", "none"}, {"--threads", "1"}})
+      s.base.push_back(kv);
+    s.options = Concat(
+        s.options,
+        {{"--dts", Kind::kLadder}, {"--reference", Kind::kText}, {"--threads", Kind::kInteger}});
+    c.push_back(s);
+  }
+  {
+    Command s{"roundoff", {"roundoff"}, LoopBase(true), LoopOptions(true, "--reference")};
+    for (auto kv : std::vector<std::pair<std::string, std::string>>{{"--realisations", "plain"},
+                                                                    {"--kicks", "eo"},
+                                                                    {"--magnitudes", "ulp"},
+                                                                    {"--threads", "1"}})
+      s.base.push_back(kv);
+    s.options = Concat(s.options, {{"--realisations", Kind::kText},
+                                   {"--kicks", Kind::kText},
+                                   {"--magnitudes", Kind::kLadder},
+                                   {"--scale", Kind::kNumber},
+                                   {"--match", Kind::kText},
+                                   {"--threads", Kind::kInteger}});
+    c.push_back(s);
+  }
+  c.push_back({"poles",
+               {"poles"},
+               {{"--kp", "1600"}, {"--kv", "1100"}},
+               {{"--kp", Kind::kNumber}, {"--kv", Kind::kNumber}}});
+  c.push_back({"gains",
+               {"gains"},
+               {{"--alpha1", "16.5"}, {"--alpha2", "6"}},
+               {{"--alpha1", Kind::kNumber}, {"--alpha2", Kind::kNumber}}});
+  c.push_back({"study",
+               {"study", data + "/studies/section3_poles.toml"},
+               {{"--threads", "1"}},
+               {{"--threads", Kind::kInteger}}});
+  c.push_back({"verify",
+               {"verify"},
+               {{"--data", missing_data}, {"--threads", "1"}},
+               {{"--threads", Kind::kInteger}}});
+  c.push_back({"reproduce",
+               {"reproduce"},
+               {{"--data", missing_data}, {"--threads", "1"}},
+               {{"--threads", Kind::kInteger}}});
+  c.push_back({"workprecision",
+               {"workprecision"},
+               {{"--T", "0.1"},
+                {"--solvers", "euler"},
+                {"--dts", "1e-3"},
+                {"--rtols", "1e-4"},
+                {"--repeats", "1"}},
+               {{"--scheme", Kind::kText},
+                {"--kp", Kind::kNumber},
+                {"--kv", Kind::kNumber},
+                {"--L", Kind::kNumber},
+                {"--T", Kind::kNumber},
+                {"--layer-h", Kind::kNumber},
+                {"--solvers", Kind::kText},
+                {"--dts", Kind::kLadder},
+                {"--rtols", Kind::kLadder},
+                {"--repeats", Kind::kInteger}}});
+  const std::vector<Option> synth = {{"--experiment", Kind::kText},
+                                     {"--out", Kind::kPath},
+                                     {"--J", Kind::kNumber},
+                                     {"--b", Kind::kNumber},
+                                     {"--c", Kind::kNumber},
+                                     {"--vt", Kind::kNumber},
+                                     {"--seed", Kind::kInteger},
+                                     {"--scheme", Kind::kText},
+                                     {"--kp", Kind::kNumber},
+                                     {"--kv", Kind::kNumber},
+                                     {"--L", Kind::kNumber},
+                                     {"--nu", Kind::kNumber},
+                                     {"--k1", Kind::kNumber},
+                                     {"--gamma", Kind::kPair},
+                                     {"--thh-0", Kind::kPair},
+                                     {"--prior", Kind::kPair},
+                                     {"--T", Kind::kNumber},
+                                     {"--counts-per-rev", Kind::kNumber},
+                                     {"--latency-samples", Kind::kInteger},
+                                     {"--disturbance", Kind::kNumber},
+                                     {"--asymmetry", Kind::kNumber},
+                                     {"--stribeck-ratio", Kind::kNumber},
+                                     {"--backlash-deg", Kind::kNumber},
+                                     {"--substeps", Kind::kInteger},
+                                     {"--levels", Kind::kInteger},
+                                     {"--hold", Kind::kNumber},
+                                     {"--phase-b-duration", Kind::kNumber}};
+  c.push_back({"rig-synth tracking",
+               {"rig-synth"},
+               {{"--experiment", "tracking"}, {"--T", "0.1"}, {"--out", synth_out}},
+               synth});
+  c.push_back({"rig-synth identification",
+               {"rig-synth"},
+               {{"--experiment", "identification"},
+                {"--hold", "0.02"},
+                {"--phase-b-duration", "0.02"},
+                {"--out", synth_out}},
+               synth});
+  c.push_back({"identify",
+               {"identify", data + "/rig/identification_paper_rig.csv"},
+               {},
+               {{"--vt", Kind::kNumber}, {"--window", Kind::kNumber}}});
+  c.push_back({"replay",
+               {"replay", short_log},
+               {{"--observers", "fd,sta-bl"}, {"--solvers", "euler"}},
+               {{"--J", Kind::kNumber},
+                {"--b", Kind::kNumber},
+                {"--c", Kind::kNumber},
+                {"--vt", Kind::kNumber},
+                {"--kp", Kind::kNumber},
+                {"--kv", Kind::kNumber},
+                {"--L", Kind::kNumber},
+                {"--nu", Kind::kNumber},
+                {"--k1", Kind::kNumber},
+                {"--gamma", Kind::kPair},
+                {"--thh-0", Kind::kPair},
+                {"--prior", Kind::kPair},
+                {"--observers", Kind::kText},
+                {"--solvers", Kind::kText},
+                {"--rtol", Kind::kNumber},
+                {"--atol", Kind::kNumber},
+                {"--max-steps", Kind::kInteger},
+                {"--v0", Kind::kNumber},
+                {"--spectrum-from", Kind::kNumber}}});
+  return c;
+}
+
+// A generated line, and whether the contract demands that it be refused (exit 2): a malformed
+// number, a missing value, an option given twice, an unknown flag. The others may be refused
+// (an impossible value) or give a valid result.
+struct Generated {
+  std::vector<std::string> args;
+  bool must_refuse = false;
+};
+
+// The values of a kind's pool that are malformed in its syntax (docs/cli.md §6.1): refused
+// whatever the option. A text option must refuse only a missing value.
+bool Malformed(Kind k, const std::string& v) {
+  if (v.rfind("--", 0) == 0) return true;
+  static const std::vector<std::string> kNumber = {"",   "nan",   "inf", "-inf", "0x10", " 1",
+                                                   "1 ", "1e400", "+-1", "1,2",  "abc",  "1e"};
+  static const std::vector<std::string> kInteger = {"",
+                                                    "nan",
+                                                    "0x10",
+                                                    "1e3",
+                                                    "1.0",
+                                                    " 1",
+                                                    "+-1",
+                                                    "abc",
+                                                    "99999999999999999999",
+                                                    "-9223372036854775809"};
+  static const std::vector<std::string> kPair = {
+      "", "1", "1,", ",1", "1,,2", "1,2,3", "1;2", "nan,1", "1,inf", "0x1,2", " 1,2", "1e400,1"};
+  static const std::vector<std::string> kLadder = {"",           ",",         "1e-3,",    ",1e-3",
+                                                   "1e-3,,5e-4", "nan",       "1e-3,inf", "0x1",
+                                                   " 1e-3",      "1e-3;5e-4", "1e400"};
+  auto in = [&v](const std::vector<std::string>& set) {
+    for (const std::string& x : set)
+      if (x == v) return true;
+    return false;
+  };
+  switch (k) {
+    case Kind::kNumber:
+      return in(kNumber);
+    case Kind::kInteger:
+      return in(kInteger);
+    case Kind::kPair:
+      return in(kPair);
+    case Kind::kLadder:
+      return in(kLadder);
+    case Kind::kText:
+    case Kind::kPath:
+      return false;
+  }
+  return false;
+}
+
+// The command line with `name` set to `value` (replacing the base's), then --json.
+std::vector<std::string> Line(const Command& c,
+                              const std::vector<std::pair<std::string, std::string>>& set) {
+  std::vector<std::string> out = c.prefix;
+  auto overridden = [&](const std::string& name) {
+    for (const auto& s : set)
+      if (s.first == name) return true;
+    return false;
+  };
+  for (const auto& [name, value] : c.base) {
+    if (overridden(name)) continue;
+    out.push_back(name);
+    out.push_back(value);
+  }
+  for (const auto& [name, value] : set) {
+    out.push_back(name);
+    out.push_back(value);
+  }
+  out.push_back("--json");
+  return out;
+}
+
+std::vector<std::string> Base(const Command& c) { return Line(c, {}); }
+
+std::vector<Generated> Generate(const std::vector<Command>& commands) {
+  std::vector<Generated> lines;
+  // Whole lines.
+  for (std::vector<std::string> l :
+       std::vector<std::vector<std::string>>{{},
+                                             {"--json"},
+                                             {"bogus"},
+                                             {"SIMULATE"},
+                                             {"simulate"},
+                                             {"poles", "gains"},
+                                             {""},
+                                             {"--kp", "1", "poles", "--kv", "1"}})
+    lines.push_back({l, true});
+  std::mt19937_64 random(13);  // fixed seed: the same lines on every run and platform
+  auto pick = [&random](std::size_t n) { return static_cast<std::size_t>(random() % n); };
+  for (const Command& c : commands) {
+    // Every option with every value of its pool, and in the --opt=value form.
+    for (const Option& o : c.options) {
+      for (const std::string& v : Pool(o.kind))
+        lines.push_back({Line(c, {{o.name, v}}), Malformed(o.kind, v)});
+      std::vector<std::string> eq = Base(c);
+      std::string assign = o.name;
+      assign += '=';
+      if (o.kind != Kind::kPath) assign += "0x10";
+      eq.insert(eq.end() - 1, assign);
+      lines.push_back({eq, o.kind != Kind::kText && o.kind != Kind::kPath});
+      // Left without a value: last on the line, and before another option.
+      std::vector<std::string> last = Line(c, {{o.name, "1"}});
+      last.pop_back();  // --json
+      last.pop_back();  // "1"
+      last.insert(last.end() - 1, "--json");
+      lines.push_back({last, true});
+      // Given twice (a valid value each time).
+      std::string value = "1";
+      for (const auto& [name, v] : c.base)
+        if (name == o.name) value = v;
+      std::vector<std::string> twice = Line(c, {{o.name, value}});
+      twice.insert(twice.end() - 1, o.name);
+      twice.insert(twice.end() - 1, value);
+      lines.push_back({twice, true});
+    }
+    // Unknown flags and stray words.
+    for (const char* u :
+         {"--bogus", "--bogus=1", "-k", "---json", "--JSON", "--kp-", "extra", "--", "-", "-1"}) {
+      std::vector<std::string> l = Base(c);
+      l.insert(l.end() - 1, u);
+      lines.push_back({l, true});
+    }
+    lines.push_back({Base(c), false});  // the base itself: a valid result
+    // Mixtures: two or three options with syntactically bad values at once.
+    if (c.options.size() >= 2) {
+      for (int k = 0; k < 12; ++k) {
+        std::vector<std::pair<std::string, std::string>> set;
+        bool malformed = false;
+        const std::size_t n = 2 + pick(2);
+        for (std::size_t i = 0; i < n; ++i) {
+          const Option& o = c.options[pick(c.options.size())];
+          bool seen = false;
+          for (const auto& s : set) seen |= s.first == o.name;
+          if (seen) continue;
+          const std::string v = o.kind == Kind::kPath ? "" : kBad[pick(kBad.size())];
+          malformed |= Malformed(o.kind, v);
+          set.push_back({o.name, v});
+        }
+        lines.push_back({Line(c, set), malformed});
+      }
+    }
+  }
+  return lines;
+}
+
+std::vector<std::string> SplitLines(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+bool HasJsonFlag(const std::vector<std::string>& args) {
+  for (const std::string& a : args)
+    if (a == "--json") return true;
+  return false;
+}
+
+bool StderrNotesOnly(const std::string& err) {
+  for (const std::string& l : SplitLines(err))
+    if (l.rfind("obsverify: note: ", 0) != 0) return false;
+  return err.empty() || err.back() == '\n';
+}
+
+// Empty if the run kept the contract, else what broke.
+std::string Violation(const std::vector<std::string>& args, bool must_refuse, const CliRun& r) {
+  if (r.timed_out) return "timed out";
+  if (must_refuse && r.status != 2) return "a malformed line not refused";
+  if (r.status == 2) {
+    if (!r.out.empty()) return "exit 2 with output on stdout";
+    const std::vector<std::string> err = SplitLines(r.err);
+    if (err.size() != 1 || r.err.back() != '\n') return "exit 2 without exactly one stderr line";
+    if (err[0].rfind("obsverify: error: ", 0) != 0) return "exit 2 without 'obsverify: error: '";
+    return {};
+  }
+  if (r.status == 1 && r.out.empty()) {  // an I/O error: one line, nothing on stdout
+    const std::vector<std::string> err = SplitLines(r.err);
+    if (err.size() == 1 && err[0].rfind("obsverify: I/O error: ", 0) == 0) return {};
+    if (err.size() == 1 && err[0].rfind("obsverify: error: --trajectory: ", 0) == 0) return {};
+    return "exit 1 without a result or a one-line I/O error";
+  }
+  if (r.status != 0 && r.status != 1) return "exit status " + std::to_string(r.status);
+  if (!StderrNotesOnly(r.err)) return "a result with more than notes on stderr";
+  if (!HasJsonFlag(args)) return r.out.empty() ? "a result without output" : "";
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(r.out);
+  } catch (const std::exception& e) {
+    return std::string("stdout is not JSON: ") + e.what();
+  }
+  if (!j.is_object()) return "stdout is not one JSON object";
+  if (r.status == 1 && !(j.contains("status") && j["status"] == "failed"))
+    return "exit 1 without status failed";
+  return {};
+}
+
+std::string Quoted(const std::vector<std::string>& args) {
+  std::string s = "obsverify";
+  for (const std::string& a : args) s += " '" + a + "'";
+  return s;
+}
+
+// The first rows of the tracking log: replay's lines stay cheap.
+std::string ShortLog() {
+  const std::string path = TempPath("short.csv");
+  std::ifstream in(OBSVERIFY_SOURCE_DIR "/data/rig/tracking_sta_sign.csv");
+  std::ofstream out(path);
+  int rows = -1;  // the header line is not a row
+  for (std::string l; std::getline(in, l) && rows < 400;) {
+    out << l << '\n';
+    if (l.empty() || l[0] != '#') ++rows;
+  }
+  return path;
+}
+
+TEST(CliMalformed, EveryLineKeepsTheContract) {
+  const std::string short_log = ShortLog();
+  const std::string synth_out = TempPath("synth.csv");
+  const std::vector<Generated> lines = Generate(Commands(synth_out, short_log));
+  std::vector<CliRun> runs(lines.size());
+  std::atomic<std::size_t> next{0};
+  // Three workers: the runs are mostly process start-up, so a little overlap pays on 2 cores.
+  std::vector<std::thread> workers;
+  for (const char* tag : {"w0", "w1", "w2"}) {
+    workers.emplace_back([&, tag] {
+      const std::string t = tag;
+      for (std::size_t i = next++; i < lines.size(); i = next++)
+        runs[i] = RunCli(lines[i].args, t, /*timeout_seconds=*/30);
+    });
+  }
+  for (std::thread& t : workers) t.join();
+  long violations = 0, exit2 = 0, results = 0, must_refuse = 0;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    must_refuse += lines[i].must_refuse ? 1 : 0;
+    const std::string v = Violation(lines[i].args, lines[i].must_refuse, runs[i]);
+    if (runs[i].status == 2) ++exit2;
+    if (v.empty()) {
+      if (runs[i].status != 2) ++results;
+      continue;
+    }
+    if (++violations > 25) {
+      std::cout << "  also: " << v << ": " << Quoted(lines[i].args) << "\n";
+      continue;
+    }
+
+    ADD_FAILURE() << v << ": " << Quoted(lines[i].args) << "\n  exit " << runs[i].status
+                  << "\n  stderr: " << runs[i].err.substr(0, 300)
+                  << "\n  stdout: " << runs[i].out.substr(0, 200);
+  }
+  std::cout << "malformed command lines: " << lines.size() << " run (" << must_refuse
+            << " that must be refused), " << exit2 << " refused (exit 2), " << results
+            << " valid results, " << violations << " contract violations\n";
+  RecordProperty("lines", static_cast<int>(lines.size()));
+  RecordProperty("violations", static_cast<int>(violations));
+  EXPECT_GE(lines.size(), 2000u);
+  EXPECT_EQ(violations, 0);
+  std::filesystem::remove(short_log);
+  std::filesystem::remove(synth_out);
+}
+
+}  // namespace
+}  // namespace obsverify
