@@ -133,8 +133,9 @@ INSTANTIATE_TEST_SUITE_P(
                               "--dts = 0.001: listed twice"},
                       Message{"rig-synth --experiment tracking --out never.csv --substeps 0",
                               "--substeps = 0: must be in [1, 10000]"},
+                      // nan is refused by the number syntax itself (docs/cli.md §6.1).
                       Message{"rig-synth --experiment tracking --out never.csv --kv nan",
-                              "--kv = nan: must be finite"}));
+                              "--kv: 'nan' is not a finite number"}));
 
 TEST(CliTest, WriteFailureIsAnIoErrorWithExit1) {
   const CliRun r = RunCli("rig-synth --experiment tracking --T 1 --out /nonexistent/dir/x.csv");
