@@ -6,6 +6,7 @@
 #include "cli/cli_util.h"
 #include "cli/commands.h"
 #include "cli/mpi_session.h"
+#include "studies/job_exchange.h"
 
 namespace {
 
@@ -40,6 +41,7 @@ int Run(int argc, char** argv, obsverify::cli::MpiSession& mpi) {
   RegisterRigSynth(app, &action);
   RegisterIdentify(app, &action);
   RegisterReplay(app, &action);
+  MakeStrict(&app);  // one number syntax, no swallowed flags (docs/cli.md §6.1)
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -56,7 +58,15 @@ int Run(int argc, char** argv, obsverify::cli::MpiSession& mpi) {
     const auto subcommands = app.get_subcommands();
     if (!mpi.Begin(!subcommands.empty() && DistributesCommand(subcommands.front()->get_name())))
       return 0;
-    return action ? action() : Fail("no subcommand given");
+    if (!action) return Fail("no subcommand given");
+    const int code = action();
+    // Only now: an error is exactly one line. Rank 0 alone speaks for an MPI run.
+    if (WritesOutput()) {
+      FlushNotes();
+    } else {
+      DiscardNotes();
+    }
+    return code;
   } catch (const UsageError& e) {
     return Fail(e.what());
   } catch (const IoError& e) {

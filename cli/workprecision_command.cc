@@ -18,7 +18,8 @@ nlohmann::json Num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlo
 struct WorkPrecisionArgs {
   std::string scheme = "ii";
   double kp = 1600, kv = 1100, L = 15, T = 60, layer_h = 1e-3;
-  std::string solvers, dts, rtols;
+  // Unset: the defaults; given, parsed (an empty value is refused, not read as the default).
+  std::optional<std::string> solvers, dts, rtols;
   int repeats = 3;
   bool json = false;
 };
@@ -33,17 +34,17 @@ WorkPrecisionOptions BuildWorkPrecision(const WorkPrecisionArgs& a) {
   o.config.layer_h = a.layer_h;
   o.T = a.T;
   o.repeats = a.repeats;
-  if (!a.solvers.empty()) {
+  if (a.solvers) {
     std::size_t start = 0;
     while (true) {
-      const std::size_t comma = a.solvers.find(',', start);
-      o.solvers.push_back(a.solvers.substr(start, comma - start));
+      const std::size_t comma = a.solvers->find(',', start);
+      o.solvers.push_back(a.solvers->substr(start, comma - start));
       if (comma == std::string::npos) break;
       start = comma + 1;
     }
   }
-  if (!a.dts.empty()) o.dts = ParseNumbers("--dts", a.dts);
-  if (!a.rtols.empty()) o.rtols = ParseNumbers("--rtols", a.rtols);
+  if (a.dts) o.dts = ParseNumbers("--dts", *a.dts);
+  if (a.rtols) o.rtols = ParseNumbers("--rtols", *a.rtols);
   std::string error;
   static constexpr FieldFlag kFlags[] = {{"WorkPrecisionOptions::repeats", "--repeats"},
                                          {"WorkPrecisionOptions::dts", "--dts"},
@@ -57,6 +58,10 @@ nlohmann::json WorkPrecisionJson(const std::string& scheme, const WorkPrecisionR
   nlohmann::json j;
   j["scheme"] = scheme;
   j["reference"] = r.reference;
+  const bool ok = r.reference_status == SimulationStatus::kOk;
+  j["status"] = ok ? "ok" : "failed";
+  j["reference_status"] = std::string(StatusName(r.reference_status));
+  if (!ok) j["message"] = "the reference failed: " + r.reference_message;
   j["reference_ise"] = Num(r.reference_metrics.ise);
   j["reference_isc"] = Num(r.reference_metrics.isc);
   j["points"] = nlohmann::json::array();
@@ -80,6 +85,11 @@ nlohmann::json WorkPrecisionJson(const std::string& scheme, const WorkPrecisionR
 void PrintWorkPrecision(const WorkPrecisionArgs& a, const WorkPrecisionResult& r) {
   fmt::print("work-precision, scheme {}, (kp, kv) = ({:g}, {:g}), T = {:g} s\n", a.scheme, a.kp,
              a.kv, a.T);
+  if (r.reference_status != SimulationStatus::kOk) {
+    fmt::print("reference: {}  {}: {}\nfailed: no reference, no errors to measure\n", r.reference,
+               StatusName(r.reference_status), r.reference_message);
+    return;
+  }
   fmt::print("reference: {}  ISE {:.10g}  ISC {:.10g}\n", r.reference, r.reference_metrics.ise,
              r.reference_metrics.isc);
   fmt::print("{:<14} {:>10} {:>10} {:>11} {:>11} {:>11} {:>10} {:>9}\n", "solver", "h", "rtol",
@@ -98,7 +108,8 @@ int RunWorkPrecisionCommand(const WorkPrecisionArgs& a) {
   } else {
     PrintWorkPrecision(a, r);
   }
-  return 0;
+  // Without its reference the comparison did not happen: a numerical outcome, exit 1.
+  return r.reference_status == SimulationStatus::kOk ? 0 : kExitFailure;
 }
 
 }  // namespace
