@@ -61,7 +61,7 @@ int Run(int argc, char** argv, obsverify::cli::MpiSession& mpi) {
     if (!action) return Fail("no subcommand given");
     const int code = action();
     // Only now: an error is exactly one line. Rank 0 alone speaks for an MPI run.
-    if (WritesOutput()) {
+    if (obsverify::WritesOutput()) {
       FlushNotes();
     } else {
       DiscardNotes();
