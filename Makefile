@@ -36,7 +36,7 @@ bench: build
 # AddressSanitizer + UBSan build of the tests, in its own folder.
 asan: deps
 	@cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DOBSVERIFY_SANITIZE=ON \
-	  -DOBSVERIFY_BUILD_BENCH=OFF -DOBSVERIFY_PYTHON=OFF >/dev/null
+	  -DOBSVERIFY_BUILD_BENCH=OFF -DOBSVERIFY_PYTHON=OFF -DOBSVERIFY_MPI=OFF >/dev/null
 	@cmake --build build-asan -j $(JOBS)
 	@cd build-asan && ctest --output-on-failure -j $(JOBS)
 

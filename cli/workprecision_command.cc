@@ -21,6 +21,7 @@ struct WorkPrecisionArgs {
   // Unset: the defaults; given, parsed (an empty value is refused, not read as the default).
   std::optional<std::string> solvers, dts, rtols;
   int repeats = 3;
+  double repeat_budget = 1.0;
   bool json = false;
 };
 
@@ -34,6 +35,7 @@ WorkPrecisionOptions BuildWorkPrecision(const WorkPrecisionArgs& a) {
   o.config.layer_h = a.layer_h;
   o.T = a.T;
   o.repeats = a.repeats;
+  o.repeat_budget_seconds = a.repeat_budget;
   if (a.solvers) {
     std::size_t start = 0;
     while (true) {
@@ -46,10 +48,12 @@ WorkPrecisionOptions BuildWorkPrecision(const WorkPrecisionArgs& a) {
   if (a.dts) o.dts = ParseNumbers("--dts", *a.dts);
   if (a.rtols) o.rtols = ParseNumbers("--rtols", *a.rtols);
   std::string error;
-  static constexpr FieldFlag kFlags[] = {{"WorkPrecisionOptions::repeats", "--repeats"},
-                                         {"WorkPrecisionOptions::dts", "--dts"},
-                                         {"WorkPrecisionOptions::rtols", "--rtols"},
-                                         {"WorkPrecisionOptions::T", "--T"}};
+  static constexpr FieldFlag kFlags[] = {
+      {"WorkPrecisionOptions::repeats", "--repeats"},
+      {"WorkPrecisionOptions::repeat_budget_seconds", "--repeat-budget"},
+      {"WorkPrecisionOptions::dts", "--dts"},
+      {"WorkPrecisionOptions::rtols", "--rtols"},
+      {"WorkPrecisionOptions::T", "--T"}};
   if (!o.IsValid(&error)) throw UsageError(InFlagWords(error, kFlags));
   return o;
 }
@@ -75,6 +79,7 @@ nlohmann::json WorkPrecisionJson(const std::string& scheme, const WorkPrecisionR
                            {"ise_error", Num(p.ise_error)},
                            {"isc_error", Num(p.isc_error)},
                            {"median_seconds", p.median_seconds},
+                           {"timed_runs", p.timed_runs},
                            {"steps", p.stats.steps},
                            {"rhs_evals", p.stats.rhs_evals},
                            {"rejected_steps", p.stats.rejected_steps}});
@@ -128,7 +133,10 @@ void RegisterWorkPrecision(CLI::App& app, Action* action) {
   sub->add_option("--solvers", a->solvers, "Comma-separated solver names [all]");
   sub->add_option("--dts", a->dts, "Step ladder of the fixed-step solvers [1e-3,...,6.25e-5]");
   sub->add_option("--rtols", a->rtols, "Tolerance ladder of the adaptive solvers [1e-4..1e-8]");
-  sub->add_option("--repeats", a->repeats, "Timing repeats; the median is reported [3]");
+  sub->add_option("--repeats", a->repeats,
+                  "Timing runs of a point at most; the median is reported [3]");
+  sub->add_option("--repeat-budget", a->repeat_budget,
+                  "Seconds: a point is run again only while its runs took less [1]");
   sub->add_flag("--json", a->json, "Print one JSON object instead of a table");
   sub->callback([a, action] { *action = [a] { return RunWorkPrecisionCommand(*a); }; });
 }

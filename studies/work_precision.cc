@@ -20,6 +20,8 @@ bool WorkPrecisionOptions::IsValid(std::string* error) const {
   // More repeats sharpen a median that two shared cores make noisy anyway; 100 is plenty.
   if (repeats < 1 || repeats > 100)
     return fail("WorkPrecisionOptions::repeats must be in [1, 100]");
+  if (!(repeat_budget_seconds >= 0) || !std::isfinite(repeat_budget_seconds))
+    return fail("WorkPrecisionOptions::repeat_budget_seconds must be finite and >= 0");
   for (double h : dts)
     if (!(h > 0) || GridSteps(T, h) < 1)
       return fail("every WorkPrecisionOptions::dts step must divide WorkPrecisionOptions::T");
@@ -91,12 +93,16 @@ WorkPrecisionResult RunWorkPrecision(const WorkPrecisionOptions& options) {
       }
       std::vector<double> seconds;
       SimulationResult run;
-      for (int k = 0; k < options.repeats; ++k) {
+      double spent = 0;
+      for (int k = 0; k < options.repeats && (k == 0 || spent < options.repeat_budget_seconds);
+           ++k) {
         const auto t0 = std::chrono::steady_clock::now();
         run = Simulate(config, o);
         seconds.push_back(
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        spent += seconds.back();
       }
+      p.timed_runs = static_cast<int>(seconds.size());
       std::nth_element(seconds.begin(), seconds.begin() + seconds.size() / 2, seconds.end());
       p.median_seconds = seconds[seconds.size() / 2];
       p.status = run.status;

@@ -20,7 +20,11 @@ struct WorkPrecisionOptions {
   std::vector<double> dts{1e-3, 5e-4, 2.5e-4, 1.25e-4, 6.25e-5};
   std::vector<double> rtols{1e-4, 1e-5, 1e-6, 1e-7, 1e-8};
   double atol_per_rtol = 1e-2;  // atol = rtol * this
-  int repeats = 3;              // timing: median over repeats
+  int repeats = 3;              // timing: median over up to this many runs of a point
+  // A point is run again only while its runs so far took less than this (s): the figures of a
+  // run are deterministic, only its time is noisy, and one run of a second or more is timed to
+  // well within the noise of a shared machine (a Google Benchmark-style minimum time).
+  double repeat_budget_seconds = 1.0;
   std::string reference_solver = "cvode-bdf";
   double reference_rtol = 1e-11;
   // When the reference solver is not available: Euler at this step (documented fallback).
@@ -37,6 +41,7 @@ struct WorkPrecisionPoint {
   Metrics metrics;
   // |ISE - ISE_ref| / ISE_ref; NaN for a run that did not finish ok.
   double ise_error = std::numeric_limits<double>::quiet_NaN();
+  int timed_runs = 0;  // how many runs the median is over (repeats, repeat_budget_seconds)
   double isc_error = std::numeric_limits<double>::quiet_NaN();
   double median_seconds = 0;
   SolverStatistics stats;

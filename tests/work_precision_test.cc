@@ -34,5 +34,34 @@ TEST(WorkPrecisionTest, EulerErrorFallsWithStep) {
   EXPECT_FALSE(bad.IsValid(&error));
 }
 
+// A point is timed again only while its runs so far took less than the budget: with a budget of
+// 0 every point is run once, with an unbounded one `repeats` times; the figures do not depend on
+// how often a point was timed.
+TEST(WorkPrecisionTest, RepeatBudgetBoundsTheTimingRuns) {
+  WorkPrecisionOptions o;
+  o.config.scheme = Scheme::kIi;
+  o.T = 1;
+  o.solvers = {"euler"};
+  o.dts = {1e-3, 5e-4};
+  o.repeats = 3;
+  o.reference_solver = "none";
+  o.fallback_reference_dt = 1e-5;
+  o.repeat_budget_seconds = 0;
+  const WorkPrecisionResult once = RunWorkPrecision(o);
+  o.repeat_budget_seconds = 1e9;
+  const WorkPrecisionResult thrice = RunWorkPrecision(o);
+  ASSERT_EQ(once.points.size(), 2u);
+  ASSERT_EQ(thrice.points.size(), 2u);
+  for (std::size_t i = 0; i < once.points.size(); ++i) {
+    EXPECT_EQ(once.points[i].timed_runs, 1);
+    EXPECT_EQ(thrice.points[i].timed_runs, 3);
+    EXPECT_EQ(once.points[i].metrics.ise, thrice.points[i].metrics.ise);
+  }
+  std::string error;
+  o.repeat_budget_seconds = -1;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("repeat_budget_seconds"), std::string::npos) << error;
+}
+
 }  // namespace
 }  // namespace obsverify
