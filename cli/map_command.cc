@@ -9,6 +9,7 @@
 #include "cli/cli_util.h"
 #include "cli/commands.h"
 #include "reports/map_report.h"
+#include "studies/job_exchange.h"
 #include "studies/progress.h"
 #include "studies/runner/study_runner.h"
 #include "studies/spec/study_file.h"
@@ -57,7 +58,8 @@ int RunMaps(const MapArgs& a) {
                                !a.no_progress && StderrIsTerminal());
     results.push_back(RunMap(o, plan, progress.Callback()));
   }
-  if (!a.csv.empty()) {
+  // Under mpirun every rank holds every result; rank 0 alone writes (docs/mpi.md §4).
+  if (!a.csv.empty() && WritesOutput()) {
     std::vector<std::pair<const MapSpec*, const MapResult*>> rows;
     for (std::size_t i = 0; i < specs.size(); ++i) rows.push_back({specs[i], &results[i]});
     WriteCsv(a.csv, Csv(MapPointsTable(rows)));

@@ -27,7 +27,7 @@ namespace obsverify::cli {
 
 bool DistributesCommand(std::string_view subcommand) {
   // A command joins this list once its loops are DistributedFor (docs/mpi.md §4).
-  constexpr std::array<std::string_view, 3> kDistributed = {"study", "verify", "roundoff"};
+  constexpr std::array<std::string_view, 4> kDistributed = {"study", "verify", "roundoff", "map"};
   return std::find(kDistributed.begin(), kDistributed.end(), subcommand) != kDistributed.end();
 }
 

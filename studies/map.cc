@@ -8,7 +8,8 @@
 #include "models/field_message.h"
 #include "solvers/metric_names.h"
 #include "solvers/simulate.h"
-#include "studies/parallel_for.h"
+#include "studies/distributed_for.h"
+#include "studies/result_codec.h"
 
 namespace obsverify {
 namespace {
@@ -293,10 +294,12 @@ MapResult RunMap(const MapOptions& o, const MapPlan& plan,
     m.reason = error;
     return m;
   }
-  std::vector<SimulationResult> results(plan.jobs.size());
-  ParallelFor(
-      static_cast<long>(plan.jobs.size()), o.threads,
-      [&](long i) { results[i] = Simulate(plan.jobs[i].config, plan.jobs[i].options); }, on_done);
+  // Under mpirun the jobs are dealt over the ranks (docs/mpi.md); every rank gets every result
+  // back bit for bit (studies/result_codec.h), so the assembly below is the threaded run's.
+  std::vector<SimulationResult> results;
+  DistributedFor(
+      static_cast<long>(plan.jobs.size()), o.threads, results,
+      [&](long i) { return Simulate(plan.jobs[i].config, plan.jobs[i].options); }, on_done);
   return AssembleMap(o, plan, results);
 }
 

@@ -4,9 +4,10 @@
 // point with other keys (another scheme, the h -> 0 limit, ...), or the round-off class of either.
 // Ratios over an ensemble are formed member by member, as verify forms them.
 //
-// Every simulation of a map is one independent job (PlanMap), run through ParallelFor, each
-// writing its own slot; the results therefore do not depend on the thread count, and each point
-// is bit for bit the run `obsverify simulate` gives for that configuration.
+// Every simulation of a map is one independent job (PlanMap), run through DistributedFor (the
+// threads, and under mpirun the ranks: docs/mpi.md), each writing its own slot; the results
+// therefore do not depend on the thread or rank count, and each point is bit for bit the run
+// `obsverify simulate` gives for that configuration.
 #pragma once
 
 #include <functional>
@@ -126,8 +127,9 @@ MapPlan PlanMap(const MapOptions& o);  // o must be valid
 MapResult AssembleMap(const MapOptions& o, const MapPlan& plan,
                       std::span<const SimulationResult> results);
 
-// Plans, runs every job through ParallelFor (on_done as ParallelFor's, for progress) and
-// assembles. An invalid o gives a result that did not run, with the reason.
+// Runs every job of `plan` through DistributedFor (on_done as ParallelFor's, for progress; a
+// distributed run shows none, docs/mpi.md) and assembles. An invalid o gives a result that did not
+// run, with the reason.
 MapResult RunMap(const MapOptions& o, const MapPlan& plan,
                  const std::function<void(long)>& on_done = {});
 MapResult RunMap(const MapOptions& o);

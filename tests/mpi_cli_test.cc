@@ -142,6 +142,62 @@ TEST(MpiCli, RoundoffIsByteIdenticalForEveryRankCount) {
   }
 }
 
+// A 2 x 2 map with every kind of map job: exact runs and members on both sides of a ratio, over
+// short horizons.
+std::string SmallMap() {
+  const std::string path = TempPath("small_map.toml");
+  std::ofstream(path) << R"([study]
+id = "small_map"
+title = "a distributed map"
+
+[defaults]
+L = 20
+dt = 1e-3
+T = 1
+scheme = "sta-sign"
+
+[[map]]
+id = "m"
+x = { key = "kp", values = [400, 1600] }
+y = { key = "kv", values = [100, 1100] }
+metric = "isc"
+over = { scheme = "sta-bl" }
+points = "both"
+ensemble = { realisations = ["plain", "fused"], targets = ["eo"], magnitudes = [0] }
+)";
+  return path;
+}
+
+TEST(MpiCli, MapIsByteIdenticalForEveryRankCount) {
+  const std::string map = SmallMap();
+  const std::string csv_threaded = TempPath("map_threaded.csv"), csv_mpi = TempPath("map_mpi.csv");
+  const CliRun threaded = RunCli({"map", map, "--json", "--csv", csv_threaded});
+  ASSERT_EQ(threaded.status, 0) << threaded.err;
+  ASSERT_GT(threaded.out.size(), 1000u);
+  const std::string csv = Slurp(csv_threaded);
+  ASSERT_FALSE(csv.empty());
+  for (int n : {2, 3}) {
+    std::filesystem::remove(csv_mpi);
+    const CliRun r = RunMpi(n, {"map", map, "--json", "--csv", csv_mpi});
+    EXPECT_EQ(r.status, 0) << n << ": " << r.err;
+    EXPECT_TRUE(r.out == threaded.out) << n << " ranks: the output differs";
+    EXPECT_TRUE(Slurp(csv_mpi) == csv) << n << " ranks: the CSV differs";
+    EXPECT_TRUE(ObsverifyLines(r.err).empty()) << r.err;
+  }
+  // The jobs did go over the ranks (run on rank 0 alone, the map would not hear of rank 1).
+  const CliRun failed =
+      RunMpi(3, {"map", map, "--json"}, {{"OBSVERIFY_MPI_TEST_FAIL_RANK", "1"}}, "map_fail");
+  EXPECT_EQ(failed.status, 1);
+  EXPECT_EQ(failed.out, "");
+  const auto lines = ObsverifyLines(failed.err);
+  ASSERT_EQ(lines.size(), 1u) << failed.err;
+  EXPECT_EQ(lines[0],
+            "obsverify: error: rank 1: failed on purpose (test hook OBSVERIFY_MPI_TEST_FAIL_RANK)");
+  std::filesystem::remove(csv_threaded);
+  std::filesystem::remove(csv_mpi);
+  std::filesystem::remove(map);
+}
+
 TEST(MpiCli, AnotherCommandRunsOnRankZeroAlone) {
   const std::vector<std::string> args{"simulate", "--scheme", "ii",   "--kp", "1600", "--kv",
                                       "1100",     "--dt",     "1e-3", "--T",  "1",    "--json"};

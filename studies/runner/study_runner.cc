@@ -226,7 +226,8 @@ void StudySet::RunFigures(const RunnerOptions& options) {
     for (const WorkPrecisionSpec& w : s.study->work_precision) s.work_precision.push_back(Sweep(w));
 }
 
-// Each map's simulations are independent jobs through ParallelFor (studies/map.h).
+// Each map's simulations are independent jobs (studies/map.h). Only reproduce runs the figures,
+// and it is not distributed: no exchange is installed, so these are threads only.
 void StudySet::RunMaps(const RunnerOptions& options) {
   for (StudyResults& s : results_) {
     s.maps.resize(s.study->maps.size());
