@@ -5,8 +5,8 @@
 // deterministically: every option with every value of its kind's pool, each option left without
 // its value, given twice and in the --opt=value form, unknown flags, and fixed-seed mixtures of
 // several malformed values. The commands run cheap (short horizons, one solver, a short log);
-// `verify` and `reproduce` get a data folder that does not exist, so that no line starts a full
-// run whatever its option says.
+// `map` a 2 x 2 map of short exact runs; `verify` and `reproduce` get a data folder that does not
+// exist, so that no line starts a full run whatever its option says.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -131,7 +131,8 @@ std::vector<Option> Concat(std::vector<Option> a, const std::vector<Option>& b) 
   return a;
 }
 
-std::vector<Command> Commands(const std::string& synth_out, const std::string& short_log) {
+std::vector<Command> Commands(const std::string& synth_out, const std::string& short_log,
+                              const std::string& tiny_map) {
   const std::string data = OBSVERIFY_SOURCE_DIR "/data";
   const std::string missing_data = "/nonexistent-obsverify-data";
   std::vector<Command> c;
@@ -186,6 +187,10 @@ std::vector<Command> Commands(const std::string& synth_out, const std::string& s
                {"reproduce"},
                {{"--data", missing_data}, {"--threads", "1"}},
                {{"--threads", Kind::kInteger}}});
+  c.push_back({"map",
+               {"map", tiny_map},
+               {{"--threads", "1"}},
+               {{"--map", Kind::kText}, {"--csv", Kind::kPath}, {"--threads", Kind::kInteger}}});
   c.push_back({"workprecision",
                {"workprecision"},
                {{"--T", "0.1"},
@@ -485,10 +490,30 @@ std::string ShortLog() {
   return path;
 }
 
+// A 2 x 2 map of exact runs over a short horizon: map's lines stay cheap.
+std::string TinyMap() {
+  const std::string path = TempPath("tiny_map.toml");
+  std::ofstream(path) << R"([study]
+id = "tiny"
+title = "a cheap map"
+
+[[map]]
+id = "m"
+x = { key = "kp", values = [400, 1600] }
+y = { key = "kv", values = [100, 1100] }
+scheme = "ii"
+dt = 1e-3
+T = 0.1
+metric = "ise"
+)";
+  return path;
+}
+
 TEST(CliMalformed, EveryLineKeepsTheContract) {
   const std::string short_log = ShortLog();
   const std::string synth_out = TempPath("synth.csv");
-  const std::vector<Generated> lines = Generate(Commands(synth_out, short_log));
+  const std::string tiny_map = TinyMap();
+  const std::vector<Generated> lines = Generate(Commands(synth_out, short_log, tiny_map));
   std::vector<CliRun> runs(lines.size());
   std::atomic<std::size_t> next{0};
   // Three workers: the runs are mostly process start-up, so a little overlap pays on 2 cores.
@@ -528,6 +553,7 @@ TEST(CliMalformed, EveryLineKeepsTheContract) {
   EXPECT_EQ(violations, 0);
   std::filesystem::remove(short_log);
   std::filesystem::remove(synth_out);
+  std::filesystem::remove(tiny_map);
 }
 
 }  // namespace
