@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include "models/closed_loop.h"
+#include "models/observer_order.h"
 #include "models/plant.h"
 #include "models/sta_observer.h"
 
@@ -40,12 +41,16 @@ inline ImplicitStaSolution SolveImplicitSta(double w, double h, double kps, doub
 // The observer's step (M16)-(M18) from t_k to t_k + h: x1 the measurement and (xh1, xh2) the
 // observer states at t_k, u the input applied over the step, x1_next the measurement at t_k + h.
 // f is the observer's model acceleration at t_k on the plant model `model` (M11 without the
-// injection). Writes (xh1+, xh2+) to z_next. The closed loop below and the rig replay
-// (replay/replay.cc) both step with this function.
-inline void ImplicitStaStep(const StaObserver& obs, const PlantParams& model, double h, double x1,
-                            double xh1, double xh2, double u, double x1_next, double* z_next) {
+// injection), in the observer's operation order (models/observer_order.h; PlantOrder, the
+// default, is the plant's Acceleration() bit for bit). Writes (xh1+, xh2+) to z_next. The closed
+// loop below and the rig replay (replay/replay.cc) both step with this function.
+template <class Order>
+inline void ImplicitStaStep(const StaObserverT<Order>& obs, const PlantParams& model, double h,
+                            double x1, double xh1, double xh2, double u, double x1_next,
+                            double* z_next) {
   const auto& prior = obs.params().prior;
-  const double f = Acceleration(model, std::sin(x1), xh2, u, prior[0], prior[1]);
+  const double f = Order::Acceleration(model, std::sin(x1), xh2, std::tanh(model.vt * xh2), u,
+                                       prior[0], prior[1]);
   // (M17): where eo would land without injection.
   const double w = xh1 + h * xh2 + h * h * f - x1_next;
   const ImplicitStaSolution sol = SolveImplicitSta(w, h, obs.kps(), obs.kis());
@@ -53,11 +58,15 @@ inline void ImplicitStaStep(const StaObserver& obs, const PlantParams& model, do
   z_next[0] = x1_next + sol.z;
 }
 
-// The sign-STA closed loop (ClosedLoop<StaObserver> with Switching::kSign) plus the discrete
-// implicit observer update.
-class StaImplicitLoop : public ClosedLoop<StaObserver> {
+// The sign-STA closed loop (ClosedLoop<StaObserverT<Order>> with Switching::kSign) plus the
+// discrete implicit observer update. Order is the observer's operation order, as for the sign
+// STA (docs/model.md §4, realisations); StaImplicitLoop, the plant's order, is the loop of every
+// study.
+template <class Order = PlantOrder>
+class StaImplicitLoopT : public ClosedLoop<StaObserverT<Order>> {
  public:
-  using Base = ClosedLoop<StaObserver>;
+  using Base = ClosedLoop<StaObserverT<Order>>;
+  using State = typename Base::State;
   using Base::Base;
 
   // The observer's step from t_k to t_k + h (M16)-(M18): x the loop state at t_k, u the input
@@ -65,8 +74,9 @@ class StaImplicitLoop : public ClosedLoop<StaObserver> {
   // t_k + h. f is the observer's model acceleration at t_k, the same one the explicit scheme
   // uses (M11 without the injection). Writes (xh1+, xh2+) to z_next.
   void ObserverStep(double h, const State& x, double u, double x1_next, double* z_next) const {
-    ImplicitStaStep(observer(), plant(), h, x[0], x[2], x[3], u, x1_next, z_next);
+    ImplicitStaStep(this->observer(), this->plant(), h, x[0], x[2], x[3], u, x1_next, z_next);
   }
 };
+using StaImplicitLoop = StaImplicitLoopT<>;
 
 }  // namespace obsverify

@@ -217,7 +217,7 @@ void RunLanes(const LaneParams<W>& p, const Reference& reference, const Simulati
         // tanh(vt xh2) is thh2: the same libm calls on the same arguments).
         const double x1_next = x1[l] + h * x2[l];
         const double f =
-            Acceleration(p.Plant(l), s1[l], xh2[l], thh2[l], u[l], p.prior0[l], p.prior1[l]);
+            Order::Acceleration(p.Plant(l), s1[l], xh2[l], thh2[l], u[l], p.prior0[l], p.prior1[l]);
         const double w = xh1[l] + h * xh2[l] + h * h * f - x1_next;
         const ImplicitStaSolution sol = SolveImplicitSta(w, h, p.kps[l], p.kis[l]);
         xh2[l] = xh2[l] + h * f - h * p.kis[l] * sol.s;
@@ -328,9 +328,6 @@ bool LanesSupport(std::span<const LoopConfig> configs, const SimulationOptions& 
     return fail("the fused realisation runs in its own translation unit, one run at a time");
   const Scheme scheme = configs.front().scheme;
   if (!IsSta(scheme)) return fail("lanes run the STA schemes only");
-  if (scheme == Scheme::kStaImplicit && a != Arithmetic::kPlain && a != Arithmetic::kVector)
-    return fail("the scalar " + std::string(ArithmeticName(a)) +
-                " run of sta-implicit steps the explicit sign loop; it stays scalar");
   for (const LoopConfig& c : configs) {
     if (c.scheme != scheme) return fail("lanes share one scheme");
     if (c.reference != configs.front().reference) return fail("lanes share one reference");

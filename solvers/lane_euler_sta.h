@@ -24,10 +24,8 @@
 namespace obsverify {
 
 // Whether `configs` can run in lanes under `options`: the solver is euler; every config is
-// sta-sign or sta-bl, or sta-implicit with the plain or vector realisation (the scalar order-b
-// and order-c runs of sta-implicit step its explicit sign loop, which the lanes do not
-// reproduce), all of the same scheme and reference; the realisation is plain, order-b, order-c
-// or vector. `why` receives the reason otherwise.
+// sta-sign, sta-bl or sta-implicit, all of the same scheme and reference; the realisation is
+// plain, order-b, order-c or vector. `why` receives the reason otherwise.
 bool LanesSupport(std::span<const LoopConfig> configs, const SimulationOptions& options,
                   std::string* why);
 

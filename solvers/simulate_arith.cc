@@ -4,6 +4,8 @@
 #include <type_traits>
 
 #include "models/observer_order.h"
+#include "models/sta_implicit_observer.h"
+#include "solvers/discrete_observer_euler.h"
 #include "solvers/fixed_step_integrator.h"
 #include "solvers/fixed_step_simulator.h"
 #include "solvers/fused_realisation.h"
@@ -23,12 +25,31 @@ ClosedLoop<ObserverT<Order>> WithOrder(const ClosedLoop<ObserverT<PlantOrder>>& 
   return {loop.plant(), loop.gains(), loop.reference(), observer, loop.initial_state()};
 }
 
+// sta-implicit keeps its discrete observer step in the other order (an overload, so that the
+// implicit loop is never sliced to its explicit sign base).
+template <class Order>
+StaImplicitLoopT<Order> WithOrder(const StaImplicitLoop& loop) {
+  const StaObserverT<Order> observer(loop.plant(), loop.observer().params());
+  return {loop.plant(), loop.gains(), loop.reference(), observer, loop.initial_state()};
+}
+
+// Euler at h for the loop: the explicit step, or for sta-implicit the discrete observer step
+// (docs/model.md §1.4b, solvers/simulate_sta_implicit.cc).
+template <class Loop>
+SimulationResult RunEuler(const Loop& loop, const SimulationOptions& o, const Recording* rec) {
+  if constexpr (DiscreteObserverLoop<Loop>) {
+    return ToSimulationResult(
+        SimulateFixedStep<DiscreteObserverEulerIntegrator>(loop, o, LoopMetricIntegrand{}, rec));
+  } else {
+    return ToSimulationResult(
+        SimulateFixedStep<EulerIntegrator>(loop, o, LoopMetricIntegrand{}, rec));
+  }
+}
+
 template <class Order>
 SimulationResult RunOrder(const LoopConfig& c, const SimulationOptions& o, const Recording* rec) {
-  return VisitClosedLoop(c, [&](const auto& loop) {
-    return ToSimulationResult(
-        SimulateFixedStep<EulerIntegrator>(WithOrder<Order>(loop), o, LoopMetricIntegrand{}, rec));
-  });
+  return VisitClosedLoop(
+      c, [&](const auto& loop) { return RunEuler(WithOrder<Order>(loop), o, rec); });
 }
 
 void ForwardSample(void* context, double t, const double* outputs, const double* x, std::size_t n) {

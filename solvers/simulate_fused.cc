@@ -53,6 +53,7 @@ std::string FieldMessage(std::string_view f, std::string_view p) {
 #include "../models/loop_config.cc"  // NOLINT(build/include): compiled here, renamed
 #include "../models/reference.cc"    // NOLINT(build/include)
 #include "models/loop_config.h"
+#include "solvers/discrete_observer_euler.h"
 #include "solvers/fixed_step_integrator.h"
 #include "solvers/fixed_step_simulator.h"
 #include "solvers/integrand.h"
@@ -96,9 +97,17 @@ Output RunFusedEuler(const Input& in) {
     };
     rec = &recording;
   }
+  // Euler at h as Simulate() runs it: sta-implicit with its discrete observer step
+  // (docs/model.md §1.4b), every other scheme with the explicit step.
   const f::SimulationResult r = f::VisitClosedLoop(config, [&](const auto& loop) {
-    return f::ToSimulationResult(
-        f::SimulateFixedStep<f::EulerIntegrator>(loop, o, f::LoopMetricIntegrand{}, rec));
+    using Loop = std::decay_t<decltype(loop)>;
+    if constexpr (f::DiscreteObserverLoop<Loop>) {
+      return f::ToSimulationResult(f::SimulateFixedStep<f::DiscreteObserverEulerIntegrator>(
+          loop, o, f::LoopMetricIntegrand{}, rec));
+    } else {
+      return f::ToSimulationResult(
+          f::SimulateFixedStep<f::EulerIntegrator>(loop, o, f::LoopMetricIntegrand{}, rec));
+    }
   });
   out.status = static_cast<int>(r.status);
   out.message = r.message;

@@ -102,8 +102,8 @@ TEST_P(DefaultEnsemble, EveryMemberIsTheScalarRunBitForBit) {
       EXPECT_LE(static_cast<int>(b.members.size()), lanes);
       RunMemberBatch(base, o, members, b, batched, lanes);
     }
-    // The plain members always run in lanes, order-b and order-c too except under sta-implicit.
-    EXPECT_GE(in_lanes, base.scheme == Scheme::kStaImplicit ? 16 : 48) << lanes;
+    // The plain, order-b and order-c members always run in lanes, sta-implicit's included.
+    EXPECT_GE(in_lanes, 48) << lanes;
     int off_invariant = 0;
     for (std::size_t m = 0; m < members.size(); ++m) {
       ExpectSame(batched[m], scalar[m],

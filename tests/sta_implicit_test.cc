@@ -7,13 +7,16 @@
 //    samples of the window.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "models/loop_config.h"
 #include "models/sta_implicit_observer.h"
+#include "solvers/arithmetic.h"
 #include "solvers/simulate.h"
 #include "tests/solver_test_configs.h"
 
@@ -132,6 +135,99 @@ TEST(ImplicitStaStep, SatisfiesTheImplicitEquationsAtRandomStates) {
     EXPECT_LE(std::abs(z[0] - rhs), tol);
   }
   EXPECT_GT(on_surface, 100);
+}
+
+// The observer's step in another operation order (models/observer_order.h) is the same step
+// up to rounding: the order reaches the implicit update's model acceleration.
+TEST(ImplicitStaStep, OtherOrdersAreTheSameStepUpToRounding) {
+  LoopConfig c = testing::PanelBSign();
+  c.scheme = Scheme::kStaImplicit;
+  const StaImplicitLoop plain = MakeStaImplicitLoop(c);
+  const StaObserverT<ObserverOrderB> obs_b(plain.plant(), plain.observer().params());
+  const StaObserverT<ObserverOrderC> obs_c(plain.plant(), plain.observer().params());
+  const StaImplicitLoopT<ObserverOrderB> b(plain.plant(), plain.gains(), plain.reference(), obs_b,
+                                           plain.initial_state());
+  const StaImplicitLoopT<ObserverOrderC> cc(plain.plant(), plain.gains(), plain.reference(), obs_c,
+                                            plain.initial_state());
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(-1, 1);
+  int moved = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const double h = 1e-3;
+    const StaImplicitLoop::State x{0.5 * U(rng), 3 * U(rng), 0.5 * U(rng), 3 * U(rng)};
+    const double u = 200 * U(rng);
+    const double x1_next = x[0] + h * x[1];
+    double zp[2], zb[2], zc[2];
+    plain.ObserverStep(h, x, u, x1_next, zp);
+    b.ObserverStep(h, x, u, x1_next, zb);
+    cc.ObserverStep(h, x, u, x1_next, zc);
+    for (int j = 0; j < 2; ++j) {
+      const double tol = 1e-12 * (1 + std::abs(zp[j]));
+      EXPECT_NEAR(zb[j], zp[j], tol);
+      EXPECT_NEAR(zc[j], zp[j], tol);
+      moved += (zb[j] != zp[j]) + (zc[j] != zp[j]);
+    }
+  }
+  EXPECT_GT(moved, 100);
+}
+
+// Regression (issue 10's round-off ensembles): order-b, order-c and fused of sta-implicit ran
+// the explicit sign STA (its base loop, sliced, under the plain Euler integrator), so they gave
+// sta-sign's figures bit for bit. Each realisation of sta-implicit is its implicit scheme in
+// that arithmetic: not sta-sign's run in the same arithmetic, and the plain implicit run up to
+// rounding, yet not the same bits.
+TEST(ImplicitStaRealisations, RunTheImplicitSchemeInTheirArithmetic) {
+  LoopConfig sign = testing::PanelBSign();
+  LoopConfig implicit = sign;
+  implicit.scheme = Scheme::kStaImplicit;
+  std::vector<Arithmetic> variants{Arithmetic::kObserverOrderB, Arithmetic::kObserverOrderC};
+  if (CpuHasFma()) variants.push_back(Arithmetic::kFused);
+  SimulationOptions o;
+  o.solver = "euler";
+  o.dt = 1e-3;
+  // The whole run (T = 60 s): another scheme than the sign STA.
+  for (Arithmetic a : variants) {
+    o.arithmetic = a;
+    const std::string name(ArithmeticName(a));
+    const SimulationResult ri = Simulate(implicit, o);
+    const SimulationResult rs = Simulate(sign, o);
+    ASSERT_TRUE(ri.ok()) << name << ": " << ri.message;
+    ASSERT_TRUE(rs.ok()) << name << ": " << rs.message;
+    EXPECT_NE(ri.metrics.ise, rs.metrics.ise) << name;
+    EXPECT_NE(ri.metrics.isc, rs.metrics.isc) << name;
+  }
+  // The same scheme as plain up to rounding. Over the first second: later the all-Euler
+  // implicit loop of Panel B amplifies round-off to ~1e-5 relative in ISE (a kick of 1e-14 to
+  // eo(0) alone moves it by 2.5e-6), which is the ensemble's business, not this comparison's.
+  o.T = 1;
+  o.arithmetic = Arithmetic::kPlain;
+  std::vector<std::array<double, 4>> plain_x;
+  Recording rec_plain;
+  rec_plain.sink = [&](const TrajectorySample& s) {
+    plain_x.push_back({s.x[0], s.x[1], s.x[2], s.x[3]});
+  };
+  const SimulationResult plain = Simulate(implicit, o, &rec_plain);
+  ASSERT_TRUE(plain.ok()) << plain.message;
+  ASSERT_EQ(plain_x.size(), 1001u);
+  for (Arithmetic a : variants) {
+    o.arithmetic = a;
+    const std::string name(ArithmeticName(a));
+    std::size_t k = 0;
+    long differ = 0;
+    Recording rec;
+    rec.sink = [&](const TrajectorySample& s) {
+      ASSERT_LT(k, plain_x.size());
+      for (int j = 0; j < 4; ++j) differ += s.x[j] != plain_x[k][j];
+      ++k;
+    };
+    const SimulationResult r = Simulate(implicit, o, &rec);
+    ASSERT_TRUE(r.ok()) << name << ": " << r.message;
+    EXPECT_EQ(k, plain_x.size()) << name;
+    EXPECT_NEAR(r.metrics.ise, plain.metrics.ise, 1e-9 * plain.metrics.ise) << name;
+    EXPECT_NEAR(r.metrics.isc, plain.metrics.isc, 1e-9 * plain.metrics.isc) << name;
+    EXPECT_GT(differ, 0) << name << ": the same bits as plain at every sample";
+    EXPECT_EQ(r.stats.steps, plain.stats.steps) << name;
+  }
 }
 
 // Every solver but euler and sampled integrates the continuous-time system, the sign STA.
