@@ -33,9 +33,11 @@ reproduce: build
 bench: build
 	@$(BUILD)/obsverify-bench --benchmark_counters_tabular=true
 
-# AddressSanitizer + UBSan build of the tests, in its own folder.
+# AddressSanitizer + UBSan build of the tests, in its own folder: -O1 with line tables (the
+# sanitizers' usual level; a shorter build than -O2 -g that still names file:line).
 asan: deps
-	@cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DOBSVERIFY_SANITIZE=ON \
+	@cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" -DOBSVERIFY_SANITIZE=ON \
 	  -DOBSVERIFY_BUILD_BENCH=OFF -DOBSVERIFY_PYTHON=OFF -DOBSVERIFY_MPI=OFF >/dev/null
 	@cmake --build build-asan -j $(JOBS)
 	@cd build-asan && ctest --output-on-failure -j $(JOBS)
