@@ -72,6 +72,11 @@ TEST(CvodeJacobian, AnalyticAgreesWithDifferenceQuotients) {
         EXPECT_LT(ed, 10 * ea + 1e-8) << what;
       }
       EXPECT_EQ(an.stats.sliding_intervals, dq.stats.sliding_intervals) << what;
+      // The option takes effect: another Newton matrix gives other iterates, so the runs differ
+      // in their last bits (equal bits would mean both used the same Jacobian source).
+      EXPECT_TRUE(an.metrics.ise != dq.metrics.ise || an.metrics.isc != dq.metrics.isc ||
+                  an.stats.rhs_evals != dq.stats.rhs_evals)
+          << what << ": analytic and difference-quotient runs are identical";
       EXPECT_GT(an.stats.jac_evals, 0) << what;
       EXPECT_GT(dq.stats.jac_evals, 0) << what;
     }
