@@ -2,31 +2,12 @@
 
 #include <fmt/format.h>
 
+#include "reports/xml_escape.h"
+
 namespace obsverify::cli {
 namespace {
 
-std::string EscapeHtml(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '&':
-        out += "&amp;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
+std::string EscapeHtml(const std::string& s) { return XmlEscape(s); }
 
 std::string EscapeMd(const std::string& s) {
   std::string out;

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <limits>
 
+#include "reports/xml_escape.h"
+
 namespace obsverify::cli {
 namespace {
 
@@ -183,32 +185,6 @@ void Legend(std::string* s, const Heatmap& h, const Layout& l, const Scale& scal
 }
 
 }  // namespace
-
-std::string XmlEscape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&#39;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
 
 std::string HeatmapSvg(const Heatmap& h) {
   const Layout l = MakeLayout(h);

@@ -28,7 +28,4 @@ struct Heatmap {
 // The SVG document; every cell is a <rect class="cell">.
 std::string HeatmapSvg(const Heatmap& h);
 
-// Text and attribute values escaped for XML.
-std::string XmlEscape(const std::string& s);
-
 }  // namespace obsverify::cli
