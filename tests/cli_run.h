@@ -17,6 +17,7 @@
 #include <initializer_list>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace obsverify::test_support {
@@ -53,19 +54,20 @@ inline std::filesystem::path TempDir(const std::string& suffix) {
   return dir;
 }
 
-// Runs the binary with `args`; the captured streams go through files named after `tag`. With
-// timeout_seconds > 0 the child is killed by SIGALRM after that long (status -1, timed_out).
-inline CliRun RunCli(const std::vector<std::string>& args, const std::string& tag = "cli",
-                     unsigned timeout_seconds = 0) {
+// Runs the program argv[0] with argv (no shell), with `env` set in the child; the captured
+// streams go through files named after `tag`. With timeout_seconds > 0 the child is killed by
+// SIGALRM after that long (status -1, timed_out).
+inline CliRun RunProgram(std::vector<std::string> argv_storage, const std::string& tag,
+                         unsigned timeout_seconds = 0,
+                         const std::vector<std::pair<std::string, std::string>>& env = {}) {
   const std::string out = TempPath(tag + ".out"), err = TempPath(tag + ".err");
-  std::vector<std::string> argv_storage{OBSVERIFY_BINARY};
-  argv_storage.insert(argv_storage.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (std::string& a : argv_storage) argv.push_back(a.data());
   argv.push_back(nullptr);
   CliRun r;
   const pid_t pid = ::fork();
   if (pid == 0) {
+    for (const auto& [k, v] : env) ::setenv(k.c_str(), v.c_str(), 1);
     const int in = ::open("/dev/null", O_RDONLY);
     const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -86,6 +88,14 @@ inline CliRun RunCli(const std::vector<std::string>& args, const std::string& ta
   std::filesystem::remove(out);
   std::filesystem::remove(err);
   return r;
+}
+
+// Runs the binary with `args` (RunProgram).
+inline CliRun RunCli(const std::vector<std::string>& args, const std::string& tag = "cli",
+                     unsigned timeout_seconds = 0) {
+  std::vector<std::string> argv{OBSVERIFY_BINARY};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return RunProgram(std::move(argv), tag, timeout_seconds);
 }
 
 // RunCli({"verify", "--json"}): a braced list prefers this overload to the string one.

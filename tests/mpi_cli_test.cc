@@ -29,36 +29,11 @@ using test_support::TempPath;
 CliRun RunMpi(int ranks, const std::vector<std::string>& args,
               const std::vector<std::pair<std::string, std::string>>& env = {},
               const std::string& tag = "mpi") {
-  const std::string out = TempPath(tag + ".out"), err = TempPath(tag + ".err");
-  std::vector<std::string> argv_storage{OBSVERIFY_MPIEXEC,     "--oversubscribe",
-                                        "--allow-run-as-root", "-n",
-                                        std::to_string(ranks), OBSVERIFY_BINARY};
-  argv_storage.insert(argv_storage.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : argv_storage) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  CliRun r;
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    for (const auto& [k, v] : env) ::setenv(k.c_str(), v.c_str(), 1);
-    const int in = ::open("/dev/null", O_RDONLY);
-    const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (in < 0 || o < 0 || e < 0) ::_exit(127);
-    ::dup2(in, 0);
-    ::dup2(o, 1);
-    ::dup2(e, 2);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  int raw = 0;
-  if (pid < 0 || ::waitpid(pid, &raw, 0) != pid) return r;
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  r.out = Slurp(out);
-  r.err = Slurp(err);
-  std::filesystem::remove(out);
-  std::filesystem::remove(err);
-  return r;
+  std::vector<std::string> argv{OBSVERIFY_MPIEXEC,     "--oversubscribe",
+                                "--allow-run-as-root", "-n",
+                                std::to_string(ranks), OBSVERIFY_BINARY};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return test_support::RunProgram(std::move(argv), tag, 0, env);
 }
 
 // The lines obsverify itself wrote to stderr (mpirun may add its own notices).
