@@ -15,13 +15,14 @@ add_library(obsverify_solvers simulate.cc simulate_ii.cc simulate_sta.cc simulat
 # build, and runs only where CpuHasFma(). x86-64 needs -mfma for the instruction; AArch64 has
 # FMA in its base set, so contraction alone suffices; elsewhere the unit is built the same way
 # but CpuHasFma() is false and --arith fused is refused. The source property comes after the
-# target's -ffp-contract=off on the command line, so it wins. GCC forms FMAs in a pass that runs
-# from -O2 on, so the unit is built at -O2 whatever the build type: at -O1 (the sanitizer build)
-# `fused` would silently be plain's bits.
+# target's -ffp-contract=off on the command line, so it wins. GCC forms FMAs in its widening-
+# multiply pass, gated on -fexpensive-optimizations (on from -O2): the flag is given here so that
+# at -O1 (the sanitizer build) `fused` is contracted too instead of silently plain's bits; at
+# -O2 and -O3 it changes nothing.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
-  set(OBSVERIFY_FUSED_FLAGS -O2 -mfma -ffp-contract=fast)
+  set(OBSVERIFY_FUSED_FLAGS -fexpensive-optimizations -mfma -ffp-contract=fast)
 else()
-  set(OBSVERIFY_FUSED_FLAGS -O2 -ffp-contract=fast)
+  set(OBSVERIFY_FUSED_FLAGS -fexpensive-optimizations -ffp-contract=fast)
 endif()
 set_source_files_properties(simulate_fused.cc PROPERTIES COMPILE_OPTIONS
                             "${OBSVERIFY_FUSED_FLAGS}")
