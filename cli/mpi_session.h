@@ -1,8 +1,8 @@
 // The MPI side of a run (docs/mpi.md). Started by an MPI launcher (mpirun, mpiexec, srun with
 // PMIx), the program initialises MPI and becomes one rank: the distributed commands (study,
 // verify, roundoff, map) deal their jobs over the ranks (studies/distributed_for.h) and every
-// other command runs on rank 0 alone. Rank 0 writes everything; the other ranks write nothing (their
-// stdout goes to /dev/null, their error lines go to rank 0) and exit with rank 0's status.
+// other command runs on rank 0 alone. Rank 0 writes everything; the other ranks write nothing
+// (their stdout goes to /dev/null, their error lines go to rank 0) and exit with rank 0's status.
 // Started any other way, or built without MPI, MPI is never initialised and nothing changes.
 #pragma once
 
