@@ -131,6 +131,13 @@ std::vector<Option> Concat(std::vector<Option> a, const std::vector<Option>& b) 
   return a;
 }
 
+// The tracking gains and observer parameters that rig-synth and replay take alike.
+std::vector<Option> ObserverGainOptions() {
+  return {{"--kp", Kind::kNumber},  {"--kv", Kind::kNumber}, {"--L", Kind::kNumber},
+          {"--nu", Kind::kNumber},  {"--k1", Kind::kNumber}, {"--gamma", Kind::kPair},
+          {"--thh-0", Kind::kPair}, {"--prior", Kind::kPair}};
+}
+
 std::vector<Command> Commands(const std::string& synth_out, const std::string& short_log,
                               const std::string& tiny_map) {
   const std::string data = OBSVERIFY_SOURCE_DIR "/data";
@@ -208,33 +215,21 @@ std::vector<Command> Commands(const std::string& synth_out, const std::string& s
                 {"--dts", Kind::kLadder},
                 {"--rtols", Kind::kLadder},
                 {"--repeats", Kind::kInteger}}});
-  const std::vector<Option> synth = {{"--experiment", Kind::kText},
-                                     {"--out", Kind::kPath},
-                                     {"--J", Kind::kNumber},
-                                     {"--b", Kind::kNumber},
-                                     {"--c", Kind::kNumber},
-                                     {"--vt", Kind::kNumber},
-                                     {"--seed", Kind::kInteger},
-                                     {"--scheme", Kind::kText},
-                                     {"--kp", Kind::kNumber},
-                                     {"--kv", Kind::kNumber},
-                                     {"--L", Kind::kNumber},
-                                     {"--nu", Kind::kNumber},
-                                     {"--k1", Kind::kNumber},
-                                     {"--gamma", Kind::kPair},
-                                     {"--thh-0", Kind::kPair},
-                                     {"--prior", Kind::kPair},
-                                     {"--T", Kind::kNumber},
-                                     {"--counts-per-rev", Kind::kNumber},
-                                     {"--latency-samples", Kind::kInteger},
-                                     {"--disturbance", Kind::kNumber},
-                                     {"--asymmetry", Kind::kNumber},
-                                     {"--stribeck-ratio", Kind::kNumber},
-                                     {"--backlash-deg", Kind::kNumber},
-                                     {"--substeps", Kind::kInteger},
-                                     {"--levels", Kind::kInteger},
-                                     {"--hold", Kind::kNumber},
-                                     {"--phase-b-duration", Kind::kNumber}};
+  std::vector<Option> synth = {{"--experiment", Kind::kText}, {"--out", Kind::kPath},
+                               {"--J", Kind::kNumber},        {"--b", Kind::kNumber},
+                               {"--c", Kind::kNumber},        {"--vt", Kind::kNumber},
+                               {"--seed", Kind::kInteger},    {"--scheme", Kind::kText}};
+  synth = Concat(Concat(synth, ObserverGainOptions()), {{"--T", Kind::kNumber},
+                                                        {"--counts-per-rev", Kind::kNumber},
+                                                        {"--latency-samples", Kind::kInteger},
+                                                        {"--disturbance", Kind::kNumber},
+                                                        {"--asymmetry", Kind::kNumber},
+                                                        {"--stribeck-ratio", Kind::kNumber},
+                                                        {"--backlash-deg", Kind::kNumber},
+                                                        {"--substeps", Kind::kInteger},
+                                                        {"--levels", Kind::kInteger},
+                                                        {"--hold", Kind::kNumber},
+                                                        {"--phase-b-duration", Kind::kNumber}});
   c.push_back({"rig-synth tracking",
                {"rig-synth"},
                {{"--experiment", "tracking"}, {"--T", "0.1"}, {"--out", synth_out}},
@@ -253,25 +248,18 @@ std::vector<Command> Commands(const std::string& synth_out, const std::string& s
   c.push_back({"replay",
                {"replay", short_log},
                {{"--observers", "fd,sta-bl"}, {"--solvers", "euler"}},
-               {{"--J", Kind::kNumber},
-                {"--b", Kind::kNumber},
-                {"--c", Kind::kNumber},
-                {"--vt", Kind::kNumber},
-                {"--kp", Kind::kNumber},
-                {"--kv", Kind::kNumber},
-                {"--L", Kind::kNumber},
-                {"--nu", Kind::kNumber},
-                {"--k1", Kind::kNumber},
-                {"--gamma", Kind::kPair},
-                {"--thh-0", Kind::kPair},
-                {"--prior", Kind::kPair},
-                {"--observers", Kind::kText},
-                {"--solvers", Kind::kText},
-                {"--rtol", Kind::kNumber},
-                {"--atol", Kind::kNumber},
-                {"--max-steps", Kind::kInteger},
-                {"--v0", Kind::kNumber},
-                {"--spectrum-from", Kind::kNumber}}});
+               Concat(Concat({{"--J", Kind::kNumber},
+                              {"--b", Kind::kNumber},
+                              {"--c", Kind::kNumber},
+                              {"--vt", Kind::kNumber}},
+                             ObserverGainOptions()),
+                      {{"--observers", Kind::kText},
+                       {"--solvers", Kind::kText},
+                       {"--rtol", Kind::kNumber},
+                       {"--atol", Kind::kNumber},
+                       {"--max-steps", Kind::kInteger},
+                       {"--v0", Kind::kNumber},
+                       {"--spectrum-from", Kind::kNumber}})});
   return c;
 }
 
