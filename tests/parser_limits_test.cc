@@ -293,6 +293,34 @@ TEST(TomlText, RefusesWhatTomlPlusPlusMishandles) {
   EXPECT_FALSE(CheckTomlText("a = \"\xc0\xaf\"\n", &line, &why));      // overlong '/'
 }
 
+TEST(TomlText, RefusesNonAsciiWhereTomlPlusPlusTestsForWhitespace) {
+  // In a multi-line basic string toml++ asks its non-ASCII whitespace test about the character
+  // after a backslash and, after a line-ending backslash (spaces, tabs, line breaks), about the
+  // first one that is not whitespace. U+00E9 (\xc3\xa9) lies in one of the test's holes: under
+  // UBSan each text below reaches __builtin_unreachable() in toml++ 3.3.0.
+  long line = 0;
+  std::string why;
+  EXPECT_FALSE(CheckTomlText("a = \"\"\"\\\xc3\xa9\"\"\"\n", &line, &why));
+  EXPECT_EQ(line, 1);
+  EXPECT_EQ(why, "a non-ASCII character after a backslash in a multi-line string");
+  for (const auto& [bad, bad_line] :
+       std::vector<std::pair<std::string, long>>{{"a = 1\nb = \"\"\"x\\\n\xc3\xa9\"\"\"\n", 3},
+                                                 {"a = 1\nb = \"\"\"\\\n\n   \xc3\xa9\"\"\"\n", 4},
+                                                 {"a = 1\nb = \"\"\"\\   \xc3\xa9\"\"\"\n", 2}}) {
+    EXPECT_FALSE(CheckTomlText(bad, &line, &why)) << bad;
+    EXPECT_EQ(why,
+              "a non-ASCII character first after a line-ending backslash in a multi-line string");
+    EXPECT_EQ(line, bad_line) << bad;
+  }
+  // Elsewhere in the same strings, and after escapes that are not line endings, it is valid.
+  for (const char* ok :
+       {"a = \"\"\"\xc3\xa9\\\n  x\xc3\xa9\"\"\"\n", "a = \"\"\"\\\\\xc3\xa9 \\\"\xc3\xa9\"\"\"\n",
+        "a = '''\\\xc3\xa9'''\n",  // a literal string has no escapes
+        "a = \"\\\\\xc3\xa9\"\n"}) {
+    EXPECT_TRUE(CheckTomlText(ok, &line, &why)) << ok << ": line " << line << ": " << why;
+  }
+}
+
 TEST(TomlText, AcceptsValidTomlWithUnicodeStringsAndComments) {
   long line = 0;
   std::string why;

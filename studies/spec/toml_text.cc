@@ -95,7 +95,27 @@ bool CheckTomlText(std::string_view text, long* line, std::string* why) {
         break;
       case State::kMultiBasic:
         if (c == '\\') {
-          if (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+          // toml++ asks its whitespace test about the character after a backslash and, after
+          // a line-ending backslash, about each one up to the first that is not whitespace: a
+          // non-ASCII character there reaches the test's holes (undefined behaviour, found by
+          // the claims fuzzer). After a backslash it is a bad escape anyway.
+          auto is_space = [&](std::size_t j) {
+            return text[j] == ' ' || text[j] == '\t' || text[j] == '\r' || text[j] == '\n';
+          };
+          std::size_t j = i + 1;
+          if (j < text.size() && static_cast<unsigned char>(text[j]) >= 0x80)
+            return fail("a non-ASCII character after a backslash in a multi-line string");
+          if (j < text.size() && is_space(j)) {
+            for (; j < text.size() && is_space(j); ++j)
+              if (text[j] == '\n') ++ln;
+            if (j < text.size() && static_cast<unsigned char>(text[j]) >= 0x80)
+              return fail(
+                  "a non-ASCII character first after a line-ending backslash in a multi-line "
+                  "string");
+            i = j;
+            continue;
+          }
+          if (j < text.size()) ++i;
         } else if (at("\"\"\"")) {
           // Up to two more quotes belong to the content: """a""""" is a"".
           i += 3;
