@@ -321,6 +321,28 @@ TEST(TomlText, RefusesNonAsciiWhereTomlPlusPlusTestsForWhitespace) {
   }
 }
 
+TEST(TomlText, RefusesNonAsciiInAStringGluedToABareValue) {
+  // toml++ reads a value that does not start with a quote, '[' or '{' by scanning to the next
+  // whitespace, ']', '}', ',' or '#', through any string glued to it, asking its whitespace test
+  // about each character: the claims fuzzer's a = -id("""\xc3\xa9""") reached the test's hole.
+  long line = 0;
+  std::string why;
+  for (const char* bad : {"aa=-id(\"\"\"\xc3\xa9\"\"\"-\n\"-\n", "a = 1\"\xc3\xa9\"\n",
+                          "a = [x'\xc3\xa9']\n", "a = x={\"\xc3\xa9\"\n", "a = 1.\"\xc3\xa9\"\n"}) {
+    EXPECT_FALSE(CheckTomlText(bad, &line, &why)) << bad;
+    EXPECT_EQ(why,
+              "a non-ASCII character in a string glued to a bare value (toml++ scans it as the "
+              "value)");
+  }
+  // A string that starts a value, an element or an inline table's key is not scanned.
+  for (const char* ok : {"a=\"\xc3\xa9\"\nb=['\xc3\xa9',1,\"\xc3\xa9\"]\n",
+                         "c = {x.\"\xc3\xa9\" = 1, y = [1], z = \"\xc3\xa9\", w = {q = 2}, "
+                         "v = '''\xc3\xa9'''}\n",
+                         "d = 1 # \xc3\xa9\n\"\xc3\xa9\".x = 2\n"}) {
+    EXPECT_TRUE(CheckTomlText(ok, &line, &why)) << ok << ": line " << line << ": " << why;
+  }
+}
+
 TEST(TomlText, AcceptsValidTomlWithUnicodeStringsAndComments) {
   long line = 0;
   std::string why;

@@ -2,6 +2,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
 
 namespace obsverify {
 namespace {
@@ -61,9 +62,22 @@ bool CheckTomlText(std::string_view text, long* line, std::string* why) {
   enum class State { kCode, kComment, kBasic, kLiteral, kMultiBasic, kMultiLiteral };
   State state = State::kCode;
   ln = 1;
-  int depth = 0;           // open '[' and '{' of the current value
+  std::string open;        // the '[' and '{' open in the current value, innermost last
   bool in_value = false;   // after the '=' of a key/value pair, until its line ends
   bool line_start = true;  // only whitespace so far on this line (outside a value)
+  // toml++ reads a value that does not start with a quote, '[' or '{' by scanning ahead to the
+  // next value terminator (whitespace, ']', '}', ',', '#') and asks its whitespace test about
+  // every character it passes, also inside a string glued to that value (a = 1"..."; the claims
+  // fuzzer found a = -id("""\xc3\xa9"""). bare: in such a run; scanned: the open string is.
+  bool bare = false;
+  bool scanned = false;
+  bool key_pos = false;  // in an inline table, before the '=' of a pair
+  auto inline_key = [&] { return !open.empty() && open.back() == '{' && key_pos; };
+  auto check_scanned = [&](char ch) {
+    return !(scanned && static_cast<unsigned char>(ch) >= 0x80);
+  };
+  constexpr const char* kScanned =
+      "a non-ASCII character in a string glued to a bare value (toml++ scans it as the value)";
   std::size_t i = 0;
   if (text.substr(0, 3) == "\xEF\xBB\xBF") i = 3;  // a byte order mark is allowed
   auto at = [&](std::string_view s) { return text.substr(i, s.size()) == s; };
@@ -73,7 +87,8 @@ bool CheckTomlText(std::string_view text, long* line, std::string* why) {
       ++ln;
       if (state == State::kComment || state == State::kBasic || state == State::kLiteral)
         state = State::kCode;  // (an open single-line string is toml++'s error to report)
-      if (state == State::kCode && depth == 0) {
+      if (state == State::kCode) bare = false;
+      if (state == State::kCode && open.empty()) {
         in_value = false;
         line_start = true;
       }
@@ -84,6 +99,7 @@ bool CheckTomlText(std::string_view text, long* line, std::string* why) {
       case State::kComment:
         break;
       case State::kBasic:
+        if (!check_scanned(c)) return fail(kScanned);
         if (c == '\\') {
           if (i + 1 < text.size() && text[i + 1] != '\n') ++i;
         } else if (c == '"') {
@@ -91,9 +107,11 @@ bool CheckTomlText(std::string_view text, long* line, std::string* why) {
         }
         break;
       case State::kLiteral:
+        if (!check_scanned(c)) return fail(kScanned);
         if (c == '\'') state = State::kCode;
         break;
       case State::kMultiBasic:
+        if (!check_scanned(c)) return fail(kScanned);
         if (c == '\\') {
           // toml++ asks its whitespace test about the character after a backslash and, after
           // a line-ending backslash, about each one up to the first that is not whitespace: a
@@ -125,6 +143,7 @@ bool CheckTomlText(std::string_view text, long* line, std::string* why) {
         }
         break;
       case State::kMultiLiteral:
+        if (!check_scanned(c)) return fail(kScanned);
         if (at("'''")) {
           i += 3;
           for (int k = 0; k < 2 && i < text.size() && text[i] == '\''; ++k) ++i;
@@ -150,6 +169,9 @@ bool CheckTomlText(std::string_view text, long* line, std::string* why) {
           i = j;
           continue;
         }
+        if (c == '"' || c == '\'') scanned = in_value && bare && !inline_key();
+        if (c == ' ' || c == '\t' || c == '\r' || c == '#' || c == ',' || c == ']' || c == '}')
+          bare = false;
         if (c == '#') {
           state = State::kComment;
         } else if (c == '"') {
@@ -158,12 +180,26 @@ bool CheckTomlText(std::string_view text, long* line, std::string* why) {
         } else if (c == '\'') {
           state = at("'''") ? State::kMultiLiteral : State::kLiteral;
           if (state == State::kMultiLiteral) i += 2;
-        } else if (c == '=' && depth == 0) {
-          in_value = true;
-        } else if (in_value && (c == '[' || c == '{')) {
-          ++depth;
-        } else if (in_value && (c == ']' || c == '}') && depth > 0) {
-          --depth;
+        } else if (c == '=') {
+          if (!in_value && open.empty()) {
+            in_value = true;
+            bare = false;
+          } else if (inline_key()) {
+            key_pos = false;
+            bare = false;
+          }
+          // (otherwise it is part of a bare value, and so are '[' and '{' below)
+        } else if (in_value && !bare && (c == '[' || c == '{')) {
+          open.push_back(c);
+          key_pos = c == '{';
+        } else if (in_value && (c == ']' || c == '}') && !open.empty()) {
+          open.pop_back();
+          key_pos = false;
+        } else if (c == ',') {
+          key_pos = !open.empty() && open.back() == '{';
+        } else if (c != ' ' && c != '\t' && c != '\r' && c != '[' && c != '{' && c != ']' &&
+                   c != '}') {
+          bare = true;
         }
         break;
       }
