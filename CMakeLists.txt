@@ -17,7 +17,7 @@ option(OBSVERIFY_BUILD_BENCH "Build the Google Benchmark suite" ON)
 set(OBSVERIFY_MPI AUTO CACHE STRING "Distribute study, verify and roundoff over MPI ranks: AUTO, ON, OFF")
 set_property(CACHE OBSVERIFY_MPI PROPERTY STRINGS AUTO ON OFF)
 # libFuzzer harnesses (fuzz/, `make fuzz`): clang only, every library instrumented for the
-# fuzzer with ASan and UBSan, toml++ header-only with its assertions on.
+# fuzzer with ASan and UBSan, toml++ header-only (docs/fuzzing.md).
 option(OBSVERIFY_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang)" OFF)
 
 # Every target of the project gets the same warnings; third-party headers are SYSTEM.
@@ -38,8 +38,8 @@ if(OBSVERIFY_FUZZ)
     message(FATAL_ERROR "OBSVERIFY_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++)")
   endif()
   # The libraries get the fuzzer's coverage instrumentation without its main; the harnesses
-  # link -fsanitize=fuzzer (fuzz/CMakeLists.txt). NDEBUG is undone so that assertions, ours
-  # and toml++'s, are findings too.
+  # link -fsanitize=fuzzer (fuzz/CMakeLists.txt). NDEBUG is undone so that our assertions are
+  # findings too.
   target_compile_options(obsverify_warnings INTERFACE -fsanitize=fuzzer-no-link,address,undefined
                          -fno-omit-frame-pointer -fno-sanitize-recover=all -UNDEBUG)
   target_link_options(obsverify_warnings INTERFACE -fsanitize=address,undefined)
@@ -53,15 +53,18 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 # Debian's toml++ is a compiled library; the fuzz build uses the same headers header-only
-# instead (studies/spec/CMakeLists.txt), so that the parser is instrumented and its assertions
-# are on.
+# instead (studies/spec/CMakeLists.txt), so that the parser is instrumented. Its internal
+# assertions stay compiled out, as they are in Debian's library (which reports a = [1,}] as a
+# syntax error where they would abort): what toml++ does then, a memory error or undefined
+# behaviour such as its __builtin_unreachable(), is still a finding (docs/fuzzing.md).
 if(OBSVERIFY_FUZZ)
   add_library(obsverify_toml_header_only INTERFACE)
   get_target_property(toml_include tomlplusplus::tomlplusplus INTERFACE_INCLUDE_DIRECTORIES)
   if(toml_include)
     target_include_directories(obsverify_toml_header_only SYSTEM INTERFACE ${toml_include})
   endif()
-  target_compile_definitions(obsverify_toml_header_only INTERFACE TOML_HEADER_ONLY=1)
+  target_compile_definitions(obsverify_toml_header_only INTERFACE TOML_HEADER_ONLY=1
+                             "TOML_ASSERT(expr)=static_cast<void>(0)")
 endif()
 find_package(Threads REQUIRED)
 # The C bindings of MPI (the C++ ones left OpenMPI long ago); FindMPI's C component needs the

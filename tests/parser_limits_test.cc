@@ -274,8 +274,7 @@ TEST(RigLogLimits, LongLinesAndEndlessMetadataAreErrors) {
 
 TEST(TomlText, RefusesWhatTomlPlusPlusMishandles) {
   // "\xcb\x95" reached __builtin_unreachable() in toml++'s non-ASCII whitespace test, and "[#"
-  // broke parse_key()'s assumption (an assertion failure in a build with assertions, as the
-  // fuzz build has).
+  // broke parse_key()'s assumption (an assertion failure where toml++'s assertions are on).
   long line = 0;
   std::string why;
   EXPECT_FALSE(CheckTomlText("\xcb\x95", &line, &why));
@@ -340,6 +339,21 @@ TEST(TomlText, RefusesNonAsciiInAStringGluedToABareValue) {
                          "v = '''\xc3\xa9'''}\n",
                          "d = 1 # \xc3\xa9\n\"\xc3\xa9\".x = 2\n"}) {
     EXPECT_TRUE(CheckTomlText(ok, &line, &why)) << ok << ": line " << line << ": " << why;
+  }
+}
+
+TEST(TomlText, BrokenTomlPlusPlusAssumptionsAreSyntaxErrors) {
+  // toml++ 3.3.0 asserts on these (the fuzzers' third kind of finding); Debian's library has
+  // its assertions compiled out and reports each as a syntax error, which the loaders pass on.
+  for (const char* text : {"a = [1,}]\n", "a = {x = [}]}\n", "x = 1979-05-27T\"07:32:00Z\n"}) {
+    long line = 0;
+    std::string why;
+    EXPECT_TRUE(CheckTomlText(text, &line, &why)) << text;  // not the pre-check's business
+    const std::string path = TempPath("broken.toml");
+    WriteFile(path, text);
+    EXPECT_THROW(LoadStudy(path), DataFileError) << text;
+    EXPECT_THROW(LoadClaims(path), DataFileError) << text;
+    std::filesystem::remove(path);
   }
 }
 

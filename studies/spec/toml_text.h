@@ -4,7 +4,11 @@
 // on a table header that does not start with a key ("[#"): undefined behaviour, an abort in
 // a build with assertions. Both are errors in TOML 1.0 anyway, which allows non-ASCII only in
 // strings and comments and a table header only around a key, so they are refused here first,
-// with the line (docs/study_format.md).
+// with the line (docs/study_format.md). The same whitespace test runs on string characters in
+// two places, found by fuzzing: right after a backslash, or first after a line-ending one, in
+// a multi-line basic string, and in a string glued to a bare value (a = 1"...", which toml++
+// scans as one value); a non-ASCII character is refused there too. toml++'s other broken
+// assumptions (a = [1,}]) are compiled out in Debian's library, which reports a syntax error.
 #pragma once
 
 #include <string>
