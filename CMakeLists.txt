@@ -63,8 +63,9 @@ if(OBSVERIFY_FUZZ)
   if(toml_include)
     target_include_directories(obsverify_toml_header_only SYSTEM INTERFACE ${toml_include})
   endif()
+  # (studies/spec/toml_reader.h defines TOML_ASSERT away: CMake drops a function-like definition)
   target_compile_definitions(obsverify_toml_header_only INTERFACE TOML_HEADER_ONLY=1
-                             "TOML_ASSERT(expr)=static_cast<void>(0)")
+                             OBSVERIFY_TOML_NO_ASSERT=1)
 endif()
 find_package(Threads REQUIRED)
 # The C bindings of MPI (the C++ ones left OpenMPI long ago); FindMPI's C component needs the

@@ -2,6 +2,11 @@
 // file and line, unknown keys are errors (a typo must not silently fall back to a default).
 #pragma once
 
+// The fuzz build compiles toml++ header-only with NDEBUG undone (CMakeLists.txt); its own
+// internal assertions stay compiled out there, as they are in Debian's library (docs/fuzzing.md).
+#if defined(OBSVERIFY_TOML_NO_ASSERT) && !defined(TOML_ASSERT)
+#define TOML_ASSERT(expr) static_cast<void>(0)
+#endif
 #include <toml++/toml.h>
 
 #include <initializer_list>
