@@ -7,9 +7,12 @@
 //
 //   build/obsverify-bench --benchmark_filter='Throughput|ReferenceTable'
 //
-// Throughput/<scheme>: each iteration runs the same sweep of kSweep configurations both ways,
-// interleaved, timing each with the thread's CPU clock; the counter `ratio` is main's CPU time
-// over the new one (per core, since both run on this thread), `runs_per_s_*` the rates.
+// Throughput/<scheme>: each iteration runs the same sweep of kSweep configurations three ways,
+// interleaved, timing each with the thread's CPU clock: main's path, Simulate() one run at a
+// time, and the batches a map or a sweep runs in (studies/member_batches.h: BatchJobs and
+// RunJobBatch, 8 lanes where the lane kernel applies, else one by one). The counter `ratio` is
+// main's CPU time over Simulate()'s, `ratio_batched` over the batches' (per core, since all run
+// on this thread); `runs_per_s_*` are the rates. Every figure must agree bit for bit.
 // ReferenceTable/h: the memory one table takes against the time it saves per run.
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
@@ -28,6 +31,7 @@
 #include "solvers/reference_sample_cache.h"
 #include "solvers/simulate.h"
 #include "solvers/simulate_system.h"
+#include "studies/member_batches.h"
 
 namespace obsverify {
 namespace {
@@ -38,7 +42,7 @@ double ThreadCpuSeconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-constexpr int kSweep = 4;
+constexpr int kSweep = 8;
 
 std::vector<LoopConfig> Sweep(Scheme scheme) {
   std::vector<LoopConfig> cs;
@@ -79,32 +83,48 @@ void BM_Throughput(benchmark::State& state, Scheme scheme, double h) {
   SimulationOptions o;
   o.dt = h;
   o.T = 60;
-  double main_cpu = 0, new_cpu = 0;
+  std::vector<SimulationJob> jobs;
+  for (const LoopConfig& c : sweep) jobs.push_back({c, o});
+  const std::vector<MemberBatch> batches = BatchJobs(jobs);
+  double main_cpu = 0, new_cpu = 0, batched_cpu = 0;
   long runs = 0;
   bool identical = true;
+  const auto same = [](const SimulationResult& a, const SimulationResult& b) {
+    return a.ok() && b.ok() &&
+           std::bit_cast<std::uint64_t>(a.metrics.isc) ==
+               std::bit_cast<std::uint64_t>(b.metrics.isc) &&
+           std::bit_cast<std::uint64_t>(a.metrics.ise) ==
+               std::bit_cast<std::uint64_t>(b.metrics.ise) &&
+           std::bit_cast<std::uint64_t>(a.path.u_tv) == std::bit_cast<std::uint64_t>(b.path.u_tv);
+  };
   for (auto _ : state) {
+    std::vector<SimulationResult> a, b;
     for (const LoopConfig& c : sweep) {
       const double t0 = ThreadCpuSeconds();
-      const SimulationResult a = MainPath(c, o);
+      a.push_back(MainPath(c, o));
       const double t1 = ThreadCpuSeconds();
-      const SimulationResult b = Simulate(c, o);
+      b.push_back(Simulate(c, o));
       const double t2 = ThreadCpuSeconds();
       main_cpu += t1 - t0;
       new_cpu += t2 - t1;
       ++runs;
-      identical =
-          identical && a.ok() && b.ok() &&
-          std::bit_cast<std::uint64_t>(a.metrics.isc) ==
-              std::bit_cast<std::uint64_t>(b.metrics.isc) &&
-          std::bit_cast<std::uint64_t>(a.metrics.ise) ==
-              std::bit_cast<std::uint64_t>(b.metrics.ise) &&
-          std::bit_cast<std::uint64_t>(a.path.u_tv) == std::bit_cast<std::uint64_t>(b.path.u_tv);
     }
+    const double t3 = ThreadCpuSeconds();
+    std::vector<SimulationResult> c(jobs.size());
+    for (const MemberBatch& batch : batches) {
+      std::vector<SimulationResult> r = RunJobBatch(jobs, batch);
+      for (std::size_t i = 0; i < r.size(); ++i) c[batch.members[i]] = std::move(r[i]);
+    }
+    batched_cpu += ThreadCpuSeconds() - t3;
+    for (std::size_t i = 0; i < jobs.size(); ++i)
+      identical = identical && same(a[i], b[i]) && same(a[i], c[i]);
   }
-  if (!identical) state.SkipWithError("the two paths differ in a figure");
+  if (!identical) state.SkipWithError("the paths differ in a figure");
   state.counters["ratio"] = main_cpu / new_cpu;
+  state.counters["ratio_batched"] = main_cpu / batched_cpu;
   state.counters["runs_per_s_main"] = runs / main_cpu;
   state.counters["runs_per_s_new"] = runs / new_cpu;
+  state.counters["runs_per_s_batched"] = runs / batched_cpu;
   state.counters["ns_per_step_main"] = 1e9 * main_cpu / (runs * (o.T / h));
   state.counters["ns_per_step_new"] = 1e9 * new_cpu / (runs * (o.T / h));
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <limits>
 
@@ -294,12 +295,24 @@ MapResult RunMap(const MapOptions& o, const MapPlan& plan,
     m.reason = error;
     return m;
   }
-  // Under mpirun the jobs are dealt over the ranks (docs/mpi.md); every rank gets every result
-  // back bit for bit (studies/result_codec.h), so the assembly below is the threaded run's.
-  std::vector<SimulationResult> results;
-  DistributedFor(
-      static_cast<long>(plan.jobs.size()), o.threads, results,
-      [&](long i) { return Simulate(plan.jobs[i].config, plan.jobs[i].options); }, on_done);
+  // The points and members that the lane kernel runs bit for bit advance in batches of 8
+  // (studies/member_batches.h), a unit of work each. Under mpirun the batches are dealt over
+  // the ranks (docs/mpi.md); every rank gets every result back bit for bit
+  // (studies/result_codec.h), so the assembly below is the threaded run's, and the one-by-one
+  // run's.
+  const std::vector<MemberBatch> batches = BatchJobs(plan.jobs);
+  std::vector<BatchResults> outcomes;
+  std::atomic<long> done{0};
+  DistributedFor(static_cast<long>(batches.size()), o.threads, outcomes, [&](long b) {
+    BatchResults r{RunJobBatch(plan.jobs, batches[b])};
+    const long d = done += static_cast<long>(batches[b].members.size());
+    if (on_done) on_done(d);
+    return r;
+  });
+  std::vector<SimulationResult> results(plan.jobs.size());
+  for (std::size_t b = 0; b < batches.size(); ++b)
+    for (std::size_t i = 0; i < batches[b].members.size(); ++i)
+      results[batches[b].members[i]] = std::move(outcomes[b].results[i]);
   return AssembleMap(o, plan, results);
 }
 

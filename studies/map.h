@@ -20,6 +20,7 @@
 #include "models/loop_config.h"
 #include "solvers/simulation_options.h"
 #include "solvers/simulation_result.h"
+#include "studies/member_batches.h"
 #include "studies/roundoff.h"
 
 namespace obsverify {
@@ -109,10 +110,7 @@ struct MapResult {
 
 // The simulations of a map: for each side and each distinct point of it, its exact run and then
 // its members. Independent jobs; a distributed runner may run them anywhere.
-struct MapJob {
-  LoopConfig config;
-  SimulationOptions options;
-};
+using MapJob = SimulationJob;  // studies/member_batches.h
 struct MapPlan {
   struct Cell {
     std::size_t first = 0;                // job of the exact run; the members follow it

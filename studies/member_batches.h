@@ -12,6 +12,7 @@
 #include "models/loop_config.h"
 #include "solvers/simulation_options.h"
 #include "solvers/simulation_result.h"
+#include "studies/byte_codec.h"
 #include "studies/roundoff.h"
 
 namespace obsverify {
@@ -34,5 +35,34 @@ std::vector<MemberBatch> BatchMembers(const LoopConfig& base, const SimulationOp
 void RunMemberBatch(const LoopConfig& base, const SimulationOptions& options,
                     std::span<const RoundoffMember> members, const MemberBatch& batch,
                     std::span<SimulationResult> results, int lanes = kEnsembleLanes);
+
+// One independent run: a map's point or one of its members (studies/map.h), a sweep's point.
+struct SimulationJob {
+  LoopConfig config;
+  SimulationOptions options;
+};
+
+// Batches of independent runs, as BatchMembers() makes of one ensemble's members: a run that the
+// lane kernel reproduces bit for bit (LanesSupport) joins the open batch whose first run has
+// the same scheme and reference and options equal in every field, bit for bit, while it has
+// fewer than `lanes` runs; any other run is a batch of its own. The batches are in job order
+// and every job lands in exactly one. lanes: 8 or 16.
+std::vector<MemberBatch> BatchJobs(std::span<const SimulationJob> jobs, int lanes = kEnsembleLanes);
+
+// The batch's results, in the order of batch.members: Simulate(jobs[j].config, jobs[j].options)
+// for each job j of the batch, bit for bit, run in lanes where batch.lanes.
+std::vector<SimulationResult> RunJobBatch(std::span<const SimulationJob> jobs,
+                                          const MemberBatch& batch, int lanes = kEnsembleLanes);
+
+// Whether two runs' options agree in every field, doubles bit for bit (so that an unset NaN
+// equals an unset NaN): the condition for sharing a lane batch.
+bool SameOptions(const SimulationOptions& a, const SimulationOptions& b);
+
+// A batch's results with their codec (studies/byte_codec.h), for DistributedFor.
+struct BatchResults {
+  std::vector<SimulationResult> results;
+};
+void Encode(ByteWriter& w, const BatchResults& b);
+void Decode(ByteReader& r, BatchResults* b);
 
 }  // namespace obsverify

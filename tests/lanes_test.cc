@@ -284,5 +284,70 @@ TEST(VectorRealisation, Cli) {
   EXPECT_NE(r.out.find("\"arithmetic\": \"vector\""), std::string::npos) << r.out;
 }
 
+// Independent runs (a map's points and members) batch like an ensemble's members: the runs the
+// kernel reproduces share a batch only with the same scheme, reference and options, and every
+// job's result is its own Simulate(), bit for bit, whatever the batching.
+TEST(JobBatches, ShareLanesOnlyWithEqualOptionsAndAreTheScalarRuns) {
+  std::vector<SimulationJob> jobs;
+  for (double kp : {1600.0, 2500.0, 6400.0})
+    for (double kv : {100.0, 160.0, 1100.0}) {
+      LoopConfig c = PanelA(Scheme::kStaSign);
+      c.gains = {kp, kv};
+      jobs.push_back({c, Euler(1e-3, 3)});  // jobs 0..8: one scheme and grid
+    }
+  jobs.push_back({PanelB(Scheme::kStaBoundaryLayer), Euler(1e-3, 3)});  // 9: another scheme
+  jobs.push_back({PanelA(Scheme::kIi), Euler(1e-3, 3)});                // 10: no lanes (I&I)
+  jobs.push_back({PanelA(Scheme::kStaSign), Euler(5e-4, 3)});           // 11: another grid
+  SimulationOptions fused = Euler(1e-3, 3);
+  fused.arithmetic = Arithmetic::kFused;
+  jobs.push_back({PanelA(Scheme::kStaSign), fused});  // 12: its own translation unit
+  SimulationOptions order_b = Euler(1e-3, 3);
+  order_b.arithmetic = Arithmetic::kObserverOrderB;
+  jobs.push_back({PanelB(Scheme::kStaSign), order_b});  // 13: another realisation
+  SimulationOptions window = Euler(1e-3, 3);
+  window.t_from = 1;
+  jobs.push_back({PanelB(Scheme::kStaSign), window});  // 14: another window
+
+  const std::vector<MemberBatch> batches = BatchJobs(jobs, 8);
+  std::vector<int> batch_of(jobs.size(), -1);
+  for (std::size_t b = 0; b < batches.size(); ++b)
+    for (int j : batches[b].members) {
+      EXPECT_EQ(batch_of[j], -1) << "job " << j << " in two batches";
+      batch_of[j] = static_cast<int>(b);
+    }
+  for (int b : batch_of) EXPECT_GE(b, 0);
+  // Jobs 0..7 fill one batch of 8, job 8 opens the next; every other job is alone.
+  EXPECT_EQ(batches[0].members, (std::vector<int>{0, 1, 2, 3, 4, 5, 6, 7}));
+  EXPECT_TRUE(batches[0].lanes);
+  EXPECT_EQ(batches[1].members, (std::vector<int>{8}));
+  for (int j = 9; j < static_cast<int>(jobs.size()); ++j)
+    EXPECT_EQ(batches[batch_of[j]].members.size(), 1u) << j;
+  EXPECT_FALSE(batches[batch_of[10]].lanes);
+  EXPECT_FALSE(batches[batch_of[12]].lanes);
+  EXPECT_TRUE(batches[batch_of[13]].lanes);
+
+  for (const MemberBatch& b : batches) {
+    const std::vector<SimulationResult> r = RunJobBatch(jobs, b, 8);
+    ASSERT_EQ(r.size(), b.members.size());
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      const int j = b.members[i];
+      ExpectSame(r[i], Simulate(jobs[j].config, jobs[j].options), "job " + std::to_string(j));
+    }
+  }
+
+  // SameOptions tells every field apart, an unset sup_from (NaN) equal to itself.
+  const SimulationOptions base = Euler();
+  EXPECT_TRUE(SameOptions(base, base));
+  SimulationOptions other = base;
+  other.divergence_bound = 1e5;
+  EXPECT_FALSE(SameOptions(base, other));
+  other = base;
+  other.plant_solver = "dopri5";
+  EXPECT_FALSE(SameOptions(base, other));
+  other = base;
+  other.sup_from = 0;
+  EXPECT_FALSE(SameOptions(base, other));
+}
+
 }  // namespace
 }  // namespace obsverify
