@@ -21,6 +21,7 @@
 #include <span>
 
 #include "models/closed_loop.h"
+#include "models/exact_tails.h"
 #include "models/linearization.h"
 #include "models/observer_partials.h"
 
@@ -49,7 +50,7 @@ void Linearize(const ClosedLoop<Observer>& loop, const SwitchingMode& mode, doub
   std::array<double, 1 + K> du_dq{};
   double du_dt = 0;
   if (mode.saturation == 0) {
-    const double tv = std::tanh(p.vt * est.v);
+    const double tv = Tanh(p.vt * est.v);
     const double du_dv = est.thh1 + est.thh2 * p.vt * (1.0 - tv * tv) - p.J * g.kv;
     for (int j = 0; j <= K; ++j) {
       du_dq[j] = du_dv * op.dest[0][j] + est.v * op.dest[1][j] + tv * op.dest[2][j];
@@ -66,7 +67,7 @@ void Linearize(const ClosedLoop<Observer>& loop, const SwitchingMode& mode, doub
 
   // Plant rows.
   lin->dfdx[0][1] = 1.0;
-  const double th = std::tanh(p.vt * x2);
+  const double th = Tanh(p.vt * x2);
   for (int c = 0; c < N; ++c) lin->dfdx[1][c] = lin->dudx[c] / p.J;
   lin->dfdx[1][0] -= p.mlg * cos_x1 / p.J;
   lin->dfdx[1][1] = -(p.th1 + p.th2 * p.vt * (1.0 - th * th)) / p.J;

@@ -20,17 +20,12 @@
 #include <span>
 
 #include "models/control_law.h"
+#include "models/exact_tails.h"
 #include "models/observer_order.h"
 #include "models/observer_partials.h"
 #include "models/plant.h"
 
 namespace obsverify {
-
-// log(cosh z) without overflow: |z| + log1p(exp(-2|z|)) - log 2.
-inline double LogCosh(double z) {
-  const double a = std::abs(z);
-  return a + std::log1p(std::exp(-2.0 * a)) - 0.69314718055994530942;
-}
 
 struct IiObserverParams {
   double k1 = 1;
@@ -74,7 +69,7 @@ class IiObserverT {
   ObserverEstimate Estimate(double x1, std::span<const double, kStates> z) const {
     const auto beta = Beta(x1, z[0]);
     const double v = VelocityEstimate(x1, z[0]);
-    return {v, z[1] + beta[0], z[2] + beta[1], std::tanh(plant_.vt * v)};
+    return {v, z[1] + beta[0], z[2] + beta[1], Tanh(plant_.vt * v)};
   }
 
   void Derivatives(double x1, double sin_x1, double u, std::span<const double, kStates> z,
@@ -85,7 +80,7 @@ class IiObserverT {
     const double x2i_dot =
         Order::Acceleration(plant_, sin_x1, xh2, tanh_xh2, u, est.thh1, est.thh2) - (k1 / J) * xh2;
     const double dbeta1_dx2i = -g1 * x1;
-    const double dbeta2_dx2i = -g2 * (J / k1) * (tanh_xh2 - std::tanh(plant_.vt * x2i));
+    const double dbeta2_dx2i = -g2 * (J / k1) * (tanh_xh2 - Tanh(plant_.vt * x2i));
     dz[0] = x2i_dot;
     dz[1] = g1 * xh2 * xh2 - dbeta1_dx2i * x2i_dot;
     dz[2] = g2 * tanh_xh2 * xh2 - dbeta2_dx2i * x2i_dot;
@@ -109,7 +104,7 @@ class IiObserverT {
     const double k1 = params_.k1, g1 = params_.gamma[0], g2 = params_.gamma[1];
     const double J = plant_.J, vt = plant_.vt, mlg = plant_.mlg;
     const double v = est.v, thh1 = est.thh1, thh2 = est.thh2;
-    const double T = std::tanh(vt * v), Ti = std::tanh(vt * z[0]);
+    const double T = Tanh(vt * v), Ti = Tanh(vt * z[0]);
     const double S = vt * (1.0 - T * T), Si = vt * (1.0 - Ti * Ti);
     const double a = (u - mlg * sin_x1 - thh1 * v - thh2 * T - k1 * v) / J;
     const std::array<double, 4> dv{k1 / J, 1.0, 0.0, 0.0};

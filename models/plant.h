@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "models/exact_tails.h"
 #include "models/rig_parameters.h"
 
 namespace obsverify {
@@ -37,7 +38,7 @@ inline double Acceleration(const PlantParams& p, double sin_q, double qdot, doub
 }
 inline double Acceleration(const PlantParams& p, double sin_q, double qdot, double u, double a1,
                            double a2) {
-  return Acceleration(p, sin_q, qdot, std::tanh(p.vt * qdot), u, a1, a2);
+  return Acceleration(p, sin_q, qdot, Tanh(p.vt * qdot), u, a1, a2);
 }
 
 inline double Saturate(double u, double u_max) {

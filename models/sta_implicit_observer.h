@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include "models/closed_loop.h"
+#include "models/exact_tails.h"
 #include "models/observer_order.h"
 #include "models/plant.h"
 #include "models/sta_observer.h"
@@ -49,8 +50,8 @@ inline void ImplicitStaStep(const StaObserverT<Order>& obs, const PlantParams& m
                             double x1, double xh1, double xh2, double u, double x1_next,
                             double* z_next) {
   const auto& prior = obs.params().prior;
-  const double f = Order::Acceleration(model, std::sin(x1), xh2, std::tanh(model.vt * xh2), u,
-                                       prior[0], prior[1]);
+  const double f =
+      Order::Acceleration(model, std::sin(x1), xh2, Tanh(model.vt * xh2), u, prior[0], prior[1]);
   // (M17): where eo would land without injection.
   const double w = xh1 + h * xh2 + h * h * f - x1_next;
   const ImplicitStaSolution sol = SolveImplicitSta(w, h, obs.kps(), obs.kis());

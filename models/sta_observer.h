@@ -13,6 +13,7 @@
 #include <span>
 
 #include "models/control_law.h"
+#include "models/exact_tails.h"
 #include "models/observer_order.h"
 #include "models/observer_partials.h"
 #include "models/plant.h"
@@ -57,7 +58,7 @@ class StaObserverT {
   double kis() const { return kis_; }
 
   double Sigma(double eo) const {
-    return params_.switching == Switching::kSign ? Sign(eo) : std::tanh(eo / params_.layer_width);
+    return params_.switching == Switching::kSign ? Sign(eo) : Tanh(eo / params_.layer_width);
   }
 
   // Initial observer state (xh1(0), xh2(0)); the exact start is xh1(0) = x1(0).
@@ -66,7 +67,7 @@ class StaObserverT {
   }
 
   ObserverEstimate Estimate(double /*x1*/, std::span<const double, kStates> z) const {
-    return {z[1], params_.prior[0], params_.prior[1], std::tanh(plant_.vt * z[1])};
+    return {z[1], params_.prior[0], params_.prior[1], Tanh(plant_.vt * z[1])};
   }
 
   void Derivatives(double x1, double sin_x1, double u, std::span<const double, kStates> z,
@@ -99,7 +100,7 @@ class StaObserverT {
   // be kept while |sigma_eq| <= 1 (the injection is bounded by kis).
   double EquivalentSigma(double sin_x1, double u, double x2,
                          std::span<const double, kStates> z) const {
-    const double f_obs = Order::Acceleration(plant_, sin_x1, z[1], std::tanh(plant_.vt * z[1]), u,
+    const double f_obs = Order::Acceleration(plant_, sin_x1, z[1], Tanh(plant_.vt * z[1]), u,
                                              params_.prior[0], params_.prior[1]);
     const double f_plant = Acceleration(plant_, sin_x1, x2, u, plant_.th1, plant_.th2);
     return (f_obs - f_plant) / kis_;
@@ -122,10 +123,10 @@ class StaObserverT {
     const double dsqrt = 1.0 / (2.0 * std::sqrt(std::max(std::abs(eo), kEoFloor)));
     double dsigma = 0;
     if (params_.switching == Switching::kBoundaryLayer) {
-      const double th = std::tanh(eo / params_.layer_width);
+      const double th = Tanh(eo / params_.layer_width);
       dsigma = (1.0 - th * th) / params_.layer_width;
     }
-    const double th_xh2 = std::tanh(vt * z[1]);
+    const double th_xh2 = Tanh(vt * z[1]);
     *p = {};
     p->dest[0][2] = 1.0;  // v = xh2; thh = thb is constant
     p->dg[0] = {kps_ * dsqrt, -kps_ * dsqrt, 1.0};

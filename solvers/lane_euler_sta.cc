@@ -33,7 +33,7 @@ struct ScalarMath {
   }
   template <int W>
   static void Tanh(const double* x, double* y) {
-    for (int l = 0; l < W; ++l) y[l] = std::tanh(x[l]);
+    for (int l = 0; l < W; ++l) y[l] = obsverify::Tanh(x[l]);
   }
 };
 

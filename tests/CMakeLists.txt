@@ -81,6 +81,8 @@ add_test(NAME Layering.StudiesIncludesStudies
 obsverify_add_test(arithmetic_test arithmetic_test.cc)
 # Batched members in lanes against the scalar loop, and the vector realisation.
 obsverify_add_test(lanes_test lanes_test.cc)
+# The tails of tanh and log cosh answered without libm, against the full evaluation.
+obsverify_add_test(exact_tails_test exact_tails_test.cc)
 # The symbol check belongs to the optimised builds the realisations are measured in; the
 # sanitizer build (-O2, instrumented) leaves std::string helpers out of line in the fused unit.
 if(NOT OBSVERIFY_SANITIZE)
