@@ -26,6 +26,11 @@ struct Input {
   const std::byte* config = nullptr;
   std::size_t config_size = 0;
   double dt = 0, T = 0, t_from = 0, divergence_bound = 0;
+  // The window of the sup metrics (SimulationOptions::sup_from, resolved: never NaN).
+  double sup_from = 0;
+  // Without a sink the run takes its path facts (solvers/path_metrics.h) itself, from every
+  // sample, as Simulate() would from a recording of them: the accumulator has no product, so
+  // contraction cannot change it, and each sample no longer crosses this boundary.
   const Sink* sink = nullptr;  // optional
 };
 
@@ -35,6 +40,10 @@ struct Output {
   double t_end = 0, diverged_at = 0;
   double ise = 0, itae = 0, isc = 0;
   long steps = 0, rhs_evals = 0;
+  // The path facts, taken when Input::sink is null and the run ended ok.
+  bool has_path = false;
+  double eo_sup = 0, e2_sup = 0, u_tv = 0;
+  bool on_invariant = false;
 };
 
 // One explicit Euler run of the configured loop in the fused arithmetic. Precondition:

@@ -41,6 +41,10 @@ SimulationResult Simulate(const LoopConfig& config, const SimulationOptions& opt
                               options.T, IsSta(c.scheme));
   RunSampleTap tap(&path, recording);
   SimulationResult r;
+  if (options.arithmetic == Arithmetic::kFused && (recording == nullptr || !recording->sink)) {
+    // The fused unit takes the path facts itself: no sample crosses its boundary.
+    return SimulateRealisation(c, options, nullptr);
+  }
   if (options.arithmetic != Arithmetic::kPlain) {
     const Recording all = tap.AsRecording();
     r = SimulateRealisation(c, options, &all);

@@ -1,5 +1,6 @@
 // SimulateRealisation() (solvers/simulate_realisation.h): the operation orders instantiated here,
 // in the pinned arithmetic, on the Euler loop; the fused build through its boundary.
+#include <cmath>
 #include <cstddef>
 #include <type_traits>
 
@@ -74,6 +75,7 @@ SimulationResult RunFused(const LoopConfig& c, const SimulationOptions& o, const
   in.T = o.T;
   in.t_from = o.t_from;
   in.divergence_bound = o.divergence_bound;
+  in.sup_from = std::isnan(o.sup_from) ? o.t_from : o.sup_from;
   fused_abi::Sink sink;
   if (rec != nullptr && rec->sink) {
     sink.every = rec->every;
@@ -89,6 +91,7 @@ SimulationResult RunFused(const LoopConfig& c, const SimulationOptions& o, const
   r.metrics = {out.ise, out.itae, out.isc};
   r.stats.steps = out.steps;
   r.stats.rhs_evals = out.rhs_evals;
+  if (out.has_path) r.path = {out.eo_sup, out.e2_sup, out.u_tv, out.on_invariant};
   return r;
 }
 

@@ -57,7 +57,9 @@ std::string FieldMessage(std::string_view f, std::string_view p) {
 #include "solvers/fixed_step_integrator.h"
 #include "solvers/fixed_step_simulator.h"
 #include "solvers/integrand.h"
+#include "solvers/path_metrics.h"
 #include "solvers/run_outcome.h"
+#include "solvers/run_sample_tap.h"
 
 namespace obsverify {
 // The grid t_k = k h is not part of the realisation: the pinned count, so both runs take the
@@ -98,17 +100,35 @@ Output RunFusedEuler(const Input& in) {
     rec = &recording;
   }
   // Euler at h as Simulate() runs it: sta-implicit with its discrete observer step
-  // (docs/model.md §1.4b), every other scheme with the explicit step.
+  // (docs/model.md §1.4b), every other scheme with the explicit step. Without a sink, every
+  // sample goes inline to the path facts (as solvers/simulate_sta.cc does for plain).
+  f::PathMetricsAccumulator path(o.t_from, in.sup_from, o.T, f::IsSta(config.scheme));
+  f::RunSampleTap tap(&path, nullptr);
   const f::SimulationResult r = f::VisitClosedLoop(config, [&](const auto& loop) {
     using Loop = std::decay_t<decltype(loop)>;
     if constexpr (f::DiscreteObserverLoop<Loop>) {
+      if (rec == nullptr)
+        return f::ToSimulationResult(
+            f::SimulateFixedStepEverySample<f::DiscreteObserverEulerIntegrator>(
+                loop, o, f::LoopMetricIntegrand{}, tap));
       return f::ToSimulationResult(f::SimulateFixedStep<f::DiscreteObserverEulerIntegrator>(
           loop, o, f::LoopMetricIntegrand{}, rec));
     } else {
+      if (rec == nullptr)
+        return f::ToSimulationResult(f::SimulateFixedStepEverySample<f::EulerIntegrator>(
+            loop, o, f::LoopMetricIntegrand{}, tap));
       return f::ToSimulationResult(
           f::SimulateFixedStep<f::EulerIntegrator>(loop, o, f::LoopMetricIntegrand{}, rec));
     }
   });
+  if (rec == nullptr && r.ok()) {
+    const f::PathMetrics p = path.Result();
+    out.has_path = true;
+    out.eo_sup = p.eo_sup;
+    out.e2_sup = p.e2_sup;
+    out.u_tv = p.u_tv;
+    out.on_invariant = p.on_invariant;
+  }
   out.status = static_cast<int>(r.status);
   out.message = r.message;
   out.t_end = r.t_end;

@@ -11,7 +11,9 @@
 namespace obsverify {
 
 // Preconditions: config resolved and valid, options valid (ArithmeticIsValid: the solver is
-// euler, and fused only where CpuHasFma()).
+// euler, and fused only where CpuHasFma()). The caller takes the path facts from `recording`
+// (every sample); only the fused realisation run without one takes them itself, into
+// result.path (solvers/fused_realisation.h).
 SimulationResult SimulateRealisation(const LoopConfig& config, const SimulationOptions& options,
                                      const Recording* recording);
 

@@ -10,6 +10,10 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -154,6 +158,48 @@ TEST(Realisations, FusedIsCloseToPlainOnASmoothLoopAndRecords) {
   EXPECT_NE(r.metrics.ise, ii.metrics.ise);
   EXPECT_NEAR(r.metrics.ise, ii.metrics.ise, 1e-3 * ii.metrics.ise);
   EXPECT_NEAR(r.metrics.isc, ii.metrics.isc, 1e-3 * ii.metrics.isc);
+}
+
+// Without a recording the fused unit takes the path facts itself (solvers/fused_realisation.h);
+// with one, Simulate() takes them from the recorded samples. Both are the same bits, windows
+// and schemes alike, and the other fields do not depend on the route.
+TEST(Realisations, FusedPathFactsTakenInsideAreTheRecordedOnes) {
+  if (!CpuHasFma()) GTEST_SKIP() << "no FMA on this CPU: --arith fused is refused";
+  const auto bits = [](double v) { return std::bit_cast<std::uint64_t>(v); };
+  int generic = 0;
+  for (Scheme scheme :
+       {Scheme::kStaSign, Scheme::kStaBoundaryLayer, Scheme::kStaImplicit, Scheme::kIi}) {
+    for (double sup_from : {std::numeric_limits<double>::quiet_NaN(), 3.0}) {
+      LoopConfig c;
+      c.scheme = scheme;
+      c.gains = {6400, 160};
+      c.L = 40;
+      c.xh2_0 = 2;
+      SimulationOptions o;
+      o.dt = 1e-3;
+      o.T = 6;
+      o.t_from = 1;
+      o.sup_from = sup_from;
+      o.arithmetic = Arithmetic::kFused;
+      Recording rec;
+      rec.every = 0;
+      rec.sink = [](const TrajectorySample&) {};
+      const SimulationResult inside = Simulate(c, o), recorded = Simulate(c, o, &rec);
+      const std::string what =
+          std::string(SchemeName(scheme)) + " sup_from " + std::to_string(sup_from);
+      ASSERT_TRUE(inside.ok() && recorded.ok()) << what << ": " << inside.message;
+      EXPECT_EQ(bits(inside.path.eo_sup), bits(recorded.path.eo_sup)) << what;
+      EXPECT_EQ(bits(inside.path.e2_sup), bits(recorded.path.e2_sup)) << what;
+      EXPECT_EQ(bits(inside.path.u_tv), bits(recorded.path.u_tv)) << what;
+      EXPECT_EQ(inside.path.on_invariant, recorded.path.on_invariant) << what;
+      EXPECT_EQ(bits(inside.metrics.ise), bits(recorded.metrics.ise)) << what;
+      EXPECT_EQ(bits(inside.metrics.isc), bits(recorded.metrics.isc)) << what;
+      EXPECT_EQ(inside.stats.steps, recorded.stats.steps) << what;
+      EXPECT_FALSE(std::isnan(inside.path.u_tv)) << what;
+      generic += !inside.path.on_invariant;
+    }
+  }
+  EXPECT_GT(generic, 0);  // fused leaves the invariant: the sups are not all zero
 }
 
 TEST(Realisations, NamesRoundTrip) {
