@@ -3,7 +3,6 @@
 #pragma once
 
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <string>
 
@@ -67,10 +66,7 @@ IntegrationResult<Integrand::kSize> RunFixedStep(const System& system, const Sim
       result.status = SimulationStatus::kDiverged;
       result.diverged_at = static_cast<double>(k + 1) * h;
       result.t_end = result.diverged_at;
-      char bound[32];
-      std::snprintf(bound, sizeof bound, "%g", opt.divergence_bound);
-      result.message =
-          std::string("a state left the bound |x| <= ") + bound + " or became non-finite";
+      result.message = DivergenceMessage(opt.divergence_bound);
       result.stats = integrator.statistics();
       result.integrals.fill(std::numeric_limits<double>::quiet_NaN());
       return result;

@@ -14,7 +14,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <memory>
 
@@ -250,9 +249,7 @@ void RunLanes(const LaneParams<W>& p, const Reference& reference, const Simulati
       r.status = SimulationStatus::kDiverged;
       r.diverged_at = static_cast<double>(k + 1) * h;
       r.t_end = r.diverged_at;
-      char text[32];
-      std::snprintf(text, sizeof text, "%g", bound);
-      r.message = std::string("a state left the bound |x| <= ") + text + " or became non-finite";
+      r.message = DivergenceMessage(bound);
       r.stats.steps = r.stats.rhs_evals = k + 1;
       r.metrics.ise = r.metrics.itae = r.metrics.isc = std::numeric_limits<double>::quiet_NaN();
       (*ends)[l].done = true;

@@ -26,7 +26,8 @@
 #include "solvers/fused_realisation.h"
 
 namespace obsverify {
-long GridSteps(double t, double h);  // solvers/simulation_options.cc, pinned
+long GridSteps(double t, double h);           // solvers/simulation_options.cc, pinned
+std::string DivergenceMessage(double bound);  // the same
 }  // namespace obsverify
 #include "models/field_message.h"  // pinned; the renamed unit forwards to it below
 namespace obsverify_pinned = obsverify;
@@ -65,6 +66,8 @@ namespace obsverify {
 // The grid t_k = k h is not part of the realisation: the pinned count, so both runs take the
 // same steps.
 long GridSteps(double t, double h) { return obsverify_pinned::GridSteps(t, h); }
+// Text, not arithmetic: the pinned message (its string code is not compiled a second time).
+std::string DivergenceMessage(double bound) { return obsverify_pinned::DivergenceMessage(bound); }
 }  // namespace obsverify
 #undef obsverify
 

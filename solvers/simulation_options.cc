@@ -1,11 +1,18 @@
 #include "solvers/simulation_options.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include "models/field_message.h"
 #include "solvers/solver_registry.h"
 
 namespace obsverify {
+
+std::string DivergenceMessage(double bound) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", bound);
+  return std::string("a state left the bound |x| <= ") + text + " or became non-finite";
+}
 
 long GridSteps(double t, double h) {
   if (!(h > 0) || !std::isfinite(t / h)) return -1;

@@ -55,4 +55,9 @@ inline constexpr long kMaxGridSteps = 2'000'000'000L;
 // (to a relative 1e-9, so that 60 / 1e-3 counts as 60000) or needs more than kMaxGridSteps.
 long GridSteps(double t, double h);
 
+// The message of a fixed-step run whose state left |x| <= bound: "a state left the bound
+// |x| <= <bound> or became non-finite". Out of line, so that the fused unit
+// (solvers/simulate_fused.cc) calls this pinned copy instead of compiling string code again.
+std::string DivergenceMessage(double bound);
+
 }  // namespace obsverify
