@@ -24,7 +24,7 @@ std::size_t ReferenceSampleCache::PredictedBytes(ReferenceKind kind, double h, l
 }
 
 std::shared_ptr<const ReferenceSamples> ReferenceSampleCache::Get(ReferenceKind kind, double h,
-                                                                  long n) {
+                                                                  long n, Build build) {
   const Key key{static_cast<int>(kind), std::bit_cast<std::uint64_t>(h), n};
   std::shared_ptr<Entry> entry;
   {
@@ -34,12 +34,13 @@ std::shared_ptr<const ReferenceSamples> ReferenceSampleCache::Get(ReferenceKind 
       return nullptr;
     }
     std::shared_ptr<Entry>& slot = entries_[key];
-    if (slot == nullptr) {
-      slot = std::make_shared<Entry>();
-    } else {
-      ++counters_.hits;
-    }
+    if (slot == nullptr) slot = std::make_shared<Entry>();
     slot->last_use = ++clock_;
+    if (++slot->requests == 1 && build == Build::kOnSecondRequest) {
+      ++counters_.deferred;
+      return nullptr;
+    }
+    if (slot->requests > 1) ++counters_.hits;
     entry = slot;
   }
   // Built outside the cache's lock: other grids are not held up, runs of this one wait here.

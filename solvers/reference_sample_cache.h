@@ -33,14 +33,23 @@ class ReferenceSampleCache {
   // The process's cache, used by Simulate() (solvers/simulate.cc).
   static ReferenceSampleCache& Shared();
 
-  // The table of kind on t_k = k h, k = 0..n; null where it would exceed the budget.
-  std::shared_ptr<const ReferenceSamples> Get(ReferenceKind kind, double h, long n);
+  // When a grid's table is built. A table costs about 1.5 evaluations of the reference to build
+  // and a fifth of one to read (bench/throughput_benchmark.cc, ReferenceTable), so it pays only
+  // from the second run on the grid: Simulate() asks with kOnSecondRequest, and the first run
+  // of a grid evaluates the reference as it goes (the same bits).
+  enum class Build { kOnFirstRequest, kOnSecondRequest };
+
+  // The table of kind on t_k = k h, k = 0..n; null where it would exceed the budget, or on the
+  // first request of the grid with kOnSecondRequest.
+  std::shared_ptr<const ReferenceSamples> Get(ReferenceKind kind, double h, long n,
+                                              Build build = Build::kOnFirstRequest);
 
   // An upper bound of the table's size, known before it is built.
   static std::size_t PredictedBytes(ReferenceKind kind, double h, long n);
 
   struct Counters {
     long builds = 0, hits = 0, refused = 0;
+    long deferred = 0;      // first requests answered null by kOnSecondRequest
     std::size_t bytes = 0;  // held by the cache now
   };
   Counters counters() const;
@@ -54,6 +63,7 @@ class ReferenceSampleCache {
     std::once_flag once;
     std::shared_ptr<const ReferenceSamples> table;
     std::size_t bytes = 0;
+    long requests = 0;
     std::uint64_t last_use = 0;
   };
   void Evict(const Key& keep);

@@ -55,7 +55,8 @@ SimulationResult Simulate(const LoopConfig& config, const SimulationOptions& opt
     std::shared_ptr<const ReferenceSamples> samples;
     if (*ParseSolver(options.solver) == SolverId::kEuler) {
       samples = ReferenceSampleCache::Shared().Get(c.reference, options.dt,
-                                                   GridSteps(options.T, options.dt));
+                                                   GridSteps(options.T, options.dt),
+                                                   ReferenceSampleCache::Build::kOnSecondRequest);
     }
     r = VisitClosedLoop(c, [&](const auto& loop) -> SimulationResult {
       if (samples == nullptr) return SimulateLoop(loop, options, &tap);

@@ -136,6 +136,23 @@ TEST(ReferenceSampleCacheTest, OneTablePerGridSharedAcrossThreads) {
   EXPECT_NE(cache.Get(ReferenceKind::kMultisine, 1e-4, 600000).get(), got[0].get());
 }
 
+TEST(ReferenceSampleCacheTest, OnSecondRequestTheFirstRunGoesWithoutATable) {
+  using Build = ReferenceSampleCache::Build;
+  ReferenceSampleCache cache;
+  EXPECT_EQ(cache.Get(ReferenceKind::kPaper, 1e-3, 60000, Build::kOnSecondRequest), nullptr);
+  EXPECT_EQ(cache.counters().deferred, 1);
+  EXPECT_EQ(cache.counters().builds, 0);
+  const auto second = cache.Get(ReferenceKind::kPaper, 1e-3, 60000, Build::kOnSecondRequest);
+  ASSERT_NE(second, nullptr);
+  EXPECT_EQ(cache.counters().builds, 1);
+  EXPECT_EQ(cache.Get(ReferenceKind::kPaper, 1e-3, 60000, Build::kOnSecondRequest), second);
+  EXPECT_EQ(cache.counters().hits, 2);
+  EXPECT_EQ(cache.counters().deferred, 1);
+  // A grid asked for first with kOnFirstRequest is built at once.
+  EXPECT_NE(cache.Get(ReferenceKind::kPaper, 2e-3, 30000), nullptr);
+  EXPECT_EQ(cache.counters().builds, 2);
+}
+
 TEST(ReferenceSampleCacheTest, BudgetRefusesAndEvicts) {
   const std::size_t one =
       ReferenceSampleCache::PredictedBytes(ReferenceKind::kMultisine, 1e-3, 60000);
@@ -169,9 +186,11 @@ TEST(ReferenceSamplesTest, RunWithTableIsBitIdenticalToRunWithout) {
     Recording rec;
     rec.every = 0.01;
     rec.sink = [&](const TrajectorySample& s) { with_u.push_back(s.out.u); };
-    const long builds = cache.counters().builds;
+    // The grid's table exists (Simulate() alone builds it from its second run on).
+    ASSERT_NE(cache.Get(c.reference, o.dt, GridSteps(o.T, o.dt)), nullptr);
+    const long hits = cache.counters().hits;
     const SimulationResult with = Simulate(c, o, &rec);
-    EXPECT_GE(cache.counters().builds + cache.counters().hits, builds + 1);
+    EXPECT_EQ(cache.counters().hits, hits + 1);
     cache.SetBudget(0);
     rec.sink = [&](const TrajectorySample& s) { without_u.push_back(s.out.u); };
     const SimulationResult without = Simulate(c, o, &rec);
