@@ -33,6 +33,10 @@ SimulationResult Simulate(const LoopConfig& config, const SimulationOptions& opt
     failed.message = error;
     return failed;
   }
+  if (options.arithmetic == Arithmetic::kFused && (recording == nullptr || !recording->sink)) {
+    // The fused unit takes the path facts itself: no sample crosses its boundary.
+    return SimulateRealisation(c, options, nullptr);
+  }
   // The sup and variation metrics (docs/model.md §2) need every sample of the run, so the run
   // always records every grid point, sample or accepted step; the caller's recording is fed
   // from it, thinned to the first sample at or after each multiple of its `every`.
@@ -41,10 +45,6 @@ SimulationResult Simulate(const LoopConfig& config, const SimulationOptions& opt
                               options.T, IsSta(c.scheme));
   RunSampleTap tap(&path, recording);
   SimulationResult r;
-  if (options.arithmetic == Arithmetic::kFused && (recording == nullptr || !recording->sink)) {
-    // The fused unit takes the path facts itself: no sample crosses its boundary.
-    return SimulateRealisation(c, options, nullptr);
-  }
   if (options.arithmetic != Arithmetic::kPlain) {
     const Recording all = tap.AsRecording();
     r = SimulateRealisation(c, options, &all);
