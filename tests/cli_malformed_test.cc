@@ -15,6 +15,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -214,7 +215,8 @@ std::vector<Command> Commands(const std::string& synth_out, const std::string& s
                 {"--solvers", Kind::kText},
                 {"--dts", Kind::kLadder},
                 {"--rtols", Kind::kLadder},
-                {"--repeats", Kind::kInteger}}});
+                {"--repeats", Kind::kInteger},
+                {"--repeat-budget", Kind::kNumber}}});
   std::vector<Option> synth = {{"--experiment", Kind::kText}, {"--out", Kind::kPath},
                                {"--J", Kind::kNumber},        {"--b", Kind::kNumber},
                                {"--c", Kind::kNumber},        {"--vt", Kind::kNumber},
@@ -229,7 +231,8 @@ std::vector<Command> Commands(const std::string& synth_out, const std::string& s
                                                         {"--substeps", Kind::kInteger},
                                                         {"--levels", Kind::kInteger},
                                                         {"--hold", Kind::kNumber},
-                                                        {"--phase-b-duration", Kind::kNumber}});
+                                                        {"--phase-b-duration", Kind::kNumber},
+                                                        {"--duty-noise", Kind::kNumber}});
   c.push_back({"rig-synth tracking",
                {"rig-synth"},
                {{"--experiment", "tracking"}, {"--T", "0.1"}, {"--out", synth_out}},
@@ -495,6 +498,41 @@ T = 0.1
 metric = "ise"
 )";
   return path;
+}
+
+// The tables above are written by hand; this keeps them from drifting. Every option that
+// takes a value in a subcommand's --help (a type name after it: FLOAT, INT, TEXT) must be in
+// that subcommand's tables, or below with the reason it is not generated.
+TEST(CliMalformed, TablesCoverEveryValueOptionOfEveryCommand) {
+  const std::vector<std::pair<std::string, std::string>> kNotGenerated = {
+      // So that no generated line starts a full run, verify and reproduce read a data folder
+      // that does not exist; the report folder's contract is tests/safe_output_test.cc's.
+      {"verify", "--data"},
+      {"reproduce", "--data"},
+      {"reproduce", "--out"}};
+  const std::vector<Command> commands = Commands("synth.csv", "log.csv", "map.toml");
+  const std::regex value_option(R"(^\s+(--[A-Za-z0-9-]+)(,\S+)?\s+[A-Z]+\b)");
+  int checked = 0;
+  for (const Command& c : commands) {
+    const std::string& sub = c.prefix.front();
+    const CliRun help = RunCli({sub, "--help"});
+    ASSERT_EQ(help.status, 0) << sub << ": " << help.err;
+    std::istringstream lines(help.out);
+    for (std::string line; std::getline(lines, line);) {
+      std::smatch m;
+      if (!std::regex_search(line, m, value_option)) continue;
+      const std::string name = m[1];
+      bool covered = false;
+      for (const Command& d : commands)
+        if (d.prefix.front() == sub)
+          for (const Option& o : d.options) covered = covered || o.name == name;
+      for (const auto& [s, o] : kNotGenerated) covered = covered || (s == sub && o == name);
+      EXPECT_TRUE(covered) << sub << " " << name
+                           << " takes a value but no table generates lines for it";
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 100);  // the parse found the options
 }
 
 TEST(CliMalformed, EveryLineKeepsTheContract) {
