@@ -9,52 +9,27 @@
 namespace obsverify {
 namespace {
 
-// Whether member m runs in lanes: a realisation the kernel reproduces bit for bit (vector is
-// the kernel's own and batches as well).
-bool InLanes(const LoopConfig& base, const SimulationOptions& options, const RoundoffMember& m) {
-  const LoopConfig c = m.Apply(base);
-  return LanesSupport(std::span(&c, 1), m.Apply(options), nullptr);
+// The members as independent runs: a member's batching is BatchJobs()'s (one realisation per
+// batch follows from SameOptions, since a member's options differ from the base only in it).
+std::vector<SimulationJob> MemberJobs(const LoopConfig& base, const SimulationOptions& options,
+                                      std::span<const RoundoffMember> members) {
+  std::vector<SimulationJob> jobs;
+  jobs.reserve(members.size());
+  for (const RoundoffMember& m : members) jobs.push_back({m.Apply(base), m.Apply(options)});
+  return jobs;
 }
 
 }  // namespace
 
 std::vector<MemberBatch> BatchMembers(const LoopConfig& base, const SimulationOptions& options,
                                       std::span<const RoundoffMember> members, int lanes) {
-  std::vector<MemberBatch> out;
-  for (int m = 0; m < static_cast<int>(members.size()); ++m) {
-    if (!InLanes(base, options, members[m])) {
-      out.push_back({{m}, false});
-      continue;
-    }
-    // Join the open batch of the same realisation if it has room: a batch holds one
-    // realisation (the kernel is instantiated per realisation).
-    MemberBatch* open = nullptr;
-    for (MemberBatch& b : out)
-      if (b.lanes && static_cast<int>(b.members.size()) < lanes &&
-          members[b.members.front()].arithmetic == members[m].arithmetic)
-        open = &b;
-    if (open != nullptr) {
-      open->members.push_back(m);
-    } else {
-      out.push_back({{m}, true});
-    }
-  }
-  return out;
+  return BatchJobs(MemberJobs(base, options, members), lanes);
 }
 
 void RunMemberBatch(const LoopConfig& base, const SimulationOptions& options,
                     std::span<const RoundoffMember> members, const MemberBatch& batch,
                     std::span<SimulationResult> results, int lanes) {
-  if (!batch.lanes) {
-    for (int m : batch.members)
-      results[m] = Simulate(members[m].Apply(base), members[m].Apply(options));
-    return;
-  }
-  std::vector<LoopConfig> configs;
-  for (int m : batch.members) configs.push_back(members[m].Apply(base));
-  const SimulationOptions o = members[batch.members.front()].Apply(options);
-  std::vector<SimulationResult> r =
-      lanes > 8 ? SimulateLanes<16>(configs, o) : SimulateLanes<8>(configs, o);
+  std::vector<SimulationResult> r = RunJobBatch(MemberJobs(base, options, members), batch, lanes);
   for (std::size_t i = 0; i < r.size(); ++i) results[batch.members[i]] = std::move(r[i]);
 }
 

@@ -25,7 +25,9 @@ struct MemberBatch {
   bool lanes = false;        // run in lanes; otherwise one member through Simulate()
 };
 
-// Every member lands in exactly one batch; batches are in member order. lanes: 8 or 16.
+// Every member lands in exactly one batch; batches are in member order. lanes: 8 or 16. The
+// members are batched as the independent runs (m.Apply(base), m.Apply(options)) by BatchJobs()
+// below, which keeps one realisation to a batch.
 std::vector<MemberBatch> BatchMembers(const LoopConfig& base, const SimulationOptions& options,
                                       std::span<const RoundoffMember> members,
                                       int lanes = kEnsembleLanes);
@@ -42,8 +44,8 @@ struct SimulationJob {
   SimulationOptions options;
 };
 
-// Batches of independent runs, as BatchMembers() makes of one ensemble's members: a run that the
-// lane kernel reproduces bit for bit (LanesSupport) joins the open batch whose first run has
+// Batches of independent runs (a map's, an ensemble's members through BatchMembers()): a run that
+// the lane kernel reproduces bit for bit (LanesSupport) joins the open batch whose first run has
 // the same scheme and reference and options equal in every field, bit for bit, while it has
 // fewer than `lanes` runs; any other run is a batch of its own. The batches are in job order
 // and every job lands in exactly one. lanes: 8 or 16.
