@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/keep.h"
 #include "reports/process.h"
 #include "solvers/simulate.h"
 #include "solvers/solver_registry.h"
@@ -67,7 +68,7 @@ void BM_PlainLoop(benchmark::State& state, Scheme scheme, double h, double T) {
   long steps = 0;
   for (auto _ : state) {
     const auto r = independent::RunPlain(c);
-    benchmark::DoNotOptimize(r.ise);
+    Keep(r.ise);
     steps = r.steps;
   }
   SolverStatistics s;
@@ -86,7 +87,7 @@ void BM_Solver(benchmark::State& state, Scheme scheme, std::string solver, doubl
   SimulationResult r;
   for (auto _ : state) {
     r = Simulate(c, o);
-    benchmark::DoNotOptimize(r.metrics.ise);
+    Keep(r.metrics.ise);
   }
   if (!r.ok()) state.SkipWithError(r.message.c_str());
   SetCounters(state, r.stats);
@@ -114,7 +115,7 @@ void BM_StaStep(benchmark::State& state, LoopConfig c, double h) {
   SimulationResult r;
   for (auto _ : state) {
     r = Simulate(c, o);
-    benchmark::DoNotOptimize(r.metrics.ise);
+    Keep(r.metrics.ise);
   }
   if (!r.ok()) state.SkipWithError(r.message.c_str());
   SetCounters(state, r.stats);

@@ -24,6 +24,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "bench/keep.h"
 #include "models/loop_config.h"
 #include "models/reference_samples.h"
 #include "solvers/discrete_observer_euler.h"
@@ -150,7 +151,7 @@ void BM_ReferenceTable(benchmark::State& state, ReferenceKind kind, double h) {
     const Reference tabled(kind, &*table);
     for (long k = 0; k <= n; ++k) sum += tabled.At(static_cast<double>(k) * h).xd_dot;
     const double t4 = ThreadCpuSeconds();
-    benchmark::DoNotOptimize(sum);
+    Keep(sum);
     build_cpu += t1 - t0;
     eval_cpu += t2 - t1;
     skip_cpu += t3 - t2;

@@ -77,6 +77,8 @@ add_test(NAME Layering.StudiesIncludesStudies
                  -I${CMAKE_BINARY_DIR}/layers/obsverify_studies
                  ${CMAKE_CURRENT_SOURCE_DIR}/layering/studies_includes_studies.cc)
 
+# The loop's Jacobian is visible wherever the loop is (one instantiation of every solver).
+obsverify_add_test(jacobian_visibility_test jacobian_visibility_test.cc)
 # The pinned arithmetic and its run-time realisations (docs/model.md §4).
 obsverify_add_test(arithmetic_test arithmetic_test.cc)
 # Batched members in lanes against the scalar loop, and the vector realisation.
