@@ -18,6 +18,7 @@
 #include <memory>
 
 #include "models/observer_order.h"
+#include "solvers/reference_sample_cache.h"
 #include "solvers/simulate.h"
 #include "solvers/solver_registry.h"
 #include "solvers/vector_math.h"
@@ -139,8 +140,11 @@ void RunLanes(const LaneParams<W>& p, const Reference& reference, const Simulati
   alignas(64) double e1[W], u[W], u_raw[W], d1[W], dz0[W], dz1[W];
   alignas(64) double q0[W] = {}, q1[W] = {}, q2[W] = {};
   LanePathMetrics<W> path(o.t_from, std::isnan(o.sup_from) ? o.t_from : o.sup_from, o.T);
-  std::array<long, W> stride;
+  // Lane l records the samples k = 0, stride, 2 stride, ... (k % stride == 0, as the scalar
+  // schedule), found by counting up rather than by a division per lane and sample.
+  std::array<long, W> stride, next;
   stride.fill(0);  // 0: no recording
+  next.fill(0);
   bool recording = false;
   for (int l = 0; l < active && l < static_cast<int>(recordings.size()); ++l) {
     const Recording* rec = recordings[l];
@@ -200,7 +204,9 @@ void RunLanes(const LaneParams<W>& p, const Reference& reference, const Simulati
     path.Add(t, x1, x2, xh1, xh2, u);  // v = xh2
     if (!recording) return;
     for (int l = 0; l < active; ++l) {
-      if ((*ends)[l].done || stride[l] == 0 || k % stride[l] != 0) continue;
+      if (stride[l] == 0 || k != next[l]) continue;
+      next[l] += stride[l];
+      if ((*ends)[l].done) continue;
       const std::array<double, 4> x{x1[l], x2[l], xh1[l], xh2[l]};
       recordings[l]->sink({t, {e1[l], u[l], u_raw[l], xh2[l]}, x});
     }
@@ -384,8 +390,14 @@ std::vector<SimulationResult> SimulateLanes(std::span<const LoopConfig> configs,
     if (l < active && i < static_cast<int>(recordings.size())) rec[l] = recordings[i];
   }
   auto ends = std::make_unique<std::array<LaneEnd, W>>();
-  Dispatch<W>(configs[valid.front()].scheme, p, Reference(configs[valid.front()].reference),
-              options, active, rec, ends.get());
+  // The grid's shared reference table (bit-identical, models/reference_samples.h), as Simulate()
+  // reads it for plain: the lanes then look the reference up rather than evaluate it.
+  const ReferenceKind kind = configs[valid.front()].reference;
+  const std::shared_ptr<const ReferenceSamples> samples =
+      ReferenceSampleCache::Shared().Get(kind, options.dt, GridSteps(options.T, options.dt),
+                                         ReferenceSampleCache::Build::kOnSecondRequest);
+  Dispatch<W>(configs[valid.front()].scheme, p, Reference(kind, samples.get()), options, active,
+              rec, ends.get());
   for (int l = 0; l < active; ++l) out[valid[l]] = std::move((*ends)[l].result);
   return out;
 }

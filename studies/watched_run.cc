@@ -2,22 +2,68 @@
 
 #include <cmath>
 
+#include "solvers/lane_euler_sta.h"
 #include "solvers/simulate.h"
 
 namespace obsverify {
 
-WatchedRun SimulateWatched(const LoopConfig& c, const SimulationOptions& o) {
-  WatchedRun out;
-  long saturated = 0;
+namespace {
+
+// Every grid point of the run feeds the count: saturation is a per-sample property.
+Recording SaturationCounter(const LoopConfig& c, long* saturated) {
   Recording rec;
-  rec.every = 0;  // every grid point: the saturation count is a per-sample property
+  rec.every = 0;
   const double u_max = c.plant.u_max;
-  rec.sink = [&saturated, u_max](const TrajectorySample& s) {
-    saturated += std::abs(s.out.u_raw) > u_max;
+  rec.sink = [saturated, u_max](const TrajectorySample& s) {
+    *saturated += std::abs(s.out.u_raw) > u_max;
   };
-  out.result = Simulate(c, o, &rec);
+  return rec;
+}
+
+WatchedRun Watched(SimulationResult result, long saturated) {
+  WatchedRun out;
+  out.result = std::move(result);
   out.saturated_samples = saturated;
   out.on_invariant = out.result.ok() && out.result.path.on_invariant;
+  return out;
+}
+
+}  // namespace
+
+WatchedRun SimulateWatched(const LoopConfig& c, const SimulationOptions& o) {
+  long saturated = 0;
+  const Recording rec = SaturationCounter(c, &saturated);
+  SimulationResult r = Simulate(c, o, &rec);
+  return Watched(std::move(r), saturated);
+}
+
+std::vector<WatchedRun> SimulateWatchedBatch(std::span<const SimulationJob> jobs,
+                                             const std::vector<bool>& watched,
+                                             const MemberBatch& batch, int lanes) {
+  std::vector<WatchedRun> out;
+  if (!batch.lanes) {
+    for (int j : batch.members) {
+      out.push_back(watched[j] ? SimulateWatched(jobs[j].config, jobs[j].options)
+                               : Watched(Simulate(jobs[j].config, jobs[j].options), 0));
+    }
+    return out;
+  }
+  const std::size_t n = batch.members.size();
+  std::vector<LoopConfig> configs;
+  std::vector<long> saturated(n, 0);
+  std::vector<Recording> recordings(n);
+  std::vector<const Recording*> rec(n, nullptr);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int j = batch.members[i];
+    configs.push_back(jobs[j].config);
+    if (!watched[j]) continue;
+    recordings[i] = SaturationCounter(jobs[j].config, &saturated[i]);
+    rec[i] = &recordings[i];
+  }
+  const SimulationOptions& o = jobs[batch.members.front()].options;
+  std::vector<SimulationResult> r =
+      lanes > 8 ? SimulateLanes<16>(configs, o, rec) : SimulateLanes<8>(configs, o, rec);
+  for (std::size_t i = 0; i < n; ++i) out.push_back(Watched(std::move(r[i]), saturated[i]));
   return out;
 }
 

@@ -5,9 +5,13 @@
 // in another implementation leaves (studies/roundoff.h).
 #pragma once
 
+#include <span>
+#include <vector>
+
 #include "models/loop_config.h"
 #include "solvers/simulation_options.h"
 #include "solvers/simulation_result.h"
+#include "studies/member_batches.h"
 
 namespace obsverify {
 
@@ -18,5 +22,13 @@ struct WatchedRun {
 };
 
 WatchedRun SimulateWatched(const LoopConfig& config, const SimulationOptions& options);
+
+// The runs of one batch of BatchJobs() (studies/member_batches.h), in the order of
+// batch.members: SimulateWatched() for the jobs with watched[j], Simulate() for the others
+// (their saturated_samples stays 0), bit for bit, run in lanes where batch.lanes (each watched
+// lane counts its saturated samples from its own recording, as the scalar run does).
+std::vector<WatchedRun> SimulateWatchedBatch(std::span<const SimulationJob> jobs,
+                                             const std::vector<bool>& watched,
+                                             const MemberBatch& batch, int lanes = kEnsembleLanes);
 
 }  // namespace obsverify

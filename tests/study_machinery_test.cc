@@ -4,14 +4,19 @@
 
 #include <cmath>
 #include <cstring>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "solvers/simulate.h"
 #include "studies/convergence.h"
+#include "studies/member_batches.h"
 #include "studies/roundoff.h"
 #include "studies/runner/study_runner.h"
 #include "studies/spec/expression.h"
 #include "studies/spec/formulas.h"
 #include "studies/spec/published_value.h"
+#include "studies/watched_run.h"
 #include "verify/verdict.h"
 
 namespace obsverify {
@@ -115,21 +120,26 @@ TEST(Formulas, UseTheStudyCode) {
   EXPECT_FALSE(EvaluateFormula("poles.ise_nom_modal", {{"kp", 4000}, {"kv", 60}}, &error));
 }
 
+// A short run of the test studies below: L = 25, xh2(0) = 0.5, T = 3 s at dt.
+StudyRun ShortRun(std::string id, Scheme scheme, double kp, double kv, double dt = 5e-4) {
+  StudyRun r;
+  r.id = std::move(id);
+  r.config.scheme = scheme;
+  r.config.gains = {kp, kv};
+  r.config.L = 25;
+  r.config.xh2_0 = 0.5;
+  r.options.dt = dt;
+  r.options.T = 3;
+  return r;
+}
+
 // A small study with every kind of job: both STA variants, the I&I, an ensemble.
 std::vector<Study> SmallStudies() {
   Study s;
   s.id = "s";
   auto add = [&](const char* id, Scheme scheme, double kp, double kv, int members) {
-    StudyRun r;
-    r.id = id;
-    r.config.scheme = scheme;
-    r.config.gains = {kp, kv};
-    r.config.L = 25;
-    r.config.xh2_0 = 0.5;
-    r.options.dt = 5e-4;
-    r.options.T = 3;
-    r.roundoff.enabled = members > 0;
-    s.runs.push_back(r);
+    s.runs.push_back(ShortRun(id, scheme, kp, kv));
+    s.runs.back().roundoff.enabled = members > 0;
   };
   add("ii", Scheme::kIi, 1600, 400, 0);
   add("bl", Scheme::kStaBoundaryLayer, 6400, 160, 0);
@@ -166,6 +176,69 @@ TEST(StudyRunner, ResultsAreBitIdenticalForAnyThreadCount) {
   const StudyRun& r = studies[0].runs[1];
   const SimulationResult direct = Simulate(r.config, r.options);
   EXPECT_TRUE(BitEqual(direct.metrics.isc, one.results()[0].runs[1].result.metrics.isc));
+}
+
+// A study's own runs and their kicks are batched like a map's (studies/watched_run.h,
+// SimulateWatchedBatch): runs of one STA scheme and grid share lanes. Each run is still its own
+// SimulateWatched(), bit for bit and with its saturated-sample count, and each kick its own
+// Simulate(), whatever the batching or the thread count.
+TEST(StudyRunner, BatchedRunsAreTheSeparateRunsBitForBit) {
+  Study s;
+  s.id = "sweep";
+  for (int k = 0; k < 11; ++k)
+    s.runs.push_back(ShortRun("bl" + std::to_string(k), Scheme::kStaBoundaryLayer, 900 + 500 * k,
+                              160 + 100 * k, 1e-3));
+  s.runs.push_back(ShortRun("ii", Scheme::kIi, 1600, 400, 1e-3));
+  s.runs.push_back(ShortRun("fine", Scheme::kStaBoundaryLayer, 6400, 160, 5e-4));
+  s.runs[2].kick_sweep = {1e-15, 1e-13, 1e-11, 1e-9};
+  const std::vector<Study> studies{s};
+  int saturating = 0;
+  for (int threads : {1, 3}) {
+    const StudySet set = StudySet::Run(studies, {threads, false});
+    const auto& runs = set.results()[0].runs;
+    ASSERT_EQ(runs.size(), s.runs.size());
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      const WatchedRun w = SimulateWatched(s.runs[i].config, s.runs[i].options);
+      ASSERT_TRUE(w.result.ok()) << w.result.message;
+      EXPECT_TRUE(BitEqual(runs[i].result.metrics.ise, w.result.metrics.ise)) << s.runs[i].id;
+      EXPECT_TRUE(BitEqual(runs[i].result.metrics.itae, w.result.metrics.itae)) << s.runs[i].id;
+      EXPECT_TRUE(BitEqual(runs[i].result.metrics.isc, w.result.metrics.isc)) << s.runs[i].id;
+      EXPECT_TRUE(BitEqual(runs[i].result.path.u_tv, w.result.path.u_tv)) << s.runs[i].id;
+      EXPECT_EQ(runs[i].result.stats.steps, w.result.stats.steps) << s.runs[i].id;
+      EXPECT_EQ(runs[i].saturated_samples, w.saturated_samples) << s.runs[i].id;
+      EXPECT_EQ(runs[i].on_invariant, w.on_invariant) << s.runs[i].id;
+      saturating += w.saturated_samples > 0;
+    }
+    const StudyRun& kicked = s.runs[2];
+    ASSERT_EQ(runs[2].kick_sweep.size(), kicked.kick_sweep.size());
+    for (std::size_t k = 0; k < kicked.kick_sweep.size(); ++k) {
+      const RoundoffMember m{Arithmetic::kPlain, kicked.kick_sweep_target, kicked.kick_sweep[k]};
+      const SimulationResult direct = Simulate(m.Apply(kicked.config), kicked.options);
+      EXPECT_TRUE(BitEqual(runs[2].kick_sweep[k].metrics.isc, direct.metrics.isc)) << k;
+      EXPECT_TRUE(BitEqual(runs[2].kick_sweep[k].metrics.ise, direct.metrics.ise)) << k;
+    }
+  }
+  EXPECT_GT(saturating, 0);  // the counts compared are not all zero
+  // The jobs as the runner lays them out (each run, then its kicks) and batches them: bl0, bl1,
+  // bl2, its four kicks and bl3 fill the first batch of 8, bl4..bl10 the second; the finer grid
+  // is a lane batch of its own and the I&I no lane batch.
+  std::vector<SimulationJob> jobs;
+  for (std::size_t i = 0; i < s.runs.size(); ++i) {
+    jobs.push_back({s.runs[i].config, s.runs[i].options});
+    for (double kick : s.runs[i].kick_sweep) {
+      const RoundoffMember m{Arithmetic::kPlain, s.runs[i].kick_sweep_target, kick};
+      jobs.push_back({m.Apply(s.runs[i].config), s.runs[i].options});
+    }
+  }
+  const std::vector<MemberBatch> batches = BatchJobs(jobs);
+  int in_lanes = 0, lane_batches = 0;
+  for (const MemberBatch& b : batches) {
+    if (!b.lanes) continue;
+    in_lanes += static_cast<int>(b.members.size());
+    ++lane_batches;
+  }
+  EXPECT_EQ(in_lanes, 16);
+  EXPECT_EQ(lane_batches, 3);
 }
 
 TEST(StudyRunner, ResolvesReferences) {

@@ -51,20 +51,6 @@ void Decode(ByteReader& r, JobResult* j) {
 }
 static_assert(AggregateFieldCount<JobResult>() == 3, "update Encode/Decode(JobResult)");
 
-JobResult RunJob(const LoopConfig& c, const SimulationOptions& o, bool exact) {
-  JobResult out;
-  if (!exact) {
-    out.result = Simulate(c, o);
-    out.on_invariant = out.result.ok() && out.result.path.on_invariant;
-    return out;
-  }
-  const WatchedRun w = SimulateWatched(c, o);
-  out.result = w.result;
-  out.saturated = w.saturated_samples;
-  out.on_invariant = w.on_invariant;
-  return out;
-}
-
 std::optional<double> StatOf(const Spread& s, std::string_view stat) {
   if (stat == "median") return s.median;
   if (stat == "min") return s.min;
@@ -333,23 +319,39 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
       }
     }
   }
-  // The units of work: a job of its own, or a batch of round-off members run together (its
-  // members' jobs in member order). A unit is what a thread or an MPI rank runs
-  // (studies/distributed_for.h); its results are scattered back into the jobs' slots.
-  std::vector<std::vector<long>> units;
-  std::vector<const MemberBatch*> unit_batch;
+  // The units of work (what a thread or an MPI rank runs, studies/distributed_for.h; its results
+  // are scattered back into the jobs' slots): the runs as specified and their kicks, batched
+  // like a map's runs (BatchJobs: lanes for the runs that the kernel reproduces and that share
+  // a scheme, a reference and their options), then the batches of each ensemble's members.
+  struct Unit {
+    std::vector<long> jobs;
+    const MemberBatch* members = nullptr;  // a batch of round-off members, or else
+    const MemberBatch* runs = nullptr;     // a batch of the runs' jobs (indices into run_jobs)
+  };
+  std::vector<long> run_index;  // the jobs that are not round-off members
+  std::vector<SimulationJob> run_jobs;
+  std::vector<bool> watched;  // the run as specified (not a kick): its saturation count is taken
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    if (jobs[i].in_batch) continue;
+    run_index.push_back(static_cast<long>(i));
+    run_jobs.push_back({jobs[i].config, jobs[i].options});
+    watched.push_back(jobs[i].member == -1);
+  }
+  const std::vector<MemberBatch> run_batches = BatchJobs(run_jobs);
+  std::vector<Unit> units;
+  for (const MemberBatch& b : run_batches) {
+    Unit unit;
+    for (int k : b.members) unit.jobs.push_back(run_index[k]);
+    unit.runs = &b;
+    units.push_back(std::move(unit));
+  }
   for (std::size_t i = 0, e = 0; i < jobs.size(); ++i) {
-    if (!jobs[i].in_batch) {
-      units.push_back({static_cast<long>(i)});
-      unit_batch.push_back(nullptr);
-      continue;
-    }
-    if (jobs[i].member != 0) continue;
+    if (!jobs[i].in_batch || jobs[i].member != 0) continue;
     for (const MemberBatch& b : batches[e]) {
-      std::vector<long> unit;
-      for (int m : b.members) unit.push_back(jobs[i].member0 + m);
+      Unit unit;
+      for (int m : b.members) unit.jobs.push_back(jobs[i].member0 + m);
+      unit.members = &b;
       units.push_back(std::move(unit));
-      unit_batch.push_back(&b);
     }
     ++e;
   }
@@ -360,17 +362,20 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
     DistributedFor(
         static_cast<long>(units.size()), options.threads, unit_out,
         [&](long u) {
-          std::vector<JobResult> r(units[u].size());
-          const Job& first = jobs[units[u].front()];
-          if (unit_batch[u] == nullptr) {
-            r[0] = RunJob(first.config, first.options, first.member == -1);
+          const Unit& unit = units[u];
+          std::vector<JobResult> r(unit.jobs.size());
+          if (unit.runs != nullptr) {
+            const std::vector<WatchedRun> w = SimulateWatchedBatch(run_jobs, watched, *unit.runs);
+            for (std::size_t k = 0; k < w.size(); ++k)
+              r[k] = {w[k].result, w[k].saturated_samples, w[k].on_invariant};
             return r;
           }
+          const Job& first = jobs[unit.jobs.front()];
           const RunOutcome& o = pending[first.study][first.run];
           const StudyRun& run = studies[first.study].runs[first.run];
           std::vector<SimulationResult> sims(o.members.size());
-          RunMemberBatch(run.config, run.options, o.members, *unit_batch[u], sims);
-          const std::vector<int>& members = unit_batch[u]->members;
+          RunMemberBatch(run.config, run.options, o.members, *unit.members, sims);
+          const std::vector<int>& members = unit.members->members;
           for (std::size_t k = 0; k < members.size(); ++k) {
             r[k].result = std::move(sims[members[k]]);
             r[k].on_invariant = r[k].result.ok() && r[k].result.path.on_invariant;
@@ -381,7 +386,8 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
   }
   std::vector<JobResult> out(jobs.size());
   for (std::size_t u = 0; u < units.size(); ++u)
-    for (std::size_t k = 0; k < units[u].size(); ++k) out[units[u][k]] = std::move(unit_out[u][k]);
+    for (std::size_t k = 0; k < units[u].jobs.size(); ++k)
+      out[units[u].jobs[k]] = std::move(unit_out[u][k]);
 
   StudySet set;
   set.results_.resize(studies.size());
