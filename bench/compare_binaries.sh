@@ -17,6 +17,7 @@ cd "$(dirname "$0")/.."
 commands=(
   "study data/studies/table2_kv_sweep.toml --json --threads 1"
   "study data/studies/table1_l_sweep.toml --json --threads 1"
+  "study examples/gain_sweep.toml --json --threads 1"
   "roundoff --scheme sta-bl --kp 1600 --kv 1100 --L 15 --dt 1e-3 --json --threads 1"
   "roundoff --scheme sta-sign --kp 6400 --kv 160 --L 40 --xh2-0 2 --prior 0.01,0.01 --dt 1e-3 --json --threads 1"
   "roundoff --scheme sta-bl --kp 1600 --kv 1100 --L 15 --dt 1e-4 --json --threads 1"

@@ -147,6 +147,25 @@ TEST(ConvergeCommand, JsonKeysAndReferenceNote) {
   }
 }
 
+// The example sweep (examples/gain_sweep.toml) loads and runs: 16 exact b.l. runs, every one ok
+// and without an ensemble, in the order of the file.
+TEST(StudyCommand, ExampleGainSweepRuns) {
+  const std::string file = std::string(OBSVERIFY_SOURCE_DIR) + "/examples/gain_sweep.toml";
+  const auto r = RunCli({"study", file, "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["studies"].size(), 1u);
+  const auto& runs = j["studies"][0]["runs"];
+  ASSERT_EQ(runs.size(), 16u);
+  EXPECT_EQ(runs[0]["id"], "kp900_kv400");
+  EXPECT_EQ(runs[15]["id"], "kp3600_kv1600");
+  for (const auto& run : runs) {
+    EXPECT_EQ(run["status"], "ok") << run["id"];
+    EXPECT_EQ(run["scheme"], "sta-bl") << run["id"];
+    EXPECT_FALSE(run.contains("roundoff") && run["roundoff"].is_object()) << run["id"];
+  }
+}
+
 TEST(RoundoffCommand, Json) {
   const auto r = RunCli({"roundoff",
                          "--scheme",
