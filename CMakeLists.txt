@@ -32,6 +32,11 @@ if(OBSVERIFY_SANITIZE)
   target_compile_options(obsverify_warnings INTERFACE -fsanitize=address,undefined
                          -fno-omit-frame-pointer -fno-sanitize-recover=all)
   target_link_options(obsverify_warnings INTERFACE -fsanitize=address,undefined)
+  # Sanitized executables are linked as position-dependent: their ASan and UBSan metadata holds
+  # 1.16 million relative relocations, which a PIE applies (and copies pages for) at every
+  # start, 0.19 s against 0.12 s per process here, and the tests start thousands of processes.
+  target_link_options(obsverify_warnings INTERFACE
+                      $<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:-no-pie>)
 endif()
 if(OBSVERIFY_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")

@@ -11,6 +11,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -29,6 +30,7 @@ namespace {
 
 using test_support::CliRun;
 using test_support::RunCli;
+using test_support::RunProgram;
 using test_support::TempPath;
 
 enum class Kind { kNumber, kInteger, kPair, kLadder, kText, kPath };
@@ -535,6 +537,21 @@ TEST(CliMalformed, TablesCoverEveryValueOptionOfEveryCommand) {
   EXPECT_GT(checked, 100);  // the parse found the options
 }
 
+// The children's environment. Under the sanitizers they skip LeakSanitizer's scan at exit,
+// which with the start-up is most of a child's time there (0.12 s against 0.08 s): these lines
+// check the command-line contract and, under ASan and UBSan, memory errors and undefined
+// behaviour, which stay on; leaks on these paths are for the other CLI tests, which run with
+// the leak check, and for the fuzzers.
+std::vector<std::pair<std::string, std::string>> ChildEnvironment() {
+#if defined(__SANITIZE_ADDRESS__)
+  const char* set = std::getenv("ASAN_OPTIONS");
+  const std::string before = set != nullptr ? set : "";
+  return {{"ASAN_OPTIONS", before + (before.empty() ? "" : ":") + "detect_leaks=0"}};
+#else
+  return {};
+#endif
+}
+
 TEST(CliMalformed, EveryLineKeepsTheContract) {
   const std::string short_log = ShortLog();
   const std::string synth_out = TempPath("synth.csv");
@@ -542,13 +559,17 @@ TEST(CliMalformed, EveryLineKeepsTheContract) {
   const std::vector<Generated> lines = Generate(Commands(synth_out, short_log, tiny_map));
   std::vector<CliRun> runs(lines.size());
   std::atomic<std::size_t> next{0};
+  const auto env = ChildEnvironment();
   // Three workers: the runs are mostly process start-up, so a little overlap pays on 2 cores.
   std::vector<std::thread> workers;
   for (const char* tag : {"w0", "w1", "w2"}) {
     workers.emplace_back([&, tag] {
       const std::string t = tag;
-      for (std::size_t i = next++; i < lines.size(); i = next++)
-        runs[i] = RunCli(lines[i].args, t, /*timeout_seconds=*/30);
+      for (std::size_t i = next++; i < lines.size(); i = next++) {
+        std::vector<std::string> argv{OBSVERIFY_BINARY};
+        argv.insert(argv.end(), lines[i].args.begin(), lines[i].args.end());
+        runs[i] = RunProgram(std::move(argv), t, /*timeout_seconds=*/30, env);
+      }
     });
   }
   for (std::thread& t : workers) t.join();
