@@ -394,8 +394,7 @@ std::vector<SimulationResult> SimulateLanes(std::span<const LoopConfig> configs,
   // reads it for plain: the lanes then look the reference up rather than evaluate it.
   const ReferenceKind kind = configs[valid.front()].reference;
   const std::shared_ptr<const ReferenceSamples> samples =
-      ReferenceSampleCache::Shared().Get(kind, options.dt, GridSteps(options.T, options.dt),
-                                         ReferenceSampleCache::Build::kOnSecondRequest);
+      EulerGridSamples(kind, options.dt, options.T);
   Dispatch<W>(configs[valid.front()].scheme, p, Reference(kind, samples.get()), options, active,
               rec, ends.get());
   for (int l = 0; l < active; ++l) out[valid[l]] = std::move((*ends)[l].result);

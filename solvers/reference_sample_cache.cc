@@ -4,6 +4,8 @@
 #include <bit>
 #include <cmath>
 
+#include "solvers/simulation_options.h"
+
 namespace obsverify {
 
 ReferenceSampleCache& ReferenceSampleCache::Shared() {
@@ -94,6 +96,11 @@ void ReferenceSampleCache::Clear() {
   std::lock_guard<std::mutex> lock(mu_);
   entries_.clear();
   counters_.bytes = 0;
+}
+
+std::shared_ptr<const ReferenceSamples> EulerGridSamples(ReferenceKind kind, double h, double T) {
+  return ReferenceSampleCache::Shared().Get(kind, h, GridSteps(T, h),
+                                            ReferenceSampleCache::Build::kOnSecondRequest);
 }
 
 }  // namespace obsverify

@@ -75,4 +75,9 @@ class ReferenceSampleCache {
   Counters counters_;
 };
 
+// The shared table of an Euler run's grid t_k = k h, k = 0..GridSteps(T, h), as every such run
+// asks for it (Simulate() for plain, the lanes): from the grid's second request on
+// (Build::kOnSecondRequest), null before that or beyond the budget.
+std::shared_ptr<const ReferenceSamples> EulerGridSamples(ReferenceKind kind, double h, double T);
+
 }  // namespace obsverify

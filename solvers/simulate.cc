@@ -54,9 +54,7 @@ SimulationResult Simulate(const LoopConfig& config, const SimulationOptions& opt
     // between grid points and keep the formula.
     std::shared_ptr<const ReferenceSamples> samples;
     if (*ParseSolver(options.solver) == SolverId::kEuler) {
-      samples = ReferenceSampleCache::Shared().Get(c.reference, options.dt,
-                                                   GridSteps(options.T, options.dt),
-                                                   ReferenceSampleCache::Build::kOnSecondRequest);
+      samples = EulerGridSamples(c.reference, options.dt, options.T);
     }
     r = VisitClosedLoop(c, [&](const auto& loop) -> SimulationResult {
       if (samples == nullptr) return SimulateLoop(loop, options, &tap);

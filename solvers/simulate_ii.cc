@@ -1,5 +1,4 @@
 // Every solver on ClosedLoop<IiObserver> (see solvers/simulate_loop.h).
-#include "models/closed_loop_jacobian.h"  // Linearize(), found by the solvers through ADL
 #include "solvers/simulate_loop.h"
 #include "solvers/simulate_system.h"
 #include "solvers/solver_registry.h"

@@ -84,16 +84,22 @@ std::vector<MemberBatch> BatchJobs(std::span<const SimulationJob> jobs, int lane
 }
 
 std::vector<SimulationResult> RunJobBatch(std::span<const SimulationJob> jobs,
-                                          const MemberBatch& batch, int lanes) {
+                                          const MemberBatch& batch, int lanes,
+                                          std::span<const Recording* const> recordings) {
   if (!batch.lanes) {
     std::vector<SimulationResult> out;
-    for (int j : batch.members) out.push_back(Simulate(jobs[j].config, jobs[j].options));
+    for (std::size_t i = 0; i < batch.members.size(); ++i) {
+      const SimulationJob& job = jobs[batch.members[i]];
+      out.push_back(
+          Simulate(job.config, job.options, i < recordings.size() ? recordings[i] : nullptr));
+    }
     return out;
   }
   std::vector<LoopConfig> configs;
   for (int j : batch.members) configs.push_back(jobs[j].config);
   const SimulationOptions& o = jobs[batch.members.front()].options;
-  return lanes > 8 ? SimulateLanes<16>(configs, o) : SimulateLanes<8>(configs, o);
+  return lanes > 8 ? SimulateLanes<16>(configs, o, recordings)
+                   : SimulateLanes<8>(configs, o, recordings);
 }
 
 void Encode(ByteWriter& w, const BatchResults& b) { Encode(w, b.results); }

@@ -12,6 +12,7 @@
 #include "models/loop_config.h"
 #include "solvers/simulation_options.h"
 #include "solvers/simulation_result.h"
+#include "solvers/trajectory.h"
 #include "studies/byte_codec.h"
 #include "studies/roundoff.h"
 
@@ -51,10 +52,12 @@ struct SimulationJob {
 // and every job lands in exactly one. lanes: 8 or 16.
 std::vector<MemberBatch> BatchJobs(std::span<const SimulationJob> jobs, int lanes = kEnsembleLanes);
 
-// The batch's results, in the order of batch.members: Simulate(jobs[j].config, jobs[j].options)
-// for each job j of the batch, bit for bit, run in lanes where batch.lanes.
+// The batch's results, in the order of batch.members: Simulate(jobs[j].config, jobs[j].options,
+// recordings[i]) for the i-th job j of the batch, bit for bit, run in lanes where batch.lanes.
+// recordings is empty or holds one optional recording per job of the batch, in batch order.
 std::vector<SimulationResult> RunJobBatch(std::span<const SimulationJob> jobs,
-                                          const MemberBatch& batch, int lanes = kEnsembleLanes);
+                                          const MemberBatch& batch, int lanes = kEnsembleLanes,
+                                          std::span<const Recording* const> recordings = {});
 
 // Whether two runs' options agree in every field, doubles bit for bit (so that an unset NaN
 // equals an unset NaN): the condition for sharing a lane batch.

@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include "solvers/lane_euler_sta.h"
 #include "solvers/simulate.h"
 
 namespace obsverify {
@@ -40,29 +39,18 @@ WatchedRun SimulateWatched(const LoopConfig& c, const SimulationOptions& o) {
 std::vector<WatchedRun> SimulateWatchedBatch(std::span<const SimulationJob> jobs,
                                              const std::vector<bool>& watched,
                                              const MemberBatch& batch, int lanes) {
-  std::vector<WatchedRun> out;
-  if (!batch.lanes) {
-    for (int j : batch.members) {
-      out.push_back(watched[j] ? SimulateWatched(jobs[j].config, jobs[j].options)
-                               : Watched(Simulate(jobs[j].config, jobs[j].options), 0));
-    }
-    return out;
-  }
   const std::size_t n = batch.members.size();
-  std::vector<LoopConfig> configs;
   std::vector<long> saturated(n, 0);
   std::vector<Recording> recordings(n);
   std::vector<const Recording*> rec(n, nullptr);
   for (std::size_t i = 0; i < n; ++i) {
     const int j = batch.members[i];
-    configs.push_back(jobs[j].config);
     if (!watched[j]) continue;
     recordings[i] = SaturationCounter(jobs[j].config, &saturated[i]);
     rec[i] = &recordings[i];
   }
-  const SimulationOptions& o = jobs[batch.members.front()].options;
-  std::vector<SimulationResult> r =
-      lanes > 8 ? SimulateLanes<16>(configs, o, rec) : SimulateLanes<8>(configs, o, rec);
+  std::vector<SimulationResult> r = RunJobBatch(jobs, batch, lanes, rec);
+  std::vector<WatchedRun> out;
   for (std::size_t i = 0; i < n; ++i) out.push_back(Watched(std::move(r[i]), saturated[i]));
   return out;
 }

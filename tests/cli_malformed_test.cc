@@ -30,7 +30,6 @@ namespace {
 
 using test_support::CliRun;
 using test_support::RunCli;
-using test_support::RunProgram;
 using test_support::TempPath;
 
 enum class Kind { kNumber, kInteger, kPair, kLadder, kText, kPath };
@@ -537,25 +536,22 @@ TEST(CliMalformed, TablesCoverEveryValueOptionOfEveryCommand) {
   EXPECT_GT(checked, 100);  // the parse found the options
 }
 
-// The children's environment. Under the sanitizers they skip LeakSanitizer's scan at exit,
-// which with the start-up is most of a child's time there (0.12 s against 0.08 s): these lines
-// check the command-line contract and, under ASan and UBSan, memory errors and undefined
-// behaviour, which stay on; leaks on these paths are for the other CLI tests, which run with
-// the leak check, and for the fuzzers.
 #if defined(__SANITIZE_ADDRESS__)
 constexpr bool kSanitized = true;
 #else
 constexpr bool kSanitized = false;
 #endif
 
+// The children's environment. Under the sanitizers they skip LeakSanitizer's scan at exit,
+// which with the start-up is most of a child's time there (0.12 s against 0.08 s): these lines
+// check the command-line contract and, under ASan and UBSan, memory errors and undefined
+// behaviour, which stay on; leaks on these paths are for the other CLI tests, which run with
+// the leak check, and for the fuzzers.
 std::vector<std::pair<std::string, std::string>> ChildEnvironment() {
-#if defined(__SANITIZE_ADDRESS__)
+  if (!kSanitized) return {};
   const char* set = std::getenv("ASAN_OPTIONS");
   const std::string before = set != nullptr ? set : "";
   return {{"ASAN_OPTIONS", before + (before.empty() ? "" : ":") + "detect_leaks=0"}};
-#else
-  return {};
-#endif
 }
 
 TEST(CliMalformed, EveryLineKeepsTheContract) {
@@ -578,11 +574,8 @@ TEST(CliMalformed, EveryLineKeepsTheContract) {
   for (const char* tag : {"w0", "w1", "w2"}) {
     workers.emplace_back([&, tag] {
       const std::string t = tag;
-      for (std::size_t i = next++; i < lines.size(); i = next++) {
-        std::vector<std::string> argv{OBSVERIFY_BINARY};
-        argv.insert(argv.end(), lines[i].args.begin(), lines[i].args.end());
-        runs[i] = RunProgram(std::move(argv), t, /*timeout_seconds=*/30, env);
-      }
+      for (std::size_t i = next++; i < lines.size(); i = next++)
+        runs[i] = RunCli(lines[i].args, t, /*timeout_seconds=*/30, env);
     });
   }
   for (std::thread& t : workers) t.join();

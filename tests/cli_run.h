@@ -92,10 +92,11 @@ inline CliRun RunProgram(std::vector<std::string> argv_storage, const std::strin
 
 // Runs the binary with `args` (RunProgram).
 inline CliRun RunCli(const std::vector<std::string>& args, const std::string& tag = "cli",
-                     unsigned timeout_seconds = 0) {
+                     unsigned timeout_seconds = 0,
+                     const std::vector<std::pair<std::string, std::string>>& env = {}) {
   std::vector<std::string> argv{OBSVERIFY_BINARY};
   argv.insert(argv.end(), args.begin(), args.end());
-  return RunProgram(std::move(argv), tag, timeout_seconds);
+  return RunProgram(std::move(argv), tag, timeout_seconds, env);
 }
 
 // RunCli({"verify", "--json"}): a braced list prefers this overload to the string one.

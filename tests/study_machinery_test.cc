@@ -219,9 +219,10 @@ TEST(StudyRunner, BatchedRunsAreTheSeparateRunsBitForBit) {
     }
   }
   EXPECT_GT(saturating, 0);  // the counts compared are not all zero
-  // The jobs as the runner lays them out (each run, then its kicks) and batches them: bl0, bl1,
-  // bl2, its four kicks and bl3 fill the first batch of 8, bl4..bl10 the second; the finer grid
-  // is a lane batch of its own and the I&I no lane batch.
+  // The premise of the comparison above: these jobs, laid out as the runner lays them out (each
+  // run, then its kicks), do form lane batches. bl0, bl1, bl2, its four kicks and bl3 fill the
+  // first batch of 8, bl4..bl10 the second; the finer grid is a lane batch of its own and the
+  // I&I no lane batch.
   std::vector<SimulationJob> jobs;
   for (std::size_t i = 0; i < s.runs.size(); ++i) {
     jobs.push_back({s.runs[i].config, s.runs[i].options});
