@@ -121,7 +121,7 @@ TEST(SafeOutput, ItsOwnReportIsReplacedAndItsManifestListsWhatItWrote) {
   const CliRun second = Reproduce(out.string(), data);
   ASSERT_EQ(second.status, 0) << second.err;
   EXPECT_NE(Slurp((out / "report.md").string()).find("paper's tables"), std::string::npos);
-  EXPECT_EQ(Entries(root), (std::set<std::string>{"data", "report"}));
+  EXPECT_EQ(Entries(root), (std::set<std::string>{"data", "report", ".report.lock"}));
 }
 
 TEST(SafeOutput, AUserFileInAReportFolderRefusesTheReplacement) {
@@ -148,7 +148,7 @@ TEST(SafeOutput, ATrailingSlashIsTheSameFolder) {
   ASSERT_EQ(again.status, 0) << again.err;
   EXPECT_TRUE(fs::exists(out / "report.md"));
   EXPECT_TRUE(fs::exists(out / cli::kReportMarker));
-  EXPECT_EQ(Entries(root), (std::set<std::string>{"data", "report"}));
+  EXPECT_EQ(Entries(root), (std::set<std::string>{"data", "report", ".report.lock"}));
   Put(out / "mine.txt", "mine\n");
   ExpectRefused(Reproduce(out.string() + "/", data), "mine.txt");
   ExpectRefused(Reproduce(out.string() + "/./", data), "mine.txt");
@@ -189,7 +189,7 @@ TEST(SafeOutput, DotSlashNamesTheNormalisedFolder) {
   EXPECT_TRUE(fs::exists(root / "x" / "report.md"));
   const CliRun second = Reproduce("./x/", data);
   ASSERT_EQ(second.status, 0) << second.err;
-  EXPECT_EQ(Entries(root), (std::set<std::string>{"data", "x"}));
+  EXPECT_EQ(Entries(root), (std::set<std::string>{"data", "x", ".x.lock"}));
 }
 
 // Measured on main: a killed run left OUT.partial-PID behind forever.
@@ -217,7 +217,8 @@ TEST(SafeOutput, AKilledRunsStagingFolderIsCleanedByTheNextRun) {
   EXPECT_FALSE(fs::exists(root / dead));
   EXPECT_TRUE(fs::exists(root / live / cli::kReportMarker));
   EXPECT_EQ(Slurp((root / user / "notes.txt").string()), "mine\n");
-  EXPECT_EQ(Entries(root), (std::set<std::string>{"data", "report", live, user}));
+  EXPECT_EQ(Entries(root),
+            (std::set<std::string>{"data", "report", live, user, ".report.lock", ".made.lock"}));
 }
 
 TEST(SafeOutput, AManifestEntryThatLeavesTheFolderIsRefused) {
@@ -254,7 +255,7 @@ TEST(SafeOutput, ASymlinkedReportFolderIsWrittenThroughAndStaysALink) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(fs::is_symlink(root / "link"));
   EXPECT_TRUE(fs::exists(root / "real" / "report.md"));
-  EXPECT_EQ(Entries(root), (std::set<std::string>{"data", "link", "real"}));
+  EXPECT_EQ(Entries(root), (std::set<std::string>{"data", "link", "real", ".real.lock"}));
 }
 
 CliRun Synth(const std::string& out) {
