@@ -6,6 +6,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -353,11 +354,11 @@ TEST(ReproduceCommand, WritesTheReport) {
   const std::string markdown((std::istreambuf_iterator<char>(md)), {});
   EXPECT_NE(markdown.find("| B_ii | below_5hz | 0.00118 | "), std::string::npos) << markdown;
   // The report was built beside --out and moved into place: nothing else is left there
-  // (whatever process id the partial folder was named after).
-  std::vector<std::string> left;
+  // (whatever process id the partial folder was named after) but the lock file (§6.17).
+  std::set<std::string> left;
   for (const auto& e : fs::directory_iterator(out.parent_path()))
-    left.push_back(e.path().filename().string());
-  EXPECT_EQ(left, std::vector<std::string>{"report"});
+    left.insert(e.path().filename().string());
+  EXPECT_EQ(left, (std::set<std::string>{".report.lock", "report"}));
   // It refuses to replace a folder that is not a report, and leaves it alone.
   const fs::path foreign = out.parent_path() / "foreign";
   fs::create_directories(foreign);

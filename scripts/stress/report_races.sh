@@ -127,7 +127,7 @@ three_harness() {
         # which is one step).
         if ! why=$(complete "$out"); then
           bad=$((bad + 1))
-          echo "three: round $i: an exit-0 run left an incomplete report: $why"
+          ((bad > 5)) || echo "three: round $i: an exit-0 run left an incomplete report: $why"
         fi
       else
         refused=$((refused + 1))
@@ -135,14 +135,14 @@ three_harness() {
     done
     if ! why=$(complete "$out"); then
       bad=$((bad + 1))
-      echo "three: round $i ends with an incomplete report: $why"
+      ((bad > 5)) || echo "three: round $i ends with an incomplete report: $why"
     fi
     if compgen -G "$out.partial-*" >/dev/null; then
       bad=$((bad + 1))
-      echo "three: round $i left a staging folder"
+      ((bad > 5)) || echo "three: round $i left a staging folder"
     fi
   done
-  echo "three: $rounds rounds, runs exit 0: $ok, other: $refused, incomplete reports: $bad"
+  echo "three: $rounds rounds, runs exit 0: $ok, other: $refused, problems: $bad (the first five shown)"
   [[ $bad -eq 0 && $refused -eq 0 ]]
 }
 
