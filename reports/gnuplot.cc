@@ -15,13 +15,32 @@ bool GnuplotAvailable() {
   return available;
 }
 
+std::string GnuplotString(std::string_view text) {
+  std::string out = "'";
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    const bool c1 = c == 0xC2 && i + 1 < text.size() &&
+                    static_cast<unsigned char>(text[i + 1]) >= 0x80 &&
+                    static_cast<unsigned char>(text[i + 1]) <= 0x9F;
+    if (c < 0x20 || c == 0x7F || c1) {
+      out += ' ';
+      i += c1 ? 1 : 0;
+    } else {
+      out += text[i];
+      if (c == '\'') out += '\'';
+    }
+  }
+  return out + "'";
+}
+
 std::string RenderPlot(const Plot& plot, const std::string& dir) {
   if (!GnuplotAvailable()) return "gnuplot not found (install gnuplot-nox)";
   std::string script = fmt::format(
       "set terminal svg size {},{} dynamic enhanced font 'Helvetica,12' background rgb "
-      "'white'\nset output '{}.svg'\nset title \"{}\" noenhanced\nset xlabel \"{}\"\n"
-      "set ylabel \"{}\"\nset grid\nset key inside right top box opaque noenhanced\n",
-      plot.width, plot.height, plot.file, plot.title, plot.xlabel, plot.ylabel);
+      "'white'\nset output {}\nset title {} noenhanced\nset xlabel {}\n"
+      "set ylabel {}\nset grid\nset key inside right top box opaque noenhanced\n",
+      plot.width, plot.height, GnuplotString(plot.file + ".svg"), GnuplotString(plot.title),
+      GnuplotString(plot.xlabel), GnuplotString(plot.ylabel));
   if (plot.logx) script += "set logscale x\nset format x '%g'\n";
   if (plot.logy) script += "set logscale y\nset format y '%.0e'\n";
   script += plot.extra + "\nplot ";
@@ -41,8 +60,8 @@ std::string RenderPlot(const Plot& plot, const std::string& dir) {
     }
     if (!out) return "cannot write " + data;
     if (points == 0) continue;
-    script += fmt::format("{}'{}' using 1:2 with {} title \"{}\"", any ? ", " : "", data, s.style,
-                          s.title);
+    script += fmt::format("{}{} using 1:2 with {} title {}", any ? ", " : "", GnuplotString(data),
+                          s.style, GnuplotString(s.title));
     any = true;
   }
   if (!any) return "no data to plot";

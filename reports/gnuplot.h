@@ -4,10 +4,14 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace obsverify::cli {
 
+// Titles, labels and the file name are text: RenderPlot quotes them (GnuplotString). `style`
+// and `extra` are gnuplot commands, so they are built from the program's own literals only; a
+// user string in them goes through GnuplotString.
 struct PlotSeries {
   std::string title;
   std::vector<double> x, y;
@@ -24,6 +28,11 @@ struct Plot {
 };
 
 bool GnuplotAvailable();
+
+// `text` as a gnuplot string constant that gnuplot cannot interpret: single quotes, in which it
+// expands no backquote, no @macro and no backslash escape, with ' doubled and every control
+// character (a newline would end the command) replaced by a space.
+std::string GnuplotString(std::string_view text);
 
 // Writes dir/<file>.dat* and renders dir/<file>.svg; returns "" or the reason it failed.
 std::string RenderPlot(const Plot& plot, const std::string& dir);

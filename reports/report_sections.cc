@@ -584,9 +584,9 @@ void StripPlot(ReportContext& ctx, const StudyResults& s, std::size_t i, int met
   std::string extra = "set yrange [-0.5:3.5]\nset key outside right";
   if (const auto it = run.published.find(name); it != run.published.end())
     extra += fmt::format(
-        "\nset arrow from {0},-0.5 to {0},3.5 nohead dt 3\nset label 'paper {1}' "
+        "\nset arrow from {0},-0.5 to {0},3.5 nohead dt 3\nset label {1} "
         "at {0},3.3 left offset 0.5,0",
-        it->second.value, it->second.text);
+        it->second.value, GnuplotString("paper " + it->second.text));
   if (o.result.ok())
     p.series.push_back({o.on_invariant ? "exact run (on eo = 0)" : "exact run",
                         {MetricValue(o.result.metrics, metric)},

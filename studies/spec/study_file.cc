@@ -122,6 +122,7 @@ PublishedValue ReadPublished(const TomlReader& r, const toml::node& n, std::stri
     r.Fail(&n, std::string(ctx) +
                    ": published values are strings exactly as printed in the "
                    "paper (e.g. \"0.00690\"), so their printed precision is kept");
+  r.CheckText(n, *n.value<std::string_view>(), "published", ctx);
   std::string error;
   auto p = ParsePublished(*n.value<std::string_view>(), &error);
   if (!p) r.Fail(&n, std::string(ctx) + ": " + error);
@@ -161,7 +162,7 @@ Measure ReadMeasure(const TomlReader& r, const toml::table& t, std::string_view 
     m.text = *s;
     ++given;
   }
-  if (auto s = r.String(t, "expr", ctx)) {
+  if (auto s = r.String(t, "expr", ctx, false, /*allow_layout=*/true)) {
     m.kind = Measure::Kind::kExpression;
     m.text = *s;
     ++given;
@@ -215,6 +216,7 @@ std::vector<std::string> Strings(const TomlReader& r, const toml::table& t, std:
   for (const toml::node& e : *a) {
     if (!e.is_string())
       r.Fail(&e, std::string(ctx) + ": '" + std::string(key) + "' must hold strings only");
+    r.CheckText(e, *e.value<std::string_view>(), key, ctx);
     out.emplace_back(*e.value<std::string_view>());
   }
   return out;
@@ -320,6 +322,7 @@ void ReadSpectrumClaims(const TomlReader& r, const toml::table& t, const std::st
                                      [&](const BandSpec& b) { return b.name == name; });
       if (!known) r.Fail(band.source(), ctx + ": claims." + id + ": no band '" + name + "'");
       if (!claim.is_string()) r.Fail(&claim, ctx + ": a claim id is a string");
+      r.CheckText(claim, *claim.value<std::string_view>(), "claims." + id + "." + name, ctx);
       sp->claims[id][name] = std::string(*claim.value<std::string_view>());
     }
   }

@@ -1,9 +1,12 @@
 #include "studies/spec/toml_reader.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 
 #include "replay/input_file.h"
 #include "studies/spec/toml_text.h"
+#include "studies/spec/user_text.h"
 
 namespace obsverify {
 
@@ -12,31 +15,45 @@ TomlReader::TomlReader(std::string path) : path_(std::move(path)) {
   try {
     text = ReadInputFile(path_, kMaxTomlFileBytes);
   } catch (const InputFileError& e) {
-    throw DataFileError(e.what());
+    throw DataFileError(EscapeControlCharacters(e.what()));
   }
   long line = 0;
   std::string why;
   if (!CheckTomlText(text, &line, &why))
-    throw DataFileError(path_ + ":" + std::to_string(line) + ": TOML syntax error: " + why);
+    throw DataFileError(EscapeControlCharacters(path_ + ":" + std::to_string(line) +
+                                                ": TOML syntax error: " + why));
   try {
     root_ = toml::parse(text, path_);
   } catch (const toml::parse_error& e) {
     std::string what(e.description());
     for (char& c : what)
       if (c == '\n') c = ' ';
-    throw DataFileError(path_ + ":" + std::to_string(e.source().begin.line) +
-                        ": TOML syntax error: " + what);
+    throw DataFileError(EscapeControlCharacters(
+        path_ + ":" + std::to_string(e.source().begin.line) + ": TOML syntax error: " + what));
   }
 }
 
 void TomlReader::Fail(const toml::node* at, const std::string& what) const {
-  if (at == nullptr) throw DataFileError(path_ + ": " + what);
+  if (at == nullptr) Fail(toml::source_region{}, what);
   Fail(at->source(), what);
 }
 
+// The message may repeat a key or value of the file (and the path may hold anything): it
+// reaches a terminal with its control characters escaped.
 void TomlReader::Fail(const toml::source_region& at, const std::string& what) const {
-  if (at.begin.line == 0) throw DataFileError(path_ + ": " + what);
-  throw DataFileError(path_ + ":" + std::to_string(at.begin.line) + ": " + what);
+  const std::string line = at.begin.line == 0 ? "" : ":" + std::to_string(at.begin.line);
+  throw DataFileError(EscapeControlCharacters(path_ + line + ": " + what));
+}
+
+void TomlReader::CheckText(const toml::node& at, std::string_view value, std::string_view key,
+                           std::string_view ctx, bool allow_layout) const {
+  const std::size_t i = FindControlCharacter(value, allow_layout);
+  if (i == std::string_view::npos) return;
+  const auto c = static_cast<unsigned char>(value[i]);
+  const unsigned code = c == 0xC2 ? static_cast<unsigned char>(value[i + 1]) : c;
+  Fail(&at, std::string(ctx) + ": '" + std::string(key) + "' holds the control character U+" +
+                fmt::format("{:04X}", code) +
+                (allow_layout ? "" : "; text is one line of printable characters"));
 }
 
 void TomlReader::AllowOnly(const toml::table& t, std::span<const std::string_view> keys,
@@ -47,7 +64,7 @@ void TomlReader::AllowOnly(const toml::table& t, std::span<const std::string_vie
     if (ok) continue;
     std::string allowed;
     for (std::string_view a : keys) allowed += (allowed.empty() ? "" : ", ") + std::string(a);
-    Fail(k.source(), std::string(context) + ": unknown key '" + std::string(k.str()) +
+    Fail(k.source(), std::string(context) + ": unknown key '" + EchoText(k.str()) +
                          "' (allowed: " + allowed + ")");
   }
 }
@@ -64,14 +81,17 @@ const toml::table* TomlReader::Table(const toml::table& t, std::string_view key,
 }
 
 std::optional<std::string> TomlReader::String(const toml::table& t, std::string_view key,
-                                              std::string_view ctx, bool required) const {
+                                              std::string_view ctx, bool required,
+                                              bool allow_layout) const {
   const toml::node* n = t.get(key);
   if (n == nullptr) {
     if (required) Fail(&t, std::string(ctx) + ": missing key '" + std::string(key) + "'");
     return std::nullopt;
   }
   if (!n->is_string()) Fail(n, std::string(ctx) + ": '" + std::string(key) + "' must be a string");
-  return std::string(*n->value<std::string_view>());
+  const std::string_view value = *n->value<std::string_view>();
+  CheckText(*n, value, key, ctx, allow_layout);
+  return std::string(value);
 }
 
 std::optional<double> TomlReader::Number(const toml::table& t, std::string_view key,

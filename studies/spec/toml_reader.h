@@ -44,10 +44,18 @@ class TomlReader {
     AllowOnly(t, std::span<const std::string_view>(keys.begin(), keys.size()), context);
   }
 
+  // Refuses a string value holding a control character (studies/spec/user_text.h), at the
+  // value's line and naming `key`: titles, labels and notes reach plots and terminals. With
+  // `allow_layout` (an expression, which may span lines) tab, LF and CR are allowed.
+  void CheckText(const toml::node& at, std::string_view value, std::string_view key,
+                 std::string_view ctx, bool allow_layout = false) const;
+
   const toml::table* Table(const toml::table& t, std::string_view key, std::string_view ctx,
                            bool required) const;
+  // A string value, checked by CheckText.
   std::optional<std::string> String(const toml::table& t, std::string_view key,
-                                    std::string_view ctx, bool required = false) const;
+                                    std::string_view ctx, bool required = false,
+                                    bool allow_layout = false) const;
   std::optional<double> Number(const toml::table& t, std::string_view key, std::string_view ctx,
                                bool required = false) const;
   std::optional<int> Integer(const toml::table& t, std::string_view key,
