@@ -396,6 +396,66 @@ TEST(TomlText, StudyAndClaimsLoadersTurnThemIntoErrors) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// TOML: keys of many dotted parts make tables as deep, which toml++ builds and tears down
+// recursively: 50,000 levels overflowed the stack (SIGSEGV).
+
+std::string Dotted(std::size_t parts) { return Repeat("a.", parts - 1) + "a"; }
+
+const std::string kTooDeep =
+    "keys, tables and arrays nested deeper than 256 levels (each part of a dotted key is a level)";
+
+TEST(TomlDepth, DottedKeysUpToTheLimitPass) {
+  long line = 0;
+  std::string why;
+  const std::size_t n = kMaxTomlDepth;
+  for (const std::string& ok :
+       {"[" + Dotted(n) + "]\n", "[[" + Dotted(n - 1) + "]]\n", Dotted(n) + " = 1\n",
+        "[" + Dotted(n - 10) + "]\n" + Dotted(10) + " = 1\n", "x = {" + Dotted(n - 1) + " = 1}\n",
+        "[ a . \"b.c\" . 'd' ]\n" + Dotted(n - 4) + " = \"" + Repeat(".", 1000) + "\"\n",
+        "[t]\nx = " + Repeat("[", n - 2) + "1" + Repeat("]", n - 2) + "\n"}) {
+    EXPECT_TRUE(CheckTomlText(ok, &line, &why)) << ok.substr(0, 80) << ": " << why;
+  }
+}
+
+TEST(TomlDepth, DeeperKeysAreRefusedWithTheLine) {
+  const std::size_t n = kMaxTomlDepth + 1;
+  for (const auto& [bad, bad_line] : std::vector<std::pair<std::string, long>>{
+           {"[" + Dotted(n) + "]\n", 1},
+           {"a = 1\n[[" + Dotted(n - 1) + "]]\n", 2},
+           {"a = 1\n\n" + Dotted(n) + " = 1\n", 3},
+           {"[" + Dotted(200) + "]\n" + Dotted(57) + " = 1\n", 2},
+           {"x = {y = 1, " + Dotted(n - 1) + " = 1}\n", 1},
+           {"x = " + Repeat("{a = ", 150) + "{" + Dotted(110) + " = 1" + Repeat("}", 151) + "\n",
+            1},
+           {"[t]\nx = [\n" + Repeat("[", n - 2) + "1" + Repeat("]", n - 1) + "\n", 3},
+           {"[" + Dotted(50000) + "]\n", 1},
+           {Dotted(50000) + " = 1\n", 1}}) {
+    long line = 0;
+    std::string why;
+    EXPECT_FALSE(CheckTomlText(bad, &line, &why)) << bad.substr(0, 80);
+    EXPECT_EQ(why, kTooDeep);
+    EXPECT_EQ(line, bad_line) << bad.substr(0, 80);
+  }
+}
+
+TEST(TomlDepth, StudyVerifyAndClaimsRefuseFiftyThousandLevels) {
+  // A 100 kB file: study and verify crashed with SIGSEGV in toml++ before the bound.
+  const std::filesystem::path dir = TempDir("dotted");
+  const std::string study = (dir / "deep.toml").string();
+  WriteFile(study, "[study]\nid = \"x\"\n[" + Dotted(50000) + "]\n");
+  ExpectOneLineError(RunCli({"study", study}), study + ":3: TOML syntax error: " + kTooDeep);
+  std::filesystem::create_directories(dir / "data" / "studies");
+  std::filesystem::copy_file(OBSVERIFY_SOURCE_DIR "/data/studies/kp_eff.toml",
+                             dir / "data" / "studies" / "kp_eff.toml");
+  const std::string claims = (dir / "data" / "claims.toml").string();
+  WriteFile(claims, "[[claim]]\nid = \"c\"\n" + Dotted(50000) + " = 1\n");
+  ExpectOneLineError(RunCli({"verify", "--data", (dir / "data").string()}),
+                     claims + ":3: TOML syntax error: " + kTooDeep);
+  EXPECT_THROW(LoadClaims(claims), DataFileError);
+  std::filesystem::remove_all(dir);
+}
+
+// ---------------------------------------------------------------------------------------------
 // Round-off ensembles: the member count is not a study-file key (it is fixed by the
 // realisations, targets and magnitudes, studies/roundoff.h), so a file cannot ask for a
 // million members; the old key is refused by name.

@@ -3,6 +3,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace obsverify {
 namespace {
@@ -37,6 +38,19 @@ std::size_t Utf8Length(std::string_view s, std::size_t i) {
     return 0;
   return n;
 }
+
+// The depth of the key or value being read (kMaxTomlDepth): one per part of the table
+// header, one more for an array of tables, one per part of a dotted key, one per array or
+// inline table the value is in.
+struct DepthCount {
+  long header = 0;       // of the last table header
+  long key = 0;          // of the key being read, its parts so far
+  long element = 0;      // of the next element of the innermost open array
+  std::vector<long> at;  // of each open '[' or '{' of the value, innermost last
+  bool in_header = false;
+  bool array_header = false;
+  bool Over() const { return key > kMaxTomlDepth || element > kMaxTomlDepth; }
+};
 
 bool IsKeyStart(char c) {
   return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
@@ -81,6 +95,15 @@ bool CheckTomlText(std::string_view text, long* line, std::string* why) {
   std::size_t i = 0;
   if (text.substr(0, 3) == "\xEF\xBB\xBF") i = 3;  // a byte order mark is allowed
   auto at = [&](std::string_view s) { return text.substr(i, s.size()) == s; };
+  DepthCount depth;
+  const std::string deep = "keys, tables and arrays nested deeper than " +
+                           std::to_string(kMaxTomlDepth) +
+                           " levels (each part of a dotted key is a level)";
+  auto too_deep = [&] {
+    *line = ln;
+    *why = deep;
+    return false;
+  };
   while (i < text.size()) {
     const char c = text[i];
     if (c == '\n') {
@@ -166,8 +189,19 @@ bool CheckTomlText(std::string_view text, long* line, std::string* why) {
           }
           if (j < text.size() && !IsKeyStart(text[j]) && text[j] != ']')
             return fail("a table header must start with a key");
+          depth.in_header = true;
+          depth.array_header = j > i + 1 && text[i + 1] == '[';
+          depth.key = 1;
           i = j;
           continue;
+        }
+        if (first && !in_value && c != '#') depth.key = depth.header + 1;  // a key/value pair
+        if (c == '.' && (depth.in_header || (!in_value && open.empty()) || inline_key())) {
+          if (++depth.key > kMaxTomlDepth) return too_deep();
+        } else if (c == ']' && depth.in_header) {
+          depth.in_header = false;
+          depth.header = depth.key + (depth.array_header ? 1 : 0);
+          if (depth.header > kMaxTomlDepth) return too_deep();
         }
         if (c == '"' || c == '\'') scanned = in_value && bare && !inline_key();
         if (c == ' ' || c == '\t' || c == '\r' || c == '#' || c == ',' || c == ']' || c == '}')
@@ -184,19 +218,26 @@ bool CheckTomlText(std::string_view text, long* line, std::string* why) {
           if (!in_value && open.empty()) {
             in_value = true;
             bare = false;
+            depth.element = depth.key;
           } else if (inline_key()) {
             key_pos = false;
             bare = false;
+            depth.element = depth.key;
           }
           // (otherwise it is part of a bare value, and so are '[' and '{' below)
         } else if (in_value && !bare && (c == '[' || c == '{')) {
           open.push_back(c);
           key_pos = c == '{';
+          depth.at.push_back(depth.element);
+          (c == '{' ? depth.key : depth.element) = depth.element + 1;
+          if (depth.Over()) return too_deep();
         } else if (in_value && (c == ']' || c == '}') && !open.empty()) {
           open.pop_back();
+          depth.at.pop_back();
           key_pos = false;
         } else if (c == ',') {
           key_pos = !open.empty() && open.back() == '{';
+          if (!depth.at.empty()) (key_pos ? depth.key : depth.element) = depth.at.back() + 1;
         } else if (c != ' ' && c != '\t' && c != '\r' && c != '[' && c != '{' && c != ']' &&
                    c != '}') {
           bare = true;

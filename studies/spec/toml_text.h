@@ -9,6 +9,10 @@
 // a multi-line basic string, and in a string glued to a bare value (a = 1"...", which toml++
 // scans as one value); a non-ASCII character is refused there too. toml++'s other broken
 // assumptions (a = [1,}]) are compiled out in Debian's library, which reports a syntax error.
+// A key of many dotted parts ([a.a.a...], a.a.a... = 1) makes a table that deep, and toml++
+// recurses once per level: 50,000 levels overflow the stack. The depth of every value, counted
+// as the parts of its header and of its keys plus the arrays and inline tables around it, is
+// bounded here, like toml++'s own bound on nested arrays and inline tables.
 #pragma once
 
 #include <string>
@@ -16,8 +20,12 @@
 
 namespace obsverify {
 
-// True when the text is valid UTF-8, has non-ASCII only inside strings and comments and every
-// table header starts with a key (or ']', which toml++ reports itself). Otherwise false with
+// Deepest value a study or claims file may hold (docs/study_format.md).
+inline constexpr long kMaxTomlDepth = 256;
+
+// True when the text is valid UTF-8, has non-ASCII only inside strings and comments, every
+// table header starts with a key (or ']', which toml++ reports itself) and no value is deeper
+// than kMaxTomlDepth. Otherwise false with
 // *line (1-based) and *why set. It does not check the rest of the syntax: toml++ does.
 bool CheckTomlText(std::string_view text, long* line, std::string* why);
 
