@@ -4,10 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 
+#include "studies/runner/study_runner.h"
 #include "tests/cli_run.h"
 #include "verify/claims_file.h"
 
@@ -252,6 +254,97 @@ formula = "gains.levant_ratio"
   } catch (const DataFileError& e) {
     EXPECT_NE(std::string(e.what()).find("tolerance_reason"), std::string::npos) << e.what();
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Derived rows: each is evaluated once per request, however many rows refer to it.
+
+// A study of `rows` derived rows: d0 = 1, and each further row the sum of `refs` references to
+// the row before it (or, with `backwards`, to the row after it, written first).
+std::string DerivedChain(int rows, int refs, bool backwards = false) {
+  std::string text = "[study]\nid = \"chain\"\n";
+  for (int k = 0; k < rows; ++k) {
+    const int row = backwards ? rows - 1 - k : k;
+    text += "[[derived]]\nid = \"d" + std::to_string(row) + "\"\nexpr = \"";
+    if (row == 0) text += "1";
+    for (int r = 0; r < refs && row > 0; ++r)
+      text += (r ? " + " : "") + std::string("[chain/d") + std::to_string(row - 1) + "]";
+    text += "\"\n";
+  }
+  return text;
+}
+
+struct ChainResult {
+  std::vector<DerivedOutcome> rows;  // by row number
+  long evaluations = 0;
+};
+
+ChainResult EvaluateChain(const std::string& text) {
+  const std::vector<Study> studies{LoadStudy(Write("chain.toml", text))};
+  const StudySet set = StudySet::Run(studies, RunnerOptions{1, false});
+  ChainResult out;
+  out.rows.resize(studies[0].derived.size());
+  for (std::size_t i = 0; i < studies[0].derived.size(); ++i)
+    out.rows[std::stoul(studies[0].derived[i].id.substr(1))] = set.results()[0].derived[i];
+  out.evaluations = set.DerivedEvaluations();
+  return out;
+}
+
+TEST(DerivedRows, ARowReferredToTwiceIsEvaluatedOnce) {
+  const ChainResult twice = EvaluateChain(DerivedChain(26, 2));
+  EXPECT_EQ(twice.evaluations, 26);  // 2^26 - 1 without memoisation
+  for (std::size_t k = 0; k < twice.rows.size(); ++k)
+    ASSERT_EQ(twice.rows[k].value, std::ldexp(1.0, static_cast<int>(k))) << twice.rows[k].error;
+  const ChainResult four = EvaluateChain(DerivedChain(26, 4));
+  EXPECT_EQ(four.evaluations, 26);
+  EXPECT_EQ(four.rows.back().value, std::ldexp(1.0, 50)) << four.rows.back().error;
+}
+
+TEST(DerivedRows, AMemberRequestEvaluatesEachRowOnceMore) {
+  const std::vector<Study> studies{LoadStudy(Write("chain.toml", DerivedChain(26, 4)))};
+  const StudySet set = StudySet::Run(studies, RunnerOptions{1, false});
+  const long before = set.DerivedEvaluations();
+  std::string why;
+  StudySet::MemberInfo info;
+  EXPECT_EQ(set.Measured("chain/d25", &why, 0, &info), std::ldexp(1.0, 50)) << why;
+  EXPECT_EQ(set.DerivedEvaluations() - before, 26);
+  EXPECT_EQ(set.Measured("chain/d25", &why), std::ldexp(1.0, 50));  // the stored value
+  EXPECT_EQ(set.DerivedEvaluations() - before, 26);
+}
+
+TEST(DerivedRows, ALongChainInFileOrderEvaluates) {
+  // 33 rows were reported as a cycle; 20,000 took minutes (ids were found by linear search).
+  const ChainResult r = EvaluateChain(DerivedChain(20000, 1));
+  EXPECT_EQ(r.evaluations, 20000);
+  for (const DerivedOutcome& o : r.rows) ASSERT_EQ(o.value, 1.0) << o.error;
+}
+
+TEST(DerivedRows, AChainWaitingOnTooManyRowsNamesTheLimit) {
+  const ChainResult ok = EvaluateChain(DerivedChain(kMaxDerivedDepth, 1, true));
+  EXPECT_EQ(ok.rows.back().value, 1.0) << ok.rows.back().error;
+  const ChainResult deep = EvaluateChain(DerivedChain(200, 1, true));
+  const DerivedOutcome& top = deep.rows.back();  // written first, waits on all the others
+  EXPECT_FALSE(top.value);
+  EXPECT_NE(top.error.find("a chain of derived rows waits on more than 64 rows at once "
+                           "(kMaxDerivedDepth)"),
+            std::string::npos)
+      << top.error;
+  EXPECT_EQ(top.error.find("cycle"), std::string::npos) << top.error;
+  EXPECT_EQ(deep.rows.front().value, 1.0);
+}
+
+TEST(DerivedRows, ACycleIsACycleNamingItsRows) {
+  const ChainResult r = EvaluateChain(
+      "[study]\nid = \"chain\"\n[[derived]]\nid = \"d0\"\nexpr = \"[chain/d1] + 1\"\n"
+      "[[derived]]\nid = \"d1\"\nexpr = \"[chain/d2]\"\n[[derived]]\nid = \"d2\"\n"
+      "expr = \"2 * [chain/d0]\"\n[[derived]]\nid = \"d3\"\nexpr = \"[chain/d3]\"\n");
+  for (const DerivedOutcome& o : r.rows) EXPECT_FALSE(o.value);
+  EXPECT_NE(r.rows[0].error.find("derived rows refer to each other in a cycle: 'chain/d0' -> "
+                                 "'chain/d1' -> 'chain/d2' -> 'chain/d0'"),
+            std::string::npos)
+      << r.rows[0].error;
+  EXPECT_NE(r.rows[3].error.find("cycle: 'chain/d3' -> 'chain/d3'"), std::string::npos)
+      << r.rows[3].error;
 }
 
 }  // namespace

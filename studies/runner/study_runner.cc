@@ -164,6 +164,37 @@ const TraceOutcome* StudyResults::FindTrace(std::string_view id) const {
   return nullptr;
 }
 
+// One request for derived values (the pass at the end of Run, or one Measured call): every row
+// is evaluated at most once, and what it touched is kept with its value, so that a row which
+// many others refer to costs one evaluation.
+struct StudySet::DerivedRequest {
+  using Key = std::pair<const StudyResults*, std::size_t>;
+  struct Entry {
+    bool busy = false;  // being evaluated: met again, the rows refer to each other in a cycle
+    std::optional<double> value;
+    std::string why;
+    MemberInfo touched;
+  };
+  int member = -1;
+  bool track = false;  // collect MemberInfo
+  std::map<Key, Entry> rows;
+  std::vector<Key> chain;  // the rows being evaluated, outermost first
+};
+
+namespace {
+
+void Touch(StudySet::MemberInfo* into, const StudySet::MemberInfo& from) {
+  if (into == nullptr) return;
+  into->ensemble |= from.ensemble;
+  into->on_invariant |= from.on_invariant;
+}
+
+std::string RowName(const StudyResults& s, std::size_t i) {
+  return s.study->id + "/" + s.study->derived[i].id;
+}
+
+}  // namespace
+
 void StudySet::RunFigures(const RunnerOptions& options) {
   struct Job {
     std::size_t study, entry;
@@ -396,6 +427,7 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
     set.results_[s].runs = std::move(pending[s]);
     set.results_[s].derived.resize(studies[s].derived.size());
   }
+  set.IndexRows();
   // Jobs are laid out run by run, the run itself first and then its members.
   for (std::size_t i = 0; i < jobs.size();) {
     const Job& j = jobs[i];
@@ -461,13 +493,16 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
     }
   }
   if (options.figures) set.RunFigures(options);
+  // One request for every row, in file order: a row meets the rows before it evaluated.
+  DerivedRequest request;
   for (StudyResults& s : set.results_) {
     for (std::size_t d = 0; d < s.derived.size(); ++d) {
       std::string why;
-      s.derived[d].value = set.EvaluateDerived(s, d, 0, &why, -1, nullptr);
+      s.derived[d].value = set.EvaluateDerived(s, d, &why, &request, nullptr);
       if (!s.derived[d].value) s.derived[d].error = why;
     }
   }
+  set.derived_done_ = true;
   return set;
 }
 
@@ -477,28 +512,84 @@ const StudyResults* StudySet::Find(std::string_view study_id) const {
   return nullptr;
 }
 
-std::optional<double> StudySet::EvaluateDerived(const StudyResults& s, std::size_t i, int depth,
-                                                std::string* why, int member,
-                                                MemberInfo* info) const {
-  if (depth > 32) {
-    if (why) *why = "derived rows refer to each other in a cycle";
+void StudySet::IndexRows() {
+  derived_index_.assign(results_.size(), {});
+  run_index_.assign(results_.size(), {});
+  for (std::size_t s = 0; s < results_.size(); ++s) {
+    const Study& st = *results_[s].study;
+    for (std::size_t d = 0; d < st.derived.size(); ++d)
+      derived_index_[s].emplace(st.derived[d].id, d);
+    for (std::size_t r = 0; r < st.runs.size(); ++r) run_index_[s].emplace(st.runs[r].id, r);
+  }
+}
+
+std::optional<std::size_t> StudySet::DerivedIndex(const StudyResults& s,
+                                                  std::string_view id) const {
+  const auto& index = derived_index_[static_cast<std::size_t>(&s - results_.data())];
+  const auto it = index.find(id);
+  if (it == index.end()) return std::nullopt;
+  return it->second;
+}
+
+std::optional<double> StudySet::EvaluateDerived(const StudyResults& s, std::size_t i,
+                                                std::string* why, DerivedRequest* request,
+                                                MemberInfo* touched) const {
+  const DerivedRequest::Key key{&s, i};
+  const auto [it, fresh] = request->rows.try_emplace(key);
+  DerivedRequest::Entry& e = it->second;  // std::map: stays valid while rows are added
+  if (!fresh && e.busy) {
+    std::string names;
+    for (auto k = std::find(request->chain.begin(), request->chain.end(), key);
+         k != request->chain.end(); ++k)
+      names += "'" + RowName(*k->first, k->second) + "' -> ";
+    if (why)
+      *why = "derived rows refer to each other in a cycle: " + names + "'" + RowName(s, i) + "'";
     return std::nullopt;
   }
-  const DerivedRow& row = s.study->derived[i];
-  const ReferenceResolver resolve = [this, depth, member, info](
-                                        const ExpressionReference& ref,
+  if (!fresh) {
+    Touch(touched, e.touched);
+    if (!e.value && why) *why = e.why;
+    return e.value;
+  }
+  if (request->chain.size() >= static_cast<std::size_t>(kMaxDerivedDepth)) {
+    request->rows.erase(it);
+    if (why)
+      *why = "a chain of derived rows waits on more than " + std::to_string(kMaxDerivedDepth) +
+             " rows at once (kMaxDerivedDepth), at '" + RowName(s, i) +
+             "': refer to rows written before, or break the chain";
+    return std::nullopt;
+  }
+  e.busy = true;
+  request->chain.push_back(key);
+  ++*evaluations_;
+  MemberInfo mine;
+  const ReferenceResolver resolve = [&](const ExpressionReference& ref,
                                         std::string* w) -> std::optional<double> {
     if (ref.kind == ExpressionReference::Kind::kPublished) return Published(ref.name, w);
-    if (const auto parts = ParseStudyReference(ref.name)) {
-      if (const StudyResults* t = Find(parts->study)) {
-        for (std::size_t d = 0; d < t->study->derived.size(); ++d)
-          if (t->study->derived[d].id == parts->row)
-            return EvaluateDerived(*t, d, depth + 1, w, member, info);
-      }
-    }
-    return Measured(ref.name, w, member, info);
+    if (const auto parts = ParseStudyReference(ref.name))
+      if (const StudyResults* t = Find(parts->study))
+        if (const auto d = DerivedIndex(*t, parts->row))
+          return EvaluateDerived(*t, *d, w, request, &mine);
+    return Measured(ref.name, w, request->member, request->track ? &mine : nullptr);
   };
-  return EvaluateMeasure(row.measure, resolve, why);
+  std::string w;
+  e.value = EvaluateMeasure(s.study->derived[i].measure, resolve, &w);
+  request->chain.pop_back();
+  e.busy = false;
+  e.why = w;
+  e.touched = mine;
+  Touch(touched, mine);
+  if (!e.value && why) *why = w;
+  return e.value;
+}
+
+std::optional<double> StudySet::EvaluateRequest(const StudyResults& s, std::size_t i,
+                                                std::string* why, int member,
+                                                MemberInfo* info) const {
+  DerivedRequest request;
+  request.member = member;
+  request.track = info != nullptr;
+  return EvaluateDerived(s, i, why, &request, info);
 }
 
 std::optional<double> StudySet::Measured(std::string_view ref, std::string* why, int member,
@@ -514,16 +605,17 @@ std::optional<double> StudySet::Measured(std::string_view ref, std::string* why,
     if (why) *why = "no study '" + std::string(study_id) + "' (in '" + std::string(ref) + "')";
     return std::nullopt;
   }
-  for (std::size_t d = 0; d < s->study->derived.size(); ++d) {
-    if (s->study->derived[d].id == rest) {
-      if (member < 0 && info == nullptr && s->derived.size() == s->study->derived.size() &&
-          s->derived[d].value)
-        return s->derived[d].value;
-      return EvaluateDerived(*s, d, 0, why, member, info);
+  if (const auto d = DerivedIndex(*s, rest)) {
+    // After Run every row has its value in the exact runs; other requests evaluate afresh.
+    if (member < 0 && info == nullptr && derived_done_) {
+      if (!s->derived[*d].value && why) *why = s->derived[*d].error;
+      return s->derived[*d].value;
     }
+    return EvaluateRequest(*s, *d, why, member, info);
   }
-  for (std::size_t r = 0; r < s->study->runs.size(); ++r) {
-    if (s->study->runs[r].id != run_id) continue;
+  const auto& runs = run_index_[static_cast<std::size_t>(s - results_.data())];
+  if (const auto found = runs.find(run_id); found != runs.end()) {
+    const std::size_t r = found->second;
     if (parts->metric.empty()) {
       if (why) *why = "reference '" + std::string(ref) + "' names a run but no metric";
       return std::nullopt;
@@ -557,11 +649,13 @@ std::optional<double> StudySet::Published(std::string_view ref, std::string* why
     if (why) *why = "no published value '" + std::string(ref) + "'";
     return std::nullopt;
   }
-  if (const DerivedRow* d = s->study->FindDerived(parts->row); d != nullptr && d->published)
-    return d->published->value;
-  if (const StudyRun* r = s->study->FindRun(parts->run); r != nullptr && !parts->metric.empty()) {
-    const auto it = r->published.find(std::string(parts->metric));
-    if (it != r->published.end()) return it->second.value;
+  if (const auto d = DerivedIndex(*s, parts->row); d && s->study->derived[*d].published)
+    return s->study->derived[*d].published->value;
+  const auto& runs = run_index_[static_cast<std::size_t>(s - results_.data())];
+  if (const auto r = runs.find(parts->run); r != runs.end() && !parts->metric.empty()) {
+    const StudyRun& run = s->study->runs[r->second];
+    const auto it = run.published.find(std::string(parts->metric));
+    if (it != run.published.end()) return it->second.value;
   }
   if (why) *why = "no published value '" + std::string(ref) + "'";
   return std::nullopt;

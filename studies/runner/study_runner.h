@@ -4,11 +4,14 @@
 // thread or rank count. Derived rows are then evaluated from the results.
 #pragma once
 
+#include <atomic>
 #include <map>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 #include "solvers/simulation_result.h"
@@ -96,6 +99,12 @@ struct RunnerOptions {
   bool figures = false;
 };
 
+// The longest chain of derived rows evaluated at once, each row waiting for the value of the
+// next (docs/study_format.md). Every row is evaluated once per request, in file order, so a
+// chain in which each row refers to earlier ones never waits more than one level; a longer
+// wait is an error naming the limit, so that no file can exhaust the stack.
+inline constexpr int kMaxDerivedDepth = 64;
+
 // The results of a set of studies and the resolution of references into them.
 class StudySet {
  public:
@@ -123,13 +132,25 @@ class StudySet {
   ReferenceResolver Resolver(int member = -1, MemberInfo* info = nullptr) const;
   // The largest ensemble of any run (the members a figure is evaluated over).
   int MaxMembers() const;
+  // How many times a derived row's measure has been evaluated: once per row and request
+  // (the rows are memoised), however often other rows refer to it.
+  long DerivedEvaluations() const { return *evaluations_; }
 
  private:
+  struct DerivedRequest;
   void RunFigures(const RunnerOptions& options);
   void RunMaps(const RunnerOptions& options);
-  std::optional<double> EvaluateDerived(const StudyResults& s, std::size_t i, int depth,
-                                        std::string* why, int member, MemberInfo* info) const;
+  void IndexRows();
+  std::optional<std::size_t> DerivedIndex(const StudyResults& s, std::string_view id) const;
+  std::optional<double> EvaluateDerived(const StudyResults& s, std::size_t i, std::string* why,
+                                        DerivedRequest* request, MemberInfo* touched) const;
+  std::optional<double> EvaluateRequest(const StudyResults& s, std::size_t i, std::string* why,
+                                        int member, MemberInfo* info) const;
   std::vector<StudyResults> results_;
+  // Parallel to results_: each study's derived and run ids, to their index.
+  std::vector<std::unordered_map<std::string_view, std::size_t>> derived_index_, run_index_;
+  bool derived_done_ = false;  // results_[].derived hold every row's value
+  std::shared_ptr<std::atomic<long>> evaluations_ = std::make_shared<std::atomic<long>>(0);
 };
 
 // True when stderr is a terminal (progress is shown only then).
