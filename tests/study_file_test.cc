@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "studies/runner/study_runner.h"
+#include "studies/spec/user_text.h"
 #include "tests/cli_run.h"
 #include "verify/claims_file.h"
 
@@ -345,6 +346,120 @@ TEST(DerivedRows, ACycleIsACycleNamingItsRows) {
       << r.rows[0].error;
   EXPECT_NE(r.rows[3].error.find("cycle: 'chain/d3' -> 'chain/d3'"), std::string::npos)
       << r.rows[3].error;
+}
+
+// ---------------------------------------------------------------------------------------------
+// What a study file's text may do to an error line and to the terminal.
+
+std::string LoadError(const std::string& text) {
+  const std::string path = Write("echo.toml", text);
+  try {
+    LoadStudy(path);
+  } catch (const DataFileError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(EchoedText, IsEscapedAndCut) {
+  EXPECT_EQ(EchoText("plain"), "plain");
+  EXPECT_EQ(EchoText("a\x1b[2Jb\x7f\n"), "a\\x1b[2Jb\\x7f\\x0a");
+  EXPECT_EQ(EchoText("\xc2\x9b"
+                     "1m"),
+            "\\u009b1m");
+  EXPECT_EQ(EchoText(std::string(64, 'k')), std::string(64, 'k'));
+  EXPECT_EQ(EchoText(std::string(65, 'k')), std::string(64, 'k') + "...");
+  // Cut by characters, never inside one.
+  std::string e;
+  for (int i = 0; i < 70; ++i) e += "\xc3\xa9";
+  EXPECT_EQ(EchoText(e), e.substr(0, 128) + "...");
+  EXPECT_EQ(FindControlCharacter("a\tb"), 1u);
+  EXPECT_EQ(FindControlCharacter("a\tb\r\n", true), std::string_view::npos);
+  EXPECT_EQ(FindControlCharacter("\xc2\xa0\xc2\x85"), 2u);
+}
+
+TEST(EchoedText, AHugeUnknownKeyOrValueGivesAShortLine) {
+  const std::string big(3 << 20, 'k');
+  for (const std::string& text :
+       {kHead + "[[run]]\nid = \"a\"\n" + big + " = 1\n",
+        kHead + "[[run]]\nid = \"a\"\nscheme = \"" + big + "\"\n",
+        kHead + "[[run]]\nid = \"" + big + "\"\nkpp = 1\n", kHead + big + " = 1\n"}) {
+    const std::string what = LoadError(text);
+    EXPECT_LT(what.size(), 400u) << what.substr(0, 400);
+    EXPECT_NE(what.find(std::string(64, 'k') + "..."), std::string::npos) << what.substr(0, 400);
+  }
+  const std::string path = Write("big.toml", kHead + "[[run]]\nid = \"a\"\n" + big + " = 1\n");
+  const test_support::CliRun r = test_support::RunCli({"study", path});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_LT(r.err.size(), 400u);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
+}
+
+TEST(EchoedText, EscapeSequencesNeverReachTheTerminal) {
+  // A quoted key may hold anything; an unknown one is echoed escaped.
+  const std::string key = LoadError(kHead + "[[run]]\nid = \"a\"\n\"\\u001b[2J\\u009b\" = 1\n");
+  EXPECT_NE(key.find("unknown key '\\x1b[2J\\u009b'"), std::string::npos) << key;
+  EXPECT_EQ(key.find('\x1b'), std::string::npos);
+  // A value is refused where it is written.
+  const std::string value =
+      LoadError(kHead + "[[run]]\nid = \"a\"\nnote = \"\\u001b]0;title\\u0007\"\n");
+  EXPECT_NE(value.find("echo.toml:5: run 'a': 'note' holds the control character U+001B"),
+            std::string::npos)
+      << value;
+  const std::string published =
+      LoadError(kHead + "[[run]]\nid = \"a\"\npublished = { ise = \"1\\u001b\" }\n");
+  EXPECT_NE(published.find(":5: run 'a': 'published' holds the control character U+001B"),
+            std::string::npos)
+      << published;
+  const std::string label = LoadError(kHead + "[[run]]\nid = \"a\"\nlabel = \"\\u009bm\"\n");
+  EXPECT_NE(label.find("'label' holds the control character U+009B"), std::string::npos) << label;
+  // On the command line too: one line, no escape character.
+  const std::string path = Write("esc.toml", kHead + "[[run]]\nid = \"a\"\n\"\\u001b[2J\" = 1\n");
+  const test_support::CliRun r = test_support::RunCli({"study", path});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err.find('\x1b'), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("\\x1b[2J"), std::string::npos) << r.err;
+}
+
+TEST(EchoedText, AnExpressionMaySpanLines) {
+  const std::string path =
+      Write("expr.toml", kHead + "[[derived]]\nid = \"d\"\nexpr = \"\"\"\n1 +\n\t2\r\n\"\"\"\n");
+  const Study s = LoadStudy(path);
+  EXPECT_EQ(s.derived.at(0).measure.text, "1 +\n\t2\n");  // toml++ reads CRLF as LF
+  EXPECT_NE(LoadError(kHead + "[[derived]]\nid = \"d\"\nexpr = \"1 + \\u001b\"\n")
+                .find("'expr' holds the control character U+001B"),
+            std::string::npos);
+}
+
+// ---------------------------------------------------------------------------------------------
+// A spectrum's window must hold samples of its traces.
+
+std::string SpectrumStudy(const std::string& from) {
+  return kHead +
+         "[[run]]\nid = \"r\"\nscheme = \"ii\"\nT = 2\ndt = 1e-3\n[[trace]]\nid = \"t\"\n"
+         "run = \"r\"\n[[rig_run]]\nid = \"g\"\nscheme = \"ii\"\n[[trace]]\nid = \"tg\"\n"
+         "run = \"g\"\n[[spectrum]]\nid = \"s\"\ntraces = [\"tg\", \"t\"]\nsignal = \"u\"\n"
+         "bands = [{ name = \"all\", lo_nyquist = 0, hi_nyquist = 1 }]\nfrom = " +
+         from + "\n";
+}
+
+TEST(SpectrumWindow, AWindowAfterTheRunsEndIsRefusedAtLoad) {
+  EXPECT_EQ(LoadError(SpectrumStudy("1.99")), "");
+  for (const char* from : {"2", "1.9995", "5"}) {
+    const std::string what = LoadError(SpectrumStudy(from));
+    EXPECT_NE(what.find("echo.toml:22: spectrum 's': the window starts at from = "),
+              std::string::npos)
+        << what;
+    EXPECT_NE(what.find("but trace 't' ends at 2 s (the window needs two samples of every "
+                        "trace)"),
+              std::string::npos)
+        << what;
+  }
+  // A synthesised rig run ends where rig-synth's tracking run does, at 12 s.
+  std::string rig_only = SpectrumStudy("12");
+  rig_only.replace(rig_only.find("[\"tg\", \"t\"]"), 11, "[\"tg\"]");
+  EXPECT_NE(LoadError(rig_only).find("but trace 'tg' ends at 12 s"), std::string::npos)
+      << LoadError(rig_only);
 }
 
 }  // namespace

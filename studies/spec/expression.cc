@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "models/plant.h"
+#include "studies/spec/user_text.h"
 
 namespace obsverify {
 namespace {
@@ -176,7 +177,7 @@ class Parser {
     std::string why;
     const auto v = (*resolve_)(ref, &why);
     if (!v) {
-      Fail(why.empty() ? "cannot resolve '" + ref.name + "'" : why);
+      Fail(why.empty() ? "cannot resolve '" + EchoText(ref.name) + "'" : why);
       return 0;
     }
     return *v;
@@ -189,7 +190,7 @@ class Parser {
     const std::string name(s_.substr(start, pos_ - start));
     if (!Eat('(')) {
       const auto v = NamedConstant(name);
-      if (!v) Fail("unknown name '" + name + "'");
+      if (!v) Fail("unknown name '" + EchoText(name) + "'");
       return v.value_or(0);
     }
     if (!Enter()) return 0;
@@ -227,7 +228,7 @@ class Parser {
     for (const auto& [name, fn] : kUnary) {
       if (f == name) return arity(1) ? fn(a[0]) : 0;
     }
-    Fail("unknown function '" + f + "'");
+    Fail("unknown function '" + EchoText(f) + "'");
     return 0;
   }
 

@@ -10,6 +10,7 @@
 #include "models/sta_observer.h"
 #include "studies/gain_ratio.h"
 #include "studies/pole_analysis.h"
+#include "studies/spec/user_text.h"
 
 namespace obsverify {
 namespace {
@@ -145,7 +146,7 @@ bool CheckFormula(std::string_view name, const FormulaArgs& args, std::string* e
   if (f == nullptr) {
     std::string known;
     for (const Formula& g : Formulas()) known += (known.empty() ? "" : ", ") + std::string(g.name);
-    return fail("unknown formula '" + std::string(name) + "' (known: " + known + ")");
+    return fail("unknown formula '" + EchoText(name) + "' (known: " + known + ")");
   }
   for (std::string_view r : f->required)
     if (!args.contains(r))
@@ -154,8 +155,9 @@ bool CheckFormula(std::string_view name, const FormulaArgs& args, std::string* e
     bool known = false;
     for (std::string_view r : f->required) known |= (r == k);
     for (std::string_view o : f->optional) known |= (o == k);
-    if (!known) return fail("formula " + std::string(name) + " has no argument '" + k + "'");
-    if (!std::isfinite(v)) return fail("argument '" + k + "' must be finite");
+    if (!known)
+      return fail("formula " + std::string(name) + " has no argument '" + EchoText(k) + "'");
+    if (!std::isfinite(v)) return fail("argument '" + EchoText(k) + "' must be finite");
   }
   return true;
 }

@@ -9,6 +9,7 @@
 #include "models/field_message.h"
 #include "solvers/simulate.h"
 #include "studies/spec/study_config.h"
+#include "studies/spec/user_text.h"
 
 namespace obsverify {
 namespace {
@@ -57,7 +58,7 @@ MapAxis ReadAxis(const TomlReader& r, const toml::table& t, std::string_view nam
   const auto params = MapParameters();
   if (std::find(params.begin(), params.end(), axis.key) == params.end())
     r.Fail(a->get("key"),
-           actx + ": '" + axis.key + "' is not a map parameter (" + Join(params) + ")");
+           actx + ": '" + EchoText(axis.key) + "' is not a map parameter (" + Join(params) + ")");
   const int given = (a->get("values") != nullptr) + (a->get("linspace") != nullptr) +
                     (a->get("logspace") != nullptr);
   if (given != 1) r.Fail(a, actx + ": give one of 'values', 'linspace' or 'logspace'");
@@ -168,7 +169,7 @@ void ReadValueAndPoints(const TomlReader& r, const toml::table& t, const std::st
   const auto metrics = MapMetrics();
   if (std::find(metrics.begin(), metrics.end(), o->metric) == metrics.end())
     r.Fail(t.get("metric"),
-           ctx + ": '" + o->metric + "' is not a map metric (" + Join(metrics) + ")");
+           ctx + ": '" + EchoText(o->metric) + "' is not a map metric (" + Join(metrics) + ")");
   if (auto s = r.String(t, "value", ctx)) {
     const auto v = ParseMapValue(*s);
     if (!v) r.Fail(t.get("value"), ctx + ": value must be 'metric', 'ratio' or 'class'");
@@ -202,7 +203,7 @@ MapSpec ReadMap(const TomlReader& r, const toml::table& t, const LoopConfig& con
   MapSpec m;
   m.id = ReadStudyEntryId(r, t, "map", ids);
   m.line = static_cast<int>(t.source().begin.line);
-  const std::string ctx = "map '" + m.id + "'";
+  const std::string ctx = "map '" + EchoText(m.id) + "'";
   std::vector<std::string_view> keys(StudyConfigKeys().begin(), StudyConfigKeys().end());
   for (std::string_view k :
        {"id", "label", "x", "y", "metric", "value", "over", "points", "ensemble", "log_color",

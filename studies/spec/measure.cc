@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "studies/spec/user_text.h"
+
 namespace obsverify {
 
 std::string Measure::Describe() const {
@@ -41,7 +43,8 @@ bool CheckMeasure(const Measure& m, std::string* error) {
   switch (m.kind) {
     case Measure::Kind::kReference:
       if (!ParseStudyReference(m.text)) {
-        if (error) *error = "reference '" + m.text + "' is not 'study/row' or 'study/run.metric'";
+        if (error)
+          *error = "reference '" + EchoText(m.text) + "' is not 'study/row' or 'study/run.metric'";
         return false;
       }
       return true;

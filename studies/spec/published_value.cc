@@ -4,6 +4,8 @@
 #include <charconv>
 #include <cmath>
 
+#include "studies/spec/user_text.h"
+
 namespace obsverify {
 namespace {
 
@@ -54,7 +56,7 @@ std::optional<PublishedValue> ParsePublished(std::string_view text, std::string*
   if (s.front() == '<' || s.front() == '>') {
     p.kind = s.front() == '<' ? PublishedValue::Kind::kBelow : PublishedValue::Kind::kAbove;
     const auto v = ParseDouble(s.substr(1));
-    if (!v) return fail("published bound '" + p.text + "' is not '<number' or '>number'");
+    if (!v) return fail("published bound '" + EchoText(p.text) + "' is not '<number' or '>number'");
     p.value = *v;
     p.last_digit_unit = LastDigitUnit(s.substr(1)).value_or(0);
     return p;
@@ -63,7 +65,7 @@ std::optional<PublishedValue> ParsePublished(std::string_view text, std::string*
     const auto lo = ParseDouble(s.substr(0, dots));
     const auto hi = ParseDouble(s.substr(dots + 2));
     if (!lo || !hi || *lo > *hi)
-      return fail("published range '" + p.text + "' is not 'lo..hi' with lo <= hi");
+      return fail("published range '" + EchoText(p.text) + "' is not 'lo..hi' with lo <= hi");
     p.kind = PublishedValue::Kind::kRange;
     p.lo = *lo;
     p.hi = *hi;
@@ -71,7 +73,8 @@ std::optional<PublishedValue> ParsePublished(std::string_view text, std::string*
     return p;
   }
   const auto v = ParseDouble(s);
-  if (!v) return fail("published value '" + p.text + "' is not a number, '<x', '>x' or 'a..b'");
+  if (!v)
+    return fail("published value '" + EchoText(p.text) + "' is not a number, '<x', '>x' or 'a..b'");
   p.value = *v;
   p.last_digit_unit = *LastDigitUnit(s);
   return p;

@@ -7,10 +7,12 @@
 #include <set>
 
 #include "models/field_message.h"
+#include "replay/rig_synth.h"
 #include "solvers/metric_names.h"
 #include "solvers/simulate.h"
 #include "studies/spec/map_spec.h"
 #include "studies/spec/study_config.h"
+#include "studies/spec/user_text.h"
 #include "studies/work_precision.h"
 
 namespace obsverify {
@@ -74,7 +76,7 @@ void ApplyConfig(const TomlReader& r, const toml::table& t, std::string_view ctx
   if (auto s = r.String(t, "scheme", ctx)) {
     const auto scheme = ParseScheme(*s);
     if (!scheme)
-      r.Fail(t.get("scheme"), std::string(ctx) + ": unknown scheme '" + *s +
+      r.Fail(t.get("scheme"), std::string(ctx) + ": unknown scheme '" + EchoText(*s) +
                                   "' (ii, sta-sign, sta-bl, sta-implicit)");
     c->scheme = *scheme;
   }
@@ -85,14 +87,15 @@ void ApplyConfig(const TomlReader& r, const toml::table& t, std::string_view ctx
     } else if (*s == "pendulum") {
       c->plant = PlantParams::Pendulum();
     } else {
-      r.Fail(t.get("plant"), std::string(ctx) + ": unknown plant '" + *s + "' (pendulum, rig)");
+      r.Fail(t.get("plant"),
+             std::string(ctx) + ": unknown plant '" + EchoText(*s) + "' (pendulum, rig)");
     }
   }
   if (auto s = r.String(t, "reference", ctx)) {
     const auto ref = ParseReferenceKind(*s);
     if (!ref)
       r.Fail(t.get("reference"),
-             std::string(ctx) + ": unknown reference '" + *s + "' (paper, multisine)");
+             std::string(ctx) + ": unknown reference '" + EchoText(*s) + "' (paper, multisine)");
     c->reference = *ref;
   }
   if (auto v = r.Number(t, "kp", ctx)) c->gains.kp = *v;
@@ -141,7 +144,7 @@ void ReadPublishedTable(const TomlReader& r, const toml::table& t, const std::st
     }
     if (!IsRunMetric(name, has_ensemble))
       r.Fail(k.source(),
-             std::string(ctx) + ": unknown metric '" + name +
+             std::string(ctx) + ": unknown metric '" + EchoText(name) +
                  "' (ise, itae, isc, saturated_samples, steps" +
                  (has_ensemble ? "; ise.median, isc.min, ... for a round-off ensemble)" : ")"));
     (*out)[name] = ReadPublished(r, v, ctx);
@@ -176,7 +179,7 @@ Measure ReadMeasure(const TomlReader& r, const toml::table& t, std::string_view 
     for (auto&& [k, v] : *args) {
       const auto x = v.value<double>();
       if (!(v.is_integer() || v.is_floating_point()) || !x || !std::isfinite(*x))
-        r.Fail(&v, std::string(ctx) + ": formula argument '" + std::string(k.str()) +
+        r.Fail(&v, std::string(ctx) + ": formula argument '" + EchoText(k.str()) +
                        "' must be a finite number");
       m.args[std::string(k.str())] = *x;
     }
@@ -195,7 +198,7 @@ Measure ReadMeasure(const TomlReader& r, const toml::table& t, std::string_view 
 std::string EntryId(const TomlReader& r, const toml::table& t, std::string_view kind,
                     std::set<std::string>* ids) {
   const std::string id = *r.String(t, "id", "[[" + std::string(kind) + "]]", true);
-  const std::string ctx = std::string(kind) + " '" + id + "'";
+  const std::string ctx = std::string(kind) + " '" + EchoText(id) + "'";
   if (!ValidId(id)) r.Fail(t.get("id"), ctx + ": id must be letters, digits, '_' or '-'");
   if (!ids->insert(id).second) r.Fail(t.get("id"), ctx + ": duplicate id");
   return id;
@@ -248,7 +251,7 @@ TraceSpec ReadTrace(const TomlReader& r, const toml::table& t, const Study& s,
                     std::set<std::string>* ids) {
   TraceSpec tr;
   tr.id = EntryId(r, t, "trace", ids);
-  const std::string ctx = "trace '" + tr.id + "'";
+  const std::string ctx = "trace '" + EchoText(tr.id) + "'";
   r.AllowOnly(t, {"id", "label", "run", "roundoff_shift", "seed"}, ctx);
   tr.run = *r.String(t, "run", ctx, true);
   const StudyRun* run = s.FindRun(tr.run);
@@ -256,7 +259,8 @@ TraceSpec ReadTrace(const TomlReader& r, const toml::table& t, const Study& s,
   for (const RigRunSpec& g : s.rig_runs)
     if (g.id == tr.run) rig = &g;
   if (run == nullptr && rig == nullptr)
-    r.Fail(t.get("run"), ctx + ": no [[run]] or [[rig_run]] '" + tr.run + "' in this study");
+    r.Fail(t.get("run"),
+           ctx + ": no [[run]] or [[rig_run]] '" + EchoText(tr.run) + "' in this study");
   tr.label = r.String(t, "label", ctx).value_or(run ? run->label : rig->label);
   if (auto k = r.Integer(t, "roundoff_shift", ctx)) {
     if (rig != nullptr) r.Fail(t.get("roundoff_shift"), ctx + ": a rig run has no round-off shift");
@@ -277,12 +281,15 @@ void CheckTraces(const TomlReader& r, const toml::table& t, const Study& s,
                  const std::vector<std::string>& traces, const std::string& signal,
                  const std::string& ctx) {
   if (signal != "u" && signal != "e1" && signal != "observer_error")
-    r.Fail(t.get("signal"), ctx + ": unknown signal '" + signal + "' (u, e1, observer_error)");
+    r.Fail(t.get("signal"),
+           ctx + ": unknown signal '" + EchoText(signal) + "' (u, e1, observer_error)");
   for (const std::string& id : traces) {
     const TraceSpec* tr = s.FindTrace(id);
-    if (tr == nullptr) r.Fail(t.get("traces"), ctx + ": no [[trace]] '" + id + "' in this study");
+    if (tr == nullptr)
+      r.Fail(t.get("traces"), ctx + ": no [[trace]] '" + EchoText(id) + "' in this study");
     if (signal != "u" && s.FindRun(tr->run) == nullptr)
-      r.Fail(t.get("signal"), ctx + ": trace '" + id + "' of a [[rig_run]] records only 'u'");
+      r.Fail(t.get("signal"),
+             ctx + ": trace '" + EchoText(id) + "' of a [[rig_run]] records only 'u'");
   }
 }
 
@@ -293,8 +300,8 @@ BandSpec ReadBand(const TomlReader& r, const toml::table& b, const std::string& 
   const auto edge = [&](std::string_view hz, std::string_view ny, double* v, bool* rel) {
     const auto h = r.Number(b, hz, ctx), f = r.Number(b, ny, ctx);
     if (h.has_value() == f.has_value())
-      r.Fail(&b, ctx + ": band '" + band.name + "' needs one of '" + std::string(hz) + "' and '" +
-                     std::string(ny) + "'");
+      r.Fail(&b, ctx + ": band '" + EchoText(band.name) + "' needs one of '" + std::string(hz) +
+                     "' and '" + std::string(ny) + "'");
     *v = h ? *h : *f;
     *rel = f.has_value();
   };
@@ -302,7 +309,8 @@ BandSpec ReadBand(const TomlReader& r, const toml::table& b, const std::string& 
   edge("hi_hz", "hi_nyquist", &band.hi, &band.hi_nyquist);
   if (band.lo < 0 || band.hi < 0 || (band.lo_nyquist && band.lo > 1) ||
       (band.hi_nyquist && band.hi > 1))
-    r.Fail(&b, ctx + ": band '" + band.name + "': edges are >= 0 Hz or in [0, 1] of Nyquist");
+    r.Fail(&b,
+           ctx + ": band '" + EchoText(band.name) + "': edges are >= 0 Hz or in [0, 1] of Nyquist");
   return band;
 }
 
@@ -313,14 +321,18 @@ void ReadSpectrumClaims(const TomlReader& r, const toml::table& t, const std::st
   for (auto&& [trace, bands] : *c) {
     const std::string id(trace.str());
     if (std::find(sp->traces.begin(), sp->traces.end(), id) == sp->traces.end())
-      r.Fail(trace.source(), ctx + ": claims: '" + id + "' is not one of the spectrum's traces");
+      r.Fail(trace.source(),
+             ctx + ": claims: '" + EchoText(id) + "' is not one of the spectrum's traces");
     const toml::table* bt = bands.as_table();
-    if (bt == nullptr) r.Fail(&bands, ctx + ": claims." + id + " must be { band = \"claim id\" }");
+    if (bt == nullptr)
+      r.Fail(&bands, ctx + ": claims." + EchoText(id) + " must be { band = \"claim id\" }");
     for (auto&& [band, claim] : *bt) {
       const std::string name(band.str());
       const bool known = std::any_of(sp->bands.begin(), sp->bands.end(),
                                      [&](const BandSpec& b) { return b.name == name; });
-      if (!known) r.Fail(band.source(), ctx + ": claims." + id + ": no band '" + name + "'");
+      if (!known)
+        r.Fail(band.source(),
+               ctx + ": claims." + EchoText(id) + ": no band '" + EchoText(name) + "'");
       if (!claim.is_string()) r.Fail(&claim, ctx + ": a claim id is a string");
       r.CheckText(claim, *claim.value<std::string_view>(), "claims." + id + "." + name, ctx);
       sp->claims[id][name] = std::string(*claim.value<std::string_view>());
@@ -328,11 +340,29 @@ void ReadSpectrumClaims(const TomlReader& r, const toml::table& t, const std::st
   }
 }
 
+// The window [from, end] must hold two samples of every trace, or the table would be empty. The
+// end is known here: a run's T, or rig-synth's for a synthesised rig run.
+void CheckSpectrumWindow(const TomlReader& r, const toml::table& t, const Study& s,
+                         const SpectrumSpec& sp, const std::string& ctx) {
+  for (const std::string& id : sp.traces) {
+    const TraceSpec& tr = *s.FindTrace(id);  // CheckTraces
+    const StudyRun* run = s.FindRun(tr.run);
+    const RigSynthOptions rig;
+    const double end = run != nullptr ? run->options.T : rig.T;
+    const double h = run != nullptr ? run->options.dt : rig.sample_period;
+    if (sp.from > end - h)
+      r.Fail(t.get("from"), ctx + ": the window starts at from = " + ShortestNumber(sp.from) +
+                                " s, but trace '" + EchoText(id) + "' ends at " +
+                                ShortestNumber(end) +
+                                " s (the window needs two samples of every trace)");
+  }
+}
+
 SpectrumSpec ReadSpectrum(const TomlReader& r, const toml::table& t, const Study& s,
                           std::set<std::string>* ids) {
   SpectrumSpec sp;
   sp.id = EntryId(r, t, "spectrum", ids);
-  const std::string ctx = "spectrum '" + sp.id + "'";
+  const std::string ctx = "spectrum '" + EchoText(sp.id) + "'";
   r.AllowOnly(t,
               {"id", "traces", "signal", "from", "bands", "comb", "comb_from_hz", "claims",
                "section", "description", "caption", "title", "plot_caption", "plot", "decimals"},
@@ -341,6 +371,7 @@ SpectrumSpec ReadSpectrum(const TomlReader& r, const toml::table& t, const Study
   sp.signal = r.String(t, "signal", ctx).value_or("u");
   CheckTraces(r, t, s, sp.traces, sp.signal, ctx);
   sp.from = r.Number(t, "from", ctx).value_or(0);
+  CheckSpectrumWindow(r, t, s, sp, ctx);
   for (const toml::table* b : r.Tables(t, "bands")) sp.bands.push_back(ReadBand(r, *b, ctx));
   if (sp.bands.empty()) r.Fail(&t, ctx + ": needs 'bands' = [{ name, lo_hz, hi_hz }, ...]");
   sp.comb = r.Integer(t, "comb", ctx).value_or(0);
@@ -362,7 +393,7 @@ FigureSpec ReadFigure(const TomlReader& r, const toml::table& t, const Study& s,
                       std::set<std::string>* ids) {
   FigureSpec f;
   f.id = EntryId(r, t, "figure", ids);
-  const std::string ctx = "figure '" + f.id + "'";
+  const std::string ctx = "figure '" + EchoText(f.id) + "'";
   r.AllowOnly(
       t, {"id", "traces", "labels", "signal", "until", "section", "title", "ylabel", "caption"},
       ctx);
@@ -387,17 +418,17 @@ SweepPlotSpec ReadSweepPlot(const TomlReader& r, const toml::table& t, const Stu
                             std::set<std::string>* ids) {
   SweepPlotSpec p;
   p.id = EntryId(r, t, "sweep_plot", ids);
-  const std::string ctx = "sweep_plot '" + p.id + "'";
+  const std::string ctx = "sweep_plot '" + EchoText(p.id) + "'";
   r.AllowOnly(t,
               {"id", "x", "y", "series", "labels", "reference", "logx", "logy", "section",
                "description", "title", "xlabel", "ylabel", "caption"},
               ctx);
   p.x = *r.String(t, "x", ctx, true);
   if (std::find(kSweepParameters.begin(), kSweepParameters.end(), p.x) == kSweepParameters.end())
-    r.Fail(t.get("x"), ctx + ": unknown run parameter '" + p.x + "' (dt, kp, kv, L, nu)");
+    r.Fail(t.get("x"), ctx + ": unknown run parameter '" + EchoText(p.x) + "' (dt, kp, kv, L, nu)");
   p.y = *r.String(t, "y", ctx, true);
   if (!IsRunMetric(p.y, false))
-    r.Fail(t.get("y"), ctx + ": unknown metric '" + p.y +
+    r.Fail(t.get("y"), ctx + ": unknown metric '" + EchoText(p.y) +
                            "' (ise, itae, isc, eo_sup, e2_sup, u_tv, saturated_samples, steps)");
   const toml::node* series = t.get("series");
   if (series == nullptr) r.Fail(&t, ctx + ": missing key 'series'");
@@ -407,7 +438,8 @@ SweepPlotSpec ReadSweepPlot(const TomlReader& r, const toml::table& t, const Stu
   auto check_run = [&](const toml::node& e) {
     if (!e.is_string()) r.Fail(&e, ctx + ": a series holds run ids (strings) only");
     const std::string id(*e.value<std::string_view>());
-    if (s.FindRun(id) == nullptr) r.Fail(&e, ctx + ": no [[run]] '" + id + "' in this study");
+    if (s.FindRun(id) == nullptr)
+      r.Fail(&e, ctx + ": no [[run]] '" + EchoText(id) + "' in this study");
     return id;
   };
   for (const toml::node& e : *a) {
@@ -437,7 +469,7 @@ WorkPrecisionSpec ReadWorkPrecision(const TomlReader& r, const toml::table& t,
                                     const LoopConfig& base, std::set<std::string>* ids) {
   WorkPrecisionSpec w;
   w.id = EntryId(r, t, "work_precision", ids);
-  const std::string ctx = "work_precision '" + w.id + "'";
+  const std::string ctx = "work_precision '" + EchoText(w.id) + "'";
   std::vector<std::string_view> keys(kConfigKeys.begin(), kConfigKeys.end());
   for (std::string_view k : {"id", "label", "solvers", "dts", "rtols", "repeats"})
     keys.push_back(k);
@@ -550,7 +582,7 @@ Study LoadStudy(const std::string& path) {
     StudyRun run;
     const std::string ctx0 = "[[run]]";
     run.id = *r.String(*t, "id", ctx0, true);
-    const std::string ctx = "run '" + run.id + "'";
+    const std::string ctx = "run '" + EchoText(run.id) + "'";
     if (!ValidId(run.id)) r.Fail(t->get("id"), ctx + ": id must be letters, digits, '_' or '-'");
     if (!ids.insert(run.id).second) r.Fail(t->get("id"), ctx + ": duplicate id");
     std::vector<std::string_view> keys(kConfigKeys.begin(), kConfigKeys.end());
@@ -560,7 +592,7 @@ Study LoadStudy(const std::string& path) {
     for (auto&& [k, v] : *t) {
       if (std::find(keys.begin(), keys.end(), k.str()) == keys.end())
         r.Fail(k.source(),
-               ctx + ": unknown key '" + std::string(k.str()) + "' (see docs/study_format.md)");
+               ctx + ": unknown key '" + EchoText(k.str()) + "' (see docs/study_format.md)");
     }
     run.config = base_config;
     run.options = base_options;
@@ -573,7 +605,8 @@ Study LoadStudy(const std::string& path) {
       const auto k = ParseKickTarget(*target);
       if (!k)
         r.Fail(t->get("kick_sweep_target"),
-               ctx + ": kick_sweep_target must be 'eo', 'x2' or 'xh2', not '" + *target + "'");
+               ctx + ": kick_sweep_target must be 'eo', 'x2' or 'xh2', not '" + EchoText(*target) +
+                   "'");
       run.kick_sweep_target = *k;
     }
     run.roundoff_plot = r.Bool(*t, "roundoff_plot", ctx).value_or(false);
@@ -592,7 +625,7 @@ Study LoadStudy(const std::string& path) {
   for (const toml::table* t : r.Tables(root, "derived")) {
     DerivedRow d;
     d.id = *r.String(*t, "id", "[[derived]]", true);
-    const std::string ctx = "derived '" + d.id + "'";
+    const std::string ctx = "derived '" + EchoText(d.id) + "'";
     if (!ValidId(d.id)) r.Fail(t->get("id"), ctx + ": id must be letters, digits, '_' or '-'");
     if (!ids.insert(d.id).second) r.Fail(t->get("id"), ctx + ": duplicate id");
     r.AllowOnly(*t, {"id", "label", "ref", "formula", "args", "expr", "published", "note"}, ctx);
@@ -605,7 +638,7 @@ Study LoadStudy(const std::string& path) {
   for (const toml::table* t : r.Tables(root, "convergence")) {
     ConvergenceSpec c;
     c.id = *r.String(*t, "id", "[[convergence]]", true);
-    const std::string ctx = "convergence '" + c.id + "'";
+    const std::string ctx = "convergence '" + EchoText(c.id) + "'";
     if (!ValidId(c.id)) r.Fail(t->get("id"), ctx + ": id must be letters, digits, '_' or '-'");
     if (!ids.insert(c.id).second) r.Fail(t->get("id"), ctx + ": duplicate id");
     std::vector<std::string_view> keys(kConfigKeys.begin(), kConfigKeys.end());
@@ -640,7 +673,7 @@ Study LoadStudy(const std::string& path) {
   for (const toml::table* t : r.Tables(root, "rig_run")) {
     RigRunSpec g;
     g.id = *r.String(*t, "id", "[[rig_run]]", true);
-    const std::string ctx = "rig_run '" + g.id + "'";
+    const std::string ctx = "rig_run '" + EchoText(g.id) + "'";
     if (!ValidId(g.id)) r.Fail(t->get("id"), ctx + ": id must be letters, digits, '_' or '-'");
     if (!ids.insert(g.id).second) r.Fail(t->get("id"), ctx + ": duplicate id");
     r.AllowOnly(*t, {"id", "label", "scheme", "kp", "kv", "L", "seeds", "published", "note"}, ctx);
@@ -648,7 +681,7 @@ Study LoadStudy(const std::string& path) {
     g.note = r.String(*t, "note", ctx).value_or("");
     if (auto sch = r.String(*t, "scheme", ctx)) {
       const auto scheme = ParseScheme(*sch);
-      if (!scheme) r.Fail(t->get("scheme"), ctx + ": unknown scheme '" + *sch + "'");
+      if (!scheme) r.Fail(t->get("scheme"), ctx + ": unknown scheme '" + EchoText(*sch) + "'");
       // A rig run is synthesised by rig-synth, whose observers are the explicit ones.
       if (*scheme == Scheme::kStaImplicit)
         r.Fail(t->get("scheme"), ctx + ": sta-implicit is not available for a synthesised rig run");
@@ -673,7 +706,7 @@ Study LoadStudy(const std::string& path) {
       for (auto&& [k, v] : *pub) {
         const std::string name(k.str());
         if (!MetricIndex(name))
-          r.Fail(k.source(), ctx + ": unknown metric '" + name + "' (ise, itae, isc)");
+          r.Fail(k.source(), ctx + ": unknown metric '" + EchoText(name) + "' (ise, itae, isc)");
         g.published[name] = ReadPublished(r, v, ctx);
       }
     }
@@ -702,7 +735,8 @@ std::vector<Study> LoadStudies(const std::string& dir) {
   for (const std::string& f : files) {
     studies.push_back(LoadStudy(f));
     if (!ids.insert(studies.back().id).second)
-      throw DataFileError(f + ": study id '" + studies.back().id + "' is used by another file");
+      throw DataFileError(f + ": study id '" + EchoText(studies.back().id) +
+                          "' is used by another file");
   }
   return studies;
 }
