@@ -431,6 +431,27 @@ TEST(EchoedText, AnExpressionMaySpanLines) {
             std::string::npos);
 }
 
+TEST(EchoedText, TheClaimsReaderCutsWhatItEchoes) {
+  const std::string big(3 << 20, 'k');
+  const std::string head = "[[claim]]\nid = \"";
+  for (const std::string& text :
+       {head + big + "\"\nwhere = \"w\"\nquantity = \"q\"\npublished = \"1\"\nzz = 1\n",
+        head + "c\"\nwhere = \"w\"\nquantity = \"q\"\npublished = \"1\"\ntolerance = \"" + big +
+            "\"\ntolerance_reason = \"r\"\n",
+        head + "c\"\nwhere = \"w\"\nquantity = \"q\"\npublished = \"1\"\nexpect = \"" + big +
+            "\"\n"}) {
+    const std::string path = Write("claims.toml", text);
+    try {
+      LoadClaims(path);
+      ADD_FAILURE() << "loaded";
+    } catch (const DataFileError& e) {
+      const std::string what = e.what();
+      EXPECT_LT(what.size(), 600u) << what.substr(0, 600);
+      EXPECT_NE(what.find(std::string(64, 'k') + "..."), std::string::npos) << what.substr(0, 600);
+    }
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // A spectrum's window must hold samples of its traces.
 

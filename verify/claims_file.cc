@@ -4,6 +4,7 @@
 
 #include "studies/spec/study_file.h"
 #include "studies/spec/toml_reader.h"
+#include "studies/spec/user_text.h"
 
 namespace obsverify {
 
@@ -31,7 +32,7 @@ std::vector<Claim> LoadClaims(const std::string& path) {
   for (const toml::table* t : r.Tables(r.root(), "claim")) {
     Claim c;
     c.id = *r.String(*t, "id", "[[claim]]", true);
-    const std::string ctx = "claim '" + c.id + "'";
+    const std::string ctx = "claim '" + EchoText(c.id) + "'";
     if (!ids.insert(c.id).second) r.Fail(t->get("id"), ctx + ": duplicate id");
     if (c.id.find('/') != std::string::npos || c.id.find('{') != std::string::npos)
       r.Fail(t->get("id"), ctx + ": an id may not contain '/' or braces");
@@ -79,12 +80,12 @@ std::vector<Claim> LoadClaims(const std::string& path) {
              ctx +
                  ": expect must be 'reproduce', 'reproduce-generic', 'realisation', 'differ' or "
                  "'not-checkable', not '" +
-                 expect + "'");
+                 EchoText(expect) + "'");
     }
     c.reason = r.String(*t, "reason", ctx).value_or("");
     c.note = r.String(*t, "note", ctx).value_or("");
     if (c.expect != Expectation::kReproduce && c.reason.empty())
-      r.Fail(t, ctx + ": expect = '" + expect + "' needs a 'reason'");
+      r.Fail(t, ctx + ": expect = '" + EchoText(expect) + "' needs a 'reason'");
     if (c.expect == Expectation::kNotCheckable && !c.measure.empty())
       r.Fail(t, ctx + ": a not-checkable claim has no measure (ref, formula or expr)");
     if (c.expect != Expectation::kNotCheckable && c.measure.empty())

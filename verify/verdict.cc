@@ -6,6 +6,8 @@
 #include <charconv>
 #include <cmath>
 
+#include "studies/spec/user_text.h"
+
 namespace obsverify {
 
 std::string Tolerance::Describe() const {
@@ -34,7 +36,7 @@ std::optional<Tolerance> ParseTolerance(std::string_view text, std::string* erro
   const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
   if (s.empty() || ec != std::errc() || ptr != s.data() + s.size() || !std::isfinite(v) ||
       !(v > 0)) {
-    if (error) *error = "tolerance '" + std::string(text) + "' is not '<p>%' or a number > 0";
+    if (error) *error = "tolerance '" + EchoText(text) + "' is not '<p>%' or a number > 0";
     return std::nullopt;
   }
   t.value = percent ? v / 100.0 : v;
