@@ -74,16 +74,29 @@ NumberStatus ParseDouble(std::string_view s, double* out) {
   return NumberStatus::kOk;
 }
 
-bool ParseInt(std::string_view s, std::int64_t* out) {
+// Counts become doubles (CountsToRadians), which hold every integer up to 2^53 exactly and
+// round beyond it: a larger count is refused rather than silently moved.
+constexpr std::int64_t kMaxExactCount = std::int64_t{1} << 53;
+
+bool ExactCount(std::int64_t k) { return k >= -kMaxExactCount && k <= kMaxExactCount; }
+
+enum class IntStatus { kOk, kNotInteger, kTooLarge };
+
+// The whole cell as an integer count; a run of digits too large for int64 or beyond 2^53 is
+// kTooLarge (judged on the text, never on a value already rounded to a double).
+IntStatus ParseCount(std::string_view s, std::int64_t* out) {
   const char* first = s.data();
   const char* last = s.data() + s.size();
   if (first != last && *first == '+') {
     ++first;
-    if (first != last && *first == '-') return false;
+    if (first != last && *first == '-') return IntStatus::kNotInteger;
   }
-  if (first == last) return false;
+  if (first == last) return IntStatus::kNotInteger;
   const auto [ptr, ec] = std::from_chars(first, last, *out);
-  return ec == std::errc() && ptr == last;
+  if (ptr != last) return IntStatus::kNotInteger;
+  if (ec == std::errc::result_out_of_range) return IntStatus::kTooLarge;
+  if (ec != std::errc()) return IntStatus::kNotInteger;
+  return ExactCount(*out) ? IntStatus::kOk : IntStatus::kTooLarge;
 }
 
 bool IsKeyStart(char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; }
@@ -184,7 +197,7 @@ const char* IntPrefix(const char* p, const char* end, std::int64_t* out) {
     if (p < end && *p == '-') return nullptr;
   }
   const auto [ptr, ec] = std::from_chars(p, end, *out);
-  if (ec != std::errc()) return nullptr;
+  if (ec != std::errc() || !ExactCount(*out)) return nullptr;
   return ptr;
 }
 
@@ -217,7 +230,13 @@ std::size_t SplitRow(std::string_view line, std::string_view* cells, std::size_t
     const NumberStatus s = ParseDouble(cell, &x);
     if (static_cast<int>(c) == i_counts) {
       std::int64_t k = 0;
-      if (ParseInt(cell, &k)) continue;
+      const IntStatus is = ParseCount(cell, &k);
+      if (is == IntStatus::kOk) continue;
+      if (is == IntStatus::kTooLarge)
+        Fail(name, line_no,
+             fmt::format("column 'counts': '{}' is beyond +-2^53 = {}, the largest count a "
+                         "double holds exactly",
+                         cell, kMaxExactCount));
       Fail(name, line_no,
            s == NumberStatus::kOk
                ? fmt::format("column 'counts': '{}' is not an integer encoder count", cell)

@@ -114,6 +114,15 @@ std::vector<Malformed> MalformedCases() {
       {"inf_time", kMeta + header + row0 + "inf,1,0\n", 5, "not finite"},
       {"overflow_duty", kMeta + header + row0 + "0.002,1,1e999\n", 5, "not finite"},
       {"fractional_counts", kMeta + header + row0 + "0.002,1.5,0\n", 5, "not an integer"},
+      // A double holds every count up to 2^53 exactly; the next one would be rounded.
+      {"counts_beyond_2_53", kMeta + header + row0 + "0.002,9007199254740993,0\n", 5,
+       "'9007199254740993' is beyond +-2^53"},
+      {"counts_below_minus_2_53", kMeta + header + row0 + "0.002,-9007199254740993,0\n", 5,
+       "beyond +-2^53"},
+      {"counts_beyond_int64", kMeta + header + row0 + "0.002,+99999999999999999999999,0\n", 5,
+       "beyond +-2^53"},
+      {"counts_2_53_as_double_text", kMeta + header + row0 + "0.002,9.007199254740993e15,0\n", 5,
+       "not an integer"},
       {"too_few_cells", kMeta + header + row0 + "0.002,1\n", 5, "2 cells"},
       {"too_many_cells", kMeta + header + row0 + "0.002,1,0,9\n", 5, "4 cells"},
       {"repeated_time", kMeta + header + row0 + "0,1,0\n", 5, "does not increase"},
@@ -141,6 +150,15 @@ std::vector<Malformed> MalformedCases() {
       {"one_sample", kMeta + header + row0, 4, "at least 2"},
       {"no_samples", kMeta + header, 3, "at least 2"},
   };
+}
+
+// 2^53 itself and its negative are counts a double holds exactly, and are read as written.
+TEST(RigLogTest, CountsUpToTwoToThe53AreExact) {
+  const RigLog log = ParseRigLog(
+      kMeta + "t,counts,duty\n0,9007199254740992,0\n0.002,-9007199254740992,0\n", "edge.csv");
+  EXPECT_EQ(log.counts[0], std::int64_t{1} << 53);
+  EXPECT_EQ(log.counts[1], -(std::int64_t{1} << 53));
+  EXPECT_EQ(static_cast<std::int64_t>(static_cast<double>(log.counts[0])), log.counts[0]);
 }
 
 class RigLogMalformedTest : public ::testing::TestWithParam<Malformed> {};
