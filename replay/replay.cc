@@ -6,6 +6,7 @@
 #include <cmath>
 #include <optional>
 #include <tuple>
+#include <utility>
 
 #include "models/field_message.h"
 #include "models/held_input_plant.h"
@@ -170,6 +171,55 @@ double Control(const Context& ctx, std::size_t k, const ObserverEstimate& est) {
              : 0.0;
 }
 
+// A run's per-sample values must be numbers: an estimate or a control that left the finite
+// doubles (an overflowed state or gain) makes every figure of the run meaningless.
+bool FiniteSample(const char* what, double x, double t, ReplayRun* run) {
+  if (std::isfinite(x)) return true;
+  run->status = SimulationStatus::kFailed;
+  run->message = fmt::format("{} became non-finite ({}) at t = {} s", what, x, t);
+  return false;
+}
+
+// The first figure of a completed run that is not a finite number, or nullptr. A figure
+// overflows when its intermediate does (a squared error beyond ~1.3e154 sums to inf), so a
+// run whose errors are at the overflow scale is caught here even where its state stayed finite.
+const char* NonFiniteFigure(const ReplayRun& r) {
+  const std::pair<const char*, std::optional<double>> figures[] = {
+      {"velocity_rms_error", r.velocity_rms_error}, {"velocity_max_error", r.velocity_max_error},
+      {"position_rms_error", r.position_rms_error}, {"position_max_error", r.position_max_error},
+      {"control_rms_vs_log", r.control_rms_vs_log}, {"isc_replayed", r.isc_replayed},
+  };
+  for (const auto& [name, x] : figures)
+    if (x && !std::isfinite(*x)) return name;
+  if (r.bands) {
+    if (!std::isfinite(r.bands->total)) return "spectrum.total";
+    for (const BandEnergy& b : r.bands->bands)
+      if (!std::isfinite(b.energy) || !std::isfinite(b.fraction)) return "spectrum band energy";
+  }
+  return nullptr;
+}
+
+// Marks a run ok, unless one of its figures is not finite: then it failed, naming the figure,
+// and keeps none of them (a failed run has no figures, as docs/cli.md §6.16 says).
+void Complete(ReplayRun* run) {
+  if (const char* figure = NonFiniteFigure(*run)) {
+    run->status = SimulationStatus::kFailed;
+    run->message = fmt::format(
+        "{} is not finite: the run's values overflow the doubles (a gain or model parameter at "
+        "the overflow scale?)",
+        figure);
+    run->velocity_rms_error = run->velocity_max_error = std::numeric_limits<double>::quiet_NaN();
+    run->position_rms_error.reset();
+    run->position_max_error.reset();
+    run->control_rms_vs_log.reset();
+    run->isc_replayed.reset();
+    run->bands.reset();
+    return;
+  }
+  run->status = SimulationStatus::kOk;
+  run->message = "ok";
+}
+
 template <class Observer>
 ReplayRun RunObserver(const Context& ctx, const std::string& name, const Observer& observer,
                       typename SampledObserver<Observer>::State z, SolverId solver) {
@@ -184,6 +234,11 @@ ReplayRun RunObserver(const Context& ctx, const std::string& name, const Observe
     const ObserverEstimate est = so.Estimate(ctx.y[k], z);
     v[k] = est.v;
     u[k] = Control(ctx, k, est);
+    if (!FiniteSample("velocity estimate", v[k], ctx.log.t[k], &run) ||
+        !FiniteSample("replayed control", u[k], ctx.log.t[k], &run)) {
+      run.stats = advance.statistics();
+      return run;
+    }
     if (k + 1 == n) break;
     so.set_inputs(ctx.y[k], ctx.log.duty[k]);
     if (!advance.Advance(z, ctx.log.t[k], ctx.dt)) {
@@ -199,10 +254,9 @@ ReplayRun RunObserver(const Context& ctx, const std::string& name, const Observe
     }
   }
   run.stats = advance.statistics();
-  run.status = SimulationStatus::kOk;
-  run.message = "ok";
   CompareVelocity(ctx, v, &run);
   FinishControl(ctx, u, &run);
+  Complete(&run);
   return run;
 }
 
@@ -221,17 +275,23 @@ ReplayRun RunImplicitSta(const Context& ctx, const StaObserver& obs) {
     const ObserverEstimate est = obs.Estimate(ctx.y[k], std::span<const double, 2>(z));
     v[k] = est.v;
     u[k] = Control(ctx, k, est);
+    if (!FiniteSample("observer state", z[0], ctx.log.t[k], &run) ||
+        !FiniteSample("observer state", z[1], ctx.log.t[k], &run) ||
+        !FiniteSample("velocity estimate", v[k], ctx.log.t[k], &run) ||
+        !FiniteSample("replayed control", u[k], ctx.log.t[k], &run)) {
+      run.stats.steps = static_cast<long>(k);
+      return run;
+    }
     if (k + 1 == n) break;
     std::array<double, 2> next{};
     ImplicitStaStep(obs, ctx.resolved.model, ctx.log.t[k + 1] - ctx.log.t[k], ctx.y[k], z[0], z[1],
                     ctx.log.duty[k], ctx.y[k + 1], next.data());
     z = next;
   }
-  run.status = SimulationStatus::kOk;
-  run.message = "ok";
   run.stats.steps = static_cast<long>(n);
   CompareVelocity(ctx, v, &run);
   FinishControl(ctx, u, &run);
+  Complete(&run);
   return run;
 }
 
@@ -247,12 +307,15 @@ ReplayRun RunFiniteDifference(const Context& ctx) {
     const ObserverEstimate est{v[k], ctx.resolved.prior[0], ctx.resolved.prior[1],
                                std::tanh(ctx.resolved.model.vt * v[k])};
     u[k] = Control(ctx, k, est);
+    if (!FiniteSample("replayed control", u[k], ctx.log.t[k], &run)) {
+      run.stats.steps = static_cast<long>(k);
+      return run;
+    }
   }
-  run.status = SimulationStatus::kOk;
-  run.message = "ok";
   run.stats.steps = static_cast<long>(n);
   CompareVelocity(ctx, v, &run);
   FinishControl(ctx, u, &run);
+  Complete(&run);
   return run;
 }
 
@@ -284,13 +347,12 @@ ReplayRun RunModel(const Context& ctx, SolverId solver) {
     }
   }
   run.stats = advance.statistics();
-  run.status = SimulationStatus::kOk;
-  run.message = "ok";
   run.position_rms_error = std::sqrt(se / static_cast<double>(n));
   run.position_max_error = emax;
   CompareVelocity(ctx, v, &run);
   run.bands = BandEnergies(std::span<const double>(ctx.log.duty).subspan(ctx.spectrum_begin),
                            ctx.log.meta.sample_period, PaperBands(ctx.log.meta.sample_period));
+  Complete(&run);
   return run;
 }
 

@@ -165,6 +165,64 @@ TEST(ReplayTest, IdentificationLogHasNoReference) {
   EXPECT_TRUE(Find(r, "model", "euler")->bands.has_value());
 }
 
+// A figure is a result only if it is a number the doubles hold: a gain at the overflow scale
+// (L = 1e308) drives the explicit STA's errors to ~1e305, whose squares overflow, and each such
+// run fails naming the figure, with no figures of its own. The implicit STA stays bounded under
+// any gain (docs/model.md §1.4b); ii, fd and the model do not use L.
+TEST(ReplayTest, OverflowedRunFailsNamingTheFigure) {
+  const RigLog log = SynthesiseRigLog(Tracking(Scheme::kStaSign, 7));
+  ReplayOptions o;
+  o.L = 1e308;
+  o.observers = {"sta-sign", "sta-bl", "sta-implicit", "ii", "fd"};
+  o.solvers = {"euler", "rk4"};
+  const ReplayResult r = Replay(log, o);
+  int failed = 0;
+  for (const ReplayRun& run : r.runs) {
+    SCOPED_TRACE(run.observer + " " + run.solver + ": " + run.message);
+    if (run.status == SimulationStatus::kOk) {
+      EXPECT_TRUE(run.observer == "sta-implicit" || run.observer == "ii" || run.observer == "fd" ||
+                  run.observer == "model");
+      for (double x : {run.velocity_rms_error, run.velocity_max_error}) {
+        EXPECT_TRUE(std::isfinite(x));
+        EXPECT_LT(std::abs(x), 1e100);
+      }
+      continue;
+    }
+    ++failed;
+    EXPECT_EQ(run.status, SimulationStatus::kFailed);
+    EXPECT_TRUE(run.message.find("not finite") != std::string::npos ||
+                run.message.find("non-finite") != std::string::npos);
+    EXPECT_TRUE(std::isnan(run.velocity_rms_error));
+    EXPECT_TRUE(std::isnan(run.velocity_max_error));
+    EXPECT_FALSE(run.control_rms_vs_log.has_value());
+    EXPECT_FALSE(run.isc_replayed.has_value());
+    EXPECT_FALSE(run.bands.has_value());
+  }
+  // Every explicit STA run: sta-sign and sta-bl with two solvers each.
+  EXPECT_EQ(failed, 4);
+}
+
+// The same through the command line: the run's status and reason, null figures, exit 0.
+TEST(ReplayTest, CommandLineReportsTheOverflowedRun) {
+  const std::string path = testing_rig::TempPath("overflow.csv");
+  WriteRigLog(SynthesiseRigLog(Tracking(Scheme::kStaSign, 7)), path);
+  const testing_rig::CliRun r = testing_rig::RunCli(
+      "replay " + path + " --L 1e308 --observers sta-sign --solvers euler --json", "overflow");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  bool seen = false;
+  for (const auto& run : j["runs"]) {
+    if (run["observer"] != "sta-sign") continue;
+    seen = true;
+    EXPECT_EQ(run["status"], "failed") << run.dump();
+    EXPECT_NE(run["message"].get<std::string>().find("velocity_rms_error"), std::string::npos)
+        << run.dump();
+    EXPECT_TRUE(run["velocity_max_error"].is_null()) << run.dump();
+    EXPECT_TRUE(run["control_rms_vs_log"].is_null()) << run.dump();
+  }
+  EXPECT_TRUE(seen);
+}
+
 TEST(ReplayTest, CommandLineJsonHasRuns) {
   const std::string path = testing_rig::TempPath("run.csv");
   WriteRigLog(SynthesiseRigLog(Tracking(Scheme::kIi, 5)), path);
