@@ -1,6 +1,7 @@
 // The study commands end to end through the binary: verify's JSON shape and exit codes,
 // converge's JSON keys, reproduce's files.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <filesystem>
 #include <fstream>
@@ -16,6 +17,7 @@ namespace obsverify {
 namespace {
 
 namespace fs = std::filesystem;
+using test_support::Lines;
 using test_support::RunCli;
 using test_support::TempDir;
 
@@ -121,6 +123,56 @@ args = { kp = 1600, kv = 1100 }
   const auto bad = RunCli({"verify", "--data", dir.string()});
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("quotes"), std::string::npos) << bad.err;
+}
+
+// Every *.toml entry of DATA/studies is a study file: one that cannot be one (a symbolic link
+// loop, a FIFO, a link to nothing, a folder) is refused with its path and exit 2, by every
+// command that reads the folder, never skipped and never waited on.
+TEST(StudiesFolder, EntryThatIsNotAStudyFileIsRefusedWithItsPath) {
+  struct Case {
+    const char* name;
+    void (*make)(const fs::path& studies);
+    const char* entry;
+  };
+  const Case cases[] = {
+      {"self_loop", [](const fs::path& d) { fs::create_symlink("loop.toml", d / "loop.toml"); },
+       "loop.toml"},
+      {"two_link_loop",
+       [](const fs::path& d) {
+         fs::create_symlink("b.toml", d / "a.toml");
+         fs::create_symlink("a.toml", d / "b.toml");
+       },
+       "a.toml"},
+      {"fifo", [](const fs::path& d) { ASSERT_EQ(::mkfifo((d / "x.toml").c_str(), 0600), 0); },
+       "x.toml"},
+      {"dangling_link", [](const fs::path& d) { fs::create_symlink("nowhere.toml", d / "y.toml"); },
+       "y.toml"},
+      {"folder", [](const fs::path& d) { fs::create_directory(d / "z.toml"); }, "z.toml"},
+  };
+  for (const Case& c : cases) {
+    const fs::path dir = TempDir(std::string("studies_") + c.name);
+    fs::create_directories(dir / "studies");
+    std::ofstream(dir / "studies" / "s.toml")
+        << "[study]\nid = \"s\"\n[[derived]]\nid = \"z\"\nformula = \"poles.zeta\"\n"
+        << "args = { kp = 1600, kv = 1100 }\n";
+    std::ofstream(dir / "claims.toml")
+        << "[[claim]]\nid = \"z\"\nwhere = \"Section 3\"\nquantity = \"zeta\"\n"
+        << "published = \"13.7\"\nref = \"s/z\"\nexpect = \"reproduce\"\nreason = \"test\"\n";
+    c.make(dir / "studies");
+    const std::string entry = (dir / "studies" / c.entry).string();
+    const std::vector<std::vector<std::string>> commands = {
+        {"verify", "--json", "--data", dir.string()},
+        {"reproduce", "--no-progress", "--data", dir.string(), "--out", (dir / "report").string()}};
+    for (const std::vector<std::string>& args : commands) {
+      const auto r = RunCli(args, std::string("studies_") + c.name, 60);
+      EXPECT_EQ(r.status, 2) << c.name << " " << args[0] << ": " << r.err;
+      EXPECT_EQ(Lines(r.err), 1) << c.name << " " << args[0] << ": " << r.err;
+      EXPECT_EQ(r.err.rfind("obsverify: error: ", 0), 0u) << r.err;
+      EXPECT_NE(r.err.find(entry), std::string::npos) << c.name << " " << args[0] << ": " << r.err;
+      EXPECT_TRUE(r.out.empty()) << c.name << " " << args[0] << ": " << r.out;
+    }
+    EXPECT_FALSE(fs::exists(dir / "report"));
+  }
 }
 
 TEST(ConvergeCommand, JsonKeysAndReferenceNote) {

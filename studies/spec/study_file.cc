@@ -690,9 +690,31 @@ std::vector<Study> LoadStudies(const std::string& dir) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw DataFileError(dir + ": not a readable folder of studies");
+  // Every *.toml entry is meant as a study: one that cannot be read as a file (a loop of links,
+  // a link to nothing, a FIFO that would block the read, a folder) is an error with its path,
+  // not an internal error and not silently skipped.
   std::vector<std::string> files;
-  for (const auto& e : fs::directory_iterator(dir, ec))
-    if (e.is_regular_file() && e.path().extension() == ".toml") files.push_back(e.path().string());
+  fs::directory_iterator it(dir, ec), end;
+  for (; !ec && it != end; it.increment(ec)) {
+    const fs::path& p = it->path();
+    if (p.extension() != ".toml") continue;
+    std::error_code sec;
+    const fs::file_status st = fs::status(p, sec);
+    if (sec) {
+      std::error_code lec;
+      if (st.type() == fs::file_type::not_found && fs::is_symlink(fs::symlink_status(p, lec)))
+        throw DataFileError(p.string() + ": a symbolic link to nothing, not a study file");
+      throw DataFileError(p.string() + ": cannot read the study file: " + sec.message());
+    }
+    if (!fs::is_regular_file(st))
+      throw DataFileError(p.string() + ": " +
+                          (fs::is_directory(st) ? "a folder"
+                           : fs::is_fifo(st)    ? "a FIFO"
+                                                : "a special file") +
+                          ", not a study file");
+    files.push_back(p.string());
+  }
+  if (ec) throw DataFileError(dir + ": cannot list the folder of studies: " + ec.message());
   std::sort(files.begin(), files.end());
   std::vector<Study> studies;
   std::set<std::string> ids;
