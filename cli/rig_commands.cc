@@ -98,6 +98,8 @@ constexpr FieldFlag kSynthFlags[] = {
     {"RigSynthOptions::levels", "--levels"},
     {"RigSynthOptions::hold", "--hold"},
     {"RigSynthOptions::phase_b_duration", "--phase-b-duration"},
+    {"RigSynthOptions::lead_in", "--lead-in"},
+    {"RigSynthOptions::tail", "--tail"},
 };
 
 constexpr FieldFlag kReplayFlags[] = {
@@ -128,7 +130,7 @@ struct SynthArgs {
   bool ideal = false;
   std::optional<double> counts_per_rev, disturbance, duty_noise, asymmetry, stribeck_ratio,
       backlash_deg;
-  std::optional<int> latency_samples, substeps, levels;
+  std::optional<int> latency_samples, substeps, levels, lead_in, tail;
   std::optional<double> hold, phase_b_duration;
   bool json = false;
 };
@@ -174,6 +176,8 @@ void ApplySynthSampling(const SynthArgs& a, RigSynthOptions* o) {
   if (a.levels) o->levels = *a.levels;
   if (a.hold) o->hold = *a.hold;
   if (a.phase_b_duration) o->phase_b_duration = *a.phase_b_duration;
+  if (a.lead_in) o->lead_in = *a.lead_in;
+  if (a.tail) o->tail = *a.tail;
   o->seed = a.seed;
 }
 
@@ -261,6 +265,11 @@ void AddSynthOptions(CLI::App* sub, SynthArgs* a) {
   sub->add_option(
       "--phase-b-duration", a->phase_b_duration,
       "Identification: s per Phase B sinusoid (0.5, 1, 2 Hz)" + HelpDefault(d.phase_b_duration));
+  sub->add_option(
+      "--lead-in", a->lead_in,
+      "Identification: samples at duty 0 before the staircase" + HelpDefault(d.lead_in));
+  sub->add_option("--tail", a->tail,
+                  "Identification: samples at duty 0 after Phase B" + HelpDefault(d.tail));
   sub->add_flag("--json", a->json, "Print one JSON object instead of a table");
 }
 

@@ -38,7 +38,8 @@ IdentificationResult Identify(const RigLog& log, const IdentificationOptions& op
 
   // Where Phase B starts: the metadata, else after the leading segments of constant input
   // (docs/model.md §5.1: levels with the tolerance k sigma of a measured duty; exact runs for a
-  // noise-free one). The last sample has no interval after it, so intervals are [m, n - 1).
+  // noise-free one), passing over a short lead-in at rest (FirstShortAfterLeadIn). The last sample
+  // has no interval after it, so intervals are [m, n - 1).
   std::size_t kb = n - 1;
   if (log.meta.phase_b_start) {
     kb = static_cast<std::size_t>(
@@ -47,12 +48,9 @@ IdentificationResult Identify(const RigLog& log, const IdentificationOptions& op
     kb = std::min(n - 1, kb + m);  // the input change reaches the plant m samples later
   } else {
     const double tau = kLevelThresholdSigmas * DifferenceNoiseSigma(u, m, n - 1);
-    for (const LevelSegment& seg : LevelSegments(u, m, n - 1, tau)) {
-      if (seg.end - seg.begin < min_len) {
-        kb = seg.begin;
-        break;
-      }
-    }
+    const std::vector<LevelSegment> segments = LevelSegments(u, m, n - 1, tau);
+    const std::size_t i = FirstShortAfterLeadIn(segments, min_len, tau);
+    if (i < segments.size()) kb = segments[i].begin;
   }
   r.phase_b_start = log.t[std::min(kb, n - 1)];
 

@@ -50,4 +50,17 @@ std::vector<LevelSegment> LevelSegments(const std::vector<double>& u, std::size_
   return out;
 }
 
+std::size_t FirstShortAfterLeadIn(const std::vector<LevelSegment>& segments, std::size_t min_len,
+                                  double tau) {
+  const std::size_t n = segments.size();
+  auto length = [&](std::size_t i) { return segments[i].end - segments[i].begin; };
+  std::size_t i = 0, lead_in = 0;
+  for (; i < n && length(i) < min_len && std::abs(segments[i].mean) <= tau; ++i)
+    lead_in += length(i);
+  if (lead_in >= min_len) i = 0;  // not a lead-in: a long stretch at rest is input like any other
+  for (; i < n; ++i)
+    if (length(i) < min_len) return i;
+  return n;
+}
+
 }  // namespace obsverify

@@ -40,4 +40,12 @@ double DifferenceNoiseSigma(const std::vector<double>& u, std::size_t first, std
 std::vector<LevelSegment> LevelSegments(const std::vector<double>& u, std::size_t first,
                                         std::size_t last, double tau);
 
+// Where a staircase gives way to a changing input (identification's Phase B): the first segment
+// shorter than min_len samples, after a lead-in. The lead-in is the leading short segments at
+// rest, |mean| <= tau (0 exactly when tau = 0), spanning fewer than min_len samples in all: the
+// first sample of a driver whose first command is applied one sample late. segments.size() when
+// there is no such segment.
+std::size_t FirstShortAfterLeadIn(const std::vector<LevelSegment>& segments, std::size_t min_len,
+                                  double tau);
+
 }  // namespace obsverify

@@ -62,6 +62,8 @@ std::string Num(double x) { return fmt::format("{}", x); }
 
 // The most samples a synthesised log may have: 1e7 (5.5 h at 500 Hz) is 240 MB of columns.
 constexpr double kMaxSynthSamples = 1e7;
+// The most samples of duty 0 an identification log may have before and after its protocol.
+constexpr int kMaxPaddingSamples = 1'000'000;
 
 // Duty magnitudes of Phase A: evenly spaced from 1.5x the largest breakaway friction to 0.9.
 double LowestLevel(const RigSynthOptions& o) {
@@ -82,6 +84,7 @@ struct Schedule {
 Schedule IdentificationSchedule(const RigSynthOptions& o) {
   const double dt = o.sample_period;
   Schedule s;
+  s.duty.assign(static_cast<std::size_t>(o.lead_in), 0.0);
   const long hold = std::max(1L, std::lround(HoldTime(o) / dt));
   const double lo = LowestLevel(o), hi = 0.9;
   for (int i = 0; i < o.levels; ++i) {
@@ -95,6 +98,7 @@ Schedule IdentificationSchedule(const RigSynthOptions& o) {
       s.duty.push_back(o.phase_b_amplitude *
                        std::sin(2.0 * std::numbers::pi * f * static_cast<double>(k) * dt));
   }
+  s.duty.insert(s.duty.end(), static_cast<std::size_t>(o.tail), 0.0);
   s.duty.push_back(0.0);  // the last sample: the plant has been brought to the end
   return s;
 }
@@ -293,7 +297,11 @@ bool RigSynthOptions::IsValid(std::string* error) const {
   } else {
     if (!check(levels >= 2 && levels <= 100, "RigSynthOptions::levels", levels,
                "must be in [2, 100]") ||
-        !non_negative("RigSynthOptions::hold", hold))
+        !non_negative("RigSynthOptions::hold", hold) ||
+        !check(lead_in >= 0 && lead_in <= kMaxPaddingSamples, "RigSynthOptions::lead_in", lead_in,
+               "must be in [0, 1e6]") ||
+        !check(tail >= 0 && tail <= kMaxPaddingSamples, "RigSynthOptions::tail", tail,
+               "must be in [0, 1e6]"))
       return false;
     if (LowestLevel(*this) >= 0.9)
       return Fail(error, FieldMessage("RigSynthOptions::plant.c", p.c,
@@ -312,7 +320,8 @@ bool RigSynthOptions::IsValid(std::string* error) const {
     // IdentificationSchedule(): each level held in both directions, then the Phase B sinusoids.
     const double samples =
         2.0 * levels * std::max(1.0, HoldTime(*this) / sample_period) +
-        static_cast<double>(phase_b_hz.size()) * (phase_b_duration / sample_period) + 1;
+        static_cast<double>(phase_b_hz.size()) * (phase_b_duration / sample_period) + 1 + lead_in +
+        tail;
     if (!(samples <= kMaxSynthSamples))
       return Fail(error, FieldMessage("RigSynthOptions::hold", HoldTime(*this),
                                       fmt::format("the experiment would be {:.3g} samples, more "
@@ -401,6 +410,8 @@ RigLog SynthesiseRigLog(const RigSynthOptions& o) {
   add("hold", Num(HoldTime(o)));
   add("phase_b_hz", fmt::format("{},{},{}", o.phase_b_hz[0], o.phase_b_hz[1], o.phase_b_hz[2]));
   add("phase_b_amplitude", Num(o.phase_b_amplitude));
+  if (o.lead_in > 0) add("lead_in_samples", fmt::format("{}", o.lead_in));
+  if (o.tail > 0) add("tail_samples", fmt::format("{}", o.tail));
   log.meta = RigLogMetadata::FromEntries(std::move(m), "rig-synth");
   const long n = static_cast<long>(s.duty.size());
   log.t.reserve(n);

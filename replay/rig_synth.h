@@ -67,6 +67,10 @@ struct RigSynthOptions {
   std::array<double, 3> phase_b_hz{0.5, 1.0, 2.0};
   double phase_b_amplitude = 0.8;  // duty
   double phase_b_duration = 4;     // s per frequency
+  // Samples at duty 0 before the staircase (the lead-in of a driver whose first command is
+  // applied one sample late) and after the last sinusoid, before the final sample.
+  int lead_in = 0;
+  int tail = 0;
 
   bool IsValid(std::string* error) const;
   // The identified model the controller uses: J, b, c, vt, duty limit 1.

@@ -233,7 +233,9 @@ std::vector<Command> Commands(const std::string& synth_out, const std::string& s
                                                         {"--levels", Kind::kInteger},
                                                         {"--hold", Kind::kNumber},
                                                         {"--phase-b-duration", Kind::kNumber},
-                                                        {"--duty-noise", Kind::kNumber}});
+                                                        {"--duty-noise", Kind::kNumber},
+                                                        {"--lead-in", Kind::kInteger},
+                                                        {"--tail", Kind::kInteger}});
   c.push_back({"rig-synth tracking",
                {"rig-synth"},
                {{"--experiment", "tracking"}, {"--T", "0.1"}, {"--out", synth_out}},

@@ -135,6 +135,76 @@ TEST(IdentificationTest, PhaseBFoundWithoutItsMetadata) {
 }
 
 // The paper's rig itself under the measured-duty noise, over a few seeds.
+RigLog WithoutPhaseBStart(RigLog log) {
+  std::vector<RigLogMetaEntry> kept;
+  for (const RigLogMetaEntry& e : log.meta.entries)
+    if (e.key != "phase_b_start") kept.push_back(e);
+  log.meta = RigLogMetadata::FromEntries(kept, "bare");
+  return log;
+}
+
+// A log from a driver with one sample of latency starts with a sample at duty 0 before the
+// staircase (its first command is not applied yet), and may end with a few more. Without the
+// log's phase_b_start, Phase B is still found after the staircase, not at that first short
+// segment, and J, b, c come out within the tolerance of the same log without the padding.
+TEST_P(IdentificationTest, ShortLeadInAndTailWithoutPhaseBStart) {
+  const Truth p = GetParam();
+  for (const bool noisy : {false, true}) {
+    RigSynthOptions o = noisy ? MeasuredDuty(p, 7) : Identification(p, true, 8384, 7);
+    const double tol = noisy ? 0.10 : 0.05;
+    const IdentificationResult plain = Identify(WithoutParameters(SynthesiseRigLog(o)));
+    ExpectRecovered(plain, p, tol);
+    for (const auto& [lead_in, tail] : {std::pair{1, 0}, {1, 3}, {3, 0}, {5, 5}, {0, 3}}) {
+      o.lead_in = lead_in;
+      o.tail = tail;
+      const RigLog log = WithoutPhaseBStart(WithoutParameters(SynthesiseRigLog(o)));
+      if (!noisy && lead_in > 0) {
+        ASSERT_EQ(log.duty.front(), 0.0);
+      }
+      const IdentificationResult r = Identify(log);
+      SCOPED_TRACE(::testing::Message()
+                   << "noisy " << noisy << " lead-in " << lead_in << " tail " << tail);
+      ExpectRecovered(r, p, tol);
+      EXPECT_EQ(r.segments.size(), plain.segments.size());
+      EXPECT_NEAR(r.phase_b_start, plain.phase_b_start + lead_in * o.sample_period,
+                  0.5 * o.sample_period);
+      // The ideal plant rests through the lead-in, so its log is the plain one shifted: the
+      // fit moves by far less than 0.2%. (The noisy plant draws its disturbance per sample, so
+      // padding changes the draws: there only the tolerance against the truth applies.)
+      if (!noisy) {
+        EXPECT_LT(RelErr(r.J, plain.J), 0.002) << r.J << " vs " << plain.J;
+        EXPECT_LT(RelErr(r.b, plain.b), 0.002) << r.b << " vs " << plain.b;
+        EXPECT_LT(RelErr(r.c, plain.c), 0.002) << r.c << " vs " << plain.c;
+      }
+    }
+  }
+}
+
+TEST(LevelSegments, PhaseBStartPassesOverALeadInAtRest) {
+  auto segs = [](std::initializer_list<std::pair<std::size_t, double>> list) {
+    std::vector<LevelSegment> v;
+    std::size_t at = 0;
+    for (const auto& [n, mean] : list) {
+      v.push_back({at, at + n, mean});
+      at += n;
+    }
+    return v;
+  };
+  // Without a lead-in: the first short segment.
+  EXPECT_EQ(FirstShortAfterLeadIn(segs({{300, 0.3}, {300, -0.3}, {1, 0.1}}), 250, 0), 2u);
+  // A lead-in at duty 0, of one sample or a few, before the staircase.
+  EXPECT_EQ(FirstShortAfterLeadIn(segs({{1, 0}, {300, 0.3}, {300, -0.3}, {1, 0.1}}), 250, 0), 3u);
+  EXPECT_EQ(FirstShortAfterLeadIn(segs({{4, 0.004}, {300, 0.3}, {1, 0.1}}), 250, 0.01), 2u);
+  // A short first segment that is not at rest is the changing input itself.
+  EXPECT_EQ(FirstShortAfterLeadIn(segs({{92, 0.97}, {464, 0.2}, {248, 0.1}}), 250, 0.48), 0u);
+  EXPECT_EQ(FirstShortAfterLeadIn(segs({{1, 0.001}, {300, 0.3}, {1, 0.1}}), 250, 0), 0u);
+  // Short segments at rest that add up to a long stretch are not a lead-in.
+  EXPECT_EQ(FirstShortAfterLeadIn(segs({{200, 0}, {200, 0}, {300, 0.3}, {1, 0.1}}), 250, 0), 0u);
+  // No short segment at all.
+  EXPECT_EQ(FirstShortAfterLeadIn(segs({{300, 0.3}, {300, -0.3}}), 250, 0), 2u);
+  EXPECT_EQ(FirstShortAfterLeadIn({}, 250, 0), 0u);
+}
+
 TEST(IdentificationTest, MeasuredDutyOnThePapersRig) {
   const Truth p{kPaperRig.J, kPaperRig.b, kPaperRig.c};
   for (std::uint64_t seed : {1, 2, 3}) {

@@ -78,6 +78,33 @@ TEST(RigSynthTest, BadOptionsExitTwo) {
   EXPECT_TRUE(Slurp(out).empty()) << "a refused run wrote a file";
 }
 
+// --lead-in and --tail pad an identification log with samples at duty 0 before the staircase
+// and after the sinusoids; the log says so, and its phase_b_start moves with the staircase.
+TEST(RigSynthTest, LeadInAndTailPadTheIdentificationLog) {
+  const std::string plain = TempPath("plain.csv"), padded = TempPath("padded.csv");
+  const std::string common = "rig-synth --experiment identification --ideal --out ";
+  ASSERT_EQ(RunCli(common + plain, "plain").status, 0);
+  const CliRun r = RunCli(common + padded + " --lead-in 2 --tail 3", "padded");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const RigLog a = ReadRigLog(plain), b = ReadRigLog(padded);
+  ASSERT_EQ(b.size(), a.size() + 5);
+  EXPECT_EQ(b.duty[0], 0.0);
+  EXPECT_EQ(b.duty[1], 0.0);
+  EXPECT_EQ(b.duty[2], a.duty[0]);
+  EXPECT_NE(a.duty[0], 0.0);
+  for (std::size_t k = b.size() - 4; k < b.size(); ++k) EXPECT_EQ(b.duty[k], 0.0) << k;
+  ASSERT_NE(b.meta.Find("lead_in_samples"), nullptr);
+  EXPECT_EQ(*b.meta.Find("lead_in_samples"), "2");
+  EXPECT_EQ(*b.meta.Find("tail_samples"), "3");
+  EXPECT_EQ(a.meta.Find("lead_in_samples"), nullptr);
+  EXPECT_NEAR(*b.meta.phase_b_start, *a.meta.phase_b_start + 2 * a.meta.sample_period, 1e-12);
+  for (const std::string bad : {"--lead-in -1", "--tail -1", "--lead-in 1000001"}) {
+    const CliRun e = RunCli(common + padded + " " + bad, "bad");
+    EXPECT_EQ(e.status, 2) << bad;
+    EXPECT_NE(e.err.find(bad.substr(0, bad.find(' '))), std::string::npos) << e.err;
+  }
+}
+
 TEST(RigPlantTest, IdealPlantIsTheTanhModel) {
   const double J = 0.05, b = 0.2, c = 0.1, vt = 20;
   RigPlant plant(RigPlantParams::Ideal(J, b, c, vt));
