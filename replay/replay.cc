@@ -205,8 +205,8 @@ void Complete(ReplayRun* run) {
   if (const char* figure = NonFiniteFigure(*run)) {
     run->status = SimulationStatus::kFailed;
     run->message = fmt::format(
-        "{} is not finite: the run's values overflow the doubles (a gain or model parameter at "
-        "the overflow scale?)",
+        "{} is not finite: the run's values overflow the doubles (a gain, model parameter or "
+        "logged value at the overflow scale)",
         figure);
     run->velocity_rms_error = run->velocity_max_error = std::numeric_limits<double>::quiet_NaN();
     run->position_rms_error.reset();
