@@ -11,15 +11,11 @@
 #include <vector>
 
 #include "models/field_message.h"
+#include "studies/job_exchange.h"
 
 namespace obsverify::cli {
 
 namespace {
-
-std::vector<std::string>& PendingNotes() {
-  static std::vector<std::string> notes;
-  return notes;
-}
 
 bool ReadNumber(std::string_view text, double* value) {
   const char* first = text.data();
@@ -105,14 +101,19 @@ void MakeStrict(CLI::App* app) {
   for (CLI::App* sub : app->get_subcommands([](CLI::App*) { return true; })) MakeStrict(sub);
 }
 
-void Note(const std::string& what) { PendingNotes().push_back(what); }
-
-void FlushNotes() {
-  for (const std::string& n : PendingNotes()) std::cerr << "obsverify: note: " << n << '\n';
-  PendingNotes().clear();
+void PrintNotes(const Notes& notes) {
+  if (!WritesOutput()) return;
+  for (const std::string& n : notes) std::cerr << "obsverify: note: " << n << '\n';
 }
 
-void DiscardNotes() { PendingNotes().clear(); }
+std::function<int()> WithNotes(std::function<int(Notes*)> body) {
+  return [body = std::move(body)] {
+    Notes notes;
+    const int code = body(&notes);
+    PrintNotes(notes);
+    return code;
+  };
+}
 
 std::vector<double> ParseNumbers(std::string_view option, const std::string& text) {
   std::vector<double> out;

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <array>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <span>
 #include <stdexcept>
@@ -56,12 +57,16 @@ std::string IntegerSyntaxError(std::string_view text, bool allow_sign);
 // registered.
 void MakeStrict(CLI::App* app);
 
-// Notes ("--nu is used by --scheme sta-bl only") are held until the command has run: an error is
-// exactly one line on stderr, so main() prints the notes only when the action returned.
-void Note(const std::string& what);
-void FlushNotes();
-// An action that prints its own one-line error and returns (exit 1) drops its notes.
-void DiscardNotes();
+// Notes ("--nu is used by --scheme sta-bl only") belong to the call that makes them: the
+// functions that build a run append to the caller's Notes, and a command prints them only once
+// its action has returned, so that an error is exactly one line on stderr. Nothing is shared
+// between calls (the Python module runs several at once, docs/extending.md §3).
+using Notes = std::vector<std::string>;
+// "obsverify: note: <what>" on stderr, one line each; on rank 0 alone under mpirun.
+void PrintNotes(const Notes& notes);
+// An action whose `body` leaves notes: they are printed when it returns and dropped when it
+// throws. A body that prints its own one-line error and returns clears them first.
+std::function<int()> WithNotes(std::function<int(Notes*)> body);
 
 // Parses exactly N comma-separated finite numbers ("a,b"); throws UsageError naming the
 // option otherwise.

@@ -27,11 +27,11 @@ void RegisterConverge(CLI::App& app, Action* action) {
   sub->add_option("--threads", args->threads, "Worker threads [hardware concurrency]");
   sub->add_flag("--json", args->json, "Print one JSON object instead of a table");
   sub->callback([args, action] {
-    *action = [args]() {
+    *action = WithNotes([args](Notes* notes) {
       if (args->threads < 0) throw UsageError("--threads must be >= 0");
       LoopArgs loop = *args;
       loop.dt.reset();
-      auto [config, options] = BuildLoop(loop, /*require_step=*/false);
+      auto [config, options] = BuildLoop(loop, notes, /*require_step=*/false);
       ConvergenceOptions co;
       co.dts = ParseNumbers("--dts", args->dts);
       co.reference_solver = args->reference_solver == "none" ? "" : args->reference_solver;
@@ -46,7 +46,7 @@ void RegisterConverge(CLI::App& app, Action* action) {
         fmt::print("{}", ConvergenceText(r));
       }
       return 0;
-    };
+    });
   });
 }
 

@@ -67,7 +67,7 @@ LoopConfig ParseLoopConfig(const LoopArgs& a) {
 
 // Observer options: the scheme's own are applied, the others' noted as ignored. An ignored
 // list is parsed all the same: a malformed value is an error whatever the scheme.
-void ApplyObserverOptions(const LoopArgs& a, LoopConfig* c) {
+void ApplyObserverOptions(const LoopArgs& a, LoopConfig* c, Notes* notes) {
   const auto prior = a.prior ? std::optional(ParseList<2>("--prior", *a.prior)) : std::nullopt;
   const auto thh_0 = a.thh_0 ? std::optional(ParseList<2>("--thh-0", *a.thh_0)) : std::nullopt;
   const auto gamma = a.gamma ? std::optional(ParseList<2>("--gamma", *a.gamma)) : std::nullopt;
@@ -75,26 +75,28 @@ void ApplyObserverOptions(const LoopArgs& a, LoopConfig* c) {
     if (!a.L) throw UsageError("--L is required for --scheme " + a.scheme);
     c->L = *a.L;
     if (a.nu) {
-      if (c->scheme != Scheme::kStaBoundaryLayer) Note("--nu is used by --scheme sta-bl only");
+      if (c->scheme != Scheme::kStaBoundaryLayer)
+        notes->push_back("--nu is used by --scheme sta-bl only");
       c->nu = *a.nu;
     }
     if (prior) c->prior = *prior;
     if (a.eo_0) c->eo_0 = *a.eo_0;
-    if (a.thh_0) Note("--thh-0 is used by --scheme ii only");
-    if (a.k1) Note("--k1 is used by --scheme ii only");
-    if (a.gamma) Note("--gamma is used by --scheme ii only");
+    if (a.thh_0) notes->push_back("--thh-0 is used by --scheme ii only");
+    if (a.k1) notes->push_back("--k1 is used by --scheme ii only");
+    if (a.gamma) notes->push_back("--gamma is used by --scheme ii only");
     return;
   }
-  if (a.L) Note("--L is used by the STA schemes only");
-  if (a.nu) Note("--nu is used by --scheme sta-bl only");
-  if (a.prior) Note("--prior is used by the STA schemes only (the I&I start is --thh-0)");
-  if (a.eo_0) Note("--eo-0 is used by the STA schemes only");
+  if (a.L) notes->push_back("--L is used by the STA schemes only");
+  if (a.nu) notes->push_back("--nu is used by --scheme sta-bl only");
+  if (a.prior)
+    notes->push_back("--prior is used by the STA schemes only (the I&I start is --thh-0)");
+  if (a.eo_0) notes->push_back("--eo-0 is used by the STA schemes only");
   if (thh_0) c->thh_0 = *thh_0;
   if (a.k1) c->k1 = *a.k1;
   if (gamma) c->gamma = *gamma;
 }
 
-SimulationOptions ParseSimulationOptions(const LoopArgs& a) {
+SimulationOptions ParseSimulationOptions(const LoopArgs& a, Notes* notes) {
   SimulationOptions o;
   o.solver = a.solver;
   if (a.dt) o.dt = *a.dt;
@@ -104,7 +106,7 @@ SimulationOptions ParseSimulationOptions(const LoopArgs& a) {
   if (a.atol) o.atol = *a.atol;
   if (a.plant_solver) {
     if (ParseSolver(a.solver) != SolverId::kSampled)
-      Note("--plant-solver is used by --solver sampled only");
+      notes->push_back("--plant-solver is used by --solver sampled only");
     o.plant_solver = *a.plant_solver;
   }
   if (a.max_steps) o.max_steps = *a.max_steps;
@@ -113,7 +115,8 @@ SimulationOptions ParseSimulationOptions(const LoopArgs& a) {
     throw UsageError("--arith: unknown arithmetic '" + a.arith + "' (" + ArithmeticNames() + ")");
   o.arithmetic = *arith;
   if (const SolverInfo* info = FindSolver(a.solver); info != nullptr && !info->uses_tolerances) {
-    if (a.rtol || a.atol) Note("--rtol/--atol are used by the adaptive solvers and sampled only");
+    if (a.rtol || a.atol)
+      notes->push_back("--rtol/--atol are used by the adaptive solvers and sampled only");
   }
   return o;
 }
@@ -126,10 +129,11 @@ std::string InLoopFlagWords(const std::string& message, bool ladder) {
   return InFlagWords(std::move(out), kLoopFlags);
 }
 
-std::pair<LoopConfig, SimulationOptions> BuildLoop(const LoopArgs& a, bool require_step) {
+std::pair<LoopConfig, SimulationOptions> BuildLoop(const LoopArgs& a, Notes* notes,
+                                                   bool require_step) {
   LoopConfig c = ParseLoopConfig(a);
-  ApplyObserverOptions(a, &c);
-  const SimulationOptions o = ParseSimulationOptions(a);
+  ApplyObserverOptions(a, &c, notes);
+  const SimulationOptions o = ParseSimulationOptions(a, notes);
   // The vector realisation is the STA lane kernel's (solvers/lane_euler_sta.h).
   if (o.arithmetic == Arithmetic::kVector && !IsSta(c.scheme))
     throw UsageError(
@@ -144,6 +148,18 @@ std::pair<LoopConfig, SimulationOptions> BuildLoop(const LoopArgs& a, bool requi
   const LoopConfig resolved = ResolveConfig(c, o);
   if (!resolved.IsValid(&error)) throw UsageError(InLoopFlagWords(error));
   return {resolved, o};
+}
+
+double TrajectoryEvery(const std::optional<double>& every, bool trajectory, Notes* notes) {
+  if (!every) return 0.0;
+  if (!trajectory) {
+    notes->push_back("--every is used with --trajectory only");
+    return 0.0;
+  }
+  // Not finite, the recording would wait for a sample time it never reaches.
+  if (!(std::isfinite(*every) && *every > 0))
+    throw UsageError("--every must be > 0 (seconds between trajectory rows)");
+  return *every;
 }
 
 void AddLoopOptions(CLI::App* sub, LoopArgs* args, bool with_dt,

@@ -8,6 +8,7 @@
 #include <string>
 #include <utility>
 
+#include "cli/cli_util.h"
 #include "models/loop_config.h"
 #include "solvers/simulation_options.h"
 
@@ -37,9 +38,15 @@ struct LoopArgs {
 void AddLoopOptions(CLI::App* sub, LoopArgs* args, bool with_dt = true,
                     const std::string& trajectory_flag = "--reference");
 
-// The two plain configuration structs, validated; throws UsageError. With require_step =
-// false a fixed-step solver may come without --dt (the command supplies the steps).
-std::pair<LoopConfig, SimulationOptions> BuildLoop(const LoopArgs& a, bool require_step = true);
+// The two plain configuration structs, validated; throws UsageError. The options given that
+// have no effect are appended to `notes` (cli/cli_util.h). With require_step = false a
+// fixed-step solver may come without --dt (the command supplies the steps).
+std::pair<LoopConfig, SimulationOptions> BuildLoop(const LoopArgs& a, Notes* notes,
+                                                   bool require_step = true);
+
+// simulate's --every as Recording::every (0: every sample): refuses a value that is not finite
+// and > 0 (UsageError) and notes one given without a trajectory.
+double TrajectoryEvery(const std::optional<double>& every, bool trajectory, Notes* notes);
 
 // A LoopConfig / SimulationOptions validation message in loop-option words; with ladder, the
 // step is the --dts entry (converge).

@@ -59,14 +59,8 @@ int Run(int argc, char** argv, obsverify::cli::MpiSession& mpi) {
     if (!mpi.Begin(!subcommands.empty() && DistributesCommand(subcommands.front()->get_name())))
       return 0;
     if (!action) return Fail("no subcommand given");
-    const int code = action();
-    // Only now: an error is exactly one line. Rank 0 alone speaks for an MPI run.
-    if (obsverify::WritesOutput()) {
-      FlushNotes();
-    } else {
-      DiscardNotes();
-    }
-    return code;
+    // An action prints its notes when it has run (cli/cli_util.h WithNotes).
+    return action();
   } catch (const UsageError& e) {
     return Fail(e.what());
   } catch (const IoError& e) {

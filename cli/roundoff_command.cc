@@ -159,6 +159,7 @@ int RunRoundoff(const RoundoffArgs& args) {
   }
   // An ensemble without a summary is a numerical outcome, not bad input: exit 1, as a failed
   // simulate run.
+  PrintNotes(run.notes);
   return failed ? kExitFailure : 0;
 }
 
@@ -167,7 +168,7 @@ int RunRoundoff(const RoundoffArgs& args) {
 RoundoffRun ComputeRoundoff(const RoundoffArgs& args) {
   if (args.threads < 0) throw UsageError(FieldMessage("--threads", args.threads, "must be >= 0"));
   RoundoffRun run;
-  std::tie(run.config, run.options) = BuildLoop(args);
+  std::tie(run.config, run.options) = BuildLoop(args, &run.notes);
   const RoundoffOptions ro = ParseRoundoffOptions(args);
   run.match = ParseMatch(args.match);
   run.members = RoundoffMembers(run.config, run.options, ro, &run.skipped);

@@ -36,6 +36,7 @@ struct RoundoffRun {
   // diverged: its metrics are not numbers) or no member did; `failure` says which.
   std::optional<EnsembleSummary> summary;
   std::string failure;
+  Notes notes;  // the loop options given that have no effect (cli/cli_util.h)
 };
 
 // Validates (UsageError on bad input) and runs the ensemble over args.threads threads.

@@ -60,21 +60,17 @@ void RegisterSimulate(CLI::App& app, Action* action) {
                   "With --trajectory: seconds between rows (first sample at or after each "
                   "multiple) [every sample]");
   sub->callback([args, action] {
-    *action = [args]() {
-      const auto [config, options] = BuildLoop(*args);
-      if (args->every && !args->trajectory) Note("--every is used with --trajectory only");
-      if (args->trajectory) {
-        TrajectoryFile::CheckPath(*args->trajectory);
-        if (args->every && !(std::isfinite(*args->every) && *args->every > 0))
-          throw UsageError("--every must be > 0 (seconds between trajectory rows)");
-      }
+    *action = WithNotes([args](Notes* notes) {
+      const auto [config, options] = BuildLoop(*args, notes);
+      if (args->trajectory) TrajectoryFile::CheckPath(*args->trajectory);
+      const double every = TrajectoryEvery(args->every, args->trajectory.has_value(), notes);
       std::optional<TrajectoryFile> file;
       SimulationResult r;
       try {
         if (args->trajectory) {
           file.emplace(*args->trajectory, config.scheme);
           Recording rec;
-          rec.every = args->every.value_or(0.0);
+          rec.every = every;
           rec.sink = [&file](const TrajectorySample& s) { file->Write(s); };
           r = Simulate(config, options, &rec);
           file->Commit();
@@ -83,13 +79,13 @@ void RegisterSimulate(CLI::App& app, Action* action) {
         }
       } catch (const TrajectoryIoError& e) {
         // An I/O failure, not bad input: its own message, exit 1 (docs/cli.md §6.2).
-        DiscardNotes();
+        notes->clear();
         fmt::print(stderr, "obsverify: error: --trajectory: {}\n", e.what());
         return 1;
       }
       // How the scheme was realised (sta-implicit under a continuous-time solver), on stderr
       // like every note; the JSON carries it too.
-      if (!r.note.empty()) Note(r.note);
+      if (!r.note.empty()) notes->push_back(r.note);
       // The input was validated in BuildLoop(); a failure here is the solver's (step limit,
       // unresolved chattering, a CVODE error): a result with its time and reason, exit 1.
       if (args->json) {
@@ -102,7 +98,7 @@ void RegisterSimulate(CLI::App& app, Action* action) {
               "plant bit for bit (see `obsverify roundoff`)\n");
       }
       return r.status == SimulationStatus::kFailed ? 1 : 0;
-    };
+    });
   });
 }
 

@@ -7,12 +7,18 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <exception>
+#include <functional>
 #include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <span>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "cli/cli_util.h"
@@ -38,20 +44,54 @@ namespace py = pybind11;
 namespace obsverify::python {
 namespace {
 
-// The CLI holds its notes until a command has run (cli/cli_util.h): a call prints them when it
-// returns, and drops them when it raises, as the command line does.
-struct Notes {
-  Notes() = default;
-  Notes(const Notes&) = delete;
-  Notes& operator=(const Notes&) = delete;
-  ~Notes() {
-    if (std::uncaught_exceptions() > 0) {
-      cli::DiscardNotes();
-    } else {
-      cli::FlushNotes();
+// A call's notes (cli/cli_util.h) as a Python list: the package issues them as warnings and
+// simulate() returns them with its result.
+py::list NotesList(const cli::Notes& notes) {
+  py::list l;
+  for (const std::string& n : notes) l.append(py::str(n));
+  return l;
+}
+
+// Runs `work` (with the GIL released) on a thread of its own while this thread looks for signals
+// every few milliseconds, holding the GIL only for the check: a signal whose handler raises
+// (Ctrl-C) sets the flag the run's job loops read (studies/parallel_for.h), and once the workers
+// have stopped the handler's exception is raised here. Signals are seen on the main thread only,
+// as in Python; elsewhere this is just the run.
+void RunInterruptible(const std::function<void(const std::atomic<bool>*)>& work) {
+  std::atomic<bool> stop{false};
+  std::mutex m;
+  std::condition_variable cv;
+  bool finished = false, interrupted = false;
+  std::exception_ptr error;
+  {
+    py::gil_scoped_release release;
+    std::thread runner([&] {
+      try {
+        work(&stop);
+      } catch (...) {
+        error = std::current_exception();
+      }
+      const std::lock_guard lock(m);
+      finished = true;
+      cv.notify_one();
+    });
+    std::unique_lock lock(m);
+    while (!cv.wait_for(lock, std::chrono::milliseconds(50), [&] { return finished; })) {
+      if (interrupted) continue;
+      lock.unlock();
+      {
+        const py::gil_scoped_acquire gil;
+        interrupted = PyErr_CheckSignals() != 0;
+      }
+      if (interrupted) stop = true;
+      lock.lock();
     }
+    lock.unlock();
+    runner.join();
   }
-};
+  if (interrupted) throw py::error_already_set();
+  if (error) std::rethrow_exception(error);
+}
 
 using cli::UsageError;
 
@@ -134,19 +174,20 @@ py::array_t<double> Adopt(std::vector<double>&& v) {
   return py::array_t<double>(static_cast<py::ssize_t>(owned->size()), owned->data(), free);
 }
 
-py::tuple SimulateLoop(const py::dict& kw, bool trajectory, double every) {
+py::tuple SimulateLoop(const py::dict& kw, bool trajectory, std::optional<double> every) {
   const cli::LoopArgs args = LoopArgsFrom(kw);
   nlohmann::json j;
+  cli::Notes notes;
   auto columns = std::make_unique<Columns>();
   {
     py::gil_scoped_release release;
-    const Notes notes;
-    const auto [config, options] = cli::BuildLoop(args);
+    const auto [config, options] = cli::BuildLoop(args, &notes);
+    const double interval = cli::TrajectoryEvery(every, trajectory, &notes);
     // eo = xh1 - x1 of the STA schemes (the observer's first state, docs/model.md §1); the I&I
     // observer has no output error.
     const bool sta = IsSta(config.scheme);
     Recording rec;
-    rec.every = every;
+    rec.every = interval;
     Columns* c = columns.get();
     rec.sink = [c, sta](const TrajectorySample& s) {
       c->t.push_back(s.t);
@@ -158,6 +199,7 @@ py::tuple SimulateLoop(const py::dict& kw, bool trajectory, double every) {
       c->eo.push_back(sta ? s.x[2] - s.x[0] : std::nan(""));
     };
     const SimulationResult r = Simulate(config, options, trajectory ? &rec : nullptr);
+    if (!r.note.empty()) notes.push_back(r.note);
     j = cli::SimulationJson(config, options, r);
   }
   py::object traj = py::none();
@@ -172,20 +214,20 @@ py::tuple SimulateLoop(const py::dict& kw, bool trajectory, double every) {
     d["eo"] = Adopt(std::move(columns->eo));
     traj = std::move(d);
   }
-  return py::make_tuple(ToPython(j), traj);
+  return py::make_tuple(ToPython(j), traj, NotesList(notes));
 }
 
 // obsverify converge --json (cli/converge_command.cc).
-py::object Converge(const py::dict& kw, const std::string& dts, const std::string& reference,
-                    int threads) {
+py::tuple Converge(const py::dict& kw, const std::string& dts, const std::string& reference,
+                   int threads) {
   cli::LoopArgs args = LoopArgsFrom(kw);
   args.dt.reset();
   nlohmann::json j;
+  cli::Notes notes;
   {
     py::gil_scoped_release release;
-    const Notes notes;
     if (threads < 0) throw UsageError("--threads must be >= 0");
-    auto [config, options] = cli::BuildLoop(args, /*require_step=*/false);
+    auto [config, options] = cli::BuildLoop(args, &notes, /*require_step=*/false);
     ConvergenceOptions co;
     co.dts = cli::ParseNumbers("--dts", dts);
     co.reference_solver = reference == "none" ? "" : reference;
@@ -194,13 +236,13 @@ py::object Converge(const py::dict& kw, const std::string& dts, const std::strin
     if (!ValidateConvergence(config, options, co, &error)) throw UsageError(error);
     j = cli::ConvergenceJson(RunConvergence(config, options, co));
   }
-  return ToPython(j);
+  return py::make_tuple(ToPython(j), NotesList(notes));
 }
 
 // obsverify roundoff --json: the command's own functions (cli/roundoff_command.h).
-py::object Roundoff(const py::dict& kw, const std::string& realisations, const std::string& kicks,
-                    const std::string& magnitudes, double scale, const std::string& match,
-                    int threads) {
+py::tuple Roundoff(const py::dict& kw, const std::string& realisations, const std::string& kicks,
+                   const std::string& magnitudes, double scale, const std::string& match,
+                   int threads) {
   cli::RoundoffArgs args;
   static_cast<cli::LoopArgs&>(args) = LoopArgsFrom(kw);
   args.realisations = realisations;
@@ -210,40 +252,44 @@ py::object Roundoff(const py::dict& kw, const std::string& realisations, const s
   args.match = match;
   args.threads = threads;
   nlohmann::json j;
+  cli::Notes notes;
   {
     py::gil_scoped_release release;
-    const Notes notes;
-    j = cli::RoundoffJson(cli::ComputeRoundoff(args));
+    const cli::RoundoffRun run = cli::ComputeRoundoff(args);
+    j = cli::RoundoffJson(run);
+    notes = run.notes;
   }
-  return ToPython(j);
+  return py::make_tuple(ToPython(j), NotesList(notes));
 }
 
 // obsverify study --json (cli/study_command.cc).
 py::object RunStudies(const std::vector<std::string>& files, int threads) {
   nlohmann::json j;
-  {
-    py::gil_scoped_release release;
+  RunInterruptible([&](const std::atomic<bool>* stop) {
     if (threads < 0) throw UsageError("--threads must be >= 0");
     std::vector<Study> studies;
     for (const std::string& f : files) studies.push_back(LoadStudy(f));
-    const StudySet set = StudySet::Run(studies, {threads, false});
+    RunnerOptions options{threads, false};
+    options.stop = stop;
+    const StudySet set = StudySet::Run(studies, options);
     nlohmann::json all = nlohmann::json::array();
     for (const StudyResults& s : set.results()) all.push_back(cli::StudyResultsJson(s));
     j = {{"studies", all}};
-  }
+  });
   return ToPython(j);
 }
 
 // obsverify verify --json (cli/verify_command.cc).
 py::object Verify(const std::string& data, int threads) {
   nlohmann::json j;
-  {
-    py::gil_scoped_release release;
+  RunInterruptible([&](const std::atomic<bool>* stop) {
     if (threads < 0) throw UsageError("--threads must be >= 0");
+    RunnerOptions options{threads, false};
+    options.stop = stop;
     const std::unique_ptr<Verification> v =
-        Verification::Run(data.empty() ? cli::DefaultDataDir() : data, {threads, false});
+        Verification::Run(data.empty() ? cli::DefaultDataDir() : data, options);
     j = cli::ClaimsJson(*v);
-  }
+  });
   return ToPython(j);
 }
 
@@ -278,6 +324,9 @@ PYBIND11_MODULE(_core, m) {
       PyErr_SetString(PyExc_ValueError, e.what());
     } catch (const obsverify::DataFileError& e) {
       PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const py::cast_error& e) {
+      // A wrong type that reached _core past the package's own checks.
+      PyErr_SetString(PyExc_TypeError, e.what());
     }
   });
   m.def("simulate", &SimulateLoop, py::arg("kw"), py::arg("trajectory"), py::arg("every"));

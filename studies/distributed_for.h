@@ -15,6 +15,7 @@
 // its command joins the distributed ones in cli/main.cc (docs/mpi.md §4).
 #pragma once
 
+#include <atomic>
 #include <functional>
 #include <string>
 #include <vector>
@@ -32,13 +33,16 @@ namespace obsverify {
 std::vector<std::string> DistributeJobs(JobExchange& exchange, long n, int threads,
                                         const std::function<void(long, ByteWriter&)>& encode);
 
+// `stop` is ParallelFor's, for a run without an exchange (the ranks of an MPI run are stopped
+// by their launcher).
 template <class T, class Job>
 void DistributedFor(JobExchange* exchange, long n, int threads, std::vector<T>& out, const Job& job,
-                    const std::function<void(long)>& on_done = {}) {
+                    const std::function<void(long)>& on_done = {},
+                    const std::atomic<bool>* stop = nullptr) {
   out.resize(static_cast<std::size_t>(n));
   if (exchange == nullptr) {
     ParallelFor(
-        n, threads, [&](long i) { out[i] = job(i); }, on_done);
+        n, threads, [&](long i) { out[i] = job(i); }, on_done, stop);
     return;
   }
   const std::vector<std::string> bytes =
@@ -53,8 +57,9 @@ void DistributedFor(JobExchange* exchange, long n, int threads, std::vector<T>& 
 // The same with the installed exchange (none: threads only).
 template <class T, class Job>
 void DistributedFor(long n, int threads, std::vector<T>& out, const Job& job,
-                    const std::function<void(long)>& on_done = {}) {
-  DistributedFor(ActiveJobExchange(), n, threads, out, job, on_done);
+                    const std::function<void(long)>& on_done = {},
+                    const std::atomic<bool>* stop = nullptr) {
+  DistributedFor(ActiveJobExchange(), n, threads, out, job, on_done, stop);
 }
 
 }  // namespace obsverify

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <condition_variable>
@@ -231,6 +232,43 @@ TEST(DistributedFor, EveryRankCountAndThreadCountGivesTheThreadedResults) {
         }
       }
   }
+}
+
+TEST(ParallelFor, AStopFlagEndsTheLoopBetweenJobs) {
+  // One thread: job 3 raises the flag, so job 4 never starts and the loop says so.
+  std::atomic<bool> stop{false};
+  std::vector<int> ran(10, 0);
+  EXPECT_THROW(ParallelFor(
+                   10, 1,
+                   [&](long i) {
+                     ran[i] = 1;
+                     if (i == 3) stop = true;
+                   },
+                   {}, &stop),
+               Cancelled);
+  EXPECT_EQ(ran, (std::vector<int>{1, 1, 1, 1, 0, 0, 0, 0, 0, 0}));
+  // Threads: the running jobs finish, no new one starts.
+  stop = false;
+  std::atomic<long> count{0};
+  EXPECT_THROW(ParallelFor(
+                   1000, 4,
+                   [&](long i) {
+                     ++count;
+                     if (i == 5) stop = true;
+                   },
+                   {}, &stop),
+               Cancelled);
+  EXPECT_LT(count.load(), 1000);
+  // A flag that stays down changes nothing: every job, the threaded loop's results.
+  stop = false;
+  std::vector<SimulationResult> plain, watched;
+  DistributedFor(nullptr, 13, 2, plain, Synthetic);
+  DistributedFor(nullptr, 13, 2, watched, Synthetic, {}, &stop);
+  ASSERT_EQ(watched.size(), plain.size());
+  for (std::size_t i = 0; i < plain.size(); ++i) ExpectSameBits(watched[i], plain[i]);
+  // Raised after the last job, it is no cancellation: nothing was left.
+  EXPECT_NO_THROW(ParallelFor(
+      3, 1, [&](long i) { stop = i == 2; }, {}, &stop));
 }
 
 TEST(DistributedFor, JobsAreDealtRoundRobin) {

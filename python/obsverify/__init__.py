@@ -2,27 +2,41 @@
 
 Every function takes the CLI's options as keyword arguments with the CLI's defaults (docs/cli.md)
 and returns what ``obsverify <command> --json`` prints, as plain dicts and lists (ready for
-``pandas.DataFrame``). Bad arguments raise ValueError with the CLI's message. The runs release
-the GIL, so Python threads can run several at once.
+``pandas.DataFrame``). A bad value raises ValueError with the CLI's message; an argument of the
+wrong type (a string or a bool for a number, a float for an integer, None for a required string)
+raises TypeError. The CLI's notes (an option that has no effect) are issued as ``Note`` warnings,
+and simulate() also returns them as ``Result.notes``. The runs release the GIL, so Python threads
+can run several at once; Ctrl-C stops a study() or verify() between its jobs.
 """
 
-from numbers import Real
+import os
+import warnings
+from numbers import Integral, Real
 
 from . import _core
 
-__all__ = ["simulate", "converge", "roundoff", "study", "verify", "solvers", "Result"]
+__all__ = ["simulate", "converge", "roundoff", "study", "verify", "solvers", "Result", "Note"]
 
 _TRAJECTORY = ("t", "x1", "x2", "xh", "u", "e1", "eo")
+_LONG = (-2**63, 2**63 - 1)
+_INT = (-2**31, 2**31 - 1)
+
+
+class Note(UserWarning):
+    """A note of the CLI (``obsverify: note: ...`` on its stderr): an option that was given but
+    has no effect on this run, such as ``nu`` with a scheme other than sta-bl."""
 
 
 class Result(dict):
     """A simulate() result: the CLI's JSON keys (ise, itae, isc, steps, status, config, ...) by
     item or attribute, and with trajectory=True the NumPy arrays t, x1, x2, xh, u, e1, eo
-    (attributes, and all of them as the dict ``trajectory``)."""
+    (attributes, and all of them as the dict ``trajectory``). ``notes`` is the list of this
+    call's notes."""
 
-    def __init__(self, values, trajectory):
+    def __init__(self, values, trajectory, notes=()):
         super().__init__(values)
         self.trajectory = trajectory
+        self.notes = list(notes)
 
     def __getattr__(self, name):
         if self.trajectory is not None and name in self.trajectory:
@@ -37,39 +51,130 @@ class Result(dict):
         return self["status"] == "ok"
 
 
-def _list(value):
+def _is_number(value):
+    # bool is an int to Python, but True is no gain or step.
+    return isinstance(value, Real) and not isinstance(value, bool)
+
+
+def _type_error(name, what, value):
+    return TypeError(f"{name} must be {what}, not {type(value).__name__}")
+
+
+def _number(name, value, optional=False):
+    if value is None and optional:
+        return None
+    if not _is_number(value):
+        raise _type_error(name, "a number", value)
+    return float(value)
+
+
+def _integer(name, value, bounds, optional=False):
+    if value is None and optional:
+        return None
+    if not isinstance(value, Integral) or isinstance(value, bool):
+        raise _type_error(name, "an integer", value)
+    if not bounds[0] <= int(value) <= bounds[1]:
+        raise ValueError(f"{name} = {int(value)}: out of range [{bounds[0]}, {bounds[1]}]")
+    return int(value)
+
+
+def _text(name, value, optional=False):
+    if value is None and optional:
+        return None
+    if not isinstance(value, str):
+        raise _type_error(name, "a string", value)
+    return value
+
+
+def _is_sequence(value):
+    # A list, a tuple or a one-dimensional NumPy array.
+    return isinstance(value, (list, tuple)) or getattr(value, "ndim", None) == 1
+
+
+def _list(name, value):
     # The CLI's "a,b" text; repr() is the shortest exact decimal, so the C++ side parses back the
     # same double the caller gave.
     if value is None or isinstance(value, str):
         return value
-    if isinstance(value, Real):
-        value = [value]
-    return ",".join(repr(float(v)) for v in value)
+    if _is_number(value):
+        return repr(float(value))
+    if not _is_sequence(value):
+        raise _type_error(name, "a number, a list or tuple of numbers or the CLI's 'a,b'", value)
+    return ",".join(repr(_number(f"{name}[{i}]", v)) for i, v in enumerate(value))
+
+
+def _words(name, value, numbers=False):
+    # A list of names (and, where the option takes them, numbers) as the CLI's "a,b" text.
+    if isinstance(value, str):
+        return value
+    if not _is_sequence(value):
+        raise _type_error(name, "a string or a list or tuple of them", value)
+    items = []
+    for i, v in enumerate(value):
+        if isinstance(v, str):
+            items.append(v)
+        elif numbers:
+            items.append(repr(_number(f"{name}[{i}]", v)))
+        else:
+            raise _type_error(f"{name}[{i}]", "a string", v)
+    return ",".join(items)
+
+
+def _match(value):
+    # {"ise": 0.02988, "isc": 3651} or the CLI's "ise=0.02988,isc=3651".
+    if isinstance(value, str):
+        return value
+    if not isinstance(value, dict):
+        raise _type_error("match", "a string or a dict of metric to number", value)
+    return ",".join(f"{_text('match key', k)}={_number(f'match[{k!r}]', v)!r}"
+                    for k, v in value.items())
+
+
+def _path(name, value):
+    try:
+        return os.fsdecode(os.fspath(value))
+    except TypeError:
+        raise _type_error(name, "a path", value) from None
+
+
+def _issue(notes):
+    # With the GIL held, after the run: each call's own notes.
+    for n in notes:
+        warnings.warn(n, Note, stacklevel=3)
 
 
 def _loop(scheme, kp, kv, dt, L, nu, T, t_from, xh2_0, eo_0, prior, thh_0, k1, gamma, solver,
           rtol, atol, plant_solver, max_steps, plant, reference):
     return {
-        "scheme": scheme, "kp": float(kp), "kv": float(kv), "dt": dt, "L": L, "nu": nu,
-        "T": float(T), "t_from": float(t_from), "xh2_0": float(xh2_0), "eo_0": eo_0,
-        "prior": _list(prior), "thh_0": _list(thh_0), "k1": k1,
-        "gamma": _list(gamma), "solver": solver, "rtol": rtol, "atol": atol,
-        "plant_solver": plant_solver, "max_steps": max_steps, "plant": plant,
-        "reference": reference,
+        "scheme": _text("scheme", scheme), "kp": _number("kp", kp), "kv": _number("kv", kv),
+        "dt": _number("dt", dt, True), "L": _number("L", L, True), "nu": _number("nu", nu, True),
+        "T": _number("T", T), "t_from": _number("t_from", t_from),
+        "xh2_0": _number("xh2_0", xh2_0), "eo_0": _number("eo_0", eo_0, True),
+        "prior": _list("prior", prior), "thh_0": _list("thh_0", thh_0),
+        "k1": _number("k1", k1, True), "gamma": _list("gamma", gamma),
+        "solver": _text("solver", solver), "rtol": _number("rtol", rtol, True),
+        "atol": _number("atol", atol, True),
+        "plant_solver": _text("plant_solver", plant_solver, True),
+        "max_steps": _integer("max_steps", max_steps, _LONG, True),
+        "plant": _text("plant", plant), "reference": _text("reference", reference, True),
     }
 
 
 def simulate(scheme, kp, kv, *, dt=None, L=None, nu=None, T=60.0, t_from=0.0, xh2_0=0.0,
              eo_0=None, prior=None, thh_0=None, k1=None, gamma=None, solver="euler", rtol=None,
              atol=None, plant_solver=None, max_steps=None, plant="pendulum", reference=None,
-             trajectory=False, every=0.0):
+             trajectory=False, every=None):
     """One closed loop: ``obsverify simulate --json`` (docs/cli.md). None means the CLI's
     default (prior: the true friction, thh_0 0,0, gamma 0.03,1, nu 5, k1 1, rtol/atol
-    1e-8/1e-10). trajectory=True records every step (or every ``every`` seconds)."""
+    1e-8/1e-10). trajectory=True records every step, or every ``every`` seconds (> 0, as the
+    CLI's --every)."""
     kw = _loop(scheme, kp, kv, dt, L, nu, T, t_from, xh2_0, eo_0, prior, thh_0, k1, gamma,
                solver, rtol, atol, plant_solver, max_steps, plant, reference)
-    values, traj = _core.simulate(kw, bool(trajectory), float(every))
-    return Result(values, traj)
+    if not isinstance(trajectory, bool):
+        raise _type_error("trajectory", "a bool", trajectory)
+    values, traj, notes = _core.simulate(kw, bool(trajectory), _number("every", every, True))
+    _issue(notes)
+    return Result(values, traj, notes)
 
 
 def converge(scheme, kp, kv, *, dts=(1e-3, 5e-4, 2.5e-4, 1.25e-4), reference="cvode-bdf",
@@ -81,7 +186,10 @@ def converge(scheme, kp, kv, *, dts=(1e-3, 5e-4, 2.5e-4, 1.25e-4), reference="cv
     --trajectory (paper | multisine)."""
     kw = _loop(scheme, kp, kv, None, L, nu, T, t_from, xh2_0, eo_0, prior, thh_0, k1, gamma,
                solver, rtol, atol, plant_solver, max_steps, plant, trajectory_kind)
-    return _core.converge(kw, _list(dts), reference or "none", int(threads))
+    values, notes = _core.converge(kw, _list("dts", dts), _text("reference", reference, True)
+                                   or "none", _integer("threads", threads, _INT))
+    _issue(notes)
+    return values
 
 
 def roundoff(scheme, kp, kv, *, realisations="plain,fused,order-b,order-c", kicks="eo,x2,xh2",
@@ -90,24 +198,31 @@ def roundoff(scheme, kp, kv, *, realisations="plain,fused,order-b,order-c", kick
              T=60.0, t_from=0.0, xh2_0=0.0, eo_0=None, prior=None, thh_0=None, k1=None,
              gamma=None, solver="euler", rtol=None, atol=None, plant_solver=None,
              max_steps=None, plant="pendulum", reference=None):
-    """Round-off ensemble: ``obsverify roundoff --json``."""
+    """Round-off ensemble: ``obsverify roundoff --json``. realisations, kicks and magnitudes
+    are the CLI's "a,b" text or lists of names (magnitudes: numbers or "ulp"); match is the
+    CLI's "ise=V,isc=V" or a dict such as {"ise": 0.02988}."""
     kw = _loop(scheme, kp, kv, dt, L, nu, T, t_from, xh2_0, eo_0, prior, thh_0, k1, gamma,
                solver, rtol, atol, plant_solver, max_steps, plant, reference)
-    return _core.roundoff(kw, str(realisations), str(kicks), str(magnitudes), float(scale),
-                          str(match), int(threads))
+    values, notes = _core.roundoff(
+        kw, _words("realisations", realisations), _words("kicks", kicks),
+        _words("magnitudes", magnitudes, numbers=True), _number("scale", scale), _match(match),
+        _integer("threads", threads, _INT))
+    _issue(notes)
+    return values
 
 
 def study(*paths, threads=0):
     """Study files (TOML, docs/study_format.md): ``obsverify study --json``."""
-    if len(paths) == 1 and not isinstance(paths[0], str):
+    if len(paths) == 1 and _is_sequence(paths[0]):
         paths = tuple(paths[0])
-    return _core.study([str(p) for p in paths], int(threads))
+    return _core.study([_path("path", p) for p in paths], _integer("threads", threads, _INT))
 
 
 def verify(*, data=None, threads=0):
     """Every claim of the paper with its verdict: ``obsverify verify --json``; data is the
     folder with claims.toml and studies/ ($OBSVERIFY_DATA, else the source's data/)."""
-    return _core.verify(str(data) if data is not None else "", int(threads))
+    return _core.verify(_path("data", data) if data is not None else "",
+                        _integer("threads", threads, _INT))
 
 
 def solvers():

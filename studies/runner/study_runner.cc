@@ -191,7 +191,7 @@ void StudySet::RunFigures(const RunnerOptions& options) {
           results_[ladders[i].study].convergence[ladders[i].entry] =
               RunConvergence(c.config, c.options, co);
         },
-        progress.Callback());
+        progress.Callback(), options.stop);
   }
   {
     ProgressLine progress =
@@ -202,7 +202,7 @@ void StudySet::RunFigures(const RunnerOptions& options) {
           StudyResults& s = results_[traces[i].study];
           s.traces[traces[i].entry] = RecordTrace(*s.study, s.study->traces[traces[i].entry]);
         },
-        progress.Callback());
+        progress.Callback(), options.stop);
   }
   RunMaps(options);
   for (StudyResults& s : results_)
@@ -382,7 +382,7 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
           }
           return r;
         },
-        progress.Callback());
+        progress.Callback(), options.stop);
   }
   std::vector<JobResult> out(jobs.size());
   for (std::size_t u = 0; u < units.size(); ++u)
@@ -427,17 +427,20 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
     }
   }
   std::vector<Metrics> rig_metrics;
-  DistributedFor(static_cast<long>(rig_jobs.size()), options.threads, rig_metrics, [&](long i) {
-    const RigJob& j = rig_jobs[i];
-    const RigRunSpec& spec = studies[j.study].rig_runs[j.run];
-    RigSynthOptions o;
-    o.experiment = RigExperiment::kTracking;
-    o.scheme = spec.scheme;
-    o.gains = spec.gains;
-    o.L = spec.L;
-    o.seed = spec.seeds[j.seed];
-    return SynthesiseTrackingRun(o).metrics;
-  });
+  DistributedFor(
+      static_cast<long>(rig_jobs.size()), options.threads, rig_metrics,
+      [&](long i) {
+        const RigJob& j = rig_jobs[i];
+        const RigRunSpec& spec = studies[j.study].rig_runs[j.run];
+        RigSynthOptions o;
+        o.experiment = RigExperiment::kTracking;
+        o.scheme = spec.scheme;
+        o.gains = spec.gains;
+        o.L = spec.L;
+        o.seed = spec.seeds[j.seed];
+        return SynthesiseTrackingRun(o).metrics;
+      },
+      {}, options.stop);
   for (std::size_t i = 0; i < rig_jobs.size(); ++i) {
     const RigJob& j = rig_jobs[i];
     set.results_[j.study].rig_runs[j.run].per_seed[j.seed] = rig_metrics[i];

@@ -4,6 +4,7 @@
 // thread or rank count. Derived rows are then evaluated from the results.
 #pragma once
 
+#include <atomic>
 #include <map>
 #include <optional>
 #include <span>
@@ -94,6 +95,9 @@ struct RunnerOptions {
   // Also run the ladders, traces, spectra, maps and work-precision sweeps (what the report
   // shows beside the tables; no claim measures them).
   bool figures = false;
+  // Set by a caller that may cancel the run (the Python module, on Ctrl-C): read between jobs;
+  // once true, Run throws Cancelled (studies/parallel_for.h). Null: never cancelled.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 // The results of a set of studies and the resolution of references into them.
