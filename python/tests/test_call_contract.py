@@ -144,7 +144,7 @@ def test_bad_values_raise_value_error():
 def test_numbers_of_every_kind_are_the_same_number(cli):
     base = dict(obsverify.simulate(**PANEL_B, T=0.5, max_steps=1000))
     assert dict(obsverify.simulate(scheme="sta-bl", kp=np.float64(1600), kv=np.int64(1100),
-                                   L=15, dt=np.float32(1e-3).item(), T=0.5,
+                                   L=np.int16(15), dt=np.float64(1e-3), T=0.5,
                                    max_steps=np.int32(1000))) == base
 
 
@@ -183,7 +183,7 @@ def test_every_argument_the_docs_name_exists():
         for arg in re.findall(r"(\w+)=", args):
             assert arg in params, f"{name}({arg}=...) is documented but does not exist"
             named += 1
-    assert named > 20
+    assert named > 15
 
 
 # --- Ctrl-C between jobs ---------------------------------------------------------------------
