@@ -97,6 +97,9 @@ struct RunnerOptions {
   // Also run the ladders, traces, spectra, maps and work-precision sweeps (what the report
   // shows beside the tables; no claim measures them).
   bool figures = false;
+  // Set by a caller that may cancel the run (the Python module, on Ctrl-C): read between jobs;
+  // once true, Run throws Cancelled (studies/parallel_for.h). Null: never cancelled.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 // The longest chain of derived rows evaluated at once, each row waiting for the value of the
