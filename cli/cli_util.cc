@@ -3,9 +3,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <optional>
 #include <vector>
@@ -156,5 +159,18 @@ std::string HelpDefault(const std::array<double, 2>& x) {
 }
 
 void PrintJson(const nlohmann::json& j) { std::cout << j.dump(2) << '\n'; }
+
+std::string FlushStandardOutput() {
+  // stdio first, for its errno: std::cout writes through stdout (synchronised with stdio), and
+  // its own flush would lose the reason with the buffer.
+  errno = 0;
+  const bool flushed = std::fflush(stdout) == 0;
+  const int error = errno;
+  std::cout.flush();
+  if (flushed && std::ferror(stdout) == 0 && !std::cout.fail()) return "";
+  if (!flushed && error != 0) return std::strerror(error);
+  // The failed write was an earlier one, whose buffer stdio has dropped with its errno.
+  return "an earlier write failed";
+}
 
 }  // namespace obsverify::cli

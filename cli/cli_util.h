@@ -76,5 +76,8 @@ std::string HelpDefault(const std::array<double, 2>& x);
 
 // One JSON object on stdout, full double precision (non-finite numbers become null).
 void PrintJson(const nlohmann::json& j);
+// Flushes std::cout and stdio's stdout: the empty string when everything printed reached the
+// output, else why not ("No space left on device"). main() turns a failure into an I/O error.
+std::string FlushStandardOutput();
 
 }  // namespace obsverify::cli

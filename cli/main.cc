@@ -7,6 +7,7 @@
 #include "cli/commands.h"
 #include "cli/mpi_session.h"
 #include "studies/job_exchange.h"
+#include "studies/signal_cleanup.h"
 
 namespace {
 
@@ -20,6 +21,17 @@ std::string OneLine(std::string s) {
 int Fail(const std::string& what) {
   std::cerr << "obsverify: error: " << OneLine(what) << '\n';
   return obsverify::cli::kExitUsage;
+}
+
+// What the command printed must have reached stdout: a full disk or /dev/full is an I/O error
+// (exit 1, one line and no notes), not a silent exit 0. Sets *failed when it was.
+int CheckStdout(int code, bool* failed = nullptr) {
+  const std::string why = obsverify::cli::FlushStandardOutput();
+  if (failed != nullptr) *failed = !why.empty();
+  if (why.empty()) return code;
+  obsverify::cli::DiscardNotes();
+  std::cerr << "obsverify: I/O error: cannot write standard output: " << why << '\n';
+  return code != 0 ? code : obsverify::cli::kExitFailure;
 }
 
 int Run(int argc, char** argv, obsverify::cli::MpiSession& mpi) {
@@ -45,9 +57,9 @@ int Run(int argc, char** argv, obsverify::cli::MpiSession& mpi) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);  // the help of the subcommand asked about, exit 0
+    return CheckStdout(app.exit(e));  // the help of the subcommand asked about, exit 0
   } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
+    return CheckStdout(app.exit(e));
   } catch (const CLI::ParseError& e) {
     // CLI::App::exit would print the whole help on some errors; the contract is one line.
     return Fail(e.what());
@@ -59,7 +71,9 @@ int Run(int argc, char** argv, obsverify::cli::MpiSession& mpi) {
     if (!mpi.Begin(!subcommands.empty() && DistributesCommand(subcommands.front()->get_name())))
       return 0;
     if (!action) return Fail("no subcommand given");
-    const int code = action();
+    bool stdout_failed = false;
+    const int code = CheckStdout(action(), &stdout_failed);
+    if (stdout_failed) return code;
     // Only now: an error is exactly one line. Rank 0 alone speaks for an MPI run.
     if (obsverify::WritesOutput()) {
       FlushNotes();
@@ -87,5 +101,7 @@ int Run(int argc, char** argv, obsverify::cli::MpiSession& mpi) {
 int main(int argc, char** argv) {
   // MPI is initialised only when an MPI launcher started the program (cli/mpi_session.h).
   obsverify::cli::MpiSession mpi(&argc, &argv);
+  // A signal removes the temporary file of a write in progress and the progress line.
+  obsverify::InstallSignalCleanup();
   return mpi.Finish(Run(argc, argv, mpi));
 }

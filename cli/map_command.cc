@@ -2,12 +2,12 @@
 // figure over a grid of two run parameters, as text grids, JSON, or CSV.
 #include <fmt/format.h>
 
-#include <fstream>
 #include <memory>
 #include <vector>
 
 #include "cli/cli_util.h"
 #include "cli/commands.h"
+#include "replay/atomic_file.h"
 #include "reports/map_report.h"
 #include "studies/job_exchange.h"
 #include "studies/progress.h"
@@ -32,11 +32,13 @@ std::vector<const MapSpec*> Selected(const Study& s, const MapArgs& a) {
   return out;
 }
 
+// Through the atomic writer (docs/cli.md §6.17): the old file stays whole until the new one is.
 void WriteCsv(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  out.close();
-  if (!out) throw IoError("cannot write " + path);
+  try {
+    WriteFileAtomically(path, text);
+  } catch (const FileWriteError& e) {
+    throw IoError(e.what());
+  }
 }
 
 int RunMaps(const MapArgs& a) {
@@ -48,6 +50,14 @@ int RunMaps(const MapArgs& a) {
     throw UsageError(e.what());
   }
   const std::vector<const MapSpec*> specs = Selected(study, a);
+  // A --csv that can never be written (a directory, a FIFO) is refused before the work.
+  if (!a.csv.empty() && WritesOutput()) {
+    try {
+      WriteTarget(a.csv);
+    } catch (const FileWriteError& e) {
+      throw IoError(e.what());
+    }
+  }
   std::vector<MapResult> results;
   for (const MapSpec* spec : specs) {
     MapOptions o = spec->options;

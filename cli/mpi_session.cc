@@ -131,9 +131,10 @@ MpiSession::MpiSession(int* argc, char*** argv) {
   MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
   MPI_Comm_size(MPI_COMM_WORLD, &size_);
   if (const char* t = std::getenv("OBSVERIFY_MPI_TIMEOUT"); t != nullptr) {
-    char* end = nullptr;
-    timeout_ = std::strtod(t, &end);
-    if (*t == '\0' || *end != '\0' || !(timeout_ > 0) || timeout_ > 1e9) {
+    // The command line's number syntax (docs/cli.md §6.1): no spaces, no hex, no inf.
+    const bool number = NumberSyntaxError(t).empty();
+    timeout_ = number ? ParseNumber("OBSVERIFY_MPI_TIMEOUT", t) : 0;
+    if (!number || !(timeout_ > 0) || timeout_ > 1e9) {
       timeout_error_ =
           std::string("OBSVERIFY_MPI_TIMEOUT = '") + t + "': must be a number of seconds > 0";
       timeout_ = 0;

@@ -22,6 +22,7 @@ struct SimulateArgs : LoopArgs {
   bool json = false;
   std::optional<std::string> trajectory;
   std::optional<double> every;
+  std::optional<double> max_trajectory_bytes;
 };
 
 void PrintTable(const LoopConfig& c, const SimulationOptions& o, const SimulationResult& r) {
@@ -59,20 +60,28 @@ void RegisterSimulate(CLI::App& app, Action* action) {
   sub->add_option("--every", args->every,
                   "With --trajectory: seconds between rows (first sample at or after each "
                   "multiple) [every sample]");
+  sub->add_option("--max-trajectory-bytes", args->max_trajectory_bytes,
+                  "With --trajectory: the largest file accepted, in bytes [2147483648 = 2 GiB]");
   sub->callback([args, action] {
     *action = [args]() {
       const auto [config, options] = BuildLoop(*args);
       if (args->every && !args->trajectory) Note("--every is used with --trajectory only");
+      if (args->max_trajectory_bytes && !args->trajectory)
+        Note("--max-trajectory-bytes is used with --trajectory only");
+      const double max_bytes = args->max_trajectory_bytes.value_or(kDefaultTrajectoryBytes);
       if (args->trajectory) {
         TrajectoryFile::CheckPath(*args->trajectory);
         if (args->every && !(std::isfinite(*args->every) && *args->every > 0))
           throw UsageError("--every must be > 0 (seconds between trajectory rows)");
+        if (!(max_bytes > 0))
+          throw UsageError(fmt::format("--max-trajectory-bytes = {:g}: must be > 0", max_bytes));
+        CheckTrajectorySize(options, args->every.value_or(0.0), CsvTrajectoryLimit(max_bytes));
       }
       std::optional<TrajectoryFile> file;
       SimulationResult r;
       try {
         if (args->trajectory) {
-          file.emplace(*args->trajectory, config.scheme);
+          file.emplace(*args->trajectory, config.scheme, max_bytes);
           Recording rec;
           rec.every = args->every.value_or(0.0);
           rec.sink = [&file](const TrajectorySample& s) { file->Write(s); };
@@ -82,9 +91,10 @@ void RegisterSimulate(CLI::App& app, Action* action) {
           r = Simulate(config, options);
         }
       } catch (const TrajectoryIoError& e) {
-        // An I/O failure, not bad input: its own message, exit 1 (docs/cli.md §6.2).
+        // An I/O failure, not bad input: its own message, exit 1 (docs/cli.md §6.2). The first
+        // failed write ends the run.
         DiscardNotes();
-        fmt::print(stderr, "obsverify: error: --trajectory: {}\n", e.what());
+        fmt::print(stderr, "obsverify: I/O error: --trajectory: {}\n", e.what());
         return 1;
       }
       // How the scheme was realised (sta-implicit under a continuous-time solver), on stderr

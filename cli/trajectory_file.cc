@@ -1,14 +1,11 @@
 #include "cli/trajectory_file.h"
 
-#include <fcntl.h>
 #include <fmt/format.h>
 #include <sys/stat.h>
-#include <unistd.h>
 
-#include <cerrno>
-#include <cstring>
+#include <cmath>
 #include <filesystem>
-#include <vector>
+#include <limits>
 
 #include "cli/cli_util.h"
 
@@ -16,14 +13,61 @@ namespace obsverify::cli {
 namespace fs = std::filesystem;
 namespace {
 
-std::string Errno() { return std::strerror(errno); }
-
 fs::path Directory(const std::string& path) {
   const fs::path dir = fs::path(path).parent_path();
   return dir.empty() ? fs::path(".") : dir;
 }
 
+std::string Bytes(double b) {
+  if (b >= 1073741824.0) return fmt::format("{:.3g} GiB", b / 1073741824.0);
+  if (b >= 1048576.0) return fmt::format("{:.3g} MiB", b / 1048576.0);
+  if (b >= 1024.0) return fmt::format("{:.3g} KiB", b / 1024.0);
+  return fmt::format("{:.0f} bytes", b);
+}
+
 }  // namespace
+
+double TrajectoryRows(const SimulationOptions& options, double every) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const double thinned = every > 0 ? std::floor(options.T / every * (1 + 1e-12)) + 1 : inf;
+  // A grid (fixed-step and sampled solvers): one sample per grid point at most.
+  if (!std::isnan(options.dt) && options.dt > 0)
+    return std::min(thinned, std::floor(options.T / options.dt * (1 + 1e-12)) + 1);
+  // A solver that picks its own steps: unknown in advance without --every (such a run is held
+  // to the limit row by row, CheckTrajectoryRows).
+  return thinned;
+}
+
+void CheckTrajectoryRows(std::size_t rows, const TrajectoryLimit& limit) {
+  if (static_cast<double>(rows) * limit.bytes_per_row > limit.bytes)
+    throw UsageError(TrajectoryLimitMessage(limit, std::numeric_limits<double>::infinity()));
+}
+
+TrajectoryLimit CsvTrajectoryLimit(double max_bytes) {
+  return {max_bytes, kCsvBytesPerColumn * kTrajectoryCsvColumns, "--trajectory",
+          "raise it with --max-trajectory-bytes, or thin the rows with --every"};
+}
+
+TrajectoryLimit ArrayTrajectoryLimit() {
+  return {kDefaultTrajectoryBytes, kArrayBytesPerRow, "trajectory=True",
+          "thin the rows with every (seconds between rows)"};
+}
+
+std::string TrajectoryLimitMessage(const TrajectoryLimit& limit, double estimate_bytes) {
+  const std::string size = std::isfinite(estimate_bytes)
+                               ? "would take about " + Bytes(estimate_bytes) + ", over"
+                               : "grew past";
+  return fmt::format("{}: the recording {} the limit of {:.0f} bytes ({}); {}", limit.what, size,
+                     limit.bytes, Bytes(limit.bytes), limit.raise);
+}
+
+void CheckTrajectorySize(const SimulationOptions& options, double every,
+                         const TrajectoryLimit& limit) {
+  const double bytes = TrajectoryRows(options, every) * limit.bytes_per_row;
+  // An adaptive run without --every is unknown in advance; the writer holds it to the limit.
+  if (std::isfinite(bytes) && bytes > limit.bytes)
+    throw UsageError(TrajectoryLimitMessage(limit, bytes));
+}
 
 void TrajectoryFile::CheckPath(const std::string& path) {
   if (path.empty()) throw UsageError("--trajectory: empty file name");
@@ -41,44 +85,20 @@ void TrajectoryFile::CheckPath(const std::string& path) {
     throw UsageError("--trajectory: directory '" + dir.string() + "' does not exist");
 }
 
-TrajectoryFile::TrajectoryFile(std::string path, Scheme scheme)
-    : path_(std::move(path)), has_eo_(IsSta(scheme)) {
-  // A fresh name in the same directory (so that rename() is atomic), created exclusively.
-  std::string name =
-      (Directory(path_) / ("." + fs::path(path_).filename().string() + ".XXXXXX")).string();
-  std::vector<char> buf(name.begin(), name.end());
-  buf.push_back('\0');
-  const int fd = ::mkstemp(buf.data());
-  if (fd < 0) throw TrajectoryIoError("cannot create a file next to '" + path_ + "': " + Errno());
-  temp_ = buf.data();
-  // mkstemp creates the file 0600; give it the mode an ordinary new file would have.
-  const mode_t mask = ::umask(0);
-  ::umask(mask);
-  ::fchmod(fd, 0666 & ~mask);
-  file_ = ::fdopen(fd, "w");
-  if (file_ == nullptr) {
-    const std::string why = Errno();
-    ::close(fd);
-    ::unlink(temp_.c_str());
-    throw TrajectoryIoError("cannot write '" + temp_ + "': " + why);
+TrajectoryFile::TrajectoryFile(std::string path, Scheme scheme, double max_bytes)
+    : path_(std::move(path)), max_bytes_(max_bytes), has_eo_(IsSta(scheme)) {
+  try {
+    file_ = std::make_unique<AtomicFile>(path_);
+    file_->Write(has_eo_ ? "t,x1,x2,xh1,xh2,u,u_raw,e1,eo,v\n"
+                         : "t,x1,x2,x2I,thI1,thI2,u,u_raw,e1,v\n");
+  } catch (const FileWriteError& e) {
+    throw TrajectoryIoError(e.what());
   }
-  const char* header =
-      has_eo_ ? "t,x1,x2,xh1,xh2,u,u_raw,e1,eo,v\n" : "t,x1,x2,x2I,thI1,thI2,u,u_raw,e1,v\n";
-  if (std::fputs(header, file_) < 0) Fail();
 }
 
-void TrajectoryFile::Fail() {
-  if (!failed_) error_ = Errno();
-  failed_ = true;
-}
-
-TrajectoryFile::~TrajectoryFile() {
-  if (file_ != nullptr) std::fclose(file_);
-  if (!committed_ && !temp_.empty()) ::unlink(temp_.c_str());
-}
+TrajectoryFile::~TrajectoryFile() = default;
 
 void TrajectoryFile::Write(const TrajectorySample& s) {
-  if (failed_) return;
   // Shortest round-trip representation: full precision.
   fmt::memory_buffer row;
   fmt::format_to(std::back_inserter(row), "{}", s.t);
@@ -86,18 +106,23 @@ void TrajectoryFile::Write(const TrajectorySample& s) {
   fmt::format_to(std::back_inserter(row), ",{},{},{}", s.out.u, s.out.u_raw, s.out.e1);
   if (has_eo_) fmt::format_to(std::back_inserter(row), ",{}", s.x[2] - s.x[0]);
   fmt::format_to(std::back_inserter(row), ",{}\n", s.out.v);
-  if (std::fwrite(row.data(), 1, row.size(), file_) != row.size()) Fail();
+  if (static_cast<double>(file_->size() + row.size()) > max_bytes_) {
+    throw UsageError(TrajectoryLimitMessage(CsvTrajectoryLimit(max_bytes_),
+                                            std::numeric_limits<double>::infinity()));
+  }
+  try {
+    file_->Write(std::string_view(row.data(), row.size()));
+  } catch (const FileWriteError& e) {
+    throw TrajectoryIoError(e.what());
+  }
 }
 
 void TrajectoryFile::Commit() {
-  if (!failed_ && (std::fflush(file_) != 0 || std::ferror(file_) != 0)) Fail();
-  const int close_status = std::fclose(file_);
-  file_ = nullptr;
-  if (!failed_ && close_status != 0) Fail();
-  if (failed_) throw TrajectoryIoError("cannot write '" + path_ + "': " + error_);
-  if (::rename(temp_.c_str(), path_.c_str()) != 0)
-    throw TrajectoryIoError("cannot replace '" + path_ + "': " + Errno());
-  committed_ = true;
+  try {
+    file_->Commit();
+  } catch (const FileWriteError& e) {
+    throw TrajectoryIoError(e.what());
+  }
 }
 
 }  // namespace obsverify::cli

@@ -19,6 +19,7 @@
 #include "cli/data_dir.h"
 #include "cli/loop_options.h"
 #include "cli/roundoff_command.h"
+#include "cli/trajectory_file.h"
 #include "reports/claims_json.h"
 #include "reports/convergence_json.h"
 #include "reports/result_json.h"
@@ -142,13 +143,16 @@ py::tuple SimulateLoop(const py::dict& kw, bool trajectory, double every) {
     py::gil_scoped_release release;
     const Notes notes;
     const auto [config, options] = cli::BuildLoop(args);
+    const cli::TrajectoryLimit limit = cli::ArrayTrajectoryLimit();
+    if (trajectory) cli::CheckTrajectorySize(options, every, limit);
     // eo = xh1 - x1 of the STA schemes (the observer's first state, docs/model.md §1); the I&I
     // observer has no output error.
     const bool sta = IsSta(config.scheme);
     Recording rec;
     rec.every = every;
     Columns* c = columns.get();
-    rec.sink = [c, sta](const TrajectorySample& s) {
+    rec.sink = [c, sta, &limit](const TrajectorySample& s) {
+      cli::CheckTrajectoryRows(c->t.size() + 1, limit);
       c->t.push_back(s.t);
       c->x1.push_back(s.x[0]);
       c->x2.push_back(s.x[1]);

@@ -51,55 +51,101 @@ std::string WriteTarget(const std::string& path) {
   }
 }
 
-void WriteFileAtomically(const std::string& path, std::string_view contents) {
-  const fs::path target = WriteTarget(path);
-  if (!target.has_filename()) Fail(path, "it names a directory");
+namespace {
+
+// ".NAME.XXXXXX" in `dir`, NAME cut to fit the directory's limit on a name's length.
+std::string TempPattern(const fs::path& dir, const std::string& name) {
+  long max = ::pathconf(dir.c_str(), _PC_NAME_MAX);
+  if (max <= 0) max = 255;
+  constexpr std::size_t kAround = 8;  // the leading '.' and ".XXXXXX"
+  std::string stem = name;
+  if (stem.size() + kAround > static_cast<std::size_t>(max))
+    stem.resize(static_cast<std::size_t>(max) > kAround ? max - kAround : 1);
+  return (dir / fmt::format(".{}.XXXXXX", stem)).string();
+}
+
+// The mode the replaced file has, or an ordinary new file's (0666 & ~umask).
+mode_t TargetMode(const fs::path& target) {
+  struct stat st;
+  if (::stat(target.c_str(), &st) == 0) return st.st_mode & 07777;
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  return 0666 & ~mask;
+}
+
+constexpr std::size_t kBufferBytes = 1 << 16;
+
+}  // namespace
+
+AtomicFile::AtomicFile(const std::string& path) : path_(path), target_(WriteTarget(path)) {
+  const fs::path target = target_;
+  if (!target.has_filename()) obsverify::Fail(path, "it names a directory");
   const fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
   // A fresh name beside the target (same file system, so rename() is atomic), created
   // exclusively: whatever else is in the directory is never touched.
-  std::string name = (dir / fmt::format(".{}.XXXXXX", target.filename().string())).string();
+  const std::string name = TempPattern(dir, target.filename().string());
   std::vector<char> buf(name.begin(), name.end());
   buf.push_back('\0');
-  const int fd = ::mkstemp(buf.data());
-  if (fd < 0) Fail(path, "cannot create a temporary file in '" + dir.string() + "': " + Errno());
-  const std::string temp = buf.data();
-  auto fail = [&](const std::string& why) {
-    ::close(fd);
-    ::unlink(temp.c_str());
-    Fail(path, why);
-  };
+  fd_ = ::mkstemp(buf.data());
+  if (fd_ < 0)
+    obsverify::Fail(path, "cannot create a temporary file in '" + dir.string() + "': " + Errno());
+  temp_ = buf.data();
+  on_signal_ = std::make_unique<RemoveOnSignal>(temp_);
   // mkstemp creates 0600; a replaced file keeps its mode, a new one gets the usual default.
-  struct stat st;
-  mode_t mode;
-  if (::stat(target.c_str(), &st) == 0) {
-    mode = st.st_mode & 07777;
-  } else {
-    const mode_t mask = ::umask(0);
-    ::umask(mask);
-    mode = 0666 & ~mask;
-  }
-  if (::fchmod(fd, mode) != 0) fail(Errno());
-  const char* p = contents.data();
-  std::size_t left = contents.size();
+  if (::fchmod(fd_, TargetMode(target)) != 0) Fail(Errno());
+  buffer_.reserve(kBufferBytes);
+}
+
+AtomicFile::~AtomicFile() {
+  if (fd_ >= 0) ::close(fd_);
+  if (!committed_ && !temp_.empty()) ::unlink(temp_.c_str());
+}
+
+void AtomicFile::Fail(const std::string& why) {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+  ::unlink(temp_.c_str());
+  on_signal_.reset();
+  temp_.clear();
+  obsverify::Fail(path_, why);
+}
+
+void AtomicFile::Flush() {
+  if (fd_ < 0) obsverify::Fail(path_, "the file was already closed");
+  const char* p = buffer_.data();
+  std::size_t left = buffer_.size();
   while (left > 0) {
-    const ssize_t n = ::write(fd, p, left);
+    const ssize_t n = ::write(fd_, p, left);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) fail(n < 0 ? Errno() : "short write");
+    if (n <= 0) Fail(n < 0 ? Errno() : "short write");
     p += n;
     left -= static_cast<std::size_t>(n);
   }
+  buffer_.clear();
+}
+
+void AtomicFile::Write(std::string_view bytes) {
+  buffer_.append(bytes);
+  size_ += bytes.size();
+  if (buffer_.size() >= kBufferBytes) Flush();
+}
+
+void AtomicFile::Commit() {
+  Flush();
   // On disk before the rename: a crash leaves the old file or the whole new one.
-  if (::fsync(fd) != 0) fail(Errno());
-  if (::close(fd) != 0) {
-    const std::string why = Errno();
-    ::unlink(temp.c_str());
-    Fail(path, why);
-  }
-  if (::rename(temp.c_str(), target.c_str()) != 0) {
-    const std::string why = Errno();
-    ::unlink(temp.c_str());
-    Fail(path, why);
-  }
+  if (::fsync(fd_) != 0) Fail(Errno());
+  const int fd = fd_;
+  fd_ = -1;
+  if (::close(fd) != 0) Fail(Errno());
+  if (::rename(temp_.c_str(), target_.c_str()) != 0) Fail(Errno());
+  committed_ = true;
+  on_signal_.reset();
+}
+
+void WriteFileAtomically(const std::string& path, std::string_view contents) {
+  AtomicFile file(path);
+  file.Write(contents);
+  file.Commit();
 }
 
 }  // namespace obsverify

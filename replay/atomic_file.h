@@ -2,13 +2,17 @@
 // the contents go to a fresh temporary file in the target's own directory (mkstemp, so no other
 // file is ever opened, truncated or removed), are flushed, and the temporary file is renamed
 // over the target, which is atomic within one file system. A symbolic link is followed to the
-// file it names and that file is replaced; the link itself stays a link. A failure removes the
-// temporary file and leaves the target as it was.
+// file it names and that file is replaced; the link itself stays a link. A replaced file keeps
+// its permission bits. A failure, or a signal that ends the program, removes the temporary file
+// and leaves the target as it was.
 #pragma once
 
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+
+#include "studies/signal_cleanup.h"
 
 namespace obsverify {
 
@@ -27,5 +31,36 @@ std::string WriteTarget(const std::string& path);
 // gets the mode an ordinary new file would have (0666 & ~umask); a replaced file keeps its own.
 // Throws FileWriteError.
 void WriteFileAtomically(const std::string& path, std::string_view contents);
+
+// The same, streamed: contents are appended as they are produced (buffered, never all held in
+// memory) and the file replaces its target only at Commit(). The temporary name is
+// ".NAME.XXXXXX", with NAME shortened when that would exceed the directory's name limit.
+class AtomicFile {
+ public:
+  // Creates the temporary file beside WriteTarget(path); throws FileWriteError.
+  explicit AtomicFile(const std::string& path);
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+  // Removes the temporary file unless Commit() renamed it.
+  ~AtomicFile();
+
+  // Throws FileWriteError at the first failed write, naming the file and the reason.
+  void Write(std::string_view bytes);
+  // Flushes, syncs and renames the temporary file over the target; throws FileWriteError.
+  void Commit();
+  // Bytes written so far.
+  unsigned long long size() const { return size_; }
+  const std::string& temp_path() const { return temp_; }
+
+ private:
+  void Flush();
+  [[noreturn]] void Fail(const std::string& why);
+
+  std::string path_, target_, temp_, buffer_;
+  std::unique_ptr<RemoveOnSignal> on_signal_;
+  int fd_ = -1;
+  unsigned long long size_ = 0;
+  bool committed_ = false;
+};
 
 }  // namespace obsverify

@@ -3,6 +3,8 @@
 // JSON under tables/.
 #include <fmt/format.h>
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -58,9 +60,10 @@ void MapSection(ReportContext& ctx, const StudyResults& s, const MapSpec& spec,
     const std::string file = base + "_" + suffix + ".svg";
     std::ofstream out(ctx.plots_dir / file, std::ios::binary);
     out << HeatmapSvg(heatmap);
+    out.close();
     if (!out) {
       ++ctx.plots_failed;
-      ctx.doc.Paragraph("Plot " + file + " not written.");
+      ctx.doc.Paragraph("Plot " + file + " not written: " + std::strerror(errno) + ".");
       continue;
     }
     std::string caption = heatmap.title + ".";

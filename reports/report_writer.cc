@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -17,7 +19,8 @@ namespace fs = std::filesystem;
 void WriteFile(const fs::path& p, const std::string& text) {
   std::ofstream out(p, std::ios::binary);
   out << text;
-  if (!out) throw OutputError("cannot write " + p.string());
+  out.close();  // the last flush can fail too (a full disk)
+  if (!out) throw OutputError("cannot write " + p.string() + ": " + std::strerror(errno));
 }
 
 // The report's sections in order; each renders results computed by the runner.

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "studies/signal_cleanup.h"
+
 namespace obsverify {
 namespace {
 
@@ -37,6 +39,9 @@ ProgressLine ProgressLine::OnStderr(std::string label, long total, bool enabled)
       [](std::string_view text) {
         std::fwrite(text.data(), 1, text.size(), stderr);
         std::fflush(stderr);
+        // What stays on the line after the last '\r', for a signal to erase.
+        const std::size_t cr = text.rfind('\r');
+        SetStderrLineWidth(cr == std::string_view::npos ? 0 : text.size() - cr - 1);
       },
       [t0] {
         return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

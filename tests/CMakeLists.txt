@@ -54,6 +54,8 @@ obsverify_add_test(cli_studies_test cli_studies_test.cc)
 obsverify_add_test(reports_test reports_test.cc)
 # What the tool writes and what it may replace (docs/cli.md §6.17).
 obsverify_add_test(safe_output_test safe_output_test.cc)
+# The single-file writers, stdout, trajectory limits and signals (docs/cli.md §6.2, §6.17).
+obsverify_add_test(write_safety_test write_safety_test.cc)
 obsverify_add_test(map_test map_test.cc)
 obsverify_add_test(progress_test progress_test.cc)
 

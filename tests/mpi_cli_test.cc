@@ -189,11 +189,14 @@ TEST(MpiCli, BadInputIsOneLineFromRankZero) {
   const auto lines = ObsverifyLines(r.err);
   ASSERT_EQ(lines.size(), 1u) << r.err;
   EXPECT_TRUE(lines[0].starts_with("obsverify: error: ")) << lines[0];
-  const CliRun t = RunMpi(2, {"study", "x.toml"}, {{"OBSVERIFY_MPI_TIMEOUT", "soon"}});
-  EXPECT_EQ(t.status, 2);
-  ASSERT_EQ(ObsverifyLines(t.err).size(), 1u) << t.err;
-  EXPECT_EQ(ObsverifyLines(t.err)[0],
-            "obsverify: error: OBSVERIFY_MPI_TIMEOUT = 'soon': must be a number of seconds > 0");
+  // The command line's number syntax: no words, no hex, no spaces, no inf.
+  for (const std::string bad : {"soon", "0x10", " 5", "5 ", "inf", "1e3s"}) {
+    const CliRun t = RunMpi(2, {"study", "x.toml"}, {{"OBSVERIFY_MPI_TIMEOUT", bad}});
+    EXPECT_EQ(t.status, 2) << bad;
+    ASSERT_EQ(ObsverifyLines(t.err).size(), 1u) << t.err;
+    EXPECT_EQ(ObsverifyLines(t.err)[0], "obsverify: error: OBSVERIFY_MPI_TIMEOUT = '" + bad +
+                                            "': must be a number of seconds > 0");
+  }
 }
 
 TEST(MpiCli, AFailedRankIsNamedByRankZero) {
@@ -220,7 +223,7 @@ TEST(MpiCli, ASilentRankIsReportedAfterTheTimeout) {
   EXPECT_NE(r.status, 0);
   EXPECT_EQ(r.out, "");
   const auto lines = ObsverifyLines(r.err);
-  ASSERT_GE(lines.size(), 1u) << r.err;
+  ASSERT_EQ(lines.size(), 1u) << r.err;
   EXPECT_EQ(lines[0],
             "obsverify: error: rank 2: sent no results within 2 s (OBSVERIFY_MPI_TIMEOUT); "
             "stopping every rank");
