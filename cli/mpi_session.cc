@@ -49,6 +49,8 @@ namespace {
 // arrive in order, and a rank starts round r + 1 only after rank 0 answered round r, so the
 // round number in each header is a check, not a routing key.
 constexpr int kTagUp = 1, kTagDown = 2;
+// Seconds ranks 2, 3, ... wait beyond rank 1 for rank 0's answer.
+constexpr double kOtherRanksGrace = 10;
 enum class Kind : std::uint64_t { kShare = 1, kFailed, kFinal, kAll, kStop };
 
 // An MPI launcher sets these in every rank's environment: OpenMPI (OMPI_COMM_WORLD_SIZE), any
@@ -258,6 +260,9 @@ std::string MpiSession::SendAndAwait(const std::string& bytes, double seconds) {
   bool sent = false;
   std::string answer;
   bool answered = false;
+  // Every rank waits for rank 0 alike: rank 1 alone reports a silent rank 0, the others give it
+  // time to (their MPI_Abort would add a line each).
+  if (seconds >= 0 && rank_ > 1) seconds += kOtherRanksGrace;
   const auto start = std::chrono::steady_clock::now();
   Poll poll;
   while (!(sent && answered)) {

@@ -231,6 +231,21 @@ TEST(MpiCli, ASilentRankIsReportedAfterTheTimeout) {
   std::filesystem::remove(study);
 }
 
+TEST(MpiCli, ASilentRankZeroIsReportedOnce) {
+  const std::string study = SmallStudy();
+  const CliRun r =
+      RunMpi(3, {"study", study, "--json"},
+             {{"OBSVERIFY_MPI_TEST_HANG_RANK", "0"}, {"OBSVERIFY_MPI_TIMEOUT", "2"}}, "hang0");
+  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(r.out, "");
+  const auto lines = ObsverifyLines(r.err);
+  ASSERT_EQ(lines.size(), 1u) << r.err;
+  EXPECT_EQ(lines[0],
+            "obsverify: error: rank 1: no answer from rank 0 within 4 s (OBSVERIFY_MPI_TIMEOUT); "
+            "stopping every rank");
+  std::filesystem::remove(study);
+}
+
 TEST(MpiCli, WithoutALauncherMpiIsNotStarted) {
   // The test hooks act only on a rank; started directly, the program is its threaded self.
   const std::string study = SmallStudy();
