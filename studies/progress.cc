@@ -37,9 +37,11 @@ ProgressLine ProgressLine::OnStderr(std::string label, long total, bool enabled)
   return ProgressLine(
       std::move(label), total,
       [](std::string_view text) {
+        // For a signal to erase: while the text is written, at most all of it; then what stays
+        // on the line after its last '\r'.
+        SetStderrLineWidth(text.size());
         std::fwrite(text.data(), 1, text.size(), stderr);
         std::fflush(stderr);
-        // What stays on the line after the last '\r', for a signal to erase.
         const std::size_t cr = text.rfind('\r');
         SetStderrLineWidth(cr == std::string_view::npos ? 0 : text.size() - cr - 1);
       },

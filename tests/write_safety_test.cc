@@ -378,7 +378,7 @@ TEST(WriteSafety, ASignalErasesTheProgressLine) {
   const std::string tail = text.substr(cr + 1);
   EXPECT_TRUE(!tail.empty() && tail.back() == '\r' &&
               tail.find_first_not_of(' ') == tail.size() - 1)
-      << "left on the terminal: '" << tail << "'";
+      << "left on the terminal: '" << tail << "' after " << ::testing::PrintToString(text);
 }
 
 // docs/cli.md -----------------------------------------------------------------------------
