@@ -149,6 +149,7 @@ std::vector<Command> Commands(const std::string& synth_out, const std::string& s
     Command s{"simulate", {"simulate"}, LoopBase(true), LoopOptions(true, "--reference")};
     s.options.push_back({"--trajectory", Kind::kPath});
     s.options.push_back({"--every", Kind::kNumber});
+    s.options.push_back({"--max-trajectory-bytes", Kind::kNumber});
     c.push_back(s);
   }
   {
