@@ -49,6 +49,8 @@ namespace {
 // arrive in order, and a rank starts round r + 1 only after rank 0 answered round r, so the
 // round number in each header is a check, not a routing key.
 constexpr int kTagUp = 1, kTagDown = 2;
+// Seconds ranks 2, 3, ... wait beyond rank 1 for rank 0's answer.
+constexpr double kOtherRanksGrace = 10;
 enum class Kind : std::uint64_t { kShare = 1, kFailed, kFinal, kAll, kStop };
 
 // An MPI launcher sets these in every rank's environment: OpenMPI (OMPI_COMM_WORLD_SIZE), any
@@ -131,9 +133,10 @@ MpiSession::MpiSession(int* argc, char*** argv) {
   MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
   MPI_Comm_size(MPI_COMM_WORLD, &size_);
   if (const char* t = std::getenv("OBSVERIFY_MPI_TIMEOUT"); t != nullptr) {
-    char* end = nullptr;
-    timeout_ = std::strtod(t, &end);
-    if (*t == '\0' || *end != '\0' || !(timeout_ > 0) || timeout_ > 1e9) {
+    // The command line's number syntax (docs/cli.md §6.1): no spaces, no hex, no inf.
+    const bool number = NumberSyntaxError(t).empty();
+    timeout_ = number ? ParseNumber("OBSVERIFY_MPI_TIMEOUT", t) : 0;
+    if (!number || !(timeout_ > 0) || timeout_ > 1e9) {
       timeout_error_ =
           std::string("OBSVERIFY_MPI_TIMEOUT = '") + t + "': must be a number of seconds > 0";
       timeout_ = 0;
@@ -257,6 +260,9 @@ std::string MpiSession::SendAndAwait(const std::string& bytes, double seconds) {
   bool sent = false;
   std::string answer;
   bool answered = false;
+  // Every rank waits for rank 0 alike: rank 1 alone reports a silent rank 0, the others give it
+  // time to (their MPI_Abort would add a line each).
+  if (seconds >= 0 && rank_ > 1) seconds += kOtherRanksGrace;
   const auto start = std::chrono::steady_clock::now();
   Poll poll;
   while (!(sent && answered)) {
