@@ -8,6 +8,7 @@
 
 #include "cli/cli_util.h"
 #include "cli/commands.h"
+#include "cli/roundoff_command.h"
 #include "reports/map_report.h"
 #include "studies/job_exchange.h"
 #include "studies/progress.h"
@@ -21,6 +22,7 @@ struct MapArgs {
   std::string file, csv, only;
   int threads = 0;
   bool json = false, no_progress = false;
+  WorkLimits limits = {};
 };
 
 std::vector<const MapSpec*> Selected(const Study& s, const MapArgs& a) {
@@ -39,6 +41,19 @@ void WriteCsv(const std::string& path, const std::string& text) {
   if (!out) throw IoError("cannot write " + path);
 }
 
+// Every selected map is counted before the first is planned: one line with the entry's line.
+void CheckLimits(const std::vector<const MapSpec*>& specs, const MapArgs& a) {
+  std::string why;
+  if (!a.limits.IsValid(&why)) throw UsageError(why);
+  for (const MapSpec* spec : specs) {
+    MapOptions o = spec->options;
+    o.limits = a.limits;
+    if (!WithinLimits(MapWork(o), a.limits, &why))
+      throw UsageError(a.file + ":" + std::to_string(spec->line) + ": map '" + spec->id +
+                       "' needs " + why);
+  }
+}
+
 int RunMaps(const MapArgs& a) {
   if (a.threads < 0) throw UsageError("--threads must be >= 0");
   Study study;
@@ -48,10 +63,12 @@ int RunMaps(const MapArgs& a) {
     throw UsageError(e.what());
   }
   const std::vector<const MapSpec*> specs = Selected(study, a);
+  CheckLimits(specs, a);
   std::vector<MapResult> results;
   for (const MapSpec* spec : specs) {
     MapOptions o = spec->options;
     o.threads = a.threads;
+    o.limits = a.limits;
     const MapPlan plan = PlanMap(o);
     ProgressLine progress =
         ProgressLine::OnStderr("map " + spec->id, static_cast<long>(plan.jobs.size()),
@@ -86,6 +103,7 @@ void RegisterMap(CLI::App& app, Action* action) {
   sub->add_option("--map", args->only, "Only the map with this id");
   sub->add_option("--csv", args->csv, "Also write every point as CSV to this file");
   sub->add_option("--threads", args->threads, "Worker threads [hardware concurrency]");
+  AddWorkLimitOptions(sub, &args->limits);
   sub->add_flag("--json", args->json, "Print one JSON object instead of text grids");
   sub->add_flag("--no-progress", args->no_progress, "No progress line on stderr");
   sub->callback([args, action] { *action = [args] { return RunMaps(*args); }; });

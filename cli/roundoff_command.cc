@@ -170,6 +170,12 @@ RoundoffRun ComputeRoundoff(const RoundoffArgs& args) {
   std::tie(run.config, run.options) = BuildLoop(args);
   const RoundoffOptions ro = ParseRoundoffOptions(args);
   run.match = ParseMatch(args.match);
+  // Counted before a member is built: the exact run and every member, each T / dt steps.
+  WorkCount work;
+  work.Add(1 + RoundoffMemberCount(run.config, run.options, ro), run.options);
+  std::string why;
+  if (!args.limits.IsValid(&why)) throw UsageError(why);
+  if (!WithinLimits(work, args.limits, &why)) throw UsageError("the ensemble needs " + why);
   run.members = RoundoffMembers(run.config, run.options, ro, &run.skipped);
   // The exact run, then the members batch by batch (studies/member_batches.h: lanes where they
   // are bit-identical to the scalar loop), over the ranks of an MPI run too
@@ -179,11 +185,7 @@ RoundoffRun ComputeRoundoff(const RoundoffArgs& args) {
   std::vector<std::vector<SimulationResult>> unit_out;
   DistributedFor(static_cast<long>(batches.size()) + 1, args.threads, unit_out, [&](long i) {
     if (i == 0) return std::vector<SimulationResult>{Simulate(run.config, run.options)};
-    const MemberBatch& b = batches[i - 1];
-    std::vector<SimulationResult> all(run.members.size()), r;
-    RunMemberBatch(run.config, run.options, run.members, b, all);
-    for (int m : b.members) r.push_back(std::move(all[m]));
-    return r;
+    return RunMemberBatch(run.config, run.options, run.members, batches[i - 1]);
   });
   run.results.resize(run.members.size() + 1);
   run.results[0] = std::move(unit_out[0][0]);
@@ -219,6 +221,15 @@ nlohmann::json RoundoffJson(const RoundoffRun& run) {
   return j;
 }
 
+void AddWorkLimitOptions(CLI::App* sub, WorkLimits* limits) {
+  sub->add_option(
+      "--max-runs", limits->runs,
+      "Most simulations, refused before anything runs [" + std::to_string(kDefaultMaxRuns) + "]");
+  sub->add_option("--max-total-steps", limits->total_steps,
+                  "Most steps in all, T / dt summed over the simulations [" +
+                      std::to_string(kDefaultMaxTotalSteps) + "]");
+}
+
 void RegisterRoundoff(CLI::App& app, Action* action) {
   auto args = std::make_shared<RoundoffArgs>();
   CLI::App* sub = app.add_subcommand(
@@ -235,6 +246,7 @@ void RegisterRoundoff(CLI::App& app, Action* action) {
   sub->add_option("--match", args->match,
                   "Figures a member must reproduce jointly, e.g. ise=0.02988,isc=3651");
   sub->add_option("--threads", args->threads, "Worker threads [hardware concurrency]");
+  AddWorkLimitOptions(sub, &args->limits);
   sub->add_flag("--json", args->json, "Print one JSON object instead of a table");
   sub->callback([args, action] { *action = [args]() { return RunRoundoff(*args); }; });
 }

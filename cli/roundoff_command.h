@@ -11,6 +11,11 @@
 #include "cli/loop_options.h"
 #include "studies/roundoff.h"
 #include "studies/spec/published_value.h"
+#include "studies/work_limits.h"
+
+namespace CLI {
+class App;
+}  // namespace CLI
 
 namespace obsverify::cli {
 
@@ -22,6 +27,7 @@ struct RoundoffArgs : LoopArgs {
   std::string match;  // "ise=0.02988,isc=3651": figures a member must reproduce jointly
   int threads = 0;
   bool json = false;
+  WorkLimits limits = {};  // --max-runs, --max-total-steps
 };
 
 struct RoundoffRun {
@@ -38,8 +44,11 @@ struct RoundoffRun {
   std::string failure;
 };
 
-// Validates (UsageError on bad input) and runs the ensemble over args.threads threads.
+// Validates (UsageError on bad input, an ensemble beyond args.limits included) and runs the
+// ensemble over args.threads threads.
 RoundoffRun ComputeRoundoff(const RoundoffArgs& args);
+// The options --max-runs and --max-total-steps (roundoff, study, map: docs/cli.md §6.1).
+void AddWorkLimitOptions(CLI::App* sub, WorkLimits* limits);
 // `obsverify roundoff --json`.
 nlohmann::json RoundoffJson(const RoundoffRun& run);
 

@@ -7,6 +7,7 @@
 
 #include "cli/cli_util.h"
 #include "cli/commands.h"
+#include "cli/roundoff_command.h"
 #include "reports/study_json.h"
 #include "studies/runner/study_runner.h"
 #include "studies/spec/study_file.h"
@@ -18,24 +19,28 @@ void RegisterStudy(CLI::App& app, Action* action) {
     std::vector<std::string> files;
     int threads = 0;
     bool json = false, no_progress = false;
+    WorkLimits limits = {};
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand("study", "Run study files and compare with the paper");
   sub->add_option("files", args->files, "Study files (TOML)")->required();
   sub->add_option("--threads", args->threads, "Worker threads [hardware concurrency]");
+  AddWorkLimitOptions(sub, &args->limits);
   sub->add_flag("--json", args->json, "Print one JSON object instead of tables");
   sub->add_flag("--no-progress", args->no_progress, "No progress line on stderr");
   sub->callback([args, action] {
     *action = [args]() {
       if (args->threads < 0) throw UsageError("--threads must be >= 0");
       std::vector<Study> studies;
+      RunnerOptions options{args->threads, !args->no_progress && StderrIsTerminal()};
+      options.limits = args->limits;
+      StudySet set;
       try {
         for (const std::string& f : args->files) studies.push_back(LoadStudy(f));
+        set = StudySet::Run(studies, options);  // WorkLimitError before anything runs
       } catch (const DataFileError& e) {
         throw UsageError(e.what());
       }
-      const StudySet set =
-          StudySet::Run(studies, {args->threads, !args->no_progress && StderrIsTerminal()});
       if (args->json) {
         nlohmann::json all = nlohmann::json::array();
         for (const StudyResults& s : set.results()) all.push_back(StudyResultsJson(s));

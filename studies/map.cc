@@ -230,8 +230,41 @@ bool MapOptions::IsValid(std::string* error) const {
   return true;
 }
 
+WorkCount MapWork(const MapOptions& o) {
+  WorkCount w;
+  const double nx = static_cast<double>(o.x.values.size());
+  const double ny = static_cast<double>(o.y.values.size());
+  std::array<double, 2> cells = {nx * ny, 0}, members = {0, 0};
+  if (o.over) cells[1] = (o.over_fixes_x ? 1 : nx) * (o.over_fixes_y ? 1 : ny);
+  for (int side = 0; side < (o.over ? 2 : 1); ++side) {
+    const MapSide& s = side == 0 ? o.run : *o.over;
+    if (o.Ensembles() && s.ensemble)
+      members[side] = RoundoffMemberCount(s.config, s.options, o.roundoff);
+    w.runs += cells[side] * (1 + members[side]);
+  }
+  // The steps point by point (T and dt may be axes), once the count bounds the points.
+  if (w.runs > static_cast<double>(o.limits.runs)) return w;
+  for (std::size_t iy = 0; iy < o.y.values.size(); ++iy)
+    for (std::size_t ix = 0; ix < o.x.values.size(); ++ix)
+      for (int side = 0; side < (o.over ? 2 : 1); ++side) {
+        if (side == 1 && ((o.over_fixes_x && ix > 0) || (o.over_fixes_y && iy > 0))) continue;
+        w.steps += (1 + members[side]) * GridStepsOf(MapPointSide(o, side, ix, iy).options);
+      }
+  return w;
+}
+
+bool MapOptions::WithinLimits(std::string* error) const {
+  std::string why;
+  if (!limits.IsValid(&why) || !obsverify::WithinLimits(MapWork(*this), limits, &why)) {
+    if (error) *error = "the map needs " + why;
+    return false;
+  }
+  return true;
+}
+
 MapPlan PlanMap(const MapOptions& o) {
   MapPlan plan;
+  if (!o.WithinLimits(nullptr)) return plan;  // nothing is allocated for a refused map
   const std::size_t nx = o.x.values.size(), ny = o.y.values.size();
   const auto add = [&](int side, std::size_t ix, std::size_t iy) {
     const MapSide s = MapPointSide(o, side, ix, iy);
@@ -290,7 +323,7 @@ MapResult AssembleMap(const MapOptions& o, const MapPlan& plan,
 MapResult RunMap(const MapOptions& o, const MapPlan& plan,
                  const std::function<void(long)>& on_done) {
   std::string error;
-  if (!o.IsValid(&error)) {
+  if (!o.IsValid(&error) || !o.WithinLimits(&error)) {
     MapResult m;
     m.reason = error;
     return m;
@@ -318,7 +351,7 @@ MapResult RunMap(const MapOptions& o, const MapPlan& plan,
 
 MapResult RunMap(const MapOptions& o) {
   std::string error;
-  if (!o.IsValid(&error)) {
+  if (!o.IsValid(&error) || !o.WithinLimits(&error)) {
     MapResult m;
     m.reason = error;
     return m;

@@ -22,6 +22,7 @@
 #include "solvers/simulation_result.h"
 #include "studies/member_batches.h"
 #include "studies/roundoff.h"
+#include "studies/work_limits.h"
 
 namespace obsverify {
 
@@ -75,12 +76,21 @@ struct MapOptions {
   MapPoints points = MapPoints::kExact;
   RoundoffOptions roundoff;  // the members of every ensemble
   int threads = 0;           // ParallelFor's: 0 = hardware concurrency
+  WorkLimits limits = {};    // the most simulations and steps the map may take
 
   bool Ensembles() const { return points != MapPoints::kExact; }
   // Every point's configuration is checked as the simulator would check it; the message names
   // the point ("point kp = 400, kv = 100: SimulationOptions::dt = 0: must be > 0").
   bool IsValid(std::string* error) const;
+  // Whether MapWork(*this) is within `limits`; `error` otherwise: "the map needs 1.2e+08
+  // simulations, more than the limit of 2000000 (--max-runs raises it)". PlanMap and RunMap
+  // refuse a map beyond its limits before a job is built.
+  bool WithinLimits(std::string* error) const;
 };
+
+// The simulations of PlanMap(o) and their steps, counted from the options alone (the steps only
+// when the count is within o.limits.runs: they are summed point by point).
+WorkCount MapWork(const MapOptions& o);
 
 // The configuration of one point of one side (side 0: the run, 1: the denominator).
 MapSide MapPointSide(const MapOptions& o, int side, std::size_t ix, std::size_t iy);
@@ -119,7 +129,8 @@ struct MapPlan {
   std::vector<MapJob> jobs;
   std::vector<Cell> cells[2];  // side 0: xs.size() * ys.size(); side 1: the distinct points
 };
-MapPlan PlanMap(const MapOptions& o);  // o must be valid
+// o must be valid; a map beyond its limits gets an empty plan (RunMap then says why).
+MapPlan PlanMap(const MapOptions& o);
 
 // The map from the jobs' results (parallel to plan.jobs).
 MapResult AssembleMap(const MapOptions& o, const MapPlan& plan,

@@ -1,6 +1,9 @@
 #include "studies/member_batches.h"
 
 #include <algorithm>
+#include <atomic>
+#include <string>
+#include <unordered_map>
 
 #include "solvers/lane_euler_sta.h"
 #include "solvers/simulate.h"
@@ -9,76 +12,103 @@
 namespace obsverify {
 namespace {
 
-// The members as independent runs: a member's batching is BatchJobs()'s (one realisation per
-// batch follows from SameOptions, since a member's options differ from the base only in it).
-std::vector<SimulationJob> MemberJobs(const LoopConfig& base, const SimulationOptions& options,
-                                      std::span<const RoundoffMember> members) {
-  std::vector<SimulationJob> jobs;
-  jobs.reserve(members.size());
-  for (const RoundoffMember& m : members) jobs.push_back({m.Apply(base), m.Apply(options)});
-  return jobs;
+std::atomic<long> member_jobs_built{0};
+
+// A member as an independent run: its batching is BatchJobs()'s (one realisation per batch
+// follows from SameOptions, since a member's options differ from the base only in it).
+SimulationJob MemberJob(const LoopConfig& base, const SimulationOptions& options,
+                        const RoundoffMember& m) {
+  member_jobs_built.fetch_add(1, std::memory_order_relaxed);
+  return {m.Apply(base), m.Apply(options)};
 }
 
 }  // namespace
 
+long MemberJobsBuilt() { return member_jobs_built.load(std::memory_order_relaxed); }
+
 std::vector<MemberBatch> BatchMembers(const LoopConfig& base, const SimulationOptions& options,
                                       std::span<const RoundoffMember> members, int lanes) {
-  return BatchJobs(MemberJobs(base, options, members), lanes);
+  std::vector<SimulationJob> jobs;
+  jobs.reserve(members.size());
+  for (const RoundoffMember& m : members) jobs.push_back(MemberJob(base, options, m));
+  return BatchJobs(jobs, lanes);
 }
 
-void RunMemberBatch(const LoopConfig& base, const SimulationOptions& options,
-                    std::span<const RoundoffMember> members, const MemberBatch& batch,
-                    std::span<SimulationResult> results, int lanes) {
-  std::vector<SimulationResult> r = RunJobBatch(MemberJobs(base, options, members), batch, lanes);
-  for (std::size_t i = 0; i < r.size(); ++i) results[batch.members[i]] = std::move(r[i]);
+// Only the batch's own members become jobs: a batch costs its size, not the ensemble's.
+std::vector<SimulationResult> RunMemberBatch(const LoopConfig& base,
+                                             const SimulationOptions& options,
+                                             std::span<const RoundoffMember> members,
+                                             const MemberBatch& batch, int lanes) {
+  std::vector<SimulationJob> jobs;
+  MemberBatch local{{}, batch.lanes};
+  jobs.reserve(batch.members.size());
+  local.members.reserve(batch.members.size());
+  for (int m : batch.members) {
+    local.members.push_back(static_cast<int>(jobs.size()));
+    jobs.push_back(MemberJob(base, options, members[m]));
+  }
+  return RunJobBatch(jobs, local, lanes);
 }
 
 static_assert(AggregateFieldCount<SimulationOptions>() == 12, "update SameOptions()");
 
-bool SameOptions(const SimulationOptions& a, const SimulationOptions& b) {
-  const auto bytes = [](const SimulationOptions& o) {
-    ByteWriter w;
-    w.Str(o.solver);
-    w.F64(o.dt);
-    w.F64(o.T);
-    w.F64(o.t_from);
-    w.F64(o.sup_from);
-    w.F64(o.rtol);
-    w.F64(o.atol);
-    w.Str(o.plant_solver);
-    w.I64(o.max_steps);
-    w.F64(o.divergence_bound);
-    w.Enum(o.arithmetic);
-    w.Enum(o.jacobian);
-    return w.Take();
-  };
-  return bytes(a) == bytes(b);
+namespace {
+
+// Every field of the options, doubles bit for bit (so that an unset NaN equals an unset NaN).
+std::string OptionsBytes(const SimulationOptions& o) {
+  ByteWriter w;
+  w.Str(o.solver);
+  w.F64(o.dt);
+  w.F64(o.T);
+  w.F64(o.t_from);
+  w.F64(o.sup_from);
+  w.F64(o.rtol);
+  w.F64(o.atol);
+  w.Str(o.plant_solver);
+  w.I64(o.max_steps);
+  w.F64(o.divergence_bound);
+  w.Enum(o.arithmetic);
+  w.Enum(o.jacobian);
+  return w.Take();
 }
 
+// Two runs that LanesSupport each may share a batch exactly when their options are the same and
+// so are their scheme and reference (LanesSupport of the pair): this key says both at once.
+std::string LaneKey(const SimulationJob& job) {
+  ByteWriter w;
+  w.Enum(job.config.scheme);
+  w.Enum(job.config.reference);
+  return OptionsBytes(job.options) + w.Take();
+}
+
+}  // namespace
+
+bool SameOptions(const SimulationOptions& a, const SimulationOptions& b) {
+  return OptionsBytes(a) == OptionsBytes(b);
+}
+
+// At most one open batch per key (a run opens one only when none with its key has room), so the
+// run joins the batch the key names: what a scan of the open batches for the first compatible
+// one finds, without the scan.
 std::vector<MemberBatch> BatchJobs(std::span<const SimulationJob> jobs, int lanes) {
   std::vector<MemberBatch> out;
-  std::vector<std::size_t> open;  // lane batches with room, oldest first
+  std::unordered_map<std::string, std::size_t> open;  // lane batches with room, by key
   for (int j = 0; j < static_cast<int>(jobs.size()); ++j) {
     const SimulationJob& job = jobs[j];
     if (!LanesSupport(std::span(&job.config, 1), job.options, nullptr)) {
       out.push_back({{j}, false});
       continue;
     }
-    bool joined = false;
-    for (std::size_t k = 0; k < open.size() && !joined; ++k) {
-      MemberBatch& b = out[open[k]];
-      const SimulationJob& first = jobs[b.members.front()];
-      const LoopConfig pair[] = {first.config, job.config};
-      if (!SameOptions(first.options, job.options) || !LanesSupport(pair, first.options, nullptr))
-        continue;
-      b.members.push_back(j);
-      if (static_cast<int>(b.members.size()) >= lanes) open.erase(open.begin() + k);
-      joined = true;
-    }
-    if (!joined) {
+    std::string key = LaneKey(job);
+    const auto it = open.find(key);
+    if (it == open.end()) {
       out.push_back({{j}, true});
-      open.push_back(out.size() - 1);
+      open.emplace(std::move(key), out.size() - 1);
+      continue;
     }
+    MemberBatch& b = out[it->second];
+    b.members.push_back(j);
+    if (static_cast<int>(b.members.size()) >= lanes) open.erase(it);
   }
   return out;
 }

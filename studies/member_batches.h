@@ -33,11 +33,17 @@ std::vector<MemberBatch> BatchMembers(const LoopConfig& base, const SimulationOp
                                       std::span<const RoundoffMember> members,
                                       int lanes = kEnsembleLanes);
 
-// Simulates the batch's members: results[m] = Simulate(members[m].Apply(base),
-// members[m].Apply(options)) for every m of the batch; results holds one slot per member.
-void RunMemberBatch(const LoopConfig& base, const SimulationOptions& options,
-                    std::span<const RoundoffMember> members, const MemberBatch& batch,
-                    std::span<SimulationResult> results, int lanes = kEnsembleLanes);
+// Simulates the batch's members, in the order of batch.members: result i is
+// Simulate(members[m].Apply(base), members[m].Apply(options)) for m = batch.members[i]. Only the
+// batch's members are built into runs, so running every batch costs the ensemble's size once.
+std::vector<SimulationResult> RunMemberBatch(const LoopConfig& base,
+                                             const SimulationOptions& options,
+                                             std::span<const RoundoffMember> members,
+                                             const MemberBatch& batch, int lanes = kEnsembleLanes);
+
+// How many member runs BatchMembers() and RunMemberBatch() have built so far, over all threads:
+// one per member each handles (the measure of their planning work that the tests check).
+long MemberJobsBuilt();
 
 // One independent run: a map's point or one of its members (studies/map.h), a sweep's point.
 struct SimulationJob {

@@ -95,6 +95,20 @@ SimulationOptions RoundoffMember::Apply(const SimulationOptions& base) const {
   return o;
 }
 
+namespace {
+
+// Whether realisation a runs for this configuration and solver; `why` receives the reason if not.
+bool Runs(Arithmetic a, const LoopConfig& base, const SimulationOptions& base_options,
+          std::string* why) {
+  if (a == Arithmetic::kVector && !IsSta(base.scheme)) {
+    *why = "--arith vector is defined for the STA schemes only";
+    return false;
+  }
+  return ArithmeticIsValid(a, base_options.solver, why);
+}
+
+}  // namespace
+
 std::vector<RoundoffMember> RoundoffMembers(const LoopConfig& base,
                                             const SimulationOptions& base_options,
                                             const RoundoffOptions& o,
@@ -111,11 +125,7 @@ std::vector<RoundoffMember> RoundoffMembers(const LoopConfig& base,
   std::vector<RoundoffMember> out;
   for (Arithmetic a : o.realisations) {
     std::string why;
-    if (a == Arithmetic::kVector && !IsSta(base.scheme)) {
-      if (skipped) skipped->push_back("--arith vector is defined for the STA schemes only");
-      continue;
-    }
-    if (!ArithmeticIsValid(a, base_options.solver, &why)) {
+    if (!Runs(a, base, base_options, &why)) {
       if (skipped) skipped->push_back(why);
       continue;
     }
@@ -130,6 +140,19 @@ std::vector<RoundoffMember> RoundoffMembers(const LoopConfig& base,
     }
   }
   return out;
+}
+
+double RoundoffMemberCount(const LoopConfig& base, const SimulationOptions& base_options,
+                           const RoundoffOptions& o) {
+  const double kicks =
+      static_cast<double>(o.targets.size()) * static_cast<double>(o.magnitudes.size());
+  double n = 0;
+  for (Arithmetic a : o.realisations) {
+    std::string why;
+    if (!Runs(a, base, base_options, &why)) continue;
+    n += kicks + (a != Arithmetic::kPlain || kicks > 0 ? 1 : 0);
+  }
+  return n;
 }
 
 std::string_view RoundoffClassName(RoundoffClass c) {

@@ -61,6 +61,11 @@ std::vector<RoundoffMember> RoundoffMembers(const LoopConfig& base,
                                             const RoundoffOptions& o,
                                             std::vector<std::string>* skipped = nullptr);
 
+// RoundoffMembers(base, base_options, o).size(), counted without building the list (the bound on
+// an ensemble's size is checked before anything is allocated: studies/work_limits.h).
+double RoundoffMemberCount(const LoopConfig& base, const SimulationOptions& base_options,
+                           const RoundoffOptions& o);
+
 // One mode of a figure's ensemble: a cluster of member values.
 struct Mode {
   double lo = 0, hi = 0, median = 0;

@@ -1,6 +1,7 @@
 // Parameter maps (studies/map.h, docs/study_format.md "Maps"): the file's grid is read strictly,
 // a map's points are bit for bit the separate runs, ratios are member by member, failed points
-// carry no number, and the CSV, JSON and SVG have the shape the report relies on.
+// carry no number, the CSV, JSON and SVG have the shape the report relies on, and a map's size is
+// bounded before anything is planned.
 #include "studies/map.h"
 
 #include <gtest/gtest.h>
@@ -15,6 +16,7 @@
 #include "reports/svg_heatmap.h"
 #include "solvers/simulate.h"
 #include "studies/spec/study_file.h"
+#include "studies/work_limits.h"
 #include "tests/cli_run.h"
 
 namespace obsverify {
@@ -340,6 +342,90 @@ metric = "ise"
   EXPECT_NE(bad.err.find("obsverify: error: --map: no [[map]] 'nope'"), std::string::npos);
   const auto io = test_support::RunCli({"map", path, "--csv", "/nonexistent/dir/x.csv"});
   EXPECT_EQ(io.status, 1) << io.err;
+}
+
+// The count that bounds a map before it is planned is the plan's: every job, its steps.
+TEST(MapLimits, TheCountIsThePlansJobsAndSteps) {
+  for (MapPoints points : {MapPoints::kExact, MapPoints::kBoth}) {
+    MapOptions o = SmallMap(points);
+    o.x = {"T", {1, 2}};  // the steps differ from point to point
+    for (bool fixes_x : {false, true}) {
+      o.over_fixes_x = fixes_x;
+      const MapPlan plan = PlanMap(o);
+      double steps = 0;
+      for (const MapJob& j : plan.jobs) steps += GridStepsOf(j.options);
+      const WorkCount w = MapWork(o);
+      EXPECT_EQ(w.runs, static_cast<double>(plan.jobs.size()));
+      EXPECT_EQ(w.steps, steps);
+    }
+  }
+}
+
+// 100 x 100 points with 1000 kick sizes (some 1.2e8 simulations) are refused before a job is
+// built: no plan, a map that did not run, and the reason names the option that raises the limit.
+TEST(MapLimits, AMapBeyondTheLimitIsRefusedBeforeItIsPlanned) {
+  MapOptions o = SmallMap(MapPoints::kEnsemble);
+  o.x = {"kp", Linspace(1000, 3000, 100)};
+  o.y = {"kv", Linspace(100, 1100, 100)};
+  o.over.reset();
+  o.value = MapValue::kClass;
+  o.roundoff = RoundoffOptions{};
+  o.roundoff.magnitudes = Linspace(1e-15, 1e-12, 1000);
+  ASSERT_TRUE(o.IsValid(nullptr));
+  EXPECT_GT(MapWork(o).runs, 1e8);
+  std::string why;
+  EXPECT_FALSE(o.WithinLimits(&why));
+  EXPECT_EQ(why.rfind("the map needs 1.", 0), 0u) << why;
+  EXPECT_NE(why.find("e+08 simulations, more than the limit of 2000000 (--max-runs raises it)"),
+            std::string::npos)
+      << why;
+  EXPECT_TRUE(PlanMap(o).jobs.empty());
+  const MapResult r = RunMap(o);
+  EXPECT_FALSE(r.ran);
+  EXPECT_EQ(r.reason, why);
+  o.limits.runs = 200'000'000;
+  o.limits.total_steps = 1'000'000'000'000L;
+  EXPECT_TRUE(o.WithinLimits(&why)) << why;
+  o.limits.total_steps = 1'000'000'000L;
+  EXPECT_FALSE(o.WithinLimits(&why));
+  EXPECT_NE(why.find("(--max-total-steps raises it)"), std::string::npos) << why;
+}
+
+// The same map from a file: one line with the file and the entry's line, exit 2, at once.
+TEST(MapCli, AMapBeyondTheLimitIsOneErrorLineWithItsFileAndLine) {
+  std::string magnitudes;
+  for (int k = 0; k < 1000; ++k) {
+    if (k > 0) magnitudes += ", ";
+    magnitudes += std::to_string(k + 1) + "e-15";
+  }
+  const std::string path = Write("big.toml", std::string(kHead) + R"(
+[[map]]
+id = "big"
+scheme = "sta-sign"
+dt = 1e-3
+x = { key = "kp", linspace = [1000, 3000, 100] }
+y = { key = "kv", linspace = [100, 1100, 100] }
+value = "class"
+ensemble = { magnitudes = [)" + magnitudes + "] }\n");
+  const auto r = test_support::RunCli({"map", path, "--json"});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(test_support::Lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("obsverify: error: " + path + ":8: map 'big' needs 1."), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("simulations, more than the limit of 2000000 (--max-runs raises it)"),
+            std::string::npos)
+      << r.err;
+  // Raised, the count passes and the steps are the next limit.
+  const auto steps =
+      test_support::RunCli({"map", path, "--max-runs", "200000000", "--max-total-steps", "1000"});
+  EXPECT_EQ(steps.status, 2) << steps.err;
+  EXPECT_NE(steps.err.find("more than the limit of 1000 (--max-total-steps raises it)"),
+            std::string::npos)
+      << steps.err;
+  const auto zero = test_support::RunCli({"map", path, "--max-total-steps", "0"});
+  EXPECT_EQ(zero.status, 2);
+  EXPECT_NE(zero.err.find("--max-total-steps = 0: must be >= 1"), std::string::npos) << zero.err;
 }
 
 }  // namespace

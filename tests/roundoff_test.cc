@@ -1,13 +1,20 @@
 // The round-off classification and the verdicts built on it (studies/roundoff.h,
-// verify/verdict.h), on hand-made ensembles whose modes are known by construction.
+// verify/verdict.h), on hand-made ensembles whose modes are known by construction; the cost of
+// planning an ensemble's batches, and the bound on an ensemble's size.
 #include "studies/roundoff.h"
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <vector>
 
+#include "solvers/simulate.h"
+#include "studies/member_batches.h"
+#include "studies/work_limits.h"
+#include "tests/cli_run.h"
 #include "verify/verdict.h"
 
 namespace obsverify {
@@ -90,6 +97,123 @@ TEST(AgreeingDigits, CountsTheSignificantDigitsOfThePrintedNumber) {
   EXPECT_EQ(AgreeingDigits(P("2082"), 2081.5)->agreeing, 4);
   EXPECT_EQ(AgreeingDigits(P("0.02988"), 0.029878)->agreeing, 4);
   EXPECT_EQ(AgreeingDigits(P("0.02988"), 0.0391)->agreeing, 0);
+}
+
+// A short sign-STA run: cheap members, all of them in lanes but the fused ones.
+std::pair<LoopConfig, SimulationOptions> ShortRun() {
+  LoopConfig c;
+  c.scheme = Scheme::kStaSign;
+  c.L = 20;
+  SimulationOptions o;
+  o.dt = 1e-3;
+  o.T = 0.02;
+  return {c, o};
+}
+
+RoundoffOptions ManyKicks(int n) {
+  RoundoffOptions ro;
+  ro.magnitudes.clear();
+  for (int k = 0; k < n; ++k) ro.magnitudes.push_back(1e-15 * (k + 1));
+  return ro;
+}
+
+// Planning and running an ensemble builds each member's run once for the batching and once to
+// run it: linear in the members, whatever the number of batches.
+TEST(MemberBatches, EachMemberJobIsBuiltOnceToBatchAndOnceToRun) {
+  const auto [c, o] = ShortRun();
+  const std::vector<RoundoffMember> members = RoundoffMembers(c, o, ManyKicks(40));
+  ASSERT_GT(members.size(), 400u);
+  const long before = MemberJobsBuilt();
+  const std::vector<MemberBatch> batches = BatchMembers(c, o, members);
+  EXPECT_EQ(MemberJobsBuilt() - before, static_cast<long>(members.size()));
+  ASSERT_GT(batches.size(), 40u);
+  std::vector<SimulationResult> results(members.size());
+  for (const MemberBatch& b : batches) {
+    const std::vector<SimulationResult> r = RunMemberBatch(c, o, members, b);
+    ASSERT_EQ(r.size(), b.members.size());
+    for (std::size_t i = 0; i < r.size(); ++i) results[b.members[i]] = r[i];
+  }
+  EXPECT_EQ(MemberJobsBuilt() - before, 2 * static_cast<long>(members.size()));
+  // Still the members run one by one, bit for bit.
+  for (std::size_t m : {std::size_t{0}, members.size() / 2, members.size() - 1}) {
+    const SimulationResult one = Simulate(members[m].Apply(c), members[m].Apply(o));
+    ASSERT_EQ(results[m].status, one.status) << members[m].Label();
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(results[m].metrics.ise),
+              std::bit_cast<std::uint64_t>(one.metrics.ise))
+        << members[m].Label();
+  }
+}
+
+// The count that bounds an ensemble before it is built is the size of the list it would build.
+TEST(RoundoffMembers, CountIsTheSizeOfTheList) {
+  auto [c, o] = ShortRun();
+  RoundoffOptions ro;
+  const auto size = [&] { return static_cast<double>(RoundoffMembers(c, o, ro).size()); };
+  EXPECT_EQ(RoundoffMemberCount(c, o, ro), size());
+  ro = ManyKicks(7);
+  EXPECT_EQ(RoundoffMemberCount(c, o, ro), size());
+  ro.targets.clear();
+  EXPECT_EQ(RoundoffMemberCount(c, o, ro), size());
+  ro = RoundoffOptions{};
+  ro.realisations.push_back(Arithmetic::kVector);
+  c.scheme = Scheme::kIi;  // no vector realisation off the STA schemes
+  EXPECT_EQ(RoundoffMemberCount(c, o, ro), size());
+  o.solver = "cvode-bdf";  // only the plain realisation
+  EXPECT_EQ(RoundoffMemberCount(c, o, ro), size());
+}
+
+TEST(WorkLimits, NameTheLimitAndTheOptionThatRaisesIt) {
+  WorkCount w;
+  SimulationOptions o;
+  o.dt = 1e-3;
+  o.T = 60;
+  w.Add(100, o);
+  EXPECT_EQ(w.steps, 6e6);
+  std::string error;
+  EXPECT_TRUE(WithinLimits(w, {}, &error));
+  EXPECT_FALSE(WithinLimits(w, {99, kDefaultMaxTotalSteps}, &error));
+  EXPECT_EQ(error, "100 simulations, more than the limit of 99 (--max-runs raises it)");
+  EXPECT_FALSE(WithinLimits(w, {100, 5'999'999}, &error));
+  EXPECT_EQ(error,
+            "6e+06 steps in all (T / dt summed over the simulations), more than the limit of "
+            "5999999 (--max-total-steps raises it)");
+  EXPECT_FALSE((WorkLimits{0, 1}.IsValid(&error)));
+  EXPECT_EQ(error, "--max-runs = 0: must be >= 1");
+}
+
+// 2000 kick sizes of three values in each realisation: some 24,000 members, past a limit of
+// 1000, refused in one line before anything runs; and the steps they would take, past theirs.
+TEST(RoundoffCli, AnEnsembleBeyondTheLimitIsOneErrorLine) {
+  std::string magnitudes;
+  for (int k = 0; k < 2000; ++k) {
+    if (k > 0) magnitudes += ",";
+    magnitudes += std::to_string(k + 1) + "e-15";
+  }
+  const std::vector<std::string> run = {"roundoff", "--scheme",     "sta-sign", "--kp",  "1600",
+                                        "--kv",     "1100",         "--L",      "20",    "--dt",
+                                        "1e-3",     "--magnitudes", magnitudes, "--json"};
+  std::vector<std::string> args = run;
+  args.insert(args.end(), {"--max-runs", "1000"});
+  const auto r = test_support::RunCli(args);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(test_support::Lines(r.err), 1) << r.err;
+  EXPECT_EQ(r.err.rfind("obsverify: error: the ensemble needs ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find(" simulations, more than the limit of 1000 (--max-runs raises it)"),
+            std::string::npos)
+      << r.err;
+  args = run;
+  args.insert(args.end(), {"--T", "600", "--max-total-steps", "100000000"});
+  const auto steps = test_support::RunCli(args);
+  EXPECT_EQ(steps.status, 2);
+  EXPECT_NE(steps.err.find("steps in all (T / dt summed over the simulations), more than the "
+                           "limit of 100000000 (--max-total-steps raises it)"),
+            std::string::npos)
+      << steps.err;
+  const auto zero = test_support::RunCli({"roundoff", "--scheme", "sta-sign", "--kp", "1600",
+                                          "--kv", "1100", "--dt", "1e-3", "--max-runs", "0"});
+  EXPECT_EQ(zero.status, 2);
+  EXPECT_NE(zero.err.find("--max-runs = 0: must be >= 1"), std::string::npos) << zero.err;
 }
 
 }  // namespace

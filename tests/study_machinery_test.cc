@@ -1,9 +1,13 @@
 // The study machinery: published values and the tolerance rule, expressions and formulas, the
-// parallel runner's bit-identity, the convergence estimates and the round-off ensemble.
+// parallel runner's bit-identity and its bound on the work, the convergence estimates and the
+// round-off ensemble.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -16,7 +20,10 @@
 #include "studies/spec/expression.h"
 #include "studies/spec/formulas.h"
 #include "studies/spec/published_value.h"
+#include "studies/spec/study_file.h"
 #include "studies/watched_run.h"
+#include "studies/work_limits.h"
+#include "tests/cli_run.h"
 #include "verify/verdict.h"
 
 namespace obsverify {
@@ -176,6 +183,97 @@ TEST(StudyRunner, ResultsAreBitIdenticalForAnyThreadCount) {
   const StudyRun& r = studies[0].runs[1];
   const SimulationResult direct = Simulate(r.config, r.options);
   EXPECT_TRUE(BitEqual(direct.metrics.isc, one.results()[0].runs[1].result.metrics.isc));
+}
+
+// The runs, their kicks and their members are counted before anything is planned; past the
+// limit the set refuses to run, naming the study's file.
+TEST(StudyRunner, WorkBeyondTheLimitIsRefusedBeforeAnythingRuns) {
+  std::vector<Study> studies = SmallStudies();
+  studies[0].path = "s.toml";
+  studies[0].runs[0].kick_sweep = {1e-12, 1e-11, 1e-10};
+  const WorkCount w = StudyRunsWork(studies[0]);
+  const double members =
+      RoundoffMemberCount(studies[0].runs[2].config, studies[0].runs[2].options,
+                          RoundoffOptions{}) +
+      RoundoffMemberCount(studies[0].runs[3].config, studies[0].runs[3].options, RoundoffOptions{});
+  EXPECT_EQ(w.runs, 5 + 3 + members);
+  RunnerOptions o{1, false};
+  o.limits.runs = static_cast<long>(w.runs) - 1;
+  try {
+    StudySet::Run(studies, o);
+    ADD_FAILURE() << "ran past the limit";
+  } catch (const WorkLimitError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("s.toml: the study's runs need ", 0), 0u) << e.what();
+    EXPECT_NE(std::string(e.what()).find("(--max-runs raises it)"), std::string::npos);
+  }
+  o.limits.runs = static_cast<long>(w.runs);
+  EXPECT_EQ(StudySet::Run(studies, o).results()[0].runs.size(), 5u);
+  // Two studies within the limit each, past it together.
+  studies.push_back(studies[0]);
+  studies[1].id = "t";
+  try {
+    StudySet::Run(studies, o);
+    ADD_FAILURE() << "ran past the limit";
+  } catch (const WorkLimitError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("the 2 studies together need ", 0), 0u) << e.what();
+  }
+}
+
+// Every embedded study (the paper's, with their maps as reproduce runs them, and the examples)
+// stays well inside the default limits: at most a tenth of each.
+TEST(StudyRunner, EmbeddedStudiesAreWellInsideTheDefaultLimits) {
+  namespace fs = std::filesystem;
+  const fs::path root = OBSVERIFY_SOURCE_DIR;
+  std::vector<Study> studies = LoadStudies((root / "data/studies").string());
+  for (const auto& e : fs::directory_iterator(root / "examples"))
+    if (e.path().extension() == ".toml") studies.push_back(LoadStudy(e.path().string()));
+  WorkCount total, largest_map;
+  for (const Study& s : studies) {
+    total.Add(StudyRunsWork(s));
+    for (const MapSpec& m : s.maps) {
+      const WorkCount w = MapWork(m.options);  // every map, reported or not
+      total.Add(w);
+      if (w.runs > largest_map.runs) largest_map = w;
+    }
+  }
+  std::cout << "embedded studies: " << total.runs << " simulations, " << total.steps
+            << " steps; the largest map " << largest_map.runs << " simulations, "
+            << largest_map.steps << " steps\n";
+  EXPECT_GT(total.runs, 1000);
+  EXPECT_LE(total.runs, kDefaultMaxRuns / 10.0);
+  EXPECT_LE(total.steps, kDefaultMaxTotalSteps / 10.0);
+}
+
+// A study whose runs would take some 3e10 steps is one error line naming the file, at once.
+TEST(StudyCli, WorkBeyondTheLimitIsOneErrorLine) {
+  const std::string path = (test_support::TempDir("files") / "long.toml").string();
+  std::ofstream(path) << R"([study]
+id = "long"
+
+[[run]]
+id = "a"
+scheme = "ii"
+kp = 1600
+kv = 400
+dt = 1e-6
+T = 1000
+kick_sweep = [1e-15, 1e-14, 1e-13, 1e-12, 1e-11, 1e-10, 1e-9, 1e-8, 1e-7, 1e-6,
+              2e-15, 2e-14, 2e-13, 2e-12, 2e-11, 2e-10, 2e-9, 2e-8, 2e-7, 2e-6,
+              3e-15, 3e-14, 3e-13, 3e-12, 3e-11, 3e-10, 3e-9, 3e-8, 3e-7, 3e-6]
+)";
+  const auto r = test_support::RunCli({"study", path, "--json"});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(test_support::Lines(r.err), 1) << r.err;
+  EXPECT_EQ(r.err, "obsverify: error: " + path +
+                       ": the study's runs need 3.1e+10 steps in all (T / dt summed over the "
+                       "simulations), more than the limit of 20000000000 (--max-total-steps "
+                       "raises it)\n");
+  const auto runs = test_support::RunCli({"study", path, "--max-runs", "30"});
+  EXPECT_EQ(runs.status, 2);
+  EXPECT_NE(runs.err.find(": the study's runs need 31 simulations, more than the limit of 30"),
+            std::string::npos)
+      << runs.err;
 }
 
 // A study's own runs and their kicks are batched like a map's (studies/watched_run.h,

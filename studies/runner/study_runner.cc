@@ -290,7 +290,51 @@ std::optional<double> RunOutcome::Metric(std::string_view name, std::string* why
   return std::nullopt;
 }
 
+WorkCount StudyRunsWork(const Study& s) {
+  WorkCount w;
+  for (const StudyRun& run : s.runs) {
+    double n = 1 + static_cast<double>(run.kick_sweep.size());
+    if (run.roundoff.Enabled(run.config, run.options)) {
+      RoundoffOptions ro;
+      ro.scale = run.roundoff.scale;
+      n += RoundoffMemberCount(run.config, run.options, ro);
+    }
+    w.Add(n, run.options);  // a member's options differ from the run's in the arithmetic only
+  }
+  return w;
+}
+
+namespace {
+
+// Before anything is planned: each study's runs, each of its maps that will run, then the sum.
+void CheckStudyWork(std::span<const Study> studies, const RunnerOptions& options) {
+  std::string why;
+  if (!options.limits.IsValid(&why)) throw WorkLimitError(why);
+  WorkCount total;
+  for (const Study& s : studies) {
+    const WorkCount runs = StudyRunsWork(s);
+    if (!WithinLimits(runs, options.limits, &why))
+      throw WorkLimitError(s.path + ": the study's runs need " + why);
+    total.Add(runs);
+    for (const MapSpec& m : s.maps) {
+      if (!options.figures || !m.report) continue;
+      MapOptions o = m.options;
+      o.limits = options.limits;
+      const WorkCount w = MapWork(o);
+      if (!WithinLimits(w, options.limits, &why))
+        throw WorkLimitError(s.path + ":" + std::to_string(m.line) + ": map '" + m.id + "' needs " +
+                             why);
+      total.Add(w);
+    }
+  }
+  if (!WithinLimits(total, options.limits, &why))
+    throw WorkLimitError("the " + std::to_string(studies.size()) + " studies together need " + why);
+}
+
+}  // namespace
+
 StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& options) {
+  CheckStudyWork(studies, options);  // before anything is planned or run
   std::vector<Job> jobs;
   std::vector<std::vector<RunOutcome>> pending(studies.size());
   std::vector<std::vector<MemberBatch>> batches;  // per ensemble; stable once all are planned
@@ -373,11 +417,10 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
           const Job& first = jobs[unit.jobs.front()];
           const RunOutcome& o = pending[first.study][first.run];
           const StudyRun& run = studies[first.study].runs[first.run];
-          std::vector<SimulationResult> sims(o.members.size());
-          RunMemberBatch(run.config, run.options, o.members, *unit.members, sims);
-          const std::vector<int>& members = unit.members->members;
-          for (std::size_t k = 0; k < members.size(); ++k) {
-            r[k].result = std::move(sims[members[k]]);
+          std::vector<SimulationResult> sims =
+              RunMemberBatch(run.config, run.options, o.members, *unit.members);
+          for (std::size_t k = 0; k < sims.size(); ++k) {
+            r[k].result = std::move(sims[k]);
             r[k].on_invariant = r[k].result.ok() && r[k].result.path.on_invariant;
           }
           return r;

@@ -16,7 +16,9 @@
 #include "studies/map.h"
 #include "studies/roundoff.h"
 #include "studies/spec/study.h"
+#include "studies/spec/toml_reader.h"
 #include "studies/spectrum.h"
+#include "studies/work_limits.h"
 #include "studies/work_precision.h"
 
 namespace obsverify {
@@ -94,12 +96,27 @@ struct RunnerOptions {
   // Also run the ladders, traces, spectra, maps and work-precision sweeps (what the report
   // shows beside the tables; no claim measures them).
   bool figures = false;
+  // The most simulations and steps the set may take (studies/work_limits.h): the runs, their
+  // kicks and members, and with `figures` the maps that reproduce shows.
+  WorkLimits limits = {};
 };
+
+// A study set beyond its limits: "path: the study's runs need ...", "path:line: map 'id' needs
+// ...", or "the N studies together need ...". A data-file error, so every front end reports it
+// as bad input.
+class WorkLimitError : public DataFileError {
+ public:
+  using DataFileError::DataFileError;
+};
+
+// The simulations and steps of a study's runs, their kicks and round-off members.
+WorkCount StudyRunsWork(const Study& s);
 
 // The results of a set of studies and the resolution of references into them.
 class StudySet {
  public:
-  // `studies` must outlive the set.
+  // `studies` must outlive the set. Throws WorkLimitError, before anything runs, when the work
+  // counted (StudyRunsWork, MapWork) is beyond options.limits.
   static StudySet Run(std::span<const Study> studies, const RunnerOptions& options);
 
   const std::vector<StudyResults>& results() const { return results_; }
