@@ -11,7 +11,8 @@
 
 namespace obsverify {
 
-// The defaults: about a hundred times the largest embedded study (docs/study_format.md).
+// The defaults: every embedded study together takes 1/281 and 1/33 of them
+// (docs/study_format.md, "Limits of the work").
 inline constexpr long kDefaultMaxRuns = 2'000'000;
 inline constexpr long kDefaultMaxTotalSteps = 20'000'000'000L;
 

@@ -210,8 +210,9 @@ TEST(RoundoffCli, AnEnsembleBeyondTheLimitIsOneErrorLine) {
                            "limit of 100000000 (--max-total-steps raises it)"),
             std::string::npos)
       << steps.err;
-  const auto zero = test_support::RunCli({"roundoff", "--scheme", "sta-sign", "--kp", "1600",
-                                          "--kv", "1100", "--dt", "1e-3", "--max-runs", "0"});
+  const auto zero =
+      test_support::RunCli({"roundoff", "--scheme", "sta-sign", "--kp", "1600", "--kv", "1100",
+                            "--L", "20", "--dt", "1e-3", "--max-runs", "0"});
   EXPECT_EQ(zero.status, 2);
   EXPECT_NE(zero.err.find("--max-runs = 0: must be >= 1"), std::string::npos) << zero.err;
 }
