@@ -173,7 +173,9 @@ std::vector<Command> Commands(const std::string& synth_out, const std::string& s
                                    {"--magnitudes", Kind::kLadder},
                                    {"--scale", Kind::kNumber},
                                    {"--match", Kind::kText},
-                                   {"--threads", Kind::kInteger}});
+                                   {"--threads", Kind::kInteger},
+                                   {"--max-runs", Kind::kInteger},
+                                   {"--max-total-steps", Kind::kInteger}});
     c.push_back(s);
   }
   c.push_back({"poles",
@@ -187,7 +189,9 @@ std::vector<Command> Commands(const std::string& synth_out, const std::string& s
   c.push_back({"study",
                {"study", data + "/studies/section3_poles.toml"},
                {{"--threads", "1"}},
-               {{"--threads", Kind::kInteger}}});
+               {{"--threads", Kind::kInteger},
+                {"--max-runs", Kind::kInteger},
+                {"--max-total-steps", Kind::kInteger}}});
   c.push_back({"verify",
                {"verify"},
                {{"--data", missing_data}, {"--threads", "1"}},
@@ -199,7 +203,11 @@ std::vector<Command> Commands(const std::string& synth_out, const std::string& s
   c.push_back({"map",
                {"map", tiny_map},
                {{"--threads", "1"}},
-               {{"--map", Kind::kText}, {"--csv", Kind::kPath}, {"--threads", Kind::kInteger}}});
+               {{"--map", Kind::kText},
+                {"--csv", Kind::kPath},
+                {"--threads", Kind::kInteger},
+                {"--max-runs", Kind::kInteger},
+                {"--max-total-steps", Kind::kInteger}}});
   c.push_back({"workprecision",
                {"workprecision"},
                {{"--T", "0.1"},
