@@ -90,7 +90,10 @@ void BM_Ensemble(benchmark::State& state, LoopConfig base, bool batched) {
   std::vector<SimulationResult> r(members.size());
   for (auto _ : state) {
     if (batched) {
-      for (const MemberBatch& b : batches) RunMemberBatch(base, o, members, b, r);
+      for (const MemberBatch& b : batches) {
+        std::vector<SimulationResult> out = RunMemberBatch(base, o, members, b);
+        for (std::size_t i = 0; i < out.size(); ++i) r[b.members[i]] = std::move(out[i]);
+      }
     } else {
       for (std::size_t m = 0; m < members.size(); ++m)
         r[m] = Simulate(members[m].Apply(base), members[m].Apply(o));
