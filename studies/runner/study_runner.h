@@ -19,7 +19,9 @@
 #include "studies/map.h"
 #include "studies/roundoff.h"
 #include "studies/spec/study.h"
+#include "studies/spec/toml_reader.h"
 #include "studies/spectrum.h"
+#include "studies/work_limits.h"
 #include "studies/work_precision.h"
 
 namespace obsverify {
@@ -100,6 +102,9 @@ struct RunnerOptions {
   // Set by a caller that may cancel the run (the Python module, on Ctrl-C): read between jobs;
   // once true, Run throws Cancelled (studies/parallel_for.h). Null: never cancelled.
   const std::atomic<bool>* stop = nullptr;
+  // The most simulations and steps the set may take (studies/work_limits.h): the runs, their
+  // kicks and members, and with `figures` the maps that reproduce shows.
+  WorkLimits limits = {};
 };
 
 // The longest chain of derived rows evaluated at once, each row waiting for the value of the
@@ -108,10 +113,22 @@ struct RunnerOptions {
 // wait is an error naming the limit, so that no file can exhaust the stack.
 inline constexpr int kMaxDerivedDepth = 64;
 
+// A study set beyond its limits: "path: the study's runs need ...", "path:line: map 'id' needs
+// ...", or "the N studies together need ...". A data-file error, so every front end reports it
+// as bad input.
+class WorkLimitError : public DataFileError {
+ public:
+  using DataFileError::DataFileError;
+};
+
+// The simulations and steps of a study's runs, their kicks and round-off members.
+WorkCount StudyRunsWork(const Study& s);
+
 // The results of a set of studies and the resolution of references into them.
 class StudySet {
  public:
-  // `studies` must outlive the set.
+  // `studies` must outlive the set. Throws WorkLimitError, before anything runs, when the work
+  // counted (StudyRunsWork, MapWork) is beyond options.limits.
   static StudySet Run(std::span<const Study> studies, const RunnerOptions& options);
 
   const std::vector<StudyResults>& results() const { return results_; }
