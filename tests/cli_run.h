@@ -114,4 +114,17 @@ inline CliRun RunCli(const std::string& args, const std::string& tag = "cli") {
 
 inline long Lines(const std::string& s) { return std::count(s.begin(), s.end(), '\n'); }
 
+// A data folder of one study and one claim under root: a report in milliseconds.
+inline std::filesystem::path TinyData(const std::filesystem::path& root) {
+  namespace fs = std::filesystem;
+  const fs::path dir = root / "data";
+  fs::create_directories(dir / "studies");
+  fs::copy_file(fs::path(OBSVERIFY_SOURCE_DIR) / "data/studies/section3_poles.toml",
+                dir / "studies/section3_poles.toml");
+  std::ofstream(dir / "claims.toml") << "[[claim]]\nid = \"p1\"\nwhere = \"Section 3\"\n"
+                                        "quantity = \"slow pole\"\npublished = \"-1.455\"\n"
+                                        "ref = \"poles/p1\"\n";
+  return dir;
+}
+
 }  // namespace obsverify::test_support

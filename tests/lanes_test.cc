@@ -100,7 +100,9 @@ TEST_P(DefaultEnsemble, EveryMemberIsTheScalarRunBitForBit) {
     for (const MemberBatch& b : batches) {
       if (b.lanes) in_lanes += static_cast<int>(b.members.size());
       EXPECT_LE(static_cast<int>(b.members.size()), lanes);
-      RunMemberBatch(base, o, members, b, batched, lanes);
+      const std::vector<SimulationResult> r = RunMemberBatch(base, o, members, b, lanes);
+      ASSERT_EQ(r.size(), b.members.size());
+      for (std::size_t i = 0; i < r.size(); ++i) batched[b.members[i]] = r[i];
     }
     // The plain, order-b and order-c members always run in lanes, sta-implicit's included.
     EXPECT_GE(in_lanes, 48) << lanes;

@@ -29,6 +29,7 @@ using test_support::CliRun;
 using test_support::RunCli;
 using test_support::Slurp;
 using test_support::TempDir;
+using test_support::TinyData;
 
 void Put(const fs::path& p, const std::string& text) {
   fs::create_directories(p.parent_path());
@@ -62,18 +63,6 @@ class Hook {
   explicit Hook(std::function<void(const fs::path&)> f) { cli::SetReplaceHookForTesting(f); }
   ~Hook() { cli::SetReplaceHookForTesting(nullptr); }
 };
-
-// One claim and one study: a report in milliseconds.
-fs::path TinyData(const fs::path& root) {
-  const fs::path dir = root / "data";
-  fs::create_directories(dir / "studies");
-  fs::copy_file(fs::path(OBSVERIFY_SOURCE_DIR) / "data/studies/section3_poles.toml",
-                dir / "studies/section3_poles.toml");
-  std::ofstream(dir / "claims.toml") << "[[claim]]\nid = \"p1\"\nwhere = \"Section 3\"\n"
-                                        "quantity = \"slow pole\"\npublished = \"-1.455\"\n"
-                                        "ref = \"poles/p1\"\n";
-  return dir;
-}
 
 CliRun Reproduce(const fs::path& out, const fs::path& data) {
   return RunCli({"reproduce", "--out", out.string(), "--data", data.string()}, "reproduce");

@@ -26,18 +26,7 @@ using test_support::Lines;
 using test_support::RunCli;
 using test_support::Slurp;
 using test_support::TempDir;
-
-// One claim and one study: a report in milliseconds.
-fs::path TinyData(const fs::path& root) {
-  const fs::path dir = root / "data";
-  fs::create_directories(dir / "studies");
-  fs::copy_file(fs::path(OBSVERIFY_SOURCE_DIR) / "data/studies/section3_poles.toml",
-                dir / "studies/section3_poles.toml");
-  std::ofstream(dir / "claims.toml") << "[[claim]]\nid = \"p1\"\nwhere = \"Section 3\"\n"
-                                        "quantity = \"slow pole\"\npublished = \"-1.455\"\n"
-                                        "ref = \"poles/p1\"\n";
-  return dir;
-}
+using test_support::TinyData;
 
 void Put(const fs::path& p, const std::string& text) {
   fs::create_directories(p.parent_path());
