@@ -184,10 +184,13 @@ RoundoffRun ComputeRoundoff(const RoundoffArgs& args) {
   // (solvers/path_metrics.h): no recording needed.
   const std::vector<MemberBatch> batches = BatchMembers(run.config, run.options, run.members);
   std::vector<std::vector<SimulationResult>> unit_out;
-  DistributedFor(static_cast<long>(batches.size()) + 1, args.threads, unit_out, [&](long i) {
-    if (i == 0) return std::vector<SimulationResult>{Simulate(run.config, run.options)};
-    return RunMemberBatch(run.config, run.options, run.members, batches[i - 1]);
-  });
+  DistributedFor(
+      static_cast<long>(batches.size()) + 1, args.threads, unit_out,
+      [&](long i) {
+        if (i == 0) return std::vector<SimulationResult>{Simulate(run.config, run.options)};
+        return RunMemberBatch(run.config, run.options, run.members, batches[i - 1]);
+      },
+      {}, args.stop);
   run.results.resize(run.members.size() + 1);
   run.results[0] = std::move(unit_out[0][0]);
   for (std::size_t u = 0; u < batches.size(); ++u)

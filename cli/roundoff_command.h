@@ -2,6 +2,7 @@
 // round-off ensemble of one configuration (studies/roundoff.h) and its JSON.
 #pragma once
 
+#include <atomic>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -28,6 +29,9 @@ struct RoundoffArgs : LoopArgs {
   int threads = 0;
   bool json = false;
   WorkLimits limits = {};  // --max-runs, --max-total-steps
+  // Read between batches (the Python module's Ctrl-C); once true, ComputeRoundoff throws
+  // Cancelled (studies/parallel_for.h). Null: never cancelled.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 struct RoundoffRun {

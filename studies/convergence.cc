@@ -112,7 +112,7 @@ ConvergenceReport RunConvergence(const LoopConfig& config, const SimulationOptio
   }
   const bool run_reference = want_reference && FindSolver(options.reference_solver) != nullptr;
   const long n = static_cast<long>(dts.size()) + (run_reference ? 1 : 0);
-  ParallelFor(n, options.threads, [&](long i) {
+  const auto job = [&](long i) {
     SimulationOptions o = base;
     if (i < static_cast<long>(dts.size())) {
       o.dt = dts[i];
@@ -131,7 +131,8 @@ ConvergenceReport RunConvergence(const LoopConfig& config, const SimulationOptio
       if (std::isnan(c.layer_h)) c.layer_h = dts.back();
       rep.reference.result = Simulate(c, o);
     }
-  });
+  };
+  ParallelFor(n, options.threads, job, {}, options.stop);
   if (run_reference) {
     rep.reference.available = rep.reference.result.ok();
     rep.reference.note = rep.reference.result.message;

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,6 +30,9 @@ struct ConvergenceOptions {
   std::string reference_solver = "cvode-bdf";  // empty: no reference
   double safety_factor = 1.25;                 // Fs of the GCI (Roache, three or more grids)
   int threads = 0;
+  // Read between the runs (the Python module's Ctrl-C); once true, RunConvergence throws
+  // Cancelled (studies/parallel_for.h). Null: never cancelled.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 struct ConvergenceRow {
