@@ -3,6 +3,7 @@
 // with the GIL released and returns the CLI's JSON (reports/) as Python objects, so a result
 // is the `--json` output of the same command, bit for bit. The Pythonic signatures with the
 // CLI's defaults are in obsverify/__init__.py.
+#include <fmt/format.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -16,9 +17,12 @@
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "cli/cli_util.h"
@@ -38,6 +42,7 @@
 #include "studies/runner/study_runner.h"
 #include "studies/spec/study_file.h"
 #include "studies/spec/toml_reader.h"
+#include "studies/work_limits.h"
 #include "verify/verifier.h"
 
 namespace py = pybind11;
@@ -95,6 +100,27 @@ void RunInterruptible(const std::function<void(const std::atomic<bool>*)>& work)
 }
 
 using cli::UsageError;
+
+// The work limits (studies/work_limits.h) of a call: the defaults unless max_runs or
+// max_total_steps is given.
+WorkLimits LimitsFrom(std::optional<long> max_runs, std::optional<long> max_total_steps) {
+  WorkLimits limits;
+  if (max_runs) limits.runs = *max_runs;
+  if (max_total_steps) limits.total_steps = *max_total_steps;
+  return limits;
+}
+
+// A message of the CLI's with its option names for the work limits replaced by the keyword
+// arguments that set them here, so that "(--max-runs raises it)" names max_runs.
+std::string PythonNames(std::string message) {
+  static constexpr std::pair<std::string_view, std::string_view> kNames[] = {
+      {"--max-total-steps", "max_total_steps"}, {"--max-runs", "max_runs"}};
+  for (const auto& [option, argument] : kNames)
+    for (std::size_t at = message.find(option); at != std::string::npos;
+         at = message.find(option, at + argument.size()))
+      message.replace(at, option.size(), argument);
+  return message;
+}
 
 // JSON -> Python as json.loads would read the CLI's output: a non-finite number is null there
 // (nlohmann dumps it so), hence None here.
@@ -175,7 +201,8 @@ py::array_t<double> Adopt(std::vector<double>&& v) {
   return py::array_t<double>(static_cast<py::ssize_t>(owned->size()), owned->data(), free);
 }
 
-py::tuple SimulateLoop(const py::dict& kw, bool trajectory, std::optional<double> every) {
+py::tuple SimulateLoop(const py::dict& kw, bool trajectory, std::optional<double> every,
+                       std::optional<double> max_bytes) {
   const cli::LoopArgs args = LoopArgsFrom(kw);
   nlohmann::json j;
   cli::Notes notes;
@@ -184,8 +211,18 @@ py::tuple SimulateLoop(const py::dict& kw, bool trajectory, std::optional<double
     py::gil_scoped_release release;
     const auto [config, options] = cli::BuildLoop(args, &notes);
     const double interval = cli::TrajectoryEvery(every, trajectory, &notes);
-    const cli::TrajectoryLimit limit = cli::ArrayTrajectoryLimit();
-    if (trajectory) cli::CheckTrajectorySize(options, interval, limit);
+    if (max_bytes && !trajectory)
+      notes.push_back("max_trajectory_bytes is used with trajectory=True only");
+    cli::TrajectoryLimit limit = cli::ArrayTrajectoryLimit();
+    limit.bytes = max_bytes.value_or(limit.bytes);
+    limit.raise =
+        "raise it with max_trajectory_bytes, or thin the rows with every (seconds "
+        "between rows)";
+    if (trajectory) {
+      if (!(limit.bytes > 0))
+        throw UsageError(fmt::format("max_trajectory_bytes = {:g}: must be > 0", limit.bytes));
+      cli::CheckTrajectorySize(options, interval, limit);
+    }
     // eo = xh1 - x1 of the STA schemes (the observer's first state, docs/model.md §1); the I&I
     // observer has no output error.
     const bool sta = IsSta(config.scheme);
@@ -228,25 +265,25 @@ py::tuple Converge(const py::dict& kw, const std::string& dts, const std::string
   args.dt.reset();
   nlohmann::json j;
   cli::Notes notes;
-  {
-    py::gil_scoped_release release;
+  RunInterruptible([&](const std::atomic<bool>* stop) {
     if (threads < 0) throw UsageError("--threads must be >= 0");
     auto [config, options] = cli::BuildLoop(args, &notes, /*require_step=*/false);
     ConvergenceOptions co;
     co.dts = cli::ParseNumbers("--dts", dts);
     co.reference_solver = reference == "none" ? "" : reference;
     co.threads = threads;
+    co.stop = stop;
     std::string error;
     if (!ValidateConvergence(config, options, co, &error)) throw UsageError(error);
     j = cli::ConvergenceJson(RunConvergence(config, options, co));
-  }
+  });
   return py::make_tuple(ToPython(j), NotesList(notes));
 }
 
 // obsverify roundoff --json: the command's own functions (cli/roundoff_command.h).
 py::tuple Roundoff(const py::dict& kw, const std::string& realisations, const std::string& kicks,
                    const std::string& magnitudes, double scale, const std::string& match,
-                   int threads) {
+                   int threads, std::optional<long> max_runs, std::optional<long> max_total_steps) {
   cli::RoundoffArgs args;
   static_cast<cli::LoopArgs&>(args) = LoopArgsFrom(kw);
   args.realisations = realisations;
@@ -255,19 +292,21 @@ py::tuple Roundoff(const py::dict& kw, const std::string& realisations, const st
   args.scale = scale;
   args.match = match;
   args.threads = threads;
+  args.limits = LimitsFrom(max_runs, max_total_steps);
   nlohmann::json j;
   cli::Notes notes;
-  {
-    py::gil_scoped_release release;
+  RunInterruptible([&](const std::atomic<bool>* stop) {
+    args.stop = stop;
     const cli::RoundoffRun run = cli::ComputeRoundoff(args);
     j = cli::RoundoffJson(run);
     notes = run.notes;
-  }
+  });
   return py::make_tuple(ToPython(j), NotesList(notes));
 }
 
 // obsverify study --json (cli/study_command.cc).
-py::object RunStudies(const std::vector<std::string>& files, int threads) {
+py::object RunStudies(const std::vector<std::string>& files, int threads,
+                      std::optional<long> max_runs, std::optional<long> max_total_steps) {
   nlohmann::json j;
   RunInterruptible([&](const std::atomic<bool>* stop) {
     if (threads < 0) throw UsageError("--threads must be >= 0");
@@ -275,6 +314,7 @@ py::object RunStudies(const std::vector<std::string>& files, int threads) {
     for (const std::string& f : files) studies.push_back(LoadStudy(f));
     RunnerOptions options{threads, false};
     options.stop = stop;
+    options.limits = LimitsFrom(max_runs, max_total_steps);
     const StudySet set = StudySet::Run(studies, options);
     nlohmann::json all = nlohmann::json::array();
     for (const StudyResults& s : set.results()) all.push_back(cli::StudyResultsJson(s));
@@ -284,12 +324,14 @@ py::object RunStudies(const std::vector<std::string>& files, int threads) {
 }
 
 // obsverify verify --json (cli/verify_command.cc).
-py::object Verify(const std::string& data, int threads) {
+py::object Verify(const std::string& data, int threads, std::optional<long> max_runs,
+                  std::optional<long> max_total_steps) {
   nlohmann::json j;
   RunInterruptible([&](const std::atomic<bool>* stop) {
     if (threads < 0) throw UsageError("--threads must be >= 0");
     RunnerOptions options{threads, false};
     options.stop = stop;
+    options.limits = LimitsFrom(max_runs, max_total_steps);
     const std::unique_ptr<Verification> v =
         Verification::Run(data.empty() ? cli::DefaultDataDir() : data, options);
     j = cli::ClaimsJson(*v);
@@ -325,21 +367,25 @@ PYBIND11_MODULE(_core, m) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const obsverify::cli::UsageError& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
+      PyErr_SetString(PyExc_ValueError, PythonNames(e.what()).c_str());
     } catch (const obsverify::DataFileError& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
+      PyErr_SetString(PyExc_ValueError, PythonNames(e.what()).c_str());
     } catch (const py::cast_error& e) {
       // A wrong type that reached _core past the package's own checks.
       PyErr_SetString(PyExc_TypeError, e.what());
     }
   });
-  m.def("simulate", &SimulateLoop, py::arg("kw"), py::arg("trajectory"), py::arg("every"));
+  m.def("simulate", &SimulateLoop, py::arg("kw"), py::arg("trajectory"), py::arg("every"),
+        py::arg("max_trajectory_bytes"));
   m.def("converge", &Converge, py::arg("kw"), py::arg("dts"), py::arg("reference"),
         py::arg("threads"));
   m.def("roundoff", &Roundoff, py::arg("kw"), py::arg("realisations"), py::arg("kicks"),
-        py::arg("magnitudes"), py::arg("scale"), py::arg("match"), py::arg("threads"));
-  m.def("study", &RunStudies, py::arg("files"), py::arg("threads"));
-  m.def("verify", &Verify, py::arg("data"), py::arg("threads"));
+        py::arg("magnitudes"), py::arg("scale"), py::arg("match"), py::arg("threads"),
+        py::arg("max_runs"), py::arg("max_total_steps"));
+  m.def("study", &RunStudies, py::arg("files"), py::arg("threads"), py::arg("max_runs"),
+        py::arg("max_total_steps"));
+  m.def("verify", &Verify, py::arg("data"), py::arg("threads"), py::arg("max_runs"),
+        py::arg("max_total_steps"));
   m.def("solvers", &SolverList);
   m.def("default_data_dir", [] { return obsverify::cli::DefaultDataDir(); });
 }

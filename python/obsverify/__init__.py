@@ -6,7 +6,10 @@ and returns what ``obsverify <command> --json`` prints, as plain dicts and lists
 wrong type (a string or a bool for a number, a float for an integer, None for a required string)
 raises TypeError. The CLI's notes (an option that has no effect) are issued as ``Note`` warnings,
 and simulate() also returns them as ``Result.notes``. The runs release the GIL, so Python threads
-can run several at once; Ctrl-C stops a study() or verify() between its jobs.
+can run several at once; Ctrl-C stops a study(), verify(), roundoff() or converge() between its
+jobs. study(), verify() and roundoff() refuse work beyond the CLI's limits (docs/cli.md §6.1)
+before anything runs; max_runs and max_total_steps raise them, as --max-runs and
+--max-total-steps do.
 """
 
 import os
@@ -137,6 +140,12 @@ def _path(name, value):
         raise _type_error(name, "a path", value) from None
 
 
+def _limits(max_runs, max_total_steps):
+    # None: the CLI's default; the C++ side refuses a value below 1 with the CLI's message.
+    return (_integer("max_runs", max_runs, _LONG, True),
+            _integer("max_total_steps", max_total_steps, _LONG, True))
+
+
 def _issue(notes):
     # With the GIL held, after the run: each call's own notes.
     for n in notes:
@@ -163,16 +172,20 @@ def _loop(scheme, kp, kv, dt, L, nu, T, t_from, xh2_0, eo_0, prior, thh_0, k1, g
 def simulate(scheme, kp, kv, *, dt=None, L=None, nu=None, T=60.0, t_from=0.0, xh2_0=0.0,
              eo_0=None, prior=None, thh_0=None, k1=None, gamma=None, solver="euler", rtol=None,
              atol=None, plant_solver=None, max_steps=None, plant="pendulum", reference=None,
-             trajectory=False, every=None):
+             trajectory=False, every=None, max_trajectory_bytes=None):
     """One closed loop: ``obsverify simulate --json`` (docs/cli.md). None means the CLI's
     default (prior: the true friction, thh_0 0,0, gamma 0.03,1, nu 5, k1 1, rtol/atol
     1e-8/1e-10). trajectory=True records every step, or every ``every`` seconds (> 0, as the
-    CLI's --every)."""
+    CLI's --every). The arrays of a recording are limited to max_trajectory_bytes (> 0; None: 2 GiB,
+    7 doubles a row), checked before the run and, for a solver that picks its own steps, as it
+    grows."""
     kw = _loop(scheme, kp, kv, dt, L, nu, T, t_from, xh2_0, eo_0, prior, thh_0, k1, gamma,
                solver, rtol, atol, plant_solver, max_steps, plant, reference)
     if not isinstance(trajectory, bool):
         raise _type_error("trajectory", "a bool", trajectory)
-    values, traj, notes = _core.simulate(kw, bool(trajectory), _number("every", every, True))
+    values, traj, notes = _core.simulate(
+        kw, bool(trajectory), _number("every", every, True),
+        _number("max_trajectory_bytes", max_trajectory_bytes, True))
     _issue(notes)
     return Result(values, traj, notes)
 
@@ -197,32 +210,37 @@ def roundoff(scheme, kp, kv, *, realisations="plain,fused,order-b,order-c", kick
              dt=None, L=None, nu=None,
              T=60.0, t_from=0.0, xh2_0=0.0, eo_0=None, prior=None, thh_0=None, k1=None,
              gamma=None, solver="euler", rtol=None, atol=None, plant_solver=None,
-             max_steps=None, plant="pendulum", reference=None):
+             max_steps=None, plant="pendulum", reference=None, max_runs=None,
+             max_total_steps=None):
     """Round-off ensemble: ``obsverify roundoff --json``. realisations, kicks and magnitudes
     are the CLI's "a,b" text or lists of names (magnitudes: numbers or "ulp"); match is the
-    CLI's "ise=V,isc=V" or a dict such as {"ise": 0.02988}."""
+    CLI's "ise=V,isc=V" or a dict such as {"ise": 0.02988}. max_runs and max_total_steps are
+    the CLI's --max-runs and --max-total-steps (None: their defaults)."""
     kw = _loop(scheme, kp, kv, dt, L, nu, T, t_from, xh2_0, eo_0, prior, thh_0, k1, gamma,
                solver, rtol, atol, plant_solver, max_steps, plant, reference)
     values, notes = _core.roundoff(
         kw, _words("realisations", realisations), _words("kicks", kicks),
         _words("magnitudes", magnitudes, numbers=True), _number("scale", scale), _match(match),
-        _integer("threads", threads, _INT))
+        _integer("threads", threads, _INT), *_limits(max_runs, max_total_steps))
     _issue(notes)
     return values
 
 
-def study(*paths, threads=0):
-    """Study files (TOML, docs/study_format.md): ``obsverify study --json``."""
+def study(*paths, threads=0, max_runs=None, max_total_steps=None):
+    """Study files (TOML, docs/study_format.md): ``obsverify study --json``. max_runs and
+    max_total_steps are the CLI's --max-runs and --max-total-steps (None: their defaults)."""
     if len(paths) == 1 and _is_sequence(paths[0]):
         paths = tuple(paths[0])
-    return _core.study([_path("path", p) for p in paths], _integer("threads", threads, _INT))
+    return _core.study([_path("path", p) for p in paths], _integer("threads", threads, _INT),
+                       *_limits(max_runs, max_total_steps))
 
 
-def verify(*, data=None, threads=0):
+def verify(*, data=None, threads=0, max_runs=None, max_total_steps=None):
     """Every claim of the paper with its verdict: ``obsverify verify --json``; data is the
-    folder with claims.toml and studies/ ($OBSVERIFY_DATA, else the source's data/)."""
+    folder with claims.toml and studies/ ($OBSVERIFY_DATA, else the source's data/). max_runs
+    and max_total_steps bound the studies' work as study()'s do."""
     return _core.verify(_path("data", data) if data is not None else "",
-                        _integer("threads", threads, _INT))
+                        _integer("threads", threads, _INT), *_limits(max_runs, max_total_steps))
 
 
 def solvers():

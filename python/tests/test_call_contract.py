@@ -186,9 +186,149 @@ def test_every_argument_the_docs_name_exists():
     assert named > 15
 
 
+# --- work limits: the CLI's, raised by max_runs and max_total_steps --------------------------
+
+TINY_ROUNDOFF = dict(scheme="sta-sign", kp=1600, kv=1100, L=20, dt=1e-3, T=0.2,
+                     realisations="plain", kicks="eo", magnitudes="ulp,1e-13")
+TINY_ROUNDOFF_ARGS = ("--scheme", "sta-sign", "--kp", 1600, "--kv", 1100, "--L", 20, "--dt", 1e-3,
+                      "--T", 0.2, "--realisations", "plain", "--kicks", "eo", "--magnitudes",
+                      "ulp,1e-13")
+TINY_STUDY = """[study]
+id = "tiny"
+[defaults]
+kp = 1600
+kv = 1100
+dt = 1e-3
+T = 0.2
+L = 20
+[[run]]
+id = "a"
+scheme = "ii"
+[[run]]
+id = "b"
+scheme = "ii"
+kv = 600
+[[derived]]
+id = "z"
+formula = "poles.zeta"
+args = { kp = 1600, kv = 1100 }
+"""
+TINY_CLAIMS = """[[claim]]
+id = "z"
+where = "Section 3"
+quantity = "zeta"
+published = "13.7"
+ref = "tiny/z"
+expect = "reproduce"
+reason = "test"
+"""
+
+
+def as_python(message):
+    # The CLI's message with its options named as the Python arguments.
+    return message.replace("--max-runs", "max_runs").replace("--max-total-steps",
+                                                             "max_total_steps")
+
+
+def tiny_data(tmp_path):
+    (tmp_path / "studies").mkdir(parents=True)
+    (tmp_path / "studies" / "tiny.toml").write_text(TINY_STUDY)
+    (tmp_path / "claims.toml").write_text(TINY_CLAIMS)
+    return tmp_path
+
+
+def test_work_beyond_the_default_limit_names_the_argument_that_raises_it(cli):
+    # 33 runs (two realisations of 16) of 1e9 steps: refused before anything runs, by the CLI
+    # and here alike.
+    huge = dict(scheme="sta-sign", kp=1600, kv=1100, L=20, dt=1e-8, T=10,
+                realisations="plain,order-b")
+    with pytest.raises(ValueError) as e:
+        obsverify.roundoff(**huge)
+    assert str(e.value) == ("the ensemble needs 3.3e+10 steps in all (T / dt summed over the "
+                            "simulations), more than the limit of 20000000000 (max_total_steps "
+                            "raises it)")
+    assert str(e.value) == as_python(cli_error(
+        cli, "roundoff", "--scheme", "sta-sign", "--kp", 1600, "--kv", 1100, "--L", 20, "--dt",
+        1e-8, "--T", 10, "--realisations", "plain,order-b"))
+
+
+def test_max_runs_refuses_a_roundoff_beyond_it_and_lets_it_run_within(cli):
+    # Counted as the exact run and a member per size and sign: four simulations.
+    with pytest.raises(ValueError) as e:
+        obsverify.roundoff(**TINY_ROUNDOFF, max_runs=3)
+    assert str(e.value) == ("the ensemble needs 4 simulations, more than the limit of 3 "
+                            "(max_runs raises it)")
+    assert str(e.value) == as_python(cli_error(cli, "roundoff", *TINY_ROUNDOFF_ARGS,
+                                               "--max-runs", 3))
+    r = obsverify.roundoff(**TINY_ROUNDOFF, max_runs=4)
+    assert r["runs"]
+    assert r == cli.json("roundoff", *TINY_ROUNDOFF_ARGS, "--max-runs", 4)
+    # 4 x 200 steps.
+    with pytest.raises(ValueError, match=r"^the ensemble needs 800 steps in all .* more than the "
+                                         r"limit of 799 \(max_total_steps raises it\)$"):
+        obsverify.roundoff(**TINY_ROUNDOFF, max_total_steps=799)
+    assert obsverify.roundoff(**TINY_ROUNDOFF, max_total_steps=800) == r
+
+
+def test_max_runs_and_max_total_steps_bound_a_study(cli, tmp_path):
+    path = tmp_path / "tiny.toml"
+    path.write_text(TINY_STUDY)
+    with pytest.raises(ValueError) as e:
+        obsverify.study(path, max_runs=1)
+    assert str(e.value) == f"{path}: the study's runs need 2 simulations, more than the limit " \
+                           "of 1 (max_runs raises it)"
+    assert str(e.value) == as_python(cli_error(cli, "study", path, "--max-runs", 1))
+    with pytest.raises(ValueError, match=r"\(max_total_steps raises it\)$"):
+        obsverify.study(path, max_total_steps=399)
+    expected = cli.json("study", path)
+    assert obsverify.study(path, max_runs=2, max_total_steps=400) == expected
+
+
+def test_max_runs_and_max_total_steps_bound_a_verification(tmp_path):
+    data = tiny_data(tmp_path)
+    with pytest.raises(ValueError, match=r"the study's runs need 2 simulations, more than the "
+                                         r"limit of 1 \(max_runs raises it\)$"):
+        obsverify.verify(data=data, max_runs=1)
+    with pytest.raises(ValueError, match=r"\(max_total_steps raises it\)$"):
+        obsverify.verify(data=data, max_total_steps=399)
+    assert obsverify.verify(data=data, max_runs=2, max_total_steps=400) == \
+        obsverify.verify(data=data)
+
+
+@pytest.mark.parametrize("value", [1.5, True, "10", 2.0])
+@pytest.mark.parametrize("name", ["max_runs", "max_total_steps"])
+def test_work_limits_of_a_wrong_type_raise_type_error(tmp_path, name, value):
+    for call in (lambda: obsverify.roundoff(**TINY_ROUNDOFF, **{name: value}),
+                 lambda: obsverify.study(tmp_path / "none.toml", **{name: value}),
+                 lambda: obsverify.verify(data=tmp_path, **{name: value})):
+        with pytest.raises(TypeError, match=f"^{name} must be an integer"):
+            call()
+
+
+@pytest.mark.parametrize("value", [0, -1])
+@pytest.mark.parametrize("name,option", [("max_runs", "--max-runs"),
+                                         ("max_total_steps", "--max-total-steps")])
+def test_work_limits_below_one_are_refused_as_the_cli_refuses_them(cli, tmp_path, name, option,
+                                                                   value):
+    expected = as_python(cli_error(cli, "roundoff", *TINY_ROUNDOFF_ARGS, f"{option}={value}"))
+    assert expected == f"{name} = {value}: must be >= 1"
+    path = tmp_path / "tiny.toml"
+    path.write_text(TINY_STUDY)
+    for call in (lambda: obsverify.roundoff(**TINY_ROUNDOFF, **{name: value}),
+                 lambda: obsverify.study(path, **{name: value}),
+                 lambda: obsverify.verify(data=tiny_data(tmp_path / "data"), **{name: value})):
+        with pytest.raises(ValueError) as e:
+            call()
+        assert str(e.value) == expected
+    with pytest.raises(ValueError, match="out of range"):
+        obsverify.roundoff(**TINY_ROUNDOFF, **{name: 2**63})
+
+
 # --- Ctrl-C between jobs ---------------------------------------------------------------------
 
-def test_ctrl_c_stops_a_long_call_between_its_jobs():
+def interrupted(call, after=1.0):
+    """Runs call() with a Ctrl-C sent to this (the main) thread `after` seconds in; returns the
+    seconds until KeyboardInterrupt came out of it."""
     main = threading.get_ident()
     armed = threading.Event()
 
@@ -197,21 +337,48 @@ def test_ctrl_c_stops_a_long_call_between_its_jobs():
             raise KeyboardInterrupt
 
     previous = signal.signal(signal.SIGINT, on_sigint)
-    timer = threading.Timer(1.0, signal.pthread_kill, (main, signal.SIGINT))
+    timer = threading.Timer(after, signal.pthread_kill, (main, signal.SIGINT))
     try:
         armed.set()
         start = time.monotonic()
         timer.start()
         with pytest.raises(KeyboardInterrupt):
-            obsverify.verify(threads=1)
-        elapsed = time.monotonic() - start
+            call()
+        return time.monotonic() - start
     finally:
         armed.clear()
         timer.cancel()
         timer.join()
         signal.signal(signal.SIGINT, previous)
+
+
+def test_ctrl_c_stops_a_long_call_between_its_jobs():
+    elapsed = interrupted(lambda: obsverify.verify(threads=1))
     # A liveness bound, not a performance figure: the whole run takes ~15 s of CPU on one
     # thread, stopping at the next job a small part of that; 10 s is generous on a busy machine.
     assert elapsed < 10
     # The workers are gone and nothing is left half-set: the next call runs normally.
+    assert obsverify.simulate(**PANEL_B, T=0.05).ok
+
+
+# The default ensemble (the exact run and 64 members, in batches of at most 8) and a six-step
+# ladder without a reference, each long enough on one thread to be interrupted part way.
+LONG_ROUNDOFF = dict(scheme="sta-sign", kp=1600, kv=1100, L=20, dt=1e-4, T=400, threads=1)
+LONG_LADDER = dict(scheme="sta-sign", kp=1600, kv=1100, L=20, T=1000, threads=1, reference=None,
+                   dts=(1e-4, 8e-5, 5e-5, 4e-5, 2.5e-5, 2e-5))
+
+
+def test_ctrl_c_stops_a_roundoff_between_its_batches():
+    elapsed = interrupted(lambda: obsverify.roundoff(**LONG_ROUNDOFF))
+    # A liveness bound, not a performance figure: the whole ensemble takes ~20 s on one thread,
+    # and stopping waits for the running batch only (~2 s); 10 s is generous on a busy machine.
+    assert elapsed < 10
+    assert obsverify.simulate(**PANEL_B, T=0.05).ok
+
+
+def test_ctrl_c_stops_a_convergence_ladder_between_its_runs():
+    elapsed = interrupted(lambda: obsverify.converge(**LONG_LADDER))
+    # A liveness bound, not a performance figure: the ladder takes ~12 s on one thread, and
+    # stopping waits for the running step size only (~1 s); 10 s is generous on a busy machine.
+    assert elapsed < 10
     assert obsverify.simulate(**PANEL_B, T=0.05).ok
