@@ -5,14 +5,18 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <limits>
 #include <string>
 #include <vector>
 
+#include "cli/roundoff_command.h"
 #include "solvers/simulate.h"
+#include "studies/convergence.h"
 #include "studies/member_batches.h"
+#include "studies/parallel_for.h"
 #include "studies/work_limits.h"
 #include "tests/cli_run.h"
 #include "verify/verdict.h"
@@ -215,6 +219,42 @@ TEST(RoundoffCli, AnEnsembleBeyondTheLimitIsOneErrorLine) {
                             "--L", "20", "--dt", "1e-3", "--max-runs", "0"});
   EXPECT_EQ(zero.status, 2);
   EXPECT_NE(zero.err.find("--max-runs = 0: must be >= 1"), std::string::npos) << zero.err;
+}
+
+// A caller's stop flag (the Python module's Ctrl-C): unset, it changes no result; set, no job
+// starts and the call throws Cancelled.
+TEST(RoundoffEnsemble, StopFlagCancelsBetweenBatchesAndOtherwiseChangesNothing) {
+  cli::RoundoffArgs args;
+  args.scheme = "sta-sign";
+  args.kp = 1600;
+  args.kv = 1100;
+  args.L = 20;
+  args.dt = 1e-3;
+  args.T = 2;
+  args.threads = 2;
+  const nlohmann::json plain = cli::RoundoffJson(cli::ComputeRoundoff(args));
+  std::atomic<bool> stop{false};
+  args.stop = &stop;
+  EXPECT_EQ(cli::RoundoffJson(cli::ComputeRoundoff(args)).dump(), plain.dump());
+  stop = true;
+  EXPECT_THROW(cli::ComputeRoundoff(args), Cancelled);
+}
+
+TEST(ConvergenceLadder, StopFlagCancelsBetweenRuns) {
+  LoopConfig config;
+  config.scheme = Scheme::kIi;
+  config.gains.kp = 1600;
+  config.gains.kv = 1100;
+  SimulationOptions base;
+  base.T = 0.2;
+  ConvergenceOptions co;
+  co.dts = {2e-4, 1e-4, 5e-5};
+  co.reference_solver = "";
+  std::atomic<bool> stop{true};
+  co.stop = &stop;
+  EXPECT_THROW(RunConvergence(config, base, co), Cancelled);
+  stop = false;
+  EXPECT_EQ(RunConvergence(config, base, co).rows.size(), 3u);
 }
 
 }  // namespace
