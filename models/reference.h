@@ -81,8 +81,8 @@ inline ReferenceSample MultisineReference(double t) {
 // and outliving it; At() then reads the grid points from the table.
 class Reference {
  public:
-  // skip_exp_zero = false evaluates as before the skip of kPaperExpZero (bit-identical, slower;
-  // for the benchmark of main's path).
+  // skip_exp_zero = false evaluates exp(-2t^3) even where it underflows to zero
+  // (bit-identical, slower; for the benchmark of the unskipped path).
   constexpr explicit Reference(ReferenceKind kind = ReferenceKind::kPaper,
                                const ReferenceSamples* samples = nullptr, bool skip_exp_zero = true)
       : kind_(kind), samples_(samples), skip_exp_zero_(skip_exp_zero) {}

@@ -61,7 +61,7 @@ struct ReplayOptions {
 // Solvers replay can use on a held-input interval: euler, rk4 (one step per sample) and every
 // SystemAdvancer solver (dopri5, cash-karp54, cvode-bdf, cvode-adams).
 std::vector<std::string> ReplaySolvers();
-// The set: euler at the log rate, rk4, dopri5, cvode-bdf.
+// The default set: euler at the log rate, rk4, dopri5, cvode-bdf.
 std::vector<std::string> DefaultReplaySolvers();
 
 struct ReplayRun {

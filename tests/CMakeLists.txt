@@ -19,7 +19,7 @@ obsverify_add_test(studies_test studies_test.cc)
 obsverify_add_test(published_sta_test published_sta_test.cc)
 obsverify_add_test(independent_test independent_test.cc)
 obsverify_add_test(cli_test cli_test.cc)
-# The command-line contract: the defects of issue 13 (parts 4, 5) and malformed command lines.
+# The command-line contract: its regressions and malformed command lines.
 obsverify_add_test(cli_contract_test cli_contract_test.cc)
 obsverify_add_test(cli_malformed_test cli_malformed_test.cc)
 obsverify_add_test(work_precision_test work_precision_test.cc)

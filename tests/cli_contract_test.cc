@@ -1,5 +1,5 @@
 // The command-line contract (docs/cli.md §6.1, §6.2) and the results that must not be garbage:
-// one regression test per defect of issue 13 (parts 4 and 5), each run on the built binary.
+// one regression test per defect found in it, each run on the built binary.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Malformed command lines over every subcommand (issue 13, "a CLI contract test"): the built
+// Malformed command lines over every subcommand (docs/cli.md §6.1, §6.2): the built
 // binary must answer each with exit 2, exactly one stderr line "obsverify: error: ..." and an
 // empty stdout, or with a valid result (exit 0, or exit 1 for a run that failed numerically,
 // stdout a JSON object under --json, stderr notes only). The lines are generated

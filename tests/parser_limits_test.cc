@@ -1,4 +1,4 @@
-// The parsers' limits (issue 13, defect 3): no input crashes a reader or makes it take time or
+// The parsers' limits: no input crashes a reader or makes it take time or
 // memory out of proportion to the file. Each case failed on the code before the limit: a stack
 // overflow (deep expressions), a hang (a FIFO), an unbounded read (/dev/zero), hundreds of MB
 // for a 200 kB rig log, undefined behaviour inside toml++.

@@ -89,10 +89,10 @@ TEST_P(IdentificationTest, QuantisedWithEveryNonIdeality) {
   EXPECT_NEAR(*r.asymmetry, o.plant.coulomb_asymmetry, 0.01);
 }
 
-// A driver that logs the MEASURED duty (issue 13, defect 6): every level of the staircase is
+// A driver that logs the MEASURED duty: every level of the staircase is
 // level + N(0, 0.002^2), with one sample of latency, the 10.6% Coulomb asymmetry, the Stribeck
 // peak and the rest of the non-ideal plant. Phase A finds its levels by the change-point rule
-// (docs/model.md §5.1) and J, b, c come within 10% (the issue's figure; measured: J within
+// (docs/model.md §5.1) and J, b, c come within 10% (measured: J within
 // 1.5%, b and c within 0.1%, for these two plants and the paper's rig).
 RigSynthOptions MeasuredDuty(const Truth& p, std::uint64_t seed) {
   RigSynthOptions o = Identification(p, false, 8384, seed);
@@ -239,7 +239,7 @@ TEST(IdentificationTest, DutyNoiseChangesOnlyTheLoggedDuty) {
   EXPECT_EQ(Identify(b).phase_b_start, Identify(bare).phase_b_start);
 }
 
-// Regression (issue 13, defect 6): a rule of exact equality found "0 steady constant-duty
+// Regression: a rule of exact equality found "0 steady constant-duty
 // segments" once the logged duty carried measurement noise. The noise is added here by the test
 // itself, to a log synthesised without it.
 TEST(IdentificationTest, NoisyLoggedDutyStillHasItsLevels) {

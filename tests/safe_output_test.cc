@@ -1,4 +1,4 @@
-// The tool owns only what it wrote (issue 13, defect 1; docs/cli.md §6.17): `reproduce` replaces
+// The tool owns only what it wrote (docs/cli.md §6.17): `reproduce` replaces
 // a folder only when it is one of its own reports and then removes only the files its manifest
 // lists; `--out DIR/`, `--out ./DIR/` and `--out .` are the normalised folder (or refused before
 // anything is deleted); a killed run's staging folder is cleaned by the next run; `rig-synth`

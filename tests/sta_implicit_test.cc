@@ -171,7 +171,7 @@ TEST(ImplicitStaStep, OtherOrdersAreTheSameStepUpToRounding) {
   EXPECT_GT(moved, 100);
 }
 
-// Regression (issue 10's round-off ensembles): order-b, order-c and fused of sta-implicit ran
+// Regression (round-off ensembles): order-b, order-c and fused of sta-implicit ran
 // the explicit sign STA (its base loop, sliced, under the plain Euler integrator), so they gave
 // sta-sign's figures bit for bit. Each realisation of sta-implicit is its implicit scheme in
 // that arithmetic: not sta-sign's run in the same arithmetic, and the plain implicit run up to
