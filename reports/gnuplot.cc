@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "reports/process.h"
+#include "studies/spec/user_text.h"
 
 namespace obsverify::cli {
 
@@ -18,16 +19,12 @@ bool GnuplotAvailable() {
 std::string GnuplotString(std::string_view text) {
   std::string out = "'";
   for (std::size_t i = 0; i < text.size(); ++i) {
-    const auto c = static_cast<unsigned char>(text[i]);
-    const bool c1 = c == 0xC2 && i + 1 < text.size() &&
-                    static_cast<unsigned char>(text[i + 1]) >= 0x80 &&
-                    static_cast<unsigned char>(text[i + 1]) <= 0x9F;
-    if (c < 0x20 || c == 0x7F || c1) {
+    if (const std::size_t n = ControlCharacterBytes(text, i); n > 0) {
       out += ' ';
-      i += c1 ? 1 : 0;
+      i += n - 1;
     } else {
       out += text[i];
-      if (c == '\'') out += '\'';
+      if (text[i] == '\'') out += '\'';
     }
   }
   return out + "'";

@@ -14,6 +14,10 @@ namespace obsverify {
 // ends in "...", so a 3 MB key gives a one-line error of normal length.
 inline constexpr std::size_t kMaxEchoedChars = 64;
 
+// The length in bytes of the control character that starts at s[i] (U+0000-U+001F and U+007F:
+// 1; the C1 range U+0080-U+009F: 2), or 0 when none does.
+std::size_t ControlCharacterBytes(std::string_view s, std::size_t i);
+
 // Offset of the first control character in `s` (U+0000-U+001F, U+007F and the C1 range
 // U+0080-U+009F), or npos. With `allow_layout` tab, line feed and carriage return are allowed.
 std::size_t FindControlCharacter(std::string_view s, bool allow_layout = false);
