@@ -55,6 +55,29 @@ std::vector<std::string> Split(const std::string& text) {
   return out;
 }
 
+// --kick-states, --kick-sizes, --kick-signs: the shapes of the kicks during the run.
+KickShapes ParseKickShapes(const std::string& states, const std::string& sizes,
+                           const std::string& signs) {
+  KickShapes k;
+  k.states.clear();
+  k.sizes.clear();
+  k.signs.clear();
+  for (const std::string& name : Split(states)) {
+    const auto s = ParseKickState(name);
+    if (!s) throw UsageError("--kick-states: unknown state '" + name + "' (x1, x2, eo, xh2)");
+    k.states.push_back(*s);
+  }
+  for (const std::string& m : Split(sizes))
+    k.sizes.push_back(m == "ulp" ? 0.0 : ParseNumber("--kick-sizes", m));
+  for (const std::string& s : Split(signs)) {
+    if (s != "+" && s != "-") throw UsageError("--kick-signs: '" + s + "' is not + or -");
+    k.signs.push_back(s == "+" ? 1.0 : -1.0);
+  }
+  std::string error;
+  if (!k.IsValid(&error)) throw UsageError(error);
+  return k;
+}
+
 RoundoffOptions ParseRoundoffOptions(const RoundoffArgs& a) {
   RoundoffOptions o;
   o.realisations.clear();
@@ -73,6 +96,11 @@ RoundoffOptions ParseRoundoffOptions(const RoundoffArgs& a) {
   for (const std::string& m : Split(a.magnitudes))
     o.magnitudes.push_back(m == "ulp" ? 0.0 : ParseNumber("--magnitudes", m));
   o.scale = a.scale;
+  o.departure_points = a.departure_points;
+  if (!a.kick_times.empty())
+    for (const std::string& t : Split(a.kick_times))
+      o.kick_times.push_back(ParseNumber("--kick-times", t));
+  o.departure_shapes = ParseKickShapes(a.kick_states, a.kick_sizes, a.kick_signs);
   std::string error;
   if (!o.IsValid(&error)) throw UsageError(error);
   return o;
@@ -140,11 +168,59 @@ nlohmann::json EnsembleRunsJson(const std::vector<RoundoffMember>& members,
                           {"target", std::string(KickTargetName(k.target))},
                           {"delta", k.delta},
                           {"status", std::string(StatusName(results[i].status))}};
+    if (k.kick.active()) {
+      row["kick_time"] = k.kick.t;
+      row["kick_state"] = std::string(KickStateName(k.kick.state));
+      row["kick_size"] = k.kick.size == 0 ? nlohmann::json("ulp") : nlohmann::json(k.kick.size);
+      row["kick_sign"] = k.kick.sign;
+    }
     for (const char* name : kMetricNames) row[name] = NumberOrNull(MetricOf(results[i], name));
     if (!match.empty()) row["matches"] = Matches(results[i], match);
     m.push_back(row);
   }
   return m;
+}
+
+// --explain: the departure windows of this run where one kick reproduces every --match figure
+// to its printed digits.
+Explanation ExplainMatch(const RoundoffRun& run, const RoundoffOptions& ro,
+                         const RoundoffArgs& args) {
+  if (run.match.empty()) throw UsageError("--explain needs --match (the figures to explain)");
+  ExplainRun r{"run", run.config, run.options, {}};
+  for (const auto& [metric, p] : run.match) r.figures.push_back({metric, metric, p});
+  ExplainOptions eo;
+  eo.shapes = ro.departure_shapes;
+  eo.coarse_step = args.coarse_step;
+  eo.threads = args.threads;
+  try {
+    return ExplainByDeparture({r}, eo);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--explain: ") + e.what());
+  }
+}
+
+nlohmann::json ExplanationJson(const Explanation& e) {
+  nlohmann::json j = {{"explained", e.Explained()},
+                      {"description", e.Describe()},
+                      {"members", e.members},
+                      {"resolution", e.resolution},
+                      {"shapes", nlohmann::json::array()}};
+  for (const ShapeExplanation& s : e.shapes) {
+    nlohmann::json w = nlohmann::json::array();
+    for (const Window& x : s.windows) w.push_back({x.lo, x.hi});
+    nlohmann::json best = nlohmann::json::array();
+    for (const FigureMatch& f : s.best)
+      best.push_back({{"id", f.id},
+                      {"published", f.published},
+                      {"value", NumberOrNull(f.value)},
+                      {"digits", f.printed},
+                      {"agreeing", f.agreeing}});
+    j["shapes"].push_back({{"shape", s.shape.Label()},
+                           {"windows", w},
+                           {"best_t", NumberOrNull(s.best_t)},
+                           {"best", best}});
+  }
+  return j;
 }
 
 int RunRoundoff(const RoundoffArgs& args) {
@@ -157,6 +233,10 @@ int RunRoundoff(const RoundoffArgs& args) {
   } else {
     PrintTable(*run.summary, run.members, run.results, run.match, run.skipped);
   }
+  if (run.explanation && !args.json)
+    fmt::print("  departure windows ({} members, to one step of {:g} s): {}\n",
+               run.explanation->members, run.explanation->resolution,
+               run.explanation->Describe());
   // An ensemble without a summary is a numerical outcome, not bad input: exit 1, as a failed
   // simulate run.
   PrintNotes(run.notes);
@@ -171,6 +251,8 @@ RoundoffRun ComputeRoundoff(const RoundoffArgs& args) {
   std::tie(run.config, run.options) = BuildLoop(args, &run.notes);
   const RoundoffOptions ro = ParseRoundoffOptions(args);
   run.match = ParseMatch(args.match);
+  if (args.explain && run.match.empty())
+    throw UsageError("--explain needs --match (the figures to explain)");
   // Counted before a member is built: the exact run and every member, each T / dt steps.
   WorkCount work;
   work.Add(1 + RoundoffMemberCount(run.config, run.options, ro), run.options);
@@ -203,6 +285,7 @@ RoundoffRun ComputeRoundoff(const RoundoffArgs& args) {
   if (run.failure.empty())
     run.summary = SummariseEnsemble(run.results[0], std::span(run.results).subspan(1),
                                     std::span(run.on_invariant).subspan(1));
+  if (args.explain) run.explanation = ExplainMatch(run, ro, args);
   return run;
 }
 
@@ -222,6 +305,7 @@ nlohmann::json RoundoffJson(const RoundoffRun& run) {
   j["runs"] = EnsembleRunsJson(run.members, run.results, run.match);
   for (std::size_t i = 1; i < run.results.size(); ++i)
     j["runs"][i - 1]["on_invariant"] = run.on_invariant[i] != 0;
+  if (run.explanation) j["explanation"] = ExplanationJson(*run.explanation);
   return j;
 }
 
@@ -247,8 +331,23 @@ void RegisterRoundoff(CLI::App& app, Action* action) {
   sub->add_option("--magnitudes", args->magnitudes,
                   "Kick sizes, 'ulp' = eps max(|value|, scale) [" + args->magnitudes + "]");
   sub->add_option("--scale", args->scale, "Scale of a one-ulp kick, rad or rad/s [1]");
+  sub->add_option("--departure-points", args->departure_points,
+                  "Members kicked during the run at j T / N, j = 0..N-1 (runs that start on "
+                  "the invariant; 0: none) [20]");
+  sub->add_option("--kick-times", args->kick_times,
+                  "Departure times in seconds, e.g. 3.3,3.4 (replaces --departure-points)");
+  sub->add_option("--kick-states", args->kick_states,
+                  "States kicked during the run: x1 | x2 | eo | xh2 [xh2]");
+  sub->add_option("--kick-sizes", args->kick_sizes,
+                  "Sizes of the kicks during the run, 'ulp' = eps max(|value|, 1) [1e-15]");
+  sub->add_option("--kick-signs", args->kick_signs, "Signs of the kicks during the run [+,-]");
   sub->add_option("--match", args->match,
                   "Figures a member must reproduce jointly, e.g. ise=0.02988,isc=3651");
+  sub->add_flag("--explain", args->explain,
+                "With --match: the departure windows where one kick reproduces every figure to "
+                "its printed digits (coarse grid, then bisection to one step)");
+  sub->add_option("--coarse-step", args->coarse_step,
+                  "Coarse grid of departure times of --explain, in seconds [0.1]");
   sub->add_option("--threads", args->threads, "Worker threads [hardware concurrency]");
   AddWorkLimitOptions(sub, &args->limits);
   sub->add_flag("--json", args->json, "Print one JSON object instead of a table");

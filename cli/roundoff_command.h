@@ -25,7 +25,16 @@ struct RoundoffArgs : LoopArgs {
   std::string kicks = "eo,x2,xh2";
   std::string magnitudes = "ulp,1e-15,1e-14,1e-13,1e-12";
   double scale = 1.0;
+  // The departure-time design (studies/roundoff.h): uniform points, or explicit times.
+  int departure_points = 20;
+  std::string kick_times;  // "3.3,3.4": replaces the uniform points
+  std::string kick_states = "xh2";
+  std::string kick_sizes = "1e-15";
+  std::string kick_signs = "+,-";
   std::string match;  // "ise=0.02988,isc=3651": figures a member must reproduce jointly
+  // With --match: search the departure windows (studies/departure.h) by bisection.
+  bool explain = false;
+  double coarse_step = 0.1;
   int threads = 0;
   bool json = false;
   WorkLimits limits = {};  // --max-runs, --max-total-steps
@@ -46,6 +55,7 @@ struct RoundoffRun {
   // diverged: its metrics are not numbers) or no member did; `failure` says which.
   std::optional<EnsembleSummary> summary;
   std::string failure;
+  std::optional<Explanation> explanation;  // --explain
   Notes notes;  // the loop options given that have no effect (cli/cli_util.h)
 };
 

@@ -34,6 +34,7 @@ void RegisterStudy(CLI::App& app, Action* action) {
       std::vector<Study> studies;
       RunnerOptions options{args->threads, !args->no_progress && StderrIsTerminal()};
       options.limits = args->limits;
+      options.departures = true;
       StudySet set;
       try {
         for (const std::string& f : args->files) studies.push_back(LoadStudy(f));

@@ -4,6 +4,27 @@
 
 namespace obsverify::cli {
 
+namespace {
+
+// The claim's departure facts: the design members that reproduce it, and its group's windows.
+nlohmann::json DepartureJson(const ClaimResult& r) {
+  if (r.departure_members == 0 && r.group == nullptr) return nullptr;
+  nlohmann::json j = {{"design_members", r.departure_members}, {"design_hits", r.departure_hits}};
+  if (r.group == nullptr) return j;
+  const ExplainGroup& g = *r.group;
+  nlohmann::json windows = nlohmann::json::array();
+  for (const ShapeExplanation& s : g.explanation.shapes)
+    for (const Window& w : s.windows) windows.push_back({{"shape", s.shape.Label()}, {"lo", w.lo}, {"hi", w.hi}});
+  j["group"] = {{"id", g.id},
+                {"explained", g.error.empty() && g.explanation.Explained()},
+                {"description", g.error.empty() ? g.explanation.Describe() : g.error},
+                {"windows", windows},
+                {"members", g.explanation.members}};
+  return j;
+}
+
+}  // namespace
+
 nlohmann::json ClaimJson(const ClaimResult& r) {
   const Claim& c = *r.claim;
   const Judgement& j = r.judgement;
@@ -28,6 +49,7 @@ nlohmann::json ClaimJson(const ClaimResult& r) {
                                                            {"agreeing", j.digits->agreeing}}
                                           : nlohmann::json()},
           {"roundoff", j.roundoff ? FigureAnalysisJson(*j.roundoff) : nlohmann::json()},
+          {"departure", DepartureJson(r)},
           {"note", r.note}};
 }
 

@@ -160,17 +160,50 @@ nlohmann::json RigRunsJson(const StudyResults& s) {
   return rig;
 }
 
+nlohmann::json DepartureSweepsJson(const StudyResults& s) {
+  nlohmann::json out = nlohmann::json::array();
+  for (std::size_t i = 0; i < s.departures.size(); ++i) {
+    const DepartureSweepSpec& d = s.study->departure_sweeps[i];
+    nlohmann::json sweeps = nlohmann::json::array();
+    for (std::size_t k = 0; k < s.departures[i].sweeps.size(); ++k) {
+      const DepartureSweepResult& r = s.departures[i].sweeps[k];
+      const ChatteringFit& f = s.departures[i].fits[k];
+      nlohmann::json points = nlohmann::json::array();
+      for (std::size_t p = 0; p < r.t.size(); ++p) {
+        nlohmann::json q = {{"t_d", r.t[p]}, {"status", std::string(StatusName(r.runs[p].status))}};
+        for (int m = 0; m < kMetricCount; ++m)
+          q[kMetricNames[m]] =
+              r.runs[p].ok() ? NumberOrNull(MetricValue(r.runs[p].metrics, m)) : nlohmann::json();
+        q["eo_departed_at"] = NumberOrNull(r.runs[p].path.eo_departed_at);
+        q["time_off_invariant"] = NumberOrNull(r.runs[p].path.time_off_invariant);
+        points.push_back(q);
+      }
+      sweeps.push_back({{"shape", r.shape.Label()},
+                        {"chattering_power", NumberOrNull(f.power)},
+                        {"fit_residual", NumberOrNull(f.residual)},
+                        {"fit_points", f.points},
+                        {"points", points}});
+    }
+    out.push_back({{"id", d.id}, {"label", d.label}, {"run", d.run}, {"fit_from", d.fit_from},
+                   {"sweeps", sweeps}});
+  }
+  return out;
+}
+
 }  // namespace
 
 nlohmann::json StudyResultsJson(const StudyResults& s) {
   const nlohmann::json runs = RunsJson(s), derived = DerivedJson(s), rig = RigRunsJson(s);
-  return {{"study", s.study->id},
-          {"title", s.study->title},
-          {"where", s.study->where},
-          {"file", s.study->path},
-          {"runs", runs},
-          {"derived", derived},
-          {"rig_runs", rig}};
+  nlohmann::json j = {{"study", s.study->id},
+                      {"title", s.study->title},
+                      {"where", s.study->where},
+                      {"file", s.study->path},
+                      {"runs", runs},
+                      {"derived", derived},
+                      {"rig_runs", rig}};
+  // Only where the study has departure sweeps, so the other studies' JSON is unchanged.
+  if (!s.departures.empty()) j["departure_sweeps"] = DepartureSweepsJson(s);
+  return j;
 }
 
 std::string StudyText(const StudyResults& s) {

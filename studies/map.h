@@ -74,7 +74,8 @@ struct MapOptions {
   std::string metric = "ise";
   MapValue value = MapValue::kMetric;
   MapPoints points = MapPoints::kExact;
-  RoundoffOptions roundoff;  // the members of every ensemble
+  // The members of every ensemble: the t = 0 design (departures are studied per run).
+  RoundoffOptions roundoff{.departure_points = 0};
   int threads = 0;           // ParallelFor's: 0 = hardware concurrency
   WorkLimits limits = {};    // the most simulations and steps the map may take
 

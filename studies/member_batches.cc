@@ -5,6 +5,7 @@
 #include <string>
 #include <unordered_map>
 
+#include "solvers/departure_runs.h"
 #include "solvers/lane_euler_sta.h"
 #include "solvers/simulate.h"
 #include "studies/result_codec.h"
@@ -29,9 +30,37 @@ long MemberJobsBuilt() { return member_jobs_built.load(std::memory_order_relaxed
 std::vector<MemberBatch> BatchMembers(const LoopConfig& base, const SimulationOptions& options,
                                       std::span<const RoundoffMember> members, int lanes) {
   std::vector<SimulationJob> jobs;
+  std::vector<int> index;  // member of each job
   jobs.reserve(members.size());
-  for (const RoundoffMember& m : members) jobs.push_back(MemberJob(base, options, m));
-  return BatchJobs(jobs, lanes);
+  std::vector<MemberBatch> departures;  // one per realisation, in order of appearance
+  std::vector<std::pair<int, Arithmetic>> where;  // job count before it, its realisation
+  for (int i = 0; i < static_cast<int>(members.size()); ++i) {
+    const RoundoffMember& m = members[i];
+    if (m.kick.active()) {
+      member_jobs_built.fetch_add(1, std::memory_order_relaxed);
+      auto it = std::find_if(where.begin(), where.end(),
+                             [&](const auto& w) { return w.second == m.arithmetic; });
+      if (it == where.end()) {
+        where.emplace_back(static_cast<int>(jobs.size()), m.arithmetic);
+        departures.push_back({{}, false, true});
+        it = where.end() - 1;
+      }
+      departures[it - where.begin()].members.push_back(i);
+      continue;
+    }
+    jobs.push_back(MemberJob(base, options, m));
+    index.push_back(i);
+  }
+  std::vector<MemberBatch> out;
+  std::size_t d = 0;
+  for (MemberBatch& b : BatchJobs(jobs, lanes)) {
+    while (d < where.size() && where[d].first <= b.members.front())
+      out.push_back(std::move(departures[d++]));
+    for (int& j : b.members) j = index[j];
+    out.push_back(std::move(b));
+  }
+  while (d < where.size()) out.push_back(std::move(departures[d++]));
+  return out;
 }
 
 // Only the batch's own members become jobs: a batch costs its size, not the ensemble's.
@@ -39,6 +68,18 @@ std::vector<SimulationResult> RunMemberBatch(const LoopConfig& base,
                                              const SimulationOptions& options,
                                              std::span<const RoundoffMember> members,
                                              const MemberBatch& batch, int lanes) {
+  if (batch.departure) {
+    // The runner's base is the members' run without its kick; member i is that run with
+    // kick i, bit for bit (DepartureRunner's contract).
+    const RoundoffMember& first = members[batch.members.front()];
+    LoopConfig b = first.Apply(base);
+    b.kick = TimedKick{};
+    const DepartureRunner runner(b, first.Apply(options));
+    std::vector<TimedKick> kicks;
+    for (int m : batch.members) kicks.push_back(members[m].kick);
+    member_jobs_built.fetch_add(static_cast<long>(kicks.size()), std::memory_order_relaxed);
+    return runner.Run(kicks, lanes);
+  }
   std::vector<SimulationJob> jobs;
   MemberBatch local{{}, batch.lanes};
   jobs.reserve(batch.members.size());

@@ -24,9 +24,13 @@ inline constexpr int kEnsembleLanes = 8;
 struct MemberBatch {
   std::vector<int> members;  // indices into the member list, ascending
   bool lanes = false;        // run in lanes; otherwise one member through Simulate()
+  // Members kicked during the run (RoundoffMember::kick), all of one realisation: they share
+  // the run up to their kicks (solvers/departure_runs.h), so they form one batch.
+  bool departure = false;
 };
 
-// Every member lands in exactly one batch; batches are in member order. lanes: 8 or 16. The
+// Every member lands in exactly one batch; batches are in member order, the departure batch of
+// a realisation where its first departure member stands. lanes: 8 or 16. The
 // members are batched as the independent runs (m.Apply(base), m.Apply(options)) by BatchJobs()
 // below, which keeps one realisation to a batch.
 std::vector<MemberBatch> BatchMembers(const LoopConfig& base, const SimulationOptions& options,

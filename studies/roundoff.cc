@@ -44,7 +44,20 @@ bool RoundoffOptions::IsValid(std::string* error) const {
     if (t == KickTarget::kNone) return fail("RoundoffOptions::targets: 'none' is not a target");
   if (!targets.empty() && magnitudes.empty())
     return fail("RoundoffOptions::magnitudes: must not be empty when there are targets");
+  if (departure_points < 0 || departure_points > 100000)
+    return fail(fmt::format("RoundoffOptions::departure_points = {}: must be in [0, 100000]",
+                            departure_points));
+  for (double t : kick_times)
+    if (!(std::isfinite(t) && t >= 0))
+      return fail(fmt::format("RoundoffOptions::kick_times: {} is not a time >= 0", t));
+  if ((departure_points > 0 || !kick_times.empty()) && !departure_shapes.IsValid(error))
+    return false;
   return true;
+}
+
+std::vector<double> RoundoffOptions::DepartureTimes(double T) const {
+  if (!kick_times.empty()) return kick_times;
+  return UniformTimes(0, T, departure_points);
 }
 
 namespace {
@@ -67,6 +80,9 @@ double TargetValue(const LoopConfig& c, KickTarget t) {
 
 std::string RoundoffMember::Label() const {
   std::string s(ArithmeticName(arithmetic));
+  if (kick.active())
+    return fmt::format("{} {} @ {:g} s", s, KickShape{kick.state, kick.size, kick.sign}.Label(),
+                       kick.t);
   if (target == KickTarget::kNone) return s;
   return fmt::format("{} {}{:+g}", s, KickTargetName(target), delta);
 }
@@ -86,6 +102,7 @@ LoopConfig RoundoffMember::Apply(const LoopConfig& base) const {
     case KickTarget::kNone:
       break;
   }
+  c.kick = kick;
   return c;
 }
 
@@ -138,6 +155,10 @@ std::vector<RoundoffMember> RoundoffMembers(const LoopConfig& base,
       k.arithmetic = a;
       out.push_back(k);
     }
+    if (a == Arithmetic::kPlain && StartsOnInvariant(base))
+      for (double t : o.DepartureTimes(base_options.T))
+        for (const KickShape& shape : o.departure_shapes.All())
+          out.push_back({a, KickTarget::kNone, 0, shape.At(t)});
   }
   return out;
 }
@@ -151,6 +172,9 @@ double RoundoffMemberCount(const LoopConfig& base, const SimulationOptions& base
     std::string why;
     if (!Runs(a, base, base_options, &why)) continue;
     n += kicks + (a != Arithmetic::kPlain || kicks > 0 ? 1 : 0);
+    if (a == Arithmetic::kPlain && StartsOnInvariant(base))
+      n += static_cast<double>(o.kick_times.empty() ? o.departure_points : o.kick_times.size()) *
+           static_cast<double>(o.departure_shapes.All().size());
   }
   return n;
 }

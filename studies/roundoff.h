@@ -24,6 +24,7 @@
 #include "solvers/arithmetic.h"
 #include "solvers/simulation_options.h"
 #include "solvers/simulation_result.h"
+#include "studies/departure.h"
 
 namespace obsverify {
 
@@ -38,6 +39,18 @@ struct RoundoffOptions {
   // Kick sizes; 0 stands for one unit of round-off, eps max(|value|, scale).
   std::vector<double> magnitudes{0, 1e-15, 1e-14, 1e-13, 1e-12};
   double scale = 1.0;  // rad, rad/s
+  // The departure-time design (docs/model.md §4): plain members kicked during the run, at
+  // t_d = j T / departure_points (j = 0 .. departure_points - 1) with every shape of
+  // departure_shapes, for a run that starts on the exact invariant (STA, xh(0) = x(0)) only.
+  // 0 points: none. kick_times, when not empty, replaces the uniform grid (seconds in [0, T)).
+  // Default: 20 points (every 3 s of the paper's 60 s), xh2 kicked by +-1e-15: 40 members that
+  // share the run up to their kick. Raise the points to resolve the departure windows finer.
+  int departure_points = 20;
+  KickShapes departure_shapes{{3}, {1e-15}, {1, -1}};
+  std::vector<double> kick_times;
+
+  // The departure times of the design for a horizon T.
+  std::vector<double> DepartureTimes(double T) const;
 
   bool IsValid(std::string* error) const;
 };
@@ -46,14 +59,17 @@ struct RoundoffMember {
   Arithmetic arithmetic = Arithmetic::kPlain;
   KickTarget target = KickTarget::kNone;
   double delta = 0;
-  std::string Label() const;  // "fused", "plain eo+1ulp", "order-b xh2-1e-13"
+  TimedKick kick;  // a kick during the run (target kNone), or inactive
+  std::string Label() const;  // "fused", "plain eo+1ulp", "order-b xh2-1e-13", "plain xh2+1e-15 @ 3 s"
   LoopConfig Apply(const LoopConfig& base) const;
   SimulationOptions Apply(const SimulationOptions& base) const;
 };
 
 // The members, in a fixed order. For each available realisation r: r unkicked (except plain,
 // whose unkicked run is the exact run itself: it takes the mirror of the first kick instead),
-// then every (target, magnitude) kick, the sign alternating +, -, +, ... along that list.
+// then every (target, magnitude) kick, the sign alternating +, -, +, ... along that list; after
+// the plain members, the departure design (RoundoffOptions::departure_points), time by time and
+// shape by shape, when the base run starts on the invariant.
 // Realisations that the solver or this machine cannot run (ArithmeticIsValid: the non-plain ones
 // are Euler's, fused needs a CPU with FMA) are left out; `skipped` receives the reasons.
 std::vector<RoundoffMember> RoundoffMembers(const LoopConfig& base,

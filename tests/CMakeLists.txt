@@ -112,3 +112,4 @@ add_test(NAME OwnModel.InstalledPackage
                  -P ${PROJECT_SOURCE_DIR}/cmake/RunOwnModelExample.cmake)
 set_tests_properties(OwnModel.InstalledPackage PROPERTIES TIMEOUT 900)
 endif()
+obsverify_add_test(departure_test departure_test.cc)

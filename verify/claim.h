@@ -26,6 +26,9 @@ struct Claim {
   Expectation expect = Expectation::kReproduce;
   std::string reason;  // why it is not expected to reproduce / not checkable
   std::string note;
+  // Claims naming the same group are explained jointly by one departure from the invariant
+  // (verify/departure_groups.h); empty: none.
+  std::string explain_group;
   // Of the form consistency: the claim compares the paper with itself (its measure uses
   // published values only) rather than with our computation.
   bool internal = false;

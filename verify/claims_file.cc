@@ -1,5 +1,8 @@
 #include "verify/claims_file.h"
 
+#include <algorithm>
+#include <cctype>
+
 #include <set>
 
 #include "studies/spec/study_file.h"
@@ -24,6 +27,16 @@ std::string_view ExpectationName(Expectation e) {
   return "not-checkable";
 }
 
+namespace {
+
+bool ValidGroupId(const std::string& id) {
+  return !id.empty() && std::all_of(id.begin(), id.end(), [](unsigned char ch) {
+    return std::isalnum(ch) || ch == '_' || ch == '-';
+  });
+}
+
+}  // namespace
+
 std::vector<Claim> LoadClaims(const std::string& path) {
   const TomlReader r(path);
   r.AllowOnly(r.root(), {"claim"}, "top level");
@@ -38,7 +51,7 @@ std::vector<Claim> LoadClaims(const std::string& path) {
       r.Fail(t->get("id"), ctx + ": an id may not contain '/' or braces");
     r.AllowOnly(*t,
                 {"id", "where", "quantity", "published", "tolerance", "tolerance_reason", "ref",
-                 "formula", "args", "expr", "expect", "reason", "note"},
+                 "formula", "args", "expr", "expect", "reason", "note", "explain_group"},
                 ctx);
     c.where = *r.String(*t, "where", ctx, true);
     c.quantity = *r.String(*t, "quantity", ctx, true);
@@ -84,6 +97,9 @@ std::vector<Claim> LoadClaims(const std::string& path) {
     }
     c.reason = r.String(*t, "reason", ctx).value_or("");
     c.note = r.String(*t, "note", ctx).value_or("");
+    c.explain_group = r.String(*t, "explain_group", ctx).value_or("");
+    if (t->get("explain_group") != nullptr && !ValidGroupId(c.explain_group))
+      r.Fail(t->get("explain_group"), ctx + ": explain_group must be letters, digits, '_' or '-'");
     if (c.expect != Expectation::kReproduce && c.reason.empty())
       r.Fail(t, ctx + ": expect = '" + EchoText(expect) + "' needs a 'reason'");
     if (c.expect == Expectation::kNotCheckable && !c.measure.empty())

@@ -40,15 +40,6 @@ enum class Verdict {
 std::string_view VerdictName(Verdict v);  // "reproduced", "reproduced-generic", ...
 std::optional<Verdict> ParseVerdict(std::string_view name);
 
-// The first tier of the tolerance: how many significant digits of the printed number our
-// value reproduces when rounded the same way ("2082" against 2081.5: 4 of 4).
-struct DigitAgreement {
-  int printed = 0;  // significant digits the paper prints
-  int agreeing = 0;
-  bool all() const { return agreeing == printed; }
-};
-std::optional<DigitAgreement> AgreeingDigits(const PublishedValue& published, double measured);
-
 struct Judgement {
   Verdict verdict = Verdict::kNotCheckable;
   std::optional<double> measured;        // the value judged (the exact run, or the generic value or

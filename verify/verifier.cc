@@ -87,6 +87,39 @@ void CheckPublishedAgree(const std::vector<Claim>& claims, const std::vector<Stu
   }
 }
 
+// The departure notes, and the verdict where only a departure reproduces the printed digits.
+void ApplyDeparture(const Claim& claim, const ExplainGroup* group, ClaimResult* r,
+                    std::vector<std::string>* notes) {
+  if (r->departure_members > 0) {
+    std::string times;
+    for (double t : r->departure_hits) times += (times.empty() ? "" : ", ") + fmt::format("{:g}", t);
+    notes->push_back(
+        r->departure_hits.empty()
+            ? fmt::format("no member of the departure design ({} members) reproduces every "
+                          "printed digit",
+                          r->departure_members)
+            : fmt::format("the departure design reproduces every printed digit at t_d = {} s "
+                          "({} of {} members)",
+                          times, r->departure_hits.size(), r->departure_members));
+  }
+  if (group == nullptr) return;
+  notes->push_back(GroupNote(*group));
+  const ShapeExplanation* best = group->explanation.Best();
+  if (!group->explanation.Explained() || best == nullptr) return;
+  if (r->judgement.verdict != Verdict::kDiffers) return;
+  for (const FigureMatch& f : best->best) {
+    if (f.id != claim.id) continue;
+    Judgement j = Judge(claim.published, claim.tolerance, f.value);
+    if (j.verdict != Verdict::kReproduced) return;
+    j.exact = r->judgement.exact;
+    j.roundoff = r->judgement.roundoff;
+    j.verdict = Verdict::kRealisation;
+    r->judgement = j;
+    notes->push_back(fmt::format("realised by one departure at t_d = {:.4g} s ({}): {:.6g}",
+                                 best->best_t, best->shape.Label(), f.value));
+  }
+}
+
 }  // namespace
 
 bool ClaimResult::unexpected() const {
@@ -104,9 +137,11 @@ bool ClaimResult::unexpected() const {
   return false;
 }
 
-ClaimResult JudgeClaim(const Claim& claim, const StudySet& set, const std::vector<Claim>& all) {
+ClaimResult JudgeClaim(const Claim& claim, const StudySet& set, const std::vector<Claim>& all,
+                       const ExplainGroup* group) {
   ClaimResult r;
   r.claim = &claim;
+  r.group = group;
   std::vector<std::string> notes;
   if (!claim.reason.empty()) notes.push_back(claim.reason);
   std::optional<double> measured;
@@ -145,6 +180,10 @@ ClaimResult JudgeClaim(const Claim& claim, const StudySet& set, const std::vecto
         StudySet::MemberInfo info;
         values[i] = evaluate(i, &info, nullptr).value_or(std::numeric_limits<double>::quiet_NaN());
         on_invariant[i] = info.on_invariant;
+        if (std::isnan(info.kick_t)) continue;
+        ++r.departure_members;
+        const std::optional<DigitAgreement> d = AgreeingDigits(claim.published, values[i]);
+        if (d && d->all()) r.departure_hits.push_back(info.kick_t);
       }
       analysis = AnalyseFigure(*measured, values, on_invariant);
     }
@@ -152,6 +191,7 @@ ClaimResult JudgeClaim(const Claim& claim, const StudySet& set, const std::vecto
   r.judgement = analysis ? JudgeWithEnsemble(claim.published, claim.tolerance, measured, *analysis)
                          : Judge(claim.published, claim.tolerance, measured);
   for (std::string& n : RoundoffNotes(r.judgement, claim.published)) notes.push_back(std::move(n));
+  ApplyDeparture(claim, group, &r, &notes);
   if (!claim.note.empty()) notes.push_back(claim.note);
   for (const std::string& n : notes) r.note += (r.note.empty() ? "" : " | ") + n;
   return r;
@@ -164,7 +204,9 @@ std::unique_ptr<Verification> Verification::Run(const std::string& data_dir,
   v->claims_ = LoadClaims(data_dir + "/claims.toml");
   CheckPublishedAgree(v->claims_, v->studies_, data_dir + "/claims.toml");
   v->set_ = StudySet::Run(v->studies_, options);
-  for (const Claim& c : v->claims_) v->results_.push_back(JudgeClaim(c, v->set_, v->claims_));
+  v->groups_ = ExplainGroups(v->claims_, v->studies_, VerifyExplainOptions(options.threads));
+  for (const Claim& c : v->claims_)
+    v->results_.push_back(JudgeClaim(c, v->set_, v->claims_, FindGroup(v->groups_, c.id)));
   return v;
 }
 

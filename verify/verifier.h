@@ -10,6 +10,7 @@
 #include "studies/runner/study_runner.h"
 #include "studies/spec/study.h"
 #include "verify/claim.h"
+#include "verify/departure_groups.h"
 #include "verify/verdict.h"
 
 namespace obsverify {
@@ -17,6 +18,11 @@ namespace obsverify {
 struct ClaimResult {
   const Claim* claim = nullptr;
   Judgement judgement;
+  const ExplainGroup* group = nullptr;  // the claim's explanation group, if it has one
+  // The departure-design members (kicked during the run) that reproduce every printed digit:
+  // their departure times, and how many such members the ensemble has.
+  std::vector<double> departure_hits;
+  int departure_members = 0;
   std::string note;  // reason, measurement problem, round-off ensemble, ...
   // True when the claim was expected to reproduce and did not (what --strict fails on).
   bool unexpected() const;
@@ -37,6 +43,7 @@ class Verification {
   const StudySet& study_set() const { return set_; }
   const std::vector<Claim>& claims() const { return claims_; }
   const std::vector<ClaimResult>& results() const { return results_; }
+  const std::vector<ExplainGroup>& groups() const { return groups_; }
   VerificationSummary Summary() const;
 
  private:
@@ -44,10 +51,14 @@ class Verification {
   std::vector<Study> studies_;
   StudySet set_;
   std::vector<Claim> claims_;
+  std::vector<ExplainGroup> groups_;
   std::vector<ClaimResult> results_;
 };
 
 // Judges one claim against a set of study results (exposed for tests).
-ClaimResult JudgeClaim(const Claim& claim, const StudySet& set, const std::vector<Claim>& all);
+// With `group`, a claim whose exact run and ensemble differ but whose group is explained by a
+// departure is a realisation of that departure.
+ClaimResult JudgeClaim(const Claim& claim, const StudySet& set, const std::vector<Claim>& all,
+                       const ExplainGroup* group = nullptr);
 
 }  // namespace obsverify

@@ -236,6 +236,7 @@ void StudySet::RunFigures(const RunnerOptions& options) {
         progress.Callback(), options.stop);
   }
   RunMaps(options);
+  RunDepartureSweeps(results_, options);
   for (StudyResults& s : results_)
     for (const SpectrumSpec& sp : s.study->spectra) s.spectra.push_back(Analyse(sp, s));
   // Last and one at a time: the sweeps time their runs (studies/work_precision.h).
@@ -326,12 +327,15 @@ WorkCount StudyRunsWork(const Study& s) {
   for (const StudyRun& run : s.runs) {
     double n = 1 + static_cast<double>(run.kick_sweep.size());
     if (run.roundoff.Enabled(run.config, run.options)) {
-      RoundoffOptions ro;
-      ro.scale = run.roundoff.scale;
+      const RoundoffOptions ro = run.roundoff.Options();
       n += RoundoffMemberCount(run.config, run.options, ro);
     }
     w.Add(n, run.options);  // a member's options differ from the run's in the arithmetic only
   }
+  for (const DepartureSweepSpec& d : s.departure_sweeps)
+    if (const StudyRun* run = s.FindRun(d.run))
+      w.Add(static_cast<double>(d.points) * static_cast<double>(d.shapes.All().size()),
+            run->options);
   return w;
 }
 
@@ -379,8 +383,7 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
         jobs.push_back({s, r, -2 - static_cast<int>(k), kick.Apply(run.config), run.options});
       }
       if (!run.roundoff.Enabled(run.config, run.options)) continue;
-      RoundoffOptions ro;
-      ro.scale = run.roundoff.scale;
+      const RoundoffOptions ro = run.roundoff.Options();
       RunOutcome& o = pending[s][r];
       o.members = RoundoffMembers(run.config, run.options, ro, &o.skipped);
       const long member0 = static_cast<long>(jobs.size());
@@ -538,7 +541,11 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
                   std::sqrt(g.stddev.isc / d)};
     }
   }
-  if (options.figures) set.RunFigures(options);
+  if (options.figures) {
+    set.RunFigures(options);
+  } else if (options.departures) {
+    RunDepartureSweeps(set.results_, options);
+  }
   // One request for every row, in file order: a row meets the rows before it evaluated.
   DerivedRequest request;
   for (StudyResults& s : set.results_) {
@@ -672,6 +679,9 @@ std::optional<double> StudySet::Measured(std::string_view ref, std::string* why,
       info->ensemble = true;
       if (member >= 0 && member < static_cast<int>(run.member_on_invariant.size()))
         info->on_invariant |= run.member_on_invariant[member] != 0;
+      if (member >= 0 && member < static_cast<int>(run.members.size()) &&
+          run.members[member].kick.active())
+        info->kick_t = run.members[member].kick.t;
     }
     const auto v = run.Metric(parts->metric, &w, member);
     if (!v && why) *why = std::string(ref) + ": " + w;

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <atomic>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -16,6 +17,7 @@
 
 #include "solvers/simulation_result.h"
 #include "studies/convergence.h"
+#include "studies/departure.h"
 #include "studies/map.h"
 #include "studies/roundoff.h"
 #include "studies/spec/study.h"
@@ -75,6 +77,12 @@ struct SpectrumOutcome {
   std::vector<std::optional<SpectrumBands>> bands, comb;
 };
 
+// A departure sweep (DepartureSweepSpec): one sweep per kick shape, and its chattering fit.
+struct DepartureOutcome {
+  std::vector<DepartureSweepResult> sweeps;  // parallel to spec.shapes.All()
+  std::vector<ChatteringFit> fits;           // parallel to sweeps
+};
+
 struct StudyResults {
   const Study* study = nullptr;
   std::vector<RunOutcome> runs;         // parallel to study->runs
@@ -87,6 +95,7 @@ struct StudyResults {
   std::vector<WorkPrecisionResult> work_precision;
   // The [[map]] entries with report = true (the others stay "not run").
   std::vector<MapResult> maps;
+  std::vector<DepartureOutcome> departures;  // parallel to study->departure_sweeps
 
   const TraceOutcome* FindTrace(std::string_view id) const;
 };
@@ -99,6 +108,8 @@ struct RunnerOptions {
   // Also run the ladders, traces, spectra, maps and work-precision sweeps (what the report
   // shows beside the tables; no claim measures them).
   bool figures = false;
+  // Also run the [[departure_sweep]] entries (the `study` command; `figures` includes them).
+  bool departures = false;
   // Set by a caller that may cancel the run (the Python module, on Ctrl-C): read between jobs;
   // once true, Run throws Cancelled (studies/parallel_for.h). Null: never cancelled.
   const std::atomic<bool>* stop = nullptr;
@@ -139,6 +150,8 @@ class StudySet {
   struct MemberInfo {
     bool ensemble = false;
     bool on_invariant = false;
+    // The member was kicked during the run (the departure design) at this time; NaN otherwise.
+    double kick_t = std::numeric_limits<double>::quiet_NaN();
   };
   // Measured: "study/run.metric" or "study/derived_id"; with member >= 0, the value in round-off
   // member `member` of every run that has an ensemble (runs without one give their exact
@@ -172,6 +185,10 @@ class StudySet {
   bool derived_done_ = false;  // results_[].derived hold every row's value
   std::shared_ptr<std::atomic<long>> evaluations_ = std::make_shared<std::atomic<long>>(0);
 };
+
+// Runs every study's departure sweeps (with RunnerOptions::figures), in parallel over the
+// sweeps; results do not depend on the thread count (studies/runner/departure_figures.cc).
+void RunDepartureSweeps(std::vector<StudyResults>& results, const RunnerOptions& options);
 
 // True when stderr is a terminal (progress is shown only then).
 bool StderrIsTerminal();

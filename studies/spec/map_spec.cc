@@ -226,6 +226,8 @@ MapSpec ReadMap(const TomlReader& r, const toml::table& t, const LoopConfig& con
   if (!(ro.scale > 0)) r.Fail(t.get("roundoff_scale"), ctx + ": roundoff_scale must be > 0");
   m.options.run.ensemble = ro.Enabled(m.options.run.config, m.options.run.options);
   m.options.roundoff.scale = ro.scale;
+  // A map's ensemble is the t = 0 design (and its own `ensemble`); departures are per run.
+  m.options.roundoff.departure_points = 0;
   ReadOver(r, t, ctx, ro, &m);
   ReadValueAndPoints(r, t, ctx, &m.options);
   ReadEnsemble(r, t, ctx, &m.options.roundoff);

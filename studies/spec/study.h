@@ -25,6 +25,14 @@ namespace obsverify {
 struct RoundoffSpec {
   std::optional<bool> enabled;  // unset: the default above
   double scale = 1.0;           // the unit of a one-ulp kick, eps max(|value|, scale)
+  // Points of the departure design (RoundoffOptions::departure_points); `roundoff_departures`.
+  int departure_points = RoundoffOptions{}.departure_points;
+  RoundoffOptions Options() const {
+    RoundoffOptions o;
+    o.scale = scale;
+    o.departure_points = departure_points;
+    return o;
+  }
   bool Enabled(const LoopConfig& c, const SimulationOptions& o) const {
     return enabled.value_or(IsSta(c.scheme) && ParseSolver(o.solver) == SolverId::kEuler);
   }
@@ -44,6 +52,20 @@ struct StudyRun {
   bool roundoff_plot = false;
   // Metric name ("ise", "isc.median", ...) -> the value the paper prints for this run.
   std::map<std::string, PublishedValue> published;
+  std::string note;
+};
+
+// A departure sweep (studies/departure.h, docs/study_format.md): a run of the study kicked at
+// each departure time t_d = j T / points, j = 0 .. points - 1, with every kick shape. The report
+// plots each figure against t_d beside the paper's value; the chattering power is fitted from
+// fit_from on (the transient left out).
+struct DepartureSweepSpec {
+  std::string id;
+  std::string label;
+  std::string run;  // a [[run]] of the same study
+  int points = 60;
+  KickShapes shapes{{3}, {1e-15}, {1, -1}};
+  double fit_from = 10;  // s
   std::string note;
 };
 
@@ -167,6 +189,7 @@ struct Study {
   std::vector<SweepPlotSpec> sweep_plots;
   std::vector<MapSpec> maps;
   std::vector<WorkPrecisionSpec> work_precision;
+  std::vector<DepartureSweepSpec> departure_sweeps;
 
   const StudyRun* FindRun(std::string_view id) const;
   const DerivedRow* FindDerived(std::string_view id) const;

@@ -10,6 +10,8 @@
 #include "replay/rig_synth.h"
 #include "solvers/metric_names.h"
 #include "solvers/simulate.h"
+#include "solvers/solver_registry.h"
+#include "studies/departure.h"
 #include "studies/spec/map_spec.h"
 #include "studies/spec/study_config.h"
 #include "studies/spec/user_text.h"
@@ -20,10 +22,10 @@ namespace {
 
 // Keys a run (or [defaults]) may set; docs/study_format.md lists them with their meaning.
 // clang-format off
-constexpr std::array<std::string_view, 23> kConfigKeys = {
+constexpr std::array<std::string_view, 24> kConfigKeys = {
     "scheme", "kp", "kv", "dt", "T", "from", "sup_from", "L", "nu", "xh2_0", "eo_0", "prior", "thh_0", "k1",
     "gamma", "solver", "plant_solver", "rtol", "atol", "plant", "reference", "roundoff",
-    "roundoff_scale"};
+    "roundoff_scale", "roundoff_departures"};
 // clang-format on
 
 // The key that sets each configuration field a validation message may name
@@ -118,6 +120,11 @@ void ApplyConfig(const TomlReader& r, const toml::table& t, std::string_view ctx
   if (auto v = r.Number(t, "atol", ctx)) o->atol = *v;
   if (auto v = r.Bool(t, "roundoff", ctx)) ro->enabled = *v;
   if (auto v = r.Number(t, "roundoff_scale", ctx)) ro->scale = *v;
+  if (auto v = r.Integer(t, "roundoff_departures", ctx)) {
+    if (*v < 0 || *v > 100000)
+      r.Fail(t.get("roundoff_departures"), std::string(ctx) + ": roundoff_departures must be in [0, 100000]");
+    ro->departure_points = *v;
+  }
 }
 
 PublishedValue ReadPublished(const TomlReader& r, const toml::node& n, std::string_view ctx) {
@@ -245,6 +252,76 @@ std::vector<double> PositiveNumbers(const TomlReader& r, const toml::table& t, s
 std::string Text(const TomlReader& r, const toml::table& t, std::string_view key,
                  std::string_view ctx) {
   return r.String(t, key, ctx).value_or("");
+}
+
+// The array `key` of t, non-empty, each entry through `read` (which fails on a bad entry).
+template <class Read>
+void ReadArray(const TomlReader& r, const toml::table& t, std::string_view key,
+               std::string_view ctx, Read read) {
+  const toml::node* n = t.get(key);
+  if (n == nullptr) return;
+  const toml::array* a = n->as_array();
+  if (a == nullptr || a->empty())
+    r.Fail(n, std::string(ctx) + ": '" + std::string(key) + "' must be a non-empty array");
+  for (const toml::node& e : *a) read(e);
+}
+
+// states = ["xh2"], sizes = [1e-15, "ulp"], signs = [1, -1]
+KickShapes ReadKickShapes(const TomlReader& r, const toml::table& t, std::string_view ctx,
+                          KickShapes k) {
+  const std::string c(ctx);
+  if (t.get("states") != nullptr) k.states.clear();
+  ReadArray(r, t, "states", ctx, [&](const toml::node& e) {
+    const auto name = e.value<std::string>();
+    const auto s = name ? ParseKickState(*name) : std::nullopt;
+    if (!s) r.Fail(&e, c + ": every entry of 'states' must be 'x1', 'x2', 'eo' or 'xh2'");
+    k.states.push_back(*s);
+  });
+  if (t.get("sizes") != nullptr) k.sizes.clear();
+  ReadArray(r, t, "sizes", ctx, [&](const toml::node& e) {
+    if (e.value<std::string>() == "ulp") return k.sizes.push_back(0);
+    const auto v = e.value<double>();
+    if (!(e.is_integer() || e.is_floating_point()) || !v || !(*v > 0 && *v <= 1e-3))
+      r.Fail(&e, c + ": every entry of 'sizes' must be \"ulp\" or in (0, 1e-3]");
+    k.sizes.push_back(*v);
+  });
+  if (t.get("signs") != nullptr) k.signs.clear();
+  ReadArray(r, t, "signs", ctx, [&](const toml::node& e) {
+    const auto v = e.value<double>();
+    if (!(e.is_integer() || e.is_floating_point()) || !v || (*v != 1 && *v != -1))
+      r.Fail(&e, c + ": every entry of 'signs' must be 1 or -1");
+    k.signs.push_back(*v);
+  });
+  return k;
+}
+
+DepartureSweepSpec ReadDepartureSweep(const TomlReader& r, const toml::table& t, const Study& s,
+                                      std::set<std::string>* ids) {
+  DepartureSweepSpec d;
+  d.id = EntryId(r, t, "departure_sweep", ids);
+  const std::string ctx = "departure_sweep '" + EchoText(d.id) + "'";
+  r.AllowOnly(t, {"id", "label", "run", "points", "states", "sizes", "signs", "fit_from", "note"},
+              ctx);
+  d.label = r.String(t, "label", ctx).value_or(d.id);
+  d.note = Text(r, t, "note", ctx);
+  d.run = *r.String(t, "run", ctx, true);
+  const StudyRun* run = s.FindRun(d.run);
+  if (run == nullptr)
+    r.Fail(t.get("run"), ctx + ": no [[run]] '" + EchoText(d.run) + "' in this study");
+  if (!StartsOnInvariant(ResolveConfig(run->config, run->options)))
+    r.Fail(t.get("run"), ctx + ": run '" + EchoText(d.run) +
+                             "' does not start on the invariant (an STA run with xh(0) = x(0) "
+                             "and the exact prior)");
+  if (Info(*ParseSolver(run->options.solver)).kind != SolverKind::kFixedStep)
+    r.Fail(t.get("run"), ctx + ": run '" + EchoText(d.run) + "' needs a fixed-step solver");
+  d.points = r.Integer(t, "points", ctx).value_or(d.points);
+  if (d.points < 2 || d.points > 100000)
+    r.Fail(t.get("points"), ctx + ": 'points' must be in [2, 100000]");
+  d.shapes = ReadKickShapes(r, t, ctx, d.shapes);
+  d.fit_from = r.Number(t, "fit_from", ctx).value_or(d.fit_from);
+  if (!(std::isfinite(d.fit_from) && d.fit_from >= 0 && d.fit_from < run->options.T))
+    r.Fail(t.get("fit_from"), ctx + ": 'fit_from' must be in [0, T)");
+  return d;
 }
 
 TraceSpec ReadTrace(const TomlReader& r, const toml::table& t, const Study& s,
@@ -512,6 +589,8 @@ void ReadFigureEntries(const TomlReader& r, const toml::table& root, const LoopC
     s->sweep_plots.push_back(ReadSweepPlot(r, *t, *s, ids));
   for (const toml::table* t : r.Tables(root, "work_precision"))
     s->work_precision.push_back(ReadWorkPrecision(r, *t, base, ids));
+  for (const toml::table* t : r.Tables(root, "departure_sweep"))
+    s->departure_sweeps.push_back(ReadDepartureSweep(r, *t, *s, ids));
 }
 
 }  // namespace
@@ -555,7 +634,7 @@ Study LoadStudy(const std::string& path) {
   const toml::table& root = r.root();
   r.AllowOnly(root,
               {"study", "defaults", "run", "derived", "convergence", "rig_run", "trace", "spectrum",
-               "figure", "sweep_plot", "work_precision", "map"},
+               "figure", "sweep_plot", "work_precision", "map", "departure_sweep"},
               "top level");
   const toml::table* head = r.Table(root, "study", "top level", true);
   r.AllowOnly(*head, {"id", "title", "where", "description", "order"}, "[study]");
