@@ -15,6 +15,25 @@ bool Fail(std::string* error, std::string message) {
 
 bool Finite(double x) { return std::isfinite(x); }
 
+// The kick's own checks; the solver and the horizon are Simulate()'s (solvers/simulate.cc).
+bool KickIsValid(const TimedKick& kick, int state_size, std::string* error) {
+  if (!kick.active()) return true;
+  if (!(Finite(kick.t) && kick.t >= 0))
+    return Fail(error, FieldMessage("LoopConfig::kick.t", kick.t, "must be finite and >= 0"));
+  if (!(kick.state >= 0 && kick.state < state_size))
+    return Fail(error, FieldMessage("LoopConfig::kick.state", static_cast<double>(kick.state),
+                                    state_size == 4 ? "must be a state of the STA loop, 0 to 3"
+                                                    : "must be a state of the I&I loop, 0 to 4"));
+  if (!(Finite(kick.size) && kick.size >= 0 && kick.size <= 1e-3))
+    return Fail(error, FieldMessage("LoopConfig::kick.size", kick.size,
+                                    "must be >= 0 and <= 1e-3 (0: one unit of round-off)"));
+  if (!(kick.sign == 1 || kick.sign == -1))
+    return Fail(error, FieldMessage("LoopConfig::kick.sign", kick.sign, "must be +1 or -1"));
+  if (!(Finite(kick.scale) && kick.scale > 0))
+    return Fail(error, FieldMessage("LoopConfig::kick.scale", kick.scale, "must be > 0"));
+  return true;
+}
+
 }  // namespace
 
 std::optional<Scheme> ParseScheme(std::string_view name) {
@@ -60,6 +79,8 @@ bool LoopConfig::IsValid(std::string* error) const {
   if (!finite_pair("LoopConfig::x0", x0) || !finite("LoopConfig::xh2_0", xh2_0) ||
       !finite("LoopConfig::eo_0", eo_0))
     return false;
+  // The closed-loop state: the plant's (x1, x2), then the observer's (STA 2, I&I 3).
+  if (!KickIsValid(kick, IsSta(scheme) ? 4 : 5, error)) return false;
   if (IsSta(scheme)) {
     if (!positive("LoopConfig::L", L)) return false;
     if (prior && !finite_pair("LoopConfig::prior", *prior)) return false;

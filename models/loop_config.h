@@ -12,6 +12,7 @@
 #include "models/ii_observer.h"
 #include "models/sta_implicit_observer.h"
 #include "models/sta_observer.h"
+#include "models/timed_kick.h"
 
 namespace obsverify {
 
@@ -47,6 +48,8 @@ struct LoopConfig {
   std::array<double, 2> gamma{0.03, 1.0};
   // Plant start x(0).
   std::array<double, 2> x0{0.0, 0.0};
+  // A perturbation at a time during the run (models/timed_kick.h); inactive by default.
+  TimedKick kick;
 
   bool IsValid(std::string* error) const;
   std::array<double, 2> EffectivePrior() const {

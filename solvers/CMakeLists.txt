@@ -8,7 +8,7 @@ target_link_libraries(obsverify_rosenbrock4 PRIVATE $<BUILD_INTERFACE:obsverify_
 add_library(obsverify_solvers simulate.cc simulate_ii.cc simulate_sta.cc simulate_sta_implicit.cc
                               simulation_options.cc
                               solver_registry.cc cvode_session.cc arithmetic.cc simulate_arith.cc
-                              simulate_fused.cc lane_euler_sta.cc vector_math.cc
+                              simulate_fused.cc lane_euler_sta.cc departure_runs.cc vector_math.cc
                               reference_sample_cache.cc)
 # The fused realisation (docs/model.md §4): this one translation unit contracts a*b + c into
 # FMA; it renames the project's namespace (see the file) so it shares no symbol with the pinned

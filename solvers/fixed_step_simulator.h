@@ -6,6 +6,7 @@
 #include <limits>
 #include <string>
 
+#include "models/timed_kick.h"
 #include "solvers/run_outcome.h"
 #include "solvers/simulation_options.h"
 #include "solvers/simulation_result.h"
@@ -27,11 +28,13 @@ bool StateIsBounded(const State& x, double bound) {
 }
 
 // sink: any callable on BasicTrajectorySample (a std::function, or a concrete type that then
-// inlines into the loop), called at every stride-th grid point.
+// inlines into the loop), called at every stride-th grid point. An active kick
+// (models/timed_kick.h) is applied at its grid step, before that step's sample and step;
+// precondition: its state indexes State and its step is before the last, KickStep(t, h) < n.
 template <class Integrator, bool kRecord, class System, class Integrand, class Sink>
 IntegrationResult<Integrand::kSize> RunFixedStep(const System& system, const SimulationOptions& opt,
                                                  const Integrand& integrand, Sink* sink,
-                                                 long stride) {
+                                                 long stride, const TimedKick& kick) {
   using State = typename System::State;
   using Outputs = OutputsOf<System>;
   const double h = opt.dt;
@@ -46,8 +49,10 @@ IntegrationResult<Integrand::kSize> RunFixedStep(const System& system, const Sim
   };
   State x = system.initial_state();
   IntegrationResult<Integrand::kSize> result;
+  const long k_kick = kick.active() ? KickStep(kick.t, h) : -1;
   for (long k = 0; k < n; ++k) {
     const double t = static_cast<double>(k) * h;
+    if (k == k_kick) x[kick.state] = Kicked(kick, x[kick.state]);
     if constexpr (kRecord) {
       if (k % stride == 0) {
         // Outputs at t_k come from the step's first stage; keep the state they belong to.
@@ -90,18 +95,19 @@ IntegrationResult<Integrand::kSize> RunFixedStep(const System& system, const Sim
 
 }  // namespace internal
 
-// Precondition: opt.IsValid() and opt.dt on the grid of T and t_from.
+// Precondition: opt.IsValid() and opt.dt on the grid of T and t_from; an active kick as
+// internal::RunFixedStep requires.
 template <template <class> class IntegratorT, class System, class Integrand>
 IntegrationResult<Integrand::kSize> SimulateFixedStep(
     const System& system, const SimulationOptions& opt, const Integrand& integrand,
-    const BasicRecording<OutputsOf<System>>* rec = nullptr) {
+    const BasicRecording<OutputsOf<System>>* rec = nullptr, const TimedKick& kick = {}) {
   if (rec != nullptr && rec->sink) {
     const long stride = rec->every > 0 ? std::max(1L, std::lround(rec->every / opt.dt)) : 1;
     return internal::RunFixedStep<IntegratorT<System>, true>(system, opt, integrand, &rec->sink,
-                                                             stride);
+                                                             stride, kick);
   }
   return internal::RunFixedStep<IntegratorT<System>, false>(
-      system, opt, integrand, static_cast<const decltype(rec->sink)*>(nullptr), 1);
+      system, opt, integrand, static_cast<const decltype(rec->sink)*>(nullptr), 1, kick);
 }
 
 // Every grid point's sample to sink (a callable on BasicTrajectorySample<Outputs>), called
@@ -110,8 +116,9 @@ template <template <class> class IntegratorT, class System, class Integrand, cla
 IntegrationResult<Integrand::kSize> SimulateFixedStepEverySample(const System& system,
                                                                  const SimulationOptions& opt,
                                                                  const Integrand& integrand,
-                                                                 Sink& sink) {
-  return internal::RunFixedStep<IntegratorT<System>, true>(system, opt, integrand, &sink, 1);
+                                                                 Sink& sink,
+                                                                 const TimedKick& kick = {}) {
+  return internal::RunFixedStep<IntegratorT<System>, true>(system, opt, integrand, &sink, 1, kick);
 }
 
 }  // namespace obsverify

@@ -122,198 +122,381 @@ struct LaneEnd {
   SimulationResult result;
 };
 
+// All mutable state of a batch of W lanes stepping the grid t_k = k h: states, quadrature sums,
+// path facts, lane ends, recording schedule and the current step. A copy is a checkpoint: it
+// resumes bit for bit where the original stood (solvers/departure_runs.h). The parameters and
+// the reference are read through a pointer and a value that the caller keeps alive.
 template <int W, class Order, class Math, LaneScheme kScheme>
-void RunLanes(const LaneParams<W>& p, const Reference& reference, const SimulationOptions& o,
-              int active, std::span<const Recording* const> recordings,
-              std::array<LaneEnd, W>* ends) {
-  const double h = o.dt;
-  const long n = GridSteps(o.T, h);
-  const long k0 = GridSteps(o.t_from, h);
-  alignas(64) double x1[W], x2[W], xh1[W], xh2[W];
-  for (int l = 0; l < W; ++l) {
-    x1[l] = p.x0[0][l];
-    x2[l] = p.x0[1][l];
-    xh1[l] = p.x0[2][l];
-    xh2[l] = p.x0[3][l];
-  }
-  alignas(64) double s1[W], a2[W], ah2[W], th2[W], thh2[W], eo[W], arg[W], sigma[W];
-  alignas(64) double e1[W], u[W], u_raw[W], d1[W], dz0[W], dz1[W];
-  alignas(64) double q0[W] = {}, q1[W] = {}, q2[W] = {};
-  LanePathMetrics<W> path(o.t_from, std::isnan(o.sup_from) ? o.t_from : o.sup_from, o.T);
-  // Lane l records the samples k = 0, stride, 2 stride, ... (k % stride == 0, as the scalar
-  // schedule), found by counting up rather than by a division per lane and sample.
-  std::array<long, W> stride, next;
-  stride.fill(0);  // 0: no recording
-  next.fill(0);
-  bool recording = false;
-  for (int l = 0; l < active && l < static_cast<int>(recordings.size()); ++l) {
-    const Recording* rec = recordings[l];
-    if (rec != nullptr && rec->sink) {
-      stride[l] = rec->every > 0 ? std::max(1L, std::lround(rec->every / h)) : 1;
-      recording = true;
+class LaneRun {
+ public:
+  LaneRun(const LaneParams<W>& p, const Reference& reference, const SimulationOptions& o,
+          int active, std::span<const Recording* const> recordings)
+      : p_(&p),
+        reference_(reference),
+        h_(o.dt),
+        bound_(o.divergence_bound),
+        n_(GridSteps(o.T, o.dt)),
+        k0_(GridSteps(o.t_from, o.dt)),
+        active_(active),
+        running_(active),
+        path_(o.t_from, std::isnan(o.sup_from) ? o.t_from : o.sup_from, o.T) {
+    for (int l = 0; l < W; ++l) {
+      x1_[l] = p.x0[0][l];
+      x2_[l] = p.x0[1][l];
+      xh1_[l] = p.x0[2][l];
+      xh2_[l] = p.x0[3][l];
+      q0_[l] = q1_[l] = q2_[l] = 0;
+      kick_step_[l] = -1;
+    }
+    next_kick_ = n_;
+    // Lane l records the samples k = 0, stride, 2 stride, ... (k % stride == 0, as the scalar
+    // schedule), found by counting up rather than by a division per lane and sample.
+    stride_.fill(0);  // 0: no recording
+    next_.fill(0);
+    for (int l = 0; l < active && l < static_cast<int>(recordings.size()); ++l) {
+      const Recording* rec = recordings[l];
+      if (rec != nullptr && rec->sink) {
+        stride_[l] = rec->every > 0 ? std::max(1L, std::lround(rec->every / h_)) : 1;
+        recording_ = true;
+      }
+      recordings_[l] = rec;
     }
   }
-  int running = active;
 
-  // ClosedLoop::Evaluate at t_k for every lane: the outputs, and with kDerivs the derivatives.
-  auto evaluate = [&](double t, bool derivs) {
-    const ReferenceSample r = reference.At(t);
-    for (int l = 0; l < W; ++l) {
-      a2[l] = p.vt[l] * x2[l];
-      ah2[l] = p.vt[l] * xh2[l];
+  // Lane l's kick (models/timed_kick.h), applied at its grid step if that is still ahead.
+  void SetKick(int l, const TimedKick& kick) {
+    kick_step_[l] = kick.active() ? KickStep(kick.t, h_) : -1;
+    kick_[l] = kick;
+    next_kick_ = NextKickAfter(k_ - 1);
+  }
+  // Lanes [0, active) are the members from here on, none finished: a checkpoint of a run
+  // whose lanes all still run becomes the start of a batch of `active` members.
+  void SetActive(int active) {
+    active_ = active;
+    running_ = active;
+  }
+
+  // Steps k_, ..., k_stop - 1, or fewer once no lane runs.
+  void Advance(long k_stop) {
+    k_stop = std::min(k_stop, n_);
+    for (; k_ < k_stop && running_ > 0; ++k_) {
+      const double t = static_cast<double>(k_) * h_;
+      if (k_ == next_kick_) ApplyKicks();  // RunFixedStep: before the sample and the step
+      Evaluate(t, true);
+      Add(k_, t);
+      Step();
+      CheckBounds();
     }
-    Math::template Sin<W>(x1, s1);
-    Math::template Tanh<W>(ah2, thh2);
+  }
+
+  // The last sample t_n and the result of every lane still running. Precondition: step() == n
+  // or no lane runs.
+  void Finish() {
+    if (running_ == 0) return;
+    const double t_n = static_cast<double>(n_) * h_;
+    Evaluate(t_n, false);
+    Add(n_, t_n);
+    for (int l = 0; l < active_; ++l) {
+      if (ends_[l].done) continue;
+      SimulationResult& r = ends_[l].result;
+      r.status = SimulationStatus::kOk;
+      r.message = "ok";
+      r.t_end = t_n;
+      r.metrics = {h_ * q0_[l], h_ * q1_[l], h_ * q2_[l]};  // TrapezoidQuadrature::Result
+      r.stats.steps = r.stats.rhs_evals = n_;
+      r.path = path_.Result(l);
+      ends_[l].done = true;
+    }
+    running_ = 0;
+  }
+
+  long step() const { return k_; }
+  long steps() const { return n_; }
+  int running() const { return running_; }
+  LaneEnd& end(int l) { return ends_[l]; }
+
+ private:
+  long NextKickAfter(long k) const {
+    long next = n_;
+    for (int l = 0; l < W; ++l)
+      if (kick_step_[l] > k) next = std::min(next, kick_step_[l]);
+    return next;
+  }
+
+  void ApplyKicks() {
+    double* const state[4] = {x1_, x2_, xh1_, xh2_};
     for (int l = 0; l < W; ++l) {
-      const ObserverEstimate est{xh2[l], p.prior0[l], p.prior1[l], thh2[l]};
-      e1[l] = x1[l] - r.xd;
-      u_raw[l] = CertaintyEquivalentControl(p.Plant(l), p.Gains(l), x1[l], s1[l], est, r);
-      u[l] = Saturate(u_raw[l], p.u_max[l]);
+      if (kick_step_[l] != k_) continue;
+      double& x = state[kick_[l].state][l];
+      x = Kicked(kick_[l], x);
+    }
+    next_kick_ = NextKickAfter(k_);
+  }
+
+  // ClosedLoop::Evaluate at t_k for every lane: the outputs, and with derivs the derivatives.
+  void Evaluate(double t, bool derivs) {
+    const LaneParams<W>& p = *p_;
+    const ReferenceSample r = reference_.At(t);
+    for (int l = 0; l < W; ++l) {
+      a2_[l] = p.vt[l] * x2_[l];
+      ah2_[l] = p.vt[l] * xh2_[l];
+    }
+    Math::template Sin<W>(x1_, s1_);
+    Math::template Tanh<W>(ah2_, thh2_);
+    for (int l = 0; l < W; ++l) {
+      const ObserverEstimate est{xh2_[l], p.prior0[l], p.prior1[l], thh2_[l]};
+      e1_[l] = x1_[l] - r.xd;
+      u_raw_[l] = CertaintyEquivalentControl(p.Plant(l), p.Gains(l), x1_[l], s1_[l], est, r);
+      u_[l] = Saturate(u_raw_[l], p.u_max[l]);
     }
     if (!derivs) return;
-    Math::template Tanh<W>(a2, th2);
+    Math::template Tanh<W>(a2_, th2_);
     for (int l = 0; l < W; ++l) {
-      d1[l] = Acceleration(p.Plant(l), s1[l], x2[l], th2[l], u[l], p.th1[l], p.th2[l]);
-      eo[l] = xh1[l] - x1[l];
+      d1_[l] = Acceleration(p.Plant(l), s1_[l], x2_[l], th2_[l], u_[l], p.th1[l], p.th2[l]);
+      eo_[l] = xh1_[l] - x1_[l];
     }
     if constexpr (kScheme == LaneScheme::kBoundaryLayer) {
-      for (int l = 0; l < W; ++l) arg[l] = eo[l] / p.width[l];
-      Math::template Tanh<W>(arg, sigma);
+      for (int l = 0; l < W; ++l) arg_[l] = eo_[l] / p.width[l];
+      Math::template Tanh<W>(arg_, sigma_);
     } else if constexpr (kScheme == LaneScheme::kSign) {
-      for (int l = 0; l < W; ++l) sigma[l] = Sign(eo[l]);
+      for (int l = 0; l < W; ++l) sigma_[l] = Sign(eo_[l]);
     }
     if constexpr (kScheme != LaneScheme::kImplicit) {
       for (int l = 0; l < W; ++l) {
-        dz0[l] = xh2[l] - p.kps[l] * std::sqrt(std::abs(eo[l])) * Sign(eo[l]);
-        dz1[l] = Order::Acceleration(p.Plant(l), s1[l], xh2[l], thh2[l], u[l], p.prior0[l],
-                                     p.prior1[l]) -
-                 p.kis[l] * sigma[l];
+        dz0_[l] = xh2_[l] - p.kps[l] * std::sqrt(std::abs(eo_[l])) * Sign(eo_[l]);
+        dz1_[l] = Order::Acceleration(p.Plant(l), s1_[l], xh2_[l], thh2_[l], u_[l], p.prior0[l],
+                                      p.prior1[l]) -
+                  p.kis[l] * sigma_[l];
       }
     }
-  };
-  // The integrand, the path facts and the recording of sample k (state x_k, outputs at t_k).
-  auto add = [&](long k, double t) {
-    if (k >= k0) {
-      const double w = (k == k0 || k == n) ? 0.5 : 1.0;  // TrapezoidQuadrature::Add
-      for (int l = 0; l < W; ++l) {
-        q0[l] += w * (e1[l] * e1[l]);  // LoopMetricIntegrand
-        q1[l] += w * (t * std::abs(e1[l]));
-        q2[l] += w * (u[l] * u[l]);
-      }
-    }
-    path.Add(t, x1, x2, xh1, xh2, u);  // v = xh2
-    if (!recording) return;
-    for (int l = 0; l < active; ++l) {
-      if (stride[l] == 0 || k != next[l]) continue;
-      next[l] += stride[l];
-      if ((*ends)[l].done) continue;
-      const std::array<double, 4> x{x1[l], x2[l], xh1[l], xh2[l]};
-      recordings[l]->sink({t, {e1[l], u[l], u_raw[l], xh2[l]}, x});
-    }
-  };
+  }
 
-  for (long k = 0; k < n && running > 0; ++k) {
-    const double t = static_cast<double>(k) * h;
-    evaluate(t, true);
-    add(k, t);
+  // The integrand, the path facts and the recording of sample k (state x_k, outputs at t_k).
+  void Add(long k, double t) {
+    if (k >= k0_) {
+      const double w = (k == k0_ || k == n_) ? 0.5 : 1.0;  // TrapezoidQuadrature::Add
+      for (int l = 0; l < W; ++l) {
+        q0_[l] += w * (e1_[l] * e1_[l]);  // LoopMetricIntegrand
+        q1_[l] += w * (t * std::abs(e1_[l]));
+        q2_[l] += w * (u_[l] * u_[l]);
+      }
+    }
+    path_.Add(t, x1_, x2_, xh1_, xh2_, u_);  // v = xh2
+    if (!recording_) return;
+    for (int l = 0; l < active_; ++l) {
+      if (stride_[l] == 0 || k != next_[l]) continue;
+      next_[l] += stride_[l];
+      if (ends_[l].done) continue;
+      const std::array<double, 4> x{x1_[l], x2_[l], xh1_[l], xh2_[l]};
+      recordings_[l]->sink({t, {e1_[l], u_[l], u_raw_[l], xh2_[l]}, x});
+    }
+  }
+
+  // The state update from t_k: EulerIntegrator::DoStep, or for sta-implicit
+  // DiscreteObserverEulerIntegrator::DoStep.
+  void Step() {
+    const LaneParams<W>& p = *p_;
+    const double h = h_;
     if constexpr (kScheme == LaneScheme::kImplicit) {
       for (int l = 0; l < W; ++l) {
-        // DiscreteObserverEulerIntegrator::DoStep and ImplicitStaStep (sin x1 is s1, and
-        // tanh(vt xh2) is thh2: the same libm calls on the same arguments).
-        const double x1_next = x1[l] + h * x2[l];
-        const double f =
-            Order::Acceleration(p.Plant(l), s1[l], xh2[l], thh2[l], u[l], p.prior0[l], p.prior1[l]);
-        const double w = xh1[l] + h * xh2[l] + h * h * f - x1_next;
+        // ImplicitStaStep (sin x1 is s1, and tanh(vt xh2) is thh2: the same libm calls on the
+        // same arguments).
+        const double x1_next = x1_[l] + h * x2_[l];
+        const double f = Order::Acceleration(p.Plant(l), s1_[l], xh2_[l], thh2_[l], u_[l],
+                                             p.prior0[l], p.prior1[l]);
+        const double w = xh1_[l] + h * xh2_[l] + h * h * f - x1_next;
         const ImplicitStaSolution sol = SolveImplicitSta(w, h, p.kps[l], p.kis[l]);
-        xh2[l] = xh2[l] + h * f - h * p.kis[l] * sol.s;
-        xh1[l] = x1_next + sol.z;
-        x1[l] = x1_next;
-        x2[l] += h * d1[l];
+        xh2_[l] = xh2_[l] + h * f - h * p.kis[l] * sol.s;
+        xh1_[l] = x1_next + sol.z;
+        x1_[l] = x1_next;
+        x2_[l] += h * d1_[l];
       }
     } else {
-      for (int l = 0; l < W; ++l) {  // EulerIntegrator::DoStep, d = (x2, d1, dz0, dz1)
-        x1[l] += h * x2[l];
-        x2[l] += h * d1[l];
-        xh1[l] += h * dz0[l];
-        xh2[l] += h * dz1[l];
+      for (int l = 0; l < W; ++l) {  // d = (x2, d1, dz0, dz1)
+        x1_[l] += h * x2_[l];
+        x2_[l] += h * d1_[l];
+        xh1_[l] += h * dz0_[l];
+        xh2_[l] += h * dz1_[l];
       }
     }
-    const double bound = o.divergence_bound;
+  }
+
+  bool LaneBounded(int l) const {
+    // internal::StateIsBounded: !(|x| <= bound) is unbounded, NaN included.
+    return std::abs(x1_[l]) <= bound_ && std::abs(x2_[l]) <= bound_ &&
+           std::abs(xh1_[l]) <= bound_ && std::abs(xh2_[l]) <= bound_;
+  }
+
+  // Ends every member lane whose state left the bound after the step from t_k.
+  void CheckBounds() {
+    const double bound = bound_;
     int bounded = 1;
     for (int l = 0; l < W; ++l)
-      bounded &=
-          static_cast<int>(std::abs(x1[l]) <= bound) & static_cast<int>(std::abs(x2[l]) <= bound) &
-          static_cast<int>(std::abs(xh1[l]) <= bound) & static_cast<int>(std::abs(xh2[l]) <= bound);
-    if (bounded) continue;
-    for (int l = 0; l < active; ++l) {
-      if ((*ends)[l].done) continue;
-      // internal::StateIsBounded: !(|x| <= bound) is unbounded, NaN included.
-      if (std::abs(x1[l]) <= bound && std::abs(x2[l]) <= bound && std::abs(xh1[l]) <= bound &&
-          std::abs(xh2[l]) <= bound)
-        continue;
-      SimulationResult& r = (*ends)[l].result;
+      bounded &= static_cast<int>(std::abs(x1_[l]) <= bound) &
+                 static_cast<int>(std::abs(x2_[l]) <= bound) &
+                 static_cast<int>(std::abs(xh1_[l]) <= bound) &
+                 static_cast<int>(std::abs(xh2_[l]) <= bound);
+    if (bounded) return;
+    for (int l = 0; l < active_; ++l) {
+      if (ends_[l].done || LaneBounded(l)) continue;
+      SimulationResult& r = ends_[l].result;
       r.status = SimulationStatus::kDiverged;
-      r.diverged_at = static_cast<double>(k + 1) * h;
+      r.diverged_at = static_cast<double>(k_ + 1) * h_;
       r.t_end = r.diverged_at;
       r.message = DivergenceMessage(bound);
-      r.stats.steps = r.stats.rhs_evals = k + 1;
+      r.stats.steps = r.stats.rhs_evals = k_ + 1;
       r.metrics.ise = r.metrics.itae = r.metrics.isc = std::numeric_limits<double>::quiet_NaN();
-      (*ends)[l].done = true;
-      --running;
+      ends_[l].done = true;
+      --running_;
     }
   }
-  if (running == 0) return;
-  const double t_n = static_cast<double>(n) * h;
-  evaluate(t_n, false);
-  add(n, t_n);
-  for (int l = 0; l < active; ++l) {
-    if ((*ends)[l].done) continue;
-    SimulationResult& r = (*ends)[l].result;
-    r.status = SimulationStatus::kOk;
-    r.message = "ok";
-    r.t_end = t_n;
-    r.metrics = {h * q0[l], h * q1[l], h * q2[l]};  // TrapezoidQuadrature::Result
-    r.stats.steps = r.stats.rhs_evals = n;
-    r.path = path.Result(l);
-    (*ends)[l].done = true;
-  }
+
+  const LaneParams<W>* p_;
+  Reference reference_;
+  double h_, bound_;
+  long n_, k0_;
+  long k_ = 0;
+  int active_, running_;
+  alignas(64) double x1_[W], x2_[W], xh1_[W], xh2_[W];
+  alignas(64) double q0_[W], q1_[W], q2_[W];
+  // Scratch of one step (copied with the rest; a checkpoint does not need it).
+  alignas(64) double s1_[W], a2_[W], ah2_[W], th2_[W], thh2_[W], eo_[W], arg_[W], sigma_[W];
+  alignas(64) double e1_[W], u_[W], u_raw_[W], d1_[W], dz0_[W], dz1_[W];
+  LanePathMetrics<W> path_;
+  std::array<LaneEnd, W> ends_;
+  std::array<long, W> stride_, next_;
+  std::array<const Recording*, W> recordings_{};
+  bool recording_ = false;
+  long kick_step_[W];
+  TimedKick kick_[W];
+  long next_kick_ = 0;
+};
+
+template <int W, class Order, class Math, LaneScheme kScheme>
+void RunLanes(const LaneParams<W>& p, const Reference& reference, const SimulationOptions& o,
+              int active, std::span<const Recording* const> recordings,
+              std::span<const TimedKick> kicks, std::array<LaneEnd, W>* ends) {
+  auto run =
+      std::make_unique<LaneRun<W, Order, Math, kScheme>>(p, reference, o, active, recordings);
+  for (int l = 0; l < W; ++l) run->SetKick(l, kicks[l]);
+  run->Advance(run->steps());
+  run->Finish();
+  for (int l = 0; l < active; ++l) (*ends)[l] = std::move(run->end(l));
 }
 
-template <int W, class Order, class Math>
-void DispatchScheme(Scheme scheme, const LaneParams<W>& p, const Reference& ref,
-                    const SimulationOptions& o, int active, std::span<const Recording* const> rec,
-                    std::array<LaneEnd, W>* ends) {
-  switch (scheme) {
-    case Scheme::kStaBoundaryLayer:
-      return RunLanes<W, Order, Math, LaneScheme::kBoundaryLayer>(p, ref, o, active, rec, ends);
-    case Scheme::kStaImplicit:
-      return RunLanes<W, Order, Math, LaneScheme::kImplicit>(p, ref, o, active, rec, ends);
-    default:
-      return RunLanes<W, Order, Math, LaneScheme::kSign>(p, ref, o, active, rec, ends);
-  }
-}
+// The lanes' instantiation for a scheme and a realisation, as a tag.
+template <class Order, class Math, LaneScheme kScheme>
+struct LaneKind {};
 
-template <int W>
-void Dispatch(Scheme scheme, const LaneParams<W>& p, const Reference& ref,
-              const SimulationOptions& o, int active, std::span<const Recording* const> rec,
-              std::array<LaneEnd, W>* ends) {
-  switch (o.arithmetic) {
+// Calls f(LaneKind<Order, Math, kScheme>{}) for the scheme and the realisation; nothing for a
+// realisation W lanes do not instantiate (order-b, order-c and plain need W % 8 == 0).
+template <int W, class F>
+void VisitLaneKind(Scheme scheme, Arithmetic arithmetic, F&& f) {
+  auto by_scheme = [&]<class Order, class Math>() {
+    switch (scheme) {
+      case Scheme::kStaBoundaryLayer:
+        return f(LaneKind<Order, Math, LaneScheme::kBoundaryLayer>{});
+      case Scheme::kStaImplicit:
+        return f(LaneKind<Order, Math, LaneScheme::kImplicit>{});
+      default:
+        return f(LaneKind<Order, Math, LaneScheme::kSign>{});
+    }
+  };
+  switch (arithmetic) {
     case Arithmetic::kObserverOrderB:
-      if constexpr (W % 8 == 0)
-        return DispatchScheme<W, ObserverOrderB, ScalarMath>(scheme, p, ref, o, active, rec, ends);
-      break;
+      if constexpr (W % 8 == 0) by_scheme.template operator()<ObserverOrderB, ScalarMath>();
+      return;
     case Arithmetic::kObserverOrderC:
-      if constexpr (W % 8 == 0)
-        return DispatchScheme<W, ObserverOrderC, ScalarMath>(scheme, p, ref, o, active, rec, ends);
-      break;
+      if constexpr (W % 8 == 0) by_scheme.template operator()<ObserverOrderC, ScalarMath>();
+      return;
     case Arithmetic::kVector:
-      return DispatchScheme<W, PlantOrder, VectorMath>(scheme, p, ref, o, active, rec, ends);
+      return by_scheme.template operator()<PlantOrder, VectorMath>();
     default:
-      if constexpr (W % 8 == 0)
-        return DispatchScheme<W, PlantOrder, ScalarMath>(scheme, p, ref, o, active, rec, ends);
-      break;
+      if constexpr (W % 8 == 0) by_scheme.template operator()<PlantOrder, ScalarMath>();
+      return;
   }
 }
+
+// Lane l of p: configuration c's parameters, taken from the model objects the scalar run builds
+// (MakeStaObserver, MakeStaLoop). Precondition: c resolved and valid.
+template <int W>
+void FillLane(const LoopConfig& c, int l, LaneParams<W>* p) {
+  const StaObserver obs = MakeStaObserver(c);
+  const ClosedLoop<StaObserver> loop = MakeStaLoop(c);
+  const PlantParams& pl = loop.plant();
+  p->J[l] = pl.J;
+  p->th1[l] = pl.th1;
+  p->th2[l] = pl.th2;
+  p->mlg[l] = pl.mlg;
+  p->vt[l] = pl.vt;
+  p->u_max[l] = pl.u_max;
+  p->kp[l] = loop.gains().kp;
+  p->kv[l] = loop.gains().kv;
+  p->kps[l] = obs.kps();
+  p->kis[l] = obs.kis();
+  p->width[l] = obs.params().layer_width;
+  p->prior0[l] = obs.params().prior[0];
+  p->prior1[l] = obs.params().prior[1];
+  for (int j = 0; j < 4; ++j) p->x0[j][l] = loop.initial_state()[j];
+}
+
+// The nominal batch and its checkpoints (LaneDepartures) for one instantiation of the lanes.
+template <class Order, class Math, LaneScheme kScheme>
+class LaneDeparturesT final : public LaneDepartures {
+  static constexpr int W = kDepartureLanes;
+  using Run = LaneRun<W, Order, Math, kScheme>;
+
+ public:
+  LaneDeparturesT(const LaneParams<W>& p, ReferenceKind kind, const SimulationOptions& o,
+                  long every, long* steps)
+      : p_(p),
+        samples_(EulerGridSamples(kind, o.dt, o.T)),
+        reference_(kind, samples_.get()),
+        options_(o) {
+    // The nominal in every lane: a checkpoint is then a valid start for up to W members.
+    auto run = std::make_unique<Run>(p_, reference_, options_, W, RecordingsNone());
+    while (run->running() > 0 && run->step() < run->steps()) {
+      checkpoints_.push_back(*run);
+      run->Advance(run->step() + every);
+    }
+    run->Finish();
+    every_ = every;
+    nominal_ = run->end(0).result;
+    *steps = run->step();
+  }
+
+  const SimulationResult& nominal() const override { return nominal_; }
+
+  std::vector<SimulationResult> RunBatch(std::span<const TimedKick> kicks,
+                                         long* steps) const override {
+    long first = std::numeric_limits<long>::max();
+    for (const TimedKick& k : kicks) first = std::min(first, KickStep(k.t, options_.dt));
+    const std::size_t j =
+        std::min(static_cast<std::size_t>(first / every_), checkpoints_.size() - 1);
+    auto run = std::make_unique<Run>(checkpoints_[j]);
+    const long start = run->step();
+    run->SetActive(static_cast<int>(kicks.size()));
+    for (int l = 0; l < static_cast<int>(kicks.size()); ++l) run->SetKick(l, kicks[l]);
+    run->Advance(run->steps());
+    run->Finish();
+    *steps = run->step() - start;
+    std::vector<SimulationResult> out;
+    for (int l = 0; l < static_cast<int>(kicks.size()); ++l)
+      out.push_back(std::move(run->end(l).result));
+    return out;
+  }
+
+ private:
+  static std::span<const Recording* const> RecordingsNone() { return {}; }
+
+  LaneParams<W> p_;
+  std::shared_ptr<const ReferenceSamples> samples_;
+  Reference reference_;
+  SimulationOptions options_;
+  long every_ = 1;
+  std::vector<Run> checkpoints_;
+  SimulationResult nominal_;
+};
 
 }  // namespace
 
@@ -358,7 +541,9 @@ std::vector<SimulationResult> SimulateLanes(std::span<const LoopConfig> configs,
   std::vector<int> valid;
   if (options.IsValid(&error)) {
     for (int i = 0; i < static_cast<int>(configs.size()); ++i)
-      if (ResolveConfig(configs[i], options).IsValid(&error)) valid.push_back(i);
+      if (ResolveConfig(configs[i], options).IsValid(&error) &&
+          KickFitsOptions(configs[i].kick, options, &error))
+        valid.push_back(i);
   }
   for (int i = 0; i < static_cast<int>(configs.size()); ++i)
     if (std::find(valid.begin(), valid.end(), i) == valid.end())
@@ -367,26 +552,12 @@ std::vector<SimulationResult> SimulateLanes(std::span<const LoopConfig> configs,
   const int active = static_cast<int>(valid.size());
   LaneParams<W> p;
   std::array<const Recording*, W> rec{};
+  std::array<TimedKick, W> kicks{};
   for (int l = 0; l < W; ++l) {
     const int i = valid[std::min(l, active - 1)];
     const LoopConfig c = ResolveConfig(configs[i], options);
-    const StaObserver obs = MakeStaObserver(c);
-    const ClosedLoop<StaObserver> loop = MakeStaLoop(c);
-    const PlantParams& pl = loop.plant();
-    p.J[l] = pl.J;
-    p.th1[l] = pl.th1;
-    p.th2[l] = pl.th2;
-    p.mlg[l] = pl.mlg;
-    p.vt[l] = pl.vt;
-    p.u_max[l] = pl.u_max;
-    p.kp[l] = loop.gains().kp;
-    p.kv[l] = loop.gains().kv;
-    p.kps[l] = obs.kps();
-    p.kis[l] = obs.kis();
-    p.width[l] = obs.params().layer_width;
-    p.prior0[l] = obs.params().prior[0];
-    p.prior1[l] = obs.params().prior[1];
-    for (int j = 0; j < 4; ++j) p.x0[j][l] = loop.initial_state()[j];
+    FillLane(c, l, &p);
+    kicks[l] = c.kick;
     if (l < active && i < static_cast<int>(recordings.size())) rec[l] = recordings[i];
   }
   auto ends = std::make_unique<std::array<LaneEnd, W>>();
@@ -395,8 +566,12 @@ std::vector<SimulationResult> SimulateLanes(std::span<const LoopConfig> configs,
   const ReferenceKind kind = configs[valid.front()].reference;
   const std::shared_ptr<const ReferenceSamples> samples =
       EulerGridSamples(kind, options.dt, options.T);
-  Dispatch<W>(configs[valid.front()].scheme, p, Reference(kind, samples.get()), options, active,
-              rec, ends.get());
+  const Reference reference(kind, samples.get());
+  VisitLaneKind<W>(
+      configs[valid.front()].scheme, options.arithmetic,
+      [&]<class Order, class Math, LaneScheme kScheme>(LaneKind<Order, Math, kScheme>) {
+        RunLanes<W, Order, Math, kScheme>(p, reference, options, active, rec, kicks, ends.get());
+      });
   for (int l = 0; l < active; ++l) out[valid[l]] = std::move((*ends)[l].result);
   return out;
 }
@@ -427,6 +602,27 @@ SimulationResult SimulateVector(const LoopConfig& config, const SimulationOption
   }
   const Recording* const rec[] = {recording};
   return SimulateLanes<4>(one, options, rec).front();
+}
+
+std::unique_ptr<const LaneDepartures> MakeLaneDepartures(const LoopConfig& base,
+                                                         const SimulationOptions& options,
+                                                         long every, long* steps) {
+  const LoopConfig c = ResolveConfig(base, options);
+  if (!options.IsValid(nullptr) || !c.IsValid(nullptr) || c.kick.active() ||
+      !LanesSupport(std::span(&c, 1), options, nullptr))
+    return nullptr;
+  if (options.arithmetic == Arithmetic::kVector && !vector_abi::Available()) return nullptr;
+  constexpr int W = kDepartureLanes;
+  LaneParams<W> p;
+  for (int l = 0; l < W; ++l) FillLane(c, l, &p);
+  std::unique_ptr<const LaneDepartures> out;
+  VisitLaneKind<W>(
+      c.scheme, options.arithmetic,
+      [&]<class Order, class Math, LaneScheme kScheme>(LaneKind<Order, Math, kScheme>) {
+        out = std::make_unique<LaneDeparturesT<Order, Math, kScheme>>(p, c.reference, options,
+                                                                      every, steps);
+      });
+  return out;
 }
 
 }  // namespace obsverify

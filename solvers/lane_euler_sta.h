@@ -12,6 +12,7 @@
 // (solvers/vector_math.h); it changes the bits and is never the default.
 #pragma once
 
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -57,5 +58,29 @@ extern template std::vector<SimulationResult> SimulateLanes<16>(std::span<const 
 // vector_abi::Available() refuses.
 SimulationResult SimulateVector(const LoopConfig& config, const SimulationOptions& options,
                                 const Recording* recording);
+
+// The lane side of DepartureRunner (solvers/departure_runs.h): the nominal run of `base` in
+// all kDepartureLanes lanes at once, its whole lane state kept every `every` grid steps.
+inline constexpr int kDepartureLanes = 8;
+
+class LaneDepartures {
+ public:
+  virtual ~LaneDepartures() = default;
+  // The unkicked run: lane 0 of the nominal batch, bit for bit Simulate(base, options).
+  virtual const SimulationResult& nominal() const = 0;
+  // Members with kicks[i], kicks.size() <= kDepartureLanes, resumed from the last checkpoint
+  // at or before their earliest kick step; *steps receives the grid steps advanced.
+  // Precondition: every kick is active, valid for base and options, and its step is before the
+  // step count of nominal(). Thread-safe (const: a checkpoint is copied, never changed).
+  virtual std::vector<SimulationResult> RunBatch(std::span<const TimedKick> kicks,
+                                                 long* steps) const = 0;
+};
+
+// The nominal run of base under options, kept every `every` >= 1 steps; *steps receives its
+// grid steps. Null where LanesSupport(base, options) refuses, the vector realisation is not
+// available, or base or options are invalid: the caller then runs Simulate() per member.
+std::unique_ptr<const LaneDepartures> MakeLaneDepartures(const LoopConfig& base,
+                                                         const SimulationOptions& options,
+                                                         long every, long* steps);
 
 }  // namespace obsverify

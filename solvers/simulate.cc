@@ -29,7 +29,7 @@ SimulationResult Simulate(const LoopConfig& config, const SimulationOptions& opt
     return failed;
   }
   const LoopConfig c = ResolveConfig(config, options);
-  if (!c.IsValid(&error)) {
+  if (!c.IsValid(&error) || !KickFitsOptions(c.kick, options, &error)) {
     failed.message = error;
     return failed;
   }
@@ -57,10 +57,10 @@ SimulationResult Simulate(const LoopConfig& config, const SimulationOptions& opt
       samples = EulerGridSamples(c.reference, options.dt, options.T);
     }
     r = VisitClosedLoop(c, [&](const auto& loop) -> SimulationResult {
-      if (samples == nullptr) return SimulateLoop(loop, options, &tap);
+      if (samples == nullptr) return SimulateLoop(loop, options, &tap, c.kick);
       auto shared = loop;
       shared.set_reference(Reference(c.reference, samples.get()));
-      return SimulateLoop(shared, options, &tap);
+      return SimulateLoop(shared, options, &tap, c.kick);
     });
   }
   if (r.ok()) r.path = path.Result();

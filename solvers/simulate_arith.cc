@@ -37,20 +37,21 @@ StaImplicitLoopT<Order> WithOrder(const StaImplicitLoop& loop) {
 // Euler at h for the loop: the explicit step, or for sta-implicit the discrete observer step
 // (docs/model.md §1.4b, solvers/simulate_sta_implicit.cc).
 template <class Loop>
-SimulationResult RunEuler(const Loop& loop, const SimulationOptions& o, const Recording* rec) {
+SimulationResult RunEuler(const Loop& loop, const SimulationOptions& o, const Recording* rec,
+                          const TimedKick& kick) {
   if constexpr (DiscreteObserverLoop<Loop>) {
-    return ToSimulationResult(
-        SimulateFixedStep<DiscreteObserverEulerIntegrator>(loop, o, LoopMetricIntegrand{}, rec));
+    return ToSimulationResult(SimulateFixedStep<DiscreteObserverEulerIntegrator>(
+        loop, o, LoopMetricIntegrand{}, rec, kick));
   } else {
     return ToSimulationResult(
-        SimulateFixedStep<EulerIntegrator>(loop, o, LoopMetricIntegrand{}, rec));
+        SimulateFixedStep<EulerIntegrator>(loop, o, LoopMetricIntegrand{}, rec, kick));
   }
 }
 
 template <class Order>
 SimulationResult RunOrder(const LoopConfig& c, const SimulationOptions& o, const Recording* rec) {
   return VisitClosedLoop(
-      c, [&](const auto& loop) { return RunEuler(WithOrder<Order>(loop), o, rec); });
+      c, [&](const auto& loop) { return RunEuler(WithOrder<Order>(loop), o, rec, c.kick); });
 }
 
 void ForwardSample(void* context, double t, const double* outputs, const double* x, std::size_t n) {

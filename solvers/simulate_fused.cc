@@ -27,6 +27,7 @@
 
 namespace obsverify {
 long GridSteps(double t, double h);           // solvers/simulation_options.cc, pinned
+long KickStep(double t, double h);            // the same
 std::string DivergenceMessage(double bound);  // the same
 }  // namespace obsverify
 #include "models/field_message.h"  // pinned; the renamed unit forwards to it below
@@ -66,6 +67,7 @@ namespace obsverify {
 // The grid t_k = k h is not part of the realisation: the pinned count, so both runs take the
 // same steps.
 long GridSteps(double t, double h) { return obsverify_pinned::GridSteps(t, h); }
+long KickStep(double t, double h) { return obsverify_pinned::KickStep(t, h); }
 // Text, not arithmetic: the pinned message (its string code is not compiled a second time).
 std::string DivergenceMessage(double bound) { return obsverify_pinned::DivergenceMessage(bound); }
 }  // namespace obsverify
@@ -113,15 +115,15 @@ Output RunFusedEuler(const Input& in) {
       if (rec == nullptr)
         return f::ToSimulationResult(
             f::SimulateFixedStepEverySample<f::DiscreteObserverEulerIntegrator>(
-                loop, o, f::LoopMetricIntegrand{}, tap));
+                loop, o, f::LoopMetricIntegrand{}, tap, config.kick));
       return f::ToSimulationResult(f::SimulateFixedStep<f::DiscreteObserverEulerIntegrator>(
-          loop, o, f::LoopMetricIntegrand{}, rec));
+          loop, o, f::LoopMetricIntegrand{}, rec, config.kick));
     } else {
       if (rec == nullptr)
         return f::ToSimulationResult(f::SimulateFixedStepEverySample<f::EulerIntegrator>(
-            loop, o, f::LoopMetricIntegrand{}, tap));
-      return f::ToSimulationResult(
-          f::SimulateFixedStep<f::EulerIntegrator>(loop, o, f::LoopMetricIntegrand{}, rec));
+            loop, o, f::LoopMetricIntegrand{}, tap, config.kick));
+      return f::ToSimulationResult(f::SimulateFixedStep<f::EulerIntegrator>(
+          loop, o, f::LoopMetricIntegrand{}, rec, config.kick));
     }
   });
   if (rec == nullptr && r.ok()) {

@@ -12,12 +12,12 @@
 namespace obsverify {
 
 SimulationResult SimulateLoop(const StaImplicitLoop& loop, const SimulationOptions& o,
-                              RunSampleTap* tap) {
+                              RunSampleTap* tap, const TimedKick& kick) {
   // Simulate() validated the options, so the name parses.
   switch (*ParseSolver(o.solver)) {
     case SolverId::kEuler:
       return ToSimulationResult(SimulateFixedStepEverySample<DiscreteObserverEulerIntegrator>(
-          loop, o, LoopMetricIntegrand{}, *tap));
+          loop, o, LoopMetricIntegrand{}, *tap, kick));
     case SolverId::kSampled: {
       const Recording all = tap->AsRecording();
       return ToSimulationResult(SimulateSampled(loop, o, LoopMetricIntegrand{}, &all));
@@ -25,7 +25,7 @@ SimulationResult SimulateLoop(const StaImplicitLoop& loop, const SimulationOptio
     default:
       break;
   }
-  SimulationResult r = SimulateLoop(static_cast<const StaImplicitLoop::Base&>(loop), o, tap);
+  SimulationResult r = SimulateLoop(static_cast<const StaImplicitLoop::Base&>(loop), o, tap, kick);
   r.note = "solver " + o.solver +
            " integrates the continuous-time system, which for sta-implicit is the sign STA "
            "(docs/model.md §1.4b)";

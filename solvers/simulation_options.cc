@@ -23,6 +23,31 @@ long GridSteps(double t, double h) {
   return static_cast<long>(n);
 }
 
+long KickStep(double t, double h) {
+  if (!(h > 0) || !(t >= 0) || !std::isfinite(t / h)) return -1;
+  const double k = std::ceil(t / h - 1e-9);
+  if (!(k <= static_cast<double>(kMaxGridSteps))) return -1;
+  return std::max(0L, static_cast<long>(k));
+}
+
+bool KickFitsOptions(const TimedKick& kick, const SimulationOptions& options, std::string* error) {
+  if (!kick.active()) return true;
+  auto fail = [&](std::string m) {
+    if (error != nullptr) *error = std::move(m);
+    return false;
+  };
+  const std::optional<SolverId> id = ParseSolver(options.solver);
+  if (!(id == SolverId::kEuler || id == SolverId::kOdeintEuler || id == SolverId::kRk4))
+    return fail("a kick at a time needs a fixed-step solver (euler, odeint-euler, rk4); got '" +
+                options.solver + "'");
+  const long k = KickStep(kick.t, options.dt);
+  if (!(k >= 0 && k < GridSteps(options.T, options.dt)))
+    return fail(FieldMessage("LoopConfig::kick.t", kick.t,
+                             "must be before the last step of the horizon SimulationOptions::T = " +
+                                 ShortestNumber(options.T)));
+  return true;
+}
+
 std::optional<JacobianSource> ParseJacobianSource(std::string_view name) {
   if (name == "analytic") return JacobianSource::kAnalytic;
   if (name == "dq") return JacobianSource::kDifferenceQuotient;

@@ -7,6 +7,7 @@
 #include <string>
 #include <string_view>
 
+#include "models/timed_kick.h"
 #include "solvers/arithmetic.h"
 
 namespace obsverify {
@@ -54,6 +55,15 @@ inline constexpr long kMaxGridSteps = 2'000'000'000L;
 // Number of steps of size h that fit exactly in [0, t]; -1 if t is not on the grid
 // (to a relative 1e-9, so that 60 / 1e-3 counts as 60000) or needs more than kMaxGridSteps.
 long GridSteps(double t, double h);
+
+// The grid step of a kick at time t (models/timed_kick.h): the first k with k h >= t, up to
+// 1e-9 h (so that 0.1 / 1e-3 is step 100); -1 if t < 0, h <= 0 or k is beyond kMaxGridSteps.
+long KickStep(double t, double h);
+
+// Whether an active kick (LoopConfig::kick, itself valid) fits a run under valid options: it
+// needs a fixed-step grid solver (euler, odeint-euler, rk4) and a grid step before the last,
+// KickStep(t, dt) < GridSteps(T, dt). An inactive kick always fits.
+bool KickFitsOptions(const TimedKick& kick, const SimulationOptions& options, std::string* error);
 
 // The message of a fixed-step run whose state left |x| <= bound: "a state left the bound
 // |x| <= <bound> or became non-finite". Out of line, so that the fused unit
