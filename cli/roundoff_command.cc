@@ -220,8 +220,14 @@ nlohmann::json RoundoffJson(const RoundoffRun& run) {
   j["skipped"] = run.skipped;
   j["invariant"] = run.on_invariant[0] ? nlohmann::json("eo = 0 throughout") : nlohmann::json();
   j["runs"] = EnsembleRunsJson(run.members, run.results, run.match);
-  for (std::size_t i = 1; i < run.results.size(); ++i)
-    j["runs"][i - 1]["on_invariant"] = run.on_invariant[i] != 0;
+  for (std::size_t i = 1; i < run.results.size(); ++i) {
+    nlohmann::json& row = j["runs"][i - 1];
+    const PathMetrics& p = run.results[i].path;
+    row["on_invariant"] = run.on_invariant[i] != 0;
+    row["departed_at"] = NumberOrNull(p.departed_at);
+    row["eo_departed_at"] = NumberOrNull(p.eo_departed_at);
+    row["time_off_invariant"] = NumberOrNull(p.time_off_invariant);
+  }
   return j;
 }
 

@@ -48,6 +48,25 @@ void PrintTable(const LoopConfig& c, const SimulationOptions& o, const Simulatio
   }
 }
 
+// Where an STA run left the exact invariant (docs/model.md §4), one line; empty for the I&I
+// and for a run that did not finish.
+std::string DepartureLine(const LoopConfig& c, const SimulationResult& r) {
+  if (!IsSta(c.scheme) || !r.ok()) return "";
+  const PathMetrics& p = r.path;
+  if (p.on_invariant)
+    return "  the run stayed on the exact invariant eo = 0: the observer reproduced the plant bit "
+           "for bit (see `obsverify roundoff`)\n";
+  const std::string eo =
+      std::isnan(p.eo_departed_at)
+          ? std::string("eo stayed 0")
+          : fmt::format("eo at {:.7g} s; {:.7g} s off it", p.eo_departed_at, p.time_off_invariant);
+  if (p.started_on_invariant)
+    return fmt::format("  departed the invariant at t = {:.7g} s ({})\n", p.departed_at, eo);
+  if (!std::isnan(p.eo_departed_at))
+    return fmt::format("  started off the invariant (xh2(0) != x2(0)); {}\n", eo);
+  return "  started off the invariant (eo(0) != 0)\n";
+}
+
 }  // namespace
 
 void RegisterSimulate(CLI::App& app, Action* action) {
@@ -104,10 +123,7 @@ void RegisterSimulate(CLI::App& app, Action* action) {
         PrintJson(SimulationJson(config, options, r));
       } else {
         PrintTable(config, options, r);
-        if (r.path.on_invariant)
-          fmt::print(
-              "  the run stayed on the exact invariant eo = 0: the observer reproduced the "
-              "plant bit for bit (see `obsverify roundoff`)\n");
+        fmt::print("{}", DepartureLine(config, r));
       }
       return r.status == SimulationStatus::kFailed ? 1 : 0;
     });

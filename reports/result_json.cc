@@ -62,9 +62,14 @@ nlohmann::json SimulationJson(const LoopConfig& c, const SimulationOptions& o,
   j["eo_sup"] = Number(r.path.eo_sup);
   j["e2_sup"] = Number(r.path.e2_sup);
   j["u_tv"] = Number(r.path.u_tv);
-  if (IsSta(c.scheme))
+  if (IsSta(c.scheme)) {
     j["invariant"] =
         r.ok() && r.path.on_invariant ? nlohmann::json("eo = 0 throughout") : nlohmann::json();
+    j["started_on_invariant"] = r.path.started_on_invariant;
+    j["departed_at"] = Number(r.path.departed_at);
+    j["eo_departed_at"] = Number(r.path.eo_departed_at);
+    j["time_off_invariant"] = Number(r.path.time_off_invariant);
+  }
   if (!r.note.empty()) j["note"] = r.note;
   j["t_end"] = r.t_end;
   j["diverged_at"] = Number(r.diverged_at);

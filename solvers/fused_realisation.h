@@ -44,6 +44,9 @@ struct Output {
   bool has_path = false;
   double eo_sup = 0, e2_sup = 0, u_tv = 0;
   bool on_invariant = false;
+  // The departure from the invariant (PathMetrics, docs/model.md §4).
+  bool started_on_invariant = false;
+  double departed_at = 0, eo_departed_at = 0, time_off_invariant = 0;
 };
 
 // One explicit Euler run of the configured loop in the fused arithmetic. Precondition:

@@ -18,6 +18,7 @@
 #include <memory>
 
 #include "models/observer_order.h"
+#include "solvers/invariant_departure.h"
 #include "solvers/reference_sample_cache.h"
 #include "solvers/simulate.h"
 #include "solvers/solver_registry.h"
@@ -81,6 +82,7 @@ class LanePathMetrics {
   void Add(double t, const double* x1, const double* x2, const double* xh1, const double* v,
            const double* u) {
     for (int l = 0; l < W; ++l) eo_zero_[l] &= static_cast<int>(xh1[l] == x1[l]);
+    for (int l = 0; l < W; ++l) departure_[l].Add(t, x1[l], x2[l], xh1[l], v[l]);  // v = xh2
     if (InWindow(t, sup_from_)) {
       for (int l = 0; l < W; ++l) {
         eo_sup_[l] = std::max(eo_sup_[l], std::abs(xh1[l] - x1[l]));
@@ -97,6 +99,7 @@ class LanePathMetrics {
 
   PathMetrics Result(int l) const {
     PathMetrics m;
+    departure_[l].Fill(&m);
     if (count_ == 0) return m;
     if (sup_count_ > 0) m.eo_sup = eo_sup_[l];
     m.on_invariant = eo_zero_[l] != 0;
@@ -113,6 +116,7 @@ class LanePathMetrics {
   double t_from_, sup_from_, T_;
   alignas(64) int eo_zero_[W];
   alignas(64) double eo_sup_[W], e2_sup_[W], tv_[W], u_prev_[W];
+  std::array<InvariantDeparture, W> departure_;
   long count_ = 0, sup_count_ = 0;
 };
 

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "solvers/invariant_departure.h"
 #include "solvers/simulation_result.h"
 #include "solvers/trajectory.h"
 
@@ -19,7 +20,10 @@ class PathMetricsAccumulator {
       : t_from_(t_from), sup_from_(sup_from), T_(T), has_eo_(has_eo) {}
 
   void Add(const TrajectorySample& s) {
-    if (has_eo_) eo_zero_ = eo_zero_ && s.x[2] == s.x[0];
+    if (has_eo_) {
+      eo_zero_ = eo_zero_ && s.x[2] == s.x[0];
+      departure_.Add(s.t, s.x[0], s.x[1], s.x[2], s.x[3]);
+    }
     if (InWindow(s.t, sup_from_)) {
       if (has_eo_) eo_sup_ = std::max(eo_sup_, std::abs(s.x[2] - s.x[0]));
       e2_sup_ = std::max(e2_sup_, std::abs(s.out.v - s.x[1]));
@@ -33,6 +37,7 @@ class PathMetricsAccumulator {
 
   PathMetrics Result() const {
     PathMetrics m;
+    if (has_eo_) departure_.Fill(&m);  // over the whole run, window or not
     if (count_ == 0) return m;
     if (has_eo_ && sup_count_ > 0) m.eo_sup = eo_sup_;
     m.on_invariant = has_eo_ && eo_zero_;
@@ -53,6 +58,7 @@ class PathMetricsAccumulator {
   double t_from_, sup_from_, T_;
   bool has_eo_;
   bool eo_zero_ = true;
+  InvariantDeparture departure_;
   // std::max(NaN-free start, |.|) would drop a NaN sample; a run with a non-finite state ends
   // as diverged before its metrics are read.
   double eo_sup_ = 0, e2_sup_ = 0, tv_ = 0, u_prev_ = 0;

@@ -91,7 +91,16 @@ SimulationResult RunFused(const LoopConfig& c, const SimulationOptions& o, const
   r.metrics = {out.ise, out.itae, out.isc};
   r.stats.steps = out.steps;
   r.stats.rhs_evals = out.rhs_evals;
-  if (out.has_path) r.path = {out.eo_sup, out.e2_sup, out.u_tv, out.on_invariant};
+  if (out.has_path) {
+    r.path.eo_sup = out.eo_sup;
+    r.path.e2_sup = out.e2_sup;
+    r.path.u_tv = out.u_tv;
+    r.path.on_invariant = out.on_invariant;
+    r.path.started_on_invariant = out.started_on_invariant;
+    r.path.departed_at = out.departed_at;
+    r.path.eo_departed_at = out.eo_departed_at;
+    r.path.time_off_invariant = out.time_off_invariant;
+  }
   return r;
 }
 

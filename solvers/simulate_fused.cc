@@ -131,6 +131,10 @@ Output RunFusedEuler(const Input& in) {
     out.e2_sup = p.e2_sup;
     out.u_tv = p.u_tv;
     out.on_invariant = p.on_invariant;
+    out.started_on_invariant = p.started_on_invariant;
+    out.departed_at = p.departed_at;
+    out.eo_departed_at = p.eo_departed_at;
+    out.time_off_invariant = p.time_off_invariant;
   }
   out.status = static_cast<int>(r.status);
   out.message = r.message;

@@ -52,6 +52,19 @@ struct PathMetrics {
   // STA: eo = xh1 - x1 was exactly 0 at every sample of the whole run (not only the window):
   // the run stayed on the exact invariant of docs/model.md §1.4.
   bool on_invariant = false;
+  // Departure from the invariant (docs/model.md §4), STA only, over every sample of the whole
+  // run (not the window); NaN and false for the I&I observer, which has no eo.
+  // The first sample has xh1 == x1 and xh2 == x2 exactly.
+  bool started_on_invariant = false;
+  // Time of the first sample with xh1 != x1 or xh2 != x2; NaN when the run did not start on
+  // the invariant or never left it.
+  double departed_at = std::numeric_limits<double>::quiet_NaN();
+  // Time of the first sample with eo != 0; NaN when eo(0) != 0 or eo never left 0.
+  double eo_departed_at = std::numeric_limits<double>::quiet_NaN();
+  // Time spent with eo != 0: the sum of t_{i+1} - t_i over consecutive samples with
+  // eo(t_i) != 0 (left endpoints). NaN when eo(0) != 0, 0 when eo stayed 0. A kick that is
+  // absorbed (eo returns to exactly 0) makes it smaller than T - eo_departed_at.
+  double time_off_invariant = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct SimulationResult {

@@ -5,7 +5,7 @@ namespace obsverify {
 // A field added to one of these structs must be added to its codec below too: these counts
 // stop the build until both are updated.
 static_assert(AggregateFieldCount<Metrics>() == 3, "update Encode/Decode(Metrics)");
-static_assert(AggregateFieldCount<PathMetrics>() == 4, "update Encode/Decode(PathMetrics)");
+static_assert(AggregateFieldCount<PathMetrics>() == 8, "update Encode/Decode(PathMetrics)");
 static_assert(AggregateFieldCount<SolverStatistics>() == 6,
               "update Encode/Decode(SolverStatistics)");
 static_assert(AggregateFieldCount<SimulationResult>() == 8,
@@ -28,6 +28,10 @@ void Encode(ByteWriter& w, const PathMetrics& p) {
   w.F64(p.e2_sup);
   w.F64(p.u_tv);
   w.Bool(p.on_invariant);
+  w.Bool(p.started_on_invariant);
+  w.F64(p.departed_at);
+  w.F64(p.eo_departed_at);
+  w.F64(p.time_off_invariant);
 }
 
 void Decode(ByteReader& r, PathMetrics* p) {
@@ -35,6 +39,10 @@ void Decode(ByteReader& r, PathMetrics* p) {
   p->e2_sup = r.F64();
   p->u_tv = r.F64();
   p->on_invariant = r.Bool();
+  p->started_on_invariant = r.Bool();
+  p->departed_at = r.F64();
+  p->eo_departed_at = r.F64();
+  p->time_off_invariant = r.F64();
 }
 
 void Encode(ByteWriter& w, const SolverStatistics& s) {

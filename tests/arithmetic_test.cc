@@ -69,6 +69,11 @@ LoopConfig Config(const Golden& g) {
   return c;
 }
 
+bool SameBits(double a, double b) {
+  return (std::isnan(a) && std::isnan(b)) ||
+         std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
+
 SimulationOptions Options(Arithmetic a) {
   SimulationOptions o;
   o.dt = 1e-3;
@@ -192,6 +197,11 @@ TEST(Realisations, FusedPathFactsTakenInsideAreTheRecordedOnes) {
       EXPECT_EQ(bits(inside.path.e2_sup), bits(recorded.path.e2_sup)) << what;
       EXPECT_EQ(bits(inside.path.u_tv), bits(recorded.path.u_tv)) << what;
       EXPECT_EQ(inside.path.on_invariant, recorded.path.on_invariant) << what;
+      EXPECT_EQ(inside.path.started_on_invariant, recorded.path.started_on_invariant) << what;
+      EXPECT_TRUE(SameBits(inside.path.departed_at, recorded.path.departed_at)) << what;
+      EXPECT_TRUE(SameBits(inside.path.eo_departed_at, recorded.path.eo_departed_at)) << what;
+      EXPECT_TRUE(SameBits(inside.path.time_off_invariant, recorded.path.time_off_invariant))
+          << what;
       EXPECT_EQ(bits(inside.metrics.ise), bits(recorded.metrics.ise)) << what;
       EXPECT_EQ(bits(inside.metrics.isc), bits(recorded.metrics.isc)) << what;
       EXPECT_EQ(inside.stats.steps, recorded.stats.steps) << what;
@@ -200,6 +210,61 @@ TEST(Realisations, FusedPathFactsTakenInsideAreTheRecordedOnes) {
     }
   }
   EXPECT_GT(generic, 0);  // fused leaves the invariant: the sups are not all zero
+}
+
+// The exact start under the fused realisation leaves the invariant during the run: the facts
+// the fused unit takes itself are the ones read off the recording of every sample (the first
+// sample off xh = x, the first with eo != 0, h times the samples k < n with eo != 0), and the
+// recorded route gives the same bits.
+TEST(Realisations, FusedExactRunDepartsWhereTheRecordingSaysSo) {
+  if (!CpuHasFma()) GTEST_SKIP() << "no FMA on this CPU: --arith fused is refused";
+  const double h = 1e-3;
+  SimulationOptions o = Options(Arithmetic::kFused);
+  o.T = 20;
+  double departed = std::nan(""), eo_departed = std::nan("");
+  long samples = 0, off = 0;
+  bool started = false;
+  Recording rec;
+  rec.sink = [&](const TrajectorySample& s) {
+    const bool eo_off = s.x[2] != s.x[0];
+    if (samples++ == 0) started = !eo_off && s.x[3] == s.x[1];
+    if (std::isnan(departed) && (eo_off || s.x[3] != s.x[1])) departed = s.t;
+    if (std::isnan(eo_departed) && eo_off) eo_departed = s.t;
+    off += eo_off && s.t < o.T - h / 2;
+  };
+  const SimulationResult inside = Simulate(SignStaExact(), o);
+  const SimulationResult recorded = Simulate(SignStaExact(), o, &rec);
+  ASSERT_TRUE(inside.ok() && recorded.ok()) << inside.message;
+  ASSERT_EQ(samples, 20001);
+  const PathMetrics& p = inside.path;
+  EXPECT_TRUE(started);
+  EXPECT_TRUE(p.started_on_invariant);
+  EXPECT_FALSE(p.on_invariant);
+  ASSERT_FALSE(std::isnan(departed));
+  EXPECT_GT(departed, 0);
+  EXPECT_EQ(p.departed_at, departed);
+  EXPECT_EQ(p.eo_departed_at, eo_departed);
+  EXPECT_NEAR(p.time_off_invariant, h * static_cast<double>(off), 1e-9);
+  EXPECT_GT(p.time_off_invariant, 0);
+  EXPECT_EQ(recorded.path.started_on_invariant, p.started_on_invariant);
+  EXPECT_TRUE(SameBits(recorded.path.departed_at, p.departed_at));
+  EXPECT_TRUE(SameBits(recorded.path.eo_departed_at, p.eo_departed_at));
+  EXPECT_TRUE(SameBits(recorded.path.time_off_invariant, p.time_off_invariant));
+  // The plain exact run never leaves: started, never departed, no time off.
+  const SimulationResult plain = Simulate(SignStaExact(), Options(Arithmetic::kPlain));
+  ASSERT_TRUE(plain.ok()) << plain.message;
+  EXPECT_TRUE(plain.path.started_on_invariant && plain.path.on_invariant);
+  EXPECT_TRUE(std::isnan(plain.path.departed_at));
+  EXPECT_TRUE(std::isnan(plain.path.eo_departed_at));
+  EXPECT_EQ(plain.path.time_off_invariant, 0);
+  // The I&I has no eo: every fact is NaN or false.
+  LoopConfig ii = SignStaExact();
+  ii.scheme = Scheme::kIi;
+  const SimulationResult r = Simulate(ii, Options(Arithmetic::kPlain));
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_FALSE(r.path.started_on_invariant);
+  EXPECT_TRUE(std::isnan(r.path.departed_at) && std::isnan(r.path.eo_departed_at) &&
+              std::isnan(r.path.time_off_invariant));
 }
 
 TEST(Realisations, NamesRoundTrip) {

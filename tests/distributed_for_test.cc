@@ -97,6 +97,10 @@ SimulationResult Synthetic(long i) {
   r.path.e2_sup = -std::numeric_limits<double>::infinity();
   r.path.u_tv = std::numeric_limits<double>::denorm_min();
   r.path.on_invariant = i % 2 == 1;
+  r.path.started_on_invariant = i % 3 == 1;
+  r.path.departed_at = 1e-3 * static_cast<double>(i) + 0x1p-40;
+  r.path.eo_departed_at = std::bit_cast<double>(0x7ff8000000000000ull | (0x100ull + i));
+  r.path.time_off_invariant = -0.0;
   r.stats = {i, 2 * i, -i, 7, 1L << 40, -1};
   return r;
 }
@@ -111,17 +115,21 @@ void ExpectSameBits(const SimulationResult& a, const SimulationResult& b) {
   EXPECT_EQ(a.status, b.status);
   EXPECT_EQ(a.message, b.message);
   EXPECT_EQ(a.note, b.note);
-  for (auto [x, y] :
-       std::initializer_list<std::pair<double, double>>{{a.t_end, b.t_end},
-                                                        {a.diverged_at, b.diverged_at},
-                                                        {a.metrics.ise, b.metrics.ise},
-                                                        {a.metrics.itae, b.metrics.itae},
-                                                        {a.metrics.isc, b.metrics.isc},
-                                                        {a.path.eo_sup, b.path.eo_sup},
-                                                        {a.path.e2_sup, b.path.e2_sup},
-                                                        {a.path.u_tv, b.path.u_tv}})
+  for (auto [x, y] : std::initializer_list<std::pair<double, double>>{
+           {a.t_end, b.t_end},
+           {a.diverged_at, b.diverged_at},
+           {a.metrics.ise, b.metrics.ise},
+           {a.metrics.itae, b.metrics.itae},
+           {a.metrics.isc, b.metrics.isc},
+           {a.path.eo_sup, b.path.eo_sup},
+           {a.path.e2_sup, b.path.e2_sup},
+           {a.path.u_tv, b.path.u_tv},
+           {a.path.departed_at, b.path.departed_at},
+           {a.path.eo_departed_at, b.path.eo_departed_at},
+           {a.path.time_off_invariant, b.path.time_off_invariant}})
     EXPECT_EQ(Bits(x), Bits(y));
   EXPECT_EQ(a.path.on_invariant, b.path.on_invariant);
+  EXPECT_EQ(a.path.started_on_invariant, b.path.started_on_invariant);
   EXPECT_EQ(a.stats.steps, b.stats.steps);
   EXPECT_EQ(a.stats.rhs_evals, b.stats.rhs_evals);
   EXPECT_EQ(a.stats.rejected_steps, b.stats.rejected_steps);

@@ -5,6 +5,7 @@
 // vector realisation is a realisation of its own (docs/model.md §4).
 #include <gtest/gtest.h>
 
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -44,6 +45,15 @@ void ExpectSame(const SimulationResult& lane, const SimulationResult& scalar,
   EXPECT_TRUE(SameBits(lane.path.e2_sup, scalar.path.e2_sup)) << what;
   EXPECT_TRUE(SameBits(lane.path.u_tv, scalar.path.u_tv)) << what;
   EXPECT_EQ(lane.path.on_invariant, scalar.path.on_invariant) << what;
+  EXPECT_EQ(lane.path.started_on_invariant, scalar.path.started_on_invariant) << what;
+  EXPECT_TRUE(SameBits(lane.path.departed_at, scalar.path.departed_at))
+      << what << ": departed_at " << lane.path.departed_at << " vs " << scalar.path.departed_at;
+  EXPECT_TRUE(SameBits(lane.path.eo_departed_at, scalar.path.eo_departed_at))
+      << what << ": eo_departed_at " << lane.path.eo_departed_at << " vs "
+      << scalar.path.eo_departed_at;
+  EXPECT_TRUE(SameBits(lane.path.time_off_invariant, scalar.path.time_off_invariant))
+      << what << ": time_off_invariant " << lane.path.time_off_invariant << " vs "
+      << scalar.path.time_off_invariant;
   EXPECT_EQ(lane.stats.steps, scalar.stats.steps) << what;
   EXPECT_EQ(lane.stats.rhs_evals, scalar.stats.rhs_evals) << what;
   EXPECT_EQ(lane.stats.rejected_steps, scalar.stats.rejected_steps) << what;
@@ -209,6 +219,103 @@ TEST(Lanes, RecordsLikeTheScalarLoop) {
       for (std::size_t j = 0; j < rows[0][i].size(); ++j)
         ASSERT_TRUE(SameBits(rows[0][i][j], rows[1][i][j])) << "sample " << i << " column " << j;
   }
+}
+
+// The departure facts of docs/model.md §4 taken from a recording of every sample (t, x1, x2,
+// xh1, xh2), independently of the accumulators: the time off the invariant as h times the
+// samples k < n with eo != 0.
+struct Departure {
+  bool started = false;
+  double departed = std::nan(""), eo_departed = std::nan(""), off = std::nan("");
+};
+
+Departure FromSamples(const std::vector<std::array<double, 5>>& rows, double h) {
+  Departure d;
+  if (rows.empty()) return d;
+  d.started = rows[0][3] == rows[0][1] && rows[0][4] == rows[0][2];
+  const bool eo_started = rows[0][3] == rows[0][1];
+  long off = 0;
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const auto& r = rows[k];
+    const bool eo_off = r[3] != r[1];
+    if (d.started && std::isnan(d.departed) && (eo_off || r[4] != r[2])) d.departed = r[0];
+    if (eo_started && std::isnan(d.eo_departed) && eo_off) d.eo_departed = r[0];
+    off += eo_off && k + 1 < rows.size();
+  }
+  if (eo_started) d.off = h * static_cast<double>(off);
+  return d;
+}
+
+// Runs that stay on eo = 0, runs that leave it during the run (the order-b realisation of the
+// exact start), runs kicked at t = 0 through eo(0) (never on it) or through xh2(0) (eo = 0 at
+// t = 0 only): the lanes give the scalar facts, and those are the recording's.
+TEST(Lanes, DepartureFromTheInvariant) {
+  const double h = 1e-3, T = 10;
+  int stayed = 0, departed = 0, kicked = 0, eo_only = 0, absorbed = 0;
+  for (Arithmetic a : {Arithmetic::kPlain, Arithmetic::kObserverOrderB}) {
+    for (Scheme s : {Scheme::kStaSign, Scheme::kStaBoundaryLayer, Scheme::kStaImplicit}) {
+      std::vector<LoopConfig> configs(3, PanelA(s));
+      configs[1].eo_0 = 1e-13;
+      configs[2].xh2_0 = 1e-3;
+      SimulationOptions o = Euler(h, T);
+      o.arithmetic = a;
+      o.t_from = 2;  // the facts are the whole run's, not the window's
+      const std::vector<SimulationResult> lanes = SimulateLanes<8>(configs, o);
+      for (std::size_t i = 0; i < configs.size(); ++i) {
+        const std::string what = std::string(ArithmeticName(a)) + " " + std::string(SchemeName(s)) +
+                                 " config " + std::to_string(i);
+        std::vector<std::array<double, 5>> rows;
+        Recording rec;
+        rec.sink = [&rows](const TrajectorySample& x) {
+          rows.push_back({x.t, x.x[0], x.x[1], x.x[2], x.x[3]});
+        };
+        const SimulationResult scalar = Simulate(configs[i], o, &rec);
+        ASSERT_TRUE(scalar.ok()) << what << ": " << scalar.message;
+        ExpectSame(lanes[i], scalar, what);
+        ASSERT_EQ(rows.size(), 10001u) << what;
+        const Departure d = FromSamples(rows, h);
+        const PathMetrics& p = scalar.path;
+        EXPECT_EQ(p.started_on_invariant, d.started) << what;
+        EXPECT_TRUE(SameBits(p.departed_at, d.departed)) << what << ": " << p.departed_at;
+        EXPECT_TRUE(SameBits(p.eo_departed_at, d.eo_departed)) << what << ": " << p.eo_departed_at;
+        EXPECT_EQ(std::isnan(p.time_off_invariant), std::isnan(d.off)) << what;
+        if (!std::isnan(d.off)) {
+          EXPECT_NEAR(p.time_off_invariant, d.off, 1e-9) << what;
+        }
+        EXPECT_EQ(p.on_invariant, p.time_off_invariant == 0) << what;
+        if (i == 1) {  // eo(0) != 0: never on the invariant
+          EXPECT_FALSE(p.started_on_invariant) << what;
+          EXPECT_TRUE(std::isnan(p.departed_at) && std::isnan(p.eo_departed_at)) << what;
+          EXPECT_TRUE(std::isnan(p.time_off_invariant)) << what;
+          ++kicked;
+        } else if (i == 2) {  // eo(0) = 0, xh2(0) != x2(0): eo leaves 0 at the first step
+          EXPECT_FALSE(p.started_on_invariant) << what;
+          EXPECT_TRUE(std::isnan(p.departed_at)) << what;
+          EXPECT_EQ(p.eo_departed_at, h) << what;
+          ++eo_only;
+        } else if (std::isnan(p.departed_at)) {
+          EXPECT_TRUE(p.started_on_invariant && p.on_invariant) << what;
+          EXPECT_TRUE(std::isnan(p.eo_departed_at)) << what;
+          EXPECT_EQ(p.time_off_invariant, 0) << what;
+          ++stayed;
+        } else {
+          EXPECT_TRUE(p.started_on_invariant) << what;
+          EXPECT_GT(p.departed_at, 0) << what;
+          EXPECT_GE(p.eo_departed_at, p.departed_at) << what;
+          ++departed;
+        }
+        if (!std::isnan(p.eo_departed_at)) {
+          EXPECT_LE(p.time_off_invariant, T - p.eo_departed_at + 1e-9) << what;
+          absorbed += p.time_off_invariant < T - p.eo_departed_at - h / 2;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(kicked, 6);
+  EXPECT_EQ(eo_only, 6);
+  EXPECT_GT(stayed, 0);
+  EXPECT_GT(departed, 0);
+  EXPECT_GT(absorbed, 0);  // eo back at exactly 0 after leaving it: the time off is not T - t_d
 }
 
 // The vector realisation: libmvec's sin and tanh. Deterministic, independent of the lane it runs

@@ -34,7 +34,12 @@ class Result(dict):
     """A simulate() result: the CLI's JSON keys (ise, itae, isc, steps, status, config, ...) by
     item or attribute, and with trajectory=True the NumPy arrays t, x1, x2, xh, u, e1, eo
     (attributes, and all of them as the dict ``trajectory``). ``notes`` is the list of this
-    call's notes."""
+    call's notes. An STA result also has the departure from the invariant eo = 0
+    (docs/model.md §4): ``started_on_invariant`` (xh(0) == x(0) exactly), ``departed_at`` (the
+    first time xh != x; None if it never started there or never left), ``eo_departed_at`` (the
+    first time eo != 0; None if eo(0) != 0 or eo never left 0) and ``time_off_invariant`` (the
+    time with eo != 0; None if eo(0) != 0). roundoff() gives the three times for every member in
+    ``runs``."""
 
     def __init__(self, values, trajectory, notes=()):
         super().__init__(values)

@@ -49,6 +49,30 @@ def test_trajectory_arrays(cli):
                                        trajectory=True).eo).all()
 
 
+def test_departure_from_the_invariant():
+    sign = dict(scheme="sta-sign", kp=1600, kv=1100, L=15, dt=1e-3, T=5)
+    # The exact start in the plain arithmetic stays on eo = 0.
+    exact = obsverify.simulate(**sign)
+    assert exact["started_on_invariant"] is True
+    assert exact["departed_at"] is None and exact["eo_departed_at"] is None
+    assert exact["time_off_invariant"] == 0
+    # xh2(0) != x2(0): off xh = x from t = 0, so no departure time; eo leaves 0 at a step the
+    # recording shows, and the time off is dt times the samples before the last with eo != 0.
+    r = obsverify.simulate(**sign, xh2_0=1e-3, trajectory=True)
+    assert r["started_on_invariant"] is False and r["departed_at"] is None
+    off = r.eo != 0
+    assert not off[0] and off.any()
+    assert r["eo_departed_at"] == r.t[np.argmax(off)]
+    assert r["time_off_invariant"] == pytest.approx(1e-3 * np.count_nonzero(off[:-1]), abs=1e-9)
+    # eo(0) != 0: never on the invariant.
+    kicked = obsverify.simulate(**sign, eo_0=1e-13)
+    assert kicked["started_on_invariant"] is False
+    assert kicked["departed_at"] is None and kicked["eo_departed_at"] is None
+    assert kicked["time_off_invariant"] is None
+    # The I&I has no eo: no departure keys.
+    assert "departed_at" not in obsverify.simulate(scheme="ii", kp=1600, kv=400, dt=1e-3, T=1)
+
+
 @pytest.mark.parametrize("kw,args", [
     (dict(scheme="bogus", kp=1, kv=1, dt=1e-3), ("--scheme", "bogus", "--kp", 1, "--kv", 1,
                                                  "--dt", 1e-3)),
@@ -122,6 +146,8 @@ def test_roundoff_matches_cli(cli):
                            kicks="xh2,eo", magnitudes="ulp,1e-13")
     assert r == cli.json("roundoff", "--scheme", "sta-sign", "--kp", 2500, "--kv", 100, "--L", 20,
                          "--dt", 1e-3, "--T", 2, "--kicks", "xh2,eo", "--magnitudes", "ulp,1e-13")
+    for run in r["runs"]:
+        assert {"departed_at", "eo_departed_at", "time_off_invariant"} <= run.keys(), run
     with pytest.raises(ValueError, match="--kicks: unknown target 'x3'"):
         obsverify.roundoff(scheme="sta-sign", kp=2500, kv=100, L=20, dt=1e-3, kicks="x3")
 
