@@ -3,6 +3,7 @@
 // times, metrics, path facts, statistics), for the realisations plain, order-b and order-c on
 // the schemes that get round-off ensembles (sta-sign, sta-bl, sta-implicit under euler); and the
 // vector realisation is a realisation of its own (docs/model.md §4).
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <array>
@@ -316,6 +317,30 @@ TEST(Lanes, DepartureFromTheInvariant) {
   EXPECT_GT(stayed, 0);
   EXPECT_GT(departed, 0);
   EXPECT_GT(absorbed, 0);  // eo back at exactly 0 after leaving it: the time off is not T - t_d
+}
+
+// `simulate` prints where the run left the invariant on one line, the result's own facts.
+TEST(Lanes, SimulatePrintsTheDeparture) {
+  using test_support::CliRun;
+  using test_support::RunCli;
+  const std::string sign = "simulate --scheme sta-sign --kp 1600 --kv 1100 --L 15 --dt 1e-3 --T 5";
+  SimulationOptions o = Euler(1e-3, 5);
+  o.arithmetic = Arithmetic::kObserverOrderB;
+  const PathMetrics p = Simulate(PanelA(Scheme::kStaSign), o).path;
+  ASSERT_TRUE(p.started_on_invariant && !std::isnan(p.departed_at));
+  const CliRun departs = RunCli(sign + " --arith order-b");
+  ASSERT_EQ(departs.status, 0) << departs.err;
+  const std::string line =
+      fmt::format("  departed the invariant at t = {:.7g} s (eo at {:.7g} s; {:.7g} s off it)\n",
+                  p.departed_at, p.eo_departed_at, p.time_off_invariant);
+  EXPECT_NE(departs.out.find(line), std::string::npos) << departs.out;
+  const CliRun kicked = RunCli(sign + " --eo-0 1e-13");
+  ASSERT_EQ(kicked.status, 0) << kicked.err;
+  EXPECT_NE(kicked.out.find("  started off the invariant (eo(0) != 0)\n"), std::string::npos)
+      << kicked.out;
+  const CliRun ii = RunCli("simulate --scheme ii --kp 1600 --kv 400 --dt 1e-3 --T 1");
+  ASSERT_EQ(ii.status, 0) << ii.err;
+  EXPECT_EQ(ii.out.find("invariant"), std::string::npos) << ii.out;
 }
 
 // The vector realisation: libmvec's sin and tanh. Deterministic, independent of the lane it runs
