@@ -487,8 +487,9 @@ void IntroSection(ReportContext& ctx) {
   ctx.doc.Paragraph(
       "Re-computation of every table of \"A Fair Comparison of Sliding-Mode and "
       "Immersion-and-Invariance Observers\" with obsverify: the published value beside ours, "
-      "the deviation, and a verdict by the tolerance rule max(1% relative, one unit in the last "
-      "printed digit). Explicit Euler throughout unless a section says otherwise. Verdicts are "
+      "the deviation, and a verdict by the tolerance rule of one unit in the last printed digit "
+      "(a looser tolerance only where a claim names why). Explicit Euler throughout unless a "
+      "section says otherwise. Verdicts are "
       "measured on every run; nothing is hard-coded.");
   ctx.doc.Heading(2, "Summary");
   ctx.doc.Paragraph(fmt::format(

@@ -63,18 +63,24 @@ TEST(VerifyCommand, JsonHasEveryClaimWithAVerdict) {
   std::map<std::string, std::string> verdicts;
   for (const auto& c : j["claims"]) verdicts[c["id"]] = c["verdict"];
   std::map<std::string, std::string> expected{
-      {"s3.p1", "reproduced"},
+      {"s3.p2", "reproduced"},
+      // -1.45647 printed as -1.455: 1.5 units of the last digit.
+      {"s3.p1", "differs"},
       {"s6.levant_ratio", "reproduced"},
       {"t4.5.excess", "reproduced"},
       {"t2.sta.kv100", "reproduced"},
       {"t6.A_ii.ise", "differs"},
       // The exact run sits on eo = 0; the value that survives round-off is the paper's.
       {"t6.A_bl.itae", "reproduced-generic"},
-      {"t6.A_bl.isc", "reproduced-generic"},
       {"t3.bl.1600.1ms.isc", "reproduced-generic"},
-      {"t3.bl.2500.1ms.isc", "reproduced-generic"},
       {"s7.itae_bl", "reproduced-generic"},
-      {"t1.L500", "reproduced-generic"}};
+      // The same, but the generic value misses the printed last digit: 2080.7 for 2082, 2068.8
+      // for 2071; and the one member near 5.1414 gives 5.1407.
+      {"t6.A_bl.isc", "differs"},
+      {"t3.bl.2500.1ms.isc", "differs"},
+      {"t6.A_sign.itae", "differs"},
+      // The exact run gives 0.029856; the printed 0.03002 is one of the ensemble's modes.
+      {"t1.L500", "realisation"}};
   // The paper's sign figures at (1600, 1100), 1 ms, sit in the minority mode that the fused
   // realisation lands in; without FMA that member is not run. The sanitizer build (-O2 with
   // instrumentation) contracts the plant and the observer alike, so its fused member stays on
@@ -87,7 +93,6 @@ TEST(VerifyCommand, JsonHasEveryClaimWithAVerdict) {
   if (fused_leaves_invariant) {
     expected["t3.sign.1600.1ms.isc"] = "realisation";
     expected["t6.A_sign.isc"] = "realisation";
-    expected["t6.A_sign.itae"] = "realisation";
   }
   for (const auto& [id, verdict] : expected) {
     ASSERT_TRUE(verdicts.count(id)) << "no claim '" << id << "'";

@@ -20,6 +20,7 @@
 #include "studies/work_limits.h"
 #include "tests/cli_run.h"
 #include "verify/verdict.h"
+#include "verify/verifier.h"
 
 namespace obsverify {
 namespace {
@@ -85,6 +86,44 @@ TEST(JudgeWithEnsemble, PublishedValueInAMinorityModeIsARealisation) {
   EXPECT_DOUBLE_EQ(j.mode_fraction, 0.25);
   // Neither the exact run nor any mode holds 5000.
   EXPECT_EQ(JudgeWithEnsemble(P("5000"), {}, 2139.0, a).verdict, Verdict::kDiffers);
+}
+
+// A note states the matching mode as a count of members; a mode of one run is "one member",
+// never a percentage.
+std::string JoinedNotes(const Judgement& j, const PublishedValue& p) {
+  std::string s;
+  for (const std::string& n : RoundoffNotes(j, p)) s += n + " | ";
+  return s;
+}
+
+TEST(JudgeWithEnsemble, NotesCountTheMembersOfTheMatchingMode) {
+  const FigureAnalysis a =
+      AnalyseFigure(2139.0, std::vector<double>{9530.0, 3650.5, 9541.0, 9535.0});
+  const Judgement one = JudgeWithEnsemble(P("3651"), {}, 2139.0, a);
+  ASSERT_EQ(one.verdict, Verdict::kRealisation);
+  EXPECT_EQ(one.mode_members, 1);
+  const std::string n1 = JoinedNotes(one, P("3651"));
+  EXPECT_NE(n1.find("it lies in a mode of one member of the round-off ensemble (multimodal)"),
+            std::string::npos)
+      << n1;
+  EXPECT_NE(n1.find("3650.5 (one member); 9530..9541 (3 of 4 members)"), std::string::npos) << n1;
+  EXPECT_EQ(n1.find('%'), std::string::npos) << n1;
+
+  const Judgement three = JudgeWithEnsemble(P("9535"), {}, 2139.0, a);
+  ASSERT_EQ(three.verdict, Verdict::kReproducedGeneric);
+  EXPECT_EQ(three.mode_members, 3);
+  EXPECT_EQ(three.generic_members, 4);
+  const std::string n3 = JoinedNotes(three, P("9535"));
+  EXPECT_NE(n3.find("the generic value 9535 (3 of 4 members of the round-off ensemble) matches"),
+            std::string::npos)
+      << n3;
+
+  const FigureAnalysis single = AnalyseFigure(2139.0, std::vector<double>{2081.0});
+  const Judgement g = JudgeWithEnsemble(P("2081"), {}, 2139.0, single);
+  ASSERT_EQ(g.verdict, Verdict::kReproducedGeneric);
+  const std::string ng = JoinedNotes(g, P("2081"));
+  EXPECT_NE(ng.find("(one member of the round-off ensemble) matches"), std::string::npos) << ng;
+  EXPECT_EQ(ng.find('%'), std::string::npos) << ng;
 }
 
 TEST(JudgeWithEnsemble, ExactMatchStaysReproducedWhateverTheEnsemble) {

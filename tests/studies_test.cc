@@ -20,8 +20,8 @@ TEST(PoleAnalysisTest, PublishedGains) {
   EXPECT_NEAR(a.p1.real() + a.p2.real(), -1100, 1e-9);
   // p = (-1100 +- sqrt(1100^2 - 6400)) / 2.
   EXPECT_NEAR(a.p1.real(), (-1100 + std::sqrt(1100.0 * 1100 - 6400)) / 2, 1e-12);
-  // The paper prints -1.455 for -1.45647 (truncated, not rounded): within the claims' 1% rule,
-  // not within half a unit of its last digit.
+  // The paper prints -1.455 for -1.45647: within 1%, but 1.5 units of its last digit off (the
+  // claim s3.p1 differs).
   EXPECT_NEAR(a.p1.real(), -1.45647, 5e-6);
   EXPECT_NEAR(a.p1.real() / -1.455, 1.0, 0.01);
   EXPECT_NEAR(a.p2.real(), -1098.5, 0.05 + 1e-9);

@@ -225,7 +225,8 @@ TEST(ClaimsFile, HasAtLeastFortyClaimsWithValidFields) {
     EXPECT_FALSE(c.quantity.empty()) << c.id;
     EXPECT_FALSE(c.published.text.empty()) << c.id;
     if (c.tolerance.kind != Tolerance::Kind::kDefault) {
-      EXPECT_FALSE(c.tolerance.reason.empty());
+      EXPECT_FALSE(c.tolerance.reason.empty()) << c.id;
+      EXPECT_NE(c.tolerance.category, Tolerance::Category::kNone) << c.id;
     }
     if (c.expect != Expectation::kReproduce) {
       EXPECT_FALSE(c.reason.empty()) << c.id;
@@ -240,21 +241,50 @@ TEST(ClaimsFile, HasAtLeastFortyClaimsWithValidFields) {
   EXPECT_GE(not_checkable, 10);
 }
 
-TEST(ClaimsFile, ToleranceNeedsAReason) {
+std::string ClaimsLoadError(const std::string& tolerance_keys) {
   const std::string path = Write("claims_bad.toml", R"([[claim]]
 id = "c"
 where = "Table 1"
 quantity = "q"
 published = "1.0"
-tolerance = "5%"
 formula = "gains.levant_ratio"
-)");
+)" + tolerance_keys);
   try {
     LoadClaims(path);
-    FAIL();
   } catch (const DataFileError& e) {
-    EXPECT_NE(std::string(e.what()).find("tolerance_reason"), std::string::npos) << e.what();
+    const std::string what = e.what();  // "path:line: problem"
+    return what.rfind(path, 0) == 0 ? what.substr(path.size()) : what;
   }
+  return "loaded";
+}
+
+TEST(ClaimsFile, ToleranceNeedsAKindAndAReason) {
+  // The claim's keys end at line 6; the tolerance keys follow from line 7.
+  EXPECT_EQ(ClaimsLoadError("tolerance = \"5%\"\ntolerance_kind = \"wording\"\n"),
+            ":7: claim 'c': a tolerance other than the default needs a 'tolerance_reason'");
+  EXPECT_EQ(ClaimsLoadError("tolerance = \"5%\"\ntolerance_reason = \"r\"\n"),
+            ":7: claim 'c': a tolerance other than the default needs a 'tolerance_kind' "
+            "('seed-average', 'read-off-plot', 'hardware' or 'wording')");
+  EXPECT_EQ(
+      ClaimsLoadError(
+          "tolerance = \"5%\"\ntolerance_kind = \"close enough\"\ntolerance_reason = \"r\"\n"),
+      ":8: claim 'c': tolerance_kind must be 'seed-average', 'read-off-plot', "
+      "'hardware' or 'wording', not 'close enough'");
+  EXPECT_EQ(ClaimsLoadError("tolerance_kind = \"hardware\"\n"),
+            ":7: claim 'c': 'tolerance_kind' without a 'tolerance'");
+  EXPECT_EQ(ClaimsLoadError("tolerance_reason = \"r\"\n"),
+            ":7: claim 'c': 'tolerance_reason' without a 'tolerance'");
+  EXPECT_EQ(ClaimsLoadError("tolerance = 0.5\ntolerance_kind = \"hardware\"\n"
+                            "tolerance_reason = \"rig noise\"\n"),
+            "loaded");
+  const std::vector<Claim> ok = LoadClaims(
+      Write("claims_ok.toml",
+            "[[claim]]\nid = \"c\"\nwhere = \"w\"\nquantity = \"q\"\npublished = \"120\"\n"
+            "formula = \"gains.levant_ratio\"\ntolerance = \"5%\"\ntolerance_kind = \"wording\"\n"
+            "tolerance_reason = \"roughly\"\n"));
+  ASSERT_EQ(ok.size(), 1u);
+  EXPECT_EQ(ok[0].tolerance.category, Tolerance::Category::kWording);
+  EXPECT_EQ(ok[0].tolerance.Describe(), "5% (wording)");
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -49,18 +49,30 @@ TEST(PublishedValue, KeepsThePrintedPrecision) {
   EXPECT_FALSE(ParsePublished("", &error));
 }
 
-TEST(Verdict, DefaultToleranceIsOnePercentOrOneLastDigit) {
-  // 1% dominates: 2285 allows 22.85.
-  EXPECT_DOUBLE_EQ(AllowedDeviation(P("2285"), {}), 22.85);
-  // The last digit dominates: 0.031 allows 0.001 (1% would be 0.00031).
+TEST(Verdict, DefaultToleranceIsOneUnitInTheLastPrintedDigit) {
+  EXPECT_DOUBLE_EQ(AllowedDeviation(P("2285"), {}), 1);
   EXPECT_DOUBLE_EQ(AllowedDeviation(P("0.031"), {}), 0.001);
-  EXPECT_EQ(Judge(P("2285"), {}, 2307.8).verdict, Verdict::kReproduced);
-  EXPECT_EQ(Judge(P("2285"), {}, 2308.0).verdict, Verdict::kDiffers);
-  EXPECT_EQ(Judge(P("0.031"), {}, 0.0319).verdict, Verdict::kReproduced);
-  EXPECT_EQ(Judge(P("0.031"), {}, 0.0321).verdict, Verdict::kDiffers);
+  EXPECT_DOUBLE_EQ(AllowedDeviation(P("0.02988"), {}), 1e-5);
+  // One unit off reproduces, on either side, even where the decimal sum is not exact in binary.
+  EXPECT_EQ(Judge(P("2285"), {}, 2286.0).verdict, Verdict::kReproduced);
+  EXPECT_EQ(Judge(P("2285"), {}, 2284.0).verdict, Verdict::kReproduced);
+  EXPECT_EQ(Judge(P("0.02985"), {}, 0.02986).verdict, Verdict::kReproduced);
+  EXPECT_EQ(Judge(P("0.02985"), {}, 0.02984).verdict, Verdict::kReproduced);
+  EXPECT_EQ(Judge(P("-1.455"), {}, -1.456).verdict, Verdict::kReproduced);
+  // 1.01 units off does not.
+  EXPECT_EQ(Judge(P("2285"), {}, 2286.01).verdict, Verdict::kDiffers);
+  EXPECT_EQ(Judge(P("0.02985"), {}, 0.02985 + 1.01e-5).verdict, Verdict::kDiffers);
+  EXPECT_EQ(Judge(P("0.02985"), {}, 0.02985 - 1.01e-5).verdict, Verdict::kDiffers);
+  EXPECT_EQ(Judge(P("-1.455"), {}, -1.45601).verdict, Verdict::kDiffers);
+  // No relative part: 0.9% off a three-digit figure is several units of its last digit.
+  EXPECT_EQ(Judge(P("5.43"), {}, 5.43 * 1.009).verdict, Verdict::kDiffers);
+  EXPECT_EQ(Judge(P("5.43"), {}, 5.43 * 0.991).verdict, Verdict::kDiffers);
+  EXPECT_EQ(Judge(P("2285"), {}, 2307.8).verdict, Verdict::kDiffers);
+  EXPECT_EQ(Judge(P("0.02988"), {}, 0.029856).verdict, Verdict::kDiffers);
   // "0.00000" means zero to five decimals.
   EXPECT_EQ(Judge(P("0.00000"), {}, 4e-6).verdict, Verdict::kReproduced);
   EXPECT_EQ(Judge(P("0.00000"), {}, 7.6e-5).verdict, Verdict::kDiffers);
+  EXPECT_EQ(Tolerance{}.Describe(), "last digit");
 }
 
 TEST(Verdict, RatioBoundsRangesAndNothingMeasured) {
@@ -84,8 +96,21 @@ TEST(Verdict, ExplicitTolerances) {
   const auto abs = ParseTolerance("0.5", &error);
   ASSERT_TRUE(abs);
   EXPECT_DOUBLE_EQ(AllowedDeviation(P("10"), *abs), 0.5);
+  Tolerance worded = *rel;
+  worded.category = Tolerance::Category::kWording;
+  EXPECT_EQ(worded.Describe(), "5% (wording)");
   EXPECT_FALSE(ParseTolerance("-1%", &error));
   EXPECT_FALSE(ParseTolerance("x", &error));
+}
+
+TEST(Verdict, ToleranceKindsAreTheFourCategories) {
+  for (const char* name : {"seed-average", "read-off-plot", "hardware", "wording"}) {
+    const auto c = ParseToleranceCategory(name);
+    ASSERT_TRUE(c) << name;
+    EXPECT_EQ(ToleranceCategoryName(*c), name);
+  }
+  for (const char* name : {"", "none", "Hardware", "convenience", "wording "})
+    EXPECT_FALSE(ParseToleranceCategory(name)) << name;
 }
 
 TEST(Expression, ArithmeticFunctionsConstantsAndReferences) {

@@ -24,6 +24,47 @@ std::string_view ExpectationName(Expectation e) {
   return "not-checkable";
 }
 
+namespace {
+
+constexpr std::string_view kCategories = "'seed-average', 'read-off-plot', 'hardware' or 'wording'";
+
+// A tolerance other than the default is only for a number less precise than its printed digits:
+// it must say which kind of number it is (tolerance_kind) and why (tolerance_reason).
+Tolerance ReadTolerance(const TomlReader& r, const toml::table& t, const std::string& ctx) {
+  const toml::node* tol = t.get("tolerance");
+  if (tol == nullptr) {
+    for (const char* key : {"tolerance_kind", "tolerance_reason"})
+      if (t.get(key) != nullptr) r.Fail(t.get(key), ctx + ": '" + key + "' without a 'tolerance'");
+    return {};
+  }
+  std::string error;
+  std::optional<Tolerance> parsed;
+  if (tol->is_string()) {
+    parsed = ParseTolerance(*tol->value<std::string_view>(), &error);
+  } else if (tol->is_number()) {
+    parsed = ParseTolerance(std::to_string(*tol->value<double>()), &error);
+  } else {
+    error = "tolerance must be \"<p>%\" or a number";
+  }
+  if (!parsed) r.Fail(tol, ctx + ": " + error);
+  Tolerance out = *parsed;
+  const std::optional<std::string> kind = r.String(t, "tolerance_kind", ctx);
+  if (!kind)
+    r.Fail(tol, ctx + ": a tolerance other than the default needs a 'tolerance_kind' (" +
+                    std::string(kCategories) + ")");
+  const std::optional<Tolerance::Category> category = ParseToleranceCategory(*kind);
+  if (!category)
+    r.Fail(t.get("tolerance_kind"), ctx + ": tolerance_kind must be " + std::string(kCategories) +
+                                        ", not '" + EchoText(*kind) + "'");
+  out.category = *category;
+  out.reason = r.String(t, "tolerance_reason", ctx).value_or("");
+  if (out.reason.empty())
+    r.Fail(tol, ctx + ": a tolerance other than the default needs a 'tolerance_reason'");
+  return out;
+}
+
+}  // namespace
+
 std::vector<Claim> LoadClaims(const std::string& path) {
   const TomlReader r(path);
   r.AllowOnly(r.root(), {"claim"}, "top level");
@@ -37,32 +78,15 @@ std::vector<Claim> LoadClaims(const std::string& path) {
     if (c.id.find('/') != std::string::npos || c.id.find('{') != std::string::npos)
       r.Fail(t->get("id"), ctx + ": an id may not contain '/' or braces");
     r.AllowOnly(*t,
-                {"id", "where", "quantity", "published", "tolerance", "tolerance_reason", "ref",
-                 "formula", "args", "expr", "expect", "reason", "note"},
+                {"id", "where", "quantity", "published", "tolerance", "tolerance_kind",
+                 "tolerance_reason", "ref", "formula", "args", "expr", "expect", "reason", "note"},
                 ctx);
     c.where = *r.String(*t, "where", ctx, true);
     c.quantity = *r.String(*t, "quantity", ctx, true);
     const toml::node* pub = t->get("published");
     if (pub == nullptr) r.Fail(t, ctx + ": missing key 'published'");
     c.published = ReadPublishedFromToml(r, *pub, ctx);
-    if (const toml::node* tol = t->get("tolerance")) {
-      std::string error;
-      std::optional<Tolerance> parsed;
-      if (tol->is_string()) {
-        parsed = ParseTolerance(*tol->value<std::string_view>(), &error);
-      } else if (tol->is_number()) {
-        parsed = ParseTolerance(std::to_string(*tol->value<double>()), &error);
-      } else {
-        error = "tolerance must be \"<p>%\" or a number";
-      }
-      if (!parsed) r.Fail(tol, ctx + ": " + error);
-      c.tolerance = *parsed;
-      c.tolerance.reason = r.String(*t, "tolerance_reason", ctx).value_or("");
-      if (c.tolerance.reason.empty())
-        r.Fail(tol, ctx + ": a tolerance other than the default needs a 'tolerance_reason'");
-    } else if (t->get("tolerance_reason") != nullptr) {
-      r.Fail(t->get("tolerance_reason"), ctx + ": 'tolerance_reason' without a 'tolerance'");
-    }
+    c.tolerance = ReadTolerance(r, *t, ctx);
     c.measure = ReadMeasureFromToml(r, *t, ctx, false);
     const std::string expect = r.String(*t, "expect", ctx).value_or("reproduce");
     if (expect == "reproduce") {

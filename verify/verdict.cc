@@ -10,16 +10,40 @@
 
 namespace obsverify {
 
+std::optional<Tolerance::Category> ParseToleranceCategory(std::string_view name) {
+  for (Tolerance::Category c :
+       {Tolerance::Category::kSeedAverage, Tolerance::Category::kReadOffPlot,
+        Tolerance::Category::kHardware, Tolerance::Category::kWording})
+    if (ToleranceCategoryName(c) == name) return c;
+  return std::nullopt;
+}
+
+std::string_view ToleranceCategoryName(Tolerance::Category c) {
+  switch (c) {
+    case Tolerance::Category::kSeedAverage:
+      return "seed-average";
+    case Tolerance::Category::kReadOffPlot:
+      return "read-off-plot";
+    case Tolerance::Category::kHardware:
+      return "hardware";
+    case Tolerance::Category::kWording:
+      return "wording";
+    case Tolerance::Category::kNone:
+      break;
+  }
+  return "none";
+}
+
 std::string Tolerance::Describe() const {
   switch (kind) {
     case Kind::kRelative:
-      return fmt::format("{:g}%", 100 * value);
+      return fmt::format("{:g}% ({})", 100 * value, ToleranceCategoryName(category));
     case Kind::kAbsolute:
-      return fmt::format("+-{:g}", value);
+      return fmt::format("+-{:g} ({})", value, ToleranceCategoryName(category));
     case Kind::kDefault:
       break;
   }
-  return "max(1%, last digit)";
+  return "last digit";
 }
 
 std::optional<Tolerance> ParseTolerance(std::string_view text, std::string* error) {
@@ -52,7 +76,7 @@ double AllowedDeviation(const PublishedValue& p, const Tolerance& t) {
     case Tolerance::Kind::kDefault:
       break;
   }
-  return std::max(0.01 * std::abs(p.value), p.last_digit_unit);
+  return p.last_digit_unit;
 }
 
 std::string_view VerdictName(Verdict v) {
@@ -116,7 +140,7 @@ Judgement Judge(const PublishedValue& p, const Tolerance& t, std::optional<doubl
       j.deviation = m - p.value;
       if (p.value != 0) j.ratio = m / p.value;
       j.digits = AgreeingDigits(p, m);
-      ok = std::abs(m - p.value) <= j.allowed;
+      ok = std::abs(m - p.value) <= j.allowed * (1 + kRepresentationSlack);
       break;
     case PublishedValue::Kind::kBelow:
       ok = m < p.value;
@@ -138,12 +162,15 @@ Judgement JudgeWithEnsemble(const PublishedValue& p, const Tolerance& t,
   Judgement j = Judge(p, t, exact);
   j.roundoff = a;
   if (j.verdict == Verdict::kNotCheckable || a.modes.empty()) return j;
-  const auto rejudge = [&](double v, Verdict verdict, double fraction) {
+  const int generic = a.members - a.failed - a.on_invariant;
+  const auto rejudge = [&](double v, Verdict verdict, const Mode& mode) {
     Judgement k = Judge(p, t, v);
     k.exact = exact;
     k.roundoff = a;
     k.verdict = verdict;
-    k.mode_fraction = fraction;
+    k.mode_fraction = mode.fraction;
+    k.mode_members = mode.count;
+    k.generic_members = generic;
     return k;
   };
   // A singular exact run is not a property of the method: the value that survives
@@ -151,23 +178,23 @@ Judgement JudgeWithEnsemble(const PublishedValue& p, const Tolerance& t,
   // on the invariant too: reproduced, and the notes say singular.
   const Mode& majority = a.modes[a.majority_mode];
   if (a.exact_mode < 0 && Judge(p, t, majority.median).verdict == Verdict::kReproduced)
-    return rejudge(majority.median, Verdict::kReproducedGeneric, majority.fraction);
+    return rejudge(majority.median, Verdict::kReproducedGeneric, majority);
   // Both the exact run and the majority mode are within the tolerance, the exact run in a
   // minority mode: the printed digits (the first tier) decide which one the paper printed.
   if (j.verdict == Verdict::kReproduced && a.exact_mode != a.majority_mode) {
     const Judgement g = Judge(p, t, majority.median);
     if (g.verdict == Verdict::kReproduced && g.digits && j.digits &&
         g.digits->agreeing > j.digits->agreeing)
-      return rejudge(majority.median, Verdict::kReproducedGeneric, majority.fraction);
+      return rejudge(majority.median, Verdict::kReproducedGeneric, majority);
   }
   if (j.verdict == Verdict::kReproduced) return j;
   const bool spread = a.cls == RoundoffClass::kMultimodal || a.cls == RoundoffClass::kChaotic;
   if (!spread || p.kind != PublishedValue::Kind::kValue) return j;
   // The mode that holds the published value (to the tolerance): one realisation of it.
-  const double slack = AllowedDeviation(p, t);
+  const double slack = AllowedDeviation(p, t) * (1 + kRepresentationSlack);
   for (const Mode& m : a.modes) {
     if (!m.Contains(p.value, slack)) continue;
-    return rejudge(a.Nearest(m, p.value), Verdict::kRealisation, m.fraction);
+    return rejudge(a.Nearest(m, p.value), Verdict::kRealisation, m);
   }
   return j;
 }

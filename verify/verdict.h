@@ -1,8 +1,10 @@
 // The tolerance rule and the verdict of one published number against one measured number.
 //
-// Default tolerance: the larger of 1% of the published value and one unit in its last
-// printed digit, so "0.00690" allows 6.9e-5 and "2285" allows 22.85. A claim may set another
-// tolerance only with a written reason (verify/claim.h).
+// Default tolerance: one unit in the last printed digit, so "0.00690" allows 1e-5 and "2285"
+// allows 1: the digits the paper prints are the precision it claims. A claim may set a relative
+// or absolute tolerance only when its number is by nature less precise than its digits (a
+// seed average, a value read off a plot, a hardware measurement, or a "roughly" in the text),
+// with that kind and a written reason (verify/claim.h, docs/study_format.md "Claims").
 #pragma once
 
 #include <optional>
@@ -16,11 +18,23 @@ namespace obsverify {
 
 struct Tolerance {
   enum class Kind { kDefault, kRelative, kAbsolute };
+  // Why a number may be judged more loosely than its digits (the claim's `tolerance_kind`).
+  enum class Category { kNone, kSeedAverage, kReadOffPlot, kHardware, kWording };
   Kind kind = Kind::kDefault;
+  Category category = Category::kNone;  // kNone exactly when kind is kDefault
   double value = 0;  // kRelative: fraction (0.02 = 2%); kAbsolute: in the quantity's unit
   std::string reason;
-  std::string Describe() const;
+  std::string Describe() const;  // "last digit", "5% (wording)"
 };
+
+// "seed-average", "read-off-plot", "hardware", "wording"; nullopt for anything else.
+std::optional<Tolerance::Category> ParseToleranceCategory(std::string_view name);
+std::string_view ToleranceCategoryName(Tolerance::Category c);
+
+// Published values are decimal literals and our values doubles: a deviation of exactly one unit
+// ("0.02986" against 0.02985) may come out a few ulps above the unit. The comparison allows this
+// much of the allowed deviation on top, far below any printed digit.
+inline constexpr double kRepresentationSlack = 1e-9;
 
 // Parses "2%", "0.5%" (relative) or a plain number (absolute); nullopt on anything else.
 std::optional<Tolerance> ParseTolerance(std::string_view text, std::string* error);
@@ -59,7 +73,10 @@ struct Judgement {
   double allowed = 0;                    // tolerance applied (kValue)
   std::optional<DigitAgreement> digits;  // kValue
   std::optional<FigureAnalysis> roundoff;  // the figure over its round-off ensemble
-  double mode_fraction = 0;                // kRealisation: the fraction of the matching mode
+  // kReproducedGeneric / kRealisation: the matching mode's share of the ensemble, as a count of
+  // the generic members (mode_members of generic_members) and as a fraction.
+  double mode_fraction = 0;
+  int mode_members = 0, generic_members = 0;
 };
 
 // Not checkable when nothing was measured; otherwise reproduced when within the tolerance

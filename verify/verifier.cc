@@ -15,23 +15,50 @@
 namespace obsverify {
 namespace {
 
-// The notes of a figure judged over its round-off ensemble: the classification with its modes,
-// what decided the verdict, and the printed-digit tier of the tolerance.
+// A mode's share of the ensemble as a count: a percentage of a mode that holds a single member
+// would dress one run up as a statistic.
+std::string Share(int count, int of, bool named = true) {
+  const char* of_what = named ? " of the round-off ensemble" : "";
+  if (count == 1) return fmt::format("one member{}", of_what);
+  return fmt::format("{} of {} members{}", count, of, of_what);
+}
+
+// The ensemble and its modes, each mode's size as a count ("9530..9542 (63 of 64 members)").
+std::string EnsembleNote(const FigureAnalysis& a) {
+  std::string s =
+      fmt::format("round-off ensemble: {} ({} members", RoundoffClassName(a.cls), a.members);
+  if (a.failed > 0) s += fmt::format(", {} failed", a.failed);
+  if (a.on_invariant > 0) s += fmt::format(", {} on the invariant", a.on_invariant);
+  s += "): ";
+  const int generic = a.members - a.failed - a.on_invariant;
+  for (std::size_t i = 0; i < a.modes.size(); ++i) {
+    const Mode& m = a.modes[i];
+    if (i > 0) s += "; ";
+    s += m.lo == m.hi ? fmt::format("{:.5g}", m.lo) : fmt::format("{:.5g}..{:.5g}", m.lo, m.hi);
+    s += " (" + Share(m.count, generic, false) + ")";
+  }
+  s += fmt::format("; exact {:.5g}", a.exact);
+  s += a.exact_mode >= 0 ? " inside" : " outside every mode";
+  return s;
+}
+
+}  // namespace
+
 std::vector<std::string> RoundoffNotes(const Judgement& j, const PublishedValue& published) {
   std::vector<std::string> notes;
   if (j.roundoff && !j.roundoff->modes.empty()) {
     const FigureAnalysis& a = *j.roundoff;
-    notes.push_back("round-off ensemble: " + a.Describe());
+    notes.push_back(EnsembleNote(a));
     if (j.verdict == Verdict::kReproducedGeneric)
       notes.push_back(fmt::format(
           "the exact run ({:.5g}) sits on a non-generic invariant; the generic value {:.5g} "
-          "({:.0f}% of the members) matches",
-          *j.exact, *j.measured, 100 * j.mode_fraction));
+          "({}) matches",
+          *j.exact, *j.measured, Share(j.mode_members, j.generic_members)));
     if (j.verdict == Verdict::kRealisation)
       notes.push_back(fmt::format(
-          "the published value is one realisation: it lies in a mode holding {:.0f}% of the "
-          "members ({}), not at the exact run's {:.5g}",
-          100 * j.mode_fraction, RoundoffClassName(a.cls), *j.exact));
+          "the published value is one realisation: it lies in a mode of {} ({}), not at the "
+          "exact run's {:.5g}",
+          Share(j.mode_members, j.generic_members), RoundoffClassName(a.cls), *j.exact));
   }
   if (j.digits && published.kind == PublishedValue::Kind::kValue && j.measured) {
     const DigitAgreement& d = *j.digits;
@@ -49,6 +76,8 @@ std::vector<std::string> RoundoffNotes(const Judgement& j, const PublishedValue&
   }
   return notes;
 }
+
+namespace {
 
 // A claim that measures a study cell must quote the same published number as the study
 // file: the paper's figures are typed twice (tables and claims), so they are checked against

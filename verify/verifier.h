@@ -47,6 +47,11 @@ class Verification {
   std::vector<ClaimResult> results_;
 };
 
+// The notes of a figure judged over its round-off ensemble (exposed for tests): the ensemble's
+// modes, the mode that decided a reproduced-generic or realisation verdict as "k of n members"
+// ("one member" when it holds a single run), and how many printed digits agree.
+std::vector<std::string> RoundoffNotes(const Judgement& j, const PublishedValue& published);
+
 // Judges one claim against a set of study results (exposed for tests).
 ClaimResult JudgeClaim(const Claim& claim, const StudySet& set, const std::vector<Claim>& all);
 

@@ -1,6 +1,6 @@
 // A number as the paper prints it. The printed text is kept because it carries the precision
 // the authors claim: "0.00690" promises five decimals, "2285" a unit. That printed precision
-// is half of the default tolerance rule (one unit in the last printed digit, or 1%).
+// is the default tolerance rule (one unit in the last printed digit).
 #pragma once
 
 #include <optional>
