@@ -187,7 +187,8 @@ Explanation ExplainMatch(const RoundoffRun& run, const RoundoffOptions& ro,
                          const RoundoffArgs& args) {
   if (run.match.empty()) throw UsageError("--explain needs --match (the figures to explain)");
   ExplainRun r{"run", run.config, run.options, {}};
-  for (const auto& [metric, p] : run.match) r.figures.push_back({metric, metric, p});
+  for (const auto& [metric, p] : run.match)
+    r.figures.push_back({metric, metric, p.value, p.last_digit_unit});
   ExplainOptions eo;
   eo.shapes = ro.departure_shapes;
   eo.coarse_step = args.coarse_step;

@@ -151,16 +151,16 @@ std::vector<FigureMatch> MatchFigures(const std::vector<ExplainRun>& runs,
     for (const ExplainFigure& f : runs[r].figures) {
       FigureMatch m;
       m.id = f.id;
-      m.published = f.published.value;
+      m.published = f.printed;
       if (results[r].ok()) {
         const int i = *MetricIndex(f.metric);
         m.value = MetricValue(results[r].metrics, i);
       }
-      const std::optional<DigitAgreement> d = AgreeingDigits(f.published, m.value);
+      const std::optional<DigitAgreement> d = AgreeingDigits(f.printed, f.unit, m.value);
       m.printed = d ? d->printed : 0;
       m.agreeing = d ? d->agreeing : 0;
       m.miss = std::isfinite(m.value)
-                   ? std::abs(m.value - f.published.value) / f.published.last_digit_unit
+                   ? std::abs(m.value - f.printed) / f.unit
                    : std::numeric_limits<double>::infinity();
       out.push_back(std::move(m));
     }
@@ -176,11 +176,6 @@ double WorstMiss(const std::vector<FigureMatch>& m) {
   return w;
 }
 
-bool AllAgree(const std::vector<FigureMatch>& m) {
-  for (const FigureMatch& f : m)
-    if (f.printed == 0 || f.agreeing != f.printed) return false;
-  return true;
-}
 
 // A figure at a member: whether it agrees to every printed digit, and its signed deviation in
 // units of the last printed digit (NaN for a run that did not complete).
@@ -220,9 +215,9 @@ class ShapeSearch {
       Point p;
       if (res.ok()) {
         const double v = MetricValue(res.metrics, *MetricIndex(f.metric));
-        const std::optional<DigitAgreement> a = AgreeingDigits(f.published, v);
+        const std::optional<DigitAgreement> a = AgreeingDigits(f.printed, f.unit, v);
         p.match = a && a->all();
-        p.d = (v - f.published.value) / f.published.last_digit_unit;
+        p.d = (v - f.printed) / f.unit;
       }
       out.push_back(p);
     }
@@ -382,8 +377,7 @@ void CheckRuns(const std::vector<ExplainRun>& runs) {
     if (r.figures.empty())
       throw std::invalid_argument("departure explanation: run '" + r.id + "' has no figure");
     for (const ExplainFigure& f : r.figures)
-      if (!MetricIndex(f.metric) || f.published.kind != PublishedValue::Kind::kValue ||
-          !(f.published.last_digit_unit > 0))
+      if (!MetricIndex(f.metric) || !AgreeingDigits(f.printed, f.unit, f.printed))
         throw std::invalid_argument("departure explanation: figure '" + f.id +
                                     "' is not a printed ise, itae or isc value");
   }

@@ -24,7 +24,7 @@
 #include "models/loop_config.h"
 #include "solvers/simulation_options.h"
 #include "solvers/simulation_result.h"
-#include "studies/spec/published_value.h"
+#include "studies/printed_digits.h"
 
 namespace obsverify {
 
@@ -89,7 +89,8 @@ ChatteringFit FitChattering(const DepartureSweepResult& sweep, double from);
 struct ExplainFigure {
   std::string id;      // the claim's id, for the report
   std::string metric;  // ise | itae | isc
-  PublishedValue published;
+  double printed = 0;  // the printed value
+  double unit = 0;     // one unit in its last printed digit (1e-5 for "0.02985")
 };
 
 struct ExplainRun {

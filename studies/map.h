@@ -63,6 +63,13 @@ struct MapSide {
   bool ensemble = false;
 };
 
+// The round-off options of a map's ensembles: the defaults without the departure design.
+inline RoundoffOptions NoDepartures() {
+  RoundoffOptions o;
+  o.departure_points = 0;
+  return o;
+}
+
 struct MapOptions {
   MapAxis x, y;
   MapSide run;
@@ -75,7 +82,7 @@ struct MapOptions {
   MapValue value = MapValue::kMetric;
   MapPoints points = MapPoints::kExact;
   // The members of every ensemble: the t = 0 design (departures are studied per run).
-  RoundoffOptions roundoff{.departure_points = 0};
+  RoundoffOptions roundoff = NoDepartures();
   int threads = 0;           // ParallelFor's: 0 = hardware concurrency
   WorkLimits limits = {};    // the most simulations and steps the map may take
 

@@ -56,6 +56,9 @@ struct RoundoffOptions {
 };
 
 struct RoundoffMember {
+  RoundoffMember() = default;
+  RoundoffMember(Arithmetic a, KickTarget t, double d, TimedKick k = {})
+      : arithmetic(a), target(t), delta(d), kick(k) {}
   Arithmetic arithmetic = Arithmetic::kPlain;
   KickTarget target = KickTarget::kNone;
   double delta = 0;

@@ -103,10 +103,14 @@ Scan ScanAll(const LoopConfig& c, const SimulationOptions& o, const KickShape& s
   return out;
 }
 
-// The printed form of v to `digits` significant digits, as the paper would print it.
-PublishedValue Printed(double v, int digits) {
-  const std::string text = fmt::format("{:.{}g}", v, digits);
-  return *ParsePublished(text, nullptr);
+// v printed to `digits` significant digits, as the paper would print it: (value, unit).
+std::pair<double, double> Printed(double v, int digits) {
+  const double unit = std::pow(10.0, std::floor(std::log10(std::abs(v))) - digits + 1);
+  return {std::round(v / unit) * unit, unit};
+}
+
+ExplainFigure Figure(const char* metric, std::pair<double, double> p) {
+  return {metric, metric, p.first, p.second};
 }
 
 TEST(ExplainByDeparture, WindowsAreExactlyTheStepsThatAgreeToThePrintedDigits) {
@@ -116,8 +120,8 @@ TEST(ExplainByDeparture, WindowsAreExactlyTheStepsThatAgreeToThePrintedDigits) {
   // The figures of a departure at 1.7 s, printed to 4 digits: the target the search must find.
   const SimulationResult target = Direct(c, o, shape.At(1.7));
   ExplainRun run{"a", c, o,
-                 {{"isc", "isc", Printed(target.metrics.isc, 4)},
-                  {"itae", "itae", Printed(target.metrics.itae, 4)}}};
+                 {Figure("isc", Printed(target.metrics.isc, 4)),
+                  Figure("itae", Printed(target.metrics.itae, 4))}};
   ExplainOptions eo;
   eo.shapes.states = {3};
   eo.shapes.sizes = {1e-15};
@@ -135,8 +139,10 @@ TEST(ExplainByDeparture, WindowsAreExactlyTheStepsThatAgreeToThePrintedDigits) {
     const long lo = std::lround(w.lo / o.dt), hi = std::lround(w.hi / o.dt);
     const Scan scan = ScanAll(c, o, shape, std::max(0L, lo - 1), hi + 1);
     for (std::size_t i = 0; i < scan.k.size(); ++i) {
-      const bool agree = AgreeingDigits(run.figures[0].published, scan.isc[i])->all() &&
-                         AgreeingDigits(run.figures[1].published, scan.itae[i])->all();
+      const ExplainFigure& a = run.figures[0];
+      const ExplainFigure& b = run.figures[1];
+      const bool agree = AgreeingDigits(a.printed, a.unit, scan.isc[i])->all() &&
+                         AgreeingDigits(b.printed, b.unit, scan.itae[i])->all();
       const bool inside = scan.k[i] >= lo && scan.k[i] <= hi;
       if (inside) EXPECT_TRUE(agree) << "step " << scan.k[i] << " inside " << ex.Describe();
       if (!inside && scan.k[i] >= 0) EXPECT_FALSE(agree) << "step " << scan.k[i] << " outside";
@@ -149,7 +155,7 @@ TEST(ExplainByDeparture, WindowsAreExactlyTheStepsThatAgreeToThePrintedDigits) {
 TEST(ExplainByDeparture, NoWindowGivesTheBestJointMissWithItsDigits) {
   const LoopConfig c = PanelA();
   const SimulationOptions o = Short(2);
-  ExplainRun run{"a", c, o, {{"isc", "isc", *ParsePublished("1.234", nullptr)}}};
+  ExplainRun run{"a", c, o, {Figure("isc", {1.234, 0.001})}};
   ExplainOptions eo;
   eo.shapes.sizes = {1e-15};
   eo.shapes.signs = {1};
@@ -165,7 +171,7 @@ TEST(ExplainByDeparture, NoWindowGivesTheBestJointMissWithItsDigits) {
 TEST(ExplainByDeparture, RefusesARunOffTheInvariant) {
   LoopConfig c = PanelA();
   c.xh2_0 = 2;
-  ExplainRun run{"b", c, Short(1), {{"isc", "isc", *ParsePublished("2179", nullptr)}}};
+  ExplainRun run{"b", c, Short(1), {Figure("isc", {2179, 1})}};
   EXPECT_THROW(ExplainByDeparture({run}, ExplainOptions{}), std::invalid_argument);
 }
 

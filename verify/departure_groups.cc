@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "solvers/metric_names.h"
+#include "solvers/simulate.h"
 #include "studies/spec/measure.h"
 
 namespace obsverify {
@@ -34,7 +35,10 @@ std::pair<const StudyRun*, ExplainFigure> ClaimFigure(const Claim& c,
     const StudyRun* run = s.FindRun(ref->run);
     if (run == nullptr) break;
     *run_id = std::string(ref->study) + "/" + std::string(ref->run);
-    return {run, ExplainFigure{c.id, std::string(ref->metric), c.published}};
+    if (c.published.kind != PublishedValue::Kind::kValue)
+      throw std::invalid_argument("claim '" + c.id + "': an explained claim prints a value");
+    return {run, ExplainFigure{c.id, std::string(ref->metric), c.published.value,
+                               c.published.last_digit_unit}};
   }
   throw std::invalid_argument("claim '" + c.id + "': no run '" + c.measure.text + "'");
 }

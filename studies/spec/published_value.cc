@@ -81,25 +81,8 @@ std::optional<PublishedValue> ParsePublished(std::string_view text, std::string*
 }
 
 std::optional<DigitAgreement> AgreeingDigits(const PublishedValue& p, double m) {
-  if (p.kind != PublishedValue::Kind::kValue || !(p.last_digit_unit > 0) || p.value == 0 ||
-      !std::isfinite(m))
-    return std::nullopt;
-  DigitAgreement d;
-  d.printed = static_cast<int>(
-      std::lround(std::floor(std::log10(std::abs(p.value))) - std::log10(p.last_digit_unit)) + 1);
-  if (d.printed < 1 || d.printed > 17) return std::nullopt;
-  // Round both to one unit of the j-th digit from the right, j = 0, 1, ...: the first j at
-  // which they agree leaves printed - j agreeing digits.
-  for (int j = 0; j < d.printed; ++j) {
-    const double unit = p.last_digit_unit * std::pow(10.0, j);
-    if (std::abs(m / unit) > 1e15) break;
-    if (std::llround(m / unit) == std::llround(p.value / unit)) {
-      d.agreeing = d.printed - j;
-      return d;
-    }
-  }
-  d.agreeing = 0;
-  return d;
+  if (p.kind != PublishedValue::Kind::kValue) return std::nullopt;
+  return AgreeingDigits(p.value, p.last_digit_unit, m);
 }
 
 }  // namespace obsverify

@@ -7,6 +7,8 @@
 #include <string>
 #include <string_view>
 
+#include "studies/printed_digits.h"
+
 namespace obsverify {
 
 struct PublishedValue {
@@ -30,13 +32,7 @@ std::optional<PublishedValue> ParsePublished(std::string_view text, std::string*
 // One unit in the last printed digit of a decimal literal ("0.0069" -> 1e-4, "1.2e3" -> 100).
 std::optional<double> LastDigitUnit(std::string_view literal);
 
-// How many significant digits of the printed number our
-// value reproduces when rounded the same way ("2082" against 2081.5: 4 of 4).
-struct DigitAgreement {
-  int printed = 0;  // significant digits the paper prints
-  int agreeing = 0;
-  bool all() const { return agreeing == printed; }
-};
+// The digits of a printed value (kValue) that `measured` reproduces (studies/printed_digits.h).
 std::optional<DigitAgreement> AgreeingDigits(const PublishedValue& published, double measured);
 
 }  // namespace obsverify
