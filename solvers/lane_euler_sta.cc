@@ -128,6 +128,16 @@ struct LaneEnd {
 // the reference are read through a pointer and a value that the caller keeps alive.
 template <int W, class Order, class Math, LaneScheme kScheme>
 class LaneRun {
+  struct Hot {
+    Hot(double t_from, double sup_from, double T) : path(t_from, sup_from, T) {}
+    alignas(64) double x1[W], x2[W], xh1[W], xh2[W];
+    alignas(64) double q0[W], q1[W], q2[W];
+    // Scratch of one step.
+    alignas(64) double s1[W], a2[W], ah2[W], th2[W], thh2[W], eo[W], arg[W], sigma[W];
+    alignas(64) double e1[W], u[W], u_raw[W], d1[W], dz0[W], dz1[W];
+    LanePathMetrics<W> path;
+  };
+
  public:
   LaneRun(const LaneParams<W>& p, const Reference& reference, const SimulationOptions& o,
           int active, std::span<const Recording* const> recordings)
@@ -139,13 +149,14 @@ class LaneRun {
         k0_(GridSteps(o.t_from, o.dt)),
         active_(active),
         running_(active),
-        path_(o.t_from, std::isnan(o.sup_from) ? o.t_from : o.sup_from, o.T) {
+        hot_(o.t_from, std::isnan(o.sup_from) ? o.t_from : o.sup_from, o.T) {
+    Hot& a = hot_;
     for (int l = 0; l < W; ++l) {
-      x1_[l] = p.x0[0][l];
-      x2_[l] = p.x0[1][l];
-      xh1_[l] = p.x0[2][l];
-      xh2_[l] = p.x0[3][l];
-      q0_[l] = q1_[l] = q2_[l] = 0;
+      a.x1[l] = p.x0[0][l];
+      a.x2[l] = p.x0[1][l];
+      a.xh1[l] = p.x0[2][l];
+      a.xh2[l] = p.x0[3][l];
+      a.q0[l] = a.q1[l] = a.q2[l] = 0;
       kick_step_[l] = -1;
     }
     next_kick_ = n_;
@@ -179,32 +190,35 @@ class LaneRun {
   // Steps k_, ..., k_stop - 1, or fewer once no lane runs.
   void Advance(long k_stop) {
     k_stop = std::min(k_stop, n_);
+    Hot a = hot_;
     for (; k_ < k_stop && running_ > 0; ++k_) {
       const double t = static_cast<double>(k_) * h_;
-      if (k_ == next_kick_) ApplyKicks();  // RunFixedStep: before the sample and the step
-      Evaluate(t, true);
-      Add(k_, t);
-      Step();
-      CheckBounds();
+      if (k_ == next_kick_) ApplyKicks(a);  // RunFixedStep: before the sample and the step
+      Evaluate(a, t, true);
+      Add(a, k_, t);
+      Step(a);
+      CheckBounds(a);
     }
+    hot_ = a;
   }
 
   // The last sample t_n and the result of every lane still running. Precondition: step() == n
   // or no lane runs.
   void Finish() {
     if (running_ == 0) return;
+    Hot& a = hot_;
     const double t_n = static_cast<double>(n_) * h_;
-    Evaluate(t_n, false);
-    Add(n_, t_n);
+    Evaluate(a, t_n, false);
+    Add(a, n_, t_n);
     for (int l = 0; l < active_; ++l) {
       if (ends_[l].done) continue;
       SimulationResult& r = ends_[l].result;
       r.status = SimulationStatus::kOk;
       r.message = "ok";
       r.t_end = t_n;
-      r.metrics = {h_ * q0_[l], h_ * q1_[l], h_ * q2_[l]};  // TrapezoidQuadrature::Result
+      r.metrics = {h_ * a.q0[l], h_ * a.q1[l], h_ * a.q2[l]};  // TrapezoidQuadrature::Result
       r.stats.steps = r.stats.rhs_evals = n_;
-      r.path = path_.Result(l);
+      r.path = a.path.Result(l);
       ends_[l].done = true;
     }
     running_ = 0;
@@ -223,8 +237,8 @@ class LaneRun {
     return next;
   }
 
-  void ApplyKicks() {
-    double* const state[4] = {x1_, x2_, xh1_, xh2_};
+  void ApplyKicks(Hot& a) {
+    double* const state[4] = {a.x1, a.x2, a.xh1, a.xh2};
     for (int l = 0; l < W; ++l) {
       if (kick_step_[l] != k_) continue;
       double& x = state[kick_[l].state][l];
@@ -234,111 +248,111 @@ class LaneRun {
   }
 
   // ClosedLoop::Evaluate at t_k for every lane: the outputs, and with derivs the derivatives.
-  void Evaluate(double t, bool derivs) {
+  void Evaluate(Hot& a, double t, bool derivs) const {
     const LaneParams<W>& p = *p_;
     const ReferenceSample r = reference_.At(t);
     for (int l = 0; l < W; ++l) {
-      a2_[l] = p.vt[l] * x2_[l];
-      ah2_[l] = p.vt[l] * xh2_[l];
+      a.a2[l] = p.vt[l] * a.x2[l];
+      a.ah2[l] = p.vt[l] * a.xh2[l];
     }
-    Math::template Sin<W>(x1_, s1_);
-    Math::template Tanh<W>(ah2_, thh2_);
+    Math::template Sin<W>(a.x1, a.s1);
+    Math::template Tanh<W>(a.ah2, a.thh2);
     for (int l = 0; l < W; ++l) {
-      const ObserverEstimate est{xh2_[l], p.prior0[l], p.prior1[l], thh2_[l]};
-      e1_[l] = x1_[l] - r.xd;
-      u_raw_[l] = CertaintyEquivalentControl(p.Plant(l), p.Gains(l), x1_[l], s1_[l], est, r);
-      u_[l] = Saturate(u_raw_[l], p.u_max[l]);
+      const ObserverEstimate est{a.xh2[l], p.prior0[l], p.prior1[l], a.thh2[l]};
+      a.e1[l] = a.x1[l] - r.xd;
+      a.u_raw[l] = CertaintyEquivalentControl(p.Plant(l), p.Gains(l), a.x1[l], a.s1[l], est, r);
+      a.u[l] = Saturate(a.u_raw[l], p.u_max[l]);
     }
     if (!derivs) return;
-    Math::template Tanh<W>(a2_, th2_);
+    Math::template Tanh<W>(a.a2, a.th2);
     for (int l = 0; l < W; ++l) {
-      d1_[l] = Acceleration(p.Plant(l), s1_[l], x2_[l], th2_[l], u_[l], p.th1[l], p.th2[l]);
-      eo_[l] = xh1_[l] - x1_[l];
+      a.d1[l] = Acceleration(p.Plant(l), a.s1[l], a.x2[l], a.th2[l], a.u[l], p.th1[l], p.th2[l]);
+      a.eo[l] = a.xh1[l] - a.x1[l];
     }
     if constexpr (kScheme == LaneScheme::kBoundaryLayer) {
-      for (int l = 0; l < W; ++l) arg_[l] = eo_[l] / p.width[l];
-      Math::template Tanh<W>(arg_, sigma_);
+      for (int l = 0; l < W; ++l) a.arg[l] = a.eo[l] / p.width[l];
+      Math::template Tanh<W>(a.arg, a.sigma);
     } else if constexpr (kScheme == LaneScheme::kSign) {
-      for (int l = 0; l < W; ++l) sigma_[l] = Sign(eo_[l]);
+      for (int l = 0; l < W; ++l) a.sigma[l] = Sign(a.eo[l]);
     }
     if constexpr (kScheme != LaneScheme::kImplicit) {
       for (int l = 0; l < W; ++l) {
-        dz0_[l] = xh2_[l] - p.kps[l] * std::sqrt(std::abs(eo_[l])) * Sign(eo_[l]);
-        dz1_[l] = Order::Acceleration(p.Plant(l), s1_[l], xh2_[l], thh2_[l], u_[l], p.prior0[l],
-                                      p.prior1[l]) -
-                  p.kis[l] * sigma_[l];
+        a.dz0[l] = a.xh2[l] - p.kps[l] * std::sqrt(std::abs(a.eo[l])) * Sign(a.eo[l]);
+        a.dz1[l] = Order::Acceleration(p.Plant(l), a.s1[l], a.xh2[l], a.thh2[l], a.u[l],
+                                       p.prior0[l], p.prior1[l]) -
+                   p.kis[l] * a.sigma[l];
       }
     }
   }
 
   // The integrand, the path facts and the recording of sample k (state x_k, outputs at t_k).
-  void Add(long k, double t) {
+  void Add(Hot& a, long k, double t) {
     if (k >= k0_) {
       const double w = (k == k0_ || k == n_) ? 0.5 : 1.0;  // TrapezoidQuadrature::Add
       for (int l = 0; l < W; ++l) {
-        q0_[l] += w * (e1_[l] * e1_[l]);  // LoopMetricIntegrand
-        q1_[l] += w * (t * std::abs(e1_[l]));
-        q2_[l] += w * (u_[l] * u_[l]);
+        a.q0[l] += w * (a.e1[l] * a.e1[l]);  // LoopMetricIntegrand
+        a.q1[l] += w * (t * std::abs(a.e1[l]));
+        a.q2[l] += w * (a.u[l] * a.u[l]);
       }
     }
-    path_.Add(t, x1_, x2_, xh1_, xh2_, u_);  // v = xh2
+    a.path.Add(t, a.x1, a.x2, a.xh1, a.xh2, a.u);  // v = xh2
     if (!recording_) return;
     for (int l = 0; l < active_; ++l) {
       if (stride_[l] == 0 || k != next_[l]) continue;
       next_[l] += stride_[l];
       if (ends_[l].done) continue;
-      const std::array<double, 4> x{x1_[l], x2_[l], xh1_[l], xh2_[l]};
-      recordings_[l]->sink({t, {e1_[l], u_[l], u_raw_[l], xh2_[l]}, x});
+      const std::array<double, 4> x{a.x1[l], a.x2[l], a.xh1[l], a.xh2[l]};
+      recordings_[l]->sink({t, {a.e1[l], a.u[l], a.u_raw[l], a.xh2[l]}, x});
     }
   }
 
   // The state update from t_k: EulerIntegrator::DoStep, or for sta-implicit
   // DiscreteObserverEulerIntegrator::DoStep.
-  void Step() {
+  void Step(Hot& a) const {
     const LaneParams<W>& p = *p_;
     const double h = h_;
     if constexpr (kScheme == LaneScheme::kImplicit) {
       for (int l = 0; l < W; ++l) {
         // ImplicitStaStep (sin x1 is s1, and tanh(vt xh2) is thh2: the same libm calls on the
         // same arguments).
-        const double x1_next = x1_[l] + h * x2_[l];
-        const double f = Order::Acceleration(p.Plant(l), s1_[l], xh2_[l], thh2_[l], u_[l],
+        const double x1_next = a.x1[l] + h * a.x2[l];
+        const double f = Order::Acceleration(p.Plant(l), a.s1[l], a.xh2[l], a.thh2[l], a.u[l],
                                              p.prior0[l], p.prior1[l]);
-        const double w = xh1_[l] + h * xh2_[l] + h * h * f - x1_next;
+        const double w = a.xh1[l] + h * a.xh2[l] + h * h * f - x1_next;
         const ImplicitStaSolution sol = SolveImplicitSta(w, h, p.kps[l], p.kis[l]);
-        xh2_[l] = xh2_[l] + h * f - h * p.kis[l] * sol.s;
-        xh1_[l] = x1_next + sol.z;
-        x1_[l] = x1_next;
-        x2_[l] += h * d1_[l];
+        a.xh2[l] = a.xh2[l] + h * f - h * p.kis[l] * sol.s;
+        a.xh1[l] = x1_next + sol.z;
+        a.x1[l] = x1_next;
+        a.x2[l] += h * a.d1[l];
       }
     } else {
       for (int l = 0; l < W; ++l) {  // d = (x2, d1, dz0, dz1)
-        x1_[l] += h * x2_[l];
-        x2_[l] += h * d1_[l];
-        xh1_[l] += h * dz0_[l];
-        xh2_[l] += h * dz1_[l];
+        a.x1[l] += h * a.x2[l];
+        a.x2[l] += h * a.d1[l];
+        a.xh1[l] += h * a.dz0[l];
+        a.xh2[l] += h * a.dz1[l];
       }
     }
   }
 
-  bool LaneBounded(int l) const {
+  static bool LaneBounded(const Hot& a, int l, double bound) {
     // internal::StateIsBounded: !(|x| <= bound) is unbounded, NaN included.
-    return std::abs(x1_[l]) <= bound_ && std::abs(x2_[l]) <= bound_ &&
-           std::abs(xh1_[l]) <= bound_ && std::abs(xh2_[l]) <= bound_;
+    return std::abs(a.x1[l]) <= bound && std::abs(a.x2[l]) <= bound &&
+           std::abs(a.xh1[l]) <= bound && std::abs(a.xh2[l]) <= bound;
   }
 
   // Ends every member lane whose state left the bound after the step from t_k.
-  void CheckBounds() {
+  void CheckBounds(const Hot& a) {
     const double bound = bound_;
     int bounded = 1;
     for (int l = 0; l < W; ++l)
-      bounded &= static_cast<int>(std::abs(x1_[l]) <= bound) &
-                 static_cast<int>(std::abs(x2_[l]) <= bound) &
-                 static_cast<int>(std::abs(xh1_[l]) <= bound) &
-                 static_cast<int>(std::abs(xh2_[l]) <= bound);
+      bounded &= static_cast<int>(std::abs(a.x1[l]) <= bound) &
+                 static_cast<int>(std::abs(a.x2[l]) <= bound) &
+                 static_cast<int>(std::abs(a.xh1[l]) <= bound) &
+                 static_cast<int>(std::abs(a.xh2[l]) <= bound);
     if (bounded) return;
     for (int l = 0; l < active_; ++l) {
-      if (ends_[l].done || LaneBounded(l)) continue;
+      if (ends_[l].done || LaneBounded(a, l, bound)) continue;
       SimulationResult& r = ends_[l].result;
       r.status = SimulationStatus::kDiverged;
       r.diverged_at = static_cast<double>(k_ + 1) * h_;
@@ -357,12 +371,9 @@ class LaneRun {
   long n_, k0_;
   long k_ = 0;
   int active_, running_;
-  alignas(64) double x1_[W], x2_[W], xh1_[W], xh2_[W];
-  alignas(64) double q0_[W], q1_[W], q2_[W];
-  // Scratch of one step (copied with the rest; a checkpoint does not need it).
-  alignas(64) double s1_[W], a2_[W], ah2_[W], th2_[W], thh2_[W], eo_[W], arg_[W], sigma_[W];
-  alignas(64) double e1_[W], u_[W], u_raw_[W], d1_[W], dz0_[W], dz1_[W];
-  LanePathMetrics<W> path_;
+  // The state and sums the steps work on: Advance() takes a local copy, so that the compiler
+  // sees arrays no parameter can alias (as the loop over locals it was written as).
+  Hot hot_;
   std::array<LaneEnd, W> ends_;
   std::array<long, W> stride_, next_;
   std::array<const Recording*, W> recordings_{};

@@ -8,6 +8,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <string>
 #include <thread>
@@ -46,6 +47,12 @@ void ExpectSame(const SimulationResult& a, const SimulationResult& b, const std:
   EXPECT_EQ(a.stats.rhs_evals, b.stats.rhs_evals) << what;
   EXPECT_EQ(a.stats.rejected_steps, b.stats.rejected_steps) << what;
   EXPECT_EQ(a.stats.roots, b.stats.roots) << what;
+}
+
+std::string Num(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", x);
+  return text;
 }
 
 bool SameResult(const SimulationResult& a, const SimulationResult& b) {
@@ -124,8 +131,7 @@ TEST(TimedKick, KickOfXh2AtZeroIsTheShiftedStartInEveryPath) {
           const LoopConfig kicked = WithKick(shifted, Kick(0, xh2, size, sign));
           shifted.xh2_0 += sign * delta;
           const std::string what = std::string(path.name) + " " + std::string(SchemeName(s)) +
-                                   " size " + std::to_string(size) + " sign " +
-                                   std::to_string(sign);
+                                   " size " + Num(size) + " sign " + Num(sign);
           const SimulationResult a = Simulate(kicked, o);
           ASSERT_TRUE(a.ok()) << what << ": " << a.message;
           ExpectSame(a, Simulate(shifted, o), what);
