@@ -1,5 +1,6 @@
 add_executable(obsverify-bench closed_loop_benchmark.cc rig_log_benchmark.cc lanes_benchmark.cc
-                               throughput_benchmark.cc cvode_jacobian_benchmark.cc)
+                               throughput_benchmark.cc cvode_jacobian_benchmark.cc
+                               departure_benchmark.cc)
 target_link_libraries(obsverify-bench PRIVATE obsverify_cli_lib benchmark::benchmark)
 target_include_directories(obsverify-bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(obsverify-bench PRIVATE OBSVERIFY_BINARY="$<TARGET_FILE:obsverify>")
