@@ -27,6 +27,7 @@
 #include <span>
 
 #include "models/held_input_plant.h"
+#include "models/timed_kick.h"
 #include "solvers/discrete_observer_euler.h"
 #include "solvers/metric_quadrature.h"
 #include "solvers/run_outcome.h"
@@ -46,12 +47,15 @@ concept SampledDataLoop = SimulableSystem<S> && std::same_as<OutputsOf<S>, LoopO
 
 // Precondition: opt.IsValid() (dt on the grid of T and t_from; plant_solver an advance
 // solver). The integrand sees the held-input plant's outputs (e1 along the plant
-// trajectory, u the held input).
+// trajectory, u the held input). An active kick (models/timed_kick.h) is applied at its grid
+// step before that sample, to the plant's integrated state too when it kicks x1 or x2;
+// precondition as for internal::RunFixedStep.
 template <SampledDataLoop System, IntegrandOf<LoopOutputs> Integrand>
 IntegrationResult<Integrand::kSize> SimulateSampled(const System& loop,
                                                     const SimulationOptions& opt,
                                                     const Integrand& integrand,
-                                                    const Recording* rec = nullptr) {
+                                                    const Recording* rec = nullptr,
+                                                    const TimedKick& kick = {}) {
   constexpr int kQ = Integrand::kSize;
   using Augmented = QuadratureAugmented<HeldInputPlant, Integrand>;
   using State = typename System::State;
@@ -77,8 +81,13 @@ IntegrationResult<Integrand::kSize> SimulateSampled(const System& loop,
     s.rhs_evals += controller.rhs_evals;
     return s;
   };
+  const long k_kick = kick.active() ? KickStep(kick.t, h) : -1;
   for (long k = 0; k < n; ++k) {
     const double t = static_cast<double>(k) * h;
+    if (k == k_kick) {
+      x[kick.state] = Kicked(kick, x[kick.state]);
+      if (kick.state < 2) xp[kick.state] = x[kick.state];
+    }
     // Controller and observer at t_k: u_k and one Euler step of their states.
     State d;
     const LoopOutputs out = loop.Evaluate(t, x, &d);

@@ -19,6 +19,8 @@ SimulationResult SimulateLoop(const ClosedLoop<StaObserver>& loop, const Simulat
   if (kick.active() && id == SolverId::kRk4)
     return ToSimulationResult(
         SimulateFixedStep<Rk4Integrator>(loop, o, LoopMetricIntegrand{}, &all, kick));
+  if (kick.active() && id == SolverId::kSampled)
+    return ToSimulationResult(SimulateSampled(loop, o, LoopMetricIntegrand{}, &all, kick));
   return SimulateSystem(loop, o, &all);
 }
 

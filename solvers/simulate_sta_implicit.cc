@@ -20,7 +20,7 @@ SimulationResult SimulateLoop(const StaImplicitLoop& loop, const SimulationOptio
           loop, o, LoopMetricIntegrand{}, *tap, kick));
     case SolverId::kSampled: {
       const Recording all = tap->AsRecording();
-      return ToSimulationResult(SimulateSampled(loop, o, LoopMetricIntegrand{}, &all));
+      return ToSimulationResult(SimulateSampled(loop, o, LoopMetricIntegrand{}, &all, kick));
     }
     default:
       break;

@@ -37,9 +37,12 @@ bool KickFitsOptions(const TimedKick& kick, const SimulationOptions& options, st
     return false;
   };
   const std::optional<SolverId> id = ParseSolver(options.solver);
-  if (!(id == SolverId::kEuler || id == SolverId::kOdeintEuler || id == SolverId::kRk4))
-    return fail("a kick at a time needs a fixed-step solver (euler, odeint-euler, rk4); got '" +
-                options.solver + "'");
+  if (!(id == SolverId::kEuler || id == SolverId::kOdeintEuler || id == SolverId::kRk4 ||
+        id == SolverId::kSampled))
+    return fail(
+        "a kick at a time needs a fixed-step solver (euler, odeint-euler, rk4, sampled); "
+        "got '" +
+        options.solver + "'");
   const long k = KickStep(kick.t, options.dt);
   if (!(k >= 0 && k < GridSteps(options.T, options.dt)))
     return fail(FieldMessage("LoopConfig::kick.t", kick.t,

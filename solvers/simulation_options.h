@@ -61,8 +61,8 @@ long GridSteps(double t, double h);
 long KickStep(double t, double h);
 
 // Whether an active kick (LoopConfig::kick, itself valid) fits a run under valid options: it
-// needs a fixed-step grid solver (euler, odeint-euler, rk4) and a grid step before the last,
-// KickStep(t, dt) < GridSteps(T, dt). An inactive kick always fits.
+// needs a fixed-step grid solver (euler, odeint-euler, rk4, sampled) and a grid step before the
+// last, KickStep(t, dt) < GridSteps(T, dt). An inactive kick always fits.
 bool KickFitsOptions(const TimedKick& kick, const SimulationOptions& options, std::string* error);
 
 // The message of a fixed-step run whose state left |x| <= bound: "a state left the bound

@@ -17,6 +17,7 @@
 #include "solvers/arithmetic.h"
 #include "solvers/lane_euler_sta.h"
 #include "solvers/simulate.h"
+#include "solvers/vector_math.h"
 
 namespace obsverify {
 namespace {
@@ -102,9 +103,11 @@ std::vector<Path> FixedStepPaths() {
   std::vector<Path> p{{"euler", Arithmetic::kPlain, "euler"},
                       {"odeint-euler", Arithmetic::kPlain, "odeint-euler"},
                       {"rk4", Arithmetic::kPlain, "rk4"},
+                      {"sampled", Arithmetic::kPlain, "sampled"},
                       {"euler", Arithmetic::kObserverOrderB, "order-b"},
                       {"euler", Arithmetic::kObserverOrderC, "order-c"}};
   if (CpuHasFma()) p.push_back({"euler", Arithmetic::kFused, "fused"});
+  if (vector_abi::Available()) p.push_back({"euler", Arithmetic::kVector, "vector"});
   return p;
 }
 
@@ -215,13 +218,13 @@ TEST(TimedKick, KickStepIsTheFirstGridPointAtOrAfterT) {
 }
 
 TEST(TimedKick, NeedsAFixedStepSolver) {
-  for (const char* solver : {"cvode-bdf", "dopri5", "sampled"}) {
+  for (const char* solver : {"cvode-bdf", "dopri5", "rosenbrock4"}) {
     const SimulationResult r =
         Simulate(WithKick(PanelA(Scheme::kStaSign), Kick(0.5)), Options(solver, 2, 1e-3));
     EXPECT_EQ(r.status, SimulationStatus::kFailed) << solver;
     EXPECT_EQ(r.message,
               std::string("a kick at a time needs a fixed-step solver (euler, odeint-euler, "
-                          "rk4); got '") +
+                          "rk4, sampled); got '") +
                   solver + "'");
   }
 }
@@ -335,6 +338,7 @@ TEST(DepartureRunner, EveryMemberIsSimulateBitForBit) {
   std::vector<Arithmetic> realisations{Arithmetic::kPlain, Arithmetic::kObserverOrderB,
                                        Arithmetic::kObserverOrderC};
   if (CpuHasFma()) realisations.push_back(Arithmetic::kFused);  // member by member
+  if (vector_abi::Available()) realisations.push_back(Arithmetic::kVector);
   for (Scheme s : {Scheme::kStaSign, Scheme::kStaBoundaryLayer, Scheme::kStaImplicit}) {
     for (Arithmetic a : realisations) {
       SimulationOptions o = Options("euler", 2);
@@ -348,12 +352,14 @@ TEST(DepartureRunner, EveryMemberIsSimulateBitForBit) {
 TEST(DepartureRunner, OtherLoopsAndSolversRunMemberByMember) {
   ExpectRunnerIsSimulate(PanelA(Scheme::kIi), Options("euler", 2), RunnerKicks(), 8, "ii");
   ExpectRunnerIsSimulate(PanelA(Scheme::kStaSign), Options("rk4", 2), RunnerKicks(), 8, "rk4");
+  ExpectRunnerIsSimulate(PanelA(Scheme::kStaImplicit), Options("sampled", 2), RunnerKicks(), 8,
+                         "sampled");
   // A solver that refuses kicks: every member fails as Simulate() does.
   const DepartureRunner runner(PanelA(Scheme::kStaSign), Options("cvode-bdf", 2));
   const std::vector<TimedKick> one{Kick(0.5)};
   EXPECT_TRUE(runner.nominal().ok());
   EXPECT_EQ(runner.Run(one)[0].message,
-            "a kick at a time needs a fixed-step solver (euler, odeint-euler, rk4); got "
+            "a kick at a time needs a fixed-step solver (euler, odeint-euler, rk4, sampled); got "
             "'cvode-bdf'");
 }
 
