@@ -8,6 +8,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <string>
 #include <thread>
@@ -16,6 +17,7 @@
 #include "solvers/arithmetic.h"
 #include "solvers/lane_euler_sta.h"
 #include "solvers/simulate.h"
+#include "solvers/vector_math.h"
 
 namespace obsverify {
 namespace {
@@ -46,6 +48,12 @@ void ExpectSame(const SimulationResult& a, const SimulationResult& b, const std:
   EXPECT_EQ(a.stats.rhs_evals, b.stats.rhs_evals) << what;
   EXPECT_EQ(a.stats.rejected_steps, b.stats.rejected_steps) << what;
   EXPECT_EQ(a.stats.roots, b.stats.roots) << what;
+}
+
+std::string Num(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", x);
+  return text;
 }
 
 bool SameResult(const SimulationResult& a, const SimulationResult& b) {
@@ -95,9 +103,11 @@ std::vector<Path> FixedStepPaths() {
   std::vector<Path> p{{"euler", Arithmetic::kPlain, "euler"},
                       {"odeint-euler", Arithmetic::kPlain, "odeint-euler"},
                       {"rk4", Arithmetic::kPlain, "rk4"},
+                      {"sampled", Arithmetic::kPlain, "sampled"},
                       {"euler", Arithmetic::kObserverOrderB, "order-b"},
                       {"euler", Arithmetic::kObserverOrderC, "order-c"}};
   if (CpuHasFma()) p.push_back({"euler", Arithmetic::kFused, "fused"});
+  if (vector_abi::Available()) p.push_back({"euler", Arithmetic::kVector, "vector"});
   return p;
 }
 
@@ -124,8 +134,7 @@ TEST(TimedKick, KickOfXh2AtZeroIsTheShiftedStartInEveryPath) {
           const LoopConfig kicked = WithKick(shifted, Kick(0, xh2, size, sign));
           shifted.xh2_0 += sign * delta;
           const std::string what = std::string(path.name) + " " + std::string(SchemeName(s)) +
-                                   " size " + std::to_string(size) + " sign " +
-                                   std::to_string(sign);
+                                   " size " + Num(size) + " sign " + Num(sign);
           const SimulationResult a = Simulate(kicked, o);
           ASSERT_TRUE(a.ok()) << what << ": " << a.message;
           ExpectSame(a, Simulate(shifted, o), what);
@@ -209,13 +218,13 @@ TEST(TimedKick, KickStepIsTheFirstGridPointAtOrAfterT) {
 }
 
 TEST(TimedKick, NeedsAFixedStepSolver) {
-  for (const char* solver : {"cvode-bdf", "dopri5", "sampled"}) {
+  for (const char* solver : {"cvode-bdf", "dopri5", "rosenbrock4"}) {
     const SimulationResult r =
         Simulate(WithKick(PanelA(Scheme::kStaSign), Kick(0.5)), Options(solver, 2, 1e-3));
     EXPECT_EQ(r.status, SimulationStatus::kFailed) << solver;
     EXPECT_EQ(r.message,
               std::string("a kick at a time needs a fixed-step solver (euler, odeint-euler, "
-                          "rk4); got '") +
+                          "rk4, sampled); got '") +
                   solver + "'");
   }
 }
@@ -329,6 +338,7 @@ TEST(DepartureRunner, EveryMemberIsSimulateBitForBit) {
   std::vector<Arithmetic> realisations{Arithmetic::kPlain, Arithmetic::kObserverOrderB,
                                        Arithmetic::kObserverOrderC};
   if (CpuHasFma()) realisations.push_back(Arithmetic::kFused);  // member by member
+  if (vector_abi::Available()) realisations.push_back(Arithmetic::kVector);
   for (Scheme s : {Scheme::kStaSign, Scheme::kStaBoundaryLayer, Scheme::kStaImplicit}) {
     for (Arithmetic a : realisations) {
       SimulationOptions o = Options("euler", 2);
@@ -342,12 +352,14 @@ TEST(DepartureRunner, EveryMemberIsSimulateBitForBit) {
 TEST(DepartureRunner, OtherLoopsAndSolversRunMemberByMember) {
   ExpectRunnerIsSimulate(PanelA(Scheme::kIi), Options("euler", 2), RunnerKicks(), 8, "ii");
   ExpectRunnerIsSimulate(PanelA(Scheme::kStaSign), Options("rk4", 2), RunnerKicks(), 8, "rk4");
+  ExpectRunnerIsSimulate(PanelA(Scheme::kStaImplicit), Options("sampled", 2), RunnerKicks(), 8,
+                         "sampled");
   // A solver that refuses kicks: every member fails as Simulate() does.
   const DepartureRunner runner(PanelA(Scheme::kStaSign), Options("cvode-bdf", 2));
   const std::vector<TimedKick> one{Kick(0.5)};
   EXPECT_TRUE(runner.nominal().ok());
   EXPECT_EQ(runner.Run(one)[0].message,
-            "a kick at a time needs a fixed-step solver (euler, odeint-euler, rk4); got "
+            "a kick at a time needs a fixed-step solver (euler, odeint-euler, rk4, sampled); got "
             "'cvode-bdf'");
 }
 
