@@ -13,8 +13,10 @@
 #include <vector>
 
 #include "solvers/simulate.h"
+#include "studies/byte_codec.h"
 #include "studies/convergence.h"
 #include "studies/member_batches.h"
+#include "studies/result_codec.h"
 #include "studies/roundoff.h"
 #include "studies/runner/study_runner.h"
 #include "studies/spec/expression.h"
@@ -183,6 +185,68 @@ TEST(StudyRunner, ResultsAreBitIdenticalForAnyThreadCount) {
   const StudyRun& r = studies[0].runs[1];
   const SimulationResult direct = Simulate(r.config, r.options);
   EXPECT_TRUE(BitEqual(direct.metrics.isc, one.results()[0].runs[1].result.metrics.isc));
+}
+
+// Every byte of a run's outcome that the runner fills: the run, its kicks and its members.
+std::string OutcomeBytes(const RunOutcome& o) {
+  ByteWriter w;
+  Encode(w, o.result);
+  w.I64(o.saturated_samples);
+  w.Bool(o.on_invariant);
+  for (const SimulationResult& k : o.kick_sweep) Encode(w, k);
+  for (const SimulationResult& m : o.member_results) Encode(w, m);
+  for (char c : o.member_on_invariant) w.Bool(c != 0);
+  w.Bool(o.ensemble.has_value());
+  if (o.ensemble) {
+    w.F64(o.ensemble->isc.median);
+    w.F64(o.ensemble->ise.spread);
+    w.F64(o.ensemble->itae.max);
+  }
+  return w.Take();
+}
+
+std::vector<std::string> SetBytes(const StudySet& set) {
+  std::vector<std::string> out;
+  for (const StudyResults& s : set.results())
+    for (const RunOutcome& o : s.runs) out.push_back(OutcomeBytes(o));
+  return out;
+}
+
+// Two studies that repeat each other's runs (another id, the same configuration and options):
+// the repeated runs, kicks and ensembles are simulated once and shared, and every result is
+// the one each run gets on its own, for any thread count.
+TEST(StudyRunner, RepeatedRunsAreSimulatedOnceWithTheSameResults) {
+  std::vector<Study> studies = SmallStudies();
+  studies[0].runs[1].kick_sweep = {1e-13, 1e-11};
+  Study copy = studies[0];
+  copy.id = "copy";
+  for (StudyRun& r : copy.runs) r.id += "_again";
+  // The run "sign" again, with a kick of size 0: the run is shared, the kick (the same run
+  // once more) is not, as only a run as specified counts its saturated samples.
+  StudyRun kicked = ShortRun("kicked", Scheme::kStaSign, 6400, 160);
+  kicked.roundoff.enabled = false;
+  kicked.kick_sweep = {0.0};
+  kicked.kick_sweep_target = studies[0].runs[2].kick_sweep_target;
+  copy.runs.push_back(kicked);
+  studies.push_back(copy);
+  RunnerOptions plain{1, false};
+  plain.memo = false;
+  const StudySet alone = StudySet::Run(studies, plain);
+  const std::vector<std::string> expected = SetBytes(alone);
+  for (int threads : {1, 2, 4}) {
+    for (bool memo : {false, true}) {
+      RunnerOptions o{threads, false};
+      o.memo = memo;
+      const StudySet set = StudySet::Run(studies, o);
+      EXPECT_EQ(SetBytes(set), expected) << threads << " threads, memo " << memo;
+      // The copy's runs, kicks and ensembles repeat the first study's; only the kick is new.
+      const long all = alone.Simulations();
+      EXPECT_EQ(set.Simulations(), memo ? (all - 2) / 2 + 1 : all) << threads;
+    }
+  }
+  const auto& a = alone.results();
+  EXPECT_EQ(OutcomeBytes(a[0].runs[2]), OutcomeBytes(a[1].runs[2]));  // the premise
+  EXPECT_FALSE(a[0].runs[2].members.empty());
 }
 
 // The runs, their kicks and their members are counted before anything is planned; past the

@@ -1,4 +1,4 @@
 # Runs a study (its runs, ensembles, derived rows and synthesised rig runs) over all cores.
-add_library(obsverify_runner study_runner.cc)
+add_library(obsverify_runner study_runner.cc run_key.cc)
 obsverify_layer(obsverify_runner studies/runner)
 target_link_libraries(obsverify_runner PUBLIC obsverify_spec)

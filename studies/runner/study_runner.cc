@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <unordered_map>
 
 #include "replay/rig_synth.h"
 #include "solvers/metric_names.h"
@@ -14,6 +16,7 @@
 #include "studies/parallel_for.h"
 #include "studies/progress.h"
 #include "studies/result_codec.h"
+#include "studies/runner/run_key.h"
 #include "studies/spec/measure.h"
 #include "studies/watched_run.h"
 
@@ -362,6 +365,40 @@ void CheckStudyWork(std::span<const Study> studies, const RunnerOptions& options
     throw WorkLimitError("the " + std::to_string(studies.size()) + " studies together need " + why);
 }
 
+// What a job costs, roughly, for ordering only: its grid steps, more for a solver that
+// integrates the plant between the samples (its own steps are not known before it runs).
+double JobCost(const SimulationOptions& o) {
+  const double steps = std::max(GridStepsOf(o), o.T / 1e-3);
+  return o.solver == "euler" ? steps : 8 * steps;
+}
+
+// same_as[i] = the first job with job i's exact run (RunKey) and role, or -1. The runs as
+// specified and their kicks are matched one by one (a run as specified only with another, as
+// only it carries a saturation count); an ensemble's members only as a whole, with an earlier
+// ensemble whose members are the same runs in the same order, so that the member batches of
+// the first serve both.
+void FindRepeatedJobs(const std::vector<Job>& jobs, std::vector<long>* same_as) {
+  std::unordered_map<std::string, long> first_run, first_ensemble;
+  for (std::size_t i = 0; i < jobs.size();) {
+    if (!jobs[i].in_batch) {
+      std::string key = RunKey(jobs[i].config, jobs[i].options);
+      key += jobs[i].member == -1 ? 'w' : 'k';
+      const auto [it, fresh] = first_run.try_emplace(std::move(key), static_cast<long>(i));
+      if (!fresh) (*same_as)[i] = it->second;
+      ++i;
+      continue;
+    }
+    std::size_t end = i;
+    std::string key;
+    for (; end < jobs.size() && jobs[end].in_batch && jobs[end].member0 == jobs[i].member0; ++end)
+      key += RunKey(jobs[end].config, jobs[end].options);
+    const auto [it, fresh] = first_ensemble.try_emplace(std::move(key), static_cast<long>(i));
+    if (!fresh)
+      for (std::size_t k = i; k < end; ++k) (*same_as)[k] = it->second + static_cast<long>(k - i);
+    i = end;
+  }
+}
+
 }  // namespace
 
 StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& options) {
@@ -403,11 +440,16 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
     const MemberBatch* members = nullptr;  // a batch of round-off members, or else
     const MemberBatch* runs = nullptr;     // a batch of the runs' jobs (indices into run_jobs)
   };
+  // A job equal to an earlier one in every byte of its run (RunKey) takes that job's result
+  // (same_as) instead of running again; an ensemble equal member by member to an earlier one
+  // takes all its members' results.
+  std::vector<long> same_as(jobs.size(), -1);
+  if (options.memo) FindRepeatedJobs(jobs, &same_as);
   std::vector<long> run_index;  // the jobs that are not round-off members
   std::vector<SimulationJob> run_jobs;
   std::vector<bool> watched;  // the run as specified (not a kick): its saturation count is taken
   for (std::size_t i = 0; i < jobs.size(); ++i) {
-    if (jobs[i].in_batch) continue;
+    if (jobs[i].in_batch || same_as[i] >= 0) continue;
     run_index.push_back(static_cast<long>(i));
     run_jobs.push_back({jobs[i].config, jobs[i].options});
     watched.push_back(jobs[i].member == -1);
@@ -423,12 +465,28 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
   for (std::size_t i = 0, e = 0; i < jobs.size(); ++i) {
     if (!jobs[i].in_batch || jobs[i].member != 0) continue;
     for (const MemberBatch& b : batches[e]) {
+      if (same_as[jobs[i].member0] >= 0) break;  // the whole ensemble is a repeat
       Unit unit;
       for (int m : b.members) unit.jobs.push_back(jobs[i].member0 + m);
       unit.members = &b;
       units.push_back(std::move(unit));
     }
     ++e;
+  }
+  // Longest first, so that no long unit starts last and leaves the other threads idle. Which
+  // thread runs a unit never changes its result (each writes its own slot).
+  {
+    std::vector<double> cost(units.size());
+    for (std::size_t u = 0; u < units.size(); ++u)
+      for (long j : units[u].jobs) cost[u] += JobCost(jobs[j].options);
+    std::vector<std::size_t> order(units.size());
+    for (std::size_t u = 0; u < order.size(); ++u) order[u] = u;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
+    std::vector<Unit> sorted;
+    sorted.reserve(units.size());
+    for (std::size_t u : order) sorted.push_back(std::move(units[u]));
+    units = std::move(sorted);
   }
   std::vector<std::vector<JobResult>> unit_out;
   {
@@ -462,8 +520,13 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
   for (std::size_t u = 0; u < units.size(); ++u)
     for (std::size_t k = 0; k < units[u].jobs.size(); ++k)
       out[units[u].jobs[k]] = std::move(unit_out[u][k]);
+  long simulated = 0;
+  for (const Unit& u : units) simulated += static_cast<long>(u.jobs.size());
+  for (std::size_t i = 0; i < jobs.size(); ++i)
+    if (same_as[i] >= 0) out[i] = out[same_as[i]];  // same_as[i] < i, itself never a repeat
 
   StudySet set;
+  set.simulations_ = simulated;
   set.results_.resize(studies.size());
   for (std::size_t s = 0; s < studies.size(); ++s) {
     set.results_[s].study = &studies[s];

@@ -105,6 +105,9 @@ struct RunnerOptions {
   // The most simulations and steps the set may take (studies/work_limits.h): the runs, their
   // kicks and members, and with `figures` the maps that reproduce shows.
   WorkLimits limits = {};
+  // Run a simulation repeated across the set (the same configuration and options, bit for bit)
+  // once and share its result; off only to check that sharing changes no result.
+  bool memo = true;
 };
 
 // The longest chain of derived rows evaluated at once, each row waiting for the value of the
@@ -155,6 +158,9 @@ class StudySet {
   // How many times a derived row's measure has been evaluated: once per row and request
   // (the rows are memoised), however often other rows refer to it.
   long DerivedEvaluations() const { return *evaluations_; }
+  // How many simulations of runs, kicks and members Run performed (repeats shared, RunnerOptions
+  // memo, are not counted again).
+  long Simulations() const { return simulations_; }
 
  private:
   struct DerivedRequest;
@@ -170,6 +176,7 @@ class StudySet {
   // Parallel to results_: each study's derived and run ids, to their index.
   std::vector<std::unordered_map<std::string_view, std::size_t>> derived_index_, run_index_;
   bool derived_done_ = false;  // results_[].derived hold every row's value
+  long simulations_ = 0;
   std::shared_ptr<std::atomic<long>> evaluations_ = std::make_shared<std::atomic<long>>(0);
 };
 

@@ -1,0 +1,51 @@
+#include "studies/runner/run_key.h"
+
+#include "studies/byte_codec.h"
+
+namespace obsverify {
+
+// A field added to any of these must be added to the key, or two different runs could share
+// one result.
+static_assert(AggregateFieldCount<LoopConfig>() == 14, "update RunKey()");
+static_assert(AggregateFieldCount<PlantParams>() == 6, "update RunKey()");
+static_assert(AggregateFieldCount<ControlGains>() == 2, "update RunKey()");
+static_assert(AggregateFieldCount<SimulationOptions>() == 12, "update RunKey()");
+
+std::string RunKey(const LoopConfig& c, const SimulationOptions& o) {
+  ByteWriter w;
+  w.Enum(c.scheme);
+  for (double v : {c.plant.J, c.plant.th1, c.plant.th2, c.plant.mlg, c.plant.vt, c.plant.u_max})
+    w.F64(v);
+  w.Enum(c.reference);
+  w.F64(c.gains.kp);
+  w.F64(c.gains.kv);
+  w.F64(c.L);
+  w.F64(c.nu);
+  w.F64(c.layer_h);
+  w.Bool(c.prior.has_value());
+  if (c.prior) {
+    w.F64((*c.prior)[0]);
+    w.F64((*c.prior)[1]);
+  }
+  w.F64(c.xh2_0);
+  w.F64(c.eo_0);
+  for (double v : c.thh_0) w.F64(v);
+  w.F64(c.k1);
+  for (double v : c.gamma) w.F64(v);
+  for (double v : c.x0) w.F64(v);
+  w.Str(o.solver);
+  w.F64(o.dt);
+  w.F64(o.T);
+  w.F64(o.t_from);
+  w.F64(o.sup_from);
+  w.F64(o.rtol);
+  w.F64(o.atol);
+  w.Str(o.plant_solver);
+  w.I64(o.max_steps);
+  w.F64(o.divergence_bound);
+  w.Enum(o.arithmetic);
+  w.Enum(o.jacobian);
+  return w.Take();
+}
+
+}  // namespace obsverify
