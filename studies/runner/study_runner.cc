@@ -210,12 +210,21 @@ void StudySet::RunFigures(const RunnerOptions& options) {
     for (std::size_t i = 0; i < st.convergence.size(); ++i) ladders.push_back({s, i});
     for (std::size_t i = 0; i < st.traces.size(); ++i) traces.push_back({s, i});
   }
+  // One pool for both, the ladders (several runs each) first: a phase of its own would leave a
+  // thread idle while the last ladder runs. Each job writes its own slot.
+  const long n_ladders = static_cast<long>(ladders.size());
   {
     ProgressLine progress = ProgressLine::OnStderr(
-        "convergence ladders", static_cast<long>(ladders.size()), options.progress);
+        "ladders and traces", n_ladders + static_cast<long>(traces.size()), options.progress);
     ParallelFor(
-        static_cast<long>(ladders.size()), options.threads,
+        n_ladders + static_cast<long>(traces.size()), options.threads,
         [&](long i) {
+          if (i >= n_ladders) {
+            const Job& t = traces[i - n_ladders];
+            StudyResults& s = results_[t.study];
+            s.traces[t.entry] = RecordTrace(*s.study, s.study->traces[t.entry]);
+            return;
+          }
           const ConvergenceSpec& c =
               results_[ladders[i].study].study->convergence[ladders[i].entry];
           ConvergenceOptions co;
@@ -224,17 +233,6 @@ void StudySet::RunFigures(const RunnerOptions& options) {
           co.threads = 1;  // the ladders themselves run in parallel
           results_[ladders[i].study].convergence[ladders[i].entry] =
               RunConvergence(c.config, c.options, co);
-        },
-        progress.Callback(), options.stop);
-  }
-  {
-    ProgressLine progress =
-        ProgressLine::OnStderr("traces", static_cast<long>(traces.size()), options.progress);
-    ParallelFor(
-        static_cast<long>(traces.size()), options.threads,
-        [&](long i) {
-          StudyResults& s = results_[traces[i].study];
-          s.traces[traces[i].entry] = RecordTrace(*s.study, s.study->traces[traces[i].entry]);
         },
         progress.Callback(), options.stop);
   }
