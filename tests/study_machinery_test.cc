@@ -249,6 +249,72 @@ TEST(StudyRunner, RepeatedRunsAreSimulatedOnceWithTheSameResults) {
   EXPECT_FALSE(a[0].runs[2].members.empty());
 }
 
+// The ladders and the traces share one pool: each lands in its own slot, equal to the ladder
+// run on its own, for any thread count.
+TEST(StudyRunner, LaddersAndTracesAreTheSameForAnyThreadCount) {
+  std::vector<Study> studies = SmallStudies();
+  Study& s = studies[0];
+  for (int k = 0; k < 3; ++k) {
+    ConvergenceSpec c;
+    c.id = "ladder" + std::to_string(k);
+    c.config = s.runs[k].config;
+    c.options = s.runs[k].options;
+    c.dts = {1e-3, 5e-4, 2.5e-4};
+    s.convergence.push_back(c);
+  }
+  for (const char* run : {"bl", "sign", "ii2"}) {
+    TraceSpec t;
+    t.id = t.label = t.run = run;
+    s.traces.push_back(t);
+  }
+  auto bytes = [](const StudyResults& r) {
+    ByteWriter w;
+    for (const ConvergenceReport& c : r.convergence) {
+      for (const ConvergenceRow& row : c.rows) Encode(w, row.result);
+      Encode(w, c.reference.result);
+    }
+    for (const TraceOutcome& t : r.traces)
+      for (const auto& [name, v] : t.signals) {
+        w.Str(name);
+        for (double x : v) w.F64(x);
+      }
+    return w.Take();
+  };
+  RunnerOptions one{1, false};
+  one.figures = true;
+  const StudySet serial = StudySet::Run(studies, one);
+  const StudyResults& r = serial.results()[0];
+  ASSERT_EQ(r.convergence.size(), 3u);
+  ASSERT_EQ(r.traces.size(), 3u);
+  ConvergenceOptions co;
+  co.dts = s.convergence[2].dts;
+  co.threads = 1;
+  const ConvergenceReport direct =
+      RunConvergence(s.convergence[2].config, s.convergence[2].options, co);
+  ASSERT_EQ(direct.rows.size(), r.convergence[2].rows.size());
+  for (std::size_t i = 0; i < direct.rows.size(); ++i)
+    EXPECT_TRUE(
+        BitEqual(direct.rows[i].result.metrics.isc, r.convergence[2].rows[i].result.metrics.isc));
+  // Each trace in its own slot: the recorded e1 of its run, from t = 0.
+  for (std::size_t k = 0; k < r.traces.size(); ++k) {
+    const StudyRun& run = *s.FindRun(s.traces[k].run);
+    std::vector<double> e1;
+    Recording rec;
+    rec.every = 0;
+    rec.sink = [&](const TrajectorySample& x) { e1.push_back(x.out.e1); };
+    SimulationOptions from0 = run.options;
+    from0.t_from = 0;
+    Simulate(run.config, from0, &rec);
+    ASSERT_FALSE(e1.empty());
+    EXPECT_EQ(r.traces[k].signals.at("e1"), e1) << s.traces[k].run;
+  }
+  for (int threads : {2, 4}) {
+    RunnerOptions o{threads, false};
+    o.figures = true;
+    EXPECT_EQ(bytes(StudySet::Run(studies, o).results()[0]), bytes(r)) << threads;
+  }
+}
+
 // The runs, their kicks and their members are counted before anything is planned; past the
 // limit the set refuses to run, naming the study's file.
 TEST(StudyRunner, WorkBeyondTheLimitIsRefusedBeforeAnythingRuns) {
