@@ -370,6 +370,23 @@ double JobCost(const SimulationOptions& o) {
   return o.solver == "euler" ? steps : 8 * steps;
 }
 
+// Longest first, so that no long unit starts last and leaves the other threads idle. Which
+// thread runs a unit never changes its result (each writes its own slot).
+template <class Unit>
+void SortLongestFirst(const std::vector<Job>& jobs, std::vector<Unit>* units) {
+  std::vector<double> cost(units->size());
+  for (std::size_t u = 0; u < units->size(); ++u)
+    for (long j : (*units)[u].jobs) cost[u] += JobCost(jobs[j].options);
+  std::vector<std::size_t> order(units->size());
+  for (std::size_t u = 0; u < order.size(); ++u) order[u] = u;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
+  std::vector<Unit> sorted;
+  sorted.reserve(units->size());
+  for (std::size_t u : order) sorted.push_back(std::move((*units)[u]));
+  *units = std::move(sorted);
+}
+
 // same_as[i] = the first job with job i's exact run (RunKey) and role, or -1. The runs as
 // specified and their kicks are matched one by one (a run as specified only with another, as
 // only it carries a saturation count); an ensemble's members only as a whole, with an earlier
@@ -471,21 +488,7 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
     }
     ++e;
   }
-  // Longest first, so that no long unit starts last and leaves the other threads idle. Which
-  // thread runs a unit never changes its result (each writes its own slot).
-  {
-    std::vector<double> cost(units.size());
-    for (std::size_t u = 0; u < units.size(); ++u)
-      for (long j : units[u].jobs) cost[u] += JobCost(jobs[j].options);
-    std::vector<std::size_t> order(units.size());
-    for (std::size_t u = 0; u < order.size(); ++u) order[u] = u;
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
-    std::vector<Unit> sorted;
-    sorted.reserve(units.size());
-    for (std::size_t u : order) sorted.push_back(std::move(units[u]));
-    units = std::move(sorted);
-  }
+  SortLongestFirst(jobs, &units);
   std::vector<std::vector<JobResult>> unit_out;
   {
     ProgressLine progress =
