@@ -141,6 +141,8 @@ bool ExplainOptions::IsValid(std::string* error) const {
     return fail(fmt::format("ExplainOptions::t_begin = {}: must be >= 0", t_begin));
   if (!std::isnan(t_end) && !(std::isfinite(t_end) && t_end > t_begin))
     return fail(fmt::format("ExplainOptions::t_end = {}: must be > t_begin", t_end));
+  if (max_members < 1)
+    return fail(fmt::format("ExplainOptions::max_members = {}: must be >= 1", max_members));
   return true;
 }
 
@@ -189,8 +191,13 @@ class ShapeSearch {
  public:
   ShapeSearch(const std::vector<ExplainRun>& runs,
               const std::vector<std::unique_ptr<DepartureRunner>>& runners, KickShape shape,
-              double h)
-      : runs_(runs), runners_(runners), shape_(shape), h_(h), memo_(runs.size()) {}
+              double h, long max_members)
+      : runs_(runs),
+        runners_(runners),
+        shape_(shape),
+        h_(h),
+        max_members_(max_members),
+        memo_(runs.size()) {}
 
   // Computes run r at every step in ks not computed yet.
   void Evaluate(std::size_t r, const std::vector<long>& ks) {
@@ -224,12 +231,15 @@ class ShapeSearch {
     return out;
   }
 
-  // Whether run r's figures may all agree somewhere in [a, b]: each agrees at an end, or its
-  // deviation changes sign between the ends.
+  // Whether run r's figures may all agree somewhere in [a, b]: each agrees at an end, comes
+  // within kCandidateMargin units of its last printed digit at an end (the figures are
+  // piecewise constant in t_d and need not be monotone between two steps), or its deviation
+  // changes sign between the ends.
   bool Candidate(std::size_t r, long a, long b) const {
     const std::vector<Point> pa = Points(r, a), pb = Points(r, b);
     for (std::size_t i = 0; i < pa.size(); ++i) {
       if (pa[i].match || pb[i].match) continue;
+      if (std::abs(pa[i].d) <= kCandidateMargin || std::abs(pb[i].d) <= kCandidateMargin) continue;
       if (!(pa[i].d * pb[i].d < 0)) return false;
     }
     return true;
@@ -267,22 +277,23 @@ class ShapeSearch {
     for (std::size_t j = 0; j + 1 < coarse.size(); ++j) cells.emplace_back(coarse[j], coarse[j + 1]);
     Evaluate(0, coarse);  // the whole coarse grid of the first run, for the best miss too
     cells = Filter(std::move(cells));
-    // Bisection: a cell whose two ends both agree jointly is taken whole; the others are split
-    // until they are one grid step wide.
+    // Bisection, level by level: every candidate cell wider than one grid step is split at its
+    // middle step, until none is or the next level would pass max_members; the cells left
+    // wider than a step bound the windows' resolution.
     for (;;) {
       std::vector<std::pair<long, long>> next;
-      bool split = false;
+      long mids = 0;
       for (const auto& [a, b] : cells) {
-        if (b - a <= 1 || (JointMatch(a) && JointMatch(b))) {
+        if (b - a <= 1) {
           next.emplace_back(a, b);
           continue;
         }
         const long m = a + (b - a) / 2;
         next.emplace_back(a, m);
         next.emplace_back(m, b);
-        split = true;
+        ++mids;
       }
-      if (!split) break;
+      if (mids == 0 || members_ + mids * static_cast<long>(runs_.size()) > max_members_) break;
       cells = Filter(std::move(next));
     }
     return Collect(cells);
@@ -292,8 +303,10 @@ class ShapeSearch {
   ShapeExplanation Collect(const std::vector<std::pair<long, long>>& cells) {
     ShapeExplanation e;
     e.shape = shape_;
+    e.resolution = h_;
     // Windows: consecutive joint matches among the points computed for every run, joined where
-    // a kept cell spans them.
+    // a kept cell spans them (a cell one step wide: adjacent steps; a wider one, left by the
+    // member budget, with both ends agreeing: its width is the window's resolution).
     std::vector<long> matched;
     for (const auto& [k, res] : memo_[0])
       if (JointMatch(k)) matched.push_back(k);
@@ -305,6 +318,8 @@ class ShapeSearch {
             return c.second == k && std::llround(e.windows.back().hi / h_) == c.first;
           });
       if (joins) {
+        const long width = k - std::llround(e.windows.back().hi / h_);
+        e.resolution = std::max(e.resolution, static_cast<double>(width) * h_);
         e.windows.back().hi = t;
       } else {
         e.windows.push_back({t, t});
@@ -359,6 +374,7 @@ class ShapeSearch {
   const std::vector<std::unique_ptr<DepartureRunner>>& runners_;
   KickShape shape_;
   double h_;
+  long max_members_;
   std::vector<std::map<long, SimulationResult>> memo_;
   long members_ = 0;
 };
@@ -408,13 +424,14 @@ Explanation ExplainByDeparture(const std::vector<ExplainRun>& runs, const Explai
   ex.shapes.resize(shapes.size());
   std::vector<long> members(shapes.size());
   ParallelFor(static_cast<long>(shapes.size()), options.threads, [&](long s) {
-    ShapeSearch search(runs, runners, shapes[s], h);
+    ShapeSearch search(runs, runners, shapes[s], h, options.max_members);
     ex.shapes[s] = search.Run(coarse);
     members[s] = search.members();
   });
   for (const ExplainRun& r : runs) ex.run_ids.push_back(r.id);
   for (long m : members) ex.members += m;
   ex.resolution = h;
+  for (const ShapeExplanation& e : ex.shapes) ex.resolution = std::max(ex.resolution, e.resolution);
   return ex;
 }
 

@@ -110,9 +110,17 @@ struct ExplainOptions {
   // The t_d range, [t_begin, t_end); NaN t_end: the runs' horizon T.
   double t_begin = 0;
   double t_end = std::numeric_limits<double>::quiet_NaN();
+  // The most member runs the bisection of one kick shape may add beyond the coarse grid. At
+  // the limit the search stops refining; windows are then exact only to the resolution it
+  // reached (ShapeExplanation::resolution). Default 1000; raise it for wide windows.
+  long max_members = 1000;
   int threads = 0;  // 0: hardware concurrency; results do not depend on it
   bool IsValid(std::string* error) const;
 };
+
+// A coarse cell stays a candidate for a figure that comes within this many units of its last
+// printed digit at one of its ends (docs/model.md §4).
+inline constexpr double kCandidateMargin = 2;
 
 // An interval of departure times [lo, hi] (seconds, grid points, both ends reproduce).
 struct Window {
@@ -130,7 +138,11 @@ struct FigureMatch {
 
 struct ShapeExplanation {
   KickShape shape;
-  std::vector<Window> windows;  // where every figure agrees to every printed digit
+  // Where every figure agrees to every printed digit: each bound is a computed step that
+  // agrees; steps inside a window are all computed and agree when `resolution` is one step h,
+  // otherwise cells up to `resolution` wide inside it agree at their ends only.
+  std::vector<Window> windows;
+  double resolution = 0;
   // The member that comes closest (the smallest worst miss over the figures), and its matches.
   double best_t = std::numeric_limits<double>::quiet_NaN();
   std::vector<FigureMatch> best;
@@ -141,7 +153,7 @@ struct Explanation {
   std::vector<ShapeExplanation> shapes;
   std::vector<std::string> run_ids;
   long members = 0;  // member runs computed
-  double resolution = 0;  // the finest spacing reached: one grid step h
+  double resolution = 0;  // the coarsest window resolution of any shape (h when all are exact)
   bool Explained() const;
   // The shape with the best worst-figure miss (the first on ties); nullptr if none.
   const ShapeExplanation* Best() const;

@@ -144,8 +144,11 @@ TEST(ExplainByDeparture, WindowsAreExactlyTheStepsThatAgreeToThePrintedDigits) {
       const bool agree = AgreeingDigits(a.printed, a.unit, scan.isc[i])->all() &&
                          AgreeingDigits(b.printed, b.unit, scan.itae[i])->all();
       const bool inside = scan.k[i] >= lo && scan.k[i] <= hi;
-      if (inside) EXPECT_TRUE(agree) << "step " << scan.k[i] << " inside " << ex.Describe();
-      if (!inside && scan.k[i] >= 0) EXPECT_FALSE(agree) << "step " << scan.k[i] << " outside";
+      if (inside) {
+        EXPECT_TRUE(agree) << "step " << scan.k[i] << " inside " << ex.Describe();
+      } else {
+        EXPECT_FALSE(agree) << "step " << scan.k[i] << " outside " << ex.Describe();
+      }
     }
   }
   EXPECT_GT(ex.members, 0);
@@ -258,19 +261,19 @@ TEST(DepartureSweepSpec, StudyFileErrorsNameTheEntry) {
 
 TEST(DepartureCli, KickTimesReachTheMembersAndExplainNeedsMatch) {
   const test_support::CliRun r = RunCli(
-      {"roundoff", "--scheme", "sta-sign", "--kp", "1600", "--kv", "1100", "--T", "2",
+      {"roundoff", "--scheme", "sta-sign", "--kp", "1600", "--kv", "1100", "--L", "15", "--dt", "1e-3", "--T", "2",
        "--realisations", "plain", "--kicks", "xh2", "--magnitudes", "1e-15", "--kick-times",
        "0.5,1.5", "--json"});
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.out.find("\"kick_time\":0.5"), std::string::npos) << r.out.substr(0, 400);
-  EXPECT_NE(r.out.find("\"kick_time\":1.5"), std::string::npos);
+  EXPECT_NE(r.out.find("\"kick_time\": 0.5"), std::string::npos) << r.out.substr(0, 400);
+  EXPECT_NE(r.out.find("\"kick_time\": 1.5"), std::string::npos);
   const test_support::CliRun e =
-      RunCli({"roundoff", "--scheme", "sta-sign", "--kp", "1600", "--kv", "1100", "--T", "2",
+      RunCli({"roundoff", "--scheme", "sta-sign", "--kp", "1600", "--kv", "1100", "--L", "15", "--dt", "1e-3", "--T", "2",
               "--explain"});
   EXPECT_EQ(e.status, 2);
   EXPECT_NE(e.err.find("--explain needs --match"), std::string::npos) << e.err;
   const test_support::CliRun k =
-      RunCli({"roundoff", "--scheme", "sta-sign", "--kp", "1600", "--kv", "1100", "--T", "2",
+      RunCli({"roundoff", "--scheme", "sta-sign", "--kp", "1600", "--kv", "1100", "--L", "15", "--dt", "1e-3", "--T", "2",
               "--kick-states", "u"});
   EXPECT_EQ(k.status, 2);
   EXPECT_NE(k.err.find("--kick-states: unknown state 'u'"), std::string::npos) << k.err;

@@ -6,7 +6,8 @@ namespace obsverify {
 
 // A field added to any of these must be added to the key, or two different runs could share
 // one result.
-static_assert(AggregateFieldCount<LoopConfig>() == 14, "update RunKey()");
+static_assert(AggregateFieldCount<LoopConfig>() == 15, "update RunKey()");
+static_assert(AggregateFieldCount<TimedKick>() == 5, "update RunKey()");
 static_assert(AggregateFieldCount<PlantParams>() == 6, "update RunKey()");
 static_assert(AggregateFieldCount<ControlGains>() == 2, "update RunKey()");
 static_assert(AggregateFieldCount<SimulationOptions>() == 12, "update RunKey()");
@@ -33,6 +34,8 @@ std::string RunKey(const LoopConfig& c, const SimulationOptions& o) {
   w.F64(c.k1);
   for (double v : c.gamma) w.F64(v);
   for (double v : c.x0) w.F64(v);
+  for (double v : {c.kick.t, c.kick.size, c.kick.sign, c.kick.scale}) w.F64(v);
+  w.I64(c.kick.state);
   w.Str(o.solver);
   w.F64(o.dt);
   w.F64(o.T);
