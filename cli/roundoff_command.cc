@@ -340,7 +340,7 @@ void RegisterRoundoff(CLI::App& app, Action* action) {
   sub->add_option("--scale", args->scale, "Scale of a one-ulp kick, rad or rad/s [1]");
   sub->add_option("--departure-points", args->departure_points,
                   "Members kicked during the run at j T / N, j = 0..N-1 (runs that start on "
-                  "the invariant; 0: none) [20]");
+                  "the invariant; 0: none) [10]");
   sub->add_option("--kick-times", args->kick_times,
                   "Departure times in seconds, e.g. 3.3,3.4 (replaces --departure-points)");
   sub->add_option("--kick-states", args->kick_states,
@@ -352,7 +352,7 @@ void RegisterRoundoff(CLI::App& app, Action* action) {
                   "Figures a member must reproduce jointly, e.g. ise=0.02988,isc=3651");
   sub->add_flag("--explain", args->explain,
                 "With --match: the departure windows where one kick reproduces every figure to "
-                "its printed digits (coarse grid, then bisection to one step)");
+                "its printed digits (coarse grid, then eight-way bisection to one step)");
   sub->add_option("--coarse-step", args->coarse_step,
                   "Coarse grid of departure times of --explain, in seconds [0.1]");
   sub->add_option("--threads", args->threads, "Worker threads [hardware concurrency]");

@@ -26,7 +26,7 @@ struct RoundoffArgs : LoopArgs {
   std::string magnitudes = "ulp,1e-15,1e-14,1e-13,1e-12";
   double scale = 1.0;
   // The departure-time design (studies/roundoff.h): uniform points, or explicit times.
-  int departure_points = 20;
+  int departure_points = 10;
   std::string kick_times;  // "3.3,3.4": replaces the uniform points
   std::string kick_states = "xh2";
   std::string kick_sizes = "1e-15";

@@ -179,6 +179,10 @@ double WorstMiss(const std::vector<FigureMatch>& m) {
 }
 
 
+// Cells a candidate is split into at each level of the refinement: the lane width of the
+// departure runner, so that one level's new steps of one run fill its lanes.
+constexpr long kSplit = 8;
+
 // A figure at a member: whether it agrees to every printed digit, and its signed deviation in
 // units of the last printed digit (NaN for a run that did not complete).
 struct Point {
@@ -277,23 +281,28 @@ class ShapeSearch {
     for (std::size_t j = 0; j + 1 < coarse.size(); ++j) cells.emplace_back(coarse[j], coarse[j + 1]);
     Evaluate(0, coarse);  // the whole coarse grid of the first run, for the best miss too
     cells = Filter(std::move(cells));
-    // Bisection, level by level: every candidate cell wider than one grid step is split at its
-    // middle step, until none is or the next level would pass max_members; the cells left
-    // wider than a step bound the windows' resolution.
+    // Refinement, level by level: every candidate cell wider than one grid step is split into
+    // up to kSplit cells of equal width (so that each level's new steps fill the lanes), until
+    // none is wider than a step or the next level would pass max_members; the cells left wider
+    // than a step bound the windows' resolution.
     for (;;) {
       std::vector<std::pair<long, long>> next;
-      long mids = 0;
+      long added = 0;
       for (const auto& [a, b] : cells) {
         if (b - a <= 1) {
           next.emplace_back(a, b);
           continue;
         }
-        const long m = a + (b - a) / 2;
-        next.emplace_back(a, m);
-        next.emplace_back(m, b);
-        ++mids;
+        const long parts = std::min<long>(kSplit, b - a);
+        long prev = a;
+        for (long j = 1; j <= parts; ++j) {
+          const long k = j == parts ? b : a + (b - a) * j / parts;
+          next.emplace_back(prev, k);
+          prev = k;
+        }
+        added += parts - 1;
       }
-      if (mids == 0 || members_ + mids * static_cast<long>(runs_.size()) > max_members_) break;
+      if (added == 0 || members_ + added * static_cast<long>(runs_.size()) > max_members_) break;
       cells = Filter(std::move(next));
     }
     return Collect(cells);

@@ -13,7 +13,8 @@
 //     t_d after the transient (a property of the method and of h, not of when round-off struck);
 //   - ExplainByDeparture: the inverse problem. Given published figures of runs that share the
 //     nominal prefix, the t_d windows where one departure reproduces every figure to its printed
-//     digits jointly, found on a coarse grid refined by bisection down to one grid step.
+//     digits jointly, found on a coarse grid refined by repeated eight-way splitting (bisection
+//     in eight) down to one grid step.
 #pragma once
 
 #include <limits>
@@ -110,7 +111,7 @@ struct ExplainOptions {
   // The t_d range, [t_begin, t_end); NaN t_end: the runs' horizon T.
   double t_begin = 0;
   double t_end = std::numeric_limits<double>::quiet_NaN();
-  // The most member runs the bisection of one kick shape may add beyond the coarse grid. At
+  // The most member runs the refinement of one kick shape may add beyond the coarse grid. At
   // the limit the search stops refining; windows are then exact only to the resolution it
   // reached (ShapeExplanation::resolution). Default 1000; raise it for wide windows.
   long max_members = 1000;

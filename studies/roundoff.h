@@ -43,9 +43,9 @@ struct RoundoffOptions {
   // t_d = j T / departure_points (j = 0 .. departure_points - 1) with every shape of
   // departure_shapes, for a run that starts on the exact invariant (STA, xh(0) = x(0)) only.
   // 0 points: none. kick_times, when not empty, replaces the uniform grid (seconds in [0, T)).
-  // Default: 20 points (every 3 s of the paper's 60 s), xh2 kicked by +-1e-15: 40 members that
+  // Default: 10 points (every 6 s of the paper's 60 s), xh2 kicked by +-1e-15: 20 members that
   // share the run up to their kick. Raise the points to resolve the departure windows finer.
-  int departure_points = 20;
+  int departure_points = 10;
   KickShapes departure_shapes{{3}, {1e-15}, {1, -1}};
   std::vector<double> kick_times;
 

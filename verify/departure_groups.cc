@@ -13,6 +13,10 @@ namespace obsverify {
 
 ExplainOptions VerifyExplainOptions(int threads) {
   ExplainOptions o;
+  // xh2 kicked by +-1e-15 (the one-ulp shapes are left to `roundoff --explain`), and a bisection
+  // budget that keeps `reproduce` to seconds: windows wider than it reports at its resolution.
+  o.shapes.sizes = {1e-15};
+  o.max_members = 400;
   o.threads = threads;
   return o;
 }
@@ -61,6 +65,10 @@ ExplainGroup Search(const std::string& id, const std::vector<const Claim*>& memb
       }
       it->figures.push_back(std::move(figure));
     }
+    // The run with the most figures first: it prunes the coarse grid for the others.
+    std::stable_sort(runs.begin(), runs.end(), [](const ExplainRun& a, const ExplainRun& b) {
+      return a.figures.size() > b.figures.size();
+    });
     g.explanation = ExplainByDeparture(runs, options);
   } catch (const std::invalid_argument& e) {
     g.error = e.what();
