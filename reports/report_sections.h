@@ -36,6 +36,9 @@ void AddPlot(ReportContext& ctx, const Plot& plot, const std::string& caption);
 void IntroSection(ReportContext& ctx);
 void StudySections(ReportContext& ctx);
 void RoundoffSection(ReportContext& ctx);
+// "When round-off strikes" (reports/departure_section.cc): the departure sweeps, the
+// chattering power and the explain groups.
+void DepartureSection(ReportContext& ctx);
 void ConvergenceSection(ReportContext& ctx);
 void WorkPrecisionSections(ReportContext& ctx);
 void FigureSections(ReportContext& ctx);

@@ -28,6 +28,7 @@ void BuildDocument(ReportContext& ctx) {
   IntroSection(ctx);
   StudySections(ctx);
   RoundoffSection(ctx);
+  DepartureSection(ctx);
   ConvergenceSection(ctx);
   WorkPrecisionSections(ctx);
   FigureSections(ctx);

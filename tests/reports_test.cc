@@ -1,5 +1,6 @@
 // reports/: escaping of HTML, Markdown and CSV, the exact text of a small rendered document,
 // the report's section order, and the typed output error of `reproduce`.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -12,6 +13,7 @@
 #include "reports/process.h"
 #include "reports/report_document.h"
 #include "reports/report_writer.h"
+#include "solvers/simulate.h"
 #include "studies/runner/study_runner.h"
 #include "studies/spec/study_file.h"
 #include "studies/spec/toml_reader.h"
@@ -349,6 +351,84 @@ caption = "Cap."
     std::ifstream svg(dir / "out" / "plots" / "p.svg");
     const std::string text((std::istreambuf_iterator<char>(svg)), std::istreambuf_iterator<char>());
     EXPECT_NE(text.find("b.l."), std::string::npos);
+  }
+  fs::remove_all(dir);
+}
+
+std::string ReadText(const fs::path& p) {
+  std::ifstream in(p);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+constexpr const char* kDepartureStudy = R"([study]
+id = "mine"
+[defaults]
+scheme = "sta-bl"
+T = 1
+dt = 1e-3
+roundoff = false
+[[run]]
+id = "r"
+L = 15
+[[departure_sweep]]
+id = "d"
+run = "r"
+points = 4
+fit_from = 0.2
+)";
+
+// A run on eo = 0 with a departure sweep and an explain group gets the section "When round-off
+// strikes": a plot of its published figure against t_d, the chattering table and the joint
+// explanation (the published ISE is the nominal run's to three digits, so a departure late in
+// the run reproduces it and its window is shaded on the plot).
+TEST(Reproduce, DepartureSectionPlotsTheSweepsAndExplainsTheGroups) {
+  const fs::path dir = TempDir();
+  const fs::path studies = dir / "data" / "studies";
+  fs::create_directories(studies);
+  std::ofstream(studies / "mine.toml") << kDepartureStudy;
+  const Study st = LoadStudy((studies / "mine.toml").string());
+  const StudyRun& run = st.runs.at(0);
+  const SimulationResult nominal = Simulate(run.config, run.options);
+  ASSERT_TRUE(nominal.ok());
+  const std::string ise = fmt::format("{:.3g}", nominal.metrics.ise);
+  std::ofstream(studies / "mine.toml", std::ios::app)
+      << "[[run]]\nid = \"p\"\nL = 15\npublished = { ise = \"" << ise << "\" }\n"
+      << "[[departure_sweep]]\nid = \"dp\"\nrun = \"p\"\npoints = 4\nfit_from = 0.2\n";
+  std::ofstream(dir / "data" / "claims.toml")
+      << "[[claim]]\nid = \"g_ise\"\nwhere = \"here\"\nquantity = \"ISE\"\npublished = \"" << ise
+      << "\"\nref = \"mine/p.ise\"\nexplain_group = \"g\"\n"
+      << "[[claim]]\nid = \"bad\"\nwhere = \"here\"\nquantity = \"q\"\npublished = \"1\"\n"
+         "expect = \"not-checkable\"\nreason = \"none\"\nexplain_group = \"h\"\n";
+  ReproduceOptions o;
+  o.data_dir = (dir / "data").string();
+  o.out_dir = (dir / "out").string();
+  o.threads = 1;
+  Reproduce(o);
+  for (const char* name : {"report.md", "report.html"}) {
+    const std::string text = ReadText(dir / "out" / name);
+    EXPECT_NE(text.find("When round-off strikes"), std::string::npos) << name;
+    EXPECT_NE(text.find("Chattering power"), std::string::npos) << name;
+    EXPECT_NE(text.find("Joint explanations"), std::string::npos) << name;
+    EXPECT_NE(text.find("2 explain group(s): 1 explained by one departure, 0 not explained by "
+                        "any single departure, 1 not searched"),
+              std::string::npos)
+        << text;
+    EXPECT_NE(text.find("explained by one departure at t_d in ["), std::string::npos) << name;
+    EXPECT_NE(text.find("not searched: claim 'bad'"), std::string::npos) << name;
+  }
+  const std::string md = ReadText(dir / "out" / "report.md");
+  // Both sweeps are in the chattering table; only the run with a published figure is plotted.
+  EXPECT_NE(md.find("| mine/d | sta-bl |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| mine/dp | sta-bl |"), std::string::npos) << md;
+  EXPECT_NE(md.find("g_ise published " + ise), std::string::npos) << md;
+  const fs::path plots = dir / "out" / "plots";
+  EXPECT_FALSE(fs::exists(plots / "departure_mine_d_ise.gp"));
+  const std::string script = ReadText(plots / "departure_mine_dp_ise.gp");
+  EXPECT_NE(script.find("set object 1 rect from "), std::string::npos) << script;
+  EXPECT_NE(script.find("'paper " + ise + "'"), std::string::npos) << script;
+  EXPECT_NE(script.find("'xh2+1e-15'"), std::string::npos) << script;
+  if (GnuplotAvailable()) {
+    EXPECT_TRUE(fs::exists(plots / "departure_mine_dp_ise.svg"));
   }
   fs::remove_all(dir);
 }
