@@ -120,9 +120,9 @@ void DeparturePlot(ReportContext& ctx, const SweepRef& r, int metric) {
                       {lo, hi},
                       {pub->second.value, pub->second.value},
                       "lines dt 3"});
-  std::string caption =
-      "Each point is the run kicked once at t_d (one series per kick shape); the dotted line is "
-      "the paper.";
+  std::string caption = run.label + ", " + name +
+                        ": each point is the run kicked once at t_d (one series per kick "
+                        "shape); the dotted line is the paper.";
   p.extra = "set key outside right\nset offsets 0, 0, graph 0.08, graph 0.08" +
             ShadeWindows(GroupsOf(ctx, run), &caption);
   AddPlot(ctx, p, caption);
