@@ -175,16 +175,17 @@ ReportTable ExplanationsTable(const std::vector<ExplainGroup>& groups) {
   t.caption =
       "Joint explanations: claims of runs that share the nominal prefix, explained by one "
       "departure";
-  t.header = {"group", "claims", "runs", "verdict", "members", "best member: figures"};
+  t.header = {
+      "group", "claims", "runs", "verdict", "members", "resolution (s)", "best member: figures"};
   t.csv = "joint_explanations.csv";
   for (const ExplainGroup& g : groups) {
     const Explanation& e = g.explanation;
     if (!g.error.empty()) {
-      t.rows.push_back({g.id, Join(g.claims), "-", "not searched: " + g.error, "0", "-"});
+      t.rows.push_back({g.id, Join(g.claims), "-", "not searched: " + g.error, "0", "-", "-"});
       continue;
     }
     t.rows.push_back({g.id, Join(g.claims), Join(e.run_ids), e.Describe(),
-                      std::to_string(e.members), FiguresCell(e.Best())});
+                      std::to_string(e.members), Num(e.resolution), FiguresCell(e.Best())});
   }
   return t;
 }

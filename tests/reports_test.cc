@@ -420,6 +420,10 @@ TEST(Reproduce, DepartureSectionPlotsTheSweepsAndExplainsTheGroups) {
   // Both sweeps are in the chattering table; only the run with a published figure is plotted.
   EXPECT_NE(md.find("| mine/d | sta-bl |"), std::string::npos) << md;
   EXPECT_NE(md.find("| mine/dp | sta-bl |"), std::string::npos) << md;
+  const std::size_t row = md.find("| g | g_ise | mine/p | explained by one departure at t_d in [");
+  ASSERT_NE(row, std::string::npos) << md;
+  const std::string line = md.substr(row, md.find('\n', row) - row);
+  EXPECT_NE(line.find(" | 0.001 | "), std::string::npos) << line;  // resolution: one step h
   EXPECT_NE(md.find("g_ise published " + ise), std::string::npos) << md;
   const fs::path plots = dir / "out" / "plots";
   EXPECT_FALSE(fs::exists(plots / "departure_mine_d_ise.gp"));
