@@ -249,6 +249,17 @@ class ShapeSearch {
     return true;
   }
 
+  // The worst |deviation| over every figure of the runs computed at step k, in units of the
+  // last printed digit (infinite where a run did not complete).
+  double JointMiss(long k) const {
+    double w = 0;
+    for (std::size_t r = 0; r < runs_.size(); ++r) {
+      if (!memo_[r].contains(k)) continue;
+      for (const Point& p : Points(r, k)) w = std::max(w, std::isnan(p.d) ? INFINITY : std::abs(p.d));
+    }
+    return w;
+  }
+
   bool JointMatch(long k) const {
     for (std::size_t r = 0; r < runs_.size(); ++r) {
       if (!memo_[r].contains(k)) return false;
@@ -281,15 +292,36 @@ class ShapeSearch {
     for (std::size_t j = 0; j + 1 < coarse.size(); ++j) cells.emplace_back(coarse[j], coarse[j + 1]);
     Evaluate(0, coarse);  // the whole coarse grid of the first run, for the best miss too
     cells = Filter(std::move(cells));
+    const long coarse_members = members_;  // the budget counts the refinement only
     // Refinement, level by level: every candidate cell wider than one grid step is split into
     // up to kSplit cells of equal width (so that each level's new steps fill the lanes), until
     // none is wider than a step or the next level would pass max_members; the cells left wider
     // than a step bound the windows' resolution.
     for (;;) {
-      std::vector<std::pair<long, long>> next;
+      // The cells to split this level, closest to a joint agreement first, as many as the
+      // member budget allows; the others stay as they are.
+      std::vector<std::size_t> order;
+      for (std::size_t c = 0; c < cells.size(); ++c)
+        if (cells[c].second - cells[c].first > 1) order.push_back(c);
+      std::vector<double> score(cells.size(), 0);
+      for (std::size_t c : order)
+        score[c] = std::min(JointMiss(cells[c].first), JointMiss(cells[c].second));
+      std::stable_sort(order.begin(), order.end(),
+                       [&](std::size_t x, std::size_t y) { return score[x] < score[y]; });
+      std::vector<char> split(cells.size(), 0);
       long added = 0;
-      for (const auto& [a, b] : cells) {
-        if (b - a <= 1) {
+      for (std::size_t c : order) {
+        const long parts = std::min<long>(kSplit, cells[c].second - cells[c].first);
+        const long cost = (parts - 1) * static_cast<long>(runs_.size());
+        if (members_ - coarse_members + added + cost > max_members_) break;
+        split[c] = 1;
+        added += cost;
+      }
+      if (added == 0) break;
+      std::vector<std::pair<long, long>> next;
+      for (std::size_t c = 0; c < cells.size(); ++c) {
+        const auto [a, b] = cells[c];
+        if (!split[c]) {
           next.emplace_back(a, b);
           continue;
         }
@@ -300,9 +332,7 @@ class ShapeSearch {
           next.emplace_back(prev, k);
           prev = k;
         }
-        added += parts - 1;
       }
-      if (added == 0 || members_ + added * static_cast<long>(runs_.size()) > max_members_) break;
       cells = Filter(std::move(next));
     }
     return Collect(cells);

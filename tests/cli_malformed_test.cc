@@ -174,6 +174,12 @@ std::vector<Command> Commands(const std::string& synth_out, const std::string& s
                                    {"--magnitudes", Kind::kLadder},
                                    {"--scale", Kind::kNumber},
                                    {"--match", Kind::kText},
+                                   {"--departure-points", Kind::kInteger},
+                                   {"--kick-times", Kind::kLadder},
+                                   {"--kick-states", Kind::kText},
+                                   {"--kick-sizes", Kind::kLadder},
+                                   {"--kick-signs", Kind::kText},
+                                   {"--coarse-step", Kind::kNumber},
                                    {"--threads", Kind::kInteger},
                                    {"--max-runs", Kind::kInteger},
                                    {"--max-total-steps", Kind::kInteger}});

@@ -72,28 +72,19 @@ TEST(VerifyCommand, JsonHasEveryClaimWithAVerdict) {
       {"t6.A_ii.ise", "differs"},
       // The exact run sits on eo = 0; the value that survives round-off is the paper's.
       {"t6.A_bl.itae", "reproduced-generic"},
-      {"t3.bl.1600.1ms.isc", "reproduced-generic"},
       {"s7.itae_bl", "reproduced-generic"},
-      // The same, but the generic value misses the printed last digit: 2080.7 for 2082, 2068.8
-      // for 2071; and the one member near 5.1414 gives 5.1407.
-      {"t6.A_bl.isc", "differs"},
-      {"t3.bl.2500.1ms.isc", "differs"},
+      // A mode of the ensemble once the loop has left eo = 0 holds the printed value.
+      {"t3.bl.1600.1ms.isc", "realisation"},
+      {"t6.A_bl.isc", "realisation"},
+      {"t3.bl.2500.1ms.isc", "realisation"},
+      // No member and no departure comes within one unit of 5.1414 (the closest: 5.1416).
       {"t6.A_sign.itae", "differs"},
       // The exact run gives 0.029856; the printed 0.03002 is one of the ensemble's modes.
-      {"t1.L500", "realisation"}};
-  // The paper's sign figures at (1600, 1100), 1 ms, sit in the minority mode that the fused
-  // realisation lands in; without FMA that member is not run. The sanitizer build (-O2 with
-  // instrumentation) contracts the plant and the observer alike, so its fused member stays on
-  // eo = 0 and there is no such mode: a property of that build, measured, not a memory error.
-#if !defined(__SANITIZE_ADDRESS__)
-  const bool fused_leaves_invariant = CpuHasFma();
-#else
-  const bool fused_leaves_invariant = false;
-#endif
-  if (fused_leaves_invariant) {
-    expected["t3.sign.1600.1ms.isc"] = "realisation";
-    expected["t6.A_sign.isc"] = "realisation";
-  }
+      {"t1.L500", "realisation"},
+      // The departure at t_d = 3.385 s (the explain group's closest joint member) reproduces
+      // these in every build: the departure members run the pinned plain arithmetic.
+      {"t3.sign.1600.1ms.isc", "realisation"},
+      {"t6.A_sign.isc", "realisation"}};
   for (const auto& [id, verdict] : expected) {
     ASSERT_TRUE(verdicts.count(id)) << "no claim '" << id << "'";
     EXPECT_EQ(verdicts.at(id), verdict) << id;
@@ -244,6 +235,8 @@ TEST(RoundoffCommand, Json) {
                          "xh2",
                          "--magnitudes",
                          "ulp,1e-14,1e-12",
+                         "--departure-points",
+                         "0",
                          "--json"});
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
@@ -382,7 +375,9 @@ TEST(ReproduceCommand, WritesTheReport) {
   ASSERT_EQ(r.status, 0) << r.err;
   const auto summary = nlohmann::json::parse(r.out);
   EXPECT_EQ(summary["claims"], 3);
-  EXPECT_EQ(summary["reproduced"], 1);
+  // -1.45647 against the printed -1.455 is 1.5 units of its last digit: it differs.
+  EXPECT_EQ(summary["reproduced"], 0);
+  EXPECT_EQ(summary["differs"], 2);
   EXPECT_EQ(summary["not_checkable"], 1);
   EXPECT_GE(summary["plots"].get<int>(), 4);
   EXPECT_EQ(summary["plots_not_rendered"], 0);

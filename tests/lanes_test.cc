@@ -110,7 +110,10 @@ TEST_P(DefaultEnsemble, EveryMemberIsTheScalarRunBitForBit) {
     int in_lanes = 0;
     for (const MemberBatch& b : batches) {
       if (b.lanes) in_lanes += static_cast<int>(b.members.size());
-      EXPECT_LE(static_cast<int>(b.members.size()), lanes);
+      // A departure batch is all of a realisation's departure members (its runner splits it).
+      if (!b.departure) {
+        EXPECT_LE(static_cast<int>(b.members.size()), lanes);
+      }
       const std::vector<SimulationResult> r = RunMemberBatch(base, o, members, b, lanes);
       ASSERT_EQ(r.size(), b.members.size());
       for (std::size_t i = 0; i < r.size(); ++i) batched[b.members[i]] = r[i];

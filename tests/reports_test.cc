@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <regex>
 #include <string>
 
 #include "reports/gnuplot.h"
@@ -423,7 +424,8 @@ TEST(Reproduce, DepartureSectionPlotsTheSweepsAndExplainsTheGroups) {
   const std::size_t row = md.find("| g | g_ise | mine/p | explained by one departure at t_d in [");
   ASSERT_NE(row, std::string::npos) << md;
   const std::string line = md.substr(row, md.find('\n', row) - row);
-  EXPECT_NE(line.find(" | 0.001 | "), std::string::npos) << line;  // resolution: one step h
+  // The members computed and the resolution reached (a number of seconds, at least one step).
+  EXPECT_TRUE(std::regex_search(line, std::regex(R"(\| [0-9]+ \| 0\.[0-9]+ \| xh2)"))) << line;
   EXPECT_NE(md.find("g_ise published " + ise), std::string::npos) << md;
   const fs::path plots = dir / "out" / "plots";
   EXPECT_FALSE(fs::exists(plots / "departure_mine_d_ise.gp"));

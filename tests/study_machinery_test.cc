@@ -572,6 +572,7 @@ TEST(Roundoff, SignStaOnItsSurfaceIsSensitiveBoundaryLayerOffItIsNot) {
   ro.realisations = {Arithmetic::kPlain};
   ro.targets = {KickTarget::kXh2};
   ro.magnitudes = {0, 1e-14};
+  ro.departure_points = 0;  // the kicks at t = 0 only: every member chatters from the start
   auto run = [&](const LoopConfig& c) {
     const SimulationResult base = Simulate(c, o);
     std::vector<SimulationResult> members;

@@ -116,36 +116,85 @@ void CheckPublishedAgree(const std::vector<Claim>& claims, const std::vector<Stu
   }
 }
 
-// The departure notes, and the verdict where only a departure reproduces the printed digits.
+// The member count of the ensemble mode that holds the judged value (0 if none).
+int JudgedModeCount(const Judgement& j) {
+  if (!j.roundoff || !j.measured) return 0;
+  for (const Mode& m : j.roundoff->modes)
+    if (m.lo <= *j.measured && *j.measured <= m.hi) return m.count;
+  return 0;
+}
+
+// The verdict becomes `realisation` of a departure at `t`, with value v.
+void RealiseByDeparture(const Claim& claim, double v, const std::string& how, ClaimResult* r,
+                        std::vector<std::string>* notes) {
+  Judgement j = Judge(claim.published, claim.tolerance, v);
+  if (j.verdict != Verdict::kReproduced) return;
+  j.exact = r->judgement.exact;
+  j.roundoff = r->judgement.roundoff;
+  j.verdict = Verdict::kRealisation;
+  r->judgement = j;
+  notes->push_back(fmt::format("realised by {}: {:.6g}", how, v));
+}
+
+void DesignNote(const ClaimResult& r, std::vector<std::string>* notes) {
+  if (r.departure_members == 0) {
+    if (r.judgement.roundoff && !r.judgement.roundoff->modes.empty())
+      notes->push_back(
+          "no member of its ensemble is kicked during the run (its run does not start on the "
+          "invariant, or the figure is formed from other rows): its modes come from the t = 0 "
+          "kicks and the arithmetic realisations");
+    return;
+  }
+  std::string times;
+  for (double t : r.departure_hits) times += (times.empty() ? "" : ", ") + fmt::format("{:g}", t);
+  notes->push_back(
+      r.departure_hits.empty()
+          ? fmt::format("no member of the departure design ({} members) reproduces every "
+                        "printed digit",
+                        r.departure_members)
+          : fmt::format("the departure design reproduces every printed digit at t_d = {} s "
+                        "({} of {} members)",
+                        times, r.departure_hits.size(), r.departure_members));
+}
+
+// The departure notes, and the verdict where only a departure reproduces the printed digits:
+// a claim that differs is a realisation of a departure that reproduces it (a member of the
+// departure design, or its group's best member); a realisation that rests on one member alone
+// and that no departure reproduces differs.
 void ApplyDeparture(const Claim& claim, const ExplainGroup* group, ClaimResult* r,
                     std::vector<std::string>* notes) {
-  if (r->departure_members > 0) {
-    std::string times;
-    for (double t : r->departure_hits) times += (times.empty() ? "" : ", ") + fmt::format("{:g}", t);
-    notes->push_back(
-        r->departure_hits.empty()
-            ? fmt::format("no member of the departure design ({} members) reproduces every "
-                          "printed digit",
-                          r->departure_members)
-            : fmt::format("the departure design reproduces every printed digit at t_d = {} s "
-                          "({} of {} members)",
-                          times, r->departure_hits.size(), r->departure_members));
+  DesignNote(*r, notes);
+  const FigureMatch* grouped = nullptr;
+  const ShapeExplanation* best = nullptr;
+  if (group != nullptr) {
+    notes->push_back(GroupNote(*group));
+    best = group->explanation.Best();
+    // The group's best member reproduces this figure (whether or not it reproduces the others:
+    // the group's note says which).
+    if (group->error.empty() && best != nullptr)
+      for (const FigureMatch& f : best->best)
+        if (f.id == claim.id && f.printed > 0 && f.agreeing == f.printed) grouped = &f;
   }
-  if (group == nullptr) return;
-  notes->push_back(GroupNote(*group));
-  const ShapeExplanation* best = group->explanation.Best();
-  if (!group->explanation.Explained() || best == nullptr) return;
-  if (r->judgement.verdict != Verdict::kDiffers) return;
-  for (const FigureMatch& f : best->best) {
-    if (f.id != claim.id) continue;
-    Judgement j = Judge(claim.published, claim.tolerance, f.value);
-    if (j.verdict != Verdict::kReproduced) return;
-    j.exact = r->judgement.exact;
-    j.roundoff = r->judgement.roundoff;
-    j.verdict = Verdict::kRealisation;
-    r->judgement = j;
-    notes->push_back(fmt::format("realised by one departure at t_d = {:.4g} s ({}): {:.6g}",
-                                 best->best_t, best->shape.Label(), f.value));
+  if (r->judgement.verdict == Verdict::kDiffers) {
+    if (!r->departure_hits.empty())
+      RealiseByDeparture(claim, r->departure_values.front(),
+                         fmt::format("the departure design's member at t_d = {:g} s",
+                                     r->departure_hits.front()),
+                         r, notes);
+    else if (grouped != nullptr)
+      RealiseByDeparture(claim, grouped->value,
+                         fmt::format("one departure at t_d = {:.4g} s ({}), the group's "
+                                     "closest joint member",
+                                     best->best_t, best->shape.Label()),
+                         r, notes);
+    return;
+  }
+  if (r->judgement.verdict == Verdict::kRealisation && JudgedModeCount(r->judgement) == 1 &&
+      r->departure_hits.empty() && grouped == nullptr) {
+    r->judgement.verdict = Verdict::kDiffers;
+    notes->push_back(
+        "differs: only one member of the ensemble lands on the printed value, and no departure "
+        "reproduces it");
   }
 }
 
@@ -212,7 +261,10 @@ ClaimResult JudgeClaim(const Claim& claim, const StudySet& set, const std::vecto
         if (std::isnan(info.kick_t)) continue;
         ++r.departure_members;
         const std::optional<DigitAgreement> d = AgreeingDigits(claim.published, values[i]);
-        if (d && d->all()) r.departure_hits.push_back(info.kick_t);
+        if (d && d->all()) {
+          r.departure_hits.push_back(info.kick_t);
+          r.departure_values.push_back(values[i]);
+        }
       }
       analysis = AnalyseFigure(*measured, values, on_invariant);
     }

@@ -22,6 +22,7 @@ struct ClaimResult {
   // The departure-design members (kicked during the run) that reproduce every printed digit:
   // their departure times, and how many such members the ensemble has.
   std::vector<double> departure_hits;
+  std::vector<double> departure_values;  // the claim's value in each of them
   int departure_members = 0;
   std::string note;  // reason, measurement problem, round-off ensemble, ...
   // True when the claim was expected to reproduce and did not (what --strict fails on).

@@ -238,13 +238,13 @@ def tiny_data(tmp_path):
 
 
 def test_work_beyond_the_default_limit_names_the_argument_that_raises_it(cli):
-    # 33 runs (two realisations of 16) of 1e9 steps: refused before anything runs, by the CLI
-    # and here alike.
+    # 53 runs (two realisations of 16, and the plain run's 20 departure members) of 1e9 steps:
+    # refused before anything runs, by the CLI and here alike.
     huge = dict(scheme="sta-sign", kp=1600, kv=1100, L=20, dt=1e-8, T=10,
                 realisations="plain,order-b")
     with pytest.raises(ValueError) as e:
         obsverify.roundoff(**huge)
-    assert str(e.value) == ("the ensemble needs 3.3e+10 steps in all (T / dt summed over the "
+    assert str(e.value) == ("the ensemble needs 5.3e+10 steps in all (T / dt summed over the "
                             "simulations), more than the limit of 20000000000 (max_total_steps "
                             "raises it)")
     assert str(e.value) == as_python(cli_error(
@@ -253,21 +253,21 @@ def test_work_beyond_the_default_limit_names_the_argument_that_raises_it(cli):
 
 
 def test_max_runs_refuses_a_roundoff_beyond_it_and_lets_it_run_within(cli):
-    # Counted as the exact run and a member per size and sign: four simulations.
+    # Counted as the exact run, a member per size and sign, and the 20 departure members.
     with pytest.raises(ValueError) as e:
         obsverify.roundoff(**TINY_ROUNDOFF, max_runs=3)
-    assert str(e.value) == ("the ensemble needs 4 simulations, more than the limit of 3 "
+    assert str(e.value) == ("the ensemble needs 24 simulations, more than the limit of 3 "
                             "(max_runs raises it)")
     assert str(e.value) == as_python(cli_error(cli, "roundoff", *TINY_ROUNDOFF_ARGS,
                                                "--max-runs", 3))
-    r = obsverify.roundoff(**TINY_ROUNDOFF, max_runs=4)
+    r = obsverify.roundoff(**TINY_ROUNDOFF, max_runs=24)
     assert r["runs"]
-    assert r == cli.json("roundoff", *TINY_ROUNDOFF_ARGS, "--max-runs", 4)
-    # 4 x 200 steps.
-    with pytest.raises(ValueError, match=r"^the ensemble needs 800 steps in all .* more than the "
-                                         r"limit of 799 \(max_total_steps raises it\)$"):
-        obsverify.roundoff(**TINY_ROUNDOFF, max_total_steps=799)
-    assert obsverify.roundoff(**TINY_ROUNDOFF, max_total_steps=800) == r
+    assert r == cli.json("roundoff", *TINY_ROUNDOFF_ARGS, "--max-runs", 24)
+    # 24 x 200 steps.
+    with pytest.raises(ValueError, match=r"^the ensemble needs 4.8e\+03 steps in all .* more than the "
+                                         r"limit of 4799 \(max_total_steps raises it\)$"):
+        obsverify.roundoff(**TINY_ROUNDOFF, max_total_steps=4799)
+    assert obsverify.roundoff(**TINY_ROUNDOFF, max_total_steps=4800) == r
 
 
 def test_max_runs_and_max_total_steps_bound_a_study(cli, tmp_path):
