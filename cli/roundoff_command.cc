@@ -97,7 +97,7 @@ RoundoffOptions ParseRoundoffOptions(const RoundoffArgs& a) {
     o.magnitudes.push_back(m == "ulp" ? 0.0 : ParseNumber("--magnitudes", m));
   o.scale = a.scale;
   o.departure_points = a.departure_points;
-  if (!a.kick_times.empty())
+  if (a.kick_times_given || !a.kick_times.empty())
     for (const std::string& t : Split(a.kick_times))
       o.kick_times.push_back(ParseNumber("--kick-times", t));
   o.departure_shapes = ParseKickShapes(a.kick_states, a.kick_sizes, a.kick_signs);
@@ -236,8 +236,7 @@ int RunRoundoff(const RoundoffArgs& args) {
   }
   if (run.explanation && !args.json)
     fmt::print("  departure windows ({} members, to one step of {:g} s): {}\n",
-               run.explanation->members, run.explanation->resolution,
-               run.explanation->Describe());
+               run.explanation->members, run.explanation->resolution, run.explanation->Describe());
   // An ensemble without a summary is a numerical outcome, not bad input: exit 1, as a failed
   // simulate run.
   PrintNotes(run.notes);
@@ -251,6 +250,11 @@ RoundoffRun ComputeRoundoff(const RoundoffArgs& args) {
   RoundoffRun run;
   std::tie(run.config, run.options) = BuildLoop(args, &run.notes);
   const RoundoffOptions ro = ParseRoundoffOptions(args);
+  for (double t : ro.kick_times)
+    if (KickStep(t, run.options.dt) < 0 ||
+        KickStep(t, run.options.dt) >= GridSteps(run.options.T, run.options.dt))
+      throw UsageError(fmt::format("--kick-times: {:g} s is not before the last step of T = {:g} s",
+                                   t, run.options.T));
   run.match = ParseMatch(args.match);
   if (args.explain && run.match.empty())
     throw UsageError("--explain needs --match (the figures to explain)");
@@ -341,8 +345,9 @@ void RegisterRoundoff(CLI::App& app, Action* action) {
   sub->add_option("--departure-points", args->departure_points,
                   "Members kicked during the run at j T / N, j = 0..N-1 (runs that start on "
                   "the invariant; 0: none) [10]");
-  sub->add_option("--kick-times", args->kick_times,
-                  "Departure times in seconds, e.g. 3.3,3.4 (replaces --departure-points)");
+  CLI::Option* kick_times =
+      sub->add_option("--kick-times", args->kick_times,
+                      "Departure times in seconds, e.g. 3.3,3.4 (replaces --departure-points)");
   sub->add_option("--kick-states", args->kick_states,
                   "States kicked during the run: x1 | x2 | eo | xh2 [xh2]");
   sub->add_option("--kick-sizes", args->kick_sizes,
@@ -358,7 +363,10 @@ void RegisterRoundoff(CLI::App& app, Action* action) {
   sub->add_option("--threads", args->threads, "Worker threads [hardware concurrency]");
   AddWorkLimitOptions(sub, &args->limits);
   sub->add_flag("--json", args->json, "Print one JSON object instead of a table");
-  sub->callback([args, action] { *action = [args]() { return RunRoundoff(*args); }; });
+  sub->callback([args, action, kick_times] {
+    args->kick_times_given = kick_times->count() > 0;
+    *action = [args]() { return RunRoundoff(*args); };
+  });
 }
 
 }  // namespace obsverify::cli

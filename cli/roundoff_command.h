@@ -27,7 +27,8 @@ struct RoundoffArgs : LoopArgs {
   double scale = 1.0;
   // The departure-time design (studies/roundoff.h): uniform points, or explicit times.
   int departure_points = 10;
-  std::string kick_times;  // "3.3,3.4": replaces the uniform points
+  std::string kick_times;         // "3.3,3.4": replaces the uniform points
+  bool kick_times_given = false;  // --kick-times was given (an empty list is refused)
   std::string kick_states = "xh2";
   std::string kick_sizes = "1e-15";
   std::string kick_signs = "+,-";

@@ -14,7 +14,8 @@ nlohmann::json DepartureJson(const ClaimResult& r) {
   const ExplainGroup& g = *r.group;
   nlohmann::json windows = nlohmann::json::array();
   for (const ShapeExplanation& s : g.explanation.shapes)
-    for (const Window& w : s.windows) windows.push_back({{"shape", s.shape.Label()}, {"lo", w.lo}, {"hi", w.hi}});
+    for (const Window& w : s.windows)
+      windows.push_back({{"shape", s.shape.Label()}, {"lo", w.lo}, {"hi", w.hi}});
   j["group"] = {{"id", g.id},
                 {"explained", g.error.empty() && g.explanation.Explained()},
                 {"description", g.error.empty() ? g.explanation.Describe() : g.error},

@@ -184,7 +184,10 @@ nlohmann::json DepartureSweepsJson(const StudyResults& s) {
                         {"fit_points", f.points},
                         {"points", points}});
     }
-    out.push_back({{"id", d.id}, {"label", d.label}, {"run", d.run}, {"fit_from", d.fit_from},
+    out.push_back({{"id", d.id},
+                   {"label", d.label},
+                   {"run", d.run},
+                   {"fit_from", d.fit_from},
                    {"sweeps", sweeps}});
   }
   return out;

@@ -161,9 +161,8 @@ std::vector<FigureMatch> MatchFigures(const std::vector<ExplainRun>& runs,
       const std::optional<DigitAgreement> d = AgreeingDigits(f.printed, f.unit, m.value);
       m.printed = d ? d->printed : 0;
       m.agreeing = d ? d->agreeing : 0;
-      m.miss = std::isfinite(m.value)
-                   ? std::abs(m.value - f.printed) / f.unit
-                   : std::numeric_limits<double>::infinity();
+      m.miss = std::isfinite(m.value) ? std::abs(m.value - f.printed) / f.unit
+                                      : std::numeric_limits<double>::infinity();
       out.push_back(std::move(m));
     }
   }
@@ -177,7 +176,6 @@ double WorstMiss(const std::vector<FigureMatch>& m) {
   for (const FigureMatch& f : m) w = std::max(w, f.miss);
   return w;
 }
-
 
 // Cells a candidate is split into at each level of the refinement: the lane width of the
 // departure runner, so that one level's new steps of one run fill its lanes.
@@ -255,7 +253,8 @@ class ShapeSearch {
     double w = 0;
     for (std::size_t r = 0; r < runs_.size(); ++r) {
       if (!memo_[r].contains(k)) continue;
-      for (const Point& p : Points(r, k)) w = std::max(w, std::isnan(p.d) ? INFINITY : std::abs(p.d));
+      for (const Point& p : Points(r, k))
+        w = std::max(w, std::isnan(p.d) ? INFINITY : std::abs(p.d));
     }
     return w;
   }
@@ -289,7 +288,8 @@ class ShapeSearch {
 
   ShapeExplanation Run(const std::vector<long>& coarse) {
     std::vector<std::pair<long, long>> cells;
-    for (std::size_t j = 0; j + 1 < coarse.size(); ++j) cells.emplace_back(coarse[j], coarse[j + 1]);
+    for (std::size_t j = 0; j + 1 < coarse.size(); ++j)
+      cells.emplace_back(coarse[j], coarse[j + 1]);
     Evaluate(0, coarse);  // the whole coarse grid of the first run, for the best miss too
     cells = Filter(std::move(cells));
     const long coarse_members = members_;  // the budget counts the refinement only
@@ -375,7 +375,8 @@ class ShapeSearch {
     double best = std::numeric_limits<double>::infinity();
     for (const auto& [k, res] : memo_[0]) {
       double w = 0;
-      for (const Point& p : Points(0, k)) w = std::max(w, std::isnan(p.d) ? INFINITY : std::abs(p.d));
+      for (const Point& p : Points(0, k))
+        w = std::max(w, std::isnan(p.d) ? INFINITY : std::abs(p.d));
       if (w < best) {
         best = w;
         best_k = k;
@@ -452,7 +453,8 @@ Explanation ExplainByDeparture(const std::vector<ExplainRun>& runs, const Explai
     const double t = options.t_begin + static_cast<double>(j) * options.coarse_step;
     if (!(t < t_end)) break;
     const long k = KickStep(t, h);
-    if (static_cast<double>(k) * h < T && (coarse.empty() || k > coarse.back())) coarse.push_back(k);
+    if (static_cast<double>(k) * h < T && (coarse.empty() || k > coarse.back()))
+      coarse.push_back(k);
   }
   std::vector<std::unique_ptr<DepartureRunner>> runners(runs.size());
   ParallelFor(static_cast<long>(runs.size()), options.threads, [&](long r) {
@@ -492,7 +494,8 @@ std::string Windows(const std::vector<Window>& w) {
   std::string s;
   for (const Window& x : w) {
     if (!s.empty()) s += " U ";
-    s += x.lo == x.hi ? fmt::format("{{{:.4g}}}", x.lo) : fmt::format("[{:.4g}, {:.4g}]", x.lo, x.hi);
+    s += x.lo == x.hi ? fmt::format("{{{:.4g}}}", x.lo)
+                      : fmt::format("[{:.4g}, {:.4g}]", x.lo, x.hi);
   }
   return s;
 }
@@ -512,8 +515,9 @@ std::string Explanation::Describe() const {
   }
   const ShapeExplanation* b = Best();
   if (b == nullptr || b->best.empty()) return "no single departure explains them";
-  std::string s = fmt::format("no single departure explains them; closest t_d = {:.4g} s ({}):",
-                              b->best_t, b->shape.Label());
+  std::string s =
+      fmt::format("no single departure explains them; closest t_d = {:.4g} s ({}):", b->best_t,
+                  b->shape.Label());
   for (const FigureMatch& f : b->best)
     s += fmt::format(" {} {:.6g} ({} of {} digits)", f.id, f.value, f.agreeing, f.printed);
   return s;

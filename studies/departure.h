@@ -69,8 +69,7 @@ struct DepartureSweepResult {
 std::vector<DepartureSweepResult> DepartureSweep(const LoopConfig& base,
                                                  const SimulationOptions& options,
                                                  const std::vector<KickShape>& shapes,
-                                                 const std::vector<double>& times,
-                                                 int threads = 0);
+                                                 const std::vector<double>& times, int threads = 0);
 
 // n departure times uniform over [t0, t1): t0 + j (t1 - t0) / n, j = 0 .. n-1.
 std::vector<double> UniformTimes(double t0, double t1, int n);
@@ -153,7 +152,7 @@ struct ShapeExplanation {
 struct Explanation {
   std::vector<ShapeExplanation> shapes;
   std::vector<std::string> run_ids;
-  long members = 0;  // member runs computed
+  long members = 0;       // member runs computed
   double resolution = 0;  // the coarsest window resolution of any shape (h when all are exact)
   bool Explained() const;
   // The shape with the best worst-figure miss (the first on ties); nullptr if none.

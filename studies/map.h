@@ -83,8 +83,8 @@ struct MapOptions {
   MapPoints points = MapPoints::kExact;
   // The members of every ensemble: the t = 0 design (departures are studied per run).
   RoundoffOptions roundoff = NoDepartures();
-  int threads = 0;           // ParallelFor's: 0 = hardware concurrency
-  WorkLimits limits = {};    // the most simulations and steps the map may take
+  int threads = 0;         // ParallelFor's: 0 = hardware concurrency
+  WorkLimits limits = {};  // the most simulations and steps the map may take
 
   bool Ensembles() const { return points != MapPoints::kExact; }
   // Every point's configuration is checked as the simulator would check it; the message names

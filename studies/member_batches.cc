@@ -32,7 +32,7 @@ std::vector<MemberBatch> BatchMembers(const LoopConfig& base, const SimulationOp
   std::vector<SimulationJob> jobs;
   std::vector<int> index;  // member of each job
   jobs.reserve(members.size());
-  std::vector<MemberBatch> departures;  // one per realisation, in order of appearance
+  std::vector<MemberBatch> departures;            // one per realisation, in order of appearance
   std::vector<std::pair<int, Arithmetic>> where;  // job count before it, its realisation
   for (int i = 0; i < static_cast<int>(members.size()); ++i) {
     const RoundoffMember& m = members[i];

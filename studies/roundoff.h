@@ -63,7 +63,8 @@ struct RoundoffMember {
   KickTarget target = KickTarget::kNone;
   double delta = 0;
   TimedKick kick;  // a kick during the run (target kNone), or inactive
-  std::string Label() const;  // "fused", "plain eo+1ulp", "order-b xh2-1e-13", "plain xh2+1e-15 @ 3 s"
+  std::string Label()
+      const;  // "fused", "plain eo+1ulp", "order-b xh2-1e-13", "plain xh2+1e-15 @ 3 s"
   LoopConfig Apply(const LoopConfig& base) const;
   SimulationOptions Apply(const SimulationOptions& base) const;
 };

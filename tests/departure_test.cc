@@ -119,7 +119,9 @@ TEST(ExplainByDeparture, WindowsAreExactlyTheStepsThatAgreeToThePrintedDigits) {
   const KickShape shape{3, 1e-15, 1};
   // The figures of a departure at 1.7 s, printed to 4 digits: the target the search must find.
   const SimulationResult target = Direct(c, o, shape.At(1.7));
-  ExplainRun run{"a", c, o,
+  ExplainRun run{"a",
+                 c,
+                 o,
                  {Figure("isc", Printed(target.metrics.isc, 4)),
                   Figure("itae", Printed(target.metrics.itae, 4))}};
   ExplainOptions eo;
@@ -243,7 +245,8 @@ TEST(DepartureSweepSpec, StudyFileErrorsNameTheEntry) {
        "every entry of 'states'"},
       {"[[run]]\nid = \"a\"\n[[departure_sweep]]\nid = \"s\"\nrun = \"a\"\nsigns = [2]\n",
        "every entry of 'signs'"},
-      {"[[run]]\nid = \"a\"\nsolver = \"cvode-bdf\"\n[[departure_sweep]]\nid = \"s\"\nrun = \"a\"\n",
+      {"[[run]]\nid = \"a\"\nsolver = \"cvode-bdf\"\n[[departure_sweep]]\nid = \"s\"\nrun = "
+       "\"a\"\n",
        "needs a fixed-step solver"},
   };
   for (const auto& c : cases) {
@@ -260,21 +263,23 @@ TEST(DepartureSweepSpec, StudyFileErrorsNameTheEntry) {
 }
 
 TEST(DepartureCli, KickTimesReachTheMembersAndExplainNeedsMatch) {
-  const test_support::CliRun r = RunCli(
-      {"roundoff", "--scheme", "sta-sign", "--kp", "1600", "--kv", "1100", "--L", "15", "--dt", "1e-3", "--T", "2",
-       "--realisations", "plain", "--kicks", "xh2", "--magnitudes", "1e-15", "--kick-times",
-       "0.5,1.5", "--json"});
+  const test_support::CliRun r = RunCli({"roundoff", "--scheme",       "sta-sign", "--kp",
+                                         "1600",     "--kv",           "1100",     "--L",
+                                         "15",       "--dt",           "1e-3",     "--T",
+                                         "2",        "--realisations", "plain",    "--kicks",
+                                         "xh2",      "--magnitudes",   "1e-15",    "--kick-times",
+                                         "0.5,1.5",  "--json"});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("\"kick_time\": 0.5"), std::string::npos) << r.out.substr(0, 400);
   EXPECT_NE(r.out.find("\"kick_time\": 1.5"), std::string::npos);
   const test_support::CliRun e =
-      RunCli({"roundoff", "--scheme", "sta-sign", "--kp", "1600", "--kv", "1100", "--L", "15", "--dt", "1e-3", "--T", "2",
-              "--explain"});
+      RunCli({"roundoff", "--scheme", "sta-sign", "--kp", "1600", "--kv", "1100", "--L", "15",
+              "--dt", "1e-3", "--T", "2", "--explain"});
   EXPECT_EQ(e.status, 2);
   EXPECT_NE(e.err.find("--explain needs --match"), std::string::npos) << e.err;
   const test_support::CliRun k =
-      RunCli({"roundoff", "--scheme", "sta-sign", "--kp", "1600", "--kv", "1100", "--L", "15", "--dt", "1e-3", "--T", "2",
-              "--kick-states", "u"});
+      RunCli({"roundoff", "--scheme", "sta-sign", "--kp", "1600", "--kv", "1100", "--L", "15",
+              "--dt", "1e-3", "--T", "2", "--kick-states", "u"});
   EXPECT_EQ(k.status, 2);
   EXPECT_NE(k.err.find("--kick-states: unknown state 'u'"), std::string::npos) << k.err;
 }

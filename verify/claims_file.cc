@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cctype>
-
 #include <set>
 
 #include "studies/spec/study_file.h"
@@ -86,11 +85,11 @@ std::vector<Claim> LoadClaims(const std::string& path) {
     if (!ids.insert(c.id).second) r.Fail(t->get("id"), ctx + ": duplicate id");
     if (c.id.find('/') != std::string::npos || c.id.find('{') != std::string::npos)
       r.Fail(t->get("id"), ctx + ": an id may not contain '/' or braces");
-    r.AllowOnly(*t,
-                {"id", "where", "quantity", "published", "tolerance", "tolerance_kind",
-                 "tolerance_reason", "ref", "formula", "args", "expr", "expect", "reason", "note",
-                 "explain_group"},
-                ctx);
+    r.AllowOnly(
+        *t,
+        {"id", "where", "quantity", "published", "tolerance", "tolerance_kind", "tolerance_reason",
+         "ref", "formula", "args", "expr", "expect", "reason", "note", "explain_group"},
+        ctx);
     c.where = *r.String(*t, "where", ctx, true);
     c.quantity = *r.String(*t, "quantity", ctx, true);
     const toml::node* pub = t->get("published");

@@ -27,9 +27,8 @@ namespace {
 std::pair<const StudyRun*, ExplainFigure> ClaimFigure(const Claim& c,
                                                       const std::vector<Study>& studies,
                                                       std::string* run_id) {
-  const auto ref = c.measure.kind == Measure::Kind::kReference
-                       ? ParseStudyReference(c.measure.text)
-                       : std::nullopt;
+  const auto ref = c.measure.kind == Measure::Kind::kReference ? ParseStudyReference(c.measure.text)
+                                                               : std::nullopt;
   if (!ref || ref->run.empty() || !MetricIndex(ref->metric))
     throw std::invalid_argument("claim '" + c.id +
                                 "': an explained claim must be a reference study/run.ise, "

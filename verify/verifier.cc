@@ -177,10 +177,10 @@ void ApplyDeparture(const Claim& claim, const ExplainGroup* group, ClaimResult* 
   }
   if (r->judgement.verdict == Verdict::kDiffers) {
     if (!r->departure_hits.empty())
-      RealiseByDeparture(claim, r->departure_values.front(),
-                         fmt::format("the departure design's member at t_d = {:g} s",
-                                     r->departure_hits.front()),
-                         r, notes);
+      RealiseByDeparture(
+          claim, r->departure_values.front(),
+          fmt::format("the departure design's member at t_d = {:g} s", r->departure_hits.front()),
+          r, notes);
     else if (grouped != nullptr)
       RealiseByDeparture(claim, grouped->value,
                          fmt::format("one departure at t_d = {:.4g} s ({}), the group's "

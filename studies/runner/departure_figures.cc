@@ -22,8 +22,8 @@ void RunDepartureSweeps(std::vector<StudyResults>& results, const RunnerOptions&
       for (std::size_t k = 0; k < n; ++k) jobs.push_back({s, i, k});
     }
   }
-  ProgressLine progress = ProgressLine::OnStderr("departure sweeps", static_cast<long>(jobs.size()),
-                                                 options.progress);
+  ProgressLine progress =
+      ProgressLine::OnStderr("departure sweeps", static_cast<long>(jobs.size()), options.progress);
   ParallelFor(
       static_cast<long>(jobs.size()), options.threads,
       [&](long j) {

@@ -122,7 +122,8 @@ void ApplyConfig(const TomlReader& r, const toml::table& t, std::string_view ctx
   if (auto v = r.Number(t, "roundoff_scale", ctx)) ro->scale = *v;
   if (auto v = r.Integer(t, "roundoff_departures", ctx)) {
     if (*v < 0 || *v > 100000)
-      r.Fail(t.get("roundoff_departures"), std::string(ctx) + ": roundoff_departures must be in [0, 100000]");
+      r.Fail(t.get("roundoff_departures"),
+             std::string(ctx) + ": roundoff_departures must be in [0, 100000]");
     ro->departure_points = *v;
   }
 }
