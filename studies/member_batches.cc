@@ -93,8 +93,6 @@ std::vector<SimulationResult> RunMemberBatch(const LoopConfig& base,
 
 static_assert(AggregateFieldCount<SimulationOptions>() == 12, "update SameOptions()");
 
-namespace {
-
 // Every field of the options, doubles bit for bit (so that an unset NaN equals an unset NaN).
 std::string OptionsBytes(const SimulationOptions& o) {
   ByteWriter w;
@@ -112,6 +110,8 @@ std::string OptionsBytes(const SimulationOptions& o) {
   w.Enum(o.jacobian);
   return w.Take();
 }
+
+namespace {
 
 // Two runs that LanesSupport each may share a batch exactly when their options are the same and
 // so are their scheme and reference (LanesSupport of the pair): this key says both at once.

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <span>
+#include <string>
 #include <vector>
 
 #include "models/loop_config.h"
@@ -72,6 +73,8 @@ std::vector<SimulationResult> RunJobBatch(std::span<const SimulationJob> jobs,
 // Whether two runs' options agree in every field, doubles bit for bit (so that an unset NaN
 // equals an unset NaN): the condition for sharing a lane batch.
 bool SameOptions(const SimulationOptions& a, const SimulationOptions& b);
+// Every field of the options, doubles bit for bit: the bytes SameOptions compares.
+std::string OptionsBytes(const SimulationOptions& o);
 
 // A batch's results with their codec (studies/byte_codec.h), for DistributedFor.
 struct BatchResults {

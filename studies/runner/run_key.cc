@@ -1,6 +1,7 @@
 #include "studies/runner/run_key.h"
 
 #include "studies/byte_codec.h"
+#include "studies/member_batches.h"
 
 namespace obsverify {
 
@@ -10,7 +11,6 @@ static_assert(AggregateFieldCount<LoopConfig>() == 15, "update RunKey()");
 static_assert(AggregateFieldCount<TimedKick>() == 5, "update RunKey()");
 static_assert(AggregateFieldCount<PlantParams>() == 6, "update RunKey()");
 static_assert(AggregateFieldCount<ControlGains>() == 2, "update RunKey()");
-static_assert(AggregateFieldCount<SimulationOptions>() == 12, "update RunKey()");
 
 std::string RunKey(const LoopConfig& c, const SimulationOptions& o) {
   ByteWriter w;
@@ -36,19 +36,7 @@ std::string RunKey(const LoopConfig& c, const SimulationOptions& o) {
   for (double v : c.x0) w.F64(v);
   for (double v : {c.kick.t, c.kick.size, c.kick.sign, c.kick.scale}) w.F64(v);
   w.I64(c.kick.state);
-  w.Str(o.solver);
-  w.F64(o.dt);
-  w.F64(o.T);
-  w.F64(o.t_from);
-  w.F64(o.sup_from);
-  w.F64(o.rtol);
-  w.F64(o.atol);
-  w.Str(o.plant_solver);
-  w.I64(o.max_steps);
-  w.F64(o.divergence_bound);
-  w.Enum(o.arithmetic);
-  w.Enum(o.jacobian);
-  return w.Take();
+  return w.Take() + OptionsBytes(o);
 }
 
 }  // namespace obsverify
