@@ -218,6 +218,11 @@ TEST(Realisations, FusedPathFactsTakenInsideAreTheRecordedOnes) {
 // recorded route gives the same bits.
 TEST(Realisations, FusedExactRunDepartsWhereTheRecordingSaysSo) {
   if (!CpuHasFma()) GTEST_SKIP() << "no FMA on this CPU: --arith fused is refused";
+#if defined(__SANITIZE_ADDRESS__)
+  // The sanitizer build contracts the plant and the observer alike: its fused run stays on
+  // eo = 0 (tests/cli_studies_test.cc says the same), so there is no departure to compare.
+  GTEST_SKIP() << "the sanitizer build's fused run does not leave eo = 0";
+#endif
   const double h = 1e-3;
   SimulationOptions o = Options(Arithmetic::kFused);
   o.T = 20;
