@@ -23,6 +23,16 @@ struct TimedKick {
   bool active() const { return !std::isnan(t); }
 };
 
+// A kick of `state` by sign * size (size 0: one unit of round-off) at time t, scale 1.
+inline TimedKick KickAt(double t, int state, double size, double sign) {
+  TimedKick k;
+  k.t = t;
+  k.state = state;
+  k.size = size;
+  k.sign = sign;
+  return k;
+}
+
 // The kicked value of a state x: the one formula every loop (scalar, lanes, fused) applies.
 inline double Kicked(const TimedKick& kick, double x) {
   const double delta =

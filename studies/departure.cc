@@ -37,14 +37,7 @@ std::string_view KickStateName(int state) {
   return state >= 0 && state < 4 ? kStateNames[state] : "state";
 }
 
-TimedKick KickShape::At(double t) const {
-  TimedKick k;
-  k.t = t;
-  k.state = state;
-  k.size = size;
-  k.sign = sign;
-  return k;
-}
+TimedKick KickShape::At(double t) const { return KickAt(t, state, size, sign); }
 
 std::string KickShape::Label() const {
   const char s = sign < 0 ? '-' : '+';

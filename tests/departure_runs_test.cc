@@ -79,12 +79,7 @@ SimulationOptions Options(const char* solver = "euler", double T = 2, double dt 
 }
 
 TimedKick Kick(double t, int state = 3, double size = 0, double sign = 1) {
-  TimedKick k;
-  k.t = t;
-  k.state = state;
-  k.size = size;
-  k.sign = sign;
-  return k;
+  return KickAt(t, state, size, sign);
 }
 
 LoopConfig WithKick(LoopConfig c, const TimedKick& k) {
