@@ -5,6 +5,7 @@
 // work on any registered model. The paper's loop is the model "pendulum", the default.
 #pragma once
 
+#include <array>
 #include <functional>
 #include <limits>
 #include <memory>
