@@ -35,6 +35,7 @@ struct ParameterRow {
   std::string_view schemes;
   std::string_view choices;  // kChoice: the accepted words, comma-separated
   bool axis = false;         // may be a map or sweep axis (kReal only)
+  bool required = false;     // has no default: a front end refuses a run without it
   // Validation of a kReal or kInteger value, and of each entry of a kPair: finite, and within
   // [min, max]; with positive, also > 0.
   double min = -std::numeric_limits<double>::infinity();
