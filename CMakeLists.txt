@@ -101,12 +101,16 @@ include(cmake/ObsverifyPython.cmake)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # The folders are the pipeline, one library each, with one-way dependencies:
-#   models <- solvers <- studies <- replay <- studies/spec <- studies/runner <- verify
-#          <- reports <- cli
+#   io <- models <- solvers <- studies <- replay <- studies/spec <- studies/runner <- verify
+#      <- reports <- cli
+# io is generic file safety (bounded reading, atomic writes, owned folders) that every layer
+# may use. replay sits below studies/spec and studies/runner because a study file can describe
+# a synthesised rig run ([[rig_run]]: spec/ reads its options into replay's RigSynthOptions and
+# runner/ synthesises and replays it); the rig tools themselves need only studies/ and io/.
 # Each library sees only the headers of its own layer and of the layers below it: its include
 # path is a view (build/layers/<target>/) holding links to exactly those headers, so a wrong
 # include fails the build, also from the header-only templates.
-set(OBSVERIFY_LAYERS models solvers studies replay studies/spec studies/runner verify reports cli)
+set(OBSVERIFY_LAYERS io models solvers studies replay studies/spec studies/runner verify reports cli)
 function(obsverify_layer target layer)
   set(view ${CMAKE_BINARY_DIR}/layers/${target})
   file(REMOVE_RECURSE ${view})
@@ -128,6 +132,7 @@ function(obsverify_layer target layer)
   target_link_libraries(${target} PUBLIC $<BUILD_INTERFACE:obsverify_warnings>)
 endfunction()
 
+add_subdirectory(io)
 add_subdirectory(models)
 add_subdirectory(solvers)
 add_subdirectory(studies)

@@ -6,8 +6,8 @@
 #include "cli/cli_util.h"
 #include "cli/commands.h"
 #include "cli/mpi_session.h"
+#include "io/signal_cleanup.h"
 #include "studies/job_exchange.h"
-#include "studies/signal_cleanup.h"
 
 namespace {
 

@@ -8,7 +8,7 @@
 #include "cli/cli_util.h"
 #include "cli/commands.h"
 #include "cli/roundoff_command.h"
-#include "replay/atomic_file.h"
+#include "io/atomic_file.h"
 #include "reports/map_report.h"
 #include "studies/job_exchange.h"
 #include "studies/progress.h"

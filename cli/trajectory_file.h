@@ -1,6 +1,6 @@
 // simulate --trajectory FILE.csv (docs/cli.md §6.5): a run's samples streamed to CSV, one row
 // per sample as the solver produces it (never all held in memory), through the atomic writer
-// (replay/atomic_file.h): a temporary file in FILE's directory that is renamed over FILE only
+// (io/atomic_file.h): a temporary file in FILE's directory that is renamed over FILE only
 // when the run and every write succeeded. A half-written file is never left behind, a replaced
 // FILE keeps its mode, and the tool never removes a file it did not write. The size of a
 // recording is bounded (TrajectoryLimit), for the file and for Python's arrays alike.
@@ -11,8 +11,8 @@
 #include <string>
 #include <string_view>
 
+#include "io/atomic_file.h"
 #include "models/loop_config.h"
-#include "replay/atomic_file.h"
 #include "solvers/simulate.h"
 #include "solvers/trajectory.h"
 

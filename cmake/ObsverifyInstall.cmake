@@ -9,9 +9,9 @@ set(OBSVERIFY_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/obsverify)
 
 # Library target -> exported name (obsverify::<name>).
 set(OBSVERIFY_INSTALLED_TARGETS
-    obsverify_models:models obsverify_rosenbrock4:rosenbrock4 obsverify_solvers:solvers
-    obsverify_studies:studies obsverify_replay:replay obsverify_spec:spec
-    obsverify_runner:runner obsverify_verify:verify)
+    obsverify_io:io obsverify_models:models obsverify_rosenbrock4:rosenbrock4
+    obsverify_solvers:solvers obsverify_studies:studies obsverify_replay:replay
+    obsverify_spec:spec obsverify_runner:runner obsverify_verify:verify)
 set(targets)
 foreach(pair IN LISTS OBSVERIFY_INSTALLED_TARGETS)
   string(REPLACE ":" ";" pair ${pair})
@@ -30,7 +30,7 @@ install(EXPORT obsverifyTargets NAMESPACE obsverify:: DESTINATION ${OBSVERIFY_IN
 set(OBSVERIFY_PRIVATE_HEADERS
     solvers/simulate_loop.h  # the per-observer instantiations behind Simulate(LoopConfig)
     solvers/system_step.h)   # the replay's stepping of a rig plant
-foreach(dir models solvers studies studies/spec studies/runner replay verify)
+foreach(dir io models solvers studies studies/spec studies/runner replay verify)
   file(GLOB headers RELATIVE ${PROJECT_SOURCE_DIR} CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${dir}/*.h)
   list(REMOVE_ITEM headers ${OBSVERIFY_PRIVATE_HEADERS})
   install(FILES ${headers} DESTINATION ${OBSVERIFY_INSTALL_INCLUDEDIR}/${dir})

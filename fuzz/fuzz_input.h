@@ -1,5 +1,5 @@
 // The harnesses' shared piece: the loaders under test take a path, so an input is written to a
-// file of this process first and read back through the real path (replay/input_file.h), as
+// file of this process first and read back through the real path (io/input_file.h), as
 // the tool reads it.
 #pragma once
 

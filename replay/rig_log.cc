@@ -20,8 +20,8 @@
 #include <optional>
 #include <system_error>
 
-#include "replay/atomic_file.h"
-#include "replay/input_file.h"
+#include "io/atomic_file.h"
+#include "io/input_file.h"
 
 namespace obsverify {
 namespace {

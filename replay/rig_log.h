@@ -26,7 +26,7 @@ namespace obsverify {
 
 // Bounds on what a log may hold, so that a malformed or hostile file is refused before it
 // costs memory or time (docs/rig_log_format.md). The file size is bounded by kMaxRigLogBytes
-// (replay/input_file.h).
+// (io/input_file.h).
 inline constexpr std::size_t kMaxRigLogColumns = 256;         // header columns
 inline constexpr std::size_t kMaxRigLogLineBytes = 64 << 10;  // one line, 64 KiB
 inline constexpr std::size_t kMaxRigLogMetadata = 1000;       // "# key: value" lines
@@ -105,7 +105,7 @@ RigLog ReadRigLog(const std::string& path);
 // The exact text of a log: metadata entries, header, rows. Doubles are written in their
 // shortest round-trip form, so reading the text back gives the same numbers bit for bit.
 std::string FormatRigLog(const RigLog& log);
-// Writes FormatRigLog to path via a unique temporary file and a rename (replay/atomic_file.h):
+// Writes FormatRigLog to path via a unique temporary file and a rename (io/atomic_file.h):
 // nothing is half-written, no other file is touched, a symbolic link is written through.
 // Throws FileWriteError (a std::runtime_error) if the file cannot be written.
 void WriteRigLog(const RigLog& log, const std::string& path);

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "studies/signal_cleanup.h"
+#include "io/signal_cleanup.h"
 
 namespace obsverify {
 namespace {

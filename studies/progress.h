@@ -1,6 +1,6 @@
 // A progress line for long work (a map, verify, reproduce, a study): "obsverify: map 12/36,
 // about 4 s left", redrawn in place with '\r' and cleared at the end, or by the signal that
-// ends the run (studies/signal_cleanup.h). It is shown only where the caller says so (the CLI:
+// ends the run (io/signal_cleanup.h). It is shown only where the caller says so (the CLI:
 // stderr is a terminal and --no-progress was not given), never on stdout, so it cannot change
 // what a command prints.
 #pragma once

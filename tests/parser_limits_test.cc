@@ -12,7 +12,7 @@
 #include <fstream>
 #include <string>
 
-#include "replay/input_file.h"
+#include "io/input_file.h"
 #include "replay/rig_log.h"
 #include "studies/spec/expression.h"
 #include "studies/spec/study_file.h"

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "replay/input_file.h"
+#include "io/input_file.h"
 #include "studies/spec/toml_text.h"
 #include "studies/spec/user_text.h"
 

@@ -1,4 +1,4 @@
-#include "studies/signal_cleanup.h"
+#include "io/signal_cleanup.h"
 
 #include <limits.h>
 #include <signal.h>

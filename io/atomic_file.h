@@ -12,7 +12,7 @@
 #include <string>
 #include <string_view>
 
-#include "studies/signal_cleanup.h"
+#include "io/signal_cleanup.h"
 
 namespace obsverify {
 

@@ -1,4 +1,4 @@
-#include "replay/atomic_file.h"
+#include "io/atomic_file.h"
 
 #include <fcntl.h>
 #include <fmt/format.h>

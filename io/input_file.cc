@@ -1,4 +1,4 @@
-#include "replay/input_file.h"
+#include "io/input_file.h"
 
 #include <fcntl.h>
 #include <fmt/format.h>
