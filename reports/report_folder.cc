@@ -1,28 +1,35 @@
 #include "reports/report_folder.h"
 
-#include <dirent.h>
 #include <fcntl.h>
 #include <fmt/format.h>
-#include <limits.h>
-#include <signal.h>
 #include <stdio.h>
-#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
-#include <cstdint>
-#include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <set>
 #include <vector>
+
+#include "io/owned_folder.h"
 
 namespace obsverify::cli {
 namespace {
 
 namespace fs = std::filesystem;
+using io::Errno;
+using io::Fd;
+using io::Foreign;
+using io::IsMountPoint;
+using io::ListAt;
+using io::Manifest;
+using io::OpenDirAt;
+using io::ProcessAlive;
+using io::RemoveContents;
+using io::Rename2;
+using io::SameFile;
+using io::StatAt;
 
 constexpr const char* kGenerator = "obsverify reproduce";
 constexpr const char* kStageInfix = ".partial-";
@@ -36,105 +43,11 @@ constexpr off_t kMaxMarkerBytes = 16 << 20;
 constexpr std::size_t kPidDigits = 10;
 
 std::string Quoted(const fs::path& p) { return fmt::format("'{}'", p.string()); }
-std::string Errno() { return std::strerror(errno); }
-
-// An open file descriptor, closed when it goes.
-class Fd {
- public:
-  Fd() = default;
-  explicit Fd(int fd) : fd_(fd) {}
-  Fd(Fd&& o) noexcept : fd_(std::exchange(o.fd_, -1)) {}
-  Fd& operator=(Fd&& o) noexcept {
-    if (this != &o) {
-      Reset();
-      fd_ = std::exchange(o.fd_, -1);
-    }
-    return *this;
-  }
-  Fd(const Fd&) = delete;
-  Fd& operator=(const Fd&) = delete;
-  ~Fd() { Reset(); }
-  int get() const { return fd_; }
-  bool ok() const { return fd_ >= 0; }
-
- private:
-  void Reset() {
-    if (fd_ >= 0) ::close(fd_);
-    fd_ = -1;
-  }
-  int fd_ = -1;
-};
-
-// A folder below `at`, never through a symbolic link (fails with ELOOP or ENOTDIR then).
-Fd OpenDirAt(int at, const std::string& name) {
-  return Fd(::openat(at, name.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC));
-}
-
-// The folder `rel` ("a/b", or "" for `at` itself) below `at`, no component a link.
-Fd OpenPathAt(int at, const std::string& rel) {
-  Fd cur(::fcntl(at, F_DUPFD_CLOEXEC, 0));
-  std::size_t pos = 0;
-  while (cur.ok() && pos < rel.size()) {
-    const std::size_t slash = std::min(rel.find('/', pos), rel.size());
-    cur = OpenDirAt(cur.get(), rel.substr(pos, slash - pos));
-    pos = slash + 1;
-  }
-  return cur;
-}
-
-// What is at `name` below `at`, links not followed; false (errno set) when it cannot be told.
-bool StatAt(int at, const std::string& name, struct stat* st) {
-  return ::fstatat(at, name.c_str(), st, AT_SYMLINK_NOFOLLOW) == 0;
-}
-
-bool SameFile(const struct stat& a, const struct stat& b) {
-  return a.st_dev == b.st_dev && a.st_ino == b.st_ino;
-}
-
-// The names in a folder (without "." and ".."); false (errno set) on an error.
-bool ListAt(int dirfd, std::vector<std::string>* names) {
-  const int dup = ::fcntl(dirfd, F_DUPFD_CLOEXEC, 0);
-  if (dup < 0) return false;
-  DIR* d = ::fdopendir(dup);
-  if (d == nullptr) {
-    ::close(dup);
-    return false;
-  }
-  ::rewinddir(d);
-  errno = 0;
-  while (const dirent* e = ::readdir(d)) {
-    const std::string name = e->d_name;
-    if (name != "." && name != "..") names->push_back(name);
-    errno = 0;
-  }
-  const int err = errno;
-  ::closedir(d);
-  errno = err;
-  return err == 0;
-}
-
-// A 64-bit FNV-1a hash in hexadecimal: a long name's stand-in.
-std::string HashHex(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char ch : s) h = (h ^ ch) * 1099511628211ull;
-  return fmt::format("{:016x}", h);
-}
-
-// `lead` + `name` + `suffix`, with room for `reserve` more bytes, within NAME_MAX: a long name
-// keeps its first bytes (whole UTF-8 characters) and gains a hash of the whole name.
-std::string FitName(const std::string& lead, const std::string& name, const std::string& suffix,
-                    std::size_t reserve) {
-  const std::size_t fixed = lead.size() + suffix.size() + reserve;
-  if (fixed + name.size() <= NAME_MAX) return lead + name + suffix;
-  std::size_t keep = NAME_MAX - fixed - 17;
-  while (keep > 0 && (static_cast<unsigned char>(name[keep]) & 0xC0) == 0x80) --keep;
-  return lead + name.substr(0, keep) + "~" + HashHex(name) + suffix;
-}
 
 std::string StagePrefix(const std::string& name) {
-  return FitName("", name, kStageInfix, kPidDigits);
+  return io::FitName("", name, kStageInfix, kPidDigits);
 }
-std::string LockName(const std::string& name) { return FitName(".", name, ".lock", 0); }
+std::string LockName(const std::string& name) { return io::FitName(".", name, ".lock", 0); }
 
 // "DIR/", "./DIR", "DIR/." and "DIR" are one folder: absolute, normal, no trailing separator.
 fs::path Normalised(const std::string& out) {
@@ -178,22 +91,6 @@ nlohmann::json ReadMarkerAt(int dirfd) {
   return j;
 }
 
-// A manifest entry: a relative path that stays inside the folder ("a/b.csv", not "../x",
-// "/etc/x", "a/./b", "" or the marker itself).
-bool SafeEntry(const std::string& entry) {
-  if (entry.empty() || entry.find('\0') != std::string::npos) return false;
-  const fs::path p(entry);
-  if (p.is_absolute() || p.has_root_name() || p.has_root_directory()) return false;
-  if (p.lexically_normal().generic_string() != entry) return false;
-  for (const fs::path& part : p)
-    if (part == ".." || part == "." || part.empty()) return false;
-  return entry != kReportMarker;
-}
-
-struct Manifest {
-  std::set<std::string> files, folders;
-};
-
 // The marker's manifest, every entry checked; throws OutputError naming the folder.
 Manifest ReadManifest(const nlohmann::json& marker, const fs::path& shown) {
   Manifest m;
@@ -202,7 +99,7 @@ Manifest ReadManifest(const nlohmann::json& marker, const fs::path& shown) {
       throw OutputError(fmt::format("refusing to replace {}: its {} has no '{}' list",
                                     Quoted(shown), kReportMarker, key));
     for (const nlohmann::json& e : marker[key]) {
-      if (!e.is_string() || !SafeEntry(e.get<std::string>()))
+      if (!e.is_string() || !io::SafeEntry(e.get<std::string>(), kReportMarker))
         throw OutputError(fmt::format(
             "refusing to replace {}: its {} lists {}, which is not a path inside the folder",
             Quoted(shown), kReportMarker, e.dump()));
@@ -223,42 +120,16 @@ bool StageName(const std::string& name, const std::string& prefix, pid_t* pid) {
   return *pid > 0;
 }
 
-// What a folder holds beyond its manifest: up to three names, and how many there are.
-struct Foreign {
-  std::vector<std::string> names;
-  std::size_t count = 0;
-  void Add(const std::string& rel) {
-    ++count;
-    if (names.size() < 3) names.push_back(rel);
-  }
-};
+// What a report folder holds at its top that its manifest does not list: the marker, and the
+// staging folders of runs on a mount point.
+bool ReportOwnEntry(const std::string& name, const struct stat& st) {
+  pid_t pid = 0;
+  return (name == kReportMarker && S_ISREG(st.st_mode)) ||
+         (S_ISDIR(st.st_mode) && StageName(name, kInnerStagePrefix, &pid));
+}
 
-// Walks the folder `dirfd` (at `prefix` in the report), descending only into listed
-// subfolders and never through a link; what the manifest does not list goes to `foreign`.
-// Staging folders of runs on a mount point, at the top, are skipped. False (errno) on an error.
-bool FindForeign(int dirfd, const std::string& prefix, const Manifest& m, Foreign* foreign) {
-  std::vector<std::string> names;
-  if (!ListAt(dirfd, &names)) return false;
-  std::sort(names.begin(), names.end());
-  for (const std::string& name : names) {
-    const std::string rel = prefix + name;
-    pid_t pid = 0;
-    struct stat st {};
-    if (!StatAt(dirfd, name, &st)) {
-      if (errno == ENOENT) continue;  // gone since it was listed
-      return false;
-    }
-    if (prefix.empty() && name == kReportMarker && S_ISREG(st.st_mode)) continue;
-    if (prefix.empty() && S_ISDIR(st.st_mode) && StageName(name, kInnerStagePrefix, &pid)) continue;
-    if (S_ISREG(st.st_mode) && m.files.count(rel)) continue;
-    if (S_ISDIR(st.st_mode) && m.folders.count(rel)) {
-      const Fd sub = OpenDirAt(dirfd, name);
-      if (sub.ok() && FindForeign(sub.get(), rel + "/", m, foreign)) continue;
-      if (sub.ok()) return false;  // an error below it
-    }
-    foreign->Add(rel);
-  }
-  return true;
+bool FindForeign(int dirfd, const Manifest& m, Foreign* foreign) {
+  return io::FindForeign(dirfd, "", m, ReportOwnEntry, foreign);
 }
 
 enum class TargetState { kAbsent, kEmpty, kReport };
@@ -281,7 +152,7 @@ TargetState Inspect(int parent, const std::string& name, const fs::path& shown, 
   if (!dir->ok()) throw OutputError("cannot inspect " + Quoted(shown) + ": " + Errno());
   const nlohmann::json marker = ReadMarkerAt(dir->get());
   Foreign foreign;
-  if (!FindForeign(dir->get(), "", Manifest{}, &foreign))
+  if (!FindForeign(dir->get(), Manifest{}, &foreign))
     throw OutputError("cannot inspect " + Quoted(shown) + ": " + Errno());
   struct stat m {};
   const bool marker_named = StatAt(dir->get(), kReportMarker, &m) || errno != ENOENT;
@@ -293,7 +164,7 @@ TargetState Inspect(int parent, const std::string& name, const fs::path& shown, 
         Quoted(shown), kReportMarker));
   *manifest = ReadManifest(marker, shown);
   foreign = Foreign{};
-  if (!FindForeign(dir->get(), "", *manifest, &foreign))
+  if (!FindForeign(dir->get(), *manifest, &foreign))
     throw OutputError("cannot inspect " + Quoted(shown) + ": " + Errno());
   if (foreign.count > 0) {
     std::string names;
@@ -305,66 +176,6 @@ TargetState Inspect(int parent, const std::string& name, const fs::path& shown, 
         Quoted(shown), names));
   }
   return TargetState::kReport;
-}
-
-// Splits "a/b/c" into "a/b" and "c".
-std::pair<std::string, std::string> SplitLast(const std::string& rel) {
-  const std::size_t slash = rel.rfind('/');
-  if (slash == std::string::npos) return {"", rel};
-  return {rel.substr(0, slash), rel.substr(slash + 1)};
-}
-
-// Removes `rel` below `dirfd` when it is what a report holds there (a regular file, or with
-// `folder` an empty folder), never through a link. Returns why it could not ("" when done or
-// already gone); what is not the tool's is left alone.
-std::string RemoveEntry(int dirfd, const std::string& rel, bool folder) {
-  const auto [up, leaf] = SplitLast(rel);
-  const Fd at = OpenPathAt(dirfd, up);
-  if (!at.ok()) return errno == ENOENT ? "" : fmt::format("'{}' is not a folder ({})", up, Errno());
-  struct stat st {};
-  if (!StatAt(at.get(), leaf, &st)) return errno == ENOENT ? "" : rel + ": " + Errno();
-  if (folder ? !S_ISDIR(st.st_mode) : !S_ISREG(st.st_mode))
-    return fmt::format("'{}' is not the {} obsverify wrote", rel, folder ? "folder" : "file");
-  if (::unlinkat(at.get(), leaf.c_str(), folder ? AT_REMOVEDIR : 0) == 0 || errno == ENOENT)
-    return "";
-  if (errno == ENOTEMPTY || errno == EEXIST)
-    return "'" + rel + "' holds what obsverify did not write";
-  return rel + ": " + Errno();
-}
-
-// Removes what the manifest lists from the folder `dirfd`: the files, then the listed folders
-// deepest first (each only when empty), then with `marker` the marker. Stops at the first entry
-// that is not the tool's and returns why ("" when everything went).
-std::string RemoveListed(int dirfd, const Manifest& m, bool marker) {
-  for (const std::string& f : m.files)
-    if (std::string why = RemoveEntry(dirfd, f, false); !why.empty()) return why;
-  std::vector<std::string> folders(m.folders.begin(), m.folders.end());
-  std::sort(folders.begin(), folders.end(), [](const std::string& a, const std::string& b) {
-    return std::count(a.begin(), a.end(), '/') > std::count(b.begin(), b.end(), '/');
-  });
-  for (const std::string& f : folders)
-    if (std::string why = RemoveEntry(dirfd, f, true); !why.empty()) return why;
-  return marker ? RemoveEntry(dirfd, kReportMarker, false) : "";
-}
-
-// Removes everything in the folder `dirfd` (links are removed, never followed), to a bounded
-// depth. Best effort: false when something stayed.
-bool RemoveContents(int dirfd, int depth) {
-  std::vector<std::string> names;
-  if (depth > 64 || !ListAt(dirfd, &names)) return false;
-  bool ok = true;
-  for (const std::string& name : names) {
-    struct stat st {};
-    if (!StatAt(dirfd, name, &st)) continue;
-    if (S_ISDIR(st.st_mode)) {
-      const Fd sub = OpenDirAt(dirfd, name);
-      ok = sub.ok() && RemoveContents(sub.get(), depth + 1) && ok;
-      ok = ::unlinkat(dirfd, name.c_str(), AT_REMOVEDIR) == 0 && ok;
-    } else {
-      ok = ::unlinkat(dirfd, name.c_str(), 0) == 0 && ok;
-    }
-  }
-  return ok;
 }
 
 // Removes a folder of ours at `name` below `parent`: a staging folder still marked partial goes
@@ -382,14 +193,13 @@ void RemoveOurs(int parent, const std::string& name) {
   try {
     const Manifest m = ReadManifest(marker, name);
     Foreign foreign;
-    if (!FindForeign(dir.get(), "", m, &foreign) || foreign.count > 0) return;
-    if (RemoveListed(dir.get(), m, true).empty()) ::unlinkat(parent, name.c_str(), AT_REMOVEDIR);
+    if (!FindForeign(dir.get(), m, &foreign) || foreign.count > 0) return;
+    if (io::RemoveListed(dir.get(), m, kReportMarker).empty())
+      ::unlinkat(parent, name.c_str(), AT_REMOVEDIR);
   } catch (const OutputError&) {
     // not a manifest we can trust: left alone
   }
 }
-
-bool ProcessAlive(pid_t pid) { return ::kill(pid, 0) == 0 || errno != ESRCH; }
 
 // Staging folders `prefix`PID in `dirfd` of runs no longer alive that carry our marker: a
 // killed run's leftovers.
@@ -401,29 +211,6 @@ void RemoveStaleStages(int dirfd, const std::string& prefix) {
     if (StageName(name, prefix, &pid) && pid != ::getpid() && !ProcessAlive(pid))
       RemoveOurs(dirfd, name);
   }
-}
-
-// Whether the folder `name` below `parent` is where a file system is mounted (it cannot be
-// renamed or removed then).
-bool IsMountPoint(int parent, const std::string& name) {
-#ifdef STATX_ATTR_MOUNT_ROOT
-  struct statx sx {};
-  if (::statx(parent, name.c_str(), AT_SYMLINK_NOFOLLOW, STATX_BASIC_STATS, &sx) == 0 &&
-      (sx.stx_attributes_mask & STATX_ATTR_MOUNT_ROOT) != 0)
-    return (sx.stx_attributes & STATX_ATTR_MOUNT_ROOT) != 0;
-#endif
-  struct stat d {
-  }, p{};
-  return StatAt(parent, name, &d) && S_ISDIR(d.st_mode) && ::fstat(parent, &p) == 0 &&
-         d.st_dev != p.st_dev;
-}
-
-// renameat2 with flags, or -1 with EINVAL where the file system or kernel has no such rename.
-int Rename2(int from_dir, const std::string& from, int to_dir, const std::string& to,
-            unsigned flags) {
-  const int rc = ::renameat2(from_dir, from.c_str(), to_dir, to.c_str(), flags);
-  if (rc != 0 && errno == ENOSYS) errno = EINVAL;
-  return rc;
 }
 
 nlohmann::json MarkerHead() {
@@ -447,29 +234,15 @@ std::function<void(const fs::path&)>& ReplaceHook() {
 }
 
 // The advisory lock on `.DIR.lock` beside the folder, held while a run replaces it: runs into
-// one --out replace it one at a time. The lock file stays (removing it would let a waiting run
-// and a new one lock two different files).
-class ReplaceLock {
- public:
-  ReplaceLock(int parent, const std::string& name, const fs::path& shown) {
-    const std::string lock = LockName(name);
-    fd_ = Fd(::openat(parent, lock.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644));
-    if (!fd_.ok() && errno == EACCES)
-      fd_ = Fd(::openat(parent, lock.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC));
-    struct stat st {};
-    if (!fd_.ok() || ::fstat(fd_.get(), &st) != 0 || !S_ISREG(st.st_mode))
-      throw OutputError(fmt::format("cannot lock {}: {}: {}", Quoted(shown),
-                                    Quoted(shown.parent_path() / lock),
-                                    fd_.ok() ? "not a regular file" : Errno()));
-    int rc = 0;
-    while ((rc = ::flock(fd_.get(), LOCK_EX)) != 0 && errno == EINTR) {
-    }
-    if (rc != 0) throw OutputError("cannot lock " + Quoted(shown) + ": " + Errno());
+// one --out replace it one at a time.
+io::FolderLock LockBeside(int parent, const std::string& name, const fs::path& shown) {
+  const std::string lock = LockName(name);
+  try {
+    return io::FolderLock(parent, lock, shown.string(), (shown.parent_path() / lock).string());
+  } catch (const io::FolderError& e) {
+    throw OutputError(e.what());
   }
-
- private:
-  Fd fd_;  // closing it releases the lock
-};
+}
 
 Fd OpenFolder(const fs::path& dir) {
   Fd fd(::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
@@ -511,7 +284,7 @@ void ExchangeAndRemove(int parent, int dir, const std::string& staged, const std
           "the report is in {}, but what it replaced changed before the replacement; it is "
           "now {} and was left there",
           Quoted(path_), Quoted(aside_path)));
-    std::string why = RemoveListed(dir, old, true);
+    std::string why = io::RemoveListed(dir, old, kReportMarker);
     if (why.empty() && ::unlinkat(parent, staged.c_str(), AT_REMOVEDIR) != 0)
       why =
           errno == ENOTEMPTY || errno == EEXIST ? "it holds what obsverify did not write" : Errno();
@@ -525,7 +298,7 @@ void ExchangeAndRemove(int parent, int dir, const std::string& staged, const std
   if (errno != EINVAL)
     throw OutputError("cannot move the report into " + Quoted(path_) + ": " + Errno());
   // No atomic exchange on this file system: the old report goes first, by the same rules.
-  if (const std::string why = RemoveListed(dir, old, true); !why.empty())
+  if (const std::string why = io::RemoveListed(dir, old, kReportMarker); !why.empty())
     throw OutputError(fmt::format("cannot replace {}: {}", Quoted(path_), why));
   if (::unlinkat(parent, name_.c_str(), AT_REMOVEDIR) != 0 ||
       ::renameat(parent, staged.c_str(), parent, name_.c_str()) != 0)
@@ -548,7 +321,7 @@ void ReplaceInPlace(int dir, const fs::path& stage, const fs::path& path_, const
   const Fd inner = OpenDirAt(dir, staged);
   if (!inner.ok()) fail(Quoted(stage) + ": " + Errno());
   if (::renameat(inner.get(), kUnionMarker, dir, kReportMarker) != 0) fail(Errno());
-  if (const std::string why = RemoveListed(dir, old, false); !why.empty()) fail(why);
+  if (const std::string why = io::RemoveListed(dir, old, ""); !why.empty()) fail(why);
   std::vector<std::string> names;
   if (!ListAt(inner.get(), &names)) fail(Errno());
   for (const std::string& name : names) {
@@ -623,7 +396,7 @@ void ReportFolder::Commit(const fs::path& stage) {
   const nlohmann::json marker = StageMarker(stage);
   WriteJson(stage / kReportMarker, marker);
   const Fd parent = OpenFolder(target_.parent_path());
-  const ReplaceLock lock(parent.get(), name_, path_);
+  const io::FolderLock lock = LockBeside(parent.get(), name_, path_);
   // Checked again, under the lock: the folder may have changed while the report was computed.
   Manifest old;
   Fd dir;
