@@ -140,7 +140,7 @@ void BM_SimulateProcess(benchmark::State& state, Scheme scheme) {
   if (IsSta(scheme)) argv.insert(argv.end(), {"--L", "15"});
   for (auto _ : state) {
     const double t0 = ChildrenCpuSeconds();
-    const cli::ProcessResult run = cli::RunProcess(argv);
+    const reports::ProcessResult run = reports::RunProcess(argv);
     const double t1 = ChildrenCpuSeconds();
     if (!run.ok()) state.SkipWithError(("simulate failed: " + run.error).c_str());
     state.SetIterationTime(t1 - t0);

@@ -10,6 +10,9 @@
 
 namespace obsverify::cli {
 
+using reports::ConvergenceJson;
+using reports::ConvergenceText;
+
 void RegisterConverge(CLI::App& app, Action* action) {
   struct Args : LoopArgs {
     std::string dts = "1e-3,5e-4,2.5e-4,1.25e-4";

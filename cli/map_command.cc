@@ -16,6 +16,12 @@
 #include "studies/spec/study_file.h"
 
 namespace obsverify::cli {
+
+using reports::Csv;
+using reports::MapJson;
+using reports::MapPointsTable;
+using reports::MapText;
+
 namespace {
 
 struct MapArgs {

@@ -14,6 +14,11 @@
 
 namespace obsverify::cli {
 
+using reports::OutputError;
+using reports::Reproduce;
+using reports::ReproduceOptions;
+using reports::ReproduceSummary;
+
 namespace {
 
 std::string Absolute(const std::string& dir) {

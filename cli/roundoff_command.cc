@@ -24,6 +24,11 @@
 #include "verify/verdict.h"
 
 namespace obsverify::cli {
+
+using reports::ConfigJson;
+using reports::EnsembleJson;
+using reports::NumberOrNull;
+
 namespace {
 
 // Why an ensemble has no summary: without its unperturbed run, or without a single member that

@@ -16,6 +16,9 @@
 #include "solvers/solver_registry.h"
 
 namespace obsverify::cli {
+
+using reports::SimulationJson;
+
 namespace {
 
 struct SimulateArgs : LoopArgs {

@@ -14,6 +14,9 @@
 
 namespace obsverify::cli {
 
+using reports::StudyResultsJson;
+using reports::StudyText;
+
 void RegisterStudy(CLI::App& app, Action* action) {
   struct Args {
     std::vector<std::string> files;

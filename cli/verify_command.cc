@@ -12,6 +12,8 @@
 
 namespace obsverify::cli {
 
+using reports::ClaimsJson;
+
 void RegisterVerify(CLI::App& app, Action* action) {
   struct Args {
     std::string data = DefaultDataDir();

@@ -241,7 +241,7 @@ py::tuple SimulateLoop(const py::dict& kw, bool trajectory, std::optional<double
     };
     const SimulationResult r = Simulate(config, options, trajectory ? &rec : nullptr);
     if (!r.note.empty()) notes.push_back(r.note);
-    j = cli::SimulationJson(config, options, r);
+    j = reports::SimulationJson(config, options, r);
   }
   py::object traj = py::none();
   if (trajectory) {
@@ -275,7 +275,7 @@ py::tuple Converge(const py::dict& kw, const std::string& dts, const std::string
     co.stop = stop;
     std::string error;
     if (!ValidateConvergence(config, options, co, &error)) throw UsageError(error);
-    j = cli::ConvergenceJson(RunConvergence(config, options, co));
+    j = reports::ConvergenceJson(RunConvergence(config, options, co));
   });
   return py::make_tuple(ToPython(j), NotesList(notes));
 }
@@ -317,7 +317,7 @@ py::object RunStudies(const std::vector<std::string>& files, int threads,
     options.limits = LimitsFrom(max_runs, max_total_steps);
     const StudySet set = StudySet::Run(studies, options);
     nlohmann::json all = nlohmann::json::array();
-    for (const StudyResults& s : set.results()) all.push_back(cli::StudyResultsJson(s));
+    for (const StudyResults& s : set.results()) all.push_back(reports::StudyResultsJson(s));
     j = {{"studies", all}};
   });
   return ToPython(j);
@@ -334,7 +334,7 @@ py::object Verify(const std::string& data, int threads, std::optional<long> max_
     options.limits = LimitsFrom(max_runs, max_total_steps);
     const std::unique_ptr<Verification> v =
         Verification::Run(data.empty() ? cli::DefaultDataDir() : data, options);
-    j = cli::ClaimsJson(*v);
+    j = reports::ClaimsJson(*v);
   });
   return ToPython(j);
 }

@@ -2,7 +2,7 @@
 
 #include "reports/study_json.h"
 
-namespace obsverify::cli {
+namespace obsverify::reports {
 
 namespace {
 
@@ -69,4 +69,4 @@ nlohmann::json ClaimsJson(const Verification& v) {
             {"unexpected", s.unexpected}}}};
 }
 
-}  // namespace obsverify::cli
+}  // namespace obsverify::reports

@@ -6,9 +6,9 @@
 
 #include "verify/verifier.h"
 
-namespace obsverify::cli {
+namespace obsverify::reports {
 
 nlohmann::json ClaimJson(const ClaimResult& r);
 nlohmann::json ClaimsJson(const Verification& v);
 
-}  // namespace obsverify::cli
+}  // namespace obsverify::reports

@@ -6,7 +6,7 @@
 #include "reports/study_json.h"
 #include "solvers/simulate.h"
 
-namespace obsverify::cli {
+namespace obsverify::reports {
 namespace {
 
 nlohmann::json Opt(const std::optional<double>& x) {
@@ -102,4 +102,4 @@ std::string ConvergenceText(const ConvergenceReport& r) {
   return s;
 }
 
-}  // namespace obsverify::cli
+}  // namespace obsverify::reports

@@ -5,9 +5,9 @@
 
 #include "studies/convergence.h"
 
-namespace obsverify::cli {
+namespace obsverify::reports {
 
 nlohmann::json ConvergenceJson(const ConvergenceReport& r);
 std::string ConvergenceText(const ConvergenceReport& r);
 
-}  // namespace obsverify::cli
+}  // namespace obsverify::reports

@@ -14,7 +14,7 @@
 #include "solvers/metric_names.h"
 #include "verify/departure_groups.h"
 
-namespace obsverify::cli {
+namespace obsverify::reports {
 namespace {
 
 std::string Num(double x) {
@@ -228,4 +228,4 @@ void DepartureSection(ReportContext& ctx) {
   }
 }
 
-}  // namespace obsverify::cli
+}  // namespace obsverify::reports

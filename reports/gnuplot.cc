@@ -9,7 +9,7 @@
 #include "reports/process.h"
 #include "studies/spec/user_text.h"
 
-namespace obsverify::cli {
+namespace obsverify::reports {
 
 bool GnuplotAvailable() {
   static const bool available = FoundInPath("gnuplot");
@@ -79,4 +79,4 @@ std::string RenderPlot(const Plot& plot, const std::string& dir) {
   return "";
 }
 
-}  // namespace obsverify::cli
+}  // namespace obsverify::reports

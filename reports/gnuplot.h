@@ -7,7 +7,7 @@
 #include <string_view>
 #include <vector>
 
-namespace obsverify::cli {
+namespace obsverify::reports {
 
 // Titles, labels and the file name are text: RenderPlot quotes them (GnuplotString). `style`
 // and `extra` are gnuplot commands, so they are built from the program's own literals only; a
@@ -37,4 +37,4 @@ std::string GnuplotString(std::string_view text);
 // Writes dir/<file>.dat* and renders dir/<file>.svg; returns "" or the reason it failed.
 std::string RenderPlot(const Plot& plot, const std::string& dir);
 
-}  // namespace obsverify::cli
+}  // namespace obsverify::reports

@@ -9,7 +9,7 @@
 #include "models/field_message.h"
 #include "reports/study_json.h"
 
-namespace obsverify::cli {
+namespace obsverify::reports {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -197,4 +197,4 @@ std::string MapText(const MapSpec& spec, const MapResult& r) {
   return s;
 }
 
-}  // namespace obsverify::cli
+}  // namespace obsverify::reports

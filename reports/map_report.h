@@ -13,7 +13,7 @@
 #include "studies/map.h"
 #include "studies/spec/map_spec.h"
 
-namespace obsverify::cli {
+namespace obsverify::reports {
 
 // {"id", "label", "study", "x": {"key", "values"}, "y", "metric", "value", "points", "ran",
 //  "reason", "simulations", "failed", "grid": [{"x", "y", "ok", "reason", "exact", "generic",
@@ -31,4 +31,4 @@ std::vector<std::pair<std::string, Heatmap>> MapHeatmaps(const MapSpec& spec, co
 // The map as text grids (rows y from the top, columns x) and the failed points with reasons.
 std::string MapText(const MapSpec& spec, const MapResult& r);
 
-}  // namespace obsverify::cli
+}  // namespace obsverify::reports

@@ -11,7 +11,7 @@
 #include "reports/map_report.h"
 #include "reports/report_sections.h"
 
-namespace obsverify::cli {
+namespace obsverify::reports {
 namespace {
 
 std::string Short(double v) { return fmt::format("{:.4g}", v); }
@@ -90,4 +90,4 @@ void MapSections(ReportContext& ctx) {
       if (s->study->maps[i].report) MapSection(ctx, *s, s->study->maps[i], s->maps[i]);
 }
 
-}  // namespace obsverify::cli
+}  // namespace obsverify::reports

@@ -9,7 +9,7 @@
 #include <cstring>
 #include <sstream>
 
-namespace obsverify::cli {
+namespace obsverify::reports {
 
 bool FoundInPath(const std::string& name) {
   const char* path = std::getenv("PATH");
@@ -93,4 +93,4 @@ ProcessResult RunProcess(const std::vector<std::string>& argv, const std::string
   return r;
 }
 
-}  // namespace obsverify::cli
+}  // namespace obsverify::reports

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-namespace obsverify::cli {
+namespace obsverify::reports {
 
 struct ProcessResult {
   bool started = false;  // the program was found and executed
@@ -23,4 +23,4 @@ ProcessResult RunProcess(const std::vector<std::string>& argv, const std::string
 // An executable file `name` in one of PATH's folders.
 bool FoundInPath(const std::string& name);
 
-}  // namespace obsverify::cli
+}  // namespace obsverify::reports

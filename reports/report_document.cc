@@ -4,7 +4,7 @@
 
 #include "reports/xml_escape.h"
 
-namespace obsverify::cli {
+namespace obsverify::reports {
 namespace {
 
 std::string EscapeHtml(const std::string& s) { return XmlEscape(s); }
@@ -172,4 +172,4 @@ std::string Csv(const ReportTable& t) {
   return out;
 }
 
-}  // namespace obsverify::cli
+}  // namespace obsverify::reports

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-namespace obsverify::cli {
+namespace obsverify::reports {
 
 struct ReportTable {
   std::string caption;
@@ -45,4 +45,4 @@ class ReportDocument {
 
 std::string Csv(const ReportTable& t);
 
-}  // namespace obsverify::cli
+}  // namespace obsverify::reports

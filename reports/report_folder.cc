@@ -14,7 +14,7 @@
 
 #include "io/owned_folder.h"
 
-namespace obsverify::cli {
+namespace obsverify::reports {
 namespace {
 
 namespace fs = std::filesystem;
@@ -431,4 +431,4 @@ void ReportFolder::Discard(const fs::path& stage) noexcept {
   }
 }
 
-}  // namespace obsverify::cli
+}  // namespace obsverify::reports

@@ -27,7 +27,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace obsverify::cli {
+namespace obsverify::reports {
 
 // The report folder could not be written or may not be replaced (exit status 1, not bad input).
 class OutputError : public std::runtime_error {
@@ -66,4 +66,4 @@ class ReportFolder {
 // it is moved or removed, with the folder's path. Null removes the hook.
 void SetReplaceHookForTesting(std::function<void(const std::filesystem::path&)> hook);
 
-}  // namespace obsverify::cli
+}  // namespace obsverify::reports

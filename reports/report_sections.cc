@@ -11,7 +11,7 @@
 #include "reports/study_json.h"
 #include "studies/spec/toml_reader.h"
 
-namespace obsverify::cli {
+namespace obsverify::reports {
 namespace {
 
 namespace fs = std::filesystem;
@@ -791,4 +791,4 @@ void ClaimsSection(ReportContext& ctx) {
   ctx.json_files.push_back({"claims.json", ClaimsJson(*ctx.verification).dump(2)});
 }
 
-}  // namespace obsverify::cli
+}  // namespace obsverify::reports

@@ -11,7 +11,7 @@
 #include "reports/report_document.h"
 #include "verify/verifier.h"
 
-namespace obsverify::cli {
+namespace obsverify::reports {
 
 struct ReportContext {
   const Verification* verification = nullptr;
@@ -50,4 +50,4 @@ void MapSections(ReportContext& ctx);
 void HardwareSection(ReportContext& ctx);
 void ClaimsSection(ReportContext& ctx);
 
-}  // namespace obsverify::cli
+}  // namespace obsverify::reports

@@ -11,7 +11,7 @@
 #include "reports/report_sections.h"
 #include "studies/parallel_for.h"
 
-namespace obsverify::cli {
+namespace obsverify::reports {
 namespace {
 
 namespace fs = std::filesystem;
@@ -98,4 +98,4 @@ ReproduceSummary Reproduce(const ReproduceOptions& options) {
   return r;
 }
 
-}  // namespace obsverify::cli
+}  // namespace obsverify::reports

@@ -9,7 +9,7 @@
 
 #include "reports/report_folder.h"
 
-namespace obsverify::cli {
+namespace obsverify::reports {
 
 struct ReproduceOptions {
   std::string data_dir;
@@ -31,4 +31,4 @@ struct ReproduceSummary {
 // be replaced, or a file cannot be written).
 ReproduceSummary Reproduce(const ReproduceOptions& options);
 
-}  // namespace obsverify::cli
+}  // namespace obsverify::reports

@@ -5,7 +5,7 @@
 
 #include "solvers/solver_registry.h"
 
-namespace obsverify::cli {
+namespace obsverify::reports {
 namespace {
 
 nlohmann::json Number(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
@@ -82,4 +82,4 @@ nlohmann::json SimulationJson(const LoopConfig& c, const SimulationOptions& o,
   return j;
 }
 
-}  // namespace obsverify::cli
+}  // namespace obsverify::reports

@@ -7,7 +7,7 @@
 #include "solvers/simulation_options.h"
 #include "solvers/simulation_result.h"
 
-namespace obsverify::cli {
+namespace obsverify::reports {
 
 nlohmann::json ConfigJson(const LoopConfig& c, const SimulationOptions& o);
 // Keys of the contract: ise, itae, isc, steps, status; plus the configuration, the solver
@@ -15,4 +15,4 @@ nlohmann::json ConfigJson(const LoopConfig& c, const SimulationOptions& o);
 nlohmann::json SimulationJson(const LoopConfig& c, const SimulationOptions& o,
                               const SimulationResult& r);
 
-}  // namespace obsverify::cli
+}  // namespace obsverify::reports

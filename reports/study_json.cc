@@ -8,7 +8,7 @@
 #include "solvers/metric_names.h"
 #include "solvers/simulate.h"
 
-namespace obsverify::cli {
+namespace obsverify::reports {
 
 nlohmann::json NumberOrNull(double x) {
   return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
@@ -263,4 +263,4 @@ std::string StudyText(const StudyResults& s) {
   return out;
 }
 
-}  // namespace obsverify::cli
+}  // namespace obsverify::reports

@@ -8,7 +8,7 @@
 #include "studies/runner/study_runner.h"
 #include "verify/verdict.h"
 
-namespace obsverify::cli {
+namespace obsverify::reports {
 
 nlohmann::json NumberOrNull(double x);
 nlohmann::json EnsembleJson(const EnsembleSummary& e);
@@ -23,4 +23,4 @@ Judgement JudgeCell(const PublishedValue& published, std::optional<double> measu
 // Plain-text table of one study for the terminal.
 std::string StudyText(const StudyResults& s);
 
-}  // namespace obsverify::cli
+}  // namespace obsverify::reports

@@ -9,7 +9,7 @@
 
 #include "reports/xml_escape.h"
 
-namespace obsverify::cli {
+namespace obsverify::reports {
 namespace {
 
 // Viridis at nine evenly spaced points (matplotlib's table), interpolated linearly in RGB.
@@ -211,4 +211,4 @@ std::string HeatmapSvg(const Heatmap& h) {
   return s;
 }
 
-}  // namespace obsverify::cli
+}  // namespace obsverify::reports

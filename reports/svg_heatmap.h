@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-namespace obsverify::cli {
+namespace obsverify::reports {
 
 struct Heatmap {
   std::string title, xlabel, ylabel;
@@ -28,4 +28,4 @@ struct Heatmap {
 // The SVG document; every cell is a <rect class="cell">.
 std::string HeatmapSvg(const Heatmap& h);
 
-}  // namespace obsverify::cli
+}  // namespace obsverify::reports

@@ -1,6 +1,6 @@
 #include "reports/xml_escape.h"
 
-namespace obsverify::cli {
+namespace obsverify::reports {
 
 std::string XmlEscape(const std::string& s) {
   std::string out;
@@ -28,4 +28,4 @@ std::string XmlEscape(const std::string& s) {
   return out;
 }
 
-}  // namespace obsverify::cli
+}  // namespace obsverify::reports

@@ -4,8 +4,8 @@
 
 #include <string>
 
-namespace obsverify::cli {
+namespace obsverify::reports {
 
 std::string XmlEscape(const std::string& s);
 
-}  // namespace obsverify::cli
+}  // namespace obsverify::reports

@@ -23,7 +23,7 @@ namespace obsverify {
 namespace {
 
 namespace fs = std::filesystem;
-using cli::Heatmap;
+using reports::Heatmap;
 
 std::string Write(const std::string& name, const std::string& text) {
   const fs::path p = test_support::TempDir("files") / name;
@@ -230,12 +230,12 @@ TEST(Map, AFailedPointHasAReasonAndNoNumber) {
   MapSpec spec;
   spec.id = "f";
   spec.options = o;
-  const nlohmann::json j = cli::MapJson("s", spec, m);
+  const nlohmann::json j = reports::MapJson("s", spec, m);
   EXPECT_TRUE(j["grid"][1]["exact"].is_null());
   EXPECT_TRUE(j["grid"][1]["reason"].is_string());
   EXPECT_TRUE(j["grid"][0]["reason"].is_null());
   EXPECT_TRUE(j["grid"][0]["exact"].is_number());
-  const std::string csv = cli::Csv(cli::MapPointsTable({{&spec, &m}}));
+  const std::string csv = reports::Csv(reports::MapPointsTable({{&spec, &m}}));
   EXPECT_EQ(test_support::Lines(csv), 3);
   EXPECT_NE(csv.find("f,xh2_0,50,kv,1100,failed,,,"), std::string::npos) << csv;
   // A ratio over a zero denominator fails too, never gives inf.
@@ -258,7 +258,7 @@ TEST(Map, JsonAndCsvShape) {
   MapSpec spec;
   spec.id = "s";
   spec.options = o;
-  const nlohmann::json j = cli::MapJson("st", spec, m);
+  const nlohmann::json j = reports::MapJson("st", spec, m);
   EXPECT_EQ(j["grid"].size(), 4u);
   EXPECT_EQ(j["x"]["key"], "kp");
   EXPECT_EQ(j["value"], "ratio");
@@ -268,12 +268,12 @@ TEST(Map, JsonAndCsvShape) {
     EXPECT_TRUE(p["class"].is_string());
     EXPECT_EQ(p["ensemble"]["members"], 6);  // plain: 3, order-b: 3
   }
-  const cli::ReportTable t = cli::MapPointsTable({{&spec, &m}});
+  const reports::ReportTable t = reports::MapPointsTable({{&spec, &m}});
   EXPECT_EQ(t.header.size(), 13u);
   ASSERT_EQ(t.rows.size(), 4u);
   for (const auto& row : t.rows) EXPECT_EQ(row.size(), t.header.size());
   // Heatmaps: generic and class (no exact map for points = ensemble), one cell per point.
-  const auto maps = cli::MapHeatmaps(spec, m);
+  const auto maps = reports::MapHeatmaps(spec, m);
   ASSERT_EQ(maps.size(), 2u);
   EXPECT_EQ(maps[0].first, "generic");
   EXPECT_EQ(maps[1].first, "class");
@@ -292,7 +292,7 @@ TEST(SvgHeatmap, OneCellPerPointEscapedAndDeterministic) {
   h.yticks = {"10", "20"};
   h.values = {1, 2, 3, 4, std::nan(""), 6};
   h.log_color = true;
-  const std::string svg = cli::HeatmapSvg(h);
+  const std::string svg = reports::HeatmapSvg(h);
   EXPECT_EQ(Count(svg, "<rect class=\"cell\""), 6u);
   EXPECT_EQ(Count(svg, "</rect>"), 6u);  // the cells close; every other rect is empty
   EXPECT_NE(svg.find("a &lt;b&gt; &amp; &#39;c&#39;"), std::string::npos);
@@ -300,7 +300,7 @@ TEST(SvgHeatmap, OneCellPerPointEscapedAndDeterministic) {
   EXPECT_NE(svg.find("failed (no value)"), std::string::npos);  // the NaN cell's legend
   EXPECT_EQ(Count(svg, "<svg"), 1u);
   EXPECT_EQ(Count(svg, "</svg>"), 1u);
-  EXPECT_EQ(svg, cli::HeatmapSvg(h));
+  EXPECT_EQ(svg, reports::HeatmapSvg(h));
   // Categorical: a swatch per category.
   Heatmap c;
   c.xticks = {"1", "2"};
@@ -308,7 +308,7 @@ TEST(SvgHeatmap, OneCellPerPointEscapedAndDeterministic) {
   c.category = {0, 1};
   c.category_names = {"robust", "singular"};
   c.category_colors = {"#1b9e77", "#7570b3"};
-  const std::string csvg = cli::HeatmapSvg(c);
+  const std::string csvg = reports::HeatmapSvg(c);
   EXPECT_EQ(Count(csvg, "<rect class=\"cell\""), 2u);
   EXPECT_EQ(Count(csvg, "<rect class=\"swatch\""), 2u);
   EXPECT_NE(csvg.find("fill=\"#7570b3\""), std::string::npos);

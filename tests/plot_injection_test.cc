@@ -109,7 +109,7 @@ std::vector<fs::path> FilesNamed(const fs::path& root, const std::string& name) 
 class PlotInjection : public testing::Test {
  protected:
   void SetUp() override {
-    if (!cli::GnuplotAvailable()) GTEST_SKIP() << "gnuplot is not installed";
+    if (!reports::GnuplotAvailable()) GTEST_SKIP() << "gnuplot is not installed";
     root_ = test_support::TempDir("work");
     fs::create_directories(root_ / "D" / "studies");
     std::ofstream(root_ / "D" / "claims.toml") << kClaims;
@@ -186,7 +186,7 @@ TEST_F(PlotInjection, AControlCharacterInAStringIsRefusedAtLoad) {
 }
 
 TEST(GnuplotString, QuotesSoThatGnuplotInterpretsNothing) {
-  using cli::GnuplotString;
+  using reports::GnuplotString;
   EXPECT_EQ(GnuplotString(""), "''");
   EXPECT_EQ(GnuplotString("I&I, (1600, 1100)"), "'I&I, (1600, 1100)'");
   EXPECT_EQ(GnuplotString("a'b''"), "'a''b'''''");
@@ -204,13 +204,13 @@ TEST(GnuplotString, QuotesSoThatGnuplotInterpretsNothing) {
 
 // gnuplot itself reads the quoted text back unchanged and runs none of it.
 TEST(GnuplotString, GnuplotPrintsTheTextBackAsWritten) {
-  if (!cli::GnuplotAvailable()) GTEST_SKIP() << "gnuplot is not installed";
+  if (!reports::GnuplotAvailable()) GTEST_SKIP() << "gnuplot is not installed";
   const fs::path dir = test_support::TempDir("print");
   const std::string text =
       "a'; system 'touch X'; print '\" `touch X` @x \\ \"; system(\"touch X\")";
-  std::ofstream(dir / "p.gp") << "x = 'touch X'\nset print '-'\nprint " << cli::GnuplotString(text)
-                              << "\n";
-  EXPECT_TRUE(cli::RunProcess({"gnuplot", "./p.gp"}, dir.string(), "out.txt", "err.txt").ok())
+  std::ofstream(dir / "p.gp") << "x = 'touch X'\nset print '-'\nprint "
+                              << reports::GnuplotString(text) << "\n";
+  EXPECT_TRUE(reports::RunProcess({"gnuplot", "./p.gp"}, dir.string(), "out.txt", "err.txt").ok())
       << test_support::Slurp((dir / "err.txt").string());
   EXPECT_EQ(test_support::Slurp((dir / "out.txt").string()), text + "\n");
   EXPECT_FALSE(fs::exists(dir / "X"));

@@ -45,14 +45,14 @@ std::set<std::string> Tree(const fs::path& dir) {
 
 // A report written through the folder's own interface: report.md and plots/fig1.svg.
 void WriteReport(const fs::path& out, const std::string& text) {
-  cli::ReportFolder folder(out.string());
+  reports::ReportFolder folder(out.string());
   const fs::path stage = folder.CreateStage();
   Put(stage / "report.md", text);
   Put(stage / "plots" / "fig1.svg", "<svg/>\n");
   try {
     folder.Commit(stage);
   } catch (...) {
-    cli::ReportFolder::Discard(stage);
+    reports::ReportFolder::Discard(stage);
     throw;
   }
 }
@@ -60,8 +60,8 @@ void WriteReport(const fs::path& out, const std::string& text) {
 // Installs a hook for the scope of one test.
 class Hook {
  public:
-  explicit Hook(std::function<void(const fs::path&)> f) { cli::SetReplaceHookForTesting(f); }
-  ~Hook() { cli::SetReplaceHookForTesting(nullptr); }
+  explicit Hook(std::function<void(const fs::path&)> f) { reports::SetReplaceHookForTesting(f); }
+  ~Hook() { reports::SetReplaceHookForTesting(nullptr); }
 };
 
 CliRun Reproduce(const fs::path& out, const fs::path& data) {
@@ -71,7 +71,7 @@ CliRun Reproduce(const fs::path& out, const fs::path& data) {
 // Every file the marker lists is present, and the marker is the final one (not partial).
 void ExpectCompleteReport(const fs::path& out) {
   const auto marker =
-      nlohmann::json::parse(Slurp((out / cli::kReportMarker).string()), nullptr, false);
+      nlohmann::json::parse(Slurp((out / reports::kReportMarker).string()), nullptr, false);
   ASSERT_TRUE(marker.is_object()) << out;
   EXPECT_FALSE(marker.contains("partial"));
   ASSERT_TRUE(marker["files"].is_array());
@@ -92,7 +92,7 @@ TEST(ReportFolder, ALinkSwappedInForASubfolderIsNeverFollowed) {
   });
   try {
     WriteReport(out, "new\n");
-  } catch (const cli::OutputError& e) {
+  } catch (const reports::OutputError& e) {
     EXPECT_NE(std::string(e.what()).find("plots"), std::string::npos) << e.what();
   }
   EXPECT_EQ(Slurp((outside / "fig1.svg").string()), "someone else's figure\n");
@@ -110,7 +110,7 @@ TEST(ReportFolder, ALinkSwappedInForTheFolderIsNeverFollowed) {
     fs::rename(target, root / "report.moved");
     fs::create_directory_symlink(outside, target);
   });
-  EXPECT_THROW(WriteReport(out, "new\n"), cli::OutputError);
+  EXPECT_THROW(WriteReport(out, "new\n"), reports::OutputError);
   EXPECT_EQ(Slurp((outside / "report.md").string()), "someone else's report\n");
   EXPECT_EQ(Slurp((outside / "plots" / "fig1.svg").string()), "someone else's figure\n");
 }
@@ -133,8 +133,8 @@ TEST(ReportFolder, TheReplacementHoldsTheLock) {
   WriteReport(out, "new\n");
   EXPECT_EQ(tries, 1);
   EXPECT_EQ(Slurp((out / "report.md").string()), "new\n");
-  EXPECT_EQ(Tree(out),
-            (std::set<std::string>{"report.md", "plots", "plots/fig1.svg", cli::kReportMarker}));
+  EXPECT_EQ(Tree(out), (std::set<std::string>{"report.md", "plots", "plots/fig1.svg",
+                                              reports::kReportMarker}));
 }
 
 // A user's file appearing in the old report while it is replaced is left where it is.
@@ -145,7 +145,7 @@ TEST(ReportFolder, AFileAddedDuringTheReplacementIsKept) {
   Hook add([&](const fs::path& target) { Put(target / "plots" / "mine.svg", "mine\n"); });
   try {
     WriteReport(out, "new\n");
-  } catch (const cli::OutputError& e) {
+  } catch (const reports::OutputError& e) {
     EXPECT_NE(std::string(e.what()).find("left"), std::string::npos) << e.what();
   }
   bool kept = false;
@@ -186,8 +186,8 @@ TEST(ReportFolder, AMountPointIsReplacedFileByFile) {
   }
   WriteReport(out, "api\n");
   EXPECT_EQ(Slurp((out / "report.md").string()), "api\n");
-  EXPECT_EQ(Tree(out),
-            (std::set<std::string>{"report.md", "plots", "plots/fig1.svg", cli::kReportMarker}));
+  EXPECT_EQ(Tree(out), (std::set<std::string>{"report.md", "plots", "plots/fig1.svg",
+                                              reports::kReportMarker}));
   struct stat after {};
   ASSERT_EQ(::stat(out.c_str(), &after), 0);
   EXPECT_EQ(after.st_dev, before.st_dev);  // still the mounted file system

@@ -19,7 +19,7 @@
 #include "studies/spec/study_file.h"
 #include "studies/spec/toml_reader.h"
 
-namespace obsverify::cli {
+namespace obsverify::reports {
 namespace {
 
 namespace fs = std::filesystem;
@@ -441,4 +441,4 @@ TEST(Reproduce, DepartureSectionPlotsTheSweepsAndExplainsTheGroups) {
 }
 
 }  // namespace
-}  // namespace obsverify::cli
+}  // namespace obsverify::reports

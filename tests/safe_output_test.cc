@@ -91,7 +91,7 @@ TEST(SafeOutput, ItsOwnReportIsReplacedAndItsManifestListsWhatItWrote) {
   const CliRun first = Reproduce(out.string(), data);
   ASSERT_EQ(first.status, 0) << first.err;
   const auto marker =
-      nlohmann::json::parse(Slurp((out / cli::kReportMarker).string()), nullptr, false);
+      nlohmann::json::parse(Slurp((out / reports::kReportMarker).string()), nullptr, false);
   ASSERT_TRUE(marker.is_object());
   EXPECT_EQ(marker["generator"], "obsverify reproduce");
   EXPECT_TRUE(marker["version"].is_string());
@@ -102,7 +102,7 @@ TEST(SafeOutput, ItsOwnReportIsReplacedAndItsManifestListsWhatItWrote) {
   // Every file in the folder is listed (the marker aside).
   for (const auto& e : fs::recursive_directory_iterator(out)) {
     const std::string rel = e.path().lexically_relative(out).generic_string();
-    if (e.is_regular_file() && rel != cli::kReportMarker) {
+    if (e.is_regular_file() && rel != reports::kReportMarker) {
       EXPECT_TRUE(listed.count(rel)) << rel;
     }
   }
@@ -136,7 +136,7 @@ TEST(SafeOutput, ATrailingSlashIsTheSameFolder) {
   const CliRun again = Reproduce(out.string() + "/", data);
   ASSERT_EQ(again.status, 0) << again.err;
   EXPECT_TRUE(fs::exists(out / "report.md"));
-  EXPECT_TRUE(fs::exists(out / cli::kReportMarker));
+  EXPECT_TRUE(fs::exists(out / reports::kReportMarker));
   EXPECT_EQ(Entries(root), (std::set<std::string>{"data", "report", ".report.lock"}));
   Put(out / "mine.txt", "mine\n");
   ExpectRefused(Reproduce(out.string() + "/", data), "mine.txt");
@@ -195,16 +195,16 @@ TEST(SafeOutput, AKilledRunsStagingFolderIsCleanedByTheNextRun) {
   fs::copy(root / "made", root / live, fs::copy_options::recursive);
   fs::rename(root / "made", root / dead);
   // A killed run's marker is still the partial one the staging folder starts with (no manifest).
-  auto marker = nlohmann::json::parse(Slurp((root / dead / cli::kReportMarker).string()));
+  auto marker = nlohmann::json::parse(Slurp((root / dead / reports::kReportMarker).string()));
   marker.erase("files");
   marker.erase("folders");
   marker["partial"] = true;
-  Put(root / dead / cli::kReportMarker, marker.dump());
+  Put(root / dead / reports::kReportMarker, marker.dump());
   Put(root / user / "notes.txt", "mine\n");
   const CliRun r = Reproduce(out.string(), data);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_FALSE(fs::exists(root / dead));
-  EXPECT_TRUE(fs::exists(root / live / cli::kReportMarker));
+  EXPECT_TRUE(fs::exists(root / live / reports::kReportMarker));
   EXPECT_EQ(Slurp((root / user / "notes.txt").string()), "mine\n");
   EXPECT_EQ(Entries(root),
             (std::set<std::string>{"data", "report", live, user, ".report.lock", ".made.lock"}));
@@ -218,9 +218,9 @@ TEST(SafeOutput, AManifestEntryThatLeavesTheFolderIsRefused) {
   for (const std::string& entry :
        {std::string("../outside.txt"), outside.string(), std::string("tables/../../outside.txt")}) {
     ASSERT_EQ(Reproduce(out.string(), data).status, 0);
-    auto marker = nlohmann::json::parse(Slurp((out / cli::kReportMarker).string()));
+    auto marker = nlohmann::json::parse(Slurp((out / reports::kReportMarker).string()));
     marker["files"].push_back(entry);
-    Put(out / cli::kReportMarker, marker.dump());
+    Put(out / reports::kReportMarker, marker.dump());
     ExpectRefused(Reproduce(out.string(), data), "not a path inside the folder");
     EXPECT_EQ(Slurp(outside.string()), "outside\n");
     EXPECT_TRUE(fs::exists(out / "report.md"));
