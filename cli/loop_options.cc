@@ -38,7 +38,7 @@ constexpr FieldFlag kLadderFlags[] = {
     {"SimulationOptions::dt", "--dts step"},
     {"LoopConfig::layer_h", "--dts step"},
     {"ConvergenceOptions::dts", "--dts"},
-    {"ConvergenceOptions::reference_solver", "--reference"},
+    {"ConvergenceOptions::reference_solver", "--reference-solver"},
 };
 
 LoopConfig ParseLoopConfig(const LoopArgs& a) {
@@ -162,8 +162,7 @@ double TrajectoryEvery(const std::optional<double>& every, bool trajectory, Note
   return *every;
 }
 
-void AddLoopOptions(CLI::App* sub, LoopArgs* args, bool with_dt,
-                    const std::string& trajectory_flag) {
+void AddLoopOptions(CLI::App* sub, LoopArgs* args, bool with_dt) {
   // The defaults in the help are the structs' own.
   const LoopConfig c;
   const SimulationOptions o;
@@ -206,7 +205,7 @@ void AddLoopOptions(CLI::App* sub, LoopArgs* args, bool with_dt,
                   "Step limit of the adaptive solvers: status failed when reached" +
                       HelpDefault(static_cast<double>(o.max_steps)));
   sub->add_option("--plant", args->plant, "pendulum (paper) | rig (hardware model) [pendulum]");
-  sub->add_option(trajectory_flag, args->reference,
+  sub->add_option("--reference", args->reference,
                   "Reference trajectory: paper | multisine [plant's]");
   sub->add_option("--arith", args->arith,
                   "Arithmetic realisation (docs/model.md §4): plain | fused | order-b | order-c; "

@@ -33,10 +33,8 @@ struct LoopArgs {
 // Registers --scheme --kp --kv [--dt] --L --nu --T --from --xh2-0 --eo-0 --prior --thh-0 --k1
 // --gamma
 // --solver --rtol --atol --plant --reference --arith on `sub`. With with_dt = false, --dt is left
-// to the command (converge takes a ladder instead). The reference-trajectory option is named
-// trajectory_flag (converge uses --reference for its reference solver, so --trajectory).
-void AddLoopOptions(CLI::App* sub, LoopArgs* args, bool with_dt = true,
-                    const std::string& trajectory_flag = "--reference");
+// to the command (converge takes a ladder instead).
+void AddLoopOptions(CLI::App* sub, LoopArgs* args, bool with_dt = true);
 
 // The two plain configuration structs, validated; throws UsageError. The options given that
 // have no effect are appended to `notes` (cli/cli_util.h). With require_step = false a

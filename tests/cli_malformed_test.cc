@@ -153,13 +153,13 @@ std::vector<Command> Commands(const std::string& synth_out, const std::string& s
     c.push_back(s);
   }
   {
-    Command s{"converge", {"converge"}, LoopBase(false), LoopOptions(false, "--trajectory")};
+    Command s{"converge", {"converge"}, LoopBase(false), LoopOptions(false, "--reference")};
     for (auto kv : std::vector<std::pair<std::string, std::string>>{
-             {"--dts", "1e-3,5e-4"}, {"--reference", "none"}, {"--threads", "1"}})
+             {"--dts", "1e-3,5e-4"}, {"--reference-solver", "none"}, {"--threads", "1"}})
       s.base.push_back(kv);
-    s.options = Concat(
-        s.options,
-        {{"--dts", Kind::kLadder}, {"--reference", Kind::kText}, {"--threads", Kind::kInteger}});
+    s.options = Concat(s.options, {{"--dts", Kind::kLadder},
+                                   {"--reference-solver", Kind::kText},
+                                   {"--threads", Kind::kInteger}});
     c.push_back(s);
   }
   {

@@ -196,6 +196,42 @@ TEST(ConvergeCommand, JsonKeysAndReferenceNote) {
   }
 }
 
+// converge names its options as every loop command does: --reference is the reference
+// trajectory, the reference solver is --reference-solver. A solver name (or none) given to
+// --reference is refused with one line that names the new spelling.
+TEST(ConvergeCommand, ReferenceIsTheTrajectoryAndTheSolverHasItsOwnOption) {
+  const std::vector<std::string> base = {"converge", "--scheme", "ii", "--kp",  "1600",     "--kv",
+                                         "1100",     "--T",      "1",  "--dts", "2e-4,1e-4"};
+  const auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = base;
+    args.insert(args.end(), extra.begin(), extra.end());
+    return RunCli(args);
+  };
+  for (const char* old : {"cvode-bdf", "none", "dopri5"}) {
+    const auto e = with({"--reference", old});
+    EXPECT_EQ(e.status, 2) << old;
+    EXPECT_TRUE(e.out.empty()) << old;
+    EXPECT_EQ(e.err,
+              "obsverify: error: converge: --reference is the reference trajectory (paper, "
+              "multisine); the reference solver is --reference-solver\n")
+        << old;
+  }
+  const auto r = with({"--reference", "multisine", "--reference-solver", "cvode-adams", "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["config"]["reference"], "multisine");
+  EXPECT_EQ(j["reference"]["solver"], "cvode-adams");
+  const auto none = with({"--reference-solver", "none", "--json"});
+  ASSERT_EQ(none.status, 0) << none.err;
+  const auto jn = nlohmann::json::parse(none.out);
+  EXPECT_EQ(jn["config"]["reference"], "paper");
+  EXPECT_FALSE(jn["reference"]["available"].get<bool>());
+  // The former spelling of the trajectory option is not an option of converge any more.
+  const auto t = with({"--trajectory", "multisine"});
+  EXPECT_EQ(t.status, 2);
+  EXPECT_TRUE(t.out.empty());
+}
+
 // The example sweep (examples/gain_sweep.toml) loads and runs: 16 exact b.l. runs, every one ok
 // and without an ensemble, in the order of the file.
 TEST(StudyCommand, ExampleGainSweepRuns) {
