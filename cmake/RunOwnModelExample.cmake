@@ -21,8 +21,8 @@ foreach(private cli reports solvers/simulate_loop.h solvers/system_step.h)
     message(FATAL_ERROR "installed a private header: include/obsverify/${private}")
   endif()
 endforeach()
-foreach(public solvers/simulate_system.h studies/convergence.h models/switching_mode.h
-               verify/verifier.h)
+foreach(public io/input_file.h solvers/simulate_system.h studies/convergence.h
+               models/switching_mode.h verify/verifier.h)
   if(NOT EXISTS ${work}/prefix/include/obsverify/${public})
     message(FATAL_ERROR "public header not installed: include/obsverify/${public}")
   endif()
