@@ -23,19 +23,19 @@ enum class ParameterType {
 
 // The descriptive part of a row, the same for every model.
 struct ParameterRow {
-  std::string_view name;  // identifier in JSON, CSV and Python: "nu", "xh2_0", "t_from"
-  std::string_view key;   // study-file key: usually the name ("from" for t_from)
-  std::string_view flag;  // command-line flag without the dashes: "nu", "xh2-0", "from"
+  std::string_view name{};  // identifier in JSON, CSV and Python: "nu", "xh2_0", "t_from"
+  std::string_view key{};   // study-file key: usually the name ("from" for t_from)
+  std::string_view flag{};  // command-line flag without the dashes: "nu", "xh2-0", "from"
   ParameterType type = ParameterType::kReal;
-  std::string_view default_text;  // as the docs print it: "5", "0.03,1", "the plant's (th1, th2)"
-  std::string_view unit;          // "s", "1/s", "" for a pure number
-  std::string_view help;          // one sentence, no trailing period
+  std::string_view default_text{};  // as the docs print it: "5", "0.03,1", "the plant's (th1, th2)"
+  std::string_view unit{};          // "s", "1/s", "" for a pure number
+  std::string_view help{};          // one sentence, no trailing period
   // The schemes the row has an effect on, comma-separated ("sta-bl"); empty: every scheme. A
   // value given for another scheme is accepted and noted as having no effect.
-  std::string_view schemes;
-  std::string_view choices;  // kChoice: the accepted words, comma-separated
-  bool axis = false;         // may be a map or sweep axis (kReal only)
-  bool required = false;     // has no default: a front end refuses a run without it
+  std::string_view schemes{};
+  std::string_view choices{};  // kChoice: the accepted words, comma-separated
+  bool axis = false;           // may be a map or sweep axis (kReal only)
+  bool required = false;       // has no default: a front end refuses a run without it
   // Validation of a kReal or kInteger value, and of each entry of a kPair: finite, and within
   // [min, max]; with positive, also > 0.
   double min = -std::numeric_limits<double>::infinity();

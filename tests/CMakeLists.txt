@@ -43,6 +43,8 @@ obsverify_add_test(solver_cli_test solver_cli_test.cc)
 obsverify_add_test(solver_allocation_test solver_allocation_test.cc)
 obsverify_add_test(cvode_jacobian_test cvode_jacobian_test.cc)
 obsverify_add_test(reference_samples_test reference_samples_test.cc)
+# The parameter table and its generic front ends.
+obsverify_add_test(parameter_table_test parameter_table_test.cc)
 
 # Studies, claims and the report.
 obsverify_add_test(study_machinery_test study_machinery_test.cc)

@@ -1,0 +1,70 @@
+#include "models/parameter_docs.h"
+
+#include <string_view>
+
+namespace obsverify {
+namespace {
+
+std::string Cell(std::string_view text) {
+  std::string out;
+  for (const char c : text) {
+    if (c == '|') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
+// `text` in backquotes, after `prefix` ("--" for a flag); empty for an empty text.
+std::string Code(std::string_view text, std::string_view prefix = "") {
+  std::string out;
+  if (text.empty()) return out;
+  out.append("`").append(prefix).append(text).append("`");
+  return out;
+}
+
+// "a, b, c" from the table's "a,b,c".
+std::string Listed(std::string_view words) {
+  std::string out;
+  for (const char c : words) {
+    out += c;
+    if (c == ',') out += ' ';
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string_view ParameterTypeName(ParameterType type) {
+  switch (type) {
+    case ParameterType::kReal:
+      return "real";
+    case ParameterType::kInteger:
+      return "integer";
+    case ParameterType::kBool:
+      return "bool";
+    case ParameterType::kChoice:
+      return "choice";
+    case ParameterType::kPair:
+      return "pair";
+  }
+  return "";
+}
+
+std::string ParameterTableMarkdown(std::span<const ParameterRow> rows) {
+  std::string out =
+      "| name | key | flag | type | default | unit | schemes | axis | meaning |\n"
+      "|---|---|---|---|---|---|---|---|---|\n";
+  for (const ParameterRow& row : rows) {
+    std::string type(ParameterTypeName(row.type));
+    if (row.type == ParameterType::kChoice) type += ": " + Listed(row.choices);
+    const std::string fallback = row.required ? "required" : "";
+    out += "| " + Code(row.name) + " | " + Code(row.key) + " | " + Code(row.flag, "--") + " | " +
+           Cell(type) + " | " +
+           Cell(row.default_text.empty() ? fallback : std::string(row.default_text)) + " | " +
+           Cell(row.unit) + " | " + Cell(row.schemes.empty() ? "all" : Listed(row.schemes)) +
+           " | " + (row.axis ? "yes" : "") + " | " + Cell(row.help) + " |\n";
+  }
+  return out;
+}
+
+}  // namespace obsverify
