@@ -145,7 +145,8 @@ std::string ParameterHelp(const ParameterRow& row) {
 
 void AddParameterOptions(CLI::App* sub, std::span<const ParameterRow> rows, ParameterArgs* args) {
   for (const ParameterRow& row : rows) {
-    if (args->by_flag.contains(row.flag)) continue;
+    // A row without a flag is not on the command line (a study-file key only).
+    if (row.flag.empty() || args->by_flag.contains(row.flag)) continue;
     // std::map keeps its nodes in place: the option may hold a reference to the value.
     std::optional<std::string>& value = args->by_flag[std::string(row.flag)];
     sub->add_option(Dashed(row.flag), value, ParameterHelp(row))->type_name(TypeName(row));

@@ -25,7 +25,7 @@ struct ParameterArgs {
   bool Given(std::string_view flag) const;
 };
 
-// Registers --<row.flag> for every row whose flag is not in args->by_flag yet (so calling it
+// Registers --<row.flag> for every row with a flag that is not in args->by_flag yet (so calling it
 // for each model's rows registers the union); help = row.help, unit, [default_text], and
 // "(<schemes> only)" when row.schemes is set; choices listed for kChoice. Row.required is NOT
 // enforced by CLI11 (another model may not have the row): ApplyParameterArgs does it. The

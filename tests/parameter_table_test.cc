@@ -1,23 +1,34 @@
-// The parameter table's generic front ends (command line, study-file keys, result JSON, docs)
-// on a small test model, independent of the registered ones.
+// The parameter table and its front ends (command line, study-file keys, result JSON, docs), on a
+// small test model and on the registered pendulum model.
+
 #include "models/parameter_table.h"
 
 #include <gtest/gtest.h>
 
 #include <CLI/CLI.hpp>
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "cli/cli_util.h"
 #include "cli/parameter_options.h"
+#include "models/loop_parameters.h"
 #include "models/parameter_docs.h"
+#include "reports/parameter_document.h"
 #include "reports/parameter_json.h"
 #include "solvers/model_registry.h"
+#include "solvers/option_parameters.h"
+#include "solvers/pendulum_model.h"
+#include "solvers/simulate.h"
+#include "solvers/solver_registry.h"
 #include "solvers/table_model_config.h"
 #include "studies/spec/parameter_keys.h"
+#include "studies/spec/roundoff_parameters.h"
 #include "studies/spec/toml_reader.h"
 #include "tests/cli_run.h"
 
@@ -336,6 +347,168 @@ TEST(ParameterDocs, OneMarkdownLinePerRow) {
             "| `loud` | `loud` | `--loud` | bool | false |  | all |  | Whether it is loud |\n"
             "| `x_start` | `start` | `--x-start` | pair | 0,1 |  | all |  | Start |\n"
             "| `need` | `need` | `--need` | real | required |  | all |  | Needed |\n");
+}
+
+// The bits of a double: NaN == NaN, and 0 != -0.
+std::uint64_t Bits(double x) { return std::bit_cast<std::uint64_t>(x); }
+
+TEST(PendulumModel, IsRegisteredFirstAsTheDefault) {
+  ASSERT_FALSE(Models().empty());
+  EXPECT_EQ(Models().front(), &PendulumModel());
+  EXPECT_EQ(&DefaultModel(), &PendulumModel());
+  EXPECT_EQ(FindModel("pendulum"), &PendulumModel());
+  EXPECT_EQ(PendulumModel().schemes.front(), "sta-sign");
+  EXPECT_EQ(PendulumModel().make()->scheme(), "sta-sign");
+  EXPECT_EQ(PendulumModel().MetricIndex("u_tv"), 5);
+  EXPECT_FALSE(PendulumModel().states[PendulumModel().StateIndex("x1")].kickable);
+}
+
+TEST(PendulumModel, RowsReadAndWriteTheLoopConfig) {
+  std::unique_ptr<ModelConfig> c = PendulumModel().make();
+  const Model& m = c->model();
+  c->SetReal(m.ParameterIndex("nu"), 7);
+  c->SetReal(m.ParameterIndex("xh2-0"), 0.5);  // by flag
+  c->SetPair(m.ParameterIndex("gamma"), {0.1, 2});
+  ASSERT_TRUE(c->SetText(m.ParameterIndex("scheme"), "sta-bl"));
+  EXPECT_FALSE(c->SetText(m.ParameterIndex("scheme"), "smc"));
+  const LoopConfig& loop = LoopOf(*c);
+  EXPECT_EQ(loop.nu, 7);
+  EXPECT_EQ(loop.xh2_0, 0.5);
+  EXPECT_EQ(loop.gamma, (std::array<double, 2>{0.1, 2}));
+  EXPECT_EQ(loop.scheme, Scheme::kStaBoundaryLayer);
+  // The prior reads as the effective one until it is set.
+  EXPECT_EQ(c->GetPair(m.ParameterIndex("prior")), LoopConfig{}.EffectivePrior());
+  // The rig's plant brings its reference.
+  ASSERT_TRUE(c->SetText(m.ParameterIndex("plant"), "rig"));
+  EXPECT_EQ(c->GetText(m.ParameterIndex("plant")), "rig");
+  EXPECT_EQ(c->GetText(m.ParameterIndex("reference")), "multisine");
+  for (const Parameter<LoopConfig>& p : LoopParameters())
+    EXPECT_TRUE(p.row.type != ParameterType::kReal || p.get != nullptr) << p.row.name;
+}
+
+// Simulating through the registry is Simulate(), bit for bit.
+void ExpectSameRun(const std::string& scheme) {
+  SCOPED_TRACE(scheme);
+  std::unique_ptr<ModelConfig> c = PendulumModel().make();
+  const Model& m = c->model();
+  ASSERT_TRUE(c->SetText(m.ParameterIndex("scheme"), scheme));
+  c->SetReal(m.ParameterIndex("kp"), 1600);
+  c->SetReal(m.ParameterIndex("kv"), 1100);
+  SimulationOptions o;
+  o.dt = 1e-3;
+  o.T = 2;
+  o.t_from = 0.5;
+  const ModelRunResult a = c->Simulate(o);
+  const SimulationResult b = Simulate(LoopOf(*c), o);
+  ASSERT_TRUE(b.ok()) << b.message;
+  ASSERT_EQ(a.status, b.status);
+  const double expected[] = {b.metrics.ise, b.metrics.itae, b.metrics.isc,
+                             b.path.eo_sup, b.path.e2_sup,  b.path.u_tv};
+  ASSERT_EQ(a.metrics.size(), std::size(expected));
+  for (std::size_t i = 0; i < a.metrics.size(); ++i)
+    EXPECT_EQ(Bits(a.metrics[i]), Bits(expected[i])) << m.metrics[i].name;
+  EXPECT_EQ(a.stats.steps, b.stats.steps);
+  EXPECT_EQ(a.on_invariant, b.path.on_invariant);
+  EXPECT_EQ(Bits(a.departed_at), Bits(b.path.departed_at));
+  EXPECT_EQ(Bits(a.t_end), Bits(b.t_end));
+}
+
+TEST(PendulumModel, RunsAreSimulateBitForBit) {
+  ExpectSameRun("sta-sign");
+  ExpectSameRun("sta-bl");
+  ExpectSameRun("ii");
+}
+
+TEST(PendulumModel, KicksAndRecordingsAreInTheModelsStates) {
+  std::unique_ptr<ModelConfig> c = PendulumModel().make();
+  SimulationOptions o;
+  o.dt = 1e-3;
+  o.T = 0.1;
+  TimedKick kick = KickAt(0.05, PendulumModel().StateIndex("xh2"), 0, 1);
+  c->SetKick(kick);
+  int samples = 0;
+  bool off = false;
+  ModelRecording rec;
+  rec.sink = [&](const ModelSample& s) {
+    ++samples;
+    EXPECT_EQ(s.x.size(), 4u);
+    ASSERT_EQ(s.outputs.size(), 3u);
+    off = off || s.outputs[2] != 0 || s.x[3] != s.x[1];
+  };
+  const ModelRunResult r = c->Simulate(o, &rec);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(samples, 101);
+  EXPECT_TRUE(off);  // the kick moved xh2 off x2
+  EXPECT_FALSE(r.on_invariant);
+  // x1 is not kickable; the I&I loop has no xh2.
+  c->SetKick(KickAt(0.05, PendulumModel().StateIndex("x1"), 0, 1));
+  EXPECT_FALSE(c->Simulate(o).ok());
+  ASSERT_TRUE(c->SetText(0, "ii"));
+  c->SetKick(kick);
+  const ModelRunResult ii = c->Simulate(o);
+  EXPECT_FALSE(ii.ok());
+  EXPECT_EQ(ii.message, "kick: state xh2 is an STA observer state; --scheme ii has none");
+}
+
+TEST(PendulumModel, ValidationNamesTheRowsKeys) {
+  std::unique_ptr<ModelConfig> c = PendulumModel().make();
+  c->SetReal(c->model().ParameterIndex("L"), -1);
+  std::string error;
+  EXPECT_FALSE(c->IsValid(&error));
+  EXPECT_EQ(error, "L = -1: must be > 0");
+}
+
+TEST(OptionParameters, TheChoicesAreTheRegistries) {
+  std::string solvers;
+  for (const SolverInfo& s : Solvers())
+    solvers += (solvers.empty() ? "" : ",") + std::string(s.name);
+  EXPECT_EQ(FindParameter(OptionParameters(), "solver")->row.choices, solvers);
+  std::string arith = ArithmeticNames();
+  std::erase(arith, ' ');
+  EXPECT_EQ(FindParameter(OptionParameters(), "arith")->row.choices, arith);
+  std::string advance = AdvanceSolverNames();
+  std::erase(advance, ' ');
+  EXPECT_EQ(FindParameter(OptionParameters(), "plant_solver")->row.choices, advance);
+}
+
+TEST(OptionParameters, TheCommandLineSetsTheOptionsBesideTheModel) {
+  CLI::App app;
+  cli::ParameterArgs args;
+  cli::AddParameterOptions(&app, PendulumModel().parameters, &args);
+  cli::AddParameterOptions(&app, OptionsTable().parameters, &args);
+  app.parse(std::vector<std::string>{"2", "--T", "cvode-bdf", "--solver", "1100", "--kv", "1600",
+                                     "--kp", "sta-bl", "--scheme", "7", "--max-steps"});
+  std::unique_ptr<ModelConfig> loop = PendulumModel().make();
+  std::unique_ptr<ModelConfig> options = OptionsTable().make();
+  ModelConfig* const both[] = {loop.get(), options.get()};
+  cli::Notes notes;
+  cli::ApplyParameterArgs(args, both, &notes);
+  EXPECT_EQ(OptionsOf(*options).solver, "cvode-bdf");
+  EXPECT_EQ(OptionsOf(*options).T, 2);
+  EXPECT_EQ(OptionsOf(*options).max_steps, 7);
+  EXPECT_EQ(LoopOf(*loop).scheme, Scheme::kStaBoundaryLayer);
+  EXPECT_EQ(LoopOf(*loop).gains.kp, 1600);
+}
+
+TEST(RoundoffParameters, TheKeysReachTheSpec) {
+  const TomlReader r(WriteToml("roundoff.toml", "roundoff = false\nroundoff_departures = 4\n"));
+  std::unique_ptr<ModelConfig> c = RoundoffTable().make();
+  ApplyParameterKeys(r, r.root(), "[defaults]", c.get());
+  EXPECT_EQ(RoundoffOf(*c).enabled, std::optional<bool>(false));
+  EXPECT_EQ(RoundoffOf(*c).departure_points, 4);
+  EXPECT_EQ(RoundoffOf(*c).scale, 1);
+  EXPECT_EQ(KeyError("a = 1\n"), "");
+}
+
+// docs/parameters.md is the generated text; on a mismatch the expected text is printed, to be
+// pasted into the file.
+TEST(ParameterDocs, TheFileIsTheGeneratedText) {
+  std::ifstream in(std::string(OBSVERIFY_SOURCE_DIR) + "/docs/parameters.md");
+  std::stringstream file;
+  file << in.rdbuf();
+  const std::string expected = reports::ParametersDocument();
+  EXPECT_EQ(file.str(), expected) << "docs/parameters.md should read:\n"
+                                  << expected << "(end of docs/parameters.md)";
 }
 
 }  // namespace
