@@ -102,11 +102,12 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # The folders are the pipeline, one library each, with one-way dependencies:
 #   models <- solvers <- studies <- replay <- studies/spec <- studies/runner <- verify
-#          <- reports <- cli
+#          <- reports <- api <- cli
 # Each library sees only the headers of its own layer and of the layers below it: its include
 # path is a view (build/layers/<target>/) holding links to exactly those headers, so a wrong
 # include fails the build, also from the header-only templates.
-set(OBSVERIFY_LAYERS models solvers studies replay studies/spec studies/runner verify reports cli)
+set(OBSVERIFY_LAYERS models solvers studies replay studies/spec studies/runner verify reports api
+    cli)
 function(obsverify_layer target layer)
   set(view ${CMAKE_BINARY_DIR}/layers/${target})
   file(REMOVE_RECURSE ${view})
@@ -136,6 +137,7 @@ add_subdirectory(studies/spec)
 add_subdirectory(studies/runner)
 add_subdirectory(verify)
 add_subdirectory(reports)
+add_subdirectory(api)
 add_subdirectory(cli)
 if(OBSVERIFY_FUZZ)
   add_subdirectory(fuzz)

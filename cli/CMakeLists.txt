@@ -1,13 +1,11 @@
 # The obsverify binary: argument parsing and printing only.
 add_library(obsverify_cli_lib cli_util.cc loop_options.cc simulate_command.cc poles_command.cc
   gains_command.cc study_command.cc converge_command.cc roundoff_command.cc verify_command.cc
-  reproduce_command.cc workprecision_command.cc map_command.cc rig_commands.cc trajectory_file.cc
+  reproduce_command.cc workprecision_command.cc map_command.cc rig_commands.cc
   parameter_options.cc)
 obsverify_layer(obsverify_cli_lib cli)
-target_link_libraries(obsverify_cli_lib PUBLIC obsverify_reports fmt::fmt CLI11::CLI11
+target_link_libraries(obsverify_cli_lib PUBLIC obsverify_api fmt::fmt CLI11::CLI11
                                                nlohmann_json::nlohmann_json)
-target_compile_definitions(obsverify_cli_lib PUBLIC
-  OBSVERIFY_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 # MPI (docs/mpi.md) is the executable's alone: the libraries, and a user's build against the
 # installed package, never need it.
 add_executable(obsverify main.cc mpi_session.cc)

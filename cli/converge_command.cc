@@ -30,7 +30,6 @@ void RegisterConverge(CLI::App& app, Action* action) {
     *action = WithNotes([args](Notes* notes) {
       if (args->threads < 0) throw UsageError("--threads must be >= 0");
       LoopArgs loop = *args;
-      loop.dt.reset();
       auto [config, options] = BuildLoop(loop, notes, /*require_step=*/false);
       ConvergenceOptions co;
       co.dts = ParseNumbers("--dts", args->dts);

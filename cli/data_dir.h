@@ -1,15 +1,10 @@
-// Where the paper's data files live: $OBSVERIFY_DATA if set, else the data/ folder of the
-// source tree this binary was built from (compiled in), overridable with --data.
+// The data folder is the front ends' shared one (api/data_dir.h), named here too.
 #pragma once
 
-#include <cstdlib>
-#include <string>
+#include "api/data_dir.h"
 
 namespace obsverify::cli {
 
-inline std::string DefaultDataDir() {
-  if (const char* env = std::getenv("OBSVERIFY_DATA"); env != nullptr && *env != '\0') return env;
-  return OBSVERIFY_DEFAULT_DATA_DIR;
-}
+using api::DefaultDataDir;
 
 }  // namespace obsverify::cli

@@ -1,55 +1,34 @@
 // The options that describe one closed loop and how to integrate it, shared by every command
-// that runs a single configuration (simulate, converge, roundoff): one parser, one set of
-// error messages.
+// that runs a single configuration (simulate, converge, roundoff): the pendulum's and the solver
+// options' parameter tables as options (cli/parameter_options.h), built into a run by
+// api/loop_run.h.
 #pragma once
 
 #include <CLI/CLI.hpp>
-#include <optional>
 #include <string>
 #include <utility>
 
+#include "api/loop_run.h"
 #include "cli/cli_util.h"
-#include "models/loop_config.h"
-#include "solvers/simulation_options.h"
+#include "cli/parameter_options.h"
 
 namespace obsverify::cli {
 
-struct LoopArgs {
-  std::string scheme;
-  double kp = std::nan(""), kv = std::nan("");
-  std::optional<double> dt, L, nu, k1;
-  // Defaults are the structs' own (SimulationOptions, LoopConfig).
-  double T = SimulationOptions{}.T, from = SimulationOptions{}.t_from, xh2_0 = LoopConfig{}.xh2_0;
-  std::optional<double> eo_0;
-  std::optional<std::string> prior, thh_0, gamma;
-  std::string solver = SimulationOptions{}.solver;
-  std::optional<double> rtol, atol;
-  std::optional<std::string> plant_solver;
-  std::optional<long> max_steps;
-  std::string plant = "pendulum", reference;
-  std::string arith = "plain";
-};
+using api::InLoopFlagWords;
+using api::LoopArgs;
+using api::TrajectoryEvery;
 
-// Registers --scheme --kp --kv [--dt] --L --nu --T --from --xh2-0 --eo-0 --prior --thh-0 --k1
-// --gamma
-// --solver --rtol --atol --plant --reference --arith on `sub`. With with_dt = false, --dt is left
-// to the command (converge takes a ladder instead). The reference-trajectory option is named
-// trajectory_flag (converge uses --reference for its reference solver, so --trajectory).
+// Registers an option for every row of the pendulum and of the solver options on `sub`. With
+// with_dt = false, --dt is left to the command (converge takes a ladder instead). The
+// reference-trajectory option is named trajectory_flag (converge uses --reference for its
+// reference solver, so --trajectory).
 void AddLoopOptions(CLI::App* sub, LoopArgs* args, bool with_dt = true,
                     const std::string& trajectory_flag = "--reference");
 
-// The two plain configuration structs, validated; throws UsageError. The options given that
-// have no effect are appended to `notes` (cli/cli_util.h). With require_step = false a
-// fixed-step solver may come without --dt (the command supplies the steps).
-std::pair<LoopConfig, SimulationOptions> BuildLoop(const LoopArgs& a, Notes* notes,
-                                                   bool require_step = true);
-
-// simulate's --every as Recording::every (0: every sample): refuses a value that is not finite
-// and > 0 (UsageError) and notes one given without a trajectory.
-double TrajectoryEvery(const std::optional<double>& every, bool trajectory, Notes* notes);
-
-// A LoopConfig / SimulationOptions validation message in loop-option words; with ladder, the
-// step is the --dts entry (converge).
-std::string InLoopFlagWords(const std::string& message, bool ladder = false);
+// api::BuildLoop on the options given.
+inline std::pair<LoopConfig, SimulationOptions> BuildLoop(const LoopArgs& a, Notes* notes,
+                                                          bool require_step = true) {
+  return api::BuildLoop(a.parameters, notes, require_step);
+}
 
 }  // namespace obsverify::cli

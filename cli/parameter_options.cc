@@ -43,96 +43,7 @@ const char* TypeName(const ParameterRow& row) {
   return "TEXT";
 }
 
-// The row's range check in the flag's words ("--nu = -1: must be > 0").
-void CheckRange(const ParameterRow& row, double value) {
-  const std::string error = CheckRowValue(row, value);
-  if (error.empty()) return;
-  const std::string flag = Dashed(row.flag);
-  const FieldName names[] = {{row.name, flag}};
-  throw UsageError(RenameFields(error, names));
-}
-
-double ParseInteger(const ParameterRow& row, const std::string& text) {
-  const std::string flag = Dashed(row.flag);
-  const std::string why = IntegerSyntaxError(text, row.min < 0);
-  if (!why.empty()) throw UsageError(flag + ": " + why);
-  std::int64_t v = 0;
-  const char* first = text.data() + (text.starts_with('+') ? 1 : 0);
-  const auto [ptr, ec] = std::from_chars(first, text.data() + text.size(), v);
-  if (ec != std::errc() || ptr != text.data() + text.size())
-    throw UsageError(flag + ": '" + text + "' is out of range");
-  return static_cast<double>(v);
-}
-
-double ParseBool(const ParameterRow& row, const std::string& text) {
-  if (text == "true" || text == "1") return 1;
-  if (text == "false" || text == "0") return 0;
-  throw UsageError(Dashed(row.flag) + ": '" + text + "' is not true or false");
-}
-
-// Parses `text` by the row's type and, with `set`, stores it in row `index` of `config`.
-void ApplyValue(const ParameterRow& row, int index, const std::string& text, bool set,
-                ModelConfig* config) {
-  const std::string flag = Dashed(row.flag);
-  switch (row.type) {
-    case ParameterType::kReal:
-    case ParameterType::kInteger:
-    case ParameterType::kBool: {
-      const double v = row.type == ParameterType::kReal      ? ParseNumber(flag, text)
-                       : row.type == ParameterType::kInteger ? ParseInteger(row, text)
-                                                             : ParseBool(row, text);
-      if (!set) return;
-      if (row.type != ParameterType::kBool) CheckRange(row, v);
-      config->SetReal(index, v);
-      return;
-    }
-    case ParameterType::kPair: {
-      const std::array<double, 2> v = ParseList<2>(flag, text);
-      if (!set) return;
-      CheckRange(row, v[0]);
-      CheckRange(row, v[1]);
-      config->SetPair(index, v);
-      return;
-    }
-    case ParameterType::kChoice:
-      if (set ? !config->SetText(index, text) : !AppliesTo({.schemes = row.choices}, text))
-        throw UsageError(flag + ": unknown " + std::string(row.name) + " '" + text + "' (" +
-                         Listed(row.choices) + ")");
-      return;
-  }
-}
-
-// Applies the rows of one config; the scheme row first, so that the others' notes know it.
-void ApplyOne(const ParameterArgs& args, ModelConfig* config, Notes* notes) {
-  const std::vector<ParameterRow>& rows = config->model().parameters;
-  std::vector<int> order;
-  for (int i = 0; i < static_cast<int>(rows.size()); ++i)
-    if (rows[i].name == "scheme")
-      order.insert(order.begin(), i);
-    else
-      order.push_back(i);
-  for (const int i : order) {
-    const ParameterRow& row = rows[i];
-    const auto it = args.by_flag.find(row.flag);
-    const bool given = it != args.by_flag.end() && it->second.has_value();
-    if (!given) {
-      if (row.required) throw UsageError(Dashed(row.flag) + " is required");
-      continue;
-    }
-    const std::string scheme = config->scheme();
-    const bool applies = AppliesTo(row, scheme);
-    if (!applies)
-      notes->push_back(Dashed(row.flag) + " is used by --scheme " + Listed(row.schemes) + " only");
-    ApplyValue(row, i, *it->second, applies, config);
-  }
-}
-
 }  // namespace
-
-bool ParameterArgs::Given(std::string_view flag) const {
-  const auto it = by_flag.find(flag);
-  return it != by_flag.end() && it->second.has_value();
-}
 
 std::string ParameterHelp(const ParameterRow& row) {
   std::string help(row.help);
@@ -151,25 +62,6 @@ void AddParameterOptions(CLI::App* sub, std::span<const ParameterRow> rows, Para
     std::optional<std::string>& value = args->by_flag[std::string(row.flag)];
     sub->add_option(Dashed(row.flag), value, ParameterHelp(row))->type_name(TypeName(row));
   }
-}
-
-void ApplyParameterArgs(const ParameterArgs& args, ModelConfig* config, Notes* notes) {
-  ModelConfig* const configs[] = {config};
-  ApplyParameterArgs(args, configs, notes);
-}
-
-void ApplyParameterArgs(const ParameterArgs& args, std::span<ModelConfig* const> configs,
-                        Notes* notes) {
-  for (const auto& [flag, value] : args.by_flag) {
-    if (!value.has_value()) continue;
-    bool known = false;
-    for (const ModelConfig* c : configs)
-      for (const ParameterRow& row : c->model().parameters) known = known || row.flag == flag;
-    if (!known)
-      throw UsageError(Dashed(flag) + " is not a parameter of model '" +
-                       std::string(configs.front()->model().name) + "' (see `obsverify models`)");
-  }
-  for (ModelConfig* c : configs) ApplyOne(args, c, notes);
 }
 
 }  // namespace obsverify::cli

@@ -1,17 +1,8 @@
-// obsverify roundoff as a library call (the command and the Python module share it): the
-// round-off ensemble of one configuration (studies/roundoff.h) and its JSON.
+// obsverify roundoff: the command's options over the shared call (api/roundoff_run.h), named
+// here too.
 #pragma once
 
-#include <atomic>
-#include <map>
-#include <nlohmann/json.hpp>
-#include <optional>
-#include <string>
-#include <vector>
-
-#include "cli/loop_options.h"
-#include "studies/roundoff.h"
-#include "studies/spec/published_value.h"
+#include "api/roundoff_run.h"
 #include "studies/work_limits.h"
 
 namespace CLI {
@@ -20,52 +11,13 @@ class App;
 
 namespace obsverify::cli {
 
-struct RoundoffArgs : LoopArgs {
-  std::string realisations = "plain,fused,order-b,order-c";
-  std::string kicks = "eo,x2,xh2";
-  std::string magnitudes = "ulp,1e-15,1e-14,1e-13,1e-12";
-  double scale = 1.0;
-  // The departure-time design (studies/roundoff.h): uniform points, or explicit times.
-  int departure_points = 10;
-  std::string kick_times;         // "3.3,3.4": replaces the uniform points
-  bool kick_times_given = false;  // --kick-times was given (an empty list is refused)
-  std::string kick_states = "xh2";
-  std::string kick_sizes = "1e-15";
-  std::string kick_signs = "+,-";
-  std::string match;  // "ise=0.02988,isc=3651": figures a member must reproduce jointly
-  // With --match: search the departure windows (studies/departure.h) by bisection.
-  bool explain = false;
-  double coarse_step = 0.1;
-  int threads = 0;
-  bool json = false;
-  WorkLimits limits = {};  // --max-runs, --max-total-steps
-  // Read between batches (the Python module's Ctrl-C); once true, ComputeRoundoff throws
-  // Cancelled (studies/parallel_for.h). Null: never cancelled.
-  const std::atomic<bool>* stop = nullptr;
-};
+using api::ComputeRoundoff;
+using api::MatchesJointly;
+using api::RoundoffArgs;
+using api::RoundoffJson;
+using api::RoundoffRun;
 
-struct RoundoffRun {
-  LoopConfig config;
-  SimulationOptions options;
-  std::vector<RoundoffMember> members;
-  std::vector<SimulationResult> results;  // the exact run, then the members
-  std::vector<char> on_invariant;         // parallel to results
-  std::vector<std::string> skipped;       // realisations left out, with the reason
-  std::map<std::string, PublishedValue> match;
-  // Unset when there is nothing to compare: the exact run did not finish ok (failed or
-  // diverged: its metrics are not numbers) or no member did; `failure` says which.
-  std::optional<EnsembleSummary> summary;
-  std::string failure;
-  std::optional<Explanation> explanation;  // --explain
-  Notes notes;  // the loop options given that have no effect (cli/cli_util.h)
-};
-
-// Validates (UsageError on bad input, an ensemble beyond args.limits included) and runs the
-// ensemble over args.threads threads.
-RoundoffRun ComputeRoundoff(const RoundoffArgs& args);
 // The options --max-runs and --max-total-steps (roundoff, study, map: docs/cli.md §6.1).
 void AddWorkLimitOptions(CLI::App* sub, WorkLimits* limits);
-// `obsverify roundoff --json`.
-nlohmann::json RoundoffJson(const RoundoffRun& run);
 
 }  // namespace obsverify::cli

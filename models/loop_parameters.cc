@@ -13,6 +13,7 @@ bool IsRig(const PlantParams& p) {
          p.vt == rig.vt && p.u_max == rig.u_max;
 }
 
+// The rows in the order their notes appear when given for another scheme.
 // clang-format off
 const Parameter<LoopConfig> kLoopParameters[] = {
     {.row = {.name = "scheme", .key = "scheme", .flag = "scheme", .type = ParameterType::kChoice,
@@ -76,15 +77,15 @@ const Parameter<LoopConfig> kLoopParameters[] = {
              .help = "Initial velocity estimate xh2(0)", .axis = true},
      .get = [](const LoopConfig& c) { return c.xh2_0; },
      .set = [](LoopConfig& c, double v) { c.xh2_0 = v; }},
-    {.row = {.name = "eo_0", .key = "eo_0", .flag = "eo-0", .default_text = "0", .unit = "rad",
-             .help = "STA initial output error xh1(0) - x1(0)", .schemes = kSta, .axis = true},
-     .get = [](const LoopConfig& c) { return c.eo_0; },
-     .set = [](LoopConfig& c, double v) { c.eo_0 = v; }},
     {.row = {.name = "prior", .key = "prior", .flag = "prior", .type = ParameterType::kPair,
              .default_text = "the plant's (th1, th2)", .help = "STA friction prior a,b",
              .schemes = kSta},
      .get_pair = [](const LoopConfig& c) { return c.EffectivePrior(); },
      .set_pair = [](LoopConfig& c, std::array<double, 2> v) { c.prior = v; }},
+    {.row = {.name = "eo_0", .key = "eo_0", .flag = "eo-0", .default_text = "0", .unit = "rad",
+             .help = "STA initial output error xh1(0) - x1(0)", .schemes = kSta, .axis = true},
+     .get = [](const LoopConfig& c) { return c.eo_0; },
+     .set = [](LoopConfig& c, double v) { c.eo_0 = v; }},
     {.row = {.name = "thh_0", .key = "thh_0", .flag = "thh-0", .type = ParameterType::kPair,
              .default_text = "0,0", .help = "I&I initial parameter estimate a,b",
              .schemes = "ii"},

@@ -5,7 +5,7 @@ set(package_dir ${CMAKE_BINARY_DIR}/python/obsverify)
 pybind11_add_module(obsverify_python NO_EXTRAS module.cc)
 set_target_properties(obsverify_python PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${package_dir})
-target_link_libraries(obsverify_python PRIVATE obsverify_cli_lib)
+target_link_libraries(obsverify_python PRIVATE obsverify_api)
 configure_file(obsverify/__init__.py ${package_dir}/__init__.py COPYONLY)
 
 # The interpreter's own platlib relative to the prefix (Debian: lib/python3.X/dist-packages

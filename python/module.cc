@@ -1,8 +1,10 @@
-// obsverify._core: the Python binding (docs/extending.md §3). Every function takes the CLI's
-// option structs, validates through the CLI's own path (cli/loop_options.h BuildLoop), runs
-// with the GIL released and returns the CLI's JSON (reports/) as Python objects, so a result
-// is the `--json` output of the same command, bit for bit. The Pythonic signatures with the
-// CLI's defaults are in obsverify/__init__.py.
+// obsverify._core: the Python binding (docs/extending.md §3). Every function takes the
+// parameters as the command line's text by row, builds the run through the path the command
+// line shares (api/loop_run.h BuildLoop), runs with the GIL released and returns the JSON of
+// reports/ as Python objects, so a result is the `--json` output of the same command, bit for
+// bit. The Pythonic signatures, generated from the parameter tables (parameters()), are in
+// obsverify/__init__.py. Like the command line, this is a front end of api/; neither includes
+// the other.
 #include <fmt/format.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -25,15 +27,20 @@
 #include <utility>
 #include <vector>
 
-#include "cli/cli_util.h"
-#include "cli/data_dir.h"
-#include "cli/loop_options.h"
-#include "cli/roundoff_command.h"
-#include "cli/trajectory_file.h"
+#include "api/data_dir.h"
+#include "api/errors.h"
+#include "api/loop_run.h"
+#include "api/number_syntax.h"
+#include "api/parameter_args.h"
+#include "api/roundoff_run.h"
+#include "api/trajectory_file.h"
+#include "models/parameter_docs.h"
 #include "reports/claims_json.h"
 #include "reports/convergence_json.h"
 #include "reports/result_json.h"
 #include "reports/study_json.h"
+#include "solvers/model_registry.h"
+#include "solvers/option_parameters.h"
 #include "solvers/simulate.h"
 #include "solvers/solver_registry.h"
 #include "studies/convergence.h"
@@ -50,9 +57,9 @@ namespace py = pybind11;
 namespace obsverify::python {
 namespace {
 
-// A call's notes (cli/cli_util.h) as a Python list: the package issues them as warnings and
+// A call's notes (api/errors.h) as a Python list: the package issues them as warnings and
 // simulate() returns them with its result.
-py::list NotesList(const cli::Notes& notes) {
+py::list NotesList(const api::Notes& notes) {
   py::list l;
   for (const std::string& n : notes) l.append(py::str(n));
   return l;
@@ -99,7 +106,7 @@ void RunInterruptible(const std::function<void(const std::atomic<bool>*)>& work)
   if (error) std::rethrow_exception(error);
 }
 
-using cli::UsageError;
+using api::UsageError;
 
 // The work limits (studies/work_limits.h) of a call: the defaults unless max_runs or
 // max_total_steps is given.
@@ -161,32 +168,64 @@ std::optional<T> Opt(const py::dict& kw, const char* key) {
   return kw[key].cast<T>();
 }
 
-// The keyword arguments of obsverify/__init__.py, named as the CLI's options (--from is
-// t_from, a Python keyword otherwise); lists arrive as the CLI's "a,b" text.
-cli::LoopArgs LoopArgsFrom(const py::dict& kw) {
-  cli::LoopArgs a;
-  a.scheme = kw["scheme"].cast<std::string>();
-  a.kp = kw["kp"].cast<double>();
-  a.kv = kw["kv"].cast<double>();
-  a.dt = Opt<double>(kw, "dt");
-  a.L = Opt<double>(kw, "L");
-  a.nu = Opt<double>(kw, "nu");
-  a.k1 = Opt<double>(kw, "k1");
-  a.T = kw["T"].cast<double>();
-  a.from = kw["t_from"].cast<double>();
-  a.xh2_0 = kw["xh2_0"].cast<double>();
-  a.eo_0 = Opt<double>(kw, "eo_0");
-  a.prior = Opt<std::string>(kw, "prior");
-  a.thh_0 = Opt<std::string>(kw, "thh_0");
-  a.gamma = Opt<std::string>(kw, "gamma");
-  a.solver = kw["solver"].cast<std::string>();
-  a.rtol = Opt<double>(kw, "rtol");
-  a.atol = Opt<double>(kw, "atol");
-  a.plant_solver = Opt<std::string>(kw, "plant_solver");
-  a.max_steps = Opt<long>(kw, "max_steps");
-  a.plant = kw["plant"].cast<std::string>();
-  a.reference = Opt<std::string>(kw, "reference").value_or("");
-  return a;
+// The keyword arguments of obsverify/__init__.py by row name, each already the command line's
+// text (the shortest exact decimal of a float, "a,b" of a pair): as the options given, by flag.
+api::ParameterArgs ParametersFrom(const py::dict& kw) {
+  api::ParameterArgs args;
+  for (const ParameterRow& row : api::LoopRows()) {
+    const std::string name(row.name);
+    if (row.flag.empty() || !kw.contains(name) || kw[name.c_str()].is_none()) continue;
+    args.by_flag[std::string(row.flag)] = kw[name.c_str()].cast<std::string>();
+  }
+  return args;
+}
+
+py::dict RowDict(const ParameterRow& row) {
+  py::dict d;
+  d["name"] = std::string(row.name);
+  d["key"] = std::string(row.key);
+  d["flag"] = std::string(row.flag);
+  d["type"] = std::string(ParameterTypeName(row.type));
+  d["default"] = std::string(row.default_text);
+  d["unit"] = std::string(row.unit);
+  d["help"] = std::string(row.help);
+  d["schemes"] = std::string(row.schemes);
+  d["choices"] = std::string(row.choices);
+  d["axis"] = row.axis;
+  d["required"] = row.required;
+  return d;
+}
+
+// The rows of a registered model, or of the solver options ("solver options").
+py::list Parameters(const std::string& name) {
+  const Model* m = name == OptionsTable().name ? &OptionsTable() : FindModel(name);
+  if (m == nullptr)
+    throw UsageError("unknown model '" + name + "' (" + ModelNames() + "; or '" +
+                     std::string(OptionsTable().name) + "')");
+  py::list l;
+  for (const ParameterRow& row : m->parameters) l.append(RowDict(row));
+  return l;
+}
+
+py::list ModelList() {
+  py::list l;
+  for (const Model* m : Models()) {
+    py::dict d;
+    d["name"] = std::string(m->name);
+    d["description"] = std::string(m->description);
+    py::list schemes, states, metrics;
+    for (std::string_view s : m->schemes) schemes.append(std::string(s));
+    for (const StateInfo& s : m->states) states.append(std::string(s.name));
+    for (const MetricInfo& x : m->metrics) metrics.append(std::string(x.name));
+    d["schemes"] = schemes;
+    d["states"] = states;
+    d["metrics"] = metrics;
+    d["invariant"] = m->invariant ? py::object(py::str(std::string(m->invariant->text)))
+                                  : py::object(py::none());
+    d["parameters"] = Parameters(std::string(m->name));
+    l.append(d);
+  }
+  return l;
 }
 
 // One recorded run, column by column; handed to NumPy without a copy (the array keeps the
@@ -203,17 +242,17 @@ py::array_t<double> Adopt(std::vector<double>&& v) {
 
 py::tuple SimulateLoop(const py::dict& kw, bool trajectory, std::optional<double> every,
                        std::optional<double> max_bytes) {
-  const cli::LoopArgs args = LoopArgsFrom(kw);
+  const api::ParameterArgs args = ParametersFrom(kw);
   nlohmann::json j;
-  cli::Notes notes;
+  api::Notes notes;
   auto columns = std::make_unique<Columns>();
   {
     py::gil_scoped_release release;
-    const auto [config, options] = cli::BuildLoop(args, &notes);
-    const double interval = cli::TrajectoryEvery(every, trajectory, &notes);
+    const auto [config, options] = api::BuildLoop(args, &notes);
+    const double interval = api::TrajectoryEvery(every, trajectory, &notes);
     if (max_bytes && !trajectory)
       notes.push_back("max_trajectory_bytes is used with trajectory=True only");
-    cli::TrajectoryLimit limit = cli::ArrayTrajectoryLimit();
+    api::TrajectoryLimit limit = api::ArrayTrajectoryLimit();
     limit.bytes = max_bytes.value_or(limit.bytes);
     limit.raise =
         "raise it with max_trajectory_bytes, or thin the rows with every (seconds "
@@ -221,7 +260,7 @@ py::tuple SimulateLoop(const py::dict& kw, bool trajectory, std::optional<double
     if (trajectory) {
       if (!(limit.bytes > 0))
         throw UsageError(fmt::format("max_trajectory_bytes = {:g}: must be > 0", limit.bytes));
-      cli::CheckTrajectorySize(options, interval, limit);
+      api::CheckTrajectorySize(options, interval, limit);
     }
     // eo = xh1 - x1 of the STA schemes (the observer's first state, docs/model.md §1); the I&I
     // observer has no output error.
@@ -230,7 +269,7 @@ py::tuple SimulateLoop(const py::dict& kw, bool trajectory, std::optional<double
     rec.every = interval;
     Columns* c = columns.get();
     rec.sink = [c, sta, &limit](const TrajectorySample& s) {
-      cli::CheckTrajectoryRows(c->t.size() + 1, limit);
+      api::CheckTrajectoryRows(c->t.size() + 1, limit);
       c->t.push_back(s.t);
       c->x1.push_back(s.x[0]);
       c->x2.push_back(s.x[1]);
@@ -259,18 +298,17 @@ py::tuple SimulateLoop(const py::dict& kw, bool trajectory, std::optional<double
 }
 
 // obsverify converge --json (cli/converge_command.cc).
-py::tuple Converge(const py::dict& kw, const std::string& dts, const std::string& reference,
+py::tuple Converge(const py::dict& kw, const std::string& dts, const std::string& reference_solver,
                    int threads) {
-  cli::LoopArgs args = LoopArgsFrom(kw);
-  args.dt.reset();
+  const api::ParameterArgs args = ParametersFrom(kw);
   nlohmann::json j;
-  cli::Notes notes;
+  api::Notes notes;
   RunInterruptible([&](const std::atomic<bool>* stop) {
     if (threads < 0) throw UsageError("--threads must be >= 0");
-    auto [config, options] = cli::BuildLoop(args, &notes, /*require_step=*/false);
+    auto [config, options] = api::BuildLoop(args, &notes, /*require_step=*/false);
     ConvergenceOptions co;
-    co.dts = cli::ParseNumbers("--dts", dts);
-    co.reference_solver = reference == "none" ? "" : reference;
+    co.dts = api::ParseNumbers("--dts", dts);
+    co.reference_solver = reference_solver == "none" ? "" : reference_solver;
     co.threads = threads;
     co.stop = stop;
     std::string error;
@@ -284,8 +322,8 @@ py::tuple Converge(const py::dict& kw, const std::string& dts, const std::string
 py::tuple Roundoff(const py::dict& kw, const std::string& realisations, const std::string& kicks,
                    const std::string& magnitudes, double scale, const std::string& match,
                    int threads, std::optional<long> max_runs, std::optional<long> max_total_steps) {
-  cli::RoundoffArgs args;
-  static_cast<cli::LoopArgs&>(args) = LoopArgsFrom(kw);
+  api::RoundoffArgs args;
+  args.parameters = ParametersFrom(kw);
   args.realisations = realisations;
   args.kicks = kicks;
   args.magnitudes = magnitudes;
@@ -294,11 +332,11 @@ py::tuple Roundoff(const py::dict& kw, const std::string& realisations, const st
   args.threads = threads;
   args.limits = LimitsFrom(max_runs, max_total_steps);
   nlohmann::json j;
-  cli::Notes notes;
+  api::Notes notes;
   RunInterruptible([&](const std::atomic<bool>* stop) {
     args.stop = stop;
-    const cli::RoundoffRun run = cli::ComputeRoundoff(args);
-    j = cli::RoundoffJson(run);
+    const api::RoundoffRun run = api::ComputeRoundoff(args);
+    j = api::RoundoffJson(run);
     notes = run.notes;
   });
   return py::make_tuple(ToPython(j), NotesList(notes));
@@ -333,7 +371,7 @@ py::object Verify(const std::string& data, int threads, std::optional<long> max_
     options.stop = stop;
     options.limits = LimitsFrom(max_runs, max_total_steps);
     const std::unique_ptr<Verification> v =
-        Verification::Run(data.empty() ? cli::DefaultDataDir() : data, options);
+        Verification::Run(data.empty() ? api::DefaultDataDir() : data, options);
     j = cli::ClaimsJson(*v);
   });
   return ToPython(j);
@@ -366,7 +404,7 @@ PYBIND11_MODULE(_core, m) {
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
-    } catch (const obsverify::cli::UsageError& e) {
+    } catch (const obsverify::api::UsageError& e) {
       PyErr_SetString(PyExc_ValueError, PythonNames(e.what()).c_str());
     } catch (const obsverify::DataFileError& e) {
       PyErr_SetString(PyExc_ValueError, PythonNames(e.what()).c_str());
@@ -377,7 +415,7 @@ PYBIND11_MODULE(_core, m) {
   });
   m.def("simulate", &SimulateLoop, py::arg("kw"), py::arg("trajectory"), py::arg("every"),
         py::arg("max_trajectory_bytes"));
-  m.def("converge", &Converge, py::arg("kw"), py::arg("dts"), py::arg("reference"),
+  m.def("converge", &Converge, py::arg("kw"), py::arg("dts"), py::arg("reference_solver"),
         py::arg("threads"));
   m.def("roundoff", &Roundoff, py::arg("kw"), py::arg("realisations"), py::arg("kicks"),
         py::arg("magnitudes"), py::arg("scale"), py::arg("match"), py::arg("threads"),
@@ -387,5 +425,7 @@ PYBIND11_MODULE(_core, m) {
   m.def("verify", &Verify, py::arg("data"), py::arg("threads"), py::arg("max_runs"),
         py::arg("max_total_steps"));
   m.def("solvers", &SolverList);
-  m.def("default_data_dir", [] { return obsverify::cli::DefaultDataDir(); });
+  m.def("default_data_dir", [] { return obsverify::api::DefaultDataDir(); });
+  m.def("parameters", &Parameters, py::arg("model"));
+  m.def("models", &ModelList);
 }

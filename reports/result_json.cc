@@ -1,8 +1,12 @@
 #include "reports/result_json.h"
 
 #include <cmath>
+#include <memory>
 #include <string>
 
+#include "reports/parameter_json.h"
+#include "solvers/option_parameters.h"
+#include "solvers/pendulum_model.h"
 #include "solvers/solver_registry.h"
 
 namespace obsverify::cli {
@@ -13,40 +17,33 @@ nlohmann::json Number(double x) { return std::isfinite(x) ? nlohmann::json(x) : 
 }  // namespace
 
 nlohmann::json ConfigJson(const LoopConfig& c, const SimulationOptions& o) {
-  nlohmann::json j;
-  j["scheme"] = std::string(SchemeName(c.scheme));
-  j["kp"] = c.gains.kp;
-  j["kv"] = c.gains.kv;
-  j["solver"] = o.solver;
+  // The rows of the scheme (reports/parameter_json.h), of the loop and of the options.
+  const std::unique_ptr<ModelConfig> loop = PendulumModel().make();
+  LoopOf(*loop) = c;
+  const std::unique_ptr<ModelConfig> options = OptionsTable().make();
+  OptionsOf(*options) = o;
+  nlohmann::json j = reports::ParametersJson(*loop);
+  j.update(reports::ParametersJson(*options));
+  // The result JSON has never carried the plant or the step limit (the studies compare its
+  // bytes).
+  j.erase("plant");
+  j.erase("max_steps");
+  // The window start keeps the study files' word.
+  j["from"] = j["t_from"];
+  j.erase("t_from");
   const SolverInfo* info = FindSolver(o.solver);
-  if (info != nullptr && info->kind == SolverKind::kSampled) j["plant_solver"] = o.plant_solver;
-  if (info != nullptr && info->uses_tolerances) {
-    j["rtol"] = o.rtol;
-    j["atol"] = o.atol;
+  if (info == nullptr || info->kind != SolverKind::kSampled) j.erase("plant_solver");
+  if (info == nullptr || !info->uses_tolerances) {
+    j.erase("rtol");
+    j.erase("atol");
   }
-  j["arithmetic"] = std::string(ArithmeticName(o.arithmetic));
-  j["dt"] = Number(o.dt);
-  j["T"] = o.T;
-  j["from"] = o.t_from;
-  if (!std::isnan(o.sup_from)) j["sup_from"] = o.sup_from;
-  j["xh2_0"] = c.xh2_0;
-  j["reference"] = std::string(ReferenceKindName(c.reference));
+  if (std::isnan(o.sup_from)) j.erase("sup_from");
+  // Derived figures: the STA gains and the boundary layer's width.
   if (IsSta(c.scheme)) {
-    j["L"] = c.L;
-    j["eo_0"] = c.eo_0;
     const StaObserver obs = MakeStaObserver(c);
     j["kps"] = obs.kps();
     j["kis"] = obs.kis();
-    const auto prior = c.EffectivePrior();
-    j["prior"] = {prior[0], prior[1]};
-    if (c.scheme == Scheme::kStaBoundaryLayer) {
-      j["nu"] = c.nu;
-      j["layer_width"] = c.nu * c.layer_h;
-    }
-  } else {
-    j["k1"] = c.k1;
-    j["gamma"] = {c.gamma[0], c.gamma[1]};
-    j["thh_0"] = {c.thh_0[0], c.thh_0[1]};
+    if (c.scheme == Scheme::kStaBoundaryLayer) j["layer_width"] = c.nu * c.layer_h;
   }
   return j;
 }

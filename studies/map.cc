@@ -7,7 +7,9 @@
 #include <limits>
 
 #include "models/field_message.h"
+#include "models/loop_parameters.h"
 #include "solvers/metric_names.h"
+#include "solvers/option_parameters.h"
 #include "solvers/simulate.h"
 #include "studies/distributed_for.h"
 #include "studies/result_codec.h"
@@ -15,8 +17,6 @@
 namespace obsverify {
 namespace {
 
-constexpr std::array<std::string_view, 13> kParameters = {
-    "dt", "kp", "kv", "L", "nu", "T", "from", "sup_from", "xh2_0", "eo_0", "k1", "rtol", "atol"};
 constexpr std::array<std::string_view, 7> kMetrics = {"ise",    "itae", "isc",  "eo_sup",
                                                       "e2_sup", "u_tv", "steps"};
 
@@ -96,40 +96,33 @@ void AnalysePoint(const MapOptions& o, const MapPlan::Cell& num, const MapPlan::
 
 }  // namespace
 
-std::span<const std::string_view> MapParameters() { return kParameters; }
+// The map axes are the rows marked as axes (docs/parameters.md), by their study-file key: the
+// solver options' first (the step leads), then the pendulum's.
+std::span<const std::string_view> MapParameters() {
+  static const std::vector<std::string_view> keys = [] {
+    std::vector<std::string_view> all;
+    for (const Parameter<SimulationOptions>& p : OptionParameters())
+      if (p.row.axis) all.push_back(p.row.key);
+    for (const Parameter<LoopConfig>& p : LoopParameters())
+      if (p.row.axis) all.push_back(p.row.key);
+    return all;
+  }();
+  return keys;
+}
 std::span<const std::string_view> MapMetrics() { return kMetrics; }
 
 bool SetMapParameter(std::string_view key, double v, LoopConfig* c, SimulationOptions* o) {
-  if (key == "dt") {
-    o->dt = v;
-  } else if (key == "kp") {
-    c->gains.kp = v;
-  } else if (key == "kv") {
-    c->gains.kv = v;
-  } else if (key == "L") {
-    c->L = v;
-  } else if (key == "nu") {
-    c->nu = v;
-  } else if (key == "T") {
-    o->T = v;
-  } else if (key == "from") {
-    o->t_from = v;
-  } else if (key == "sup_from") {
-    o->sup_from = v;
-  } else if (key == "xh2_0") {
-    c->xh2_0 = v;
-  } else if (key == "eo_0") {
-    c->eo_0 = v;
-  } else if (key == "k1") {
-    c->k1 = v;
-  } else if (key == "rtol") {
-    o->rtol = v;
-  } else if (key == "atol") {
-    o->atol = v;
-  } else {
-    return false;
-  }
-  return true;
+  for (const Parameter<SimulationOptions>& p : OptionParameters())
+    if (p.row.axis && p.row.key == key) {
+      p.set(*o, v);
+      return true;
+    }
+  for (const Parameter<LoopConfig>& p : LoopParameters())
+    if (p.row.axis && p.row.key == key) {
+      p.set(*c, v);
+      return true;
+    }
+  return false;
 }
 
 std::optional<double> MapMetricOf(const SimulationResult& r, std::string_view name,

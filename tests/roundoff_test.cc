@@ -264,12 +264,8 @@ TEST(RoundoffCli, AnEnsembleBeyondTheLimitIsOneErrorLine) {
 // starts and the call throws Cancelled.
 TEST(RoundoffEnsemble, StopFlagCancelsBetweenBatchesAndOtherwiseChangesNothing) {
   cli::RoundoffArgs args;
-  args.scheme = "sta-sign";
-  args.kp = 1600;
-  args.kv = 1100;
-  args.L = 20;
-  args.dt = 1e-3;
-  args.T = 2;
+  args.parameters.by_flag = {{"scheme", "sta-sign"}, {"kp", "1600"}, {"kv", "1100"}, {"L", "20"},
+                             {"dt", "1e-3"},         {"T", "2"}};
   args.threads = 2;
   const nlohmann::json plain = cli::RoundoffJson(cli::ComputeRoundoff(args));
   std::atomic<bool> stop{false};

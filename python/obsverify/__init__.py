@@ -1,7 +1,8 @@
 """obsverify from Python: the command line's runs as functions (docs/extending.md, section 3).
 
-Every function takes the CLI's options as keyword arguments with the CLI's defaults (docs/cli.md)
-and returns what ``obsverify <command> --json`` prints, as plain dicts and lists (ready for
+Every function takes the CLI's options as keyword arguments with the CLI's defaults (docs/cli.md);
+the loop's are generated from the parameter tables (parameters(), docs/parameters.md). Each returns
+what ``obsverify <command> --json`` prints, as plain dicts and lists (ready for
 ``pandas.DataFrame``). A bad value raises ValueError with the CLI's message; an argument of the
 wrong type (a string or a bool for a number, a float for an integer, None for a required string)
 raises TypeError. The CLI's notes (an option that has no effect) are issued as ``Note`` warnings,
@@ -12,13 +13,15 @@ before anything runs; max_runs and max_total_steps raise them, as --max-runs and
 --max-total-steps do.
 """
 
+import inspect
 import os
 import warnings
 from numbers import Integral, Real
 
 from . import _core
 
-__all__ = ["simulate", "converge", "roundoff", "study", "verify", "solvers", "Result", "Note"]
+__all__ = ["simulate", "converge", "roundoff", "study", "verify", "solvers", "parameters", "models",
+           "Result", "Note"]
 
 _TRAJECTORY = ("t", "x1", "x2", "xh", "u", "e1", "eo")
 _LONG = (-2**63, 2**63 - 1)
@@ -157,78 +160,159 @@ def _issue(notes):
         warnings.warn(n, Note, stacklevel=3)
 
 
-def _loop(scheme, kp, kv, dt, L, nu, T, t_from, xh2_0, eo_0, prior, thh_0, k1, gamma, solver,
-          rtol, atol, plant_solver, max_steps, plant, reference):
-    return {
-        "scheme": _text("scheme", scheme), "kp": _number("kp", kp), "kv": _number("kv", kv),
-        "dt": _number("dt", dt, True), "L": _number("L", L, True), "nu": _number("nu", nu, True),
-        "T": _number("T", T), "t_from": _number("t_from", t_from),
-        "xh2_0": _number("xh2_0", xh2_0), "eo_0": _number("eo_0", eo_0, True),
-        "prior": _list("prior", prior), "thh_0": _list("thh_0", thh_0),
-        "k1": _number("k1", k1, True), "gamma": _list("gamma", gamma),
-        "solver": _text("solver", solver), "rtol": _number("rtol", rtol, True),
-        "atol": _number("atol", atol, True),
-        "plant_solver": _text("plant_solver", plant_solver, True),
-        "max_steps": _integer("max_steps", max_steps, _LONG, True),
-        "plant": _text("plant", plant), "reference": _text("reference", reference, True),
-    }
+# --- the keyword arguments, generated from the parameter tables ------------------------------
+
+def parameters(model="pendulum"):
+    """The parameter table of a registered model (or of "solver options"), one dict per row:
+    name (the keyword argument and the JSON key), key (study files), flag (the CLI), type (real,
+    integer, bool, choice, pair), default, unit, help, schemes (the schemes it applies to, empty:
+    all), choices, axis (a map axis) and required. docs/parameters.md prints the same tables."""
+    return _core.parameters(_text("model", model))
 
 
-def simulate(scheme, kp, kv, *, dt=None, L=None, nu=None, T=60.0, t_from=0.0, xh2_0=0.0,
-             eo_0=None, prior=None, thh_0=None, k1=None, gamma=None, solver="euler", rtol=None,
-             atol=None, plant_solver=None, max_steps=None, plant="pendulum", reference=None,
-             trajectory=False, every=None, max_trajectory_bytes=None):
-    """One closed loop: ``obsverify simulate --json`` (docs/cli.md). None means the CLI's
-    default (prior: the true friction, thh_0 0,0, gamma 0.03,1, nu 5, k1 1, rtol/atol
-    1e-8/1e-10). trajectory=True records every step, or every ``every`` seconds (> 0, as the
-    CLI's --every). The arrays of a recording are limited to max_trajectory_bytes (> 0; None: 2 GiB,
-    7 doubles a row), checked before the run and, for a solver that picks its own steps, as it
-    grows."""
-    kw = _loop(scheme, kp, kv, dt, L, nu, T, t_from, xh2_0, eo_0, prior, thh_0, k1, gamma,
-               solver, rtol, atol, plant_solver, max_steps, plant, reference)
-    if not isinstance(trajectory, bool):
-        raise _type_error("trajectory", "a bool", trajectory)
+def models():
+    """The registered models: name, description, schemes (the default first), states, metrics,
+    invariant and their parameters()."""
+    return _core.models()
+
+
+# Every row a loop call takes, in the tables' order: the pendulum's, then the solver options'
+# (rows without a command-line flag are study-file keys only).
+_LOOP_ROWS = tuple(r for r in _core.parameters("pendulum") + _core.parameters("solver options")
+                   if r["flag"])
+
+
+def _cli_text(row, value):
+    # A keyword argument as the CLI's text of its row's type; repr() is the shortest exact
+    # decimal, so the C++ side parses back the same double the caller gave.
+    name, kind = row["name"], row["type"]
+    if kind == "real":
+        return repr(_number(name, value))
+    if kind == "integer":
+        return str(_integer(name, value, _LONG))
+    if kind == "pair":
+        return _list(name, value)
+    if kind == "bool":
+        if not isinstance(value, bool):
+            raise _type_error(name, "a bool", value)
+        return "true" if value else "false"
+    return _text(name, value)
+
+
+def _loop(rows, values):
+    # The rows' keyword arguments as {name: CLI text}; None means the row's default (a required
+    # row has none: None is then a wrong type).
+    return {r["name"]: _cli_text(r, values[r["name"]]) for r in rows
+            if values[r["name"]] is not None or r["required"]}
+
+
+def _rows_doc(rows):
+    lines = []
+    for r in rows:
+        default = "required" if r["required"] else r["default"] or "none"
+        only = f" ({r['schemes'].replace(',', ', ')} only)" if r["schemes"] else ""
+        unit = f", {r['unit']}" if r["unit"] else ""
+        lines.append(f"    {r['name']}: {r['help']}{only} [{default}{unit}]")
+    return "\n".join(lines)
+
+
+def _generated(name, rows, before, after, doc, body):
+    """A function whose signature is the required rows (positional or keyword), the keyword-only
+    arguments `before`, every other row (default None: the row's default) and `after`; its
+    docstring ends with the rows' table. `body(values)` gets every argument by name."""
+    P = inspect.Parameter
+    params = [P(r["name"], P.POSITIONAL_OR_KEYWORD) for r in rows if r["required"]]
+    params += [P(n, P.KEYWORD_ONLY, default=d) for n, d in before]
+    params += [P(r["name"], P.KEYWORD_ONLY, default=None) for r in rows if not r["required"]]
+    params += [P(n, P.KEYWORD_ONLY, default=d) for n, d in after]
+    signature = inspect.Signature(params)
+
+    def call(*args, **kwargs):
+        bound = signature.bind(*args, **kwargs)
+        bound.apply_defaults()
+        return body(bound.arguments)
+
+    call.__name__ = call.__qualname__ = name
+    call.__signature__ = signature
+    call.__doc__ = (doc + "\n\n    The loop's parameters (docs/parameters.md; None: the default in "
+                    "brackets):\n" + _rows_doc(rows))
+    return call
+
+
+def _simulate(v):
+    if not isinstance(v["trajectory"], bool):
+        raise _type_error("trajectory", "a bool", v["trajectory"])
     values, traj, notes = _core.simulate(
-        kw, bool(trajectory), _number("every", every, True),
-        _number("max_trajectory_bytes", max_trajectory_bytes, True))
+        _loop(_LOOP_ROWS, v), bool(v["trajectory"]), _number("every", v["every"], True),
+        _number("max_trajectory_bytes", v["max_trajectory_bytes"], True))
     _issue(notes)
     return Result(values, traj, notes)
 
 
-def converge(scheme, kp, kv, *, dts=(1e-3, 5e-4, 2.5e-4, 1.25e-4), reference="cvode-bdf",
-             threads=0, L=None, nu=None, T=60.0, t_from=0.0, xh2_0=0.0, eo_0=None, prior=None,
-             thh_0=None, k1=None, gamma=None, solver="euler", rtol=None, atol=None,
-             plant_solver=None, max_steps=None, plant="pendulum", trajectory_kind=None):
-    """Step convergence: ``obsverify converge --json`` (rows, observed order, Richardson, GCI,
-    reference). reference=None or "none": no reference run. trajectory_kind is the CLI's
-    --trajectory (paper | multisine)."""
-    kw = _loop(scheme, kp, kv, None, L, nu, T, t_from, xh2_0, eo_0, prior, thh_0, k1, gamma,
-               solver, rtol, atol, plant_solver, max_steps, plant, trajectory_kind)
-    values, notes = _core.converge(kw, _list("dts", dts), _text("reference", reference, True)
-                                   or "none", _integer("threads", threads, _INT))
+simulate = _generated(
+    "simulate", _LOOP_ROWS, (),
+    (("trajectory", False), ("every", None), ("max_trajectory_bytes", None)),
+    """One closed loop: ``obsverify simulate --json`` (docs/cli.md). trajectory=True records every
+    step, or every ``every`` seconds (> 0, as the CLI's --every). The arrays of a recording are
+    limited to max_trajectory_bytes (> 0; None: 2 GiB, 7 doubles a row), checked before the run
+    and, for a solver that picks its own steps, as it grows.""", _simulate)
+
+# converge takes a ladder instead of a step, and names its reference solver reference_solver:
+# `reference` is the reference trajectory everywhere else (its CLI's --trajectory here).
+_CONVERGE_ROWS = tuple(r for r in _LOOP_ROWS if r["name"] not in ("dt", "reference"))
+
+
+def _converge(v):
+    kw = _loop(_CONVERGE_ROWS, v)
+    if v["trajectory_kind"] is not None:
+        kw["reference"] = _text("trajectory_kind", v["trajectory_kind"])
+    reference_solver = _text("reference_solver", v["reference_solver"], True) or "none"
+    values, notes = _core.converge(kw, _list("dts", v["dts"]), reference_solver,
+                                   _integer("threads", v["threads"], _INT))
     _issue(notes)
     return values
 
 
-def roundoff(scheme, kp, kv, *, realisations="plain,fused,order-b,order-c", kicks="eo,x2,xh2",
-             magnitudes="ulp,1e-15,1e-14,1e-13,1e-12", scale=1.0, match="", threads=0,
-             dt=None, L=None, nu=None,
-             T=60.0, t_from=0.0, xh2_0=0.0, eo_0=None, prior=None, thh_0=None, k1=None,
-             gamma=None, solver="euler", rtol=None, atol=None, plant_solver=None,
-             max_steps=None, plant="pendulum", reference=None, max_runs=None,
-             max_total_steps=None):
+_converge_call = _generated(
+    "converge", _CONVERGE_ROWS,
+    (("dts", (1e-3, 5e-4, 2.5e-4, 1.25e-4)), ("reference_solver", "cvode-bdf"), ("threads", 0)),
+    (("trajectory_kind", None),),
+    """Step convergence: ``obsverify converge --json`` (rows, observed order, Richardson, GCI,
+    reference). reference_solver=None or "none": no reference run. trajectory_kind is the CLI's
+    --trajectory (paper | multisine).""", _converge)
+
+
+def converge(*args, **kwargs):
+    if "reference" in kwargs:
+        raise TypeError("converge() has no argument 'reference': the reference solver is "
+                        "reference_solver (the reference trajectory is trajectory_kind)")
+    return _converge_call(*args, **kwargs)
+
+
+converge.__signature__ = _converge_call.__signature__
+converge.__doc__ = _converge_call.__doc__
+
+
+def _roundoff(v):
+    values, notes = _core.roundoff(
+        _loop(_LOOP_ROWS, v), _words("realisations", v["realisations"]),
+        _words("kicks", v["kicks"]), _words("magnitudes", v["magnitudes"], numbers=True),
+        _number("scale", v["scale"]), _match(v["match"]), _integer("threads", v["threads"], _INT),
+        *_limits(v["max_runs"], v["max_total_steps"]))
+    _issue(notes)
+    return values
+
+
+roundoff = _generated(
+    "roundoff", _LOOP_ROWS,
+    (("realisations", "plain,fused,order-b,order-c"), ("kicks", "eo,x2,xh2"),
+     ("magnitudes", "ulp,1e-15,1e-14,1e-13,1e-12"), ("scale", 1.0), ("match", ""),
+     ("threads", 0)),
+    (("max_runs", None), ("max_total_steps", None)),
     """Round-off ensemble: ``obsverify roundoff --json``. realisations, kicks and magnitudes
     are the CLI's "a,b" text or lists of names (magnitudes: numbers or "ulp"); match is the
     CLI's "ise=V,isc=V" or a dict such as {"ise": 0.02988}. max_runs and max_total_steps are
-    the CLI's --max-runs and --max-total-steps (None: their defaults)."""
-    kw = _loop(scheme, kp, kv, dt, L, nu, T, t_from, xh2_0, eo_0, prior, thh_0, k1, gamma,
-               solver, rtol, atol, plant_solver, max_steps, plant, reference)
-    values, notes = _core.roundoff(
-        kw, _words("realisations", realisations), _words("kicks", kicks),
-        _words("magnitudes", magnitudes, numbers=True), _number("scale", scale), _match(match),
-        _integer("threads", threads, _INT), *_limits(max_runs, max_total_steps))
-    _issue(notes)
-    return values
+    the CLI's --max-runs and --max-total-steps (None: their defaults).""", _roundoff)
 
 
 def study(*paths, threads=0, max_runs=None, max_total_steps=None):

@@ -48,7 +48,7 @@ def test_notes_are_the_cli_notes_and_come_as_warnings(cli):
         assert obsverify.simulate(**PANEL_B, T=0.05).notes == []
     with pytest.warns(obsverify.Note, match="--L is used by the STA schemes only"):
         obsverify.converge(scheme="ii", kp=1600, kv=400, L=15, dts=[2e-4, 1e-4, 5e-5], T=0.2,
-                           reference=None)
+                           reference_solver=None)
 
 
 def test_a_failed_call_leaves_no_note_for_the_next():
@@ -106,9 +106,9 @@ def test_every_without_trajectory_is_noted_as_by_the_cli(cli):
 @pytest.mark.parametrize("kw", [
     dict(dt="1e-3"), dict(kp="1600"), dict(kv=b"1100"), dict(kp=True), dict(dt=False),
     dict(L=np.bool_(True)), dict(T="60"), dict(nu=[3]), dict(scheme=None), dict(scheme=3),
-    dict(solver=None), dict(max_steps=1.5), dict(max_steps=True), dict(max_steps="10"),
+    dict(max_steps=1.5), dict(max_steps=True), dict(max_steps="10"),
     dict(prior=("1", 2)), dict(prior=(True, 1.0)), dict(gamma={0.1, 1}), dict(thh_0=object()),
-    dict(trajectory="no"), dict(every="0.1"), dict(plant=None),
+    dict(trajectory="no"), dict(every="0.1"), dict(solver=3), dict(arithmetic=["plain"]),
 ])
 def test_wrong_types_raise_type_error(kw):
     with pytest.raises(TypeError):
@@ -164,9 +164,9 @@ def test_lists_and_tuples_are_the_cli_lists(cli):
                                   kicks=seq(["xh2", "eo"]), magnitudes=seq(["ulp", 1e-13]),
                                   match={"ise": 0.5}) == expected
     dts = obsverify.converge(scheme="ii", kp=1600, kv=1100, dts=(2e-4, 1e-4, 5e-5), T=0.2,
-                             reference=None)
+                             reference_solver=None)
     assert dts == obsverify.converge(scheme="ii", kp=1600, kv=1100, dts="2e-4,1e-4,5e-5", T=0.2,
-                                     reference=None)
+                                     reference_solver=None)
 
 
 def test_every_argument_the_docs_name_exists():
@@ -364,7 +364,8 @@ def test_ctrl_c_stops_a_long_call_between_its_jobs():
 # The default ensemble (the exact run and 64 members, in batches of at most 8) and a six-step
 # ladder without a reference, each long enough on one thread to be interrupted part way.
 LONG_ROUNDOFF = dict(scheme="sta-sign", kp=1600, kv=1100, L=20, dt=1e-4, T=400, threads=1)
-LONG_LADDER = dict(scheme="sta-sign", kp=1600, kv=1100, L=20, T=1000, threads=1, reference=None,
+LONG_LADDER = dict(scheme="sta-sign", kp=1600, kv=1100, L=20, T=1000, threads=1,
+                   reference_solver=None,
                    dts=(1e-4, 8e-5, 5e-5, 4e-5, 2.5e-5, 2e-5))
 
 

@@ -4,15 +4,22 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <set>
 
 #include "models/field_message.h"
+#include "models/loop_parameters.h"
+#include "models/parameter_fields.h"
 #include "replay/rig_synth.h"
 #include "solvers/metric_names.h"
+#include "solvers/option_parameters.h"
+#include "solvers/pendulum_model.h"
 #include "solvers/simulate.h"
 #include "solvers/solver_registry.h"
 #include "studies/departure.h"
 #include "studies/spec/map_spec.h"
+#include "studies/spec/parameter_keys.h"
+#include "studies/spec/roundoff_parameters.h"
 #include "studies/spec/study_config.h"
 #include "studies/spec/user_text.h"
 #include "studies/work_precision.h"
@@ -20,49 +27,51 @@
 namespace obsverify {
 namespace {
 
-// Keys a run (or [defaults]) may set; docs/study_format.md lists them with their meaning.
-// clang-format off
-constexpr std::array<std::string_view, 24> kConfigKeys = {
-    "scheme", "kp", "kv", "dt", "T", "from", "sup_from", "L", "nu", "xh2_0", "eo_0", "prior", "thh_0", "k1",
-    "gamma", "solver", "plant_solver", "rtol", "atol", "plant", "reference", "roundoff",
-    "roundoff_scale", "roundoff_departures"};
-// clang-format on
+// The rows a run (or [defaults]) may set: the pendulum's, the solver options' and the round-off
+// keys' (docs/parameters.md), each by its key.
+const std::vector<ParameterRow>& ConfigRows() {
+  static const std::vector<ParameterRow> rows = [] {
+    std::vector<ParameterRow> all;
+    for (const Model* m : {&PendulumModel(), &OptionsTable(), &RoundoffTable()})
+      for (const ParameterRow& row : m->parameters)
+        if (!row.key.empty()) all.push_back(row);
+    return all;
+  }();
+  return rows;
+}
+
+std::span<const std::string_view> ConfigKeys() {
+  static const std::vector<std::string_view> keys = [] {
+    std::vector<std::string_view> all;
+    for (const ParameterRow& row : ConfigRows()) all.push_back(row.key);
+    return all;
+  }();
+  return keys;
+}
 
 // The key that sets each configuration field a validation message may name
 // (models/field_message.h): a study file's errors name the file's key, not the struct's field.
-constexpr FieldName kFieldKeys[] = {
-    {"SimulationOptions::solver", "solver"},
-    {"SimulationOptions::plant_solver", "plant_solver"},
-    {"SimulationOptions::dt", "dt"},
-    {"SimulationOptions::T", "T"},
-    {"SimulationOptions::t_from", "from"},
-    {"SimulationOptions::sup_from", "sup_from"},
-    {"SimulationOptions::rtol", "rtol"},
-    {"SimulationOptions::atol", "atol"},
-    {"LoopConfig::gains.kp", "kp"},
-    {"LoopConfig::gains.kv", "kv"},
-    {"LoopConfig::L", "L"},
-    {"LoopConfig::nu", "nu"},
-    {"LoopConfig::layer_h", "dt"},
-    {"LoopConfig::xh2_0", "xh2_0"},
-    {"LoopConfig::eo_0", "eo_0"},
-    {"LoopConfig::prior", "prior"},
-    {"LoopConfig::thh_0", "thh_0"},
-    {"LoopConfig::k1", "k1"},
-    {"LoopConfig::gamma", "gamma"},
-};
+std::span<const FieldName> FieldKeys() {
+  static const std::vector<FieldRow> fields = [] {
+    std::vector<FieldRow> all(LoopFields().begin(), LoopFields().end());
+    all.insert(all.end(), OptionFields().begin(), OptionFields().end());
+    return all;
+  }();
+  static const FieldWords keys(fields, ConfigRows(), false, "");
+  return keys.names();
+}
 
 // Refuses an entry whose configuration does not validate, at the line of the key the message is
 // about when the entry writes it (else at the entry).
 [[noreturn]] void FailValidation(const TomlReader& r, const toml::table& t, const std::string& ctx,
                                  const std::string& error) {
   const toml::node* at = &t;
-  for (const FieldName& f : kFieldKeys)
+  for (const FieldName& f : FieldKeys())
     if (error.rfind(f.field, 0) == 0 && t.get(f.name) != nullptr) {
       at = t.get(f.name);
       break;
     }
-  r.Fail(at, ctx + ": " + RenameFields(error, kFieldKeys));
+  r.Fail(at, ctx + ": " + RenameFields(error, FieldKeys()));
 }
 
 bool ValidId(std::string_view id) {
@@ -72,60 +81,22 @@ bool ValidId(std::string_view id) {
   });
 }
 
-// Applies the configuration keys present in `t` on top of (config, options, roundoff).
+// Applies the configuration keys present in `t` on top of (config, options, roundoff), each by
+// its row (studies/spec/parameter_keys.h).
 void ApplyConfig(const TomlReader& r, const toml::table& t, std::string_view ctx, LoopConfig* c,
                  SimulationOptions* o, RoundoffSpec* ro) {
-  if (auto s = r.String(t, "scheme", ctx)) {
-    const auto scheme = ParseScheme(*s);
-    if (!scheme)
-      r.Fail(t.get("scheme"), std::string(ctx) + ": unknown scheme '" + EchoText(*s) +
-                                  "' (ii, sta-sign, sta-bl, sta-implicit)");
-    c->scheme = *scheme;
-  }
-  if (auto s = r.String(t, "plant", ctx)) {
-    if (*s == "rig") {
-      c->plant = PlantParams::Rig();
-      c->reference = ReferenceKind::kMultisine;
-    } else if (*s == "pendulum") {
-      c->plant = PlantParams::Pendulum();
-    } else {
-      r.Fail(t.get("plant"),
-             std::string(ctx) + ": unknown plant '" + EchoText(*s) + "' (pendulum, rig)");
-    }
-  }
-  if (auto s = r.String(t, "reference", ctx)) {
-    const auto ref = ParseReferenceKind(*s);
-    if (!ref)
-      r.Fail(t.get("reference"),
-             std::string(ctx) + ": unknown reference '" + EchoText(*s) + "' (paper, multisine)");
-    c->reference = *ref;
-  }
-  if (auto v = r.Number(t, "kp", ctx)) c->gains.kp = *v;
-  if (auto v = r.Number(t, "kv", ctx)) c->gains.kv = *v;
-  if (auto v = r.Number(t, "L", ctx)) c->L = *v;
-  if (auto v = r.Number(t, "nu", ctx)) c->nu = *v;
-  if (auto v = r.Number(t, "xh2_0", ctx)) c->xh2_0 = *v;
-  if (auto v = r.Number(t, "eo_0", ctx)) c->eo_0 = *v;
-  if (auto v = r.Number(t, "k1", ctx)) c->k1 = *v;
-  if (auto p = r.Pair(t, "prior", ctx)) c->prior = std::array<double, 2>{p->first, p->second};
-  if (auto p = r.Pair(t, "thh_0", ctx)) c->thh_0 = {p->first, p->second};
-  if (auto p = r.Pair(t, "gamma", ctx)) c->gamma = {p->first, p->second};
-  if (auto s = r.String(t, "solver", ctx)) o->solver = *s;
-  if (auto s = r.String(t, "plant_solver", ctx)) o->plant_solver = *s;
-  if (auto v = r.Number(t, "dt", ctx)) o->dt = *v;
-  if (auto v = r.Number(t, "T", ctx)) o->T = *v;
-  if (auto v = r.Number(t, "from", ctx)) o->t_from = *v;
-  if (auto v = r.Number(t, "sup_from", ctx)) o->sup_from = *v;
-  if (auto v = r.Number(t, "rtol", ctx)) o->rtol = *v;
-  if (auto v = r.Number(t, "atol", ctx)) o->atol = *v;
-  if (auto v = r.Bool(t, "roundoff", ctx)) ro->enabled = *v;
-  if (auto v = r.Number(t, "roundoff_scale", ctx)) ro->scale = *v;
-  if (auto v = r.Integer(t, "roundoff_departures", ctx)) {
-    if (*v < 0 || *v > 100000)
-      r.Fail(t.get("roundoff_departures"),
-             std::string(ctx) + ": roundoff_departures must be in [0, 100000]");
-    ro->departure_points = *v;
-  }
+  const std::unique_ptr<ModelConfig> loop = PendulumModel().make();
+  LoopOf(*loop) = *c;
+  ApplyParameterKeys(r, t, ctx, loop.get());
+  *c = LoopOf(*loop);
+  const std::unique_ptr<ModelConfig> options = OptionsTable().make();
+  OptionsOf(*options) = *o;
+  ApplyParameterKeys(r, t, ctx, options.get());
+  *o = OptionsOf(*options);
+  const std::unique_ptr<ModelConfig> roundoff = RoundoffTable().make();
+  RoundoffOf(*roundoff) = *ro;
+  ApplyParameterKeys(r, t, ctx, roundoff.get());
+  *ro = RoundoffOf(*roundoff);
 }
 
 PublishedValue ReadPublished(const TomlReader& r, const toml::node& n, std::string_view ctx) {
@@ -548,7 +519,7 @@ WorkPrecisionSpec ReadWorkPrecision(const TomlReader& r, const toml::table& t,
   WorkPrecisionSpec w;
   w.id = EntryId(r, t, "work_precision", ids);
   const std::string ctx = "work_precision '" + EchoText(w.id) + "'";
-  std::vector<std::string_view> keys(kConfigKeys.begin(), kConfigKeys.end());
+  std::vector<std::string_view> keys(ConfigKeys().begin(), ConfigKeys().end());
   for (std::string_view k : {"id", "label", "solvers", "dts", "rtols", "repeats"})
     keys.push_back(k);
   r.AllowOnly(t, keys, ctx);
@@ -597,7 +568,7 @@ void ReadFigureEntries(const TomlReader& r, const toml::table& root, const LoopC
 }  // namespace
 
 // Shared with the [[map]] reader (studies/spec/study_config.h).
-std::span<const std::string_view> StudyConfigKeys() { return kConfigKeys; }
+std::span<const std::string_view> StudyConfigKeys() { return ConfigKeys(); }
 
 void ApplyStudyConfig(const TomlReader& r, const toml::table& t, std::string_view ctx,
                       LoopConfig* c, SimulationOptions* o, RoundoffSpec* ro) {
@@ -606,12 +577,12 @@ void ApplyStudyConfig(const TomlReader& r, const toml::table& t, std::string_vie
 
 std::string StudyConfigMessage(const std::string& error, std::string* key) {
   key->clear();
-  for (const FieldName& f : kFieldKeys)
+  for (const FieldName& f : FieldKeys())
     if (error.rfind(f.field, 0) == 0) {
       *key = f.name;
       break;
     }
-  return RenameFields(error, kFieldKeys);
+  return RenameFields(error, FieldKeys());
 }
 
 std::string ReadStudyEntryId(const TomlReader& r, const toml::table& t, std::string_view kind,
@@ -653,7 +624,7 @@ Study LoadStudy(const std::string& path) {
   base_options.dt = 1e-3;  // the paper's step
   RoundoffSpec base_roundoff;
   if (const toml::table* d = r.Table(root, "defaults", "top level", false)) {
-    r.AllowOnly(*d, kConfigKeys, "[defaults]");
+    r.AllowOnly(*d, ConfigKeys(), "[defaults]");
     ApplyConfig(r, *d, "[defaults]", &base_config, &base_options, &base_roundoff);
   }
 
@@ -665,7 +636,7 @@ Study LoadStudy(const std::string& path) {
     const std::string ctx = "run '" + EchoText(run.id) + "'";
     if (!ValidId(run.id)) r.Fail(t->get("id"), ctx + ": id must be letters, digits, '_' or '-'");
     if (!ids.insert(run.id).second) r.Fail(t->get("id"), ctx + ": duplicate id");
-    std::vector<std::string_view> keys(kConfigKeys.begin(), kConfigKeys.end());
+    std::vector<std::string_view> keys(ConfigKeys().begin(), ConfigKeys().end());
     for (std::string_view k :
          {"id", "label", "published", "note", "kick_sweep", "kick_sweep_target", "roundoff_plot"})
       keys.push_back(k);
@@ -721,7 +692,7 @@ Study LoadStudy(const std::string& path) {
     const std::string ctx = "convergence '" + EchoText(c.id) + "'";
     if (!ValidId(c.id)) r.Fail(t->get("id"), ctx + ": id must be letters, digits, '_' or '-'");
     if (!ids.insert(c.id).second) r.Fail(t->get("id"), ctx + ": duplicate id");
-    std::vector<std::string_view> keys(kConfigKeys.begin(), kConfigKeys.end());
+    std::vector<std::string_view> keys(ConfigKeys().begin(), ConfigKeys().end());
     for (std::string_view k : {"id", "label", "dts", "reference_solver", "note"}) keys.push_back(k);
     r.AllowOnly(*t, keys, ctx);
     c.config = base_config;

@@ -1,4 +1,4 @@
-#include "cli/trajectory_file.h"
+#include "api/trajectory_file.h"
 
 #include <fmt/format.h>
 #include <sys/stat.h>
@@ -7,9 +7,9 @@
 #include <filesystem>
 #include <limits>
 
-#include "cli/cli_util.h"
+#include "api/errors.h"
 
-namespace obsverify::cli {
+namespace obsverify::api {
 namespace fs = std::filesystem;
 namespace {
 
@@ -125,4 +125,4 @@ void TrajectoryFile::Commit() {
   }
 }
 
-}  // namespace obsverify::cli
+}  // namespace obsverify::api
