@@ -8,6 +8,9 @@
 namespace obsverify {
 namespace {
 
+// The largest step limit a row accepts: exact as a double, and far inside a long.
+constexpr double kMaxStepLimit = 1e18;
+
 // clang-format off
 const Parameter<SimulationOptions> kOptionParameters[] = {
     {.row = {.name = "solver", .key = "solver", .flag = "solver", .type = ParameterType::kChoice,
@@ -58,7 +61,7 @@ const Parameter<SimulationOptions> kOptionParameters[] = {
     {.row = {.name = "max_steps", .flag = "max-steps", .type = ParameterType::kInteger,
              .default_text = "5000000",
              .help = "Step limit of the adaptive solvers: status failed when reached",
-             .positive = true},
+             .max = kMaxStepLimit, .positive = true},
      .get = [](const SimulationOptions& o) { return static_cast<double>(o.max_steps); },
      .set = [](SimulationOptions& o, double v) { o.max_steps = static_cast<long>(v); }},
     {.row = {.name = "arithmetic", .flag = "arith", .type = ParameterType::kChoice,

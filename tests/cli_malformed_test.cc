@@ -23,6 +23,8 @@
 #include <utility>
 #include <vector>
 
+#include "api/loop_run.h"
+#include "models/parameter_table.h"
 #include "tests/cli_run.h"
 
 namespace obsverify {
@@ -108,16 +110,20 @@ const std::vector<std::string>& Pool(Kind k) {
   return kTexts;
 }
 
+// The loop options are the pendulum's and the solver options' rows (api/loop_run.h), each with
+// the pool of its row's type.
 std::vector<Option> LoopOptions(bool with_dt, const std::string& trajectory_flag) {
-  std::vector<Option> o = {
-      {"--scheme", Kind::kText}, {"--kp", Kind::kNumber},        {"--kv", Kind::kNumber},
-      {"--L", Kind::kNumber},    {"--nu", Kind::kNumber},        {"--T", Kind::kNumber},
-      {"--from", Kind::kNumber}, {"--xh2-0", Kind::kNumber},     {"--eo-0", Kind::kNumber},
-      {"--prior", Kind::kPair},  {"--thh-0", Kind::kPair},       {"--k1", Kind::kNumber},
-      {"--gamma", Kind::kPair},  {"--solver", Kind::kText},      {"--plant-solver", Kind::kText},
-      {"--rtol", Kind::kNumber}, {"--atol", Kind::kNumber},      {"--max-steps", Kind::kInteger},
-      {"--plant", Kind::kText},  {trajectory_flag, Kind::kText}, {"--arith", Kind::kText}};
-  if (with_dt) o.push_back({"--dt", Kind::kNumber});
+  std::vector<Option> o;
+  for (const ParameterRow& row : api::LoopRows()) {
+    if (row.flag.empty() || (row.name == "dt" && !with_dt)) continue;
+    const std::string flag =
+        row.name == "reference" ? trajectory_flag : "--" + std::string(row.flag);
+    const Kind kind = row.type == ParameterType::kReal      ? Kind::kNumber
+                      : row.type == ParameterType::kInteger ? Kind::kInteger
+                      : row.type == ParameterType::kPair    ? Kind::kPair
+                                                            : Kind::kText;
+    o.push_back({flag, kind});
+  }
   return o;
 }
 
@@ -518,7 +524,8 @@ metric = "ise"
   return path;
 }
 
-// The tables above are written by hand; this keeps them from drifting. Every option that
+// The loop options above are the parameter tables'; the rest are written by hand, and this keeps
+// them from drifting. Every option that
 // takes a value in a subcommand's --help (a type name after it: FLOAT, INT, TEXT) must be in
 // that subcommand's tables, or below with the reason it is not generated.
 TEST(CliMalformed, TablesCoverEveryValueOptionOfEveryCommand) {

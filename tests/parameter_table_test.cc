@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cmath>
@@ -15,20 +16,25 @@
 #include <string>
 #include <vector>
 
+#include "api/loop_run.h"
+#include "api/parameter_args.h"
 #include "cli/cli_util.h"
 #include "cli/parameter_options.h"
 #include "models/loop_parameters.h"
 #include "models/parameter_docs.h"
 #include "reports/parameter_document.h"
 #include "reports/parameter_json.h"
+#include "reports/result_json.h"
 #include "solvers/model_registry.h"
 #include "solvers/option_parameters.h"
 #include "solvers/pendulum_model.h"
 #include "solvers/simulate.h"
 #include "solvers/solver_registry.h"
 #include "solvers/table_model_config.h"
+#include "studies/map.h"
 #include "studies/spec/parameter_keys.h"
 #include "studies/spec/roundoff_parameters.h"
+#include "studies/spec/study_config.h"
 #include "studies/spec/toml_reader.h"
 #include "tests/cli_run.h"
 
@@ -509,6 +515,102 @@ TEST(ParameterDocs, TheFileIsTheGeneratedText) {
   const std::string expected = reports::ParametersDocument();
   EXPECT_EQ(file.str(), expected) << "docs/parameters.md should read:\n"
                                   << expected << "(end of docs/parameters.md)";
+}
+
+// --- the pendulum's front ends, from the tables -------------------------------------------
+
+TEST(LoopFrontEnds, TheMapAxesAreTheAxisRows) {
+  std::vector<std::string> axes;
+  for (const ParameterRow& row : api::LoopRows())
+    if (row.axis) axes.emplace_back(row.key);
+  const std::span<const std::string_view> map = MapParameters();
+  EXPECT_EQ(map.size(), axes.size());
+  for (const std::string& key : axes) {
+    EXPECT_NE(std::find(map.begin(), map.end(), key), map.end()) << key;
+    LoopConfig c;
+    SimulationOptions o;
+    ASSERT_TRUE(SetMapParameter(key, 0.125, &c, &o)) << key;
+    const auto* loop = FindParameter(LoopParameters(), key);
+    const auto* option = FindParameter(OptionParameters(), key);
+    EXPECT_EQ(loop != nullptr ? loop->get(c) : option->get(o), 0.125) << key;
+  }
+  LoopConfig c;
+  SimulationOptions o;
+  EXPECT_FALSE(SetMapParameter("prior", 1, &c, &o));  // a pair is no axis
+}
+
+TEST(LoopFrontEnds, EveryKeyedRowIsAStudyKey) {
+  const std::span<const std::string_view> keys = StudyConfigKeys();
+  for (const Model* m : {&PendulumModel(), &OptionsTable(), &RoundoffTable()})
+    for (const ParameterRow& row : m->parameters)
+      EXPECT_EQ(std::find(keys.begin(), keys.end(), row.key) != keys.end(), !row.key.empty())
+          << row.name;
+}
+
+TEST(LoopFrontEnds, ConfigJsonHoldsTheRowsOfTheScheme) {
+  for (const char* scheme : {"sta-sign", "sta-bl", "ii"}) {
+    LoopConfig c;
+    c.scheme = *ParseScheme(scheme);
+    c.layer_h = 1e-3;
+    SimulationOptions o;
+    o.dt = 1e-3;
+    const nlohmann::json j = cli::ConfigJson(c, o);
+    for (const ParameterRow& row : api::LoopRows()) {
+      // Not in a result's JSON: the plant, the step limit, the tolerances of a fixed-step solver,
+      // the sampled plant's solver, an unset sup window; the window start is "from".
+      if (row.name == "plant" || row.name == "max_steps" || row.name == "rtol" ||
+          row.name == "atol" || row.name == "plant_solver" || row.name == "sup_from")
+        continue;
+      const std::string name = row.name == "t_from" ? "from" : std::string(row.name);
+      EXPECT_EQ(j.contains(name), AppliesTo(row, scheme)) << scheme << " " << name;
+    }
+  }
+}
+
+TEST(LoopFrontEnds, BuildLoopKeepsTheRulesAcrossRows) {
+  api::ParameterArgs args;
+  args.by_flag = {{"scheme", "ii"}, {"kp", "1600"},
+                  {"kv", "1100"},   {"dt", "1e-3"},
+                  {"L", "3"},       {"prior", "1,2"},
+                  {"eo-0", "1e-9"}, {"rtol", "1e-3"},
+                  {"T", "1"},       {"plant-solver", "dopri5"}};
+  api::Notes notes;
+  const auto [c, o] = api::BuildLoop(args, &notes);
+  EXPECT_EQ(c.scheme, Scheme::kIi);
+  EXPECT_EQ(o.T, 1);
+  EXPECT_EQ(notes, (api::Notes{"--L is used by the STA schemes only",
+                               "--prior is used by the STA schemes only (the I&I start is --thh-0)",
+                               "--eo-0 is used by the STA schemes only",
+                               "--plant-solver is used by --solver sampled only",
+                               "--rtol/--atol are used by the adaptive solvers and sampled only"}));
+  args.by_flag = {{"scheme", "sta-sign"}, {"kp", "1600"}, {"kv", "1100"}, {"dt", "1e-3"}};
+  try {
+    api::BuildLoop(args, &notes);
+    ADD_FAILURE() << "an STA scheme without --L";
+  } catch (const api::UsageError& e) {
+    EXPECT_STREQ(e.what(), "--L is required for --scheme sta-sign");
+  }
+  args.by_flag["L"] = "15";
+  args.by_flag["T"] = "0.0015";
+  try {
+    api::BuildLoop(args, &notes);
+    ADD_FAILURE() << "T off the grid";
+  } catch (const api::UsageError& e) {
+    EXPECT_STREQ(e.what(), "--T = 0.0015: must be a whole number of steps --dt = 0.001");
+  }
+}
+
+// The two front ends share api/, and neither includes the other.
+TEST(Layers, ThePythonModuleIncludesNoCommandLineHeader) {
+  std::ifstream module(std::string(OBSVERIFY_SOURCE_DIR) + "/python/module.cc");
+  std::ifstream build(std::string(OBSVERIFY_SOURCE_DIR) + "/python/CMakeLists.txt");
+  std::stringstream m, b;
+  m << module.rdbuf();
+  b << build.rdbuf();
+  ASSERT_FALSE(m.str().empty());
+  EXPECT_EQ(m.str().find("#include \"cli/"), std::string::npos);
+  EXPECT_EQ(b.str().find("obsverify_cli_lib"), std::string::npos);
+  EXPECT_NE(b.str().find("obsverify_api"), std::string::npos);
 }
 
 }  // namespace
