@@ -186,6 +186,55 @@ def test_every_argument_the_docs_name_exists():
     assert named > 15
 
 
+# --- the keyword arguments are the parameter tables' rows ------------------------------------
+
+LOOP_ROWS = [r for r in obsverify.parameters("pendulum") + obsverify.parameters("solver options")
+             if r["flag"]]
+
+
+def test_the_keyword_arguments_are_the_rows():
+    for fn in (obsverify.simulate, obsverify.roundoff, obsverify.converge):
+        params = inspect.signature(fn).parameters
+        for r in LOOP_ROWS:
+            if fn is obsverify.converge and r["name"] in ("dt", "reference"):
+                assert r["name"] not in params
+                continue
+            assert r["name"] in params, (fn.__name__, r["name"])
+            required = params[r["name"]].default is inspect.Parameter.empty
+            assert required == r["required"], (fn.__name__, r["name"])
+        assert "The loop's parameters" in fn.__doc__
+    assert "trajectory_kind" in inspect.signature(obsverify.converge).parameters
+
+
+def test_converge_names_its_reference_solver_reference_solver():
+    with pytest.raises(TypeError, match="reference_solver"):
+        obsverify.converge(scheme="ii", kp=1600, kv=1100, reference="cvode-bdf")
+    assert inspect.signature(obsverify.converge).parameters["reference_solver"].default == \
+        "cvode-bdf"
+
+
+def test_a_row_keyword_is_its_option(cli):
+    assert dict(obsverify.simulate(**PANEL_B, T=0.05, arithmetic="order-b")) == cli.json(
+        "simulate", *PANEL_B_ARGS, "--T", 0.05, "--arith", "order-b")
+    # None is the row's default, a string row's included.
+    assert dict(obsverify.simulate(**PANEL_B, T=0.05, solver=None, plant=None)) == cli.json(
+        "simulate", *PANEL_B_ARGS, "--T", 0.05)
+
+
+def test_parameters_and_models_are_the_registry():
+    rows = obsverify.parameters()
+    assert [r["name"] for r in rows][:3] == ["scheme", "plant", "reference"]
+    nu = next(r for r in rows if r["name"] == "nu")
+    assert (nu["flag"], nu["schemes"], nu["default"], nu["axis"]) == ("nu", "sta-bl", "5", True)
+    assert [r["name"] for r in obsverify.parameters("solver options")][0] == "solver"
+    models = obsverify.models()
+    assert models[0]["name"] == "pendulum"
+    assert models[0]["schemes"][0] == "sta-sign"
+    assert models[0]["parameters"] == rows
+    with pytest.raises(ValueError, match="unknown model 'nope'"):
+        obsverify.parameters("nope")
+
+
 # --- work limits: the CLI's, raised by max_runs and max_total_steps --------------------------
 
 TINY_ROUNDOFF = dict(scheme="sta-sign", kp=1600, kv=1100, L=20, dt=1e-3, T=0.2,
