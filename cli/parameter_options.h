@@ -26,9 +26,10 @@ using api::ParameterArgs;
 // Registers --<row.flag> for every row with a flag that is not in args->by_flag yet (so calling it
 // for each model's rows registers the union); help = row.help, unit, [default_text], and
 // "(<schemes> only)" when row.schemes is set; choices listed for kChoice. Row.required is NOT
-// enforced by CLI11 (another model may not have the row): ApplyParameterArgs does it. The
-// options' type names (NUMBER, INT, UINT, PAIR, WORD) let MakeStrict check a number's syntax
-// while parsing.
+// enforced by CLI11 (another model may not have the row): ApplyParameterArgs does it, and checks
+// each value by its row's type. The options' type names (NUMBER, INT, UINT, PAIR, WORD, BOOL)
+// show the type in --help; MakeStrict refuses a left-out value ("--kp --json") at parse time and
+// an integer's syntax (INT, UINT).
 void AddParameterOptions(CLI::App* sub, std::span<const ParameterRow> rows, ParameterArgs* args);
 
 // The help text of one row, as AddParameterOptions writes it.
