@@ -102,15 +102,18 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # The folders are the pipeline, one library each, with one-way dependencies:
 #   io <- models <- solvers <- studies <- replay <- studies/spec <- studies/runner <- verify
-#      <- reports <- cli
+#      <- reports <- api <- cli
 # io is generic file safety (bounded reading, atomic writes, owned folders) that every layer
 # may use. replay sits below studies/spec and studies/runner because a study file can describe
 # a synthesised rig run ([[rig_run]]: spec/ reads its options into replay's RigSynthOptions and
 # runner/ synthesises and replays it); the rig tools themselves need only studies/ and io/.
+# api is what the two front ends, the command line and the Python module, share; neither
+# includes the other.
 # Each library sees only the headers of its own layer and of the layers below it: its include
 # path is a view (build/layers/<target>/) holding links to exactly those headers, so a wrong
 # include fails the build, also from the header-only templates.
-set(OBSVERIFY_LAYERS io models solvers studies replay studies/spec studies/runner verify reports cli)
+set(OBSVERIFY_LAYERS io models solvers studies replay studies/spec studies/runner verify reports
+    api cli)
 function(obsverify_layer target layer)
   set(view ${CMAKE_BINARY_DIR}/layers/${target})
   file(REMOVE_RECURSE ${view})
@@ -141,6 +144,7 @@ add_subdirectory(studies/spec)
 add_subdirectory(studies/runner)
 add_subdirectory(verify)
 add_subdirectory(reports)
+add_subdirectory(api)
 add_subdirectory(cli)
 if(OBSVERIFY_FUZZ)
   add_subdirectory(fuzz)

@@ -45,10 +45,11 @@ void RegisterConverge(CLI::App& app, Action* action) {
   sub->add_flag("--json", args->json, "Print one JSON object instead of a table");
   sub->callback([args, action] {
     *action = WithNotes([args](Notes* notes) {
-      RefuseSolverAsReference(args->reference);
+      if (const auto it = args->parameters.by_flag.find("reference");
+          it != args->parameters.by_flag.end() && it->second)
+        RefuseSolverAsReference(*it->second);
       if (args->threads < 0) throw UsageError("--threads must be >= 0");
       LoopArgs loop = *args;
-      loop.dt.reset();
       auto [config, options] = BuildLoop(loop, notes, /*require_step=*/false);
       ConvergenceOptions co;
       co.dts = ParseNumbers("--dts", args->dts);
