@@ -1,3 +1,3 @@
 add_library(obsverify_models field_message.cc loop_config.cc reference.cc
-                             reference_samples.cc)
+                             reference_samples.cc relay.cc)
 obsverify_layer(obsverify_models models)

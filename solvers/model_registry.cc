@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "models/field_message.h"
+#include "solvers/relay_model.h"
 #include "solvers/table_model_config.h"
 
 namespace obsverify {
@@ -17,7 +18,7 @@ int IndexOf(const Rows& rows, std::string_view name, Name field) {
 
 // The registered models, the default first. A model registers by adding its entry here.
 const std::vector<const Model*>& Registry() {
-  static const std::vector<const Model*> models = {};
+  static const std::vector<const Model*> models = {&RelayModel()};
   return models;
 }
 

@@ -115,3 +115,4 @@ add_test(NAME OwnModel.InstalledPackage
 set_tests_properties(OwnModel.InstalledPackage PROPERTIES TIMEOUT 900)
 endif()
 obsverify_add_test(departure_test departure_test.cc)
+obsverify_add_test(relay_test relay_test.cc)

@@ -1,0 +1,29 @@
+// The relay model (models/relay.h, docs/model.md "The relay model") in the model registry
+// (solvers/model_registry.h): its parameter table, state, outputs, named metrics, invariant
+// x = 0 and capabilities, and its runs on every solver.
+#pragma once
+
+#include "models/relay.h"
+#include "solvers/model_registry.h"
+
+namespace obsverify {
+
+const Model& RelayModel();
+
+// Metric slots of RelayModel().metrics, in order.
+enum RelayMetric {
+  kRelayIse,
+  kRelayXSup,
+  kRelayXPp,
+  kRelayUTv,
+  kRelayXEnd,
+  kRelayZeroTime,
+  kRelayZeroStep,
+  kRelayMetricCount
+};
+
+// One run of the relay: what RelayModel()'s configurations call.
+ModelRunResult SimulateRelay(const RelayConfig& config, const TimedKick& kick,
+                             const SimulationOptions& options, const ModelRecording* recording);
+
+}  // namespace obsverify
