@@ -58,11 +58,13 @@ std::array<P, 6> MakeTable() {
   nu.set = [](RelayConfig& c, double v) { c.nu = v; };
 
   P d_amp{RealRow("d_amp", "0", "1/s", "disturbance amplitude: d(t) = d_amp sin(d_freq t)")};
+  d_amp.row.flag = "d-amp";
   d_amp.row.min = 0;
   d_amp.get = [](const RelayConfig& c) { return c.d_amp; };
   d_amp.set = [](RelayConfig& c, double v) { c.d_amp = v; };
 
   P d_freq{RealRow("d_freq", "1", "rad/s", "disturbance angular frequency")};
+  d_freq.row.flag = "d-freq";
   d_freq.row.min = 0;
   d_freq.get = [](const RelayConfig& c) { return c.d_freq; };
   d_freq.set = [](RelayConfig& c, double v) { c.d_freq = v; };

@@ -104,6 +104,12 @@ class ModelConfig {
   virtual void SetKick(const TimedKick& kick) = 0;
   // The rows' validation and the model's own (messages name the row's key).
   virtual bool IsValid(std::string* error) const = 0;
+  // Whether a run of this configuration under `options` is possible (a scheme a solver cannot
+  // take, a kick off the grid): checked before a run so that a front end refuses it as bad
+  // input; messages name the field ("SimulationOptions::dt"). Simulate() checks it too.
+  virtual bool FitsOptions(const SimulationOptions& /*options*/, std::string* /*error*/) const {
+    return true;
+  }
   virtual ModelRunResult Simulate(const SimulationOptions& options,
                                   const ModelRecording* recording = nullptr) const = 0;
 };

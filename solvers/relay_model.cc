@@ -161,43 +161,52 @@ IntegrationResult<1> Run(const RelaySystem& sys, bool implicit_map, const Simula
 
 }  // namespace
 
+bool RelayFitsOptions(const RelayConfig& c, const TimedKick& kick, const SimulationOptions& o,
+                      std::string* error) {
+  if (!o.IsValid(error)) return false;
+  const SolverId id = *ParseSolver(o.solver);
+  if (id == SolverId::kSampled) {
+    *error = MissingCapability(RelayModel(), "plant/controller split", false, "solver sampled");
+    return false;
+  }
+  if (!KickFitsOptions(kick, o, error)) return false;
+  if (c.scheme == RelayScheme::kBl && std::isnan(o.dt)) {
+    *error = FieldMessage("SimulationOptions::dt",
+                          "scheme bl needs the step for its layer width phi = nu dt, also under "
+                          "solver " +
+                              o.solver);
+    return false;
+  }
+  const bool sign = c.scheme == RelayScheme::kSign ||
+                    (c.scheme == RelayScheme::kImplicit && id != SolverId::kEuler);
+  if (sign && Info(id).kind == SolverKind::kAdaptive && id != SolverId::kCvodeBdf &&
+      id != SolverId::kCvodeAdams) {
+    // Measured: dopri5 at the default tolerances spends its 5e6 steps before t = 1.1 of a
+    // 2 s run, each step crossing x = 0 once its size is down to the tolerance.
+    *error = "scheme " + std::string(RelaySchemeName(c.scheme)) + " under solver " + o.solver +
+             ": x' is discontinuous at x = 0, and an error-controlled solver without event "
+             "location shrinks its steps there to the tolerance; use cvode-bdf or cvode-adams "
+             "(x = 0 located as a root, then Filippov sliding), a fixed-step solver, or scheme bl";
+    return false;
+  }
+  error->clear();
+  return true;
+}
+
 ModelRunResult SimulateRelay(const RelayConfig& c, const TimedKick& kick,
                              const SimulationOptions& o, const ModelRecording* recording) {
   std::string error;
-  if (!o.IsValid(&error)) return Failed(error);
-  const std::optional<SolverId> id = ParseSolver(o.solver);
-  if (id == SolverId::kSampled) {
-    return Failed(MissingCapability(RelayModel(), "plant/controller split", false, "sampled"));
-  }
-  if (!KickFitsOptions(kick, o, &error)) return Failed(error);
+  if (!RelayFitsOptions(c, kick, o, &error)) return Failed(error);
+  const SolverId id = *ParseSolver(o.solver);
+  const double phi = c.scheme == RelayScheme::kBl ? c.nu * o.dt : kNaN;
+  const bool implicit_map = c.scheme == RelayScheme::kImplicit && id == SolverId::kEuler;
   RelayScheme realised = c.scheme;
   std::string note;
-  double phi = kNaN;
-  if (c.scheme == RelayScheme::kBl) {
-    if (std::isnan(o.dt)) {
-      return Failed(FieldMessage("SimulationOptions::dt",
-                                 "scheme bl needs the step for its layer width phi = nu dt, also "
-                                 "under solver " +
-                                     o.solver));
-    }
-    phi = c.nu * o.dt;
-  }
-  const bool implicit_map = c.scheme == RelayScheme::kImplicit && id == SolverId::kEuler;
   if (c.scheme == RelayScheme::kImplicit && !implicit_map) {
     realised = RelayScheme::kSign;
     note = "solver " + o.solver +
            " integrates the continuous-time system, which for implicit is the relay with sign "
            "(docs/model.md, \"The relay model\")";
-  }
-  if (realised == RelayScheme::kSign && Info(*id).kind == SolverKind::kAdaptive &&
-      id != SolverId::kCvodeBdf && id != SolverId::kCvodeAdams) {
-    // Measured: dopri5 at the default tolerances spends its 5e6 steps before t = 1.1 of a
-    // 2 s run, each step crossing x = 0 once its size is down to the tolerance.
-    return Failed("scheme " + std::string(RelaySchemeName(c.scheme)) + " under solver " + o.solver +
-                  ": x' is discontinuous at x = 0, and an error-controlled solver without event "
-                  "location shrinks its steps there to the tolerance; use cvode-bdf or "
-                  "cvode-adams (x = 0 located as a root, then Filippov sliding), a fixed-step "
-                  "solver, or scheme bl");
   }
   const RelaySystem sys(c, implicit_map ? RelayScheme::kImplicit : realised, phi);
   RelayTap tap(o, recording);
@@ -209,7 +218,7 @@ ModelRunResult SimulateRelay(const RelayConfig& c, const TimedKick& kick,
   r.t_end = run.t_end;
   r.diverged_at = run.diverged_at;
   r.stats = run.stats;
-  tap.Fill(Info(*id).kind == SolverKind::kFixedStep, &r);
+  tap.Fill(Info(id).kind == SolverKind::kFixedStep, &r);
   r.metrics[kRelayIse] = run.integrals[0];
   if (!run.ok()) {
     r.metrics.assign(kRelayMetricCount, kNaN);
@@ -246,6 +255,7 @@ const Model& RelayModel() {
       ModelFunctions<RelayConfig> f;
       f.valid = &RelayConfigIsValid;
       f.simulate = &SimulateRelay;
+      f.fits = &RelayFitsOptions;
       return std::make_unique<TableModelConfig<RelayConfig>>(&RelayModel(), RelayParameters(), f);
     };
     return m;

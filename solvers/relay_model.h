@@ -22,6 +22,11 @@ enum RelayMetric {
   kRelayMetricCount
 };
 
+// Whether a run is possible (ModelConfig::FitsOptions): the options valid, no `sampled`, a kick
+// on the grid, bl with a step, sign only under solvers that can take a discontinuity.
+bool RelayFitsOptions(const RelayConfig& config, const TimedKick& kick,
+                      const SimulationOptions& options, std::string* error);
+
 // One run of the relay: what RelayModel()'s configurations call.
 ModelRunResult SimulateRelay(const RelayConfig& config, const TimedKick& kick,
                              const SimulationOptions& options, const ModelRecording* recording);

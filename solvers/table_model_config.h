@@ -20,6 +20,9 @@ struct ModelFunctions {
   bool (*valid)(const Config&, std::string* error) = nullptr;
   ModelRunResult (*simulate)(const Config&, const TimedKick& kick, const SimulationOptions&,
                              const ModelRecording*) = nullptr;
+  // Optional: ModelConfig::FitsOptions.
+  bool (*fits)(const Config&, const TimedKick& kick, const SimulationOptions&,
+               std::string* error) = nullptr;
 };
 
 // The checks every row declares (finite, [min, max], > 0 with positive) on a kReal or kInteger
@@ -72,6 +75,10 @@ class TableModelConfig final : public ModelConfig {
       }
     }
     return functions_.valid == nullptr || functions_.valid(config_, error);
+  }
+
+  bool FitsOptions(const SimulationOptions& options, std::string* error) const override {
+    return functions_.fits == nullptr || functions_.fits(config_, kick_, options, error);
   }
 
   ModelRunResult Simulate(const SimulationOptions& options,

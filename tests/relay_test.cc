@@ -66,7 +66,7 @@ TEST(Relay, IsRegisteredWithItsNames) {
   EXPECT_EQ(m->schemes, (std::vector<std::string_view>{"sign", "bl", "implicit"}));
   ASSERT_EQ(m->states.size(), 1u);
   EXPECT_EQ(m->states[0].name, "x");
-  for (const char* p : {"scheme", "k", "x0", "nu", "d_amp", "d_freq"})
+  for (const char* p : {"scheme", "k", "x0", "nu", "d_amp", "d_freq", "d-amp", "d-freq"})
     EXPECT_GE(m->ParameterIndex(p), 0) << p;
   for (const char* p : {"k", "x0", "nu", "d_amp", "d_freq"})
     EXPECT_TRUE(m->parameters[m->ParameterIndex(p)].axis) << p;
@@ -301,6 +301,26 @@ TEST(Relay, KickAfterSlidingIsAbsorbedByImplicitOnly) {
       EXPECT_NE(Metric(r, "x_end"), 0.0);
     }
   }
+}
+
+// What Simulate() refuses is refused before the run as well, in the same words.
+TEST(Relay, FitsOptionsNamesWhatARunCannotTake) {
+  Setting bl;
+  bl.scheme = "bl";
+  std::string error;
+  EXPECT_FALSE(Make(bl)->FitsOptions(Options("cvode-bdf", NAN, 2), &error));
+  EXPECT_NE(error.find("SimulationOptions::dt"), std::string::npos) << error;
+  EXPECT_TRUE(Make(bl)->FitsOptions(Options("dopri5", 1e-3, 2), &error)) << error;
+  EXPECT_FALSE(Make({})->FitsOptions(Options("dopri5", NAN, 2), &error));
+  EXPECT_FALSE(Make({})->FitsOptions(Options("sampled", 1e-3, 2), &error));
+  EXPECT_NE(error.find("model 'relay' has no plant/controller split"), std::string::npos) << error;
+  EXPECT_TRUE(Make({})->FitsOptions(Options("cvode-adams", NAN, 2), &error)) << error;
+  std::unique_ptr<ModelConfig> kicked = Make({});
+  kicked->SetKick(KickAt(5, 0, 1e-3, 1));
+  EXPECT_FALSE(kicked->FitsOptions(Options("euler", 1e-2, 2), &error));  // after T
+  const ModelRunResult r = kicked->Simulate(Options("euler", 1e-2, 2));
+  EXPECT_EQ(r.status, SimulationStatus::kFailed);
+  EXPECT_EQ(r.message, error);
 }
 
 TEST(Relay, KickNeedsAFixedStepSolver) {
