@@ -2,7 +2,7 @@
 add_library(obsverify_cli_lib cli_util.cc loop_options.cc simulate_command.cc poles_command.cc
   gains_command.cc study_command.cc converge_command.cc roundoff_command.cc verify_command.cc
   reproduce_command.cc workprecision_command.cc map_command.cc rig_commands.cc trajectory_file.cc
-  parameter_options.cc)
+  parameter_options.cc model_options.cc models_command.cc)
 obsverify_layer(obsverify_cli_lib cli)
 target_link_libraries(obsverify_cli_lib PUBLIC obsverify_reports fmt::fmt CLI11::CLI11
                                                nlohmann_json::nlohmann_json)

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <string>
 
 namespace obsverify::cli {
 
@@ -19,6 +20,10 @@ void RegisterRoundoff(CLI::App& app, Action* action);
 void RegisterVerify(CLI::App& app, Action* action);
 void RegisterWorkPrecision(CLI::App& app, Action* action);
 void RegisterMap(CLI::App& app, Action* action);
+// The registered models (cli/models_command.cc); ModelsMarkdown() is what `models --markdown`
+// prints, the tables of docs/parameters.md.
+void RegisterModels(CLI::App& app, Action* action);
+std::string ModelsMarkdown();
 // Rig logs (cli/rig_commands.cc).
 void RegisterRigSynth(CLI::App& app, Action* action);
 void RegisterIdentify(CLI::App& app, Action* action);

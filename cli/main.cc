@@ -48,6 +48,7 @@ int Run(int argc, char** argv, obsverify::cli::MpiSession& mpi) {
   RegisterVerify(app, &action);
   RegisterWorkPrecision(app, &action);
   RegisterMap(app, &action);
+  RegisterModels(app, &action);
   RegisterRigSynth(app, &action);
   RegisterIdentify(app, &action);
   RegisterReplay(app, &action);

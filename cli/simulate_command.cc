@@ -10,7 +10,9 @@
 #include "cli/cli_util.h"
 #include "cli/commands.h"
 #include "cli/loop_options.h"
+#include "cli/model_options.h"
 #include "cli/trajectory_file.h"
+#include "reports/parameter_json.h"
 #include "reports/result_json.h"
 #include "solvers/simulate.h"
 #include "solvers/solver_registry.h"
@@ -19,6 +21,7 @@ namespace obsverify::cli {
 namespace {
 
 struct SimulateArgs : LoopArgs {
+  ModelArgs model;
   bool json = false;
   std::optional<std::string> trajectory;
   std::optional<double> every;
@@ -67,22 +70,147 @@ std::string DepartureLine(const LoopConfig& c, const SimulationResult& r) {
   return "  started off the invariant (eo(0) != 0)\n";
 }
 
+nlohmann::json Number(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
+
+// The JSON of a run of any registered model: the model, its parameters (the rows that apply to
+// its scheme), the solver options, the named metrics, the invariant's fields and the statistics.
+nlohmann::json ModelRunJson(const ModelConfig& c, const SimulationOptions& o,
+                            const ModelRunResult& r) {
+  const Model& m = c.model();
+  nlohmann::json j;
+  j["model"] = m.name;
+  j["parameters"] = reports::ParametersJson(c);
+  j["solver"] = o.solver;
+  const SolverInfo* info = FindSolver(o.solver);
+  if (info != nullptr && info->uses_tolerances) {
+    j["rtol"] = o.rtol;
+    j["atol"] = o.atol;
+  }
+  j["dt"] = Number(o.dt);
+  j["T"] = o.T;
+  j["from"] = o.t_from;
+  j["status"] = std::string(StatusName(r.status));
+  j["message"] = r.message;
+  if (!r.note.empty()) j["note"] = r.note;
+  nlohmann::json metrics = nlohmann::json::object();
+  for (std::size_t i = 0; i < m.metrics.size(); ++i)
+    metrics[std::string(m.metrics[i].name)] = Number(i < r.metrics.size() ? r.metrics[i] : NAN);
+  j["metrics"] = metrics;
+  if (m.invariant) {
+    j["invariant"] = m.invariant->text;
+    j["on_invariant"] = r.ok() && r.on_invariant;
+    j["departed_at"] = Number(r.departed_at);
+  }
+  j["t_end"] = r.t_end;
+  j["diverged_at"] = Number(r.diverged_at);
+  j["steps"] = r.stats.steps;
+  j["rhs_evals"] = r.stats.rhs_evals;
+  j["rejected_steps"] = r.stats.rejected_steps;
+  j["roots"] = r.stats.roots;
+  j["sliding_intervals"] = r.stats.sliding_intervals;
+  j["jac_evals"] = r.stats.jac_evals;
+  return j;
+}
+
+void PrintModelTable(const ModelConfig& c, const SimulationOptions& o, const ModelRunResult& r) {
+  const Model& m = c.model();
+  fmt::print("model {}  scheme {}  solver {}", m.name, c.scheme(), o.solver);
+  if (!std::isnan(o.dt)) fmt::print("  h {:g} s", o.dt);
+  fmt::print("  window [{:g}, {:g}] s\n", o.t_from, o.T);
+  std::string params;
+  const nlohmann::json parameters = reports::ParametersJson(c);
+  for (auto it = parameters.begin(); it != parameters.end(); ++it)
+    if (it.key() != "scheme")
+      params += fmt::format(
+          "  {} {}", it.key(),
+          it.value().is_number() ? fmt::format("{}", it.value().get<double>()) : it.value().dump());
+  if (!params.empty()) fmt::print("{}\n", params);
+  fmt::print("  {:<10}{:>22}\n", "metric", "value");
+  for (std::size_t i = 0; i < m.metrics.size(); ++i)
+    fmt::print("  {:<10}{:>22.15g}\n", m.metrics[i].name, r.metrics.at(i));
+  fmt::print("  status {}", StatusName(r.status));
+  if (r.status == SimulationStatus::kDiverged)
+    fmt::print(" at t = {:g} s ({})", r.diverged_at, r.message);
+  if (r.status == SimulationStatus::kFailed) fmt::print(" at t = {:g} s ({})", r.t_end, r.message);
+  fmt::print("  steps {}  rhs evaluations {}\n", r.stats.steps, r.stats.rhs_evals);
+  const SolverStatistics& st = r.stats;
+  if (st.rejected_steps > 0 || st.jac_evals > 0 || st.roots > 0 || st.sliding_intervals > 0) {
+    fmt::print("  rejected steps {}  jacobians {}  roots {}  sliding intervals {}\n",
+               st.rejected_steps, st.jac_evals, st.roots, st.sliding_intervals);
+  }
+  if (m.invariant && r.ok()) {
+    if (r.on_invariant)
+      fmt::print("  reached the invariant {} and stayed on it to T\n", m.invariant->text);
+    else if (!std::isnan(r.departed_at))
+      fmt::print("  left the invariant {} at t = {:.7g} s\n", m.invariant->text, r.departed_at);
+  }
+}
+
+// simulate --model NAME for a model other than the pendulum.
+int SimulateModel(const CLI::App& sub, const SimulateArgs& a, Notes* notes) {
+  static constexpr std::string_view kCommandFlags[] = {"--json", "--trajectory", "--every",
+                                                       "--max-trajectory-bytes"};
+  const ModelRun run = BuildModelRun(sub, a.model, kCommandFlags, notes);
+  if (a.trajectory) TrajectoryFile::CheckPath(*a.trajectory);
+  const double every = TrajectoryEvery(a.every, a.trajectory.has_value(), notes);
+  if (a.max_trajectory_bytes && !a.trajectory)
+    notes->push_back("--max-trajectory-bytes is used with --trajectory only");
+  const double max_bytes = a.max_trajectory_bytes.value_or(kDefaultTrajectoryBytes);
+  const Model& m = run.config->model();
+  if (a.trajectory) {
+    if (!(max_bytes > 0))
+      throw UsageError(fmt::format("--max-trajectory-bytes = {:g}: must be > 0", max_bytes));
+    const double columns = 1.0 + static_cast<double>(m.states.size() + m.outputs.size());
+    const TrajectoryLimit limit{max_bytes, kCsvBytesPerColumn * columns, "--trajectory",
+                                CsvTrajectoryLimit(max_bytes).raise};
+    CheckTrajectorySize(run.options, every, limit);
+  }
+  ModelRunResult r;
+  try {
+    if (a.trajectory) {
+      ModelTrajectoryFile file(*a.trajectory, m, max_bytes);
+      ModelRecording rec;
+      rec.every = every;
+      rec.sink = [&file](const ModelSample& s) { file.Write(s); };
+      r = run.config->Simulate(run.options, &rec);
+      file.Commit();
+    } else {
+      r = run.config->Simulate(run.options);
+    }
+  } catch (const TrajectoryIoError& e) {
+    notes->clear();
+    fmt::print(stderr, "obsverify: I/O error: --trajectory: {}\n", e.what());
+    return 1;
+  }
+  if (!r.note.empty()) notes->push_back(r.note);
+  if (a.json) {
+    PrintJson(ModelRunJson(*run.config, run.options, r));
+  } else {
+    PrintModelTable(*run.config, run.options, r);
+  }
+  return r.status == SimulationStatus::kFailed ? 1 : 0;
+}
+
 }  // namespace
 
 void RegisterSimulate(CLI::App& app, Action* action) {
   auto args = std::make_shared<SimulateArgs>();
   CLI::App* sub = app.add_subcommand("simulate", "Simulate one closed loop and print its metrics");
   AddLoopOptions(sub, args.get());
+  AddModelOptions(sub, &args->model);
   sub->add_flag("--json", args->json, "Print one JSON object instead of a table");
   sub->add_option("--trajectory", args->trajectory,
-                  "Write the run's samples to this CSV file (t, states, u, u_raw, e1, eo, v)");
+                  "Write the run's samples to this CSV file (t, states, u, u_raw, e1, eo, v; "
+                  "another model: t, its states, its outputs)");
   sub->add_option("--every", args->every,
                   "With --trajectory: seconds between rows (first sample at or after each "
                   "multiple) [every sample]");
   sub->add_option("--max-trajectory-bytes", args->max_trajectory_bytes,
                   "With --trajectory: the largest file accepted, in bytes [2147483648 = 2 GiB]");
-  sub->callback([args, action] {
-    *action = WithNotes([args](Notes* notes) {
+  sub->callback([sub, args, action] {
+    *action = WithNotes([sub, args](Notes* notes) {
+      if (!IsPendulumRun(args->model)) return SimulateModel(*sub, *args, notes);
+      RequirePendulumOptions(*sub, args->model);
       const auto [config, options] = BuildLoop(*args, notes);
       if (args->trajectory) TrajectoryFile::CheckPath(*args->trajectory);
       const double every = TrajectoryEvery(args->every, args->trajectory.has_value(), notes);

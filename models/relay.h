@@ -193,13 +193,17 @@ inline void Linearize(const RelaySystem& s, const RelaySystem::Mode& mode, doubl
 
 // The implicit (set-valued) Euler step in closed form: with z = x + h d(t), the inclusion
 // x+ in z - k h Sign(x+) has the unique solution 0 if |z| <= k h, else z - k h sign(z).
-// Returns the applied relay term u = (x+ - z) / h of the step.
+// Returns the applied relay term u = -k sigma of the step: sigma = z / (k h) in the band,
+// sign(z) outside it.
 inline double RelayImplicitStep(double k, double h, double d, double* x) {
   const double z = *x + h * d;
   const double kh = k * h;
-  const double next = std::abs(z) <= kh ? 0.0 : (z > 0 ? z - kh : z + kh);
-  *x = next;
-  return (next - z) / h;
+  if (std::abs(z) <= kh) {
+    *x = 0.0;
+    return -z / h;
+  }
+  *x = z > 0 ? z - kh : z + kh;
+  return z > 0 ? -k : k;
 }
 
 }  // namespace obsverify

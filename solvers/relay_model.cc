@@ -172,8 +172,8 @@ bool RelayFitsOptions(const RelayConfig& c, const TimedKick& kick, const Simulat
   if (!KickFitsOptions(kick, o, error)) return false;
   if (c.scheme == RelayScheme::kBl && std::isnan(o.dt)) {
     *error = FieldMessage("SimulationOptions::dt",
-                          "scheme bl needs the step for its layer width phi = nu dt, also under "
-                          "solver " +
+                          "the boundary layer needs the step for its width phi = nu h, also "
+                          "under solver " +
                               o.solver);
     return false;
   }

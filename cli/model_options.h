@@ -1,0 +1,77 @@
+// --model NAME on the commands that run one configuration (simulate, converge): the default
+// "pendulum" keeps its own options and output (cli/loop_options.h), any other registered model
+// (solvers/model_registry.h) is configured from its parameter rows (cli/parameter_options.h)
+// and the solver options, and runs through the registry.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "cli/cli_util.h"
+#include "cli/parameter_options.h"
+#include "replay/atomic_file.h"
+#include "solvers/model_registry.h"
+#include "solvers/simulation_options.h"
+
+namespace obsverify::cli {
+
+inline constexpr std::string_view kPendulumModel = "pendulum";
+
+struct ModelArgs {
+  std::string model = std::string(kPendulumModel);
+  // The rows of every other registered model whose flag the loop options do not have.
+  ParameterArgs params;
+};
+
+// Registers --model and the union of every registered model's flags. Call after
+// AddLoopOptions: the loop's own --scheme, --kp and --kv stop being CLI11-required (another
+// model has no --kp); RequirePendulumOptions() checks them on the pendulum's path instead.
+void AddModelOptions(CLI::App* sub, ModelArgs* args);
+
+// Whether the run is the pendulum's (the loop options' own path); throws UsageError for a
+// name that is no model.
+bool IsPendulumRun(const ModelArgs& args);
+
+// The pendulum's path: its required options, in CLI11's words ("--scheme is required"), and
+// no flag that only another model has.
+void RequirePendulumOptions(const CLI::App& sub, const ModelArgs& args);
+
+// Any other model: its configuration from the given rows, the solver options from --solver,
+// --dt, --T, --from, --rtol, --atol and --max-steps, validated as a whole (FitsOptions too).
+// Every other option given that is not in `command_flags` ("--json") is refused naming the
+// model. With require_step = false (converge) --dt is the command's and the run is validated
+// once its step is set.
+struct ModelRun {
+  std::unique_ptr<ModelConfig> config;
+  SimulationOptions options;
+};
+ModelRun BuildModelRun(const CLI::App& sub, const ModelArgs& args,
+                       std::span<const std::string_view> command_flags, Notes* notes,
+                       bool require_step = true);
+
+// A fixed-step run of another model whose --T (or --from) is not a whole number of steps ends
+// at the last grid point before it (starts at the next one after it), with a note; the
+// pendulum refuses such a step instead.
+void FitGrid(SimulationOptions* options, Notes* notes);
+
+// A model's validation message in flag words: its rows' names and the solver options' fields.
+std::string InModelFlagWords(const Model& model, const std::string& message);
+
+// --trajectory for any model: t, the states, the outputs by their names, one row per sample,
+// through the atomic writer; at most `max_bytes` (UsageError beyond).
+class ModelTrajectoryFile {
+ public:
+  ModelTrajectoryFile(std::string path, const Model& model, double max_bytes);
+  void Write(const ModelSample& s);
+  void Commit();
+
+ private:
+  std::string path_;
+  std::unique_ptr<AtomicFile> file_;
+  double max_bytes_;
+};
+
+}  // namespace obsverify::cli
