@@ -12,6 +12,7 @@
 #include "cli/loop_options.h"
 #include "cli/model_options.h"
 #include "cli/trajectory_file.h"
+#include "reports/model_run_json.h"
 #include "reports/parameter_json.h"
 #include "reports/result_json.h"
 #include "solvers/simulate.h"
@@ -68,48 +69,6 @@ std::string DepartureLine(const LoopConfig& c, const SimulationResult& r) {
   if (!std::isnan(p.eo_departed_at))
     return fmt::format("  started off the invariant (xh2(0) != x2(0)); {}\n", eo);
   return "  started off the invariant (eo(0) != 0)\n";
-}
-
-nlohmann::json Number(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
-
-// The JSON of a run of any registered model: the model, its parameters (the rows that apply to
-// its scheme), the solver options, the named metrics, the invariant's fields and the statistics.
-nlohmann::json ModelRunJson(const ModelConfig& c, const SimulationOptions& o,
-                            const ModelRunResult& r) {
-  const Model& m = c.model();
-  nlohmann::json j;
-  j["model"] = m.name;
-  j["parameters"] = reports::ParametersJson(c);
-  j["solver"] = o.solver;
-  const SolverInfo* info = FindSolver(o.solver);
-  if (info != nullptr && info->uses_tolerances) {
-    j["rtol"] = o.rtol;
-    j["atol"] = o.atol;
-  }
-  j["dt"] = Number(o.dt);
-  j["T"] = o.T;
-  j["from"] = o.t_from;
-  j["status"] = std::string(StatusName(r.status));
-  j["message"] = r.message;
-  if (!r.note.empty()) j["note"] = r.note;
-  nlohmann::json metrics = nlohmann::json::object();
-  for (std::size_t i = 0; i < m.metrics.size(); ++i)
-    metrics[std::string(m.metrics[i].name)] = Number(i < r.metrics.size() ? r.metrics[i] : NAN);
-  j["metrics"] = metrics;
-  if (m.invariant) {
-    j["invariant"] = m.invariant->text;
-    j["on_invariant"] = r.ok() && r.on_invariant;
-    j["departed_at"] = Number(r.departed_at);
-  }
-  j["t_end"] = r.t_end;
-  j["diverged_at"] = Number(r.diverged_at);
-  j["steps"] = r.stats.steps;
-  j["rhs_evals"] = r.stats.rhs_evals;
-  j["rejected_steps"] = r.stats.rejected_steps;
-  j["roots"] = r.stats.roots;
-  j["sliding_intervals"] = r.stats.sliding_intervals;
-  j["jac_evals"] = r.stats.jac_evals;
-  return j;
 }
 
 void PrintModelTable(const ModelConfig& c, const SimulationOptions& o, const ModelRunResult& r) {
@@ -184,7 +143,7 @@ int SimulateModel(const CLI::App& sub, const SimulateArgs& a, Notes* notes) {
   }
   if (!r.note.empty()) notes->push_back(r.note);
   if (a.json) {
-    PrintJson(ModelRunJson(*run.config, run.options, r));
+    PrintJson(reports::ModelRunJson(*run.config, run.options, r));
   } else {
     PrintModelTable(*run.config, run.options, r);
   }

@@ -30,12 +30,15 @@
 #include "cli/loop_options.h"
 #include "cli/roundoff_command.h"
 #include "cli/trajectory_file.h"
+#include "models/field_message.h"
 #include "reports/claims_json.h"
 #include "reports/convergence_json.h"
+#include "reports/model_run_json.h"
 #include "reports/result_json.h"
 #include "reports/study_json.h"
 #include "solvers/simulate.h"
 #include "solvers/solver_registry.h"
+#include "solvers/table_model_config.h"
 #include "studies/convergence.h"
 #include "studies/parallel_for.h"
 #include "studies/roundoff.h"
@@ -359,6 +362,11 @@ py::list SolverList() {
 }  // namespace
 }  // namespace obsverify::python
 
+namespace obsverify::python {
+// The registry's functions (defined at the end of this file): models(), simulate_model().
+void AddModelBindings(py::module_& m);
+}  // namespace obsverify::python
+
 PYBIND11_MODULE(_core, m) {
   using namespace obsverify::python;
   m.doc() = "obsverify's C++ core; use the functions of the obsverify package";
@@ -388,4 +396,183 @@ PYBIND11_MODULE(_core, m) {
         py::arg("max_total_steps"));
   m.def("solvers", &SolverList);
   m.def("default_data_dir", [] { return obsverify::cli::DefaultDataDir(); });
+  AddModelBindings(m);
 }
+
+// ----- The model registry (solvers/model_registry.h): models() and simulate_model() -----
+// Built on the registry and the parameter rows alone, not on the command line's code.
+
+namespace obsverify::python {
+namespace {
+
+constexpr FieldName kOptionNames[] = {{"SimulationOptions::solver", "solver"},
+                                      {"SimulationOptions::dt", "dt"},
+                                      {"SimulationOptions::T", "T"},
+                                      {"SimulationOptions::t_from", "t_from"},
+                                      {"SimulationOptions::rtol", "rtol"},
+                                      {"SimulationOptions::atol", "atol"},
+                                      {"SimulationOptions::max_steps", "max_steps"}};
+
+py::dict ModelDict(const Model& m) {
+  py::dict d;
+  d["name"] = std::string(m.name);
+  d["description"] = std::string(m.description);
+  py::list schemes, states, outputs, metrics, parameters;
+  for (std::string_view s : m.schemes) schemes.append(std::string(s));
+  for (const StateInfo& s : m.states) {
+    py::dict x;
+    x["name"] = std::string(s.name);
+    x["kickable"] = s.kickable;
+    x["help"] = std::string(s.help);
+    states.append(x);
+  }
+  for (std::string_view o : m.outputs) outputs.append(std::string(o));
+  for (const MetricInfo& x : m.metrics) {
+    py::dict e;
+    e["name"] = std::string(x.name);
+    e["unit"] = std::string(x.unit);
+    e["help"] = std::string(x.help);
+    metrics.append(e);
+  }
+  for (const ParameterRow& r : m.parameters) {
+    py::dict p;
+    p["name"] = std::string(r.name);
+    p["default"] = std::string(r.default_text);
+    p["unit"] = std::string(r.unit);
+    p["help"] = std::string(r.help);
+    p["schemes"] = std::string(r.schemes);
+    p["choices"] = std::string(r.choices);
+    p["axis"] = r.axis;
+    p["required"] = r.required;
+    parameters.append(p);
+  }
+  d["schemes"] = schemes;
+  d["states"] = states;
+  d["outputs"] = outputs;
+  d["metrics"] = metrics;
+  d["invariant"] = m.invariant ? py::object(py::str(std::string(m.invariant->text))) : py::none();
+  d["parameters"] = parameters;
+  return d;
+}
+
+py::list ModelList() {
+  py::list l;
+  for (const Model* m : Models()) l.append(ModelDict(*m));
+  return l;
+}
+
+// One keyword argument onto its row: the row's type, its range, a note when it does not apply
+// to the scheme (the scheme row is applied first by the caller).
+void ApplyKeyword(ModelConfig* c, const std::string& name, const py::handle& value,
+                  cli::Notes* notes) {
+  const Model& m = c->model();
+  int row = -1;
+  for (std::size_t i = 0; i < m.parameters.size(); ++i)
+    if (m.parameters[i].name == name) row = static_cast<int>(i);
+  if (row < 0)
+    throw py::value_error(name + " is not a parameter of model '" + std::string(m.name) +
+                          "' (see obsverify.models())");
+  const ParameterRow& r = m.parameters[row];
+  if (r.type == ParameterType::kChoice) {
+    if (!py::isinstance<py::str>(value)) throw py::type_error(name + " must be a str");
+    const std::string word = value.cast<std::string>();
+    if (!c->SetText(row, word))
+      throw py::value_error(name + ": unknown " + name + " '" + word + "' (" +
+                            std::string(r.choices) + ")");
+    return;
+  }
+  if (r.type != ParameterType::kReal && r.type != ParameterType::kInteger)
+    throw py::type_error(name + ": this parameter type is not supported from Python yet");
+  if (py::isinstance<py::bool_>(value) ||
+      !(py::isinstance<py::float_>(value) || py::isinstance<py::int_>(value)))
+    throw py::type_error(name + " must be a number");
+  const double x = value.cast<double>();
+  if (!AppliesTo(r, c->scheme())) {
+    notes->push_back(name + " is used by scheme " + std::string(r.schemes) + " only");
+    return;
+  }
+  const std::string error = CheckRowValue(r, x);
+  if (!error.empty()) throw py::value_error(error);
+  c->SetReal(row, x);
+}
+
+SimulationOptions OptionsFrom(const py::dict& o) {
+  SimulationOptions s;
+  auto num = [&](const char* key, double* field) {
+    if (o.contains(key) && !o[key].is_none()) *field = o[key].cast<double>();
+  };
+  if (o.contains("solver") && !o["solver"].is_none()) s.solver = o["solver"].cast<std::string>();
+  num("dt", &s.dt);
+  num("T", &s.T);
+  num("t_from", &s.t_from);
+  num("rtol", &s.rtol);
+  num("atol", &s.atol);
+  if (o.contains("max_steps") && !o["max_steps"].is_none())
+    s.max_steps = o["max_steps"].cast<long>();
+  return s;
+}
+
+py::tuple SimulateModel(const std::string& name, const py::dict& params, const py::dict& opts,
+                        bool trajectory, std::optional<double> every) {
+  const Model* m = FindModel(name);
+  if (m == nullptr)
+    throw py::value_error("model: unknown model '" + name + "' (" + ModelNames() + ")");
+  std::unique_ptr<ModelConfig> c = m->make();
+  cli::Notes notes;
+  if (params.contains("scheme")) ApplyKeyword(c.get(), "scheme", params["scheme"], &notes);
+  for (const auto& [key, value] : params) {
+    const std::string k = key.cast<std::string>();
+    if (k != "scheme") ApplyKeyword(c.get(), k, value, &notes);
+  }
+  SimulationOptions o = OptionsFrom(opts);
+  std::string error;
+  if (!c->IsValid(&error)) throw py::value_error(error);
+  if (!o.IsValid(&error) || !c->FitsOptions(o, &error))
+    throw py::value_error(RenameFields(error, kOptionNames));
+  if (every && !(std::isfinite(*every) && *every > 0))
+    throw py::value_error("every must be > 0 (seconds between trajectory rows)");
+  const std::size_t columns = 1 + m->states.size() + m->outputs.size();
+  // The recording's arrays are held to 2 GiB, as simulate()'s are.
+  const double max_rows = 2147483648.0 / (8.0 * static_cast<double>(columns));
+  std::vector<std::vector<double>> cols(columns);
+  ModelRecording rec;
+  rec.every = every.value_or(0);
+  rec.sink = [&cols, max_rows](const ModelSample& s) {
+    if (static_cast<double>(cols[0].size() + 1) > max_rows)
+      throw UsageError(
+          "trajectory=True: the recording exceeds the limit of 2147483648 bytes; thin the rows "
+          "with every (seconds between rows)");
+    std::size_t i = 0;
+    cols[i++].push_back(s.t);
+    for (double x : s.x) cols[i++].push_back(x);
+    for (double y : s.outputs) cols[i++].push_back(y);
+  };
+  ModelRunResult r;
+  {
+    py::gil_scoped_release release;
+    r = c->Simulate(o, trajectory ? &rec : nullptr);
+  }
+  if (!r.note.empty()) notes.push_back(r.note);
+  const nlohmann::json j = reports::ModelRunJson(*c, o, r);
+  py::object traj = py::none();
+  if (trajectory) {
+    py::dict d;
+    std::size_t i = 0;
+    d["t"] = Adopt(std::move(cols[i++]));
+    for (const StateInfo& s : m->states)
+      d[py::str(std::string(s.name))] = Adopt(std::move(cols[i++]));
+    for (std::string_view y : m->outputs) d[py::str(std::string(y))] = Adopt(std::move(cols[i++]));
+    traj = std::move(d);
+  }
+  return py::make_tuple(ToPython(j), traj, NotesList(notes));
+}
+
+}  // namespace
+
+void AddModelBindings(py::module_& m) {
+  m.def("models", &ModelList);
+  m.def("simulate_model", &SimulateModel, py::arg("model"), py::arg("params"), py::arg("options"),
+        py::arg("trajectory"), py::arg("every"));
+}
+
+}  // namespace obsverify::python

@@ -18,7 +18,8 @@ from numbers import Integral, Real
 
 from . import _core
 
-__all__ = ["simulate", "converge", "roundoff", "study", "verify", "solvers", "Result", "Note"]
+__all__ = ["simulate", "converge", "roundoff", "study", "verify", "solvers", "models", "Result",
+           "Note"]
 
 _TRAJECTORY = ("t", "x1", "x2", "xh", "u", "e1", "eo")
 _LONG = (-2**63, 2**63 - 1)
@@ -251,3 +252,67 @@ def verify(*, data=None, threads=0, max_runs=None, max_total_steps=None):
 def solvers():
     """The registered solvers and what they can do, as in the README's solver table."""
     return _core.solvers()
+
+
+# ----- The model registry: models() and simulate(..., model="relay") -----
+
+def models():
+    """Every registered model (``obsverify models --json``): name, description, schemes, states,
+    outputs, metrics, invariant and its parameters, each with name, default, unit, help, the
+    schemes it applies to, choices and whether it may be a map axis."""
+    return _core.models()
+
+
+_OPTION_NAMES = ("solver", "dt", "T", "t_from", "rtol", "atol", "max_steps")
+
+
+def _simulate_model(model, trajectory=False, every=None, **kwargs):
+    """One run of a registered model other than the pendulum: its parameters by name (see
+    models()) and the solver options solver, dt, T, t_from, rtol, atol, max_steps. Returns
+    ``obsverify simulate --model MODEL --json`` as a Result; with trajectory=True the arrays t,
+    the states and the outputs by name."""
+    options = {k: kwargs.pop(k) for k in _OPTION_NAMES if k in kwargs}
+    for k in ("dt", "T", "t_from", "rtol", "atol"):
+        if k in options:
+            options[k] = _number(k, options[k], True)
+    if "solver" in options:
+        options["solver"] = _text("solver", options["solver"], True)
+    if "max_steps" in options:
+        options["max_steps"] = _integer("max_steps", options["max_steps"], _LONG, True)
+    if not isinstance(trajectory, bool):
+        raise _type_error("trajectory", "a bool", trajectory)
+    values, traj, notes = _core.simulate_model(_text("model", model), kwargs, options,
+                                               bool(trajectory), _number("every", every, True))
+    _issue(notes)
+    return Result(values, traj, notes)
+
+
+_simulate_pendulum = simulate
+
+
+def simulate(*args, model="pendulum", **kwargs):  # noqa: F811 (extends the pendulum's)
+    """One run: ``obsverify simulate --json``. model="pendulum" (the default) is the paper's
+    closed loop with the arguments of the pendulum's simulate(); any other registered model
+    (models()) takes its parameters by name and the solver options, as
+    ``simulate(model="relay", scheme="implicit", k=1, x0=1, dt=0.03, T=1.98)``."""
+    if model == "pendulum":
+        return _simulate_pendulum(*args, **kwargs)
+    if args:
+        raise TypeError("simulate(model=...) takes keyword arguments only")
+    return _simulate_model(model, **kwargs)
+
+
+simulate.__doc__ += "\n\nThe pendulum's arguments:\n" + (_simulate_pendulum.__doc__ or "")
+
+
+def _signature():
+    import inspect
+    sig = inspect.signature(_simulate_pendulum)
+    params = list(sig.parameters.values())
+    params.append(inspect.Parameter("model", inspect.Parameter.KEYWORD_ONLY, default="pendulum"))
+    params.append(inspect.Parameter("parameters", inspect.Parameter.VAR_KEYWORD))
+    return sig.replace(parameters=params)
+
+
+# What inspect and help() show: the pendulum's arguments, model, and another model's parameters.
+simulate.__signature__ = _signature()
