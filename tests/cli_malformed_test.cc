@@ -162,6 +162,35 @@ std::vector<Command> Commands(const std::string& synth_out, const std::string& s
         {{"--dts", Kind::kLadder}, {"--reference", Kind::kText}, {"--threads", Kind::kInteger}});
     c.push_back(s);
   }
+  // Another registered model (--model relay): its own flags and the solver options.
+  for (const char* sub : {"simulate", "converge"}) {
+    const bool simulate = std::string(sub) == "simulate";
+    Command s{std::string(sub) + " --model relay",
+              {sub},
+              {{"--model", "relay"}, {"--T", "0.1"}},
+              {{"--model", Kind::kText},
+               {"--scheme", Kind::kText},
+               {"--k", Kind::kNumber},
+               {"--x0", Kind::kNumber},
+               {"--nu", Kind::kNumber},
+               {"--d-amp", Kind::kNumber},
+               {"--d-freq", Kind::kNumber},
+               {"--T", Kind::kNumber},
+               {"--from", Kind::kNumber},
+               {"--solver", Kind::kText},
+               {"--rtol", Kind::kNumber},
+               {"--atol", Kind::kNumber},
+               {"--max-steps", Kind::kInteger}}};
+    if (simulate) {
+      s.base.push_back({"--dt", "1e-3"});
+      s.options.push_back({"--dt", Kind::kNumber});
+    } else {
+      s.base.push_back({"--dts", "1e-3,5e-4"});
+      s.base.push_back({"--reference", "none"});
+      s.base.push_back({"--threads", "1"});
+    }
+    c.push_back(s);
+  }
   {
     Command s{"roundoff", {"roundoff"}, LoopBase(true), LoopOptions(true, "--reference")};
     for (auto kv : std::vector<std::pair<std::string, std::string>>{{"--realisations", "plain"},
