@@ -126,8 +126,17 @@ TEST(Relay, ImplicitEulerReachesZeroExactlyAtCeilStepAndStays) {
       if (d_ratio == 0) {
         EXPECT_EQ(Metric(r, "zero_step"), n) << k << " " << h << " " << x0;
       } else {
-        // With d the arrival moves by a step or so (the disturbance adds h d per step).
-        EXPECT_NEAR(Metric(r, "zero_step"), n, std::ceil(0.5 * n) + 1);
+        // Before the arrival x_j = x0 - sign(x0) j k h + h sum_{i<j} d(t_i); the step lands on
+        // 0 at the first j with |x_j + h d(t_j)| <= k h.
+        double sum = 0;
+        long arrival = -1;
+        for (long j = 0; arrival < 0 && j < 10 * n; ++j) {
+          sum += h * s.d_amp * std::sin(s.d_freq * static_cast<double>(j) * h);
+          const double z = x0 - std::copysign(static_cast<double>(j) * k * h, x0) + sum;
+          if (std::abs(z) <= k * h) arrival = j + 1;
+        }
+        EXPECT_EQ(Metric(r, "zero_step"), arrival) << k << " " << h << " " << x0;
+        EXPECT_NE(arrival, n);  // the disturbance moves it
       }
       EXPECT_DOUBLE_EQ(Metric(r, "zero_time"), Metric(r, "zero_step") * h);
       EXPECT_TRUE(r.on_invariant);
