@@ -7,6 +7,7 @@
 #include "cli/cli_util.h"
 #include "cli/commands.h"
 #include "models/parameter_docs.h"
+#include "reports/parameter_document.h"
 #include "solvers/model_registry.h"
 
 namespace obsverify::cli {
@@ -103,16 +104,7 @@ void PrintText(const Model& m) {
 
 }  // namespace
 
-std::string ModelsMarkdown() {
-  std::string out;
-  for (const Model* m : Models()) {
-    out += "### Model `" + std::string(m->name) + "`\n\n";
-    out += std::string(m->description) + ".\n\n";
-    out += ParameterTableMarkdown(m->parameters);
-    out += "\n";
-  }
-  return out;
-}
+std::string ModelsMarkdown() { return reports::ParametersDocument(); }
 
 void RegisterModels(CLI::App& app, Action* action) {
   struct Args {

@@ -76,13 +76,13 @@ TEST(ModelsCommand, JsonHasEveryDeclaration) {
   EXPECT_TRUE(found_k);
 }
 
-// docs/parameters.md holds exactly what `models --markdown` prints.
+// docs/parameters.md is exactly what `models --markdown` prints.
 TEST(ModelsCommand, MarkdownIsWhatTheDocsHold) {
   const CliRun r = RunCli("models --markdown");
   ASSERT_EQ(r.status, 0) << r.err;
-  ASSERT_NE(r.out.find("### Model `relay`"), std::string::npos) << r.out;
+  ASSERT_NE(r.out.find("## Model `relay`"), std::string::npos) << r.out;
   const std::string docs = Slurp(std::string(OBSVERIFY_SOURCE_DIR) + "/docs/parameters.md");
-  EXPECT_NE(docs.find(r.out), std::string::npos)
+  EXPECT_EQ(docs, r.out)
       << "docs/parameters.md is out of date: regenerate its tables with `obsverify models "
          "--markdown`";
   EXPECT_EQ(RunCli("models --json --markdown").status, 2);

@@ -17,7 +17,7 @@ def _relay():
 def test_models_list_the_relay_with_its_parameters():
     relay = _relay()
     assert relay["schemes"] == ["sign", "bl", "implicit"]
-    assert [s["name"] for s in relay["states"]] == ["x"]
+    assert relay["states"] == ["x"]
     assert relay["invariant"] == "x = 0"
     params = {p["name"]: p for p in relay["parameters"]}
     assert set(params) == {"scheme", "k", "x0", "nu", "d_amp", "d_freq"}
