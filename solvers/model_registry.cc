@@ -4,6 +4,7 @@
 
 #include "models/field_message.h"
 #include "solvers/pendulum_model.h"
+#include "solvers/relay_model.h"
 #include "solvers/table_model_config.h"
 
 namespace obsverify {
@@ -20,6 +21,7 @@ int IndexOf(const Rows& rows, std::string_view name, Name field) {
 const std::vector<const Model*>& Registry() {
   static const std::vector<const Model*> models = {
       &PendulumModel(),
+      &RelayModel(),
   };
   return models;
 }

@@ -117,3 +117,5 @@ add_test(NAME OwnModel.InstalledPackage
 set_tests_properties(OwnModel.InstalledPackage PROPERTIES TIMEOUT 900)
 endif()
 obsverify_add_test(departure_test departure_test.cc)
+obsverify_add_test(relay_test relay_test.cc)
+obsverify_add_test(models_cli_test models_cli_test.cc)

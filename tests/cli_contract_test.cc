@@ -106,7 +106,7 @@ TEST(CliContract, MissingValueDoesNotSwallowTheNextFlag) {
 
 TEST(CliContract, UnknownReferenceSolverIsRefused) {
   ExpectUsageError(RunCli({"converge", "--scheme", "ii", "--kp", "1600", "--kv", "1100", "--T",
-                           "0.1", "--dts", "1e-3,5e-4", "--reference", "bogus"}),
+                           "0.1", "--dts", "1e-3,5e-4", "--reference-solver", "bogus"}),
                    "cvode-bdf");
 }
 
