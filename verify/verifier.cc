@@ -97,6 +97,11 @@ void CheckPublishedAgree(const std::vector<Claim>& claims, const std::vector<Stu
     const PublishedValue* pub = nullptr;
     if (const DerivedRow* d = s->FindDerived(rest)) {
       if (d->published) pub = &*d->published;
+    } else if (const ModelRunSpec* m = s->FindModelRun(parts->run)) {
+      const auto it = m->published.find(std::string(parts->metric));
+      if (it != m->published.end()) pub = &it->second;
+    } else if (s->FindModelLadder(parts->run) != nullptr || s->FindModelMap(parts->run)) {
+      // A ladder or a map publishes nothing of its own.
     } else {
       const StudyRun* r = s->FindRun(parts->run);
       if (r == nullptr || parts->metric.empty())

@@ -352,6 +352,10 @@ void CheckStudyWork(std::span<const Study> studies, const RunnerOptions& options
     if (!WithinLimits(runs, options.limits, &why))
       throw WorkLimitError(s.path + ": the study's runs need " + why);
     total.Add(runs);
+    const WorkCount model = ModelEntriesWork(s);
+    if (!WithinLimits(model, options.limits, &why))
+      throw WorkLimitError(s.path + ": the study's model entries need " + why);
+    total.Add(model);
     for (const MapSpec& m : s.maps) {
       if (!options.figures || !m.report) continue;
       MapOptions o = m.options;
@@ -605,6 +609,7 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
                   std::sqrt(g.stddev.isc / d)};
     }
   }
+  set.simulations_ += RunModelEntries(set.results_, options);
   if (options.figures) {
     set.RunFigures(options);
   } else if (options.departures) {
@@ -751,6 +756,9 @@ std::optional<double> StudySet::Measured(std::string_view ref, std::string* why,
     if (!v && why) *why = std::string(ref) + ": " + w;
     return v;
   }
+  bool found = false;
+  const auto model_value = MeasuredModel(*s, *parts, ref, why, member, info, &found);
+  if (found) return model_value;
   for (std::size_t r = 0; r < s->study->rig_runs.size(); ++r) {
     if (s->study->rig_runs[r].id != run_id || parts->metric.empty()) continue;
     std::string w;
@@ -760,6 +768,36 @@ std::optional<double> StudySet::Measured(std::string_view ref, std::string* why,
   }
   if (why) *why = "study '" + std::string(study_id) + "' has no row '" + std::string(run_id) + "'";
   return std::nullopt;
+}
+
+std::optional<double> StudySet::MeasuredModel(const StudyResults& s, const StudyReference& parts,
+                                              std::string_view ref, std::string* why, int member,
+                                              MemberInfo* info, bool* found) const {
+  const Study& st = *s.study;
+  std::string w;
+  std::optional<double> v;
+  *found = true;
+  if (const ModelRunSpec* run = st.FindModelRun(parts.run)) {
+    const ModelRunOutcome& o = s.model_runs[static_cast<std::size_t>(run - st.model_runs.data())];
+    if (info != nullptr && !o.members.empty()) {
+      info->ensemble = true;
+      if (member >= 0 && member < static_cast<int>(o.member_results.size()))
+        info->on_invariant |= o.member_results[member].ok() && run->config->model().invariant &&
+                              o.member_results[member].on_invariant;
+    }
+    v = o.Metric(run->config->model(), parts.metric, &w, o.members.empty() ? -1 : member);
+  } else if (const ModelLadderSpec* l = st.FindModelLadder(parts.run)) {
+    v = s.model_ladders[static_cast<std::size_t>(l - st.model_ladders.data())].Metric(
+        *l, parts.metric, &w);
+  } else if (const ModelMapSpec* m = st.FindModelMap(parts.run)) {
+    v = ModelMapStat(s.model_maps[static_cast<std::size_t>(m - st.model_maps.data())], parts.metric,
+                     &w);
+  } else {
+    *found = false;
+    return std::nullopt;
+  }
+  if (!v && why) *why = std::string(ref) + ": " + w;
+  return v;
 }
 
 std::optional<double> StudySet::Published(std::string_view ref, std::string* why) const {
@@ -776,6 +814,10 @@ std::optional<double> StudySet::Published(std::string_view ref, std::string* why
     const StudyRun& run = s->study->runs[r->second];
     const auto it = run.published.find(std::string(parts->metric));
     if (it != run.published.end()) return it->second.value;
+  }
+  if (const ModelRunSpec* run = s->study->FindModelRun(parts->run)) {
+    const auto it = run->published.find(std::string(parts->metric));
+    if (it != run->published.end()) return it->second.value;
   }
   if (why) *why = "no published value '" + std::string(ref) + "'";
   return std::nullopt;
@@ -794,6 +836,8 @@ int StudySet::MaxMembers() const {
   std::size_t n = 0;
   for (const StudyResults& s : results_)
     for (const RunOutcome& r : s.runs) n = std::max(n, r.members.size());
+  for (const StudyResults& s : results_)
+    for (const ModelRunOutcome& r : s.model_runs) n = std::max(n, r.members.size());
   return static_cast<int>(n);
 }
 

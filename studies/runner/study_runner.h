@@ -20,6 +20,7 @@
 #include "studies/departure.h"
 #include "studies/map.h"
 #include "studies/roundoff.h"
+#include "studies/runner/model_results.h"
 #include "studies/spec/study.h"
 #include "studies/spec/toml_reader.h"
 #include "studies/spectrum.h"
@@ -96,6 +97,11 @@ struct StudyResults {
   // The [[map]] entries with report = true (the others stay "not run").
   std::vector<MapResult> maps;
   std::vector<DepartureOutcome> departures;  // parallel to study->departure_sweeps
+  // The entries on other models (studies/runner/model_results.h), each parallel to its spec
+  // list: always run, since claims measure them.
+  std::vector<ModelRunOutcome> model_runs;
+  std::vector<ModelLadderOutcome> model_ladders;
+  std::vector<MapResult> model_maps;
 
   const TraceOutcome* FindTrace(std::string_view id) const;
 };
@@ -183,6 +189,9 @@ class StudySet {
   std::optional<std::size_t> DerivedIndex(const StudyResults& s, std::string_view id) const;
   std::optional<double> EvaluateDerived(const StudyResults& s, std::size_t i, std::string* why,
                                         DerivedRequest* request, MemberInfo* touched) const;
+  std::optional<double> MeasuredModel(const StudyResults& s, const StudyReference& parts,
+                                      std::string_view ref, std::string* why, int member,
+                                      MemberInfo* info, bool* found) const;
   std::optional<double> EvaluateRequest(const StudyResults& s, std::size_t i, std::string* why,
                                         int member, MemberInfo* info) const;
   std::vector<StudyResults> results_;
@@ -196,6 +205,10 @@ class StudySet {
 // Runs every study's departure sweeps (with RunnerOptions::figures), in parallel over the
 // sweeps; results do not depend on the thread count (studies/runner/departure_figures.cc).
 void RunDepartureSweeps(std::vector<StudyResults>& results, const RunnerOptions& options);
+
+// Runs every study's entries on other models (studies/runner/model_jobs.cc); returns the
+// simulations it took.
+long RunModelEntries(std::vector<StudyResults>& results, const RunnerOptions& options);
 
 // True when stderr is a terminal (progress is shown only then).
 bool StderrIsTerminal();

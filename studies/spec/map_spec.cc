@@ -207,7 +207,7 @@ MapSpec ReadMap(const TomlReader& r, const toml::table& t, const LoopConfig& con
   std::vector<std::string_view> keys(StudyConfigKeys().begin(), StudyConfigKeys().end());
   for (std::string_view k :
        {"id", "label", "x", "y", "metric", "value", "over", "points", "ensemble", "log_color",
-        "report", "section", "description", "title", "caption", "xlabel", "ylabel"})
+        "report", "section", "description", "title", "caption", "xlabel", "ylabel", "model"})
     keys.push_back(k);
   r.AllowOnly(t, keys, ctx);
   m.label = r.String(t, "label", ctx).value_or(m.id);
@@ -250,9 +250,10 @@ MapSpec ReadMap(const TomlReader& r, const toml::table& t, const LoopConfig& con
 
 void ReadMapSpecs(const TomlReader& r, const toml::table& root, const LoopConfig& config,
                   const SimulationOptions& options, const RoundoffSpec& roundoff,
-                  std::set<std::string>* ids, std::vector<MapSpec>* out) {
+                  std::set<std::string>* ids, std::vector<MapSpec>* out,
+                  const std::function<bool(const toml::table&)>& skip) {
   for (const toml::table* t : r.Tables(root, "map"))
-    out->push_back(ReadMap(r, *t, config, options, roundoff, ids));
+    if (!skip || !skip(*t)) out->push_back(ReadMap(r, *t, config, options, roundoff, ids));
 }
 
 }  // namespace obsverify

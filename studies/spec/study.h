@@ -15,6 +15,7 @@
 #include "studies/roundoff.h"
 #include "studies/spec/map_spec.h"
 #include "studies/spec/measure.h"
+#include "studies/spec/model_study.h"
 #include "studies/spec/published_value.h"
 
 namespace obsverify {
@@ -190,10 +191,17 @@ struct Study {
   std::vector<MapSpec> maps;
   std::vector<WorkPrecisionSpec> work_precision;
   std::vector<DepartureSweepSpec> departure_sweeps;
+  // Entries on another registered model (studies/spec/model_study.h).
+  std::vector<ModelRunSpec> model_runs;
+  std::vector<ModelLadderSpec> model_ladders;
+  std::vector<ModelMapSpec> model_maps;
 
   const StudyRun* FindRun(std::string_view id) const;
   const DerivedRow* FindDerived(std::string_view id) const;
   const TraceSpec* FindTrace(std::string_view id) const;
+  const ModelRunSpec* FindModelRun(std::string_view id) const;
+  const ModelLadderSpec* FindModelLadder(std::string_view id) const;
+  const ModelMapSpec* FindModelMap(std::string_view id) const;
 };
 
 // Metric names a run can be asked for: the simulation metrics, the saturation count, and for

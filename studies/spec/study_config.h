@@ -2,6 +2,7 @@
 // shared by the entry readers: study_file.cc, and map_spec.cc for [[map]].
 #pragma once
 
+#include <functional>
 #include <set>
 #include <span>
 #include <string>
@@ -27,9 +28,12 @@ std::string StudyConfigMessage(const std::string& error, std::string* key);
 std::string ReadStudyEntryId(const TomlReader& r, const toml::table& t, std::string_view kind,
                              std::set<std::string>* ids);
 
-// The [[map]] entries of a study file (studies/spec/map_spec.cc), on top of its [defaults].
+// The [[map]] entries of a study file (studies/spec/map_spec.cc), on top of its [defaults];
+// those for which `skip` holds (the maps of another model, studies/spec/model_entries.h) are
+// left to their own reader.
 void ReadMapSpecs(const TomlReader& r, const toml::table& root, const LoopConfig& config,
                   const SimulationOptions& options, const RoundoffSpec& roundoff,
-                  std::set<std::string>* ids, std::vector<MapSpec>* out);
+                  std::set<std::string>* ids, std::vector<MapSpec>* out,
+                  const std::function<bool(const toml::table&)>& skip = {});
 
 }  // namespace obsverify

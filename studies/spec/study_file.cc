@@ -13,6 +13,7 @@
 #include "solvers/solver_registry.h"
 #include "studies/departure.h"
 #include "studies/spec/map_spec.h"
+#include "studies/spec/model_entries.h"
 #include "studies/spec/study_config.h"
 #include "studies/spec/user_text.h"
 #include "studies/work_precision.h"
@@ -652,13 +653,22 @@ Study LoadStudy(const std::string& path) {
   SimulationOptions base_options;
   base_options.dt = 1e-3;  // the paper's step
   RoundoffSpec base_roundoff;
-  if (const toml::table* d = r.Table(root, "defaults", "top level", false)) {
-    r.AllowOnly(*d, kConfigKeys, "[defaults]");
+  // [defaults] naming another model are that model's (studies/spec/model_entries.h).
+  const ModelDefaults model_defaults = ReadModelDefaults(r, root);
+  if (const toml::table* d = r.Table(root, "defaults", "top level", false);
+      d != nullptr && model_defaults.model == nullptr) {
+    std::vector<std::string_view> keys(kConfigKeys.begin(), kConfigKeys.end());
+    keys.push_back("model");
+    r.AllowOnly(*d, keys, "[defaults]");
     ApplyConfig(r, *d, "[defaults]", &base_config, &base_options, &base_roundoff);
   }
 
   std::set<std::string> ids;
   for (const toml::table* t : r.Tables(root, "run")) {
+    if (const Model* m = EntryModel(r, *t, model_defaults, "[[run]]")) {
+      ReadModelRun(r, *t, model_defaults, *m, &ids, &s);
+      continue;
+    }
     StudyRun run;
     const std::string ctx0 = "[[run]]";
     run.id = *r.String(*t, "id", ctx0, true);
@@ -666,8 +676,8 @@ Study LoadStudy(const std::string& path) {
     if (!ValidId(run.id)) r.Fail(t->get("id"), ctx + ": id must be letters, digits, '_' or '-'");
     if (!ids.insert(run.id).second) r.Fail(t->get("id"), ctx + ": duplicate id");
     std::vector<std::string_view> keys(kConfigKeys.begin(), kConfigKeys.end());
-    for (std::string_view k :
-         {"id", "label", "published", "note", "kick_sweep", "kick_sweep_target", "roundoff_plot"})
+    for (std::string_view k : {"id", "label", "published", "note", "kick_sweep",
+                               "kick_sweep_target", "roundoff_plot", "model"})
       keys.push_back(k);
     for (auto&& [k, v] : *t) {
       if (std::find(keys.begin(), keys.end(), k.str()) == keys.end())
@@ -716,13 +726,18 @@ Study LoadStudy(const std::string& path) {
     s.derived.push_back(std::move(d));
   }
   for (const toml::table* t : r.Tables(root, "convergence")) {
+    if (const Model* m = EntryModel(r, *t, model_defaults, "[[convergence]]")) {
+      ReadModelLadder(r, *t, model_defaults, *m, &ids, &s);
+      continue;
+    }
     ConvergenceSpec c;
     c.id = *r.String(*t, "id", "[[convergence]]", true);
     const std::string ctx = "convergence '" + EchoText(c.id) + "'";
     if (!ValidId(c.id)) r.Fail(t->get("id"), ctx + ": id must be letters, digits, '_' or '-'");
     if (!ids.insert(c.id).second) r.Fail(t->get("id"), ctx + ": duplicate id");
     std::vector<std::string_view> keys(kConfigKeys.begin(), kConfigKeys.end());
-    for (std::string_view k : {"id", "label", "dts", "reference_solver", "note"}) keys.push_back(k);
+    for (std::string_view k : {"id", "label", "dts", "reference_solver", "note", "model"})
+      keys.push_back(k);
     r.AllowOnly(*t, keys, ctx);
     c.config = base_config;
     c.options = base_options;
@@ -793,9 +808,16 @@ Study LoadStudy(const std::string& path) {
     s.rig_runs.push_back(std::move(g));
   }
   ReadFigureEntries(r, root, base_config, &ids, &s);
-  ReadMapSpecs(r, root, base_config, base_options, base_roundoff, &ids, &s.maps);
+  const auto model_map = [&](const toml::table& t) {
+    return EntryModel(r, t, model_defaults, "[[map]]") != nullptr;
+  };
+  ReadMapSpecs(r, root, base_config, base_options, base_roundoff, &ids, &s.maps, model_map);
+  for (const toml::table* t : r.Tables(root, "map"))
+    if (const Model* m = EntryModel(r, *t, model_defaults, "[[map]]"))
+      ReadModelMap(r, *t, model_defaults, *m, &ids, &s);
   if (s.runs.empty() && s.derived.empty() && s.convergence.empty() && s.rig_runs.empty() &&
-      s.work_precision.empty() && s.maps.empty())
+      s.work_precision.empty() && s.maps.empty() && s.model_runs.empty() &&
+      s.model_ladders.empty() && s.model_maps.empty())
     r.Fail(&root,
            "the study has no [[run]], [[derived]], [[convergence]], [[rig_run]], "
            "[[work_precision]] or [[map]] entries");
