@@ -8,6 +8,7 @@
 #include "cli/cli_util.h"
 #include "cli/commands.h"
 #include "cli/roundoff_command.h"
+#include "reports/model_sections.h"
 #include "reports/study_json.h"
 #include "studies/runner/study_runner.h"
 #include "studies/spec/study_file.h"
@@ -44,11 +45,16 @@ void RegisterStudy(CLI::App& app, Action* action) {
       }
       if (args->json) {
         nlohmann::json all = nlohmann::json::array();
-        for (const StudyResults& s : set.results()) all.push_back(StudyResultsJson(s));
+        for (const StudyResults& s : set.results()) {
+          nlohmann::json j = StudyResultsJson(s);
+          reports::AddModelEntriesJson(s, &j);  // nothing for a study without model entries
+          all.push_back(std::move(j));
+        }
         PrintJson({{"studies", all}});
         return 0;
       }
-      for (const StudyResults& s : set.results()) fmt::print("{}\n", StudyText(s));
+      for (const StudyResults& s : set.results())
+        fmt::print("{}{}\n", StudyText(s), reports::ModelEntriesText(s));
       return 0;
     };
   });

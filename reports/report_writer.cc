@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "reports/model_sections.h"
 #include "reports/report_sections.h"
 #include "studies/parallel_for.h"
 
@@ -27,6 +28,7 @@ void WriteFile(const fs::path& p, const std::string& text) {
 void BuildDocument(ReportContext& ctx) {
   IntroSection(ctx);
   StudySections(ctx);
+  reports::ModelStudySections(ctx);
   RoundoffSection(ctx);
   DepartureSection(ctx);
   ConvergenceSection(ctx);

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "models/field_message.h"
+#include "studies/spec/parameter_keys.h"
 #include "studies/spec/study_config.h"
 #include "studies/spec/study_file.h"
 #include "studies/spec/user_text.h"
@@ -43,35 +44,10 @@ void CheckKeys(const TomlReader& r, const toml::table& t, const std::string& ctx
   }
 }
 
-void ApplyRow(const TomlReader& r, const toml::table& t, const std::string& ctx,
-              const ParameterRow& row, int index, ModelConfig* c) {
-  switch (row.type) {
-    case ParameterType::kReal:
-      if (auto v = r.Number(t, row.key, ctx)) c->SetReal(index, *v);
-      break;
-    case ParameterType::kInteger:
-      if (auto v = r.Integer(t, row.key, ctx)) c->SetReal(index, *v);
-      break;
-    case ParameterType::kBool:
-      if (auto v = r.Bool(t, row.key, ctx)) c->SetReal(index, *v ? 1 : 0);
-      break;
-    case ParameterType::kChoice:
-      if (auto s = r.String(t, row.key, ctx); s && !c->SetText(index, *s))
-        r.Fail(t.get(row.key), ctx + ": unknown " + std::string(row.key) + " '" + EchoText(*s) +
-                                   "' (" + std::string(row.choices) + ")");
-      break;
-    case ParameterType::kPair:
-      if (auto p = r.Pair(t, row.key, ctx)) c->SetPair(index, {p->first, p->second});
-      break;
-  }
-}
-
 // The keys present in `t`, on top of (config, options).
 void ApplyModelKeys(const TomlReader& r, const toml::table& t, const std::string& ctx,
                     ModelConfig* c, SimulationOptions* o) {
-  const Model& model = c->model();
-  for (std::size_t i = 0; i < model.parameters.size(); ++i)
-    ApplyRow(r, t, ctx, model.parameters[i], static_cast<int>(i), c);
+  ApplyParameterKeys(r, t, ctx, c);
   if (auto s = r.String(t, "solver", ctx)) o->solver = *s;
   if (auto v = r.Number(t, "dt", ctx)) o->dt = *v;
   if (auto v = r.Number(t, "T", ctx)) o->T = *v;

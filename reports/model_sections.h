@@ -1,0 +1,34 @@
+// The entries of a study on another registered model (studies/spec/model_study.h) in the
+// `study` command's JSON and text, and in the report: per study a table of its runs (the
+// parameters that differ between them, every metric of the model, published values with their
+// verdicts), its ladders with the observed orders, and its maps as grids.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "studies/runner/study_runner.h"
+
+namespace obsverify::cli {
+struct ReportContext;
+}
+
+namespace obsverify::reports {
+
+using ReportContext = cli::ReportContext;
+
+bool HasModelEntries(const Study& s);
+
+// {"model_runs": [...], "model_ladders": [...], "model_maps": [...]}.
+nlohmann::json ModelEntriesJson(const StudyResults& s);
+
+// The study's JSON object with its model entries added (unchanged for a study without any).
+void AddModelEntriesJson(const StudyResults& s, nlohmann::json* study);
+
+// Plain-text tables of the model entries, for the terminal ("" without any).
+std::string ModelEntriesText(const StudyResults& s);
+
+// One report section per study with model entries, and tables/<study>_model.json.
+void ModelStudySections(ReportContext& ctx);
+
+}  // namespace obsverify::reports
