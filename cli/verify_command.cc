@@ -15,6 +15,7 @@ namespace obsverify::cli {
 void RegisterVerify(CLI::App& app, Action* action) {
   struct Args {
     std::string data = DefaultDataDir();
+    std::string claims;
     int threads = 0;
     bool json = false, strict = false, no_progress = false;
   };
@@ -22,6 +23,9 @@ void RegisterVerify(CLI::App& app, Action* action) {
   CLI::App* sub = app.add_subcommand("verify", "Every claim of the paper with its verdict");
   sub->add_option("--data", args->data,
                   "Folder with claims.toml and studies/ [the source's data/]");
+  sub->add_option("--claims", args->claims,
+                  "Verify this claims file alone (its own 'studies', else those of --data) "
+                  "[--data's claims.toml]");
   sub->add_option("--threads", args->threads, "Worker threads [hardware concurrency]");
   sub->add_flag("--json", args->json, "Print one JSON object instead of a table");
   sub->add_flag("--strict", args->strict, "Exit 1 if a claim expected to reproduce does not");
@@ -31,8 +35,8 @@ void RegisterVerify(CLI::App& app, Action* action) {
       if (args->threads < 0) throw UsageError("--threads must be >= 0");
       std::unique_ptr<Verification> v;
       try {
-        v = Verification::Run(args->data,
-                              {args->threads, !args->no_progress && StderrIsTerminal()});
+        v = Verification::Run(args->data, {args->threads, !args->no_progress && StderrIsTerminal()},
+                              args->claims);
       } catch (const DataFileError& e) {
         throw UsageError(e.what());
       }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <filesystem>
 #include <set>
 
 #include "studies/spec/study_file.h"
@@ -75,7 +76,7 @@ Tolerance ReadTolerance(const TomlReader& r, const toml::table& t, const std::st
 
 std::vector<Claim> LoadClaims(const std::string& path) {
   const TomlReader r(path);
-  r.AllowOnly(r.root(), {"claim"}, "top level");
+  r.AllowOnly(r.root(), {"claim", "studies"}, "top level");
   std::vector<Claim> claims;
   std::set<std::string> ids;
   for (const toml::table* t : r.Tables(r.root(), "claim")) {
@@ -137,6 +138,23 @@ std::vector<Claim> LoadClaims(const std::string& path) {
   }
   if (claims.empty()) r.Fail(&r.root(), "no [[claim]] entries");
   return claims;
+}
+
+std::vector<std::string> ClaimStudyFiles(const std::string& path) {
+  const TomlReader r(path);
+  std::vector<std::string> files;
+  const toml::node* n = r.root().get("studies");
+  if (n == nullptr) return files;
+  const toml::array* a = n->as_array();
+  if (a == nullptr || a->empty())
+    r.Fail(n, "top level: 'studies' must be a non-empty array of study files");
+  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  for (const toml::node& e : *a) {
+    if (!e.is_string()) r.Fail(&e, "top level: 'studies' must hold file names only");
+    r.CheckText(e, *e.value<std::string_view>(), "studies", "top level");
+    files.push_back((folder / std::string(*e.value<std::string_view>())).string());
+  }
+  return files;
 }
 
 }  // namespace obsverify

@@ -11,4 +11,9 @@ namespace obsverify {
 
 std::vector<Claim> LoadClaims(const std::string& path);
 
+// The study files a claims file names with a top-level `studies = ["studies/relay.toml"]`,
+// each relative to the claims file's folder; empty when it names none (its studies are then
+// the data folder's studies/*.toml).
+std::vector<std::string> ClaimStudyFiles(const std::string& path);
+
 }  // namespace obsverify

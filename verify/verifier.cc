@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <set>
 
 #include "solvers/metric_names.h"
 #include "studies/spec/measure.h"
@@ -284,11 +285,25 @@ ClaimResult JudgeClaim(const Claim& claim, const StudySet& set, const std::vecto
 }
 
 std::unique_ptr<Verification> Verification::Run(const std::string& data_dir,
-                                                const RunnerOptions& options) {
+                                                const RunnerOptions& options,
+                                                const std::string& claims_file) {
   std::unique_ptr<Verification> v(new Verification);
-  v->studies_ = LoadStudies(data_dir + "/studies");
-  v->claims_ = LoadClaims(data_dir + "/claims.toml");
-  CheckPublishedAgree(v->claims_, v->studies_, data_dir + "/claims.toml");
+  const std::string claims = claims_file.empty() ? data_dir + "/claims.toml" : claims_file;
+  const std::vector<std::string> files =
+      claims_file.empty() ? std::vector<std::string>{} : ClaimStudyFiles(claims);
+  if (files.empty()) {
+    v->studies_ = LoadStudies(data_dir + "/studies");
+  } else {
+    std::set<std::string> ids;
+    for (const std::string& f : files) {
+      v->studies_.push_back(LoadStudy(f));
+      if (!ids.insert(v->studies_.back().id).second)
+        throw DataFileError(f + ": study id '" + v->studies_.back().id +
+                            "' is used by another file");
+    }
+  }
+  v->claims_ = LoadClaims(claims);
+  CheckPublishedAgree(v->claims_, v->studies_, claims);
   v->set_ = StudySet::Run(v->studies_, options);
   v->groups_ = ExplainGroups(v->claims_, v->studies_, VerifyExplainOptions(options.threads));
   for (const Claim& c : v->claims_)

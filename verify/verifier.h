@@ -37,8 +37,11 @@ struct VerificationSummary {
 class Verification {
  public:
   // data_dir holds studies/*.toml and claims.toml. Throws DataFileError on a malformed file.
+  // With `claims_file`, that file's claims instead, over the studies it names
+  // (ClaimStudyFiles) or else data_dir's.
   static std::unique_ptr<Verification> Run(const std::string& data_dir,
-                                           const RunnerOptions& options);
+                                           const RunnerOptions& options,
+                                           const std::string& claims_file = "");
 
   const std::vector<Study>& studies() const { return studies_; }
   const StudySet& study_set() const { return set_; }
