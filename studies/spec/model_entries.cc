@@ -14,6 +14,12 @@ namespace obsverify {
 namespace {
 
 // The solver-option keys of a model entry, beside the model's own parameter rows.
+// The grid limits of a model map, as the pendulum's maps have them (docs/study_format.md).
+constexpr std::size_t kMaxAxisValues = 1000;
+constexpr std::size_t kMaxMapPoints = 10000;
+// The steps of a ladder.
+constexpr std::size_t kMaxLadderSteps = 64;
+
 constexpr std::array<std::string_view, 7> kSolverKeys = {"solver",   "dt",   "T",   "from",
                                                          "sup_from", "rtol", "atol"};
 
@@ -132,8 +138,9 @@ ModelMapAxis ReadAxis(const TomlReader& r, const toml::table& t, std::string_vie
   if (!ResolveModelMapAxis(model, name, &axis, &error)) r.Fail(a->get("key"), actx + ": " + error);
   const toml::node* n = a->get("values");
   const toml::array* values = n != nullptr ? n->as_array() : nullptr;
-  if (values == nullptr || values->empty() || values->size() > 1000)
-    r.Fail(n != nullptr ? n : a, actx + ": 'values' must be an array of 1 to 1000 numbers");
+  if (values == nullptr || values->empty() || values->size() > kMaxAxisValues)
+    r.Fail(n != nullptr ? n : a, actx + ": 'values' must be an array of 1 to " +
+                                     std::to_string(kMaxAxisValues) + " numbers");
   for (const toml::node& e : *values) {
     const auto v = e.value<double>();
     if (!(e.is_integer() || e.is_floating_point()) || !v || !std::isfinite(*v))
@@ -221,8 +228,9 @@ void ReadModelLadder(const TomlReader& r, const toml::table& t, const ModelDefau
   l.note = r.String(t, "note", ctx).value_or("");
   const toml::node* n = t.get("dts");
   const toml::array* dts = n != nullptr ? n->as_array() : nullptr;
-  if (dts == nullptr || dts->size() < 2 || dts->size() > 64)
-    r.Fail(n != nullptr ? n : &t, ctx + ": 'dts' must be an array of 2 to 64 steps");
+  if (dts == nullptr || dts->size() < 2 || dts->size() > kMaxLadderSteps)
+    r.Fail(n != nullptr ? n : &t, ctx + ": 'dts' must be an array of 2 to " +
+                                      std::to_string(kMaxLadderSteps) + " steps");
   for (const toml::node& e : *dts) {
     const auto h = e.value<double>();
     if (!(e.is_integer() || e.is_floating_point()) || !h || !std::isfinite(*h) || !(*h > 0))
@@ -249,6 +257,8 @@ void ReadModelMap(const TomlReader& r, const toml::table& t, const ModelDefaults
   ApplyModelKeys(r, t, ctx, c.get(), &m.options.options);
   m.options.x = ReadAxis(r, t, "x", ctx, model);
   m.options.y = ReadAxis(r, t, "y", ctx, model);
+  if (m.options.x.values.size() * m.options.y.values.size() > kMaxMapPoints)
+    r.Fail(&t, ctx + ": more than " + std::to_string(kMaxMapPoints) + " points");
   m.options.metric = MetricIndexOrFail(r, t, ctx, model);
   m.options.divide_by_axes = r.Bool(t, "divide_by_axes", ctx).value_or(false);
   m.options.config = std::move(c);
