@@ -186,10 +186,14 @@ const Model* EntryModel(const TomlReader& r, const toml::table& t, const ModelDe
   if (!name) return d.model;
   if (*name == "pendulum") return nullptr;
   const Model* m = FindModel(*name);
-  if (m == nullptr || m->make == nullptr)
-    r.Fail(t.get("model"), std::string(ctx) + ": unknown model '" + EchoText(*name) +
-                               "' (pendulum" + (ModelNames().empty() ? "" : ", ") + ModelNames() +
+  if (m == nullptr || m->make == nullptr) {
+    // The pendulum is always a study file's model, registered or not.
+    const std::string names = ModelNames();
+    const bool listed = FindModel("pendulum") != nullptr;
+    r.Fail(t.get("model"), std::string(ctx) + ": unknown model '" + EchoText(*name) + "' (" +
+                               (listed ? "" : names.empty() ? "pendulum" : "pendulum, ") + names +
                                ")");
+  }
   return m;
 }
 
