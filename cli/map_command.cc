@@ -10,13 +10,18 @@
 #include "cli/roundoff_command.h"
 #include "replay/atomic_file.h"
 #include "reports/map_report.h"
+#include "reports/model_sections.h"
 #include "studies/job_exchange.h"
+#include "studies/model_map.h"
 #include "studies/progress.h"
 #include "studies/runner/study_runner.h"
 #include "studies/spec/study_file.h"
 
 namespace obsverify::cli {
 namespace {
+
+struct MapArgs;
+std::vector<const ModelMapSpec*> SelectedModelMaps(const Study& s, const MapArgs& a);
 
 struct MapArgs {
   std::string file, csv, only;
@@ -29,8 +34,10 @@ std::vector<const MapSpec*> Selected(const Study& s, const MapArgs& a) {
   std::vector<const MapSpec*> out;
   for (const MapSpec& m : s.maps)
     if (a.only.empty() || m.id == a.only) out.push_back(&m);
-  if (s.maps.empty()) throw UsageError(a.file + ": the study has no [[map]] entries");
-  if (out.empty()) throw UsageError("--map: no [[map]] '" + a.only + "' in " + a.file);
+  if (s.maps.empty() && s.model_maps.empty())
+    throw UsageError(a.file + ": the study has no [[map]] entries");
+  if (out.empty() && SelectedModelMaps(s, a).empty())
+    throw UsageError("--map: no [[map]] '" + a.only + "' in " + a.file);
   return out;
 }
 
@@ -56,6 +63,37 @@ void CheckLimits(const std::vector<const MapSpec*>& specs, const MapArgs& a) {
   }
 }
 
+// The [[map]] entries of the file on another model (studies/model_map.h), each counted against
+// the limits before any runs; the pendulum's maps of the file are unaffected.
+std::vector<const ModelMapSpec*> SelectedModelMaps(const Study& s, const MapArgs& a) {
+  std::vector<const ModelMapSpec*> out;
+  for (const ModelMapSpec& m : s.model_maps)
+    if (a.only.empty() || m.id == a.only) out.push_back(&m);
+  return out;
+}
+
+std::vector<MapResult> RunSelectedModelMaps(const std::vector<const ModelMapSpec*>& specs,
+                                            const MapArgs& a) {
+  if (specs.empty()) return {};
+  if (!a.csv.empty())
+    throw UsageError(
+        "--csv: the maps of a model other than the pendulum are "
+        "printed (--json), not written as CSV");
+  std::string why;
+  for (const ModelMapSpec* spec : specs)
+    if (!WithinLimits(ModelMapWork(spec->options), a.limits, &why))
+      throw UsageError(a.file + ":" + std::to_string(spec->line) + ": map '" + spec->id +
+                       "' needs " + why);
+  std::vector<MapResult> out;
+  for (const ModelMapSpec* spec : specs) {
+    ProgressLine progress = ProgressLine::OnStderr(
+        "map " + spec->id, static_cast<long>(ModelMapWork(spec->options).runs),
+        !a.no_progress && StderrIsTerminal());
+    out.push_back(RunModelMap(spec->options, a.threads, progress.Callback()));
+  }
+  return out;
+}
+
 int RunMaps(const MapArgs& a) {
   if (a.threads < 0) throw UsageError("--threads must be >= 0");
   Study study;
@@ -74,6 +112,8 @@ int RunMaps(const MapArgs& a) {
     }
   }
   CheckLimits(specs, a);
+  const std::vector<const ModelMapSpec*> model_specs = SelectedModelMaps(study, a);
+  const std::vector<MapResult> model_results = RunSelectedModelMaps(model_specs, a);
   std::vector<MapResult> results;
   for (const MapSpec* spec : specs) {
     MapOptions o = spec->options;
@@ -95,11 +135,16 @@ int RunMaps(const MapArgs& a) {
     nlohmann::json all = nlohmann::json::array();
     for (std::size_t i = 0; i < specs.size(); ++i)
       all.push_back(MapJson(study.id, *specs[i], results[i]));
+    for (std::size_t i = 0; i < model_specs.size(); ++i)
+      all.push_back(reports::ModelMapJson(study.id, *model_specs[i], model_results[i]));
     PrintJson({{"maps", all}});
     return 0;
   }
   for (std::size_t i = 0; i < specs.size(); ++i)
     fmt::print("{}{}", i > 0 ? "\n" : "", MapText(*specs[i], results[i]));
+  for (std::size_t i = 0; i < model_specs.size(); ++i)
+    fmt::print("{}{}", i + specs.size() > 0 ? "\n" : "",
+               reports::ModelMapText(*model_specs[i], model_results[i]));
   return 0;
 }
 

@@ -342,6 +342,17 @@ void AddModelEntriesJson(const StudyResults& s, nlohmann::json* study) {
     (*study)[key] = std::move(entries[key]);
 }
 
+nlohmann::json ModelMapJson(const std::string& study, const ModelMapSpec& spec,
+                            const MapResult& map) {
+  nlohmann::json j = MapJsonOf(spec, map);
+  j["study"] = study;
+  return j;
+}
+
+std::string ModelMapText(const ModelMapSpec& spec, const MapResult& map) {
+  return TableText(ModelMapTable(spec, map));
+}
+
 std::string ModelEntriesText(const StudyResults& s) {
   std::string out;
   for (const ReportTable& t : ModelTables(s)) out.append("\n").append(TableText(t));

@@ -25,6 +25,12 @@ nlohmann::json ModelEntriesJson(const StudyResults& s);
 // The study's JSON object with its model entries added (unchanged for a study without any).
 void AddModelEntriesJson(const StudyResults& s, nlohmann::json* study);
 
+// One map of another model as JSON ({"study", "id", "model", "x", "y", "metric", "xs", "ys",
+// "points", ...}) and as a text grid, for `obsverify map`.
+nlohmann::json ModelMapJson(const std::string& study, const ModelMapSpec& spec,
+                            const MapResult& map);
+std::string ModelMapText(const ModelMapSpec& spec, const MapResult& map);
+
 // Plain-text tables of the model entries, for the terminal ("" without any).
 std::string ModelEntriesText(const StudyResults& s);
 
