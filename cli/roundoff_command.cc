@@ -12,6 +12,7 @@
 #include "cli/cli_util.h"
 #include "cli/commands.h"
 #include "cli/loop_options.h"
+#include "cli/model_roundoff.h"
 #include "models/field_message.h"
 #include "reports/result_json.h"
 #include "reports/study_json.h"
@@ -363,8 +364,17 @@ void RegisterRoundoff(CLI::App& app, Action* action) {
   sub->add_option("--threads", args->threads, "Worker threads [hardware concurrency]");
   AddWorkLimitOptions(sub, &args->limits);
   sub->add_flag("--json", args->json, "Print one JSON object instead of a table");
-  sub->callback([args, action, kick_times] {
+  auto model = std::make_shared<ModelArgs>();
+  AddModelOptions(sub, model.get());
+  sub->callback([sub, args, model, action, kick_times] {
     args->kick_times_given = kick_times->count() > 0;
+    if (!IsPendulumRun(*model)) {
+      *action = WithNotes([sub, args, model](Notes* notes) {
+        return RunModelRoundoff(*sub, *model, *args, notes);
+      });
+      return;
+    }
+    RequirePendulumOptions(*sub, *model);
     *action = [args]() { return RunRoundoff(*args); };
   });
 }

@@ -353,6 +353,29 @@ std::string ModelMapText(const ModelMapSpec& spec, const MapResult& map) {
   return TableText(ModelMapTable(spec, map));
 }
 
+nlohmann::json ModelRunOutcomeJson(const ModelRunSpec& spec, const ModelRunOutcome& outcome) {
+  return RunJson(spec, outcome);
+}
+
+std::string ModelEnsembleText(const Model& model, const ModelRunOutcome& o) {
+  ReportTable t;
+  t.caption = o.ensemble ? fmt::format("Round-off ensemble of model {}: {} members, {} failed",
+                                       model.name, o.ensemble->members, o.ensemble->failed)
+                         : "No round-off ensemble";
+  t.header = {"metric", "exact", "min", "median", "max", "spread", "class"};
+  for (std::size_t k = 0; o.ensemble && k < model.metrics.size(); ++k) {
+    const auto& s = o.ensemble->metrics[k];
+    if (!s) {
+      t.rows.push_back({std::string(model.metrics[k].name), "-", "-", "-", "-", "-", "-"});
+      continue;
+    }
+    t.rows.push_back({std::string(model.metrics[k].name), Num(s->exact), Num(s->min),
+                      Num(s->median), Num(s->max), Num(s->spread),
+                      std::string(RoundoffClassName(s->analysis.cls))});
+  }
+  return TableText(t);
+}
+
 std::string ModelEntriesText(const StudyResults& s) {
   std::string out;
   for (const ReportTable& t : ModelTables(s)) out.append("\n").append(TableText(t));

@@ -31,6 +31,11 @@ nlohmann::json ModelMapJson(const std::string& study, const ModelMapSpec& spec,
                             const MapResult& map);
 std::string ModelMapText(const ModelMapSpec& spec, const MapResult& map);
 
+// One run of a model with its round-off ensemble, as `study --json` shows a model run, and its
+// ensemble as a text table (metric, exact, min, median, max, spread, class), for `roundoff`.
+nlohmann::json ModelRunOutcomeJson(const ModelRunSpec& spec, const ModelRunOutcome& outcome);
+std::string ModelEnsembleText(const Model& model, const ModelRunOutcome& outcome);
+
 // Plain-text tables of the model entries, for the terminal ("" without any).
 std::string ModelEntriesText(const StudyResults& s);
 
