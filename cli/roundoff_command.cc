@@ -374,8 +374,10 @@ void RegisterRoundoff(CLI::App& app, Action* action) {
       });
       return;
     }
-    RequirePendulumOptions(*sub, *model);
-    *action = [args]() { return RunRoundoff(*args); };
+    *action = [sub, args, model]() {
+      RequirePendulumOptions(*sub, *model);
+      return RunRoundoff(*args);
+    };
   });
 }
 
