@@ -295,12 +295,42 @@ metric = "isc"
   EXPECT_NE(bad_map_metric.find("study.toml:14: map 'm': unknown metric 'isc' (model 'relay' has"),
             std::string::npos)
       << bad_map_metric;
+  std::string many = "[[map]]\nid = \"m\"\nmetric = \"x_pp\"\nx = { key = \"k\", values = [";
+  for (int i = 1; i <= 101; ++i) many += std::to_string(i) + (i < 101 ? ", " : "] }\n");
+  many += "y = { key = \"nu\", values = [";
+  for (int i = 1; i <= 100; ++i) many += std::to_string(i) + (i < 100 ? ", " : "] }\n");
+  const std::string too_large = LoadError(many);
+  EXPECT_NE(too_large.find("study.toml:9: map 'm': more than 10000 points"), std::string::npos)
+      << too_large;
   // On the command line: one line, exit 2.
   const test_support::CliRun cli =
       RunCli({"study", Write("cli.toml", std::string(kHead) + "[[run]]\nid = \"a\"\nkp = 1\n")});
   EXPECT_EQ(cli.status, 2);
   EXPECT_NE(cli.err.find("obsverify: error: "), std::string::npos) << cli.err;
   EXPECT_NE(cli.err.find("cli.toml:11: run 'a': unknown key 'kp'"), std::string::npos) << cli.err;
+}
+
+TEST(ModelStudies, RoundoffAndMapCommandsTakeTheModel) {
+  const test_support::CliRun r =
+      RunCli({"roundoff", "--model", "relay", "--scheme", "sign", "--k", "1", "--x0", "0", "--dt",
+              "0.03", "--T", "3", "--from", "2.1", "--json", "--threads", "2"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["model"], "relay");
+  EXPECT_EQ(j["roundoff"]["members"], 10);
+  EXPECT_EQ(j["roundoff"]["metrics"]["x_pp"]["class"], "singular");
+  EXPECT_NE(r.err.find("plain members only"), std::string::npos) << r.err;
+  const test_support::CliRun other =
+      RunCli({"roundoff", "--model", "relay", "--kp", "3", "--dt", "0.03", "--T", "3"}, "kp");
+  EXPECT_EQ(other.status, 2);
+  EXPECT_NE(other.err.find("--kp is not a parameter of model 'relay'"), std::string::npos)
+      << other.err;
+  const test_support::CliRun map = RunCli({"map", kRelayStudy, "--json", "--threads", "2"}, "map");
+  ASSERT_EQ(map.status, 0) << map.err;
+  const nlohmann::json m = nlohmann::json::parse(map.out);
+  ASSERT_EQ(m["maps"].size(), 1u);
+  EXPECT_EQ(m["maps"][0]["model"], "relay");
+  EXPECT_EQ(m["maps"][0]["points"].size(), 16u);
 }
 
 TEST(ModelStudies, PendulumEntriesBesideModelEntries) {
