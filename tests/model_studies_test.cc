@@ -333,6 +333,19 @@ TEST(ModelStudies, RoundoffAndMapCommandsTakeTheModel) {
   EXPECT_EQ(m["maps"][0]["points"].size(), 16u);
 }
 
+TEST(ModelStudies, ModelEntriesCountInTheLimitsOfTheWork) {
+  const Study s = LoadStudy(kRelayStudy);
+  // 8 runs, two with 10 members; 4 ladder steps; 16 map points.
+  EXPECT_EQ(StudyRunsWork(s).runs, 8 + 20 + 4 + 16);
+  const test_support::CliRun r =
+      RunCli({"study", kRelayStudy, "--max-runs", "47", "--no-progress"}, "limit");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("relay.toml: the study's runs need 48 simulations, more than the limit "
+                       "of 47 (--max-runs raises it)"),
+            std::string::npos)
+      << r.err;
+}
+
 TEST(ModelStudies, PendulumEntriesBesideModelEntries) {
   // A pendulum run says model = "pendulum" explicitly, next to a relay run.
   const std::string path = Write("mixed.toml", R"(

@@ -337,6 +337,7 @@ WorkCount StudyRunsWork(const Study& s) {
     if (const StudyRun* run = s.FindRun(d.run))
       w.Add(static_cast<double>(d.points) * static_cast<double>(d.shapes.All().size()),
             run->options);
+  w.Add(ModelEntriesWork(s));  // the entries on other models (none in a pendulum study)
   return w;
 }
 
@@ -352,10 +353,6 @@ void CheckStudyWork(std::span<const Study> studies, const RunnerOptions& options
     if (!WithinLimits(runs, options.limits, &why))
       throw WorkLimitError(s.path + ": the study's runs need " + why);
     total.Add(runs);
-    const WorkCount model = ModelEntriesWork(s);
-    if (!WithinLimits(model, options.limits, &why))
-      throw WorkLimitError(s.path + ": the study's model entries need " + why);
-    total.Add(model);
     for (const MapSpec& m : s.maps) {
       if (!options.figures || !m.report) continue;
       MapOptions o = m.options;

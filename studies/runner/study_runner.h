@@ -141,7 +141,8 @@ class WorkLimitError : public DataFileError {
   using DataFileError::DataFileError;
 };
 
-// The simulations and steps of a study's runs, their kicks and round-off members.
+// The simulations and steps of a study's runs, their kicks and round-off members, and of its
+// entries on other models (their runs, members, ladder steps and map points).
 WorkCount StudyRunsWork(const Study& s);
 
 // The results of a set of studies and the resolution of references into them.
