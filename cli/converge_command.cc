@@ -142,7 +142,6 @@ void RegisterConverge(CLI::App& app, Action* action) {
       }
       RequirePendulumOptions(*sub, args->model);
       LoopArgs loop = *args;
-      loop.dt.reset();
       auto [config, options] = BuildLoop(loop, notes, /*require_step=*/false);
       ConvergenceOptions co;
       co.dts = ParseNumbers("--dts", args->dts);
