@@ -106,16 +106,12 @@ void RegisterRoundoff(CLI::App& app, Action* action) {
   AddModelOptions(sub, model.get());
   sub->callback([sub, args, model, action, kick_times] {
     args->kick_times_given = kick_times->count() > 0;
-    if (!IsPendulumRun(*model)) {
-      *action = WithNotes([sub, args, model](Notes* notes) {
-        return RunModelRoundoff(*sub, *model, *args, notes);
-      });
-      return;
-    }
-    *action = [sub, args, model]() {
+    // Decided in the action, so that an unknown --model is one line of error like any other.
+    *action = WithNotes([sub, args, model](Notes* notes) {
+      if (!IsPendulumRun(*model)) return RunModelRoundoff(*sub, *model, *args, notes);
       RequirePendulumOptions(*sub, *model);
       return RunRoundoff(*args);
-    };
+    });
   });
 }
 

@@ -169,8 +169,8 @@ std::vector<Command> Commands(const std::string& synth_out, const std::string& s
     c.push_back(s);
   }
   // Another registered model (--model relay): its own flags and the solver options.
-  for (const char* sub : {"simulate", "converge"}) {
-    const bool simulate = std::string(sub) == "simulate";
+  for (const char* sub : {"simulate", "converge", "roundoff"}) {
+    const bool simulate = std::string(sub) != "converge";
     Command s{std::string(sub) + " --model relay",
               {sub},
               {{"--model", "relay"}, {"--T", "0.1"}},
@@ -187,6 +187,15 @@ std::vector<Command> Commands(const std::string& synth_out, const std::string& s
                {"--rtol", Kind::kNumber},
                {"--atol", Kind::kNumber},
                {"--max-steps", Kind::kInteger}}};
+    if (std::string(sub) == "roundoff") {
+      s.base.push_back({"--threads", "1"});
+      for (const Option& o : std::vector<Option>{{"--magnitudes", Kind::kText},
+                                                 {"--scale", Kind::kNumber},
+                                                 {"--threads", Kind::kInteger},
+                                                 {"--max-runs", Kind::kInteger},
+                                                 {"--max-total-steps", Kind::kInteger}})
+        s.options.push_back(o);
+    }
     if (simulate) {
       s.base.push_back({"--dt", "1e-3"});
       s.options.push_back({"--dt", Kind::kNumber});
@@ -237,7 +246,7 @@ std::vector<Command> Commands(const std::string& synth_out, const std::string& s
   c.push_back({"verify",
                {"verify"},
                {{"--data", missing_data}, {"--threads", "1"}},
-               {{"--threads", Kind::kInteger}}});
+               {{"--threads", Kind::kInteger}, {"--claims", Kind::kPath}}});
   c.push_back({"reproduce",
                {"reproduce"},
                {{"--data", missing_data}, {"--threads", "1"}},
