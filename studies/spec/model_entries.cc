@@ -191,8 +191,10 @@ const Model* EntryModel(const TomlReader& r, const toml::table& t, const ModelDe
     const std::string names = ModelNames();
     const bool listed = FindModel("pendulum") != nullptr;
     r.Fail(t.get("model"), std::string(ctx) + ": unknown model '" + EchoText(*name) + "' (" +
-                               (listed ? "" : names.empty() ? "pendulum" : "pendulum, ") + names +
-                               ")");
+                               (listed          ? ""
+                                : names.empty() ? "pendulum"
+                                                : "pendulum, ") +
+                               names + ")");
   }
   return m;
 }
@@ -233,8 +235,8 @@ void ReadModelLadder(const TomlReader& r, const toml::table& t, const ModelDefau
   const toml::node* n = t.get("dts");
   const toml::array* dts = n != nullptr ? n->as_array() : nullptr;
   if (dts == nullptr || dts->size() < 2 || dts->size() > kMaxLadderSteps)
-    r.Fail(n != nullptr ? n : &t, ctx + ": 'dts' must be an array of 2 to " +
-                                      std::to_string(kMaxLadderSteps) + " steps");
+    r.Fail(n != nullptr ? n : &t,
+           ctx + ": 'dts' must be an array of 2 to " + std::to_string(kMaxLadderSteps) + " steps");
   for (const toml::node& e : *dts) {
     const auto h = e.value<double>();
     if (!(e.is_integer() || e.is_floating_point()) || !h || !std::isfinite(*h) || !(*h > 0))
