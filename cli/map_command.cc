@@ -10,7 +10,9 @@
 #include "cli/roundoff_command.h"
 #include "io/atomic_file.h"
 #include "reports/map_report.h"
+#include "reports/model_sections.h"
 #include "studies/job_exchange.h"
+#include "studies/model_map.h"
 #include "studies/progress.h"
 #include "studies/runner/study_runner.h"
 #include "studies/spec/study_file.h"
@@ -24,6 +26,9 @@ using reports::MapText;
 
 namespace {
 
+struct MapArgs;
+std::vector<const ModelMapSpec*> SelectedModelMaps(const Study& s, const MapArgs& a);
+
 struct MapArgs {
   std::string file, csv, only;
   int threads = 0;
@@ -35,8 +40,10 @@ std::vector<const MapSpec*> Selected(const Study& s, const MapArgs& a) {
   std::vector<const MapSpec*> out;
   for (const MapSpec& m : s.maps)
     if (a.only.empty() || m.id == a.only) out.push_back(&m);
-  if (s.maps.empty()) throw UsageError(a.file + ": the study has no [[map]] entries");
-  if (out.empty()) throw UsageError("--map: no [[map]] '" + a.only + "' in " + a.file);
+  if (s.maps.empty() && s.model_maps.empty())
+    throw UsageError(a.file + ": the study has no [[map]] entries");
+  if (out.empty() && SelectedModelMaps(s, a).empty())
+    throw UsageError("--map: no [[map]] '" + a.only + "' in " + a.file);
   return out;
 }
 
@@ -62,6 +69,37 @@ void CheckLimits(const std::vector<const MapSpec*>& specs, const MapArgs& a) {
   }
 }
 
+// The [[map]] entries of the file on another model (studies/model_map.h), each counted against
+// the limits before any runs; the pendulum's maps of the file are unaffected.
+std::vector<const ModelMapSpec*> SelectedModelMaps(const Study& s, const MapArgs& a) {
+  std::vector<const ModelMapSpec*> out;
+  for (const ModelMapSpec& m : s.model_maps)
+    if (a.only.empty() || m.id == a.only) out.push_back(&m);
+  return out;
+}
+
+std::vector<MapResult> RunSelectedModelMaps(const std::vector<const ModelMapSpec*>& specs,
+                                            const MapArgs& a) {
+  if (specs.empty()) return {};
+  if (!a.csv.empty())
+    throw UsageError(
+        "--csv: the maps of a model other than the pendulum are "
+        "printed (--json), not written as CSV");
+  std::string why;
+  for (const ModelMapSpec* spec : specs)
+    if (!WithinLimits(ModelMapWork(spec->options), a.limits, &why))
+      throw UsageError(a.file + ":" + std::to_string(spec->line) + ": map '" + spec->id +
+                       "' needs " + why);
+  std::vector<MapResult> out;
+  for (const ModelMapSpec* spec : specs) {
+    ProgressLine progress = ProgressLine::OnStderr(
+        "map " + spec->id, static_cast<long>(ModelMapWork(spec->options).runs),
+        !a.no_progress && StderrIsTerminal());
+    out.push_back(RunModelMap(spec->options, a.threads, progress.Callback()));
+  }
+  return out;
+}
+
 int RunMaps(const MapArgs& a) {
   if (a.threads < 0) throw UsageError("--threads must be >= 0");
   Study study;
@@ -80,6 +118,8 @@ int RunMaps(const MapArgs& a) {
     }
   }
   CheckLimits(specs, a);
+  const std::vector<const ModelMapSpec*> model_specs = SelectedModelMaps(study, a);
+  const std::vector<MapResult> model_results = RunSelectedModelMaps(model_specs, a);
   std::vector<MapResult> results;
   for (const MapSpec* spec : specs) {
     MapOptions o = spec->options;
@@ -101,11 +141,16 @@ int RunMaps(const MapArgs& a) {
     nlohmann::json all = nlohmann::json::array();
     for (std::size_t i = 0; i < specs.size(); ++i)
       all.push_back(MapJson(study.id, *specs[i], results[i]));
+    for (std::size_t i = 0; i < model_specs.size(); ++i)
+      all.push_back(reports::ModelMapJson(study.id, *model_specs[i], model_results[i]));
     PrintJson({{"maps", all}});
     return 0;
   }
   for (std::size_t i = 0; i < specs.size(); ++i)
     fmt::print("{}{}", i > 0 ? "\n" : "", MapText(*specs[i], results[i]));
+  for (std::size_t i = 0; i < model_specs.size(); ++i)
+    fmt::print("{}{}", i + specs.size() > 0 ? "\n" : "",
+               reports::ModelMapText(*model_specs[i], model_results[i]));
   return 0;
 }
 

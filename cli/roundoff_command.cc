@@ -10,6 +10,7 @@
 #include "cli/cli_util.h"
 #include "cli/commands.h"
 #include "cli/loop_options.h"
+#include "cli/model_roundoff.h"
 #include "studies/roundoff.h"
 
 namespace obsverify::cli {
@@ -103,9 +104,16 @@ void RegisterRoundoff(CLI::App& app, Action* action) {
   sub->add_option("--threads", args->threads, "Worker threads [hardware concurrency]");
   AddWorkLimitOptions(sub, &args->limits);
   sub->add_flag("--json", args->json, "Print one JSON object instead of a table");
-  sub->callback([args, action, kick_times] {
+  auto model = std::make_shared<ModelArgs>();
+  AddModelOptions(sub, model.get());
+  sub->callback([sub, args, model, action, kick_times] {
     args->kick_times_given = kick_times->count() > 0;
-    *action = [args]() { return RunRoundoff(*args); };
+    // Decided in the action, so that an unknown --model is one line of error like any other.
+    *action = WithNotes([sub, args, model](Notes* notes) {
+      if (!IsPendulumRun(*model)) return RunModelRoundoff(*sub, *model, *args, notes);
+      RequirePendulumOptions(*sub, *model);
+      return RunRoundoff(*args);
+    });
   });
 }
 
