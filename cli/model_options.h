@@ -12,7 +12,7 @@
 
 #include "cli/cli_util.h"
 #include "cli/parameter_options.h"
-#include "replay/atomic_file.h"
+#include "io/atomic_file.h"
 #include "solvers/model_registry.h"
 #include "solvers/simulation_options.h"
 

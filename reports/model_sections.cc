@@ -14,8 +14,6 @@
 namespace obsverify::reports {
 namespace {
 
-using cli::ReportTable;
-
 nlohmann::json Value(std::optional<double> v) {
   return v && std::isfinite(*v) ? nlohmann::json(*v) : nlohmann::json();
 }
@@ -110,7 +108,7 @@ nlohmann::json EnsembleJson(const Model& model, const ModelRunOutcome& o) {
         {"max", s->max},
         {"spread", s->spread},
         {"class", std::string(RoundoffClassName(s->analysis.cls))},
-        {"analysis", cli::FigureAnalysisJson(s->analysis)}};
+        {"analysis", FigureAnalysisJson(s->analysis)}};
   }
   return {{"members", o.ensemble->members},
           {"failed", o.ensemble->failed},
@@ -124,7 +122,7 @@ nlohmann::json RunJson(const ModelRunSpec& spec, const ModelRunOutcome& o) {
   nlohmann::json published = nlohmann::json::object();
   for (const auto& [name, pub] : spec.published) {
     const std::optional<double> m = o.Metric(model, name, nullptr);
-    const Judgement j = cli::JudgeCell(pub, m);
+    const Judgement j = JudgeCell(pub, m);
     published[name] = {{"paper", pub.text},
                        {"measured", Value(m)},
                        {"verdict", std::string(VerdictName(j.verdict))}};
@@ -197,7 +195,7 @@ std::vector<const Model*> RunModels(const Study& st) {
 std::string PublishedCell(const ModelRunSpec& spec, const ModelRunOutcome& o) {
   std::string cell;
   for (const auto& [name, pub] : spec.published) {
-    const Judgement j = cli::JudgeCell(pub, o.Metric(spec.config->model(), name, nullptr));
+    const Judgement j = JudgeCell(pub, o.Metric(spec.config->model(), name, nullptr));
     cell += fmt::format("{}{}: paper {}, {}", cell.empty() ? "" : "; ", name, pub.text,
                         VerdictName(j.verdict));
   }

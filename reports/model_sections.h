@@ -9,13 +9,9 @@
 
 #include "studies/runner/study_runner.h"
 
-namespace obsverify::cli {
-struct ReportContext;
-}
-
 namespace obsverify::reports {
 
-using ReportContext = cli::ReportContext;
+struct ReportContext;
 
 bool HasModelEntries(const Study& s);
 
