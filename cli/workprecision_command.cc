@@ -1,13 +1,21 @@
-// obsverify workprecision: error against cost for every solver on one closed loop.
+// obsverify workprecision: error against cost for every solver on one closed loop, or on one
+// configuration of another registered model (--model).
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "cli/cli_util.h"
 #include "cli/commands.h"
+#include "cli/model_options.h"
+#include "reports/parameter_json.h"
 #include "solvers/simulation_result.h"
+#include "solvers/solver_registry.h"
+#include "studies/model_work_precision.h"
 #include "studies/work_precision.h"
 
 namespace obsverify::cli {
@@ -23,7 +31,23 @@ struct WorkPrecisionArgs {
   int repeats = 3;
   double repeat_budget = 1.0;
   bool json = false;
+  // Another model's only.
+  std::optional<std::string> reference_solver, from;
+  std::optional<long> max_steps;
+  ModelArgs model;
 };
+
+std::vector<std::string> SplitSolvers(const std::string& text) {
+  std::vector<std::string> names;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    names.push_back(text.substr(start, comma - start));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return names;
+}
 
 WorkPrecisionOptions BuildWorkPrecision(const WorkPrecisionArgs& a) {
   WorkPrecisionOptions o;
@@ -36,15 +60,7 @@ WorkPrecisionOptions BuildWorkPrecision(const WorkPrecisionArgs& a) {
   o.T = a.T;
   o.repeats = a.repeats;
   o.repeat_budget_seconds = a.repeat_budget;
-  if (a.solvers) {
-    std::size_t start = 0;
-    while (true) {
-      const std::size_t comma = a.solvers->find(',', start);
-      o.solvers.push_back(a.solvers->substr(start, comma - start));
-      if (comma == std::string::npos) break;
-      start = comma + 1;
-    }
-  }
+  if (a.solvers) o.solvers = SplitSolvers(*a.solvers);
   if (a.dts) o.dts = ParseNumbers("--dts", *a.dts);
   if (a.rtols) o.rtols = ParseNumbers("--rtols", *a.rtols);
   std::string error;
@@ -117,6 +133,162 @@ int RunWorkPrecisionCommand(const WorkPrecisionArgs& a) {
   return r.reference_status == SimulationStatus::kOk ? 0 : kExitFailure;
 }
 
+// Another model's sweep: every solver over its ladder, --dts for a fixed-step one, --rtols for
+// an adaptive one, whose model step (the relay's boundary layer) is the finest of --dts. By
+// default the solvers the configuration cannot run on are left out, with a note.
+ModelWorkPrecisionOptions BuildModelSweep(const WorkPrecisionArgs& a, const ModelRun& run,
+                                          Notes* notes) {
+  const WorkPrecisionOptions defaults;
+  const std::vector<double> dts = a.dts ? ParseNumbers("--dts", *a.dts) : defaults.dts;
+  const std::vector<double> rtols = a.rtols ? ParseNumbers("--rtols", *a.rtols) : defaults.rtols;
+  const double h = *std::min_element(dts.begin(), dts.end());
+  ModelWorkPrecisionOptions o;
+  o.repeats = a.repeats;
+  o.repeat_budget_seconds = a.repeat_budget;
+  if (a.reference_solver)
+    o.reference_solver = *a.reference_solver == "none" ? "" : *a.reference_solver;
+  std::vector<std::string> names;
+  if (a.solvers) {
+    names = SplitSolvers(*a.solvers);
+  } else {
+    for (const SolverInfo& s : Solvers()) names.emplace_back(s.name);
+  }
+  std::string skipped;
+  for (const std::string& name : names) {
+    const SolverInfo* info = FindSolver(name);
+    if (info == nullptr) throw UsageError("--solvers: unknown solver '" + name + "'");
+    std::vector<ModelWorkSetup> mine;
+    if (info->fixed_step) {
+      for (double dt : dts) mine.push_back({name, dt, NAN});
+    } else {
+      for (double r : rtols) mine.push_back({name, h, r});
+    }
+    std::string error;
+    const SimulationOptions first = SetupOptions(run.options, mine.front(), o.atol_per_rtol);
+    if (!a.solvers && first.IsValid(&error) && !run.config->FitsOptions(first, &error)) {
+      skipped += (skipped.empty() ? "" : ", ") + name;
+      continue;
+    }
+    o.setups.insert(o.setups.end(), mine.begin(), mine.end());
+  }
+  if (!skipped.empty())
+    notes->push_back("solvers left out, this configuration cannot run on them: " + skipped +
+                     " (name one in --solvers for the reason)");
+  if (o.setups.empty()) throw UsageError("workprecision: no solver can run this configuration");
+  return o;
+}
+
+nlohmann::json MetricsJson(const Model& m, const std::vector<double>& values) {
+  nlohmann::json j = nlohmann::json::object();
+  for (std::size_t i = 0; i < m.metrics.size(); ++i)
+    j[std::string(m.metrics[i].name)] = Num(i < values.size() ? values[i] : NAN);
+  return j;
+}
+
+nlohmann::json ModelWorkPrecisionJson(const ModelWorkPrecisionResult& r) {
+  const Model& m = *r.model;
+  const ModelRunResult& ref = r.reference_result;
+  nlohmann::json j;
+  j["model"] = m.name;
+  j["parameters"] = reports::ParametersJson(*r.config);
+  j["T"] = r.base.T;
+  j["from"] = r.base.t_from;
+  j["status"] = ref.ok() ? "ok" : "failed";
+  if (!ref.ok()) j["message"] = "the reference failed: " + ref.message;
+  j["reference"] = {{"setup", r.reference},
+                    {"status", std::string(StatusName(ref.status))},
+                    {"message", ref.message},
+                    {"note", ref.note},
+                    {"metrics", MetricsJson(m, ref.metrics)}};
+  j["points"] = nlohmann::json::array();
+  for (const ModelWorkPoint& p : r.points) {
+    j["points"].push_back({{"solver", p.setup.solver},
+                           {"dt", Num(p.setup.dt)},
+                           {"rtol", Num(p.setup.rtol)},
+                           {"status", std::string(StatusName(p.result.status))},
+                           {"message", p.result.message},
+                           {"note", p.result.note},
+                           {"metrics", MetricsJson(m, p.result.metrics)},
+                           {"error", MetricsJson(m, p.error)},
+                           {"median_seconds", p.median_seconds},
+                           {"timed_runs", p.timed_runs},
+                           {"steps", p.result.stats.steps},
+                           {"rhs_evals", p.result.stats.rhs_evals},
+                           {"rejected_steps", p.result.stats.rejected_steps}});
+  }
+  return j;
+}
+
+std::string Cell(double x, const char* spec) {
+  return std::isfinite(x) ? fmt::format(fmt::runtime(spec), x) : std::string("-");
+}
+
+void PrintModelWorkPrecision(const ModelWorkPrecisionResult& r) {
+  const Model& m = *r.model;
+  const ModelRunResult& ref = r.reference_result;
+  fmt::print("work-precision, model {}, scheme {}, window [{:g}, {:g}] s\n", m.name,
+             r.config->scheme(), r.base.t_from, r.base.T);
+  if (!ref.ok()) {
+    fmt::print("reference: {}  {}: {}\nfailed: no reference, no errors to measure\n", r.reference,
+               StatusName(ref.status), ref.message);
+    return;
+  }
+  std::string values;
+  for (std::size_t i = 0; i < m.metrics.size(); ++i)
+    values += fmt::format("  {} {}", m.metrics[i].name, Cell(ref.metrics[i], "{:.10g}"));
+  fmt::print("reference: {}{}\n", r.reference, values);
+  fmt::print("absolute error of each metric against the reference\n");
+  std::string head = fmt::format("{:<12} {:>9} {:>9}", "solver", "h", "rtol");
+  for (const MetricInfo& mi : m.metrics) head += fmt::format(" {:>10}", mi.name);
+  fmt::print("{} {:>10} {:>10} {:>9} {:>9}\n", head, "median s", "rhs", "steps", "status");
+  for (const ModelWorkPoint& p : r.points) {
+    std::string row = fmt::format("{:<12} {:>9} {:>9}", p.setup.solver, Cell(p.setup.dt, "{:.3g}"),
+                                  Cell(p.setup.rtol, "{:.3g}"));
+    for (double e : p.error) row += fmt::format(" {:>10}", Cell(e, "{:.3e}"));
+    fmt::print("{} {:>10.4g} {:>10} {:>9} {:>9}\n", row, p.median_seconds, p.result.stats.rhs_evals,
+               p.result.stats.steps, StatusName(p.result.status));
+  }
+}
+
+int RunModelWorkPrecisionCommand(const CLI::App& sub, const WorkPrecisionArgs& a, Notes* notes) {
+  static constexpr std::string_view kFlags[] = {
+      "--solvers",          "--dts", "--rtols", "--repeats", "--repeat-budget",
+      "--reference-solver", "--json"};
+  const ModelRun run = BuildModelRun(sub, a.model, kFlags, notes, /*require_step=*/false);
+  const ModelWorkPrecisionOptions o = BuildModelSweep(a, run, notes);
+  static constexpr FieldFlag kSweepFlags[] = {
+      {"ModelWorkPrecisionOptions::repeats", "--repeats"},
+      {"ModelWorkPrecisionOptions::repeat_budget_seconds", "--repeat-budget"},
+      {"ModelWorkPrecisionOptions::reference_solver", "--reference-solver"},
+      {"ModelWorkPrecisionOptions::setups.rtol", "--rtols"}};
+  std::string error;
+  if (!ValidateModelWorkPrecision(*run.config, run.options, o, &error))
+    throw UsageError(InFlagWords(InModelFlagWords(run.config->model(), error), kSweepFlags));
+  const ModelWorkPrecisionResult r = RunModelWorkPrecision(*run.config, run.options, o);
+  if (a.json) {
+    PrintJson(ModelWorkPrecisionJson(r));
+  } else {
+    PrintModelWorkPrecision(r);
+  }
+  return r.reference_result.ok() ? 0 : kExitFailure;
+}
+
+// The pendulum's path takes no flag of another model, nor the other models' reference choice.
+void RequirePendulumSweep(const WorkPrecisionArgs& a) {
+  for (const auto& [flag, value] : a.model.params.by_flag) {
+    if (value.has_value())
+      throw UsageError("--" + flag +
+                       " is not a parameter of model 'pendulum' (see `obsverify models`)");
+  }
+  if (a.from || a.max_steps)
+    throw UsageError(std::string(a.from ? "--from" : "--max-steps") +
+                     " is an option of workprecision --model (not the pendulum)");
+  if (a.reference_solver)
+    throw UsageError(
+        "--reference-solver: the pendulum's reference is cvode-bdf at rtol = 1e-11 (the option "
+        "is another model's)");
+}
+
 }  // namespace
 
 void RegisterWorkPrecision(CLI::App& app, Action* action) {
@@ -137,8 +309,21 @@ void RegisterWorkPrecision(CLI::App& app, Action* action) {
                   "Timing runs of a point at most; the median is reported [3]");
   sub->add_option("--repeat-budget", a->repeat_budget,
                   "Seconds: a point is run again only while its runs took less [1]");
+  sub->add_option("--reference-solver", a->reference_solver,
+                  "Another model's reference: a solver at rtol 1e-11 (a fixed-step one at a "
+                  "quarter of the finest h), or 'none' for the finest setup [cvode-bdf]");
+  sub->add_option("--from", a->from, "Another model's metric window start, s [0]");
+  sub->add_option("--max-steps", a->max_steps,
+                  "Another model's step limit of an adaptive run [5000000]");
   sub->add_flag("--json", a->json, "Print one JSON object instead of a table");
-  sub->callback([a, action] { *action = [a] { return RunWorkPrecisionCommand(*a); }; });
+  AddModelOptions(sub, &a->model);
+  sub->callback([sub, a, action] {
+    *action = WithNotes([sub, a](Notes* notes) {
+      if (!IsPendulumRun(a->model)) return RunModelWorkPrecisionCommand(*sub, *a, notes);
+      RequirePendulumSweep(*a);
+      return RunWorkPrecisionCommand(*a);
+    });
+  });
 }
 
 }  // namespace obsverify::cli

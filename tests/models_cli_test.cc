@@ -1,5 +1,5 @@
-// `obsverify models` and --model NAME on simulate and converge (docs/cli.md, "models" and
-// "--model"): what they print, and what they refuse.
+// `obsverify models` and --model NAME on simulate, converge and workprecision (docs/cli.md,
+// "models" and "--model"): what they print, and what they refuse.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -185,6 +185,108 @@ TEST(ConvergeModel, RefusesAnotherModelsFlag) {
             "obsverify: error: --kp is not a parameter of model 'relay' (see `obsverify "
             "models`)\n");
 }
+
+// One relay configuration over two solvers' ladders: euler on dts, cvode-bdf on rtols.
+constexpr const char* kRelaySweep =
+    "workprecision --model relay --scheme bl --d-amp 0.5 --T 4 --from 2 --solvers euler,cvode-bdf "
+    "--dts 4e-3,2e-3,1e-3 --rtols 1e-6,1e-8 --repeats 1";
+
+TEST(WorkPrecisionModel, RelaySweepHasOneRowPerSetup) {
+  const CliRun r = RunCli(std::string(kRelaySweep) + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("model"), "relay");
+  EXPECT_EQ(j.at("status"), "ok");
+  EXPECT_EQ(j.at("parameters").at("scheme"), "bl");
+  EXPECT_EQ(j.at("reference").at("setup"), "cvode-bdf at rtol = 1e-11, h = 0.001");
+  const nlohmann::json& p = j.at("points");
+  ASSERT_EQ(p.size(), 5u);
+  const char* solvers[] = {"euler", "euler", "euler", "cvode-bdf", "cvode-bdf"};
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    EXPECT_EQ(p[i].at("solver"), solvers[i]);
+    EXPECT_EQ(p[i].at("status"), "ok");
+    EXPECT_EQ(p[i].at("timed_runs"), 1);
+    EXPECT_GT(p[i].at("rhs_evals").get<long>(), 0);
+    EXPECT_EQ(p[i].at("error").size(), 7u);
+  }
+  EXPECT_EQ(p[0].at("dt"), 4e-3);
+  EXPECT_TRUE(p[0].at("rtol").is_null());
+  EXPECT_EQ(p[0].at("steps"), 1000);
+  EXPECT_EQ(p[4].at("rtol"), 1e-8);
+  // Under cvode-bdf the error is the solver's alone (the same right-hand side, phi = nu h).
+  EXPECT_LT(p[4].at("error").at("ise").get<double>(), 1e-6);
+}
+
+TEST(WorkPrecisionModel, EulerErrorShrinksWithTheStepOnTheBoundaryLayer) {
+  const CliRun r = RunCli(std::string(kRelaySweep) + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json p = nlohmann::json::parse(r.out).at("points");
+  ASSERT_GE(p.size(), 3u);
+  for (const char* metric : {"ise", "x_sup"}) {
+    const double coarse = p[0].at("error").at(metric).get<double>();
+    const double mid = p[1].at("error").at(metric).get<double>();
+    const double fine = p[2].at("error").at(metric).get<double>();
+    EXPECT_GT(coarse, 0) << metric;
+    EXPECT_LT(mid, coarse) << metric;
+    EXPECT_LT(fine, mid) << metric;
+  }
+}
+
+TEST(WorkPrecisionModel, TextTableHasOneRowPerSetup) {
+  const CliRun r = RunCli(kRelaySweep);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::vector<std::string> lines = Lines(r.out);
+  ASSERT_EQ(lines.size(), 9u) << r.out;
+  EXPECT_EQ(lines[0], "work-precision, model relay, scheme bl, window [2, 4] s");
+  EXPECT_EQ(lines[3].rfind("solver", 0), 0u);
+  EXPECT_EQ(lines[4].rfind("euler", 0), 0u);
+  EXPECT_EQ(lines[8].rfind("cvode-bdf", 0), 0u);
+}
+
+TEST(WorkPrecisionModel, FinestSetupAsTheReference) {
+  const CliRun r = RunCli(
+      "workprecision --model relay --scheme implicit --T 2 --solvers euler --dts 0.01,0.005 "
+      "--repeats 1 --reference-solver none --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("reference").at("setup"), "the finest setup, euler at h = 0.005");
+  ASSERT_EQ(j.at("points").size(), 2u);
+  EXPECT_EQ(j.at("points")[1].at("error").at("ise"), 0.0);
+  EXPECT_GT(j.at("points")[0].at("error").at("ise").get<double>(), 0.0);
+}
+
+TEST(WorkPrecisionModel, DefaultSolversLeaveOutThoseThatCannotRun) {
+  const CliRun r =
+      RunCli("workprecision --model relay --T 1 --dts 0.01 --rtols 1e-6 --repeats 1 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  for (const nlohmann::json& p : j.at("points")) EXPECT_EQ(p.at("status"), "ok") << p;
+  EXPECT_NE(r.err.find("obsverify: note: solvers left out"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("sampled"), std::string::npos) << r.err;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    WorkPrecision, SimulateModelRefuses,
+    ::testing::Values(
+        Refusal{"workprecision --model relay --solvers euler,rk5 --T 1",
+                "--solvers: unknown solver 'rk5'"},
+        Refusal{"workprecision --model relay --kp 3 --T 1",
+                "--kp is not a parameter of model 'relay' (see `obsverify models`)"},
+        Refusal{"workprecision --model relay --layer-h 1e-3 --T 1",
+                "--layer-h is not a parameter of model 'relay' (see `obsverify models`)"},
+        Refusal{"workprecision --k 2 --T 1",
+                "--k is not a parameter of model 'pendulum' (see `obsverify models`)"},
+        Refusal{"workprecision --reference-solver none --T 1",
+                "--reference-solver: the pendulum's reference is cvode-bdf at rtol = 1e-11 (the "
+                "option is another model's)"},
+        Refusal{"workprecision --model relay --solvers sampled --T 1",
+                "setup sampled at h = 6.25e-05: model 'relay' has no plant/controller split "
+                "(needed by solver sampled)"},
+        Refusal{"workprecision --model relay --solvers euler --dts 0.3 --T 1",
+                "setup euler at h = 0.3: --T = 1: must be a whole number of steps --dt = 0.3"},
+        Refusal{"workprecision --model relay --repeats 0 --T 1",
+                "--repeats = 0: must be in [1, 100]"},
+        Refusal{"workprecision --model relay --k 0 --T 1", "--k = 0: must be > 0"}));
 
 }  // namespace
 }  // namespace obsverify
