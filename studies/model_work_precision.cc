@@ -62,11 +62,11 @@ SimulationOptions ReferenceOptions(const SimulationOptions& base,
 
 std::string SetupLabel(const SimulationOptions& o) {
   const SolverInfo* info = FindSolver(o.solver);
+  const bool adaptive = info != nullptr && !info->fixed_step;
   std::string label = o.solver;
-  if (info != nullptr && info->uses_tolerances) label += " at rtol = " + ShortestNumber(o.rtol);
+  if (adaptive) label += " at rtol = " + ShortestNumber(o.rtol);
   if (!std::isnan(o.dt))
-    label += std::string(info != nullptr && info->uses_tolerances ? "," : " at") +
-             " h = " + ShortestNumber(o.dt);
+    label += std::string(adaptive ? "," : " at") + " h = " + ShortestNumber(o.dt);
   return label;
 }
 
@@ -127,7 +127,7 @@ bool ValidateModelWorkPrecision(const ModelConfig& config, const SimulationOptio
   if (!config.IsValid(error)) return false;
   for (const ModelWorkSetup& s : options.setups) {
     const SolverInfo* info = FindSolver(s.solver);
-    if (info != nullptr && info->uses_tolerances && !(s.rtol > 0 && s.rtol < 1))
+    if (info != nullptr && !info->fixed_step && !(s.rtol > 0 && s.rtol < 1))
       return fail(FieldMessage("ModelWorkPrecisionOptions::setups.rtol", s.rtol,
                                "must be in (0, 1) (solver " + s.solver + ")"));
     const SimulationOptions o = SetupOptions(base, s, options.atol_per_rtol);

@@ -19,7 +19,8 @@ struct ModelWorkSetup {
   // The step: of a fixed-step solver its grid, of an adaptive one the step the model's
   // right-hand side may depend on (the relay's boundary layer phi = nu h); NaN: none.
   double dt = std::numeric_limits<double>::quiet_NaN();
-  double rtol = std::numeric_limits<double>::quiet_NaN();  // adaptive solvers only
+  // Adaptive solvers; NaN elsewhere (sampled keeps the base rtol of its plant solver).
+  double rtol = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct ModelWorkPrecisionOptions {

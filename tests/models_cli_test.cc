@@ -280,7 +280,7 @@ INSTANTIATE_TEST_SUITE_P(
                 "--reference-solver: the pendulum's reference is cvode-bdf at rtol = 1e-11 (the "
                 "option is another model's)"},
         Refusal{"workprecision --model relay --solvers sampled --T 1",
-                "setup sampled at h = 6.25e-05: model 'relay' has no plant/controller split "
+                "setup sampled at h = 0.001: model 'relay' has no plant/controller split "
                 "(needed by solver sampled)"},
         Refusal{"workprecision --model relay --solvers euler --dts 0.3 --T 1",
                 "setup euler at h = 0.3: --T = 1: must be a whole number of steps --dt = 0.3"},
