@@ -145,8 +145,11 @@ ModelWorkPrecisionOptions BuildModelSweep(const WorkPrecisionArgs& a, const Mode
   ModelWorkPrecisionOptions o;
   o.repeats = a.repeats;
   o.repeat_budget_seconds = a.repeat_budget;
-  if (a.reference_solver)
+  if (a.reference_solver) {
+    if (a.reference_solver->empty())
+      throw UsageError("--reference-solver: empty (a solver name, or none)");
     o.reference_solver = *a.reference_solver == "none" ? "" : *a.reference_solver;
+  }
   std::vector<std::string> names;
   if (a.solvers) {
     names = SplitSolvers(*a.solvers);
