@@ -11,8 +11,8 @@
 #include <string>
 #include <string_view>
 
-#include "models/loop_config.h"
 #include "io/atomic_file.h"
+#include "models/loop_config.h"
 #include "solvers/simulate.h"
 #include "solvers/trajectory.h"
 

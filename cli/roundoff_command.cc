@@ -15,7 +15,6 @@
 
 namespace obsverify::cli {
 
-
 namespace {
 
 void PrintTable(const EnsembleSummary& e, const std::vector<RoundoffMember>& members,
