@@ -7,38 +7,23 @@
 
 #include "api/number_syntax.h"
 #include "models/field_message.h"
+#include "models/parameter_docs.h"
 #include "solvers/table_model_config.h"
 
 namespace obsverify::api {
 namespace {
 
-std::string Dashed(std::string_view flag) {
-  std::string out;
-  out.append("--").append(flag);
-  return out;
-}
-
-// "a, b, c" from the table's "a,b,c".
-std::string Listed(std::string_view words) {
-  std::string out;
-  for (const char c : words) {
-    out += c;
-    if (c == ',') out += ' ';
-  }
-  return out;
-}
-
 // The row's range check in the flag's words ("--nu = -1: must be > 0").
 void CheckRange(const ParameterRow& row, double value) {
   const std::string error = CheckRowValue(row, value);
   if (error.empty()) return;
-  const std::string flag = Dashed(row.flag);
+  const std::string flag = DashedFlag(row.flag);
   const FieldName names[] = {{row.name, flag}};
   throw UsageError(RenameFields(error, names));
 }
 
 double ParseInteger(const ParameterRow& row, const std::string& text) {
-  const std::string flag = Dashed(row.flag);
+  const std::string flag = DashedFlag(row.flag);
   const std::string why = IntegerSyntaxError(text, row.min < 0);
   if (!why.empty()) throw UsageError(flag + ": " + why);
   std::int64_t v = 0;
@@ -52,13 +37,13 @@ double ParseInteger(const ParameterRow& row, const std::string& text) {
 double ParseBool(const ParameterRow& row, const std::string& text) {
   if (text == "true" || text == "1") return 1;
   if (text == "false" || text == "0") return 0;
-  throw UsageError(Dashed(row.flag) + ": '" + text + "' is not true or false");
+  throw UsageError(DashedFlag(row.flag) + ": '" + text + "' is not true or false");
 }
 
 // Parses `text` by the row's type and, with `set`, stores it in row `index` of `config`.
 void ApplyValue(const ParameterRow& row, int index, const std::string& text, bool set,
                 ModelConfig* config) {
-  const std::string flag = Dashed(row.flag);
+  const std::string flag = DashedFlag(row.flag);
   switch (row.type) {
     case ParameterType::kReal:
     case ParameterType::kInteger:
@@ -82,7 +67,7 @@ void ApplyValue(const ParameterRow& row, int index, const std::string& text, boo
     case ParameterType::kChoice:
       if (set ? !config->SetText(index, text) : !AppliesTo({.schemes = row.choices}, text))
         throw UsageError(flag + ": unknown " + std::string(row.name) + " '" + text + "' (" +
-                         Listed(row.choices) + ")");
+                         ListedWords(row.choices) + ")");
       return;
   }
 }
@@ -101,13 +86,14 @@ void ApplyOne(const ParameterArgs& args, ModelConfig* config, Notes* notes) {
     const auto it = args.by_flag.find(row.flag);
     const bool given = it != args.by_flag.end() && it->second.has_value();
     if (!given) {
-      if (row.required) throw UsageError(Dashed(row.flag) + " is required");
+      if (row.required) throw UsageError(DashedFlag(row.flag) + " is required");
       continue;
     }
     const std::string scheme = config->scheme();
     const bool applies = AppliesTo(row, scheme);
     if (!applies)
-      notes->push_back(Dashed(row.flag) + " is used by --scheme " + Listed(row.schemes) + " only");
+      notes->push_back(DashedFlag(row.flag) + " is used by --scheme " + ListedWords(row.schemes) +
+                       " only");
     ApplyValue(row, i, *it->second, applies, config);
   }
 }
@@ -132,7 +118,7 @@ void ApplyParameterArgs(const ParameterArgs& args, std::span<ModelConfig* const>
     for (const ModelConfig* c : configs)
       for (const ParameterRow& row : c->model().parameters) known = known || row.flag == flag;
     if (!known)
-      throw UsageError(Dashed(flag) + " is not a parameter of model '" +
+      throw UsageError(DashedFlag(flag) + " is not a parameter of model '" +
                        std::string(configs.front()->model().name) + "' (see `obsverify models`)");
   }
   for (ModelConfig* c : configs) ApplyOne(args, c, notes);

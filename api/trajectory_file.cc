@@ -87,10 +87,21 @@ void TrajectoryFile::CheckPath(const std::string& path) {
 
 TrajectoryFile::TrajectoryFile(std::string path, Scheme scheme, double max_bytes)
     : path_(std::move(path)), max_bytes_(max_bytes), has_eo_(IsSta(scheme)) {
+  Open(has_eo_ ? "t,x1,x2,xh1,xh2,u,u_raw,e1,eo,v\n" : "t,x1,x2,x2I,thI1,thI2,u,u_raw,e1,v\n");
+}
+
+TrajectoryFile::TrajectoryFile(std::string path, const Model& model, double max_bytes)
+    : path_(std::move(path)), max_bytes_(max_bytes) {
+  std::string header = "t";
+  for (const StateInfo& st : model.states) header.append(",").append(st.name);
+  for (std::string_view o : model.outputs) header.append(",").append(o);
+  Open(header + "\n");
+}
+
+void TrajectoryFile::Open(const std::string& header) {
   try {
     file_ = std::make_unique<AtomicFile>(path_);
-    file_->Write(has_eo_ ? "t,x1,x2,xh1,xh2,u,u_raw,e1,eo,v\n"
-                         : "t,x1,x2,x2I,thI1,thI2,u,u_raw,e1,v\n");
+    file_->Write(header);
   } catch (const FileWriteError& e) {
     throw TrajectoryIoError(e.what());
   }
@@ -106,6 +117,19 @@ void TrajectoryFile::Write(const TrajectorySample& s) {
   fmt::format_to(std::back_inserter(row), ",{},{},{}", s.out.u, s.out.u_raw, s.out.e1);
   if (has_eo_) fmt::format_to(std::back_inserter(row), ",{}", s.x[2] - s.x[0]);
   fmt::format_to(std::back_inserter(row), ",{}\n", s.out.v);
+  WriteRow(row);
+}
+
+void TrajectoryFile::Write(const ModelSample& s) {
+  fmt::memory_buffer row;
+  fmt::format_to(std::back_inserter(row), "{}", s.t);
+  for (double x : s.x) fmt::format_to(std::back_inserter(row), ",{}", x);
+  for (double y : s.outputs) fmt::format_to(std::back_inserter(row), ",{}", y);
+  row.push_back('\n');
+  WriteRow(row);
+}
+
+void TrajectoryFile::WriteRow(const fmt::memory_buffer& row) {
   if (static_cast<double>(file_->size() + row.size()) > max_bytes_) {
     throw UsageError(TrajectoryLimitMessage(CsvTrajectoryLimit(max_bytes_),
                                             std::numeric_limits<double>::infinity()));

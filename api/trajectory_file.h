@@ -6,6 +6,8 @@
 // recording is bounded (TrajectoryLimit), for the file and for Python's arrays alike.
 #pragma once
 
+#include <fmt/format.h>
+
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -13,6 +15,7 @@
 
 #include "io/atomic_file.h"
 #include "models/loop_config.h"
+#include "solvers/model_registry.h"
 #include "solvers/simulate.h"
 #include "solvers/trajectory.h"
 
@@ -67,6 +70,9 @@ class TrajectoryFile {
   // Creates the temporary file and writes the header; throws TrajectoryIoError. At most
   // `max_bytes` are written: one more row throws UsageError.
   TrajectoryFile(std::string path, Scheme scheme, double max_bytes = kDefaultTrajectoryBytes);
+  // The same for a run of any registered model: the columns are t, its states and its outputs
+  // by their names (Model::states, Model::outputs).
+  TrajectoryFile(std::string path, const Model& model, double max_bytes = kDefaultTrajectoryBytes);
   TrajectoryFile(const TrajectoryFile&) = delete;
   TrajectoryFile& operator=(const TrajectoryFile&) = delete;
   // Removes the temporary file unless Commit() renamed it.
@@ -75,6 +81,8 @@ class TrajectoryFile {
   // One row: t, x1, x2, the observer states, u, u_raw, e1, [eo,] v. Throws TrajectoryIoError
   // at the first failed write, which ends the run.
   void Write(const TrajectorySample& s);
+  // One row of a model's run: t, the states, the outputs.
+  void Write(const ModelSample& s);
   // Flushes, closes and renames the temporary file over the path; throws TrajectoryIoError.
   void Commit();
 
@@ -82,7 +90,10 @@ class TrajectoryFile {
   std::string path_;
   std::unique_ptr<AtomicFile> file_;
   double max_bytes_;
-  bool has_eo_;
+  bool has_eo_ = false;
+
+  void Open(const std::string& header);
+  void WriteRow(const fmt::memory_buffer& row);
 };
 
 }  // namespace obsverify::api

@@ -184,43 +184,4 @@ void FitGrid(SimulationOptions* o, Notes* notes) {
   }
 }
 
-ModelTrajectoryFile::ModelTrajectoryFile(std::string path, const Model& model, double max_bytes)
-    : path_(std::move(path)), max_bytes_(max_bytes) {
-  std::string header = "t";
-  for (const StateInfo& s : model.states) header += "," + std::string(s.name);
-  for (std::string_view o : model.outputs) header += "," + std::string(o);
-  header += "\n";
-  try {
-    file_ = std::make_unique<AtomicFile>(path_);
-    file_->Write(header);
-  } catch (const FileWriteError& e) {
-    throw TrajectoryIoError(e.what());
-  }
-}
-
-void ModelTrajectoryFile::Write(const ModelSample& s) {
-  fmt::memory_buffer row;
-  fmt::format_to(std::back_inserter(row), "{}", s.t);
-  for (double x : s.x) fmt::format_to(std::back_inserter(row), ",{}", x);
-  for (double y : s.outputs) fmt::format_to(std::back_inserter(row), ",{}", y);
-  row.push_back('\n');
-  if (static_cast<double>(file_->size() + row.size()) > max_bytes_) {
-    throw UsageError(TrajectoryLimitMessage(CsvTrajectoryLimit(max_bytes_),
-                                            std::numeric_limits<double>::infinity()));
-  }
-  try {
-    file_->Write(std::string_view(row.data(), row.size()));
-  } catch (const FileWriteError& e) {
-    throw TrajectoryIoError(e.what());
-  }
-}
-
-void ModelTrajectoryFile::Commit() {
-  try {
-    file_->Commit();
-  } catch (const FileWriteError& e) {
-    throw TrajectoryIoError(e.what());
-  }
-}
-
 }  // namespace obsverify::cli

@@ -60,18 +60,4 @@ void FitGrid(SimulationOptions* options, Notes* notes);
 // A model's validation message in flag words: its rows' names and the solver options' fields.
 std::string InModelFlagWords(const Model& model, const std::string& message);
 
-// --trajectory for any model: t, the states, the outputs by their names, one row per sample,
-// through the atomic writer; at most `max_bytes` (UsageError beyond).
-class ModelTrajectoryFile {
- public:
-  ModelTrajectoryFile(std::string path, const Model& model, double max_bytes);
-  void Write(const ModelSample& s);
-  void Commit();
-
- private:
-  std::string path_;
-  std::unique_ptr<AtomicFile> file_;
-  double max_bytes_;
-};
-
 }  // namespace obsverify::cli

@@ -6,26 +6,11 @@
 #include <vector>
 
 #include "models/field_message.h"
+#include "models/parameter_docs.h"
 #include "solvers/table_model_config.h"
 
 namespace obsverify::cli {
 namespace {
-
-std::string Dashed(std::string_view flag) {
-  std::string out;
-  out.append("--").append(flag);
-  return out;
-}
-
-// "a, b, c" from the table's "a,b,c".
-std::string Listed(std::string_view words) {
-  std::string out;
-  for (const char c : words) {
-    out += c;
-    if (c == ',') out += ' ';
-  }
-  return out;
-}
 
 const char* TypeName(const ParameterRow& row) {
   switch (row.type) {
@@ -48,8 +33,8 @@ const char* TypeName(const ParameterRow& row) {
 std::string ParameterHelp(const ParameterRow& row) {
   std::string help(row.help);
   if (!row.unit.empty()) help += " (" + std::string(row.unit) + ")";
-  if (row.type == ParameterType::kChoice) help += ": " + Listed(row.choices);
-  if (!row.schemes.empty()) help += " (" + Listed(row.schemes) + " only)";
+  if (row.type == ParameterType::kChoice) help += ": " + ListedWords(row.choices);
+  if (!row.schemes.empty()) help += " (" + ListedWords(row.schemes) + " only)";
   if (!row.default_text.empty()) help += " [" + std::string(row.default_text) + "]";
   return help;
 }
@@ -60,7 +45,7 @@ void AddParameterOptions(CLI::App* sub, std::span<const ParameterRow> rows, Para
     if (row.flag.empty() || args->by_flag.contains(row.flag)) continue;
     // std::map keeps its nodes in place: the option may hold a reference to the value.
     std::optional<std::string>& value = args->by_flag[std::string(row.flag)];
-    sub->add_option(Dashed(row.flag), value, ParameterHelp(row))->type_name(TypeName(row));
+    sub->add_option(DashedFlag(row.flag), value, ParameterHelp(row))->type_name(TypeName(row));
   }
 }
 

@@ -130,7 +130,7 @@ int SimulateModel(const CLI::App& sub, const SimulateArgs& a, Notes* notes) {
   ModelRunResult r;
   try {
     if (a.trajectory) {
-      ModelTrajectoryFile file(*a.trajectory, m, max_bytes);
+      TrajectoryFile file(*a.trajectory, m, max_bytes);
       ModelRecording rec;
       rec.every = every;
       rec.sink = [&file](const ModelSample& s) { file.Write(s); };

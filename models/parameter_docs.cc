@@ -22,16 +22,6 @@ std::string Code(std::string_view text, std::string_view prefix = "") {
   return out;
 }
 
-// "a, b, c" from the table's "a,b,c".
-std::string Listed(std::string_view words) {
-  std::string out;
-  for (const char c : words) {
-    out += c;
-    if (c == ',') out += ' ';
-  }
-  return out;
-}
-
 }  // namespace
 
 std::string_view ParameterTypeName(ParameterType type) {
@@ -56,14 +46,29 @@ std::string ParameterTableMarkdown(std::span<const ParameterRow> rows) {
       "|---|---|---|---|---|---|---|---|---|\n";
   for (const ParameterRow& row : rows) {
     std::string type(ParameterTypeName(row.type));
-    if (row.type == ParameterType::kChoice) type += ": " + Listed(row.choices);
+    if (row.type == ParameterType::kChoice) type += ": " + ListedWords(row.choices);
     const std::string fallback = row.required ? "required" : "";
     out += "| " + Code(row.name) + " | " + Code(row.key) + " | " + Code(row.flag, "--") + " | " +
            Cell(type) + " | " +
            Cell(row.default_text.empty() ? fallback : std::string(row.default_text)) + " | " +
-           Cell(row.unit) + " | " + Cell(row.schemes.empty() ? "all" : Listed(row.schemes)) +
+           Cell(row.unit) + " | " + Cell(row.schemes.empty() ? "all" : ListedWords(row.schemes)) +
            " | " + (row.axis ? "yes" : "") + " | " + Cell(row.help) + " |\n";
   }
+  return out;
+}
+
+std::string ListedWords(std::string_view words) {
+  std::string out;
+  for (const char c : words) {
+    out += c;
+    if (c == ',') out += ' ';
+  }
+  return out;
+}
+
+std::string DashedFlag(std::string_view flag) {
+  std::string out;
+  out.append("--").append(flag);
   return out;
 }
 

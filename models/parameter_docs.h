@@ -4,6 +4,7 @@
 
 #include <span>
 #include <string>
+#include <string_view>
 
 #include "models/parameter_table.h"
 
@@ -15,5 +16,10 @@ std::string ParameterTableMarkdown(std::span<const ParameterRow> rows);
 
 // The type's word in the docs: "real", "integer", "bool", "choice", "pair".
 std::string_view ParameterTypeName(ParameterType type);
+
+// "a, b, c" from a row's comma list "a,b,c" (choices, schemes), for messages and help.
+std::string ListedWords(std::string_view words);
+// "--nu" from a row's flag "nu".
+std::string DashedFlag(std::string_view flag);
 
 }  // namespace obsverify

@@ -4,21 +4,12 @@
 #include <string>
 
 #include "models/field_message.h"
+#include "models/parameter_docs.h"
 #include "solvers/table_model_config.h"
 #include "studies/spec/user_text.h"
 
 namespace obsverify {
 namespace {
-
-// "a, b, c" from the table's "a,b,c".
-std::string Listed(std::string_view words) {
-  std::string out;
-  for (const char c : words) {
-    out += c;
-    if (c == ',') out += ' ';
-  }
-  return out;
-}
 
 // The row's range check in the file's words ("nu = -1: must be > 0" at the key's line).
 void CheckRange(const TomlReader& r, const toml::node& n, const ParameterRow& row,
@@ -67,7 +58,7 @@ void ApplyKey(const TomlReader& r, const toml::table& t, std::string_view ctx,
       const std::string word = *r.String(t, row.key, ctx);
       if (!config->SetText(index, word))
         r.Fail(&n, where + ": unknown " + std::string(row.name) + " '" + EchoText(word) + "' (" +
-                       Listed(row.choices) + ")");
+                       ListedWords(row.choices) + ")");
       return;
     }
   }
