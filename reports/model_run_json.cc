@@ -4,6 +4,7 @@
 #include <string>
 
 #include "reports/parameter_json.h"
+#include "reports/result_json.h"
 #include "solvers/solver_registry.h"
 
 namespace obsverify::reports {
@@ -42,12 +43,7 @@ nlohmann::json ModelRunJson(const ModelConfig& c, const SimulationOptions& o,
   }
   j["t_end"] = r.t_end;
   j["diverged_at"] = Number(r.diverged_at);
-  j["steps"] = r.stats.steps;
-  j["rhs_evals"] = r.stats.rhs_evals;
-  j["rejected_steps"] = r.stats.rejected_steps;
-  j["roots"] = r.stats.roots;
-  j["sliding_intervals"] = r.stats.sliding_intervals;
-  j["jac_evals"] = r.stats.jac_evals;
+  AddStatisticsJson(r.stats, &j);
   return j;
 }
 

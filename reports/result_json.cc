@@ -48,6 +48,15 @@ nlohmann::json ConfigJson(const LoopConfig& c, const SimulationOptions& o) {
   return j;
 }
 
+void AddStatisticsJson(const SolverStatistics& st, nlohmann::json* j) {
+  (*j)["steps"] = st.steps;
+  (*j)["rhs_evals"] = st.rhs_evals;
+  (*j)["rejected_steps"] = st.rejected_steps;
+  (*j)["roots"] = st.roots;
+  (*j)["sliding_intervals"] = st.sliding_intervals;
+  (*j)["jac_evals"] = st.jac_evals;
+}
+
 nlohmann::json SimulationJson(const LoopConfig& c, const SimulationOptions& o,
                               const SimulationResult& r) {
   nlohmann::json j = ConfigJson(c, o);
@@ -70,12 +79,7 @@ nlohmann::json SimulationJson(const LoopConfig& c, const SimulationOptions& o,
   if (!r.note.empty()) j["note"] = r.note;
   j["t_end"] = r.t_end;
   j["diverged_at"] = Number(r.diverged_at);
-  j["steps"] = r.stats.steps;
-  j["rhs_evals"] = r.stats.rhs_evals;
-  j["rejected_steps"] = r.stats.rejected_steps;
-  j["roots"] = r.stats.roots;
-  j["sliding_intervals"] = r.stats.sliding_intervals;
-  j["jac_evals"] = r.stats.jac_evals;
+  AddStatisticsJson(r.stats, &j);
   return j;
 }
 
