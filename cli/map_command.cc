@@ -78,13 +78,27 @@ std::vector<const ModelMapSpec*> SelectedModelMaps(const Study& s, const MapArgs
   return out;
 }
 
+// One CSV has one header: the pendulum's maps share theirs, a model's maps over the same axes
+// share theirs. A selection of maps with different columns is refused before any work, rather
+// than writing files the user did not name.
+void CheckOneCsvHeader(const std::vector<const MapSpec*>& specs,
+                       const std::vector<const ModelMapSpec*>& model_specs, const MapArgs& a) {
+  if (a.csv.empty()) return;
+  std::vector<std::pair<std::string, std::vector<std::string>>> maps;
+  for (const MapSpec* spec : specs) maps.push_back({spec->id, {}});
+  for (const ModelMapSpec* spec : model_specs)
+    maps.push_back({spec->id, reports::ModelMapCsvHeader(*spec)});
+  for (const auto& [id, header] : maps)
+    if (header != maps.front().second)
+      throw UsageError(fmt::format(
+          "--csv: maps '{}' and '{}' of {} have different columns; one CSV holds the "
+          "pendulum's maps, or the maps of one model over the same axes: choose with --map",
+          maps.front().first, id, a.file));
+}
+
 std::vector<MapResult> RunSelectedModelMaps(const std::vector<const ModelMapSpec*>& specs,
                                             const MapArgs& a) {
   if (specs.empty()) return {};
-  if (!a.csv.empty())
-    throw UsageError(
-        "--csv: the maps of a model other than the pendulum are "
-        "printed (--json), not written as CSV");
   std::string why;
   for (const ModelMapSpec* spec : specs)
     if (!WithinLimits(ModelMapWork(spec->options), a.limits, &why))
@@ -117,8 +131,9 @@ int RunMaps(const MapArgs& a) {
       throw IoError(e.what());
     }
   }
-  CheckLimits(specs, a);
   const std::vector<const ModelMapSpec*> model_specs = SelectedModelMaps(study, a);
+  CheckOneCsvHeader(specs, model_specs, a);
+  CheckLimits(specs, a);
   const std::vector<MapResult> model_results = RunSelectedModelMaps(model_specs, a);
   std::vector<MapResult> results;
   for (const MapSpec* spec : specs) {
@@ -135,7 +150,11 @@ int RunMaps(const MapArgs& a) {
   if (!a.csv.empty() && WritesOutput()) {
     std::vector<std::pair<const MapSpec*, const MapResult*>> rows;
     for (std::size_t i = 0; i < specs.size(); ++i) rows.push_back({specs[i], &results[i]});
-    WriteCsv(a.csv, Csv(MapPointsTable(rows)));
+    std::vector<std::pair<const ModelMapSpec*, const MapResult*>> model_rows;
+    for (std::size_t i = 0; i < model_specs.size(); ++i)
+      model_rows.push_back({model_specs[i], &model_results[i]});
+    WriteCsv(a.csv,
+             Csv(specs.empty() ? reports::ModelMapPointsTable(model_rows) : MapPointsTable(rows)));
   }
   if (a.json) {
     nlohmann::json all = nlohmann::json::array();

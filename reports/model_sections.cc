@@ -3,13 +3,19 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <functional>
+#include <limits>
 
 #include "models/field_message.h"
 #include "reports/parameter_json.h"
 #include "reports/report_sections.h"
 #include "reports/study_json.h"
+#include "reports/svg_heatmap.h"
 
 namespace obsverify::reports {
 namespace {
@@ -274,7 +280,6 @@ ReportTable ModelMapTable(const ModelMapSpec& spec, const MapResult& m) {
                           spec.options.x.key, spec.options.y.key);
   t.header = {spec.ylabel + " \\ " + spec.xlabel};
   for (double x : m.xs) t.header.push_back(ShortestNumber(x));
-  t.csv = "map_" + spec.id + ".csv";
   for (std::size_t iy = 0; iy < m.ys.size(); ++iy) {
     std::vector<std::string> row{ShortestNumber(m.ys[iy])};
     for (std::size_t ix = 0; ix < m.xs.size(); ++ix) {
@@ -284,6 +289,57 @@ ReportTable ModelMapTable(const ModelMapSpec& spec, const MapResult& m) {
     t.rows.push_back(std::move(row));
   }
   return t;
+}
+
+std::string Short(double v) { return fmt::format("{:.4g}", v); }
+
+// The map as a heatmap: the shown value per cell, failed points grey.
+Heatmap ModelMapHeatmap(const ModelMapSpec& spec, const MapResult& m) {
+  const ModelMapOptions& o = spec.options;
+  Heatmap h;
+  h.title = spec.label + " (model " + std::string(o.config->model().name) + ")";
+  h.xlabel = spec.xlabel.empty() ? o.x.key : spec.xlabel;
+  h.ylabel = spec.ylabel.empty() ? o.y.key : spec.ylabel;
+  h.legend_title = ModelMapValueName(o);
+  for (double x : m.xs) h.xticks.push_back(Short(x));
+  for (double y : m.ys) h.yticks.push_back(Short(y));
+  for (const MapPoint& p : m.points) {
+    const bool value = p.ok && p.exact;
+    h.values.push_back(value ? *p.exact : std::numeric_limits<double>::quiet_NaN());
+    h.cell_text.push_back(value ? Short(*p.exact) : "failed");
+    h.cell_tooltip.push_back(fmt::format("{} = {}, {} = {}: {}", o.x.key, ShortestNumber(p.x),
+                                         o.y.key, ShortestNumber(p.y),
+                                         value ? ShortestNumber(*p.exact) : "failed: " + p.reason));
+  }
+  return h;
+}
+
+// A map in the report: its heatmap, its grid and its points as CSV.
+void ModelMapEntry(ReportContext& ctx, const StudyResults& s, const ModelMapSpec& spec,
+                   const MapResult& m) {
+  if (!spec.description.empty()) ctx.doc.Paragraph(spec.description);
+  const std::string base = "map_" + s.study->id + "_" + spec.id;
+  const std::string file = base + ".svg";
+  const Heatmap heatmap = ModelMapHeatmap(spec, m);
+  std::ofstream out(ctx.plots_dir / file, std::ios::binary);
+  out << HeatmapSvg(heatmap);
+  out.close();
+  if (out) {
+    std::string caption = heatmap.title + ": " + ModelMapValueName(spec.options);
+    if (m.failed > 0)
+      caption += fmt::format(" ({} of {} points failed, grey; the CSV gives the reasons)", m.failed,
+                             m.points.size());
+    ctx.doc.Figure("plots/" + file, caption + ".");
+  } else {
+    ++ctx.plots_failed;
+    ctx.doc.Paragraph("Plot " + file + " not written: " + std::strerror(errno) + ".");
+  }
+  ctx.doc.Table(ModelMapTable(spec, m));
+  ctx.doc.Paragraph(fmt::format(
+      "{} simulations. Every point: tables/{}.csv; recompute with `obsverify map` on the study "
+      "file {}.",
+      m.simulations, base, std::filesystem::path(s.study->path).filename().string()));
+  ctx.json_files.push_back({base + ".csv", Csv(ModelMapPointsTable({{&spec, &m}}))});
 }
 
 std::vector<ReportTable> ModelTables(const StudyResults& s) {
@@ -380,23 +436,36 @@ std::string ModelEntriesText(const StudyResults& s) {
   return out;
 }
 
-void ModelStudySections(ReportContext& ctx) {
-  bool any = false;
-  for (const StudyResults* s : ctx.studies) any |= HasModelEntries(*s->study);
-  if (!any) return;
-  ctx.doc.Heading(2, "Studies on other models");
-  ctx.doc.Paragraph(
-      "The entries of study files on a registered model other than the pendulum "
-      "(docs/study_format.md, \"Studies on any model\"): every metric of each run, the settings "
-      "that differ between the runs, and the published values with their verdicts by the "
-      "default rule; then the step ladders with the observed orders, and the maps.");
-  for (const StudyResults* s : ctx.studies) {
-    const Study& st = *s->study;
-    if (!HasModelEntries(st)) continue;
-    ctx.doc.Heading(3, (st.where.empty() ? st.id : st.where) + ": " + st.title);
-    for (ReportTable& t : ModelTables(*s)) ctx.doc.Table(std::move(t));
-    ctx.json_files.push_back({st.id + "_model.json", ModelEntriesJson(*s).dump(2)});
-  }
+std::vector<std::string> ModelMapCsvHeader(const ModelMapSpec& spec) {
+  const ModelMapOptions& o = spec.options;
+  const Model& model = o.config->model();
+  return {"map",    ModelMapAxisName(model, o.x), ModelMapAxisName(model, o.y),
+          "status", ModelMapValueName(o),         "reason"};
+}
+
+ReportTable ModelMapPointsTable(
+    const std::vector<std::pair<const ModelMapSpec*, const MapResult*>>& maps) {
+  ReportTable t;
+  if (maps.empty()) return t;
+  t.header = ModelMapCsvHeader(*maps[0].first);
+  for (const auto& [spec, m] : maps)
+    for (const MapPoint& p : m->points) {
+      const bool value = p.ok && p.exact;
+      t.rows.push_back({spec->id, ShortestNumber(p.x), ShortestNumber(p.y), p.ok ? "ok" : "failed",
+                        value ? ShortestNumber(*p.exact) : "", p.reason});
+    }
+  return t;
+}
+
+void ModelStudyEntries(ReportContext& ctx, const StudyResults& s) {
+  const Study& st = *s.study;
+  if (!HasModelEntries(st)) return;
+  for (const Model* model : RunModels(st)) ctx.doc.Table(ModelRunsTable(s, *model));
+  for (std::size_t i = 0; i < st.model_ladders.size() && i < s.model_ladders.size(); ++i)
+    ctx.doc.Table(ModelLadderTable(st.model_ladders[i], s.model_ladders[i]));
+  for (std::size_t i = 0; i < st.model_maps.size() && i < s.model_maps.size(); ++i)
+    ModelMapEntry(ctx, s, st.model_maps[i], s.model_maps[i]);
+  ctx.json_files.push_back({st.id + "_model.json", ModelEntriesJson(s).dump(2)});
 }
 
 }  // namespace obsverify::reports

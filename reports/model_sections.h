@@ -6,7 +6,10 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
+#include <vector>
 
+#include "reports/report_document.h"
 #include "studies/runner/study_runner.h"
 
 namespace obsverify::reports {
@@ -27,6 +30,14 @@ nlohmann::json ModelMapJson(const std::string& study, const ModelMapSpec& spec,
                             const MapResult& map);
 std::string ModelMapText(const ModelMapSpec& spec, const MapResult& map);
 
+// The points of maps of another model, one row per point: map, the x axis's name, the y axis's
+// name (a row's name, or dt), status (ok or failed), the value under its name
+// (ModelMapValueName), reason; numbers to the last bit, an empty cell for no value. Maps share
+// a table only if they have the same header (ModelMapCsvHeader).
+std::vector<std::string> ModelMapCsvHeader(const ModelMapSpec& spec);
+ReportTable ModelMapPointsTable(
+    const std::vector<std::pair<const ModelMapSpec*, const MapResult*>>& maps);
+
 // One run of a model with its round-off ensemble, as `study --json` shows a model run, and its
 // ensemble as a text table (metric, exact, min, median, max, spread, class), for `roundoff`.
 nlohmann::json ModelRunOutcomeJson(const ModelRunSpec& spec, const ModelRunOutcome& outcome);
@@ -35,7 +46,9 @@ std::string ModelEnsembleText(const Model& model, const ModelRunOutcome& outcome
 // Plain-text tables of the model entries, for the terminal ("" without any).
 std::string ModelEntriesText(const StudyResults& s);
 
-// One report section per study with model entries, and tables/<study>_model.json.
-void ModelStudySections(ReportContext& ctx);
+// The model entries of a study inside its own report section: the runs, the ladders, each map
+// as a heatmap (plots/map_<study>_<id>.svg), its grid and tables/map_<study>_<id>.csv; and
+// tables/<study>_model.json.
+void ModelStudyEntries(ReportContext& ctx, const StudyResults& s);
 
 }  // namespace obsverify::reports

@@ -8,6 +8,7 @@
 
 #include "reports/claims_json.h"
 #include "reports/convergence_json.h"
+#include "reports/model_sections.h"
 #include "reports/study_json.h"
 #include "studies/spec/toml_reader.h"
 
@@ -147,6 +148,7 @@ void StudySection(ReportContext& ctx, const StudyResults& s) {
   if (!st.description.empty()) ctx.doc.Paragraph(st.description);
   if (!s.runs.empty()) ctx.doc.Table(RunsTable(s));
   if (!s.rig_runs.empty()) ctx.doc.Table(RigRunsTable(s));
+  ModelStudyEntries(ctx, s);  // entries on other models, before the rows derived from them
   if (!s.derived.empty()) ctx.doc.Table(DerivedTable(s));
   ctx.json_files.push_back({st.id + ".json", StudyResultsJson(s).dump(2)});
 }
@@ -517,7 +519,9 @@ void IntroSection(ReportContext& ctx) {
 
 void StudySections(ReportContext& ctx) {
   for (const StudyResults* s : ctx.studies)
-    if (!s->runs.empty() || !s->derived.empty() || !s->rig_runs.empty()) StudySection(ctx, *s);
+    if (!s->runs.empty() || !s->derived.empty() || !s->rig_runs.empty() ||
+        HasModelEntries(*s->study))
+      StudySection(ctx, *s);
 }
 
 namespace {

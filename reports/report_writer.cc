@@ -8,7 +8,6 @@
 #include <filesystem>
 #include <fstream>
 
-#include "reports/model_sections.h"
 #include "reports/report_sections.h"
 #include "studies/parallel_for.h"
 
@@ -28,7 +27,6 @@ void WriteFile(const fs::path& p, const std::string& text) {
 void BuildDocument(ReportContext& ctx) {
   IntroSection(ctx);
   StudySections(ctx);
-  reports::ModelStudySections(ctx);
   RoundoffSection(ctx);
   DepartureSection(ctx);
   ConvergenceSection(ctx);

@@ -73,6 +73,17 @@ bool ModelMapOptions::IsValid(std::string* error) const {
   return true;
 }
 
+std::string ModelMapAxisName(const Model& model, const ModelMapAxis& axis) {
+  return axis.row < 0 ? std::string("dt") : std::string(model.parameters[axis.row].name);
+}
+
+std::string ModelMapValueName(const ModelMapOptions& o) {
+  const Model& model = o.config->model();
+  const std::string metric(model.metrics[o.metric].name);
+  if (!o.divide_by_axes) return metric;
+  return metric + "/(" + ModelMapAxisName(model, o.x) + "*" + ModelMapAxisName(model, o.y) + ")";
+}
+
 ModelMapRun ModelMapPoint(const ModelMapOptions& o, std::size_t ix, std::size_t iy) {
   ModelMapRun p{o.config->Clone(), o.options};
   SetAxis(o.x, o.x.values[ix], p.config.get(), &p.options);

@@ -39,6 +39,14 @@ struct ModelMapOptions {
 bool ResolveModelMapAxis(const Model& model, std::string_view key, ModelMapAxis* axis,
                          std::string* error);
 
+// The name of an axis in CSV and JSON columns: its row's name ("t_from" for the key "from"), or
+// "dt".
+std::string ModelMapAxisName(const Model& model, const ModelMapAxis& axis);
+
+// The name of the value a map shows: the metric's ("x_pp"), or with divide_by_axes
+// "x_pp/(k*dt)" from the axes' names.
+std::string ModelMapValueName(const ModelMapOptions& o);
+
 // The run at point (ix, iy).
 struct ModelMapRun {
   std::unique_ptr<ModelConfig> config;

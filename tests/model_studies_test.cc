@@ -388,5 +388,93 @@ TEST(ModelStudies, ReportTablesOfAModelStudy) {
   EXPECT_EQ(j["model_runs"][0]["roundoff"]["metrics"]["x_pp"]["class"], "robust");
 }
 
+std::string ReadText(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+std::size_t Count(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
+  return n;
+}
+
+TEST(ModelStudies, MapCsvOfTheRelay) {
+  const fs::path csv = test_support::TempDir("csv") / "kh.csv";
+  const test_support::CliRun r =
+      RunCli({"map", kRelayStudy, "--csv", csv.string(), "--json", "--threads", "2"}, "csv");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string text = ReadText(csv);
+  ASSERT_EQ(Count(text, "\n"), 17u) << text;  // the header and 16 points
+  EXPECT_EQ(text.substr(0, text.find('\n')), "map,k,dt,status,x_pp/(k*dt),reason");
+  // The first point (k = 0.5, h = 0.01) to the last bit of the JSON's value.
+  const std::string row =
+      text.substr(text.find('\n') + 1, text.find('\n', text.find('\n') + 1) - text.find('\n') - 1);
+  const std::string head = "kh,0.5,0.01,ok,";
+  ASSERT_EQ(row.substr(0, head.size()), head) << row;
+  const std::string value = row.substr(head.size(), row.size() - head.size() - 1);
+  EXPECT_EQ(row.back(), ',');  // no reason
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(std::stod(value), j["maps"][0]["points"][0]["value"].get<double>()) << row;
+  EXPECT_NEAR(std::stod(value), 1.0, 1e-9);
+}
+
+TEST(ModelStudies, MapCsvRefusesMapsWithDifferentColumns) {
+  const std::string path = Write("two_maps.toml", std::string(kHead) + R"(
+[[map]]
+id = "kh"
+x = { key = "k", values = [1, 2] }
+y = { key = "dt", values = [0.01] }
+metric = "x_pp"
+
+[[map]]
+id = "nuh"
+scheme = "bl"
+x = { key = "nu", values = [1, 2] }
+y = { key = "dt", values = [0.01] }
+metric = "x_pp"
+)");
+  const fs::path csv = test_support::TempDir("two") / "out.csv";
+  const test_support::CliRun r = RunCli({"map", path, "--csv", csv.string()}, "two");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("obsverify: error: --csv: maps 'kh' and 'nuh' of "), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(csv));
+  // One of them is written.
+  const test_support::CliRun one =
+      RunCli({"map", path, "--csv", csv.string(), "--map", "nuh"}, "one");
+  ASSERT_EQ(one.status, 0) << one.err;
+  EXPECT_EQ(ReadText(csv).substr(0, 29), "map,nu,dt,status,x_pp,reason\n");
+}
+
+TEST(ModelStudies, ReportShowsTheRelayStudyOnceWithItsHeatmap) {
+  const fs::path data = test_support::TempDir("report_data");
+  fs::create_directories(data / "studies");
+  fs::copy_file(kRelayStudy, data / "studies" / "relay.toml");
+  fs::copy_file(kSource + "/data/claims_relay.toml", data / "claims.toml");
+  const fs::path out = data / "report";
+  const test_support::CliRun r =
+      RunCli({"reproduce", "--data", data.string(), "--out", out.string(), "--no-progress"}, "rep");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string md = ReadText(out / "report.md");
+  EXPECT_EQ(Count(md, "Relay model: Chattering"), 1u) << md;
+  EXPECT_EQ(Count(md, "Studies on other models"), 0u);
+  // The section holds its runs, its ladder, its map and then its derived rows.
+  const std::size_t heading = md.find("Relay model: Chattering"), runs = md.find("Runs of model"),
+                    ladder = md.find("Ladder boundary layer"), map = md.find("Map explicit"),
+                    derived = md.find("x_sup(h) / x_sup(h / 2)");
+  EXPECT_LT(heading, runs);
+  EXPECT_LT(runs, ladder);
+  EXPECT_LT(ladder, map);
+  EXPECT_LT(map, derived);
+  EXPECT_NE(derived, std::string::npos);
+  EXPECT_TRUE(fs::exists(out / "plots" / "map_relay_kh.svg"));
+  EXPECT_EQ(Count(md, "plots/map_relay_kh.svg"), 1u);
+  EXPECT_NE(ReadText(out / "plots" / "map_relay_kh.svg").find("<rect class=\"cell\""),
+            std::string::npos);
+  EXPECT_EQ(ReadText(out / "tables" / "map_relay_kh.csv").substr(0, 35),
+            "map,k,dt,status,x_pp/(k*dt),reason\n");
+}
+
 }  // namespace
 }  // namespace obsverify
