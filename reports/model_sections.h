@@ -1,7 +1,7 @@
 // The entries of a study on another registered model (studies/spec/model_study.h) in the
 // `study` command's JSON and text, and in the report: per study a table of its runs (the
 // parameters that differ between them, every metric of the model, published values with their
-// verdicts), its ladders with the observed orders, and its maps as grids.
+// verdicts), its ladders with the observed orders, and its maps as grids, heatmaps and CSV.
 #pragma once
 
 #include <nlohmann/json.hpp>
