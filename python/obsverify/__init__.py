@@ -257,8 +257,9 @@ simulate = _generated(
     limited to max_trajectory_bytes (> 0; None: 2 GiB, 7 doubles a row), checked before the run
     and, for a solver that picks its own steps, as it grows.""", _simulate)
 
-# converge takes a ladder instead of a step, and names its reference solver reference_solver:
-# `reference` is the reference trajectory everywhere else (its CLI's --trajectory here).
+# converge takes a ladder instead of a step, and names its reference solver reference_solver;
+# its reference trajectory is trajectory_kind (the CLI's --reference, as in every command), since
+# a `reference` keyword here once meant the solver.
 _CONVERGE_ROWS = tuple(r for r in _LOOP_ROWS if r["name"] not in ("dt", "reference"))
 
 
@@ -279,7 +280,7 @@ _converge_call = _generated(
     (("trajectory_kind", None),),
     """Step convergence: ``obsverify converge --json`` (rows, observed order, Richardson, GCI,
     reference). reference_solver=None or "none": no reference run. trajectory_kind is the CLI's
-    --trajectory (paper | multisine).""", _converge)
+    --reference (paper | multisine).""", _converge)
 
 
 def converge(*args, **kwargs):
