@@ -1,9 +1,9 @@
 // Keeping a benchmark's result alive without changing it. benchmark::DoNotOptimize() on a
 // non-const lvalue is an asm statement with the in-out constraint "+m,r"; with GCC a double
-// passed that way can come back as another value (google/benchmark issue 903, GCC bug 92597).
-// The withdrawn CVODE Jacobian benchmark read r.metrics.ise after DoNotOptimize(r.metrics.ise)
-// and got 0 or a subnormal such as 6.95e-310, hence its ise_err of exactly 1. The const
-// overload is input-only: the value is read, never written.
+// passed that way can come back as another value (GCC treats the "r" alternative as the output
+// register and may not store it back): reading r.metrics.ise after DoNotOptimize(r.metrics.ise)
+// gives 0 or a subnormal such as 6.95e-310. The const overload is input-only: the value is read,
+// never written.
 #pragma once
 
 #include <benchmark/benchmark.h>

@@ -3,7 +3,7 @@
 //
 //   build/obsverify-bench --benchmark_filter=RigLog
 //
-// Counters: rows, MB and rows_per_s. The issue asks for "well under a second" for the hour.
+// Counters: rows, MB and rows_per_s. The target is well under a second for an hour of log.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
