@@ -32,6 +32,22 @@ struct SimulateArgs : LoopArgs {
   std::optional<double> max_trajectory_bytes;
 };
 
+// The run's status (with where and why it ended early) and its solver statistics: the same lines
+// for a pendulum run (SimulationResult) and a run of any model (ModelRunResult).
+template <class Result>
+void PrintStatusLines(const Result& r) {
+  fmt::print("  status {}", StatusName(r.status));
+  if (r.status == SimulationStatus::kDiverged)
+    fmt::print(" at t = {:g} s ({})", r.diverged_at, r.message);
+  if (r.status == SimulationStatus::kFailed) fmt::print(" at t = {:g} s ({})", r.t_end, r.message);
+  fmt::print("  steps {}  rhs evaluations {}\n", r.stats.steps, r.stats.rhs_evals);
+  const SolverStatistics& st = r.stats;
+  if (st.rejected_steps > 0 || st.jac_evals > 0 || st.roots > 0 || st.sliding_intervals > 0) {
+    fmt::print("  rejected steps {}  jacobians {}  roots {}  sliding intervals {}\n",
+               st.rejected_steps, st.jac_evals, st.roots, st.sliding_intervals);
+  }
+}
+
 void PrintTable(const LoopConfig& c, const SimulationOptions& o, const SimulationResult& r) {
   fmt::print("scheme {}  solver {}  kp {:g}  kv {:g}", SchemeName(c.scheme), o.solver, c.gains.kp,
              c.gains.kv);
@@ -43,16 +59,7 @@ void PrintTable(const LoopConfig& c, const SimulationOptions& o, const Simulatio
   fmt::print("  {:<8}{:>14.7g}\n", "ISE", r.metrics.ise);
   fmt::print("  {:<8}{:>14.7g}\n", "ITAE", r.metrics.itae);
   fmt::print("  {:<8}{:>14.7g}\n", "ISC", r.metrics.isc);
-  fmt::print("  status {}", StatusName(r.status));
-  if (r.status == SimulationStatus::kDiverged)
-    fmt::print(" at t = {:g} s ({})", r.diverged_at, r.message);
-  if (r.status == SimulationStatus::kFailed) fmt::print(" at t = {:g} s ({})", r.t_end, r.message);
-  fmt::print("  steps {}  rhs evaluations {}\n", r.stats.steps, r.stats.rhs_evals);
-  const SolverStatistics& st = r.stats;
-  if (st.rejected_steps > 0 || st.jac_evals > 0 || st.roots > 0 || st.sliding_intervals > 0) {
-    fmt::print("  rejected steps {}  jacobians {}  roots {}  sliding intervals {}\n",
-               st.rejected_steps, st.jac_evals, st.roots, st.sliding_intervals);
-  }
+  PrintStatusLines(r);
 }
 
 // Where an STA run left the exact invariant (docs/model.md §4), one line; empty for the I&I
@@ -89,17 +96,9 @@ void PrintModelTable(const ModelConfig& c, const SimulationOptions& o, const Mod
   if (!params.empty()) fmt::print("{}\n", params);
   fmt::print("  {:<10}{:>22}\n", "metric", "value");
   for (std::size_t i = 0; i < m.metrics.size(); ++i)
-    fmt::print("  {:<10}{:>22.15g}\n", m.metrics[i].name, r.metrics.at(i));
-  fmt::print("  status {}", StatusName(r.status));
-  if (r.status == SimulationStatus::kDiverged)
-    fmt::print(" at t = {:g} s ({})", r.diverged_at, r.message);
-  if (r.status == SimulationStatus::kFailed) fmt::print(" at t = {:g} s ({})", r.t_end, r.message);
-  fmt::print("  steps {}  rhs evaluations {}\n", r.stats.steps, r.stats.rhs_evals);
-  const SolverStatistics& st = r.stats;
-  if (st.rejected_steps > 0 || st.jac_evals > 0 || st.roots > 0 || st.sliding_intervals > 0) {
-    fmt::print("  rejected steps {}  jacobians {}  roots {}  sliding intervals {}\n",
-               st.rejected_steps, st.jac_evals, st.roots, st.sliding_intervals);
-  }
+    fmt::print("  {:<10}{:>22.15g}\n", m.metrics[i].name,
+               i < r.metrics.size() ? r.metrics[i] : std::nan(""));
+  PrintStatusLines(r);
   if (m.invariant && r.ok()) {
     if (r.on_invariant)
       fmt::print("  reached the invariant {} and stayed on it to T\n", m.invariant->text);

@@ -123,6 +123,17 @@ nlohmann::json EnsembleJson(const Model& model, const ModelRunOutcome& o) {
           {"metrics", metrics}};
 }
 
+// What a run and a ladder both say of themselves: id, label, model, scheme, parameters, options.
+template <class Spec>
+nlohmann::json EntryJson(const Spec& spec) {
+  return {{"id", spec.id},
+          {"label", spec.label},
+          {"model", std::string(spec.config->model().name)},
+          {"scheme", spec.config->scheme()},
+          {"parameters", ParametersJson(*spec.config)},
+          {"options", OptionsJson(spec.options)}};
+}
+
 nlohmann::json RunJson(const ModelRunSpec& spec, const ModelRunOutcome& o) {
   const Model& model = spec.config->model();
   nlohmann::json published = nlohmann::json::object();
@@ -133,19 +144,15 @@ nlohmann::json RunJson(const ModelRunSpec& spec, const ModelRunOutcome& o) {
                        {"measured", Value(m)},
                        {"verdict", std::string(VerdictName(j.verdict))}};
   }
-  return {{"id", spec.id},
-          {"label", spec.label},
-          {"model", std::string(model.name)},
-          {"scheme", spec.config->scheme()},
-          {"parameters", ParametersJson(*spec.config)},
-          {"options", OptionsJson(spec.options)},
-          {"status", std::string(StatusName(o.result.status))},
-          {"message", o.result.message},
-          {"note", o.result.note},
-          {"metrics", MetricsJson(model, o.result)},
-          {"on_invariant", o.result.on_invariant},
-          {"published", published},
-          {"roundoff", EnsembleJson(model, o)}};
+  nlohmann::json j = EntryJson(spec);
+  j["status"] = std::string(StatusName(o.result.status));
+  j["message"] = o.result.message;
+  j["note"] = o.result.note;
+  j["metrics"] = MetricsJson(model, o.result);
+  j["on_invariant"] = o.result.on_invariant;
+  j["published"] = published;
+  j["roundoff"] = EnsembleJson(model, o);
+  return j;
 }
 
 nlohmann::json LadderJson(const ModelLadderSpec& spec, const ModelLadderOutcome& o) {
@@ -160,13 +167,9 @@ nlohmann::json LadderJson(const ModelLadderSpec& spec, const ModelLadderOutcome&
                      {"metrics", MetricsJson(model, o.runs[i])},
                      {"order_to_next", order}});
   }
-  return {{"id", spec.id},
-          {"label", spec.label},
-          {"model", std::string(model.name)},
-          {"scheme", spec.config->scheme()},
-          {"parameters", ParametersJson(*spec.config)},
-          {"options", OptionsJson(spec.options)},
-          {"steps", steps}};
+  nlohmann::json j = EntryJson(spec);
+  j["steps"] = steps;
+  return j;
 }
 
 nlohmann::json MapJsonOf(const ModelMapSpec& spec, const MapResult& m) {

@@ -52,44 +52,50 @@ MetricConvergence ThreeGridConvergence(double f1, double f2, double f3, double r
   return mc;
 }
 
-bool ValidateConvergence(const LoopConfig& config, const SimulationOptions& base,
-                         const ConvergenceOptions& options, std::string* error) {
+bool ValidateLadder(const std::vector<double>& dts, const std::string& solver,
+                    const std::string& reference_solver, double safety_factor, std::string* error) {
   auto fail = [&](std::string m) {
     if (error) *error = std::move(m);
     return false;
   };
-  if (options.dts.empty())
-    return fail(FieldMessage("ConvergenceOptions::dts", "needs at least one step"));
-  const SolverInfo* info = FindSolver(base.solver);
+  if (dts.empty()) return fail(FieldMessage("ConvergenceOptions::dts", "needs at least one step"));
+  const SolverInfo* info = FindSolver(solver);
   if (info == nullptr || !info->fixed_step)
-    return fail(FieldMessage("SimulationOptions::solver", base.solver,
+    return fail(FieldMessage("SimulationOptions::solver", solver,
                              "convergence needs a fixed-step solver (euler, odeint-euler, rk4)"));
-  for (std::size_t i = 0; i < options.dts.size(); ++i)
-    for (std::size_t j = i + 1; j < options.dts.size(); ++j)
-      if (options.dts[i] == options.dts[j])
-        return fail(FieldMessage("ConvergenceOptions::dts", options.dts[i], "listed twice"));
+  for (std::size_t i = 0; i < dts.size(); ++i)
+    for (std::size_t j = i + 1; j < dts.size(); ++j)
+      if (dts[i] == dts[j])
+        return fail(FieldMessage("ConvergenceOptions::dts", dts[i], "listed twice"));
   // A ladder is written coarsest first, h_1 > h_2 > ... (docs/cli.md §6.8): one in another
   // order is refused, not sorted silently, so the rows are the ladder as typed.
-  for (std::size_t i = 1; i < options.dts.size(); ++i)
-    if (!(options.dts[i] < options.dts[i - 1]))
+  for (std::size_t i = 1; i < dts.size(); ++i)
+    if (!(dts[i] < dts[i - 1]))
       return fail(FieldMessage(
-          "ConvergenceOptions::dts", options.dts[i],
-          "the ladder must decrease strictly (after " + ShortestNumber(options.dts[i - 1]) + ")"));
-  if (!options.reference_solver.empty() && FindSolver(options.reference_solver) == nullptr) {
+          "ConvergenceOptions::dts", dts[i],
+          "the ladder must decrease strictly (after " + ShortestNumber(dts[i - 1]) + ")"));
+  if (!reference_solver.empty() && FindSolver(reference_solver) == nullptr) {
     std::string names;
     for (const SolverInfo& s : Solvers()) names += std::string(s.name) + ", ";
-    return fail(FieldMessage("ConvergenceOptions::reference_solver", options.reference_solver,
+    return fail(FieldMessage("ConvergenceOptions::reference_solver", reference_solver,
                              "unknown solver (known: " + names + "or none)"));
   }
+  if (!(safety_factor >= 1))
+    return fail(FieldMessage("ConvergenceOptions::safety_factor", safety_factor, "must be >= 1"));
+  return true;
+}
+
+bool ValidateConvergence(const LoopConfig& config, const SimulationOptions& base,
+                         const ConvergenceOptions& options, std::string* error) {
+  if (!ValidateLadder(options.dts, base.solver, options.reference_solver, options.safety_factor,
+                      error))
+    return false;
   for (double h : options.dts) {
     SimulationOptions o = base;
     o.dt = h;
     if (!o.IsValid(error)) return false;
     if (!ResolveConfig(config, o).IsValid(error)) return false;
   }
-  if (!(options.safety_factor >= 1))
-    return fail(
-        FieldMessage("ConvergenceOptions::safety_factor", options.safety_factor, "must be >= 1"));
   return true;
 }
 

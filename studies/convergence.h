@@ -77,6 +77,12 @@ ConvergenceReport RunConvergence(const LoopConfig& config, const SimulationOptio
 bool ValidateConvergence(const LoopConfig& config, const SimulationOptions& base,
                          const ConvergenceOptions& options, std::string* error);
 
+// The checks of a step ladder that do not depend on the system: at least one step, a fixed-step
+// solver, each step once and in strictly decreasing order, a known reference solver (or none),
+// a safety factor >= 1. ValidateConvergence and the ladders of other models start with it.
+bool ValidateLadder(const std::vector<double>& dts, const std::string& solver,
+                    const std::string& reference_solver, double safety_factor, std::string* error);
+
 // The three-grid estimates above, exposed for tests: f1 finest.
 OrderEstimate ObservedOrder(double f1, double f2, double f3, double r21, double r32);
 

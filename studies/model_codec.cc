@@ -17,7 +17,7 @@ void Encode(ByteWriter& w, const ModelRunResult& r) {
 }
 
 void Decode(ByteReader& r, ModelRunResult* out) {
-  out->status = r.Enum<SimulationStatus>();
+  out->status = DecodeStatus(r);
   out->message = r.Str();
   out->note = r.Str();
   out->t_end = r.F64();

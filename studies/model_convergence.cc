@@ -44,27 +44,9 @@ void FillRows(ModelConvergenceReport* rep) {
 
 bool ValidateModelConvergence(const ModelConfig& config, const SimulationOptions& base,
                               const ModelConvergenceOptions& options, std::string* error) {
-  auto fail = [&](std::string m) {
-    *error = std::move(m);
+  if (!ValidateLadder(options.dts, base.solver, options.reference_solver, options.safety_factor,
+                      error))
     return false;
-  };
-  if (options.dts.empty())
-    return fail(FieldMessage("ConvergenceOptions::dts", "needs at least one step"));
-  const SolverInfo* info = FindSolver(base.solver);
-  if (info == nullptr || !info->fixed_step)
-    return fail(FieldMessage("SimulationOptions::solver", base.solver,
-                             "convergence needs a fixed-step solver (euler, odeint-euler, rk4)"));
-  for (std::size_t i = 1; i < options.dts.size(); ++i)
-    if (!(options.dts[i] < options.dts[i - 1]))
-      return fail(FieldMessage(
-          "ConvergenceOptions::dts", options.dts[i],
-          "the ladder must decrease strictly (after " + ShortestNumber(options.dts[i - 1]) + ")"));
-  if (!options.reference_solver.empty() && FindSolver(options.reference_solver) == nullptr)
-    return fail(FieldMessage("ConvergenceOptions::reference_solver", options.reference_solver,
-                             "unknown solver"));
-  if (!(options.safety_factor >= 1))
-    return fail(
-        FieldMessage("ConvergenceOptions::safety_factor", options.safety_factor, "must be >= 1"));
   if (!config.IsValid(error)) return false;
   for (double h : options.dts) {
     SimulationOptions o = base;

@@ -56,6 +56,14 @@ void Decode(ByteReader& r, SolverStatistics* s) {
     *v = static_cast<long>(r.I64());
 }
 
+SimulationStatus DecodeStatus(ByteReader& r) {
+  const SimulationStatus status = r.Enum<SimulationStatus>();
+  if (status != SimulationStatus::kNotRun && status != SimulationStatus::kOk &&
+      status != SimulationStatus::kDiverged && status != SimulationStatus::kFailed)
+    throw ByteCodecError("result bytes: unknown simulation status");
+  return status;
+}
+
 void Encode(ByteWriter& w, const SimulationResult& s) {
   w.Enum(s.status);
   w.Str(s.message);
@@ -68,10 +76,7 @@ void Encode(ByteWriter& w, const SimulationResult& s) {
 }
 
 void Decode(ByteReader& r, SimulationResult* s) {
-  s->status = r.Enum<SimulationStatus>();
-  if (s->status != SimulationStatus::kNotRun && s->status != SimulationStatus::kOk &&
-      s->status != SimulationStatus::kDiverged && s->status != SimulationStatus::kFailed)
-    throw ByteCodecError("result bytes: unknown simulation status");
+  s->status = DecodeStatus(r);
   s->message = r.Str();
   s->note = r.Str();
   s->t_end = r.F64();

@@ -14,6 +14,8 @@ void Encode(ByteWriter& w, const PathMetrics& p);
 void Decode(ByteReader& r, PathMetrics* p);
 void Encode(ByteWriter& w, const SolverStatistics& s);
 void Decode(ByteReader& r, SolverStatistics* s);
+// A status, refusing bytes that name none (ByteCodecError).
+SimulationStatus DecodeStatus(ByteReader& r);
 void Encode(ByteWriter& w, const SimulationResult& s);
 void Decode(ByteReader& r, SimulationResult* s);
 
