@@ -1,4 +1,12 @@
 add_library(obsverify_models field_message.cc loop_config.cc parameter_docs.cc loop_parameters.cc
                              parameter_fields.cc reference.cc
-                             reference_samples.cc relay.cc)
+                             reference_samples.cc relay.cc expression_program.cc
+                             model_file.cc)
 obsverify_layer(obsverify_models models)
+# The model-file loader reads TOML (models/model_file.cc); the fuzz build uses toml++
+# header-only, as the study-file reader does (studies/spec/CMakeLists.txt).
+if(OBSVERIFY_FUZZ)
+  target_link_libraries(obsverify_models PRIVATE obsverify_toml_header_only)
+else()
+  target_link_libraries(obsverify_models PRIVATE tomlplusplus::tomlplusplus)
+endif()

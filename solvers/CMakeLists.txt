@@ -10,7 +10,8 @@ add_library(obsverify_solvers simulate.cc simulate_ii.cc simulate_sta.cc simulat
                               solver_registry.cc cvode_session.cc arithmetic.cc simulate_arith.cc
                               simulate_fused.cc lane_euler_sta.cc departure_runs.cc vector_math.cc
                               reference_sample_cache.cc model_registry.cc
-                              option_parameters.cc pendulum_model.cc relay_model.cc)
+                              option_parameters.cc pendulum_model.cc relay_model.cc
+                              file_model.cc)
 # The fused realisation (docs/model.md §4): this one translation unit contracts a*b + c into
 # FMA; it renames the project's namespace (see the file) so it shares no symbol with the pinned
 # build, and runs only where CpuHasFma(). x86-64 needs -mfma for the instruction; AArch64 has

@@ -1,8 +1,11 @@
 #include "solvers/model_registry.h"
 
 #include <cmath>
+#include <filesystem>
+#include <mutex>
 
 #include "models/field_message.h"
+#include "solvers/file_model.h"
 #include "solvers/pendulum_model.h"
 #include "solvers/relay_model.h"
 #include "solvers/table_model_config.h"
@@ -17,13 +20,40 @@ int IndexOf(const Rows& rows, std::string_view name, Name field) {
   return -1;
 }
 
-// The registered models, the default first. A model registers by adding its entry here.
-const std::vector<const Model*>& Registry() {
-  static const std::vector<const Model*> models = {
+// The registered models, the default first. A model of the tree registers by adding its
+// entry here; one outside the tree through RegisterModel (C++) or ResolveModel (a model file).
+std::vector<const Model*>& Registry() {
+  static std::vector<const Model*> models = {
       &PendulumModel(),
       &RelayModel(),
   };
   return models;
+}
+
+std::mutex& RegistryMutex() {
+  static std::mutex m;
+  return m;
+}
+
+std::vector<std::string>& StartupErrors() {
+  static std::vector<std::string> errors;
+  return errors;
+}
+
+bool IsIdentifier(std::string_view s) {
+  if (s.empty() || s.size() > 64) return false;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const char c = s[i];
+    const bool alpha = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
+    const bool digit = c >= '0' && c <= '9';
+    if (!(alpha || (i > 0 && (digit || c == '-')))) return false;
+  }
+  return true;
+}
+
+bool LooksLikePath(std::string_view s) {
+  return s.find('/') != std::string_view::npos ||
+         (s.size() > 5 && s.substr(s.size() - 5) == ".toml");
 }
 
 }  // namespace
@@ -40,6 +70,52 @@ int Model::StateIndex(std::string_view n) const {
 
 int Model::MetricIndex(std::string_view n) const {
   return IndexOf(metrics, n, [](const MetricInfo& m, std::string_view x) { return m.name == x; });
+}
+
+bool RegisterModel(const Model* model, int api_version, std::string* error) {
+  if (api_version != kModelApiVersion) {
+    *error = "model '" + std::string(model->name) + "' was built against model interface " +
+             std::to_string(api_version) + ", this obsverify has " +
+             std::to_string(kModelApiVersion) + ": rebuild it against this package";
+    return false;
+  }
+  if (!IsIdentifier(model->name)) {
+    *error = "model name '" + std::string(model->name) +
+             "' is not an identifier (letters, digits, '_' and '-', at most 64)";
+    return false;
+  }
+  const std::lock_guard<std::mutex> lock(RegistryMutex());
+  for (const Model* m : Registry()) {
+    if (m->name == model->name) {
+      *error = "model name '" + std::string(model->name) + "' is taken by another model";
+      return false;
+    }
+  }
+  Registry().push_back(model);
+  return true;
+}
+
+namespace internal {
+bool RegisterAtStartup(const Model* model, int api_version) {
+  std::string error;
+  if (RegisterModel(model, api_version, &error)) return true;
+  StartupErrors().push_back(error);
+  return false;
+}
+}  // namespace internal
+
+std::vector<std::string> RegistrationErrors() { return StartupErrors(); }
+
+const Model* ResolveModel(std::string_view name, const std::string& base_dir, std::string* error) {
+  if (LooksLikePath(name)) {
+    std::filesystem::path p(name);
+    if (p.is_relative() && !base_dir.empty()) p = std::filesystem::path(base_dir) / p;
+    return LoadFileModel(p.string(), error);
+  }
+  if (const Model* m = FindModel(name)) return m;
+  *error = "unknown model '" + std::string(name) + "' (models: " + ModelNames() +
+           ", or a model file path ending in .toml)";
+  return nullptr;
 }
 
 std::span<const Model* const> Models() { return Registry(); }

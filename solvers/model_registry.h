@@ -132,6 +132,36 @@ struct Model {
   int MetricIndex(std::string_view name) const;     // -1 if absent
 };
 
+// The version of the model interface (Model, ModelConfig, the parameter rows, the solver
+// templates). A C++ model is compiled against it and registers with it; a registration from a
+// different version is refused with both numbers, since the structs may differ in layout.
+#define OBSVERIFY_MODEL_API_VERSION 1
+inline constexpr int kModelApiVersion = OBSVERIFY_MODEL_API_VERSION;
+
+// Adds a model to the registry (thread-safe; models are registered before runs start, and a
+// registered Model lives until the process ends). False with a one-line reason: the name is
+// taken, it is not an identifier, or api_version is not kModelApiVersion.
+bool RegisterModel(const Model* model, int api_version, std::string* error);
+
+// Registers a C++ model at start-up from its source file (docs/extending.md):
+//   OBSVERIFY_REGISTER_MODEL(CartModel);  // const obsverify::Model& CartModel();
+// A refusal is kept and reported by the command line before any command runs
+// (RegistrationErrors).
+#define OBSVERIFY_REGISTER_MODEL(function)            \
+  static const bool obsverify_registered_##function = \
+      ::obsverify::internal::RegisterAtStartup(&function(), OBSVERIFY_MODEL_API_VERSION)
+namespace internal {
+bool RegisterAtStartup(const Model* model, int api_version);
+}  // namespace internal
+// The refusals of OBSVERIFY_REGISTER_MODEL, one line each (empty when all registered).
+std::vector<std::string> RegistrationErrors();
+
+// A model by name, or a model file by path: a word ending in ".toml" or containing '/' is a
+// path, relative to base_dir ("" = the working directory), loaded once (solvers/file_model.h).
+// nullptr with a one-line error naming the models there are, or the file's load error.
+const Model* ResolveModel(std::string_view name_or_path, const std::string& base_dir,
+                          std::string* error);
+
 // Every registered model, the default ("pendulum") first.
 std::span<const Model* const> Models();
 const Model* FindModel(std::string_view name);
