@@ -8,9 +8,14 @@ target_link_libraries(obsverify_cli_lib PUBLIC obsverify_api fmt::fmt CLI11::CLI
                                                nlohmann_json::nlohmann_json)
 # MPI (docs/mpi.md) is the executable's alone: the libraries, and a user's build against the
 # installed package, never need it.
-add_executable(obsverify main.cc mpi_session.cc)
+add_executable(obsverify main.cc cli_main.cc mpi_session.cc)
 target_link_libraries(obsverify PRIVATE obsverify_cli_lib)
 if(OBSVERIFY_HAVE_MPI)
   target_link_libraries(obsverify PRIVATE MPI::MPI_C)
   target_compile_definitions(obsverify PRIVATE OBSVERIFY_HAVE_MPI=1)
 endif()
+# The same command line as a library with main(), installed as obsverify::main: an executable
+# of obsverify_add_executable (cmake/ObsverifyFunctions.cmake) is the user's models linked
+# with it. Built without MPI, so that a user's build never needs it.
+add_library(obsverify_main STATIC main.cc cli_main.cc mpi_session.cc)
+target_link_libraries(obsverify_main PUBLIC obsverify_cli_lib)

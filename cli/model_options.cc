@@ -87,7 +87,8 @@ void AddModelOptions(CLI::App* sub, ModelArgs* args) {
       opt->required(false);
   }
   sub->add_option("--model", args->model,
-                  "Model to run (see `obsverify models`): " + KnownModels() + " [pendulum]");
+                  "Model to run (see `obsverify models`): " + KnownModels() +
+                      ", or a model file's path (ending in .toml or holding '/') [pendulum]");
   for (const Model* m : Models()) {
     if (m->name == kPendulumModel) continue;
     // A flag the loop options have already (--scheme, --nu) is read from their option.
@@ -98,11 +99,38 @@ void AddModelOptions(CLI::App* sub, ModelArgs* args) {
   }
 }
 
+const Model& ArgsModel(const ModelArgs& args) {
+  if (IsModelFilePath(args.model)) {
+    std::string error;
+    const Model* m = ResolveModel(args.model, "", &error);
+    if (m == nullptr) throw UsageError(error);
+    return *m;
+  }
+  const Model* m = FindModel(args.model);
+  if (m == nullptr)
+    throw UsageError("--model: unknown model '" + args.model + "' (" + KnownModels() + ")");
+  return *m;
+}
+
 bool IsPendulumRun(const ModelArgs& args) {
   if (args.model == kPendulumModel) return true;
-  if (FindModel(args.model) == nullptr)
-    throw UsageError("--model: unknown model '" + args.model + "' (" + KnownModels() + ")");
-  return false;
+  return ArgsModel(args).name == kPendulumModel;
+}
+
+void LoadCommandLineModels(std::span<const std::string_view> args) {
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string_view a = args[i];
+    if (a == "--") break;
+    std::string_view word;
+    if (a == "--model" && i + 1 < args.size()) {
+      word = args[++i];
+    } else if (a.starts_with("--model=")) {
+      word = a.substr(8);
+    }
+    if (!IsModelFilePath(word)) continue;
+    std::string error;
+    if (ResolveModel(word, "", &error) == nullptr) throw UsageError(error);
+  }
 }
 
 void RequirePendulumOptions(const CLI::App& sub, const ModelArgs& args) {
@@ -131,7 +159,7 @@ std::string InModelFlagWords(const Model& model, const std::string& message) {
 ModelRun BuildModelRun(const CLI::App& sub, const ModelArgs& args,
                        std::span<const std::string_view> command_flags, Notes* notes,
                        bool require_step) {
-  const Model& model = *FindModel(args.model);
+  const Model& model = ArgsModel(args);
   for (const CLI::Option* opt : sub.get_options()) {
     if (opt->count() == 0) continue;
     const std::string name = opt->get_name();
@@ -153,6 +181,9 @@ ModelRun BuildModelRun(const CLI::App& sub, const ModelArgs& args,
   ApplyParameterArgs(params, run.config.get(), notes);
   std::string error;
   if (!run.config->IsValid(&error)) throw UsageError(InModelFlagWords(model, error));
+  // A capability the solver needs is refused before the step is looked at (converge sets it).
+  if (const std::string missing = MissingSolverCapability(model, run.options); !missing.empty())
+    throw UsageError(missing);
   if (!require_step && std::isnan(run.options.dt)) return run;
   FitGrid(&run.options, notes);
   if (!run.options.IsValid(&error)) throw UsageError(InModelFlagWords(model, error));

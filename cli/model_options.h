@@ -32,8 +32,18 @@ struct ModelArgs {
 void AddModelOptions(CLI::App* sub, ModelArgs* args);
 
 // Whether the run is the pendulum's (the loop options' own path); throws UsageError for a
-// name that is no model.
+// name that is no model, or with the load error of a model file's path.
 bool IsPendulumRun(const ModelArgs& args);
+
+// The model --model names: a registered model, or a model file (relative to the working
+// directory). Throws UsageError as IsPendulumRun does.
+const Model& ArgsModel(const ModelArgs& args);
+
+// Loads every model file a `--model PATH` (or --model=PATH) of the command line names, before
+// the subcommands register their options: a file's parameter rows are flags of that run
+// (AddModelOptions registers the flags of every model loaded by then). Throws UsageError with
+// the file's one-line load error.
+void LoadCommandLineModels(std::span<const std::string_view> args);
 
 // The pendulum's path: its required options, in CLI11's words ("--scheme is required"), and
 // no flag that only another model has.

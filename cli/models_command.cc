@@ -2,7 +2,9 @@
 #include <fmt/format.h>
 
 #include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "cli/cli_util.h"
 #include "cli/commands.h"
@@ -106,10 +108,32 @@ void PrintText(const Model& m) {
 
 std::string ModelsMarkdown() { return reports::ParametersDocument(); }
 
+namespace {
+
+// One model's section of the Markdown document: its description and its parameter table.
+std::string ModelMarkdown(const Model& m) {
+  std::string out = "## Model `" + std::string(m.name) + "`\n\n" + std::string(m.description);
+  if (!m.schemes.empty()) out += "; schemes: " + Joined(m.schemes);
+  return out + ".\n\n" + ParameterTableMarkdown(m.parameters);
+}
+
+// The models to describe: every registered one, or the one --model names (a name or a model
+// file's path, relative to the working directory).
+std::vector<const Model*> Described(const std::optional<std::string>& model) {
+  if (!model) return {Models().begin(), Models().end()};
+  std::string error;
+  const Model* m = ResolveModel(*model, "", &error);
+  if (m == nullptr) throw UsageError("--model: " + error);
+  return {m};
+}
+
+}  // namespace
+
 void RegisterModels(CLI::App& app, Action* action) {
   struct Args {
     bool json = false;
     bool markdown = false;
+    std::optional<std::string> model;
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand(
@@ -117,23 +141,26 @@ void RegisterModels(CLI::App& app, Action* action) {
   sub->add_flag("--json", args->json, "Print one JSON object instead of text");
   sub->add_flag("--markdown", args->markdown,
                 "Print the parameter tables of docs/parameters.md (Markdown)");
+  sub->add_option("--model", args->model,
+                  "Describe this model alone: a name, or a model file's path");
   sub->callback([args, action] {
     *action = [args] {
       if (args->json && args->markdown)
         throw UsageError("--json and --markdown exclude each other");
+      const std::vector<const Model*> models = Described(args->model);
       if (args->markdown) {
-        fmt::print("{}", ModelsMarkdown());
+        fmt::print("{}", args->model ? ModelMarkdown(*models.front()) : ModelsMarkdown());
         return 0;
       }
       if (args->json) {
         nlohmann::json j;
         j["models"] = nlohmann::json::array();
-        for (const Model* m : Models()) j["models"].push_back(ModelJson(*m));
+        for (const Model* m : models) j["models"].push_back(ModelJson(*m));
         PrintJson(j);
         return 0;
       }
       bool first = true;
-      for (const Model* m : Models()) {
+      for (const Model* m : models) {
         if (!first) fmt::print("\n");
         first = false;
         PrintText(*m);

@@ -199,15 +199,26 @@ py::dict RowDict(const ParameterRow& row) {
   return d;
 }
 
-// The rows of a registered model, or of the solver options ("solver options").
+py::list ParameterList(const Model& m) {
+  py::list l;
+  for (const ParameterRow& row : m.parameters) l.append(RowDict(row));
+  return l;
+}
+
+// The rows of a registered model, of a model file by path (relative to the working
+// directory), or of the solver options ("solver options").
 py::list Parameters(const std::string& name) {
+  if (IsModelFilePath(name)) {
+    std::string error;
+    const Model* file = ResolveModel(name, "", &error);
+    if (file == nullptr) throw UsageError(error);
+    return ParameterList(*file);
+  }
   const Model* m = name == OptionsTable().name ? &OptionsTable() : FindModel(name);
   if (m == nullptr)
     throw UsageError("unknown model '" + name + "' (" + ModelNames() + "; or '" +
                      std::string(OptionsTable().name) + "')");
-  py::list l;
-  for (const ParameterRow& row : m->parameters) l.append(RowDict(row));
-  return l;
+  return ParameterList(*m);
 }
 
 py::list ModelList() {
@@ -225,7 +236,7 @@ py::list ModelList() {
     d["metrics"] = metrics;
     d["invariant"] = m->invariant ? py::object(py::str(std::string(m->invariant->text)))
                                   : py::object(py::none());
-    d["parameters"] = Parameters(std::string(m->name));
+    d["parameters"] = ParameterList(*m);
     l.append(d);
   }
   return l;
@@ -506,9 +517,12 @@ SimulationOptions OptionsFrom(const py::dict& o) {
 
 py::tuple SimulateModel(const std::string& name, const py::dict& params, const py::dict& opts,
                         bool trajectory, std::optional<double> every) {
-  const Model* m = FindModel(name);
+  std::string error;
+  const Model* m = IsModelFilePath(name) ? ResolveModel(name, "", &error) : FindModel(name);
   if (m == nullptr)
-    throw py::value_error("model: unknown model '" + name + "' (" + ModelNames() + ")");
+    throw py::value_error(IsModelFilePath(name)
+                              ? "model: " + error
+                              : "model: unknown model '" + name + "' (" + ModelNames() + ")");
   std::unique_ptr<ModelConfig> c = m->make();
   api::Notes notes;
   if (params.contains("scheme")) ApplyKeyword(c.get(), "scheme", params["scheme"], &notes);
@@ -517,10 +531,8 @@ py::tuple SimulateModel(const std::string& name, const py::dict& params, const p
     if (k != "scheme") ApplyKeyword(c.get(), k, value, &notes);
   }
   SimulationOptions o = OptionsFrom(opts);
-  std::string error;
   if (!c->IsValid(&error)) throw py::value_error(error);
-  if (!o.IsValid(&error) || !c->FitsOptions(o, &error))
-    throw py::value_error(RenameFields(error, kOptionNames));
+  if (!ModelRunFits(*c, o, &error)) throw py::value_error(RenameFields(error, kOptionNames));
   if (every && !(std::isfinite(*every) && *every > 0))
     throw py::value_error("every must be > 0 (seconds between trajectory rows)");
   const std::size_t columns = 1 + m->states.size() + m->outputs.size();

@@ -51,12 +51,11 @@ bool IsIdentifier(std::string_view s) {
   return true;
 }
 
-bool LooksLikePath(std::string_view s) {
-  return s.find('/') != std::string_view::npos ||
-         (s.size() > 5 && s.substr(s.size() - 5) == ".toml");
-}
-
 }  // namespace
+
+bool IsModelFilePath(std::string_view s) {
+  return s.find('/') != std::string_view::npos || s.ends_with(".toml");
+}
 
 int Model::ParameterIndex(std::string_view n) const {
   return IndexOf(parameters, n, [](const ParameterRow& r, std::string_view s) {
@@ -73,6 +72,10 @@ int Model::MetricIndex(std::string_view n) const {
 }
 
 bool RegisterModel(const Model* model, int api_version, std::string* error) {
+  if (model == nullptr) {
+    *error = "a model registration without a model";
+    return false;
+  }
   if (api_version != kModelApiVersion) {
     *error = "model '" + std::string(model->name) + "' was built against model interface " +
              std::to_string(api_version) + ", this obsverify has " +
@@ -82,6 +85,10 @@ bool RegisterModel(const Model* model, int api_version, std::string* error) {
   if (!IsIdentifier(model->name)) {
     *error = "model name '" + std::string(model->name) +
              "' is not an identifier (letters, digits, '_' and '-', at most 64)";
+    return false;
+  }
+  if (model->make == nullptr) {
+    *error = "model '" + std::string(model->name) + "' has no make() for its configurations";
     return false;
   }
   const std::lock_guard<std::mutex> lock(RegistryMutex());
@@ -99,15 +106,19 @@ namespace internal {
 bool RegisterAtStartup(const Model* model, int api_version) {
   std::string error;
   if (RegisterModel(model, api_version, &error)) return true;
+  const std::lock_guard<std::mutex> lock(RegistryMutex());
   StartupErrors().push_back(error);
   return false;
 }
 }  // namespace internal
 
-std::vector<std::string> RegistrationErrors() { return StartupErrors(); }
+std::vector<std::string> RegistrationErrors() {
+  const std::lock_guard<std::mutex> lock(RegistryMutex());
+  return StartupErrors();
+}
 
 const Model* ResolveModel(std::string_view name, const std::string& base_dir, std::string* error) {
-  if (LooksLikePath(name)) {
+  if (IsModelFilePath(name)) {
     std::filesystem::path p(name);
     if (p.is_relative() && !base_dir.empty()) p = std::filesystem::path(base_dir) / p;
     return LoadFileModel(p.string(), error);
@@ -121,6 +132,7 @@ const Model* ResolveModel(std::string_view name, const std::string& base_dir, st
 std::span<const Model* const> Models() { return Registry(); }
 
 const Model* FindModel(std::string_view name) {
+  const std::lock_guard<std::mutex> lock(RegistryMutex());
   for (const Model* m : Registry())
     if (m->name == name) return m;
   return nullptr;
@@ -129,6 +141,7 @@ const Model* FindModel(std::string_view name) {
 const Model& DefaultModel() { return *Registry().front(); }
 
 std::string ModelNames() {
+  const std::lock_guard<std::mutex> lock(RegistryMutex());
   std::string names;
   for (const Model* m : Registry()) {
     if (!names.empty()) names += ", ";
@@ -142,6 +155,22 @@ std::string MissingCapability(const Model& model, std::string_view what, bool ha
   if (has) return "";
   return "model '" + std::string(model.name) + "' has no " + std::string(what) + " (needed by " +
          std::string(stage) + ")";
+}
+
+std::string MissingSolverCapability(const Model& model, const SimulationOptions& options) {
+  if (options.solver == "rosenbrock4")
+    return MissingCapability(model, "jacobian", model.capabilities.jacobian, "solver rosenbrock4");
+  if (options.solver == "sampled")
+    return MissingCapability(model, "plant/controller split", model.capabilities.sampled,
+                             "solver sampled");
+  return "";
+}
+
+bool ModelRunFits(const ModelConfig& config, const SimulationOptions& options, std::string* error) {
+  if (!options.IsValid(error)) return false;
+  *error = MissingSolverCapability(config.model(), options);
+  if (!error->empty()) return false;
+  return config.FitsOptions(options, error);
 }
 
 std::string CheckRowValue(const ParameterRow& row, double value) {

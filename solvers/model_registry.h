@@ -139,8 +139,8 @@ struct Model {
 inline constexpr int kModelApiVersion = OBSVERIFY_MODEL_API_VERSION;
 
 // Adds a model to the registry (thread-safe; models are registered before runs start, and a
-// registered Model lives until the process ends). False with a one-line reason: the name is
-// taken, it is not an identifier, or api_version is not kModelApiVersion.
+// registered Model lives until the process ends). False with a one-line reason: api_version is
+// not kModelApiVersion, the name is not an identifier or is taken, or the model has no `make`.
 bool RegisterModel(const Model* model, int api_version, std::string* error);
 
 // Registers a C++ model at start-up from its source file (docs/extending.md):
@@ -156,9 +156,13 @@ bool RegisterAtStartup(const Model* model, int api_version);
 // The refusals of OBSVERIFY_REGISTER_MODEL, one line each (empty when all registered).
 std::vector<std::string> RegistrationErrors();
 
-// A model by name, or a model file by path: a word ending in ".toml" or containing '/' is a
-// path, relative to base_dir ("" = the working directory), loaded once (solvers/file_model.h).
-// nullptr with a one-line error naming the models there are, or the file's load error.
+// Whether a front end's model word is a model file's path: it ends in ".toml" or contains '/'.
+// (A model name is an identifier, so the two never meet.)
+bool IsModelFilePath(std::string_view word);
+
+// A model by name, or a model file by path (IsModelFilePath), relative to base_dir ("" = the
+// working directory), loaded once (solvers/file_model.h). nullptr with a one-line error naming
+// the models there are, or the file's load error.
 const Model* ResolveModel(std::string_view name_or_path, const std::string& base_dir,
                           std::string* error);
 
@@ -172,5 +176,16 @@ std::string ModelNames();  // "pendulum, relay", for messages
 // "model 'relay' has no <what> (needed by <stage>)". Empty when the model has it.
 std::string MissingCapability(const Model& model, std::string_view what, bool has,
                               std::string_view stage);
+
+// The capability a run of `model` under `options` needs and the model lacks, as one
+// MissingCapability line; empty when it has what the run needs. rosenbrock4 needs `jacobian`
+// and the solver `sampled` needs `sampled`; CVODE without `jacobian` forms its Newton matrix
+// from difference quotients, which needs nothing of the model.
+std::string MissingSolverCapability(const Model& model, const SimulationOptions& options);
+
+// Whether a run of `config` under `options` can start, as every front end checks it before a
+// run: the options' own validity, the capabilities the solver needs (MissingSolverCapability),
+// then the model's FitsOptions.
+bool ModelRunFits(const ModelConfig& config, const SimulationOptions& options, std::string* error);
 
 }  // namespace obsverify

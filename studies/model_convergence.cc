@@ -51,7 +51,7 @@ bool ValidateModelConvergence(const ModelConfig& config, const SimulationOptions
   for (double h : options.dts) {
     SimulationOptions o = base;
     o.dt = h;
-    if (!o.IsValid(error) || !config.FitsOptions(o, error)) return false;
+    if (!ModelRunFits(config, o, error)) return false;
   }
   return true;
 }

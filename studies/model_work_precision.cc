@@ -131,13 +131,13 @@ bool ValidateModelWorkPrecision(const ModelConfig& config, const SimulationOptio
       return fail(FieldMessage("ModelWorkPrecisionOptions::setups.rtol", s.rtol,
                                "must be in (0, 1) (solver " + s.solver + ")"));
     const SimulationOptions o = SetupOptions(base, s, options.atol_per_rtol);
-    if (!o.IsValid(error) || !config.FitsOptions(o, error)) {
+    if (!ModelRunFits(config, o, error)) {
       *error = "setup " + SetupLabel(o) + ": " + *error;
       return false;
     }
   }
   const SimulationOptions ref = ReferenceOptions(base, options);
-  if (!ref.IsValid(error) || !config.FitsOptions(ref, error)) {
+  if (!ModelRunFits(config, ref, error)) {
     *error = "the reference " + SetupLabel(ref) + ": " + *error;
     return false;
   }

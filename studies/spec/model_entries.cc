@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <filesystem>
 
 #include "models/field_message.h"
 #include "studies/spec/parameter_keys.h"
@@ -90,6 +91,11 @@ void Validate(const TomlReader& r, const toml::table& t, const std::string& ctx,
           error.rfind(std::string(row.name) + ":", 0) == 0)
         if (const toml::node* n = t.get(row.key)) at = n;
     r.Fail(at, ctx + ": " + error);
+  }
+  error = MissingSolverCapability(c.model(), o);
+  if (!error.empty()) {
+    const toml::node* at = t.get("solver");
+    r.Fail(at != nullptr ? at : &t, ctx + ": " + error);
   }
 }
 
@@ -185,6 +191,14 @@ const Model* EntryModel(const TomlReader& r, const toml::table& t, const ModelDe
   const std::optional<std::string> name = r.String(t, "model", ctx);
   if (!name) return d.model;
   if (*name == "pendulum") return nullptr;
+  if (IsModelFilePath(*name)) {
+    // A model file's path is the study file's neighbour, as a claims file's studies are its.
+    std::string error;
+    const std::string dir = std::filesystem::path(r.path()).parent_path().string();
+    const Model* file_model = ResolveModel(*name, dir, &error);
+    if (file_model == nullptr) r.Fail(t.get("model"), std::string(ctx) + ": model: " + error);
+    return file_model;
+  }
   const Model* m = FindModel(*name);
   if (m == nullptr || m->make == nullptr) {
     // The pendulum is always a study file's model, registered or not.
