@@ -11,7 +11,8 @@ set(OBSVERIFY_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/obsverify)
 set(OBSVERIFY_INSTALLED_TARGETS
     obsverify_io:io obsverify_models:models obsverify_rosenbrock4:rosenbrock4
     obsverify_solvers:solvers obsverify_studies:studies obsverify_replay:replay
-    obsverify_spec:spec obsverify_runner:runner obsverify_verify:verify)
+    obsverify_spec:spec obsverify_runner:runner obsverify_verify:verify
+    obsverify_reports:reports obsverify_api:api obsverify_cli_lib:cli obsverify_main:main)
 set(targets)
 foreach(pair IN LISTS OBSVERIFY_INSTALLED_TARGETS)
   string(REPLACE ":" ";" pair ${pair})
@@ -24,6 +25,9 @@ install(TARGETS ${targets} EXPORT obsverifyTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(EXPORT obsverifyTargets NAMESPACE obsverify:: DESTINATION ${OBSVERIFY_INSTALL_CMAKEDIR})
+
+# The command line's libraries (reports, api, cli, and main with main()) are installed for
+# obsverify_add_executable alone: a model needs none of their headers, so they stay private.
 
 # Public headers: every header of the installed layers (the templates a user instantiates pull
 # in most of them) except those only the libraries' own sources include.
@@ -43,4 +47,5 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/obsverifyConfigVersion.cm
                                  COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/obsverifyConfig.cmake
               ${PROJECT_BINARY_DIR}/obsverifyConfigVersion.cmake
+              ${PROJECT_SOURCE_DIR}/cmake/ObsverifyFunctions.cmake
         DESTINATION ${OBSVERIFY_INSTALL_CMAKEDIR})

@@ -1,7 +1,7 @@
 # ctest's OwnModel.InstalledPackage (docs/extending.md): install this build into a fresh
 # prefix, configure examples/own_model against it as an outside project would
 # (find_package(obsverify) through CMAKE_PREFIX_PATH), build it and run it; the example's own
-# checks decide. Run as cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK_DIR=... -P this file.
+# checks decide, then the checks of cart_verify below. Run as cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK_DIR=... -P this file.
 string(RANDOM LENGTH 10 tag)
 set(work ${WORK_DIR}/own_model-${tag})
 file(REMOVE_RECURSE ${work})
@@ -35,4 +35,25 @@ step(${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples/own_model -B ${work}/build
      -DCMAKE_PREFIX_PATH=${work}/prefix -DCMAKE_CXX_COMPILER=${CXX_COMPILER} ${launcher})
 step(${CMAKE_COMMAND} --build ${work}/build)
 step(${work}/build/own_model)
+
+# The C++ route (obsverify_add_executable): cart_verify is obsverify's command line with the
+# cart registered as cart_cpp. check(<exit status> <regex> <arguments...>): the run of
+# cart_verify with the arguments ends with that status, and its standard output and error
+# together match the regular expression. A new check is one more call.
+function(check status regex)
+  execute_process(COMMAND ${work}/build/cart_verify ${ARGN} WORKING_DIRECTORY ${work}
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc STREQUAL "${status}")
+    message(FATAL_ERROR "cart_verify ${ARGN}: exit ${rc}, expected ${status}\n${out}${err}")
+  endif()
+  if(NOT "${out}${err}" MATCHES "${regex}")
+    message(FATAL_ERROR "cart_verify ${ARGN}: output does not match '${regex}'\n${out}${err}")
+  endif()
+endfunction()
+
+check(0 "(^|\n)cart_cpp: cart with Coulomb friction" models)
+check(0 "\"status\": \"ok\".*\"ise\": [0-9]"
+      simulate --model cart_cpp --solver euler --dt 1e-3 --T 2 --json)
+check(2 "^obsverify: error: model 'cart_cpp' has no jacobian \\(needed by solver rosenbrock4\\)\n$"
+      simulate --model cart_cpp --solver rosenbrock4)
 file(REMOVE_RECURSE ${work})

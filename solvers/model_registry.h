@@ -143,12 +143,15 @@ inline constexpr int kModelApiVersion = OBSVERIFY_MODEL_API_VERSION;
 // not kModelApiVersion, the name is not an identifier or is taken, or the model has no `make`.
 bool RegisterModel(const Model* model, int api_version, std::string* error);
 
-// Registers a C++ model at start-up from its source file (docs/extending.md):
-//   OBSVERIFY_REGISTER_MODEL(CartModel);  // const obsverify::Model& CartModel();
-// A refusal is kept and reported by the command line before any command runs
-// (RegistrationErrors).
-#define OBSVERIFY_REGISTER_MODEL(function)            \
-  static const bool obsverify_registered_##function = \
+// Registers a C++ model at start-up from its source file, at namespace scope (docs/cli.md,
+// "Your own C++ models"):
+//   OBSVERIFY_REGISTER_MODEL(own_model::CartModel);  // const obsverify::Model& CartModel();
+// The version is the one of the header the model was compiled against. A refusal is kept and
+// reported by the command line before any command runs (RegistrationErrors).
+#define OBSVERIFY_REGISTER_MODEL(function) OBSVERIFY_REGISTER_MODEL_AT_(function, __LINE__)
+#define OBSVERIFY_REGISTER_MODEL_AT_(function, line) OBSVERIFY_REGISTER_MODEL_AT2_(function, line)
+#define OBSVERIFY_REGISTER_MODEL_AT2_(function, line)              \
+  [[maybe_unused]] static const bool obsverify_registered_##line = \
       ::obsverify::internal::RegisterAtStartup(&function(), OBSVERIFY_MODEL_API_VERSION)
 namespace internal {
 bool RegisterAtStartup(const Model* model, int api_version);

@@ -120,3 +120,15 @@ obsverify_add_test(departure_test departure_test.cc)
 obsverify_add_test(relay_test relay_test.cc)
 obsverify_add_test(model_studies_test model_studies_test.cc)
 obsverify_add_test(models_cli_test models_cli_test.cc)
+
+# C++ models from outside the registry, each linked with obsverify's main as
+# obsverify_add_executable links a user's (cmake/ObsverifyFunctions.cmake).
+add_executable(user_model_cli user_models/decay_model.cc)
+target_link_libraries(user_model_cli PRIVATE obsverify_main)
+add_executable(wrong_version_cli user_models/wrong_version_model.cc)
+target_link_libraries(wrong_version_cli PRIVATE obsverify_main)
+obsverify_add_test(user_model_test user_model_test.cc)
+target_compile_definitions(user_model_test PRIVATE
+  OBSVERIFY_USER_MODEL_CLI="$<TARGET_FILE:user_model_cli>"
+  OBSVERIFY_WRONG_VERSION_CLI="$<TARGET_FILE:wrong_version_cli>")
+add_dependencies(user_model_test user_model_cli wrong_version_cli)

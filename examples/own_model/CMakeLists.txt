@@ -13,3 +13,7 @@ find_package(obsverify 0.1 REQUIRED)
 add_executable(own_model main.cc)
 # solvers for SimulateSystem, studies for the convergence arithmetic.
 target_link_libraries(own_model PRIVATE obsverify::solvers obsverify::studies)
+
+# The cart as a registered C++ model, with obsverify's whole command line
+# (cmake/ObsverifyFunctions.cmake): `cart_verify simulate --model cart_cpp ...`.
+obsverify_add_executable(cart_verify MODELS cart_model.cc)

@@ -1,0 +1,187 @@
+// Models from outside the tree: the registration functions (solvers/model_registry.h), a model
+// file's path on every front end that names a model, and C++ models linked with obsverify's
+// main, registered with OBSVERIFY_REGISTER_MODEL (docs/cli.md, "Your own C++ models").
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "cli_run.h"
+#include "solvers/model_registry.h"
+#include "solvers/relay_model.h"
+#include "studies/spec/study_file.h"
+#include "studies/spec/toml_reader.h"
+
+namespace obsverify {
+namespace {
+
+using test_support::CliRun;
+using test_support::RunCli;
+using test_support::RunProgram;
+
+// A copy of the relay under another name: a well-formed model to register.
+Model Renamed(std::string_view name) {
+  Model m = RelayModel();
+  m.name = name;
+  return m;
+}
+
+bool OneErrorLine(const CliRun& r) {
+  return r.err.starts_with("obsverify: error: ") && r.err.find('\n') == r.err.size() - 1;
+}
+
+TEST(RegisterModel, RefusesAnotherInterfaceVersionWithBothNumbers) {
+  static const Model m = Renamed("next_version");
+  std::string error;
+  EXPECT_FALSE(RegisterModel(&m, kModelApiVersion + 1, &error));
+  EXPECT_EQ(error, "model 'next_version' was built against model interface " +
+                       std::to_string(kModelApiVersion + 1) + ", this obsverify has " +
+                       std::to_string(kModelApiVersion) + ": rebuild it against this package");
+  EXPECT_EQ(FindModel("next_version"), nullptr);
+}
+
+TEST(RegisterModel, RefusesATakenNameABadNameAndNoMake) {
+  std::string error;
+  static const Model taken = Renamed("relay");
+  EXPECT_FALSE(RegisterModel(&taken, kModelApiVersion, &error));
+  EXPECT_EQ(error, "model name 'relay' is taken by another model");
+  static const Model path_like = Renamed("cart.toml");
+  EXPECT_FALSE(RegisterModel(&path_like, kModelApiVersion, &error));
+  EXPECT_NE(error.find("is not an identifier"), std::string::npos) << error;
+  static Model no_make = Renamed("no_make");
+  no_make.make = nullptr;
+  EXPECT_FALSE(RegisterModel(&no_make, kModelApiVersion, &error));
+  EXPECT_EQ(error, "model 'no_make' has no make() for its configurations");
+  EXPECT_FALSE(RegisterModel(nullptr, kModelApiVersion, &error));
+}
+
+TEST(RegisterModel, AddsAModelThatResolvesByName) {
+  static const Model m = Renamed("relay_copy");
+  std::string error;
+  ASSERT_TRUE(RegisterModel(&m, kModelApiVersion, &error)) << error;
+  EXPECT_EQ(ResolveModel("relay_copy", "", &error), &m);
+  EXPECT_NE(ModelNames().find("relay_copy"), std::string::npos);
+  EXPECT_FALSE(RegisterModel(&m, kModelApiVersion, &error));  // the name is now taken
+}
+
+TEST(ResolveModel, TellsPathsFromNames) {
+  EXPECT_TRUE(IsModelFilePath("cart.toml"));
+  EXPECT_TRUE(IsModelFilePath("models/cart"));
+  EXPECT_TRUE(IsModelFilePath("./x"));
+  EXPECT_FALSE(IsModelFilePath("relay"));
+  EXPECT_FALSE(IsModelFilePath("toml"));
+  EXPECT_FALSE(IsModelFilePath(".toml_like"));
+  std::string error;
+  EXPECT_EQ(ResolveModel("nosuch", "", &error), nullptr);
+  EXPECT_EQ(error.rfind("unknown model 'nosuch' (models: pendulum, relay", 0), 0) << error;
+  // A relative path is taken from base_dir: the load error names the joined path.
+  EXPECT_EQ(ResolveModel("absent_model.toml", "some/dir", &error), nullptr);
+  EXPECT_EQ(error.rfind("some/dir/absent_model.toml", 0), 0) << error;
+}
+
+TEST(MissingSolverCapability, NamesTheCapabilityAndTheSolver) {
+  static Model m = Renamed("no_jacobian");
+  m.capabilities.jacobian = false;
+  SimulationOptions o;
+  o.solver = "rosenbrock4";
+  EXPECT_EQ(MissingSolverCapability(m, o),
+            "model 'no_jacobian' has no jacobian (needed by solver rosenbrock4)");
+  o.solver = "sampled";
+  EXPECT_EQ(MissingSolverCapability(m, o),
+            "model 'no_jacobian' has no plant/controller split (needed by solver sampled)");
+  // CVODE forms its Newton matrix from difference quotients without one.
+  o.solver = "cvode-bdf";
+  EXPECT_EQ(MissingSolverCapability(m, o), "");
+  o.solver = "rosenbrock4";
+  EXPECT_EQ(MissingSolverCapability(RelayModel(), o), "");
+}
+
+TEST(ModelFileOnTheCommandLine, ALoadErrorIsOneLineNamingThePath) {
+  for (const char* command : {"simulate", "converge", "workprecision", "roundoff", "models"}) {
+    const CliRun r = RunCli({command, "--model", "absent_model.toml"});
+    EXPECT_EQ(r.status, 2) << command << ": " << r.err;
+    EXPECT_TRUE(OneErrorLine(r)) << command << ": " << r.err;
+    EXPECT_EQ(r.err.rfind("obsverify: error: absent_model.toml", 0), 0) << command << ": " << r.err;
+  }
+  const CliRun r = RunCli({"simulate", "--model=sub/absent_model"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err.rfind("obsverify: error: sub/absent_model", 0), 0) << r.err;
+}
+
+TEST(ModelsCommand, DescribesOneModelByName) {
+  const CliRun r = RunCli({"models", "--model", "relay", "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["models"].size(), 1u);
+  EXPECT_EQ(j["models"][0]["name"], "relay");
+  const CliRun md = RunCli({"models", "--model", "relay", "--markdown"});
+  ASSERT_EQ(md.status, 0) << md.err;
+  EXPECT_EQ(md.out.rfind("## Model `relay`", 0), 0) << md.out;
+  EXPECT_EQ(md.out.find("pendulum"), std::string::npos) << md.out;
+  const CliRun bad = RunCli({"models", "--model", "nosuch"});
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_TRUE(OneErrorLine(bad)) << bad.err;
+  EXPECT_NE(bad.err.find("unknown model 'nosuch'"), std::string::npos) << bad.err;
+}
+
+// A study file's model path is relative to the study file, not to the working directory.
+TEST(ModelFileInAStudy, PathIsRelativeToTheStudyFile) {
+  const std::filesystem::path dir = test_support::TempDir("study");
+  const std::filesystem::path study = dir / "s.toml";
+  std::ofstream(study) << "[study]\nid = \"s\"\n\n[[run]]\nid = \"r\"\nmodel = "
+                          "\"absent_model.toml\"\nT = 1\n";
+  try {
+    LoadStudy(study.string());
+    FAIL() << "loaded";
+  } catch (const DataFileError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(
+        what.rfind(study.string() + ":6: [[run]]: model: " + (dir / "absent_model.toml").string(),
+                   0),
+        0)
+        << what;
+  }
+}
+
+TEST(UserModelCli, ARegisteredCppModelRunsOnTheWholeCommandLine) {
+  const CliRun list = RunProgram({OBSVERIFY_USER_MODEL_CLI, "models"}, "list");
+  ASSERT_EQ(list.status, 0) << list.err;
+  EXPECT_NE(list.out.find("decay: x' = -a x"), std::string::npos) << list.out;
+  EXPECT_NE(list.out.find("relay: "), std::string::npos) << list.out;
+  const CliRun run = RunProgram({OBSVERIFY_USER_MODEL_CLI, "simulate", "--model", "decay", "--a",
+                                 "2", "--solver", "rk4", "--dt", "1e-3", "--T", "1", "--json"},
+                                "run");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const nlohmann::json j = nlohmann::json::parse(run.out);
+  // int_0^1 exp(-4 t) dt = (1 - exp(-4)) / 4, taken by the trapezoid rule on the grid: its
+  // leading error h^2 / 12 (f'(1) - f'(0)) with f = exp(-4 t) is 3.3e-7 at h = 1e-3, and the
+  // rest (RK4's states, the next term of the rule) stays below 1e-9.
+  const double h = 1e-3, exact = (1 - std::exp(-4.0)) / 4;
+  const double trapezoid = exact + h * h / 12 * (-4 * std::exp(-4.0) + 4);
+  EXPECT_NEAR(j["metrics"]["ise"].get<double>(), trapezoid, 1e-9) << run.out;
+}
+
+TEST(UserModelCli, AMissingCapabilityIsOneLineNamingIt) {
+  const CliRun r = RunProgram(
+      {OBSVERIFY_USER_MODEL_CLI, "simulate", "--model", "decay", "--solver", "rosenbrock4"}, "rb4");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err,
+            "obsverify: error: model 'decay' has no jacobian (needed by solver rosenbrock4)\n");
+}
+
+TEST(UserModelCli, AWrongVersionRegistrationStopsEveryCommand) {
+  for (const char* command : {"models", "simulate"}) {
+    const CliRun r = RunProgram({OBSVERIFY_WRONG_VERSION_CLI, command}, command);
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_EQ(r.out, "");
+    EXPECT_EQ(r.err, "obsverify: error: model 'wrong_version' was built against model interface " +
+                         std::to_string(kModelApiVersion + 1) + ", this obsverify has " +
+                         std::to_string(kModelApiVersion) + ": rebuild it against this package\n");
+  }
+}
+
+}  // namespace
+}  // namespace obsverify
