@@ -37,22 +37,24 @@ step(${CMAKE_COMMAND} --build ${work}/build)
 step(${work}/build/own_model)
 
 # The C++ route (obsverify_add_executable): cart_verify is obsverify's command line with the
-# cart registered as cart_cpp. check(<exit status> <regex> <arguments...>): the run of
-# cart_verify with the arguments ends with that status, and its standard output and error
-# together match the regular expression. A new check is one more call.
-function(check status regex)
+# cart registered as cart_cpp. check(<exit status> "<regex>[;<regex>...]" <arguments...>): the
+# run of cart_verify with the arguments ends with that status, and its standard output and
+# error together match every regular expression. A new check is one more call.
+function(check status regexes)
   execute_process(COMMAND ${work}/build/cart_verify ${ARGN} WORKING_DIRECTORY ${work}
                   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT rc STREQUAL "${status}")
     message(FATAL_ERROR "cart_verify ${ARGN}: exit ${rc}, expected ${status}\n${out}${err}")
   endif()
-  if(NOT "${out}${err}" MATCHES "${regex}")
-    message(FATAL_ERROR "cart_verify ${ARGN}: output does not match '${regex}'\n${out}${err}")
-  endif()
+  foreach(regex IN LISTS regexes)
+    if(NOT "${out}${err}" MATCHES "${regex}")
+      message(FATAL_ERROR "cart_verify ${ARGN}: output does not match '${regex}'\n${out}${err}")
+    endif()
+  endforeach()
 endfunction()
 
 check(0 "(^|\n)cart_cpp: cart with Coulomb friction" models)
-check(0 "\"status\": \"ok\".*\"ise\": [0-9]"
+check(0 "\"status\": \"ok\";\"ise\": [0-9]"
       simulate --model cart_cpp --solver euler --dt 1e-3 --T 2 --json)
 check(2 "^obsverify: error: model 'cart_cpp' has no jacobian \\(needed by solver rosenbrock4\\)\n$"
       simulate --model cart_cpp --solver rosenbrock4)
