@@ -11,7 +11,10 @@ add_library(obsverify_solvers simulate.cc simulate_ii.cc simulate_sta.cc simulat
                               simulate_fused.cc lane_euler_sta.cc departure_runs.cc vector_math.cc
                               reference_sample_cache.cc model_registry.cc
                               option_parameters.cc pendulum_model.cc relay_model.cc
-                              file_model.cc)
+                              file_model.cc file_system.cc file_model_tap.cc
+                              file_model_run_1.cc file_model_run_2.cc file_model_run_3.cc
+                              file_model_run_4.cc file_model_run_5.cc file_model_run_6.cc
+                              file_model_run_7.cc file_model_run_8.cc)
 # The fused realisation (docs/model.md §4): this one translation unit contracts a*b + c into
 # FMA; it renames the project's namespace (see the file) so it shares no symbol with the pinned
 # build, and runs only where CpuHasFma(). x86-64 needs -mfma for the instruction; AArch64 has
