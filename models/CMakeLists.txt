@@ -1,6 +1,7 @@
 add_library(obsverify_models field_message.cc loop_config.cc parameter_docs.cc loop_parameters.cc
                              parameter_fields.cc reference.cc
-                             reference_samples.cc relay.cc expression_program.cc
+                             reference_samples.cc relay.cc expression_parser.cc
+                             expression_compiler.cc expression_program.cc
                              model_file.cc)
 obsverify_layer(obsverify_models models)
 # The model-file loader reads TOML (models/model_file.cc); the fuzz build uses toml++

@@ -68,7 +68,7 @@ struct SwitchHold {
   double override_value = 0;
 };
 
-enum class Opcode : std::uint8_t;  // the instruction set: models/expression_program.cc
+enum class Opcode : std::uint8_t;  // the instruction set: models/expression_opcode.h
 
 struct Instruction {
   Opcode op{};
