@@ -43,7 +43,9 @@ FileSystemCore::FileSystemCore(const ModelFile* file, std::span<const double> pa
   int next = 4;
   for (std::size_t i = 0; i < sites.size(); ++i) {
     if (!sites[i].dynamics) {
-      free_site_[i] = sites[i].kind != SwitchKind::kCondition;
+      // A held side of 0 leaves a site free (models/expression_program.h), except sat, whose
+      // region 0 is its linear piece: only those need settling.
+      free_site_[i] = sites[i].kind == SwitchKind::kSat;
       has_free_sites_ |= free_site_[i] != 0;
       continue;
     }

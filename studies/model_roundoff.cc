@@ -17,6 +17,13 @@ int InitialValueRow(const Model& model, std::string_view state) {
   return -1;
 }
 
+// The "arithmetic" choice row of a model with realisations, or -1.
+int RealisationRow(const Model& model) {
+  if (!model.capabilities.realisations) return -1;
+  const int row = model.ParameterIndex("arithmetic");
+  return row >= 0 && model.parameters[row].type == ParameterType::kChoice ? row : -1;
+}
+
 double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
@@ -39,6 +46,7 @@ bool ModelRoundoffOptions::IsValid(std::string* error) const {
 }
 
 std::string ModelRoundoffMember::Label(const Model& model) const {
+  if (!realisation.empty()) return realisation;
   const std::string size_text = size == 0 ? "1ulp" : fmt::format("{:g}", size);
   return fmt::format("{}{}{}", model.states[state].name, sign > 0 ? "+" : "-", size_text);
 }
@@ -46,6 +54,11 @@ std::string ModelRoundoffMember::Label(const Model& model) const {
 std::unique_ptr<ModelConfig> ModelRoundoffMember::Apply(const ModelConfig& base,
                                                         double scale) const {
   std::unique_ptr<ModelConfig> c = base.Clone();
+  if (!realisation.empty()) {
+    const int row = RealisationRow(base.model());
+    if (row >= 0) c->SetText(row, realisation);
+    return c;
+  }
   TimedKick kick = KickAt(0, state, size, sign);
   kick.scale = scale;
   const int row = InitialValueRow(base.model(), base.model().states[state].name);
@@ -64,7 +77,18 @@ std::vector<ModelRoundoffMember> ModelRoundoffMembers(const Model& model,
   for (std::size_t s = 0; s < model.states.size(); ++s) {
     if (!model.states[s].kickable) continue;
     for (double m : o.magnitudes)
-      for (double sign : {1.0, -1.0}) out.push_back({static_cast<int>(s), m, sign});
+      for (double sign : {1.0, -1.0}) out.push_back({static_cast<int>(s), m, sign, {}});
+  }
+  if (const int row = RealisationRow(model); row >= 0) {
+    const ParameterRow& r = model.parameters[row];
+    std::string_view rest = r.choices;
+    while (!rest.empty()) {
+      const std::size_t comma = rest.find(',');
+      const std::string_view word = rest.substr(0, comma);
+      if (word != r.default_text) out.push_back({0, 0, 1, std::string(word)});
+      if (comma == std::string_view::npos) break;
+      rest.remove_prefix(comma + 1);
+    }
   }
   if (note != nullptr)
     *note = model.capabilities.realisations
