@@ -17,7 +17,7 @@
 #include "studies/spec/expression.h"
 #include "studies/spec/study_file.h"
 #include "studies/spec/toml_reader.h"
-#include "studies/spec/toml_text.h"
+#include "io/toml_text.h"
 #include "tests/cli_run.h"
 #include "verify/claims_file.h"
 

@@ -1,6 +1,6 @@
 # The study-file language: TOML reading, studies as data, measures, expressions, formulas.
 add_library(obsverify_spec published_value.cc expression.cc formulas.cc measure.cc study.cc
-                           toml_text.cc user_text.cc toml_reader.cc study_file.cc map_spec.cc
+                           user_text.cc toml_reader.cc study_file.cc map_spec.cc
                            parameter_keys.cc roundoff_parameters.cc model_entries.cc
                            model_study.cc)
 obsverify_layer(obsverify_spec studies/spec)

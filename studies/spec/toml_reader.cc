@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "io/input_file.h"
-#include "studies/spec/toml_text.h"
+#include "io/toml_text.h"
 #include "studies/spec/user_text.h"
 
 namespace obsverify {

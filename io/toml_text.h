@@ -20,7 +20,7 @@
 
 namespace obsverify {
 
-// Deepest value a study or claims file may hold (docs/study_format.md).
+// Deepest value a study, claims or model file may hold (docs/study_format.md).
 inline constexpr long kMaxTomlDepth = 256;
 
 // True when the text is valid UTF-8, has non-ASCII only inside strings and comments, every

@@ -1,4 +1,4 @@
-#include "studies/spec/toml_text.h"
+#include "io/toml_text.h"
 
 #include <cstddef>
 #include <cstdint>
