@@ -88,22 +88,23 @@ int ExpressionCompiler::EmitCall(const ExprNode& n, const std::vector<int>& slot
                                  const ExprTree& tree, std::string_view text,
                                  std::string_view where, bool dynamics) {
   const int a = slot[n.arg[0]];
+  const std::string_view name = ExprName(n, text);
   for (const UnaryFunction& f : kSmooth)
-    if (n.name == f.name) return Emit(f.op, a);
+    if (name == f.name) return Emit(f.op, a);
   const std::string arg_text(NodeText(tree, n.arg[0], text));
-  if (n.name == "abs")
+  if (name == "abs")
     return Emit(Opcode::kAbs, a, -1, -1, Site(SwitchKind::kAbs, a, arg_text, where, dynamics));
-  if (n.name == "sign")
+  if (name == "sign")
     return Emit(Opcode::kSign, a, -1, -1, Site(SwitchKind::kSign, a, arg_text, where, dynamics));
-  if (n.name == "sat")
+  if (name == "sat")
     return Emit(Opcode::kSat, a, -1, -1, Site(SwitchKind::kSat, a, arg_text, where, dynamics));
   const int b = slot[n.arg[1]];
-  if (n.name == "min" || n.name == "max") {
+  if (name == "min" || name == "max") {
     const int w = Emit(Opcode::kSub, a, b);
     const int site =
         Site(SwitchKind::kMinMax, w, arg_text + " - " + std::string(NodeText(tree, n.arg[1], text)),
              where, dynamics);
-    return Emit(n.name == "min" ? Opcode::kMin : Opcode::kMax, a, b, -1, site);
+    return Emit(name == "min" ? Opcode::kMin : Opcode::kMax, a, b, -1, site);
   }
   // if(c, x, y): a comparison as condition is already its own site.
   const int site = IsComparison(tree.nodes[n.arg[0]].kind)
@@ -123,13 +124,13 @@ int ExpressionCompiler::Compile(const ExprTree& tree, std::string_view text, std
         slot[i] = Emit(Opcode::kConst, -1, -1, -1, -1, n.value);
         break;
       case ExprKind::kSymbol:
-        if (n.name == "pi") {
+        if (ExprName(n, text) == "pi") {
           slot[i] = Emit(Opcode::kConst, -1, -1, -1, -1, std::numbers::pi);
           break;
         }
-        slot[i] = lookup(n.name);
+        slot[i] = lookup(ExprName(n, text));
         if (slot[i] < 0) {
-          *error = "unknown symbol '" + std::string(n.name) + "'";
+          *error = "unknown symbol '" + std::string(ExprName(n, text)) + "'";
           return -1;
         }
         break;

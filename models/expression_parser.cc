@@ -213,7 +213,8 @@ int Parser::NameOrCall(int depth) {
   if (!At("(")) {
     if (arity > 0) return Fail(begin, "function '" + std::string(name) + "' needs its arguments");
     const int n = Add(ExprKind::kSymbol, begin);
-    tree_->nodes[n].name = name;
+    tree_->nodes[n].name_begin = static_cast<std::uint32_t>(begin);
+    tree_->nodes[n].name_length = static_cast<std::uint32_t>(name.size());
     return n;
   }
   if (arity == 0)
@@ -242,7 +243,8 @@ int Parser::NameOrCall(int depth) {
   ExprNode& node = tree_->nodes[n];
   node.arg[2] = args[2];
   node.arg_count = count;
-  node.name = name;
+  node.name_begin = static_cast<std::uint32_t>(begin);
+  node.name_length = static_cast<std::uint32_t>(name.size());
   return n;
 }
 

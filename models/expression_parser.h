@@ -36,10 +36,17 @@ struct ExprNode {
   ExprKind kind = ExprKind::kNumber;
   std::int32_t arg[3] = {-1, -1, -1};  // operand nodes (a call's arguments)
   std::int32_t arg_count = 0;
-  double value = 0;                  // kNumber
-  std::string_view name;             // kSymbol, kCall: points into the parsed text
-  std::uint32_t begin = 0, end = 0;  // the node's characters in the text, for messages
+  double value = 0;  // kNumber
+  // kSymbol, kCall: where the name is in the text (offsets, so that the tree stays valid
+  // when the string holding the text moves).
+  std::uint32_t name_begin = 0, name_length = 0;
+  std::uint32_t begin = 0, end = 0;  // the node's characters in the text, with parentheses
 };
+
+// The name of a kSymbol or kCall node of a tree parsed from `text`.
+inline std::string_view ExprName(const ExprNode& n, std::string_view text) {
+  return text.substr(n.name_begin, n.name_length);
+}
 
 // A parsed expression: nodes[root] is the whole; every operand precedes its parent.
 struct ExprTree {
