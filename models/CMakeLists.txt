@@ -4,6 +4,8 @@ add_library(obsverify_models field_message.cc loop_config.cc parameter_docs.cc l
                              expression_compiler.cc expression_program.cc
                              model_file.cc)
 obsverify_layer(obsverify_models models)
+# A model file is read with the bounded reader and the TOML text check of io/.
+target_link_libraries(obsverify_models PRIVATE obsverify_io)
 # The model-file loader reads TOML (models/model_file.cc); the fuzz build uses toml++
 # header-only, as the study-file reader does (studies/spec/CMakeLists.txt).
 if(OBSVERIFY_FUZZ)

@@ -106,21 +106,62 @@ inline double Value(const Instruction& in, const double* s, const SwitchHold* ho
   return 0;
 }
 
-// The derivative row of one instruction: g[dst] from the rows of its operands. `v` is the
-// instruction's value (already in slots[in.dst]).
+// f'(a) of an instruction of one operand (of its held piece), or false for another one.
+bool Slope(const Instruction& in, double a, double v, const SwitchHold* hold, double* slope) {
+  switch (in.op) {
+    case Opcode::kNeg:
+      *slope = -1.0;
+      return true;
+    case Opcode::kSin:
+      *slope = std::cos(a);
+      return true;
+    case Opcode::kCos:
+      *slope = -std::sin(a);
+      return true;
+    case Opcode::kTan:
+      *slope = 1.0 + v * v;
+      return true;
+    case Opcode::kExp:
+      *slope = v;
+      return true;
+    case Opcode::kLog:
+      *slope = 1.0 / a;
+      return true;
+    case Opcode::kTanh:
+      *slope = 1.0 - v * v;
+      return true;
+    case Opcode::kSqrt:
+      *slope = 0.5 / v;
+      return true;
+    case Opcode::kAbs: {
+      const int side = HeldSide(in, hold);
+      *slope = side != 0 ? side : FreeSign(a);
+      return true;
+    }
+    case Opcode::kSat: {
+      const bool linear = hold != nullptr ? HeldSide(in, hold) == 0 : !(a > 1 || a < -1);
+      *slope = linear ? 1.0 : 0.0;
+      return true;
+    }
+    default:
+      return false;
+  }
+}
+
+// The derivative row of one instruction, g[dst] from the rows of its operands; its value is
+// already in s[in.dst].
 void Derivative(const Instruction& in, const double* s, const SwitchHold* hold, double* g, int w) {
   double* d = g + static_cast<std::ptrdiff_t>(in.dst) * w;
   const double* da = in.a >= 0 ? g + static_cast<std::ptrdiff_t>(in.a) * w : nullptr;
   const double* db = in.b >= 0 ? g + static_cast<std::ptrdiff_t>(in.b) * w : nullptr;
   const double* dc = in.c >= 0 ? g + static_cast<std::ptrdiff_t>(in.c) * w : nullptr;
   const double a = in.a >= 0 ? s[in.a] : 0, b = in.b >= 0 ? s[in.b] : 0, v = s[in.dst];
-  // f'(a) * da, for the functions of one argument.
-  auto chain = [&](double f1) {
-    for (int k = 0; k < w; ++k) d[k] = f1 * da[k];
-  };
-  auto copy = [&](const double* from) {
-    for (int k = 0; k < w; ++k) d[k] = from[k];
-  };
+  double slope = 0;
+  if (Slope(in, a, v, hold, &slope)) {
+    for (int k = 0; k < w; ++k) d[k] = slope * da[k];
+    return;
+  }
+  const double* pick = nullptr;  // min, max and if: the derivative of the operand taken
   switch (in.op) {
     case Opcode::kAdd:
       for (int k = 0; k < w; ++k) d[k] = da[k] + db[k];
@@ -136,54 +177,10 @@ void Derivative(const Instruction& in, const double* s, const SwitchHold* hold, 
       return;
     case Opcode::kPow:
       // A constant exponent (in these directions) keeps (-2)^2 differentiable: b a^(b-1) da.
-      for (int k = 0; k < w; ++k) {
-        if (db[k] == 0) {
-          d[k] = da[k] == 0 ? 0.0 : b * std::pow(a, b - 1) * da[k];
-        } else {
-          d[k] = v * (db[k] * std::log(a) + b * da[k] / a);
-        }
-      }
-      return;
-    case Opcode::kNeg:
-      chain(-1.0);
-      return;
-    case Opcode::kSin:
-      chain(std::cos(a));
-      return;
-    case Opcode::kCos:
-      chain(-std::sin(a));
-      return;
-    case Opcode::kTan:
-      chain(1.0 + v * v);
-      return;
-    case Opcode::kExp:
-      chain(v);
-      return;
-    case Opcode::kLog:
-      chain(1.0 / a);
-      return;
-    case Opcode::kTanh:
-      chain(1.0 - v * v);
-      return;
-    case Opcode::kSqrt:
-      chain(0.5 / v);
-      return;
-    case Opcode::kAbs: {
-      const int side = HeldSide(in, hold);
-      chain(side != 0 ? side : FreeSign(a));
-      return;
-    }
-    case Opcode::kSat: {
-      const bool linear = hold != nullptr ? HeldSide(in, hold) == 0 : !(a > 1 || a < -1);
-      chain(linear ? 1.0 : 0.0);
-      return;
-    }
-    case Opcode::kMin:
-    case Opcode::kMax:
-      copy(TakesA(in, a, b, hold) ? da : db);
-      return;
-    case Opcode::kIf:
-      copy(a != 0 ? db : dc);
+      for (int k = 0; k < w; ++k)
+        d[k] = db[k] != 0   ? v * (db[k] * std::log(a) + b * da[k] / a)
+               : da[k] == 0 ? 0.0
+                            : b * std::pow(a, b - 1) * da[k];
       return;
     case Opcode::kFma:
       for (int k = 0; k < w; ++k) d[k] = da[k] * b + a * db[k] + dc[k];
@@ -194,10 +191,17 @@ void Derivative(const Instruction& in, const double* s, const SwitchHold* hold, 
     case Opcode::kFnma:
       for (int k = 0; k < w; ++k) d[k] = dc[k] - da[k] * b - a * db[k];
       return;
+    case Opcode::kMin:
+    case Opcode::kMax:
+      pick = TakesA(in, a, b, hold) ? da : db;
+      break;
+    case Opcode::kIf:
+      pick = a != 0 ? db : dc;
+      break;
     default:
-      for (int k = 0; k < w; ++k) d[k] = 0;
-      return;  // constants, sign, comparisons
+      break;  // constants, sign, comparisons: 0
   }
+  for (int k = 0; k < w; ++k) d[k] = pick != nullptr ? pick[k] : 0.0;
 }
 
 }  // namespace

@@ -368,5 +368,410 @@ TEST(ExpressionProgram, Limits) {
             "(kMaxProgramInstructions)");
 }
 
+// ---- the loader ----
+
+std::string ReadSource(const std::string& relative) {
+  std::string path = std::string(OBSVERIFY_SOURCE_DIR) + "/" + relative;
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  EXPECT_NE(f, nullptr) << path;
+  std::string text;
+  if (f == nullptr) return text;
+  char buf[4096];
+  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) text.append(buf, n);
+  std::fclose(f);
+  return text;
+}
+
+std::string Cart() { return ReadSource("examples/own_model/cart.toml"); }
+
+std::string Replace(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+// The load error of `text`, or "(loaded)".
+std::string LoadError(const std::string& text, const std::string& name = "cart.toml") {
+  std::string error;
+  if (ParseModelFile(text, name, &error) != nullptr) return "(loaded)";
+  return error;
+}
+
+// A one-state model with `extra` appended.
+std::string Small(const std::string& equations = "x = \"-x\"", const std::string& extra = "") {
+  return "[model]\nname = \"small\"\n[states]\nx = 1.0\n[equations]\n" + equations +
+         "\n[metrics]\nise = \"x^2\"\n" + extra;
+}
+
+TEST(ModelFile, LoadsCart) {
+  std::string error;
+  const auto f =
+      LoadModelFile(std::string(OBSVERIFY_SOURCE_DIR) + "/examples/own_model/cart.toml", &error);
+  ASSERT_NE(f, nullptr) << error;
+  EXPECT_EQ(f->name, "cart");
+  EXPECT_TRUE(f->path.ends_with("examples/own_model/cart.toml"));
+  EXPECT_EQ(f->t_slot, 0);
+  ASSERT_EQ(f->states.size(), 4u);
+  ASSERT_EQ(f->parameters.size(), 9u);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(f->states[static_cast<std::size_t>(i)].slot, 1 + i);
+  for (int i = 0; i < 9; ++i) EXPECT_EQ(f->parameters[static_cast<std::size_t>(i)].slot, 5 + i);
+  EXPECT_EQ(f->program.input_count(), 14);
+  EXPECT_EQ(f->parameters[0].name, "m");
+  EXPECT_EQ(f->parameters[0].unit, "kg");
+  EXPECT_TRUE(f->parameters[0].positive);
+  EXPECT_EQ(f->parameters[1].min, 0.0);
+  EXPECT_EQ(f->states[2].initial, 0.05);
+  EXPECT_EQ(f->states[3].help, "observer's velocity estimate");
+  EXPECT_TRUE(f->states[0].kickable);
+  EXPECT_EQ(f->states[0].derivative_slot, f->states[1].slot);  // x1' = x2
+  ASSERT_EQ(f->outputs.size(), 6u);
+  ASSERT_EQ(f->metrics.size(), 4u);
+  EXPECT_EQ(f->metrics[1].name, "itae");
+  const auto sites = f->program.sites();
+  ASSERT_EQ(sites.size(), 4u);
+  EXPECT_EQ(sites[0].kind, SwitchKind::kSign);
+  EXPECT_EQ(sites[0].text, "x2");
+  EXPECT_EQ(sites[0].where, "equation x2");
+  EXPECT_EQ(sites[0].witness_slot, f->states[1].slot);
+  EXPECT_EQ(sites[1].text, "eo");
+  EXPECT_EQ(sites[1].where, "equation xh1");
+  EXPECT_EQ(sites[2].where, "equation xh2");
+  EXPECT_EQ(sites[1].witness_slot, f->outputs[2].slot);
+  EXPECT_EQ(sites[3].kind, SwitchKind::kAbs);
+  EXPECT_EQ(sites[3].where, "metric itae");
+  EXPECT_TRUE(sites[0].dynamics && sites[1].dynamics && sites[2].dynamics);
+  EXPECT_FALSE(sites[3].dynamics);
+  ASSERT_TRUE(f->sliding.has_value());
+  EXPECT_EQ(f->sliding->surface, "eo");
+  EXPECT_EQ(f->sliding->surface_slot, f->outputs[2].slot);
+  EXPECT_EQ(f->sliding->sites, (std::vector<std::int32_t>{1, 2}));
+  EXPECT_EQ(f->sliding->project_state, 2);
+  EXPECT_FALSE(f->invariant.has_value());
+
+  // Without `project` the default is the last state the surface reads: xh1 (eo = xh1 - x1).
+  const auto g = ParseModelFile(Replace(Cart(), "project = \"xh1\"", ""), "cart.toml", &error);
+  ASSERT_NE(g, nullptr) << error;
+  EXPECT_EQ(g->sliding->project_state, 2);
+}
+
+TEST(ModelFile, CartValues) {
+  std::string error;
+  const auto f = ParseModelFile(Cart(), "cart.toml", &error);
+  ASSERT_NE(f, nullptr) << error;
+  std::vector<double> s(static_cast<std::size_t>(f->program.slot_count()), 0.0);
+  const double t = 0.3, x1 = 0.1, x2 = -0.2, xh1 = 0.15, xh2 = 0.4;
+  s[0] = t;
+  s[1] = x1, s[2] = x2, s[3] = xh1, s[4] = xh2;
+  for (const ModelFileParameter& p : f->parameters) s[static_cast<std::size_t>(p.slot)] = p.value;
+  f->program.Evaluate(ExpressionRealisation::kPlain, nullptr, s.data());
+  const double m = 1.0, b = 0.5, Fc = 0.3, k1 = 2.0, k2 = 20.0, kp = 25.0, kd = 10.0, A = 1.0,
+               w = 2.0;
+  const double r = A * std::sin(w * t), rdot = A * w * std::cos(w * t);
+  const double u = kp * (r - x1) + kd * (rdot - xh2);
+  auto at = [&](int slot) { return s[static_cast<std::size_t>(slot)]; };
+  EXPECT_EQ(at(f->outputs[3].slot), u);
+  EXPECT_EQ(at(f->states[1].derivative_slot), (u - b * x2 - Fc * -1.0) / m);
+  EXPECT_EQ(at(f->states[2].derivative_slot), xh2 - k1 * 1.0);
+  EXPECT_EQ(at(f->states[3].derivative_slot), (u - b * xh2) / m - k2 * 1.0);
+  EXPECT_EQ(at(f->metrics[1].integrand_slot), t * std::fabs(x1 - r));
+}
+
+// The Jacobian of the cart's equations (directions: the 4 states, then t) against central
+// differences, on the smooth piece held at each point's own sides.
+TEST(ModelFile, CartDualMatchesFiniteDifferences) {
+  std::string error;
+  const auto f = ParseModelFile(Cart(), "cart.toml", &error);
+  ASSERT_NE(f, nullptr) << error;
+  const ExpressionProgram& p = f->program;
+  const int w = 5;
+  const double points[][5] = {
+      {0.3, 0.1, -0.2, 0.15, 0.4}, {1.7, -0.5, 0.8, -0.45, 0.2}, {4.2, 0.9, 0.05, 1.2, -0.7}};
+  for (const auto& point : points) {
+    auto fill = [&](std::vector<double>* s) {
+      s->assign(static_cast<std::size_t>(p.slot_count()), 0.0);
+      for (int i = 0; i < 5; ++i) (*s)[static_cast<std::size_t>(i)] = point[i];
+      for (const ModelFileParameter& q : f->parameters)
+        (*s)[static_cast<std::size_t>(q.slot)] = q.value;
+    };
+    std::vector<double> s;
+    fill(&s);
+    p.Evaluate(ExpressionRealisation::kPlain, nullptr, s.data());
+    std::vector<std::int8_t> side(p.sites().size());
+    for (std::size_t i = 0; i < side.size(); ++i)
+      side[i] = p.FreeSide(static_cast<int>(i), s.data());
+    const SwitchHold hold{side, {}, 0};
+    std::vector<double> g(static_cast<std::size_t>(p.slot_count() * w), 0.0);
+    for (int j = 0; j < 4; ++j) g[static_cast<std::size_t>((1 + j) * w + j)] = 1;
+    g[4] = 1;  // t
+    p.EvaluateDual(ExpressionRealisation::kPlain, &hold, s.data(), g.data(), w);
+    for (int dir = 0; dir < w; ++dir) {
+      const int slot = dir < 4 ? 1 + dir : 0;
+      const double h = 1e-6;
+      std::vector<double> up, down;
+      fill(&up);
+      fill(&down);
+      up[static_cast<std::size_t>(slot)] += h;
+      down[static_cast<std::size_t>(slot)] -= h;
+      p.Evaluate(ExpressionRealisation::kPlain, &hold, up.data());
+      p.Evaluate(ExpressionRealisation::kPlain, &hold, down.data());
+      for (const ModelFileState& st : f->states) {
+        const auto d = static_cast<std::size_t>(st.derivative_slot);
+        const double fd = (up[d] - down[d]) / (2 * h);
+        EXPECT_NEAR(g[d * w + static_cast<std::size_t>(dir)], fd,
+                    1e-6 * std::max(1.0, std::fabs(fd)))
+            << st.name << "' along direction " << dir;
+      }
+    }
+  }
+}
+
+TEST(ModelFile, LoadsRelay) {
+  std::string error;
+  const auto f =
+      LoadModelFile(std::string(OBSVERIFY_SOURCE_DIR) + "/tests/data/models/relay.toml", &error);
+  ASSERT_NE(f, nullptr) << error;
+  EXPECT_EQ(f->name, "relay_file");
+  ASSERT_EQ(f->states.size(), 1u);
+  EXPECT_EQ(f->states[0].slot, 1);
+  EXPECT_EQ(f->parameters[2].slot, 4);
+  ASSERT_EQ(f->program.sites().size(), 1u);
+  EXPECT_EQ(f->program.sites()[0].where, "output u");
+  EXPECT_TRUE(f->program.sites()[0].dynamics);
+  ASSERT_TRUE(f->invariant.has_value());
+  EXPECT_EQ(f->invariant->text, "x = 0");
+  EXPECT_EQ(f->invariant->lhs_slot, 1);
+  ASSERT_TRUE(f->sliding.has_value());
+  EXPECT_EQ(f->sliding->surface_slot, 1);
+  EXPECT_EQ(f->sliding->sites, (std::vector<std::int32_t>{0}));
+  EXPECT_EQ(f->sliding->project_state, 0);
+  std::vector<double> s(static_cast<std::size_t>(f->program.slot_count()), 0.0);
+  s[1] = 0.5;
+  s[2] = 1.0;
+  f->program.Evaluate(ExpressionRealisation::kPlain, nullptr, s.data());
+  EXPECT_EQ(s[static_cast<std::size_t>(f->states[0].derivative_slot)], -1.0);
+  EXPECT_EQ(s[static_cast<std::size_t>(f->invariant->rhs_slot)], 0.0);
+}
+
+TEST(ModelFile, SchemaVariants) {
+  std::string error;
+  // "x'" as the key, a bare initial value, kick = false, outputs in any order.
+  const auto f = ParseModelFile(
+      "[model]\nname = \"v\"\n[parameters]\nk = 2\n[states]\nx = { initial = 1, kick = false }\n"
+      "y = 3\n[equations]\n\"x'\" = \"-k*a\"\n\"y'\" = \"b\"\n[outputs]\na = \"b + 1\"\n"
+      "b = { value = \"2*x\", unit = \"m\" }\n[metrics]\nj = { integrand = \"a\" }\n",
+      "v.toml", &error);
+  ASSERT_NE(f, nullptr) << error;
+  EXPECT_FALSE(f->states[0].kickable);
+  EXPECT_TRUE(f->states[1].kickable);
+  EXPECT_EQ(f->parameters[0].value, 2.0);
+  EXPECT_EQ(f->outputs[1].unit, "m");
+  std::vector<double> s(static_cast<std::size_t>(f->program.slot_count()), 0.0);
+  s[1] = 1, s[2] = 3, s[3] = 2;
+  f->program.Evaluate(ExpressionRealisation::kPlain, nullptr, s.data());
+  EXPECT_EQ(s[static_cast<std::size_t>(f->states[0].derivative_slot)], -6.0);
+  EXPECT_EQ(s[static_cast<std::size_t>(f->metrics[0].integrand_slot)], 3.0);
+}
+
+TEST(ModelFile, ExpressionErrorsNameFileLineAndExpression) {
+  EXPECT_EQ(LoadError(Replace(Cart(), "Fc*sign(x2)", "Fcc*sign(x2)")),
+            "cart.toml:32: equation x2: unknown symbol 'Fcc' in '(u - b*x2 - Fcc*sign(x2)) / m'");
+  EXPECT_EQ(LoadError(Replace(Cart(), "Fc*sign(x2)", "Fc*sign(x2, 1)")),
+            "cart.toml:32: equation x2: sign takes 1 argument, given 2 in "
+            "'(u - b*x2 - Fc*sign(x2, 1)) / m'");
+  EXPECT_EQ(LoadError(Replace(Cart(), "\"xh1 - x1\"", "\"xh1 - * x1\"")),
+            "cart.toml:39: output eo: unexpected '*' at column 7 in 'xh1 - * x1'");
+  EXPECT_EQ(
+      LoadError(Replace(Cart(), "\"t*abs(e1)\"", "\"t*abs(e1\"")),
+      "cart.toml:46: metric itae: unexpected end, expected ',' or ')' at column 9 in 't*abs(e1'");
+  EXPECT_EQ(LoadError(Replace(Cart(), "\"e1^2\"", "\"ise_e2\"")),
+            "cart.toml:45: metric ise: unknown symbol 'ise_e2' in 'ise_e2'");
+  const std::string long_text(150, 'q');
+  EXPECT_EQ(LoadError(Replace(Cart(), "\"e1^2\"", "\"" + long_text + "\"")),
+            "cart.toml:45: metric ise: unknown symbol '" + long_text + "' in '" +
+                std::string(100, 'q') + "...'");
+}
+
+TEST(ModelFile, OutputCycles) {
+  // An output may read one declared after it.
+  EXPECT_EQ(LoadError(Replace(Cart(), "\"x1 - r\"", "\"x1 - e2\"")), "(loaded)");
+  const std::string cycle = Replace(Replace(Cart(), "\"xh1 - x1\"", "\"xh1 - u\""),
+                                    "kd*(rdot - xh2)", "kd*(rdot - xh2) + eo");
+  EXPECT_EQ(LoadError(cycle), "cart.toml:39: output cycle eo -> u -> eo");
+  EXPECT_EQ(LoadError(Small("x = \"a\"", "[outputs]\na = \"b\"\nb = \"c\"\nc = \"a\"\n")),
+            "cart.toml:10: output cycle a -> b -> c -> a");
+  EXPECT_EQ(LoadError(Small("x = \"a\"", "[outputs]\na = \"a + 1\"\n")),
+            "cart.toml:10: output cycle a -> a");
+}
+
+TEST(ModelFile, SchemaErrors) {
+  EXPECT_EQ(LoadError(Replace(Cart(), "xh2 = \"(u - b*xh2) / m - k2*sign(eo)\"", "")),
+            "cart.toml:28: state xh2 has no equation");
+  EXPECT_EQ(LoadError(Replace(Cart(), "value = 1.0, unit = \"kg\"", "value = inf, unit = \"kg\"")),
+            "cart.toml:14: parameter m: 'value' must be finite, not inf");
+  EXPECT_EQ(LoadError(Replace(Cart(), "value = 1.0, unit = \"kg\"", "value = nan, unit = \"kg\"")),
+            "cart.toml:14: parameter m: 'value' must be finite, not nan");
+  EXPECT_EQ(LoadError(Small("x = \"-k*x\"", "[parameters]\nk = -inf\n")),
+            "cart.toml:10: parameter k must be finite, not inf");
+  EXPECT_EQ(LoadError(Replace(Cart(), "value = 0.5, unit", "value = -0.5, unit")),
+            "cart.toml:15: parameter b: value -0.5 is below its min 0");
+  EXPECT_EQ(LoadError(Replace(Cart(), "value = 1.0, unit = \"kg\"", "value = 0, unit = \"kg\"")),
+            "cart.toml:14: parameter m: value 0 is not positive");
+  EXPECT_EQ(LoadError(Small("x = \"-k*x\"", "[parameters]\nk = { value = 3, max = 2.5 }\n")),
+            "cart.toml:10: parameter k: value 3 is above its max 2.5");
+  EXPECT_EQ(LoadError(Small("x = \"-k*x\"", "[parameters]\nk = \"3\"\n")),
+            "cart.toml:10: parameter k must be a number");
+  EXPECT_EQ(LoadError(Small("x = \"-x\"\ny = \"1\"")),
+            "cart.toml:7: equation 'y': 'y' is not a state");
+  EXPECT_EQ(LoadError(Small("x = \"-x\"\n\"x'\" = \"1\"")),
+            "cart.toml:7: equation 'x'': state x already has an equation (line 6)");
+  EXPECT_EQ(LoadError(Small("x = 1")), "cart.toml:6: equation x must be a string");
+  EXPECT_EQ(
+      LoadError(Replace(Cart(), "[sliding]", "[slidings]")),
+      "cart.toml:52: unknown table 'slidings' (allowed: model, parameters, states, equations, "
+      "outputs, metrics, sliding)");
+  EXPECT_EQ(LoadError(Replace(Cart(), "unit = \"kg\"", "units = \"kg\"")),
+            "cart.toml:14: parameter m: unknown key 'units' (allowed: value, unit, help, min, max, "
+            "positive)");
+  EXPECT_EQ(LoadError(Replace(Cart(), "initial = 0.05", "init = 0.05")),
+            "cart.toml:27: state xh1: unknown key 'init' (allowed: initial, unit, help, kick)");
+  EXPECT_EQ(LoadError(Replace(Cart(), "name = \"cart\"", "name = \"cart\"\nversion = 2")),
+            "cart.toml:11: [model]: unknown key 'version' (allowed: name, description, invariant)");
+  EXPECT_EQ(LoadError(Replace(Cart(), "name = \"cart\"", "name = \"my cart\"")),
+            "cart.toml:10: [model]: name 'my cart' must be letters, digits and '_', not starting "
+            "with a digit");
+  EXPECT_EQ(LoadError(Replace(Cart(), "[model]\nname = \"cart\"\n", "[model]\n")),
+            "cart.toml:9: [model]: missing key 'name'");
+  EXPECT_EQ(LoadError(Small("x = \"-x\"", "[outputs]\nx = \"1\"\n")),
+            "cart.toml:10: output 'x': the name is already a state");
+  EXPECT_EQ(LoadError(Small("x = \"-x\"", "[parameters]\npi = 3\n")),
+            "cart.toml:10: parameter 'pi': the name is reserved (t, pi and the functions)");
+  EXPECT_EQ(LoadError(Small("x = \"-x\"", "[outputs]\nsin = \"1\"\n")),
+            "cart.toml:10: output 'sin': the name is reserved (t, pi and the functions)");
+  EXPECT_EQ(LoadError(Small("x = \"-x\"", "[outputs]\n\"2a\" = \"1\"\n")),
+            "cart.toml:10: output '2a': a name is letters, digits and '_', not starting with a "
+            "digit");
+  EXPECT_EQ(LoadError("[model]\nname = \"e\"\n[states]\n[equations]\n[metrics]\nj = \"1\"\n"),
+            "cart.toml:3: [states]: a model needs at least one state");
+  EXPECT_EQ(
+      LoadError("[model]\nname = \"e\"\n[states]\nx = 1\n[equations]\nx = \"1\"\n[metrics]\n"),
+      "cart.toml:7: [metrics]: a model needs at least one metric");
+  EXPECT_EQ(LoadError("[model]\nname = \"e\"\n"), "cart.toml: missing table [states]");
+  EXPECT_EQ(LoadError("model = 3\n"), "cart.toml:1: 'model' must be a table [model]");
+  EXPECT_EQ(LoadError("[model]\nname = \"e\"\n[states\n"),
+            "cart.toml:3: Error while parsing table header: expected ']', saw '\\n'");
+  EXPECT_EQ(
+      LoadError("a = 1\na = 2\n"),
+      "cart.toml:2: Error while parsing key-value pair: cannot redefine existing integer 'a'");
+  // Refused before toml++ sees it (io/toml_text.h), and escaped on the way out.
+  EXPECT_EQ(LoadError("x = \xcb\x95\n"),
+            "cart.toml:1: a non-ASCII character outside a string or comment");
+  EXPECT_EQ(LoadError("a = \"\\u0001\"\x01"),
+            "cart.toml:1: Error while parsing key-value pair: expected a comment or whitespace, "
+            "saw '\\u0001'");
+  EXPECT_EQ(LoadError(Small("x = \"q\""), "bad\x1bname.toml"),
+            "bad\\x1bname.toml:6: equation x: unknown symbol 'q' in 'q'");
+}
+
+TEST(ModelFile, SlidingAndInvariantErrors) {
+  EXPECT_EQ(LoadError(Replace(Cart(), "surface = \"eo\"", "surface = \"e1\"")),
+            "cart.toml:53: sliding surface e1: no sign(e1) in the equations");
+  EXPECT_EQ(LoadError(Replace(Cart(), "surface = \"eo\"", "surface = \"k1\"")),
+            "cart.toml:53: [sliding]: surface 'k1' is not an output or a state");
+  EXPECT_EQ(LoadError(Replace(Cart(), "project = \"xh1\"", "project = \"m\"")),
+            "cart.toml:54: [sliding]: project 'm' is not a state");
+  EXPECT_EQ(LoadError(Replace(Cart(), "project = \"xh1\"", "project = \"x2\"")),
+            "cart.toml:54: [sliding]: surface eo does not depend on the state x2");
+  EXPECT_EQ(LoadError(Replace(Cart(), "project = \"xh1\"", "projected = \"xh1\"")),
+            "cart.toml:54: [sliding]: unknown key 'projected' (allowed: surface, project)");
+  EXPECT_EQ(
+      LoadError(Replace(Cart(), "name = \"cart\"", "name = \"cart\"\ninvariant = \"eo <= 0\"")),
+      "cart.toml:11: invariant: expected one '=' between two expressions, lhs = rhs in "
+      "'eo <= 0'");
+  EXPECT_EQ(
+      LoadError(Replace(Cart(), "name = \"cart\"", "name = \"cart\"\ninvariant = \"eo = 0 + \"")),
+      "cart.toml:11: invariant: unexpected end at column 10 in 'eo = 0 + '");
+  EXPECT_EQ(
+      LoadError(Replace(Cart(), "name = \"cart\"", "name = \"cart\"\ninvariant = \"eo = q\"")),
+      "cart.toml:11: invariant: unknown symbol 'q' in 'eo = q'");
+  std::string error;
+  const auto f = ParseModelFile(
+      Replace(Cart(), "name = \"cart\"", "name = \"cart\"\ninvariant = \"e1 >= 0 = u\""),
+      "cart.toml", &error);
+  ASSERT_NE(f, nullptr) << error;
+  EXPECT_EQ(f->invariant->rhs_slot, f->outputs[3].slot);
+}
+
+std::string Many(const char* table, int n, const std::string& value) {
+  std::string out = std::string("[") + table + "]\n";
+  for (int i = 0; i < n; ++i)
+    out.append("n").append(std::to_string(i)).append(" = ").append(value).append("\n");
+  return out;
+}
+
+TEST(ModelFile, Limits) {
+  EXPECT_EQ(LoadError(Small("x = \"-x\"", Many("parameters", 128, "1"))), "(loaded)");
+  EXPECT_EQ(LoadError(Small("x = \"-x\"", Many("parameters", 129, "1"))),
+            "cart.toml:138: more parameters than the limit of 128 (kMaxModelParameters)");
+  EXPECT_EQ(LoadError(Small("x = \"-x\"", Many("outputs", 256, "\"x\""))), "(loaded)");
+  EXPECT_EQ(LoadError(Small("x = \"-x\"", Many("outputs", 257, "\"x\""))),
+            "cart.toml:266: more outputs than the limit of 256 (kMaxModelOutputs)");
+  std::string states = "[model]\nname = \"s\"\n" + Many("states", 9, "1") + "[equations]\n";
+  for (int i = 0; i < 9; ++i) states.append("n").append(std::to_string(i)).append(" = \"1\"\n");
+  states += "[metrics]\nj = \"1\"\n";
+  EXPECT_EQ(LoadError(states), "cart.toml:12: more states than the limit of 8 (kMaxModelStates)");
+  EXPECT_EQ(LoadError("[model]\nname = \"s\"\n[states]\nx = 1\n[equations]\nx = \"1\"\n" +
+                      Many("metrics", 8, "\"x\"")),
+            "(loaded)");
+  EXPECT_EQ(LoadError("[model]\nname = \"s\"\n[states]\nx = 1\n[equations]\nx = \"1\"\n" +
+                      Many("metrics", 9, "\"x\"")),
+            "cart.toml:16: more metrics than the limit of 8 (kMaxModelMetrics)");
+  // 32 sites reachable from the equations load; 33 do not; sites in metrics do not count.
+  std::string signs = "0";
+  for (int i = 0; i < 32; ++i) signs += " + sign(x)";
+  EXPECT_EQ(LoadError(Small("x = \"" + signs + "\"")), "(loaded)");
+  EXPECT_EQ(LoadError(Small("x = \"" + signs + " + abs(x)\"")),
+            "cart.toml:5: [equations]: 33 switch sites are reachable from the equations, more "
+            "than the limit of 32 (kMaxSwitchSites)");
+  EXPECT_EQ(LoadError(Small("x = \"" + signs + "\"", "[outputs]\nq = \"" + signs + "\"\n")),
+            "(loaded)");
+  EXPECT_EQ(LoadError(Small("x = \"q\"", "[outputs]\nq = \"" + signs + " + sat(x)\"\n")),
+            "cart.toml:5: [equations]: 33 switch sites are reachable from the equations, more "
+            "than the limit of 32 (kMaxSwitchSites)");
+  EXPECT_EQ(LoadError(Small("x = \"" + std::string(65, '(') + "x" + std::string(65, ')') + "\"")),
+            "cart.toml:6: equation x: nested deeper than the limit of 64 levels "
+            "(kMaxExpressionDepth) at column 66 in '" +
+                std::string(65, '(') + "x" + std::string(34, ')') + "...'");
+  std::string sum = "x";
+  while (sum.size() + 2 <= kMaxExpressionChars) sum += "+x";
+  EXPECT_EQ(LoadError(Small("x = \"" + sum + "\"")), "(loaded)");
+  EXPECT_EQ(LoadError(Small("x = \"" + sum + "+x\"")),
+            "cart.toml:6: equation x: expression longer than the limit of 4096 characters "
+            "(kMaxExpressionChars) in '" +
+                sum.substr(0, 100) + "...'");
+  // 17 outputs of 2048 constants and 2047 additions pass 65536 instructions.
+  std::string ones = "1";
+  while (ones.size() + 2 <= kMaxExpressionChars) ones += "+1";
+  EXPECT_EQ(LoadError(Small("x = \"-x\"", Many("outputs", 16, "\"" + ones + "\""))), "(loaded)");
+  EXPECT_EQ(LoadError(Small("x = \"-x\"", Many("outputs", 17, "\"" + ones + "\""))),
+            "cart.toml:26: output n16: the model's program is longer than the limit of 65536 "
+            "instructions (kMaxProgramInstructions) in '" +
+                ones.substr(0, 100) + "...'");
+  const std::string big = Small() + "# " + std::string(kMaxModelFileBytes, 'c') + "\n";
+  EXPECT_EQ(LoadError(big),
+            "cart.toml: the file is larger than the limit of 1048576 bytes (kMaxModelFileBytes)");
+}
+
+TEST(ModelFile, LoadErrorsNameThePath) {
+  std::string error;
+  EXPECT_EQ(LoadModelFile("/nonexistent/cart.toml", &error), nullptr);
+  EXPECT_EQ(error, "/nonexistent/cart.toml: cannot open: No such file or directory");
+  EXPECT_EQ(LoadModelFile("/dev/null/x.toml", &error), nullptr);
+  EXPECT_EQ(error, "/dev/null/x.toml: cannot open: Not a directory");
+  EXPECT_EQ(LoadModelFile(OBSVERIFY_SOURCE_DIR, &error), nullptr);
+  EXPECT_EQ(error,
+            std::string(OBSVERIFY_SOURCE_DIR) + ": cannot read: a directory, not a regular file");
+}
+
 }  // namespace
 }  // namespace obsverify
