@@ -76,8 +76,9 @@ class FileModelConfig final : public ModelConfig {
       *error = CheckRowValue(model_->parameters[row], values_[row]);
       if (!error->empty()) return false;
     }
-    if (kick_.active() && (kick_.state < 0 || kick_.state >= static_cast<int>(model_->states.size()) ||
-                           !model_->states[kick_.state].kickable)) {
+    if (kick_.active() &&
+        (kick_.state < 0 || kick_.state >= static_cast<int>(model_->states.size()) ||
+         !model_->states[kick_.state].kickable)) {
       *error = "kick: state " + std::to_string(kick_.state) + " is not a kickable state";
       return false;
     }
@@ -161,15 +162,24 @@ std::string RowClash(const ModelFile& f) {
 ModelRunResult RunFileModelOfSize(const FileRunInput& in, const SimulationOptions& o,
                                   const ModelRecording* recording) {
   switch (in.file->states.size()) {
-    case 1: return RunFileModel<1>(in, o, recording);
-    case 2: return RunFileModel<2>(in, o, recording);
-    case 3: return RunFileModel<3>(in, o, recording);
-    case 4: return RunFileModel<4>(in, o, recording);
-    case 5: return RunFileModel<5>(in, o, recording);
-    case 6: return RunFileModel<6>(in, o, recording);
-    case 7: return RunFileModel<7>(in, o, recording);
-    case 8: return RunFileModel<8>(in, o, recording);
-    default: break;
+    case 1:
+      return RunFileModel<1>(in, o, recording);
+    case 2:
+      return RunFileModel<2>(in, o, recording);
+    case 3:
+      return RunFileModel<3>(in, o, recording);
+    case 4:
+      return RunFileModel<4>(in, o, recording);
+    case 5:
+      return RunFileModel<5>(in, o, recording);
+    case 6:
+      return RunFileModel<6>(in, o, recording);
+    case 7:
+      return RunFileModel<7>(in, o, recording);
+    case 8:
+      return RunFileModel<8>(in, o, recording);
+    default:
+      break;
   }
   ModelRunResult r;
   r.status = SimulationStatus::kFailed;
@@ -196,8 +206,8 @@ std::shared_ptr<const Model> MakeFileModel(std::shared_ptr<const ModelFile> file
   }
   m->first_initial_row = static_cast<int>(m->parameters.size());
   for (const ModelFileState& s : f.states) {
-    const std::string_view help = m->Keep(
-        "initial value of " + s.name + (s.help.empty() ? std::string() : " (" + s.help + ")"));
+    const std::string_view help = m->Keep("initial value of " + s.name +
+                                          (s.help.empty() ? std::string() : " (" + s.help + ")"));
     m->parameters.push_back(
         RealRow(m->Keep(s.name + "_0"), m->Keep(ShortestNumber(s.initial)), s.unit, help));
     m->states.push_back({s.name, s.kickable, s.help});

@@ -175,7 +175,8 @@ void FileSystemCore::OutputsAt(const FileOutputs& y, double t, const double* x,
   const FileMode* mode = y.held ? &y.mode : nullptr;
   const double sigma = mode != nullptr && mode->sliding ? SigmaOf(*mode, t, x) : 0.0;
   Run(mode, t, x, sigma, true);
-  for (std::size_t i = 0; i < file_->outputs.size(); ++i) outputs[i] = slots_[file_->outputs[i].slot];
+  for (std::size_t i = 0; i < file_->outputs.size(); ++i)
+    outputs[i] = slots_[file_->outputs[i].slot];
 }
 
 void FileSystemCore::Witnesses(const FileMode& mode, double t, const double* x, double* g) const {
@@ -267,8 +268,8 @@ FileMode FileSystemCore::AfterWitness(FileMode m, int slot, int direction) const
     if (file_->program.sites()[dynamics_[k]].kind == SwitchKind::kSat) {
       // a - 1 up: into +1; down: back to 0. a + 1 down: into -1; up: back to 0.
       const bool upper = slot == witness_[k];
-      m.side[k] = static_cast<std::int8_t>(upper ? (direction > 0 ? 1 : 0)
-                                                 : (direction < 0 ? -1 : 0));
+      m.side[k] =
+          static_cast<std::int8_t>(upper ? (direction > 0 ? 1 : 0) : (direction < 0 ? -1 : 0));
     } else {
       m.side[k] = static_cast<std::int8_t>(direction > 0 ? 1 : -1);
     }

@@ -5,7 +5,6 @@
 #include "solvers/file_model.h"
 
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <cmath>
@@ -27,7 +26,8 @@ const std::string kSource = OBSVERIFY_SOURCE_DIR;
 const std::string kRelayFile = kSource + "/tests/data/models/relay.toml";
 const std::string kCartFile = kSource + "/examples/own_model/cart.toml";
 
-// A smooth damped, forced oscillator: no switch site, so every solver takes it.
+// A smooth damped, forced oscillator: no switch site, so every solver takes it. Its gains are
+// not powers of two, so that a fused product rounds differently from a separate one.
 constexpr const char* kOscillator = R"toml(
 [model]
 name = "oscillator"
@@ -35,8 +35,8 @@ description = "a damped, forced oscillator"
 
 [parameters]
 c = 0.3
-w = 2.0
-f = 0.5
+w = 2.1
+f = 0.7
 
 [states]
 x = 1.0
@@ -173,7 +173,8 @@ TEST(FileModel, CartFileIsCartLoopBitForBitOnFixedSteps) {
     ModelRunResult got;
     const std::vector<Sample> fs = Record(*file->make(), o, &got);
     ASSERT_TRUE(got.ok()) << got.message;
-    for (int k = 0; k < 4; ++k) EXPECT_EQ(got.metrics[file->MetricIndex(metrics[k])], want.integrals[k]) << metrics[k];
+    for (int k = 0; k < 4; ++k)
+      EXPECT_EQ(got.metrics[file->MetricIndex(metrics[k])], want.integrals[k]) << metrics[k];
     ASSERT_EQ(fs.size(), cpp.size());
     const int e1 = OutputIndex(*file, "e1"), u = OutputIndex(*file, "u"),
               e2 = OutputIndex(*file, "e2");
@@ -256,7 +257,7 @@ TEST(FileModel, JacobianMatchesCentralDifferences) {
   std::string error;
   const std::shared_ptr<const ModelFile> osc = ParseModelFile(kOscillator, "osc.toml", &error);
   ASSERT_NE(osc, nullptr) << error;
-  const FileSystem<2> o(osc.get(), std::vector<double>{0.3, 2.0, 0.5},
+  const FileSystem<2> o(osc.get(), std::vector<double>{0.3, 2.1, 0.7},
                         ExpressionRealisation::kPlain, {1, 0});
   ExpectJacobianMatchesDifferences<2>(o, 0.9, {0.4, -1.2});
 
@@ -424,8 +425,7 @@ TEST(FileModel, LoadFileModelCachesByCanonicalPath) {
   std::string error;
   const Model* a = LoadFileModel(kRelayFile, &error);
   ASSERT_NE(a, nullptr) << error;
-  const Model* b =
-      LoadFileModel(kSource + "/tests/data/models/../models/./relay.toml", &error);
+  const Model* b = LoadFileModel(kSource + "/tests/data/models/../models/./relay.toml", &error);
   EXPECT_EQ(a, b);
   EXPECT_EQ(FindModel("relay_file"), a);
   std::string resolved_error;
@@ -439,8 +439,8 @@ TEST(FileModel, LoadFileModelCachesByCanonicalPath) {
                              std::filesystem::copy_options::overwrite_existing);
   error.clear();
   EXPECT_EQ(LoadFileModel((dir / "copy.toml").string(), &error), nullptr);
-  EXPECT_EQ(error, (dir / "copy.toml").string() +
-                       ": model name 'relay_file' is taken by another model");
+  EXPECT_EQ(error,
+            (dir / "copy.toml").string() + ": model name 'relay_file' is taken by another model");
   std::filesystem::remove_all(dir);
 }
 
