@@ -2,12 +2,14 @@
 // the same system: examples/own_model/cart.toml as FileSystem<4> (the flat instruction program,
 // models/expression_program.h) and own_model::CartLoop (examples/own_model/cart_loop.h), both
 // the free field with their metric outputs. The state and time move every iteration so that
-// nothing is hoisted out of the loop. docs/performance.md has the measured ratio.
+// nothing is hoisted out of the loop. docs/performance.md has the measured ratios.
 //
 //   build/bench/obsverify-bench --benchmark_filter='CartRhs'
 #include <benchmark/benchmark.h>
 
 #include <array>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -40,10 +42,9 @@ void CartRhsCpp(benchmark::State& state) {
 }
 BENCHMARK(CartRhsCpp);
 
-void CartRhsFile(benchmark::State& state) {
-  std::string error;
-  const std::shared_ptr<const ModelFile> file =
-      LoadModelFile(std::string(OBSVERIFY_SOURCE_DIR) + "/examples/own_model/cart.toml", &error);
+// Runs `file`'s free field at a moving state.
+void RunFile(benchmark::State& state, const std::shared_ptr<const ModelFile>& file,
+             const std::string& error) {
   if (file == nullptr) {
     state.SkipWithError(error.c_str());
     return;
@@ -61,7 +62,31 @@ void CartRhsFile(benchmark::State& state) {
   }
   state.counters["instructions"] = file->program.instruction_count(ExpressionRealisation::kPlain);
 }
+
+const std::string kCartPath = std::string(OBSVERIFY_SOURCE_DIR) + "/examples/own_model/cart.toml";
+
+void CartRhsFile(benchmark::State& state) {
+  std::string error;
+  RunFile(state, LoadModelFile(kCartPath, &error), error);
+}
 BENCHMARK(CartRhsFile);
+
+// The same file with its three squares written as products (e1*e1, u*u, e2*e2, as the C++
+// model writes them): what the calls of pow cost.
+void CartRhsFileProducts(benchmark::State& state) {
+  std::ifstream in(kCartPath);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string s = text.str();
+  for (const char* v : {"e1", "u", "e2"}) {
+    const std::string from = std::string(v) + "^2", to = std::string(v) + "*" + v;
+    for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at))
+      s.replace(at, from.size(), to);
+  }
+  std::string error;
+  RunFile(state, ParseModelFile(s, "cart.toml", &error), error);
+}
+BENCHMARK(CartRhsFileProducts);
 
 }  // namespace
 }  // namespace obsverify
