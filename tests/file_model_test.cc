@@ -209,6 +209,86 @@ TEST(FileModel, CartFileFollowsCartLoopUnderCvode) {
               want.stats.roots, got.stats.sliding_intervals, want.stats.sliding_intervals);
 }
 
+// The other kinds of switch site under CVODE: sat (two witnesses) and max bend the field, a
+// comparison in an if makes it jump; each is held between its roots.
+constexpr const char* kSaturated = R"toml(
+[model]
+name = "saturated"
+
+[parameters]
+k = 5.0
+jump = 0.0
+
+[states]
+x = 2.0
+v = 0.0
+
+[equations]
+x = "v"
+v = "-sat(k*x) - 0.5*v + max(0.2*sin(3*t), -0.1) + jump*if(x > 1, -1, 0)"
+
+[metrics]
+ise = "x^2"
+iae = "abs(x)"
+)toml";
+
+TEST(FileModel, SatMaxAndIfAreLocatedByCvode) {
+  std::string error;
+  const std::shared_ptr<const ModelFile> f = ParseModelFile(kSaturated, "sat.toml", &error);
+  ASSERT_NE(f, nullptr) << error;
+  const std::shared_ptr<const Model> m = ModelOf(f);
+  SimulationOptions o = Options("cvode-bdf", std::nan(""), 8);
+  o.rtol = 1e-10;
+  o.atol = 1e-12;
+  // Continuous (jump = 0): rk4 on a fine grid is the reference.
+  const ModelRunResult bdf = m->make()->Simulate(o);
+  const ModelRunResult rk4 = m->make()->Simulate(Options("rk4", 1e-4, 8));
+  ASSERT_TRUE(bdf.ok()) << bdf.message;
+  ASSERT_TRUE(rk4.ok()) << rk4.message;
+  EXPECT_EQ(bdf.message, "ok");   // every switching located as a root, none at a step end
+  EXPECT_GE(bdf.stats.roots, 4);  // x crosses 1, k x crosses +-1, the max switches
+  for (std::size_t k = 0; k < m->metrics.size(); ++k) {
+    const double rel = std::abs(bdf.metrics[k] - rk4.metrics[k]) / std::abs(rk4.metrics[k]);
+    std::printf("%-4s cvode-bdf %.17g rk4 %.17g rel %.3g, %ld roots\n",
+                std::string(m->metrics[k].name).c_str(), bdf.metrics[k], rk4.metrics[k], rel,
+                bdf.stats.roots);
+    EXPECT_LT(rel, 1e-8);
+  }
+  // With the jump, located at the same roots: BDF and Adams agree.
+  std::unique_ptr<ModelConfig> c = m->make();
+  Set(*m, c.get(), "jump", 0.5);
+  const ModelRunResult jb = c->Simulate(o);
+  o.solver = "cvode-adams";
+  const ModelRunResult ja = c->Simulate(o);
+  ASSERT_TRUE(jb.ok() && ja.ok()) << jb.message << " / " << ja.message;
+  EXPECT_EQ(jb.message, "ok");
+  EXPECT_NE(jb.metrics[0], bdf.metrics[0]);
+  const double rel = std::abs(jb.metrics[0] - ja.metrics[0]) / std::abs(ja.metrics[0]);
+  std::printf("jump: ise bdf %.17g adams %.17g rel %.3g, %ld roots\n", jb.metrics[0], ja.metrics[0],
+              rel, jb.stats.roots);
+  EXPECT_LT(rel, 1e-8);
+}
+
+// The relay file under CVODE slides on x = 0 (Filippov), and stays there to round-off.
+TEST(FileModel, RelayFileSlidesUnderCvode) {
+  const std::shared_ptr<const Model> m = ModelOf(Load(kRelayFile));
+  std::unique_ptr<ModelConfig> c = m->make();
+  Set(*m, c.get(), "d_amp", 0.5);
+  SimulationOptions o = Options("cvode-bdf", std::nan(""), 6);
+  o.rtol = 1e-9;
+  o.atol = 1e-12;
+  ModelRunResult r;
+  const std::vector<Sample> s = Record(*c, o, &r);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(r.stats.sliding_intervals, 1);
+  // x reaches 0 near t = 1 (x' <= -0.5 before) and the disturbance never reaches k = 1.
+  double sup = 0;
+  for (const Sample& x : s)
+    if (x.t > 2.5) sup = std::max(sup, std::abs(x.x[0]));
+  EXPECT_LT(sup, 1e-12);
+  std::printf("sup |x| after t = 2.5 s: %.3g, on_invariant %d\n", sup, r.on_invariant);
+}
+
 // ---- The Jacobian -----------------------------------------------------------------------------
 
 // dfdx and dfdt of the held piece against central differences of the same held piece.
