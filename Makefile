@@ -46,7 +46,7 @@ asan: deps
 # FUZZ_SECONDS and any finding fails: `make fuzz FUZZ_SECONDS=600`. (Warnings are errors in the
 # gcc builds; clang's differ, so they are not here.)
 FUZZ_SECONDS ?= 60
-FUZZERS := rig_log study_file claims
+FUZZERS := rig_log study_file claims model_file
 fuzz: deps
 	@cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
 	  -DOBSVERIFY_FUZZ=ON -DOBSVERIFY_BUILD_TESTS=OFF -DOBSVERIFY_BUILD_BENCH=OFF \

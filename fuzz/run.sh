@@ -17,6 +17,7 @@ for name in "$@"; do
   seeds=("fuzz/corpus/$name")
   case "$name" in
     study_file) seeds+=(data/studies) ;;  # the real study files, read where they are
+    model_file) seeds+=(tests/data/models) ;;
   esac
   start=$(date +%s)
   if "$build/${name}_fuzzer" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
