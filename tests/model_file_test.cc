@@ -768,6 +768,17 @@ TEST(ModelFile, LoadErrorsNameThePath) {
   EXPECT_EQ(error, "/nonexistent/cart.toml: cannot open: No such file or directory");
   EXPECT_EQ(LoadModelFile("/dev/null/x.toml", &error), nullptr);
   EXPECT_EQ(error, "/dev/null/x.toml: cannot open: Not a directory");
+  // A file past kMaxModelFileBytes is refused before it is read.
+  const std::string big = testing::TempDir() + "model_file_test_big.toml";
+  std::FILE* f = std::fopen(big.c_str(), "wb");
+  ASSERT_NE(f, nullptr);
+  const std::string text = Small() + "# " + std::string(kMaxModelFileBytes, 'c') + "\n";
+  ASSERT_EQ(std::fwrite(text.data(), 1, text.size(), f), text.size());
+  std::fclose(f);
+  EXPECT_EQ(LoadModelFile(big, &error), nullptr);
+  EXPECT_EQ(error, big + ": the file has " + std::to_string(text.size()) +
+                       " bytes, more than the limit of 1 MiB (kMaxModelFileBytes)");
+  std::remove(big.c_str());
   EXPECT_EQ(LoadModelFile(OBSVERIFY_SOURCE_DIR, &error), nullptr);
   EXPECT_EQ(error,
             std::string(OBSVERIFY_SOURCE_DIR) + ": cannot read: a directory, not a regular file");
