@@ -1,5 +1,6 @@
 #include "models/expression_compiler.h"
 
+#include <algorithm>
 #include <numbers>
 #include <utility>
 
@@ -63,9 +64,10 @@ int ExpressionCompiler::Emit(Opcode op, int a, int b, int c, int site, double va
   Instruction in;
   in.op = op;
   in.dst = slot_count_++;
-  in.a = a;
-  in.b = b;
-  in.c = c;
+  // An unused operand reads slot 0, so that the evaluator loads operands without a test.
+  in.a = std::max(a, 0);
+  in.b = std::max(b, 0);
+  in.c = std::max(c, 0);
   in.site = site;
   in.value = value;
   plain_.push_back(in);

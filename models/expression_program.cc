@@ -37,7 +37,8 @@ bool TakesA(const Instruction& in, double a, double b, const SwitchHold* hold) {
 // One instruction's value. A held side of 0 leaves a sign, abs, min, max or comparison free;
 // for sat it is the linear region.
 inline double Value(const Instruction& in, const double* s, const SwitchHold* hold) {
-  const double a = in.a >= 0 ? s[in.a] : 0, b = in.b >= 0 ? s[in.b] : 0;
+  // Every operand slot is valid (an unused one is 0, the time): no branch before the switch.
+  const double a = s[in.a], b = s[in.b];
   switch (in.op) {
     case Opcode::kConst:
       return in.value;
@@ -152,10 +153,10 @@ bool Slope(const Instruction& in, double a, double v, const SwitchHold* hold, do
 // already in s[in.dst].
 void Derivative(const Instruction& in, const double* s, const SwitchHold* hold, double* g, int w) {
   double* d = g + static_cast<std::ptrdiff_t>(in.dst) * w;
-  const double* da = in.a >= 0 ? g + static_cast<std::ptrdiff_t>(in.a) * w : nullptr;
-  const double* db = in.b >= 0 ? g + static_cast<std::ptrdiff_t>(in.b) * w : nullptr;
-  const double* dc = in.c >= 0 ? g + static_cast<std::ptrdiff_t>(in.c) * w : nullptr;
-  const double a = in.a >= 0 ? s[in.a] : 0, b = in.b >= 0 ? s[in.b] : 0, v = s[in.dst];
+  const double* da = g + static_cast<std::ptrdiff_t>(in.a) * w;
+  const double* db = g + static_cast<std::ptrdiff_t>(in.b) * w;
+  const double* dc = g + static_cast<std::ptrdiff_t>(in.c) * w;
+  const double a = s[in.a], b = s[in.b], v = s[in.dst];
   double slope = 0;
   if (Slope(in, a, v, hold, &slope)) {
     for (int k = 0; k < w; ++k) d[k] = slope * da[k];
