@@ -13,11 +13,11 @@
 #include <string>
 
 #include "io/input_file.h"
+#include "io/toml_text.h"
 #include "replay/rig_log.h"
 #include "studies/spec/expression.h"
 #include "studies/spec/study_file.h"
 #include "studies/spec/toml_reader.h"
-#include "io/toml_text.h"
 #include "tests/cli_run.h"
 #include "verify/claims_file.h"
 
@@ -59,7 +59,7 @@ std::string Nested(const std::string& open, const std::string& close, std::size_
 
 TEST(ExpressionDepth, UpToTheLimitParses) {
   std::string error;
-  const std::size_t n = kMaxExpressionDepth;
+  const std::size_t n = kMaxFormulaDepth;
   EXPECT_TRUE(CheckExpression(Nested("(", ")", n), nullptr, &error)) << error;
   EXPECT_TRUE(CheckExpression(Nested("-", "", n), nullptr, &error)) << error;
   EXPECT_TRUE(CheckExpression(Nested("abs(", ")", n), nullptr, &error)) << error;
@@ -70,7 +70,7 @@ TEST(ExpressionDepth, UpToTheLimitParses) {
 TEST(ExpressionDepth, PastTheLimitIsAnErrorNotACrash) {
   // 25,000 levels overflowed the stack (SIGSEGV) before the limit.
   for (const std::string& expr :
-       {Nested("(", ")", kMaxExpressionDepth + 1), Nested("(", ")", 25000), Nested("-", "", 25000),
+       {Nested("(", ")", kMaxFormulaDepth + 1), Nested("(", ")", 25000), Nested("-", "", 25000),
         Nested("sqrt(", ")", 25000), Repeat("2^", 25000) + "2", Repeat("(-", 25000) + "1"}) {
     std::string error;
     EXPECT_FALSE(CheckExpression(expr, nullptr, &error));

@@ -63,13 +63,13 @@ class Parser {
     return std::string(s_.substr(0, kShown)) + "...";
   }
   // One more level of nesting (a parenthesis, a unary minus, a power or a function call):
-  // false, with the error set, past kMaxExpressionDepth, so that no input can exhaust the stack.
+  // false, with the error set, past kMaxFormulaDepth, so that no input can exhaust the stack.
   bool Enter() {
-    if (depth_ < kMaxExpressionDepth) {
+    if (depth_ < kMaxFormulaDepth) {
       ++depth_;
       return true;
     }
-    Fail("nested deeper than " + std::to_string(kMaxExpressionDepth) +
+    Fail("nested deeper than " + std::to_string(kMaxFormulaDepth) +
          " levels (parentheses, unary minus signs, powers and function calls)");
     return false;
   }

@@ -25,7 +25,7 @@ namespace obsverify {
 // Deepest nesting of parentheses, unary minus signs, powers and function calls together
 // (docs/study_format.md): the parser recurses once per level, and an expression nested deeper
 // (25,000 '(' overflowed the stack) is an error rather than a crash.
-inline constexpr int kMaxExpressionDepth = 256;
+inline constexpr int kMaxFormulaDepth = 256;
 
 struct ExpressionReference {
   enum class Kind { kMeasured, kPublished };
