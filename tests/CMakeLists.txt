@@ -120,6 +120,8 @@ obsverify_add_test(departure_test departure_test.cc)
 obsverify_add_test(relay_test relay_test.cc)
 obsverify_add_test(model_studies_test model_studies_test.cc)
 obsverify_add_test(models_cli_test models_cli_test.cc)
+obsverify_add_test(model_file_test model_file_test.cc)
+obsverify_add_test(file_model_test file_model_test.cc)
 
 # C++ models from outside the registry, each linked with obsverify's main as
 # obsverify_add_executable links a user's (cmake/ObsverifyFunctions.cmake).
