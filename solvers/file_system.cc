@@ -125,7 +125,7 @@ double FileSystemCore::Rate(int slot) const {
   return rate;
 }
 
-// sdot+ and sdot- of docs/model_files.md, "Running a model file": the rate of s along the field
+// sdot+ and sdot- of docs/model_files.md, "Filippov sliding": the rate of s along the field
 // with the surface's sign sites held at +1 and at -1, the other sites as `mode` holds them.
 FileSystemCore::Slopes FileSystemCore::SurfaceSlopes(const FileMode& mode, double t,
                                                      const double* x) const {
@@ -145,7 +145,8 @@ FileSystemCore::Slopes FileSystemCore::SurfaceSlopes(const FileMode& mode, doubl
 }
 
 // Filippov's equivalent value: the sigma in [-1, 1] for which the convex combination
-// (1 + sigma)/2 f+ + (1 - sigma)/2 f- is tangent to s = 0 (docs/model.md, "Sliding").
+// (1 + sigma)/2 f+ + (1 - sigma)/2 f- is tangent to s = 0 (docs/model_files.md, "Filippov
+// sliding"; the relay's and the STA's in docs/model.md).
 double FileSystemCore::SigmaOf(const FileMode& mode, double t, const double* x) const {
   const Slopes sl = SurfaceSlopes(mode, t, x);
   return (sl.plus + sl.minus) / (sl.minus - sl.plus);
