@@ -190,7 +190,10 @@ std::optional<std::string> Loader::OptString(const toml::table& t, std::string_v
 
 double Loader::Number(const toml::node& n, std::string_view what) {
   if (!n.is_number()) Fail(n, std::string(what) + " must be a number");
-  const double v = *n.value<double>();
+  // toml++ gives no double for an integer beyond 2^53; such an integer is read as the
+  // nearest double, as a decimal literal would be.
+  const double v =
+      n.is_integer() ? static_cast<double>(*n.value<std::int64_t>()) : *n.value<double>();
   if (!std::isfinite(v))
     Fail(n, std::string(what) + " must be finite, not " + (std::isnan(v) ? "nan" : "inf"));
   return v;

@@ -563,6 +563,11 @@ TEST(ModelFile, SchemaVariants) {
       "v.toml", &error);
   ASSERT_NE(f, nullptr) << error;
   EXPECT_FALSE(f->states[0].kickable);
+  // An integer past 2^53 is the nearest double.
+  const auto big = ParseModelFile(Small("x = \"-k*x\"", "[parameters]\nk = 9007199254740993\n"),
+                                  "big.toml", &error);
+  ASSERT_NE(big, nullptr) << error;
+  EXPECT_EQ(big->parameters[0].value, 9007199254740992.0);
   EXPECT_TRUE(f->states[1].kickable);
   EXPECT_EQ(f->parameters[0].value, 2.0);
   EXPECT_EQ(f->outputs[1].unit, "m");
