@@ -144,6 +144,11 @@ class Loader {
   std::vector<Source> outputs_, equations_, metrics_;
   std::vector<long> state_lines_;
   std::map<std::string, int, std::less<>> slots_;  // the symbols compiled so far
+  std::map<std::string, int, std::less<>> output_index_;
+  int OutputIndex(std::string_view name) const {
+    const auto it = output_index_.find(name);
+    return it == output_index_.end() ? -1 : it->second;
+  }
   std::optional<Source> invariant_;
 };
 
@@ -332,6 +337,7 @@ void Loader::ReadOutputs(const toml::table& t) {
       o.unit = OptString(*spec, "unit", where).value_or("");
       o.help = OptString(*spec, "help", where).value_or("");
     }
+    output_index_.emplace(o.name, static_cast<int>(outputs_.size()));
     outputs_.push_back(Expression(*value, where));
     file_->outputs.push_back(std::move(o));
     Limit(file_->outputs, kMaxModelOutputs, node, "outputs", "kMaxModelOutputs");
@@ -386,11 +392,7 @@ void Loader::ReadMetrics(const toml::table& t) {
 // Outputs ordered so that each comes after the outputs it reads; a cycle is an error.
 std::vector<int> Loader::OutputOrder() {
   const int n = static_cast<int>(outputs_.size());
-  auto index = [&](std::string_view name) {
-    for (int j = 0; j < n; ++j)
-      if (file_->outputs[static_cast<std::size_t>(j)].name == name) return j;
-    return -1;
-  };
+  auto index = [&](std::string_view name) { return OutputIndex(name); };
   std::vector<int> order, mark(static_cast<std::size_t>(n), 0), stack;  // 1: on the stack
   std::function<void(int)> visit = [&](int i) {
     mark[static_cast<std::size_t>(i)] = 1;
@@ -423,12 +425,10 @@ std::vector<int> Loader::OutputOrder() {
 void Loader::MarkDynamics(const Source& s, std::vector<bool>* dynamics) const {
   for (const ExprNode& node : s.tree.nodes) {
     if (node.kind != ExprKind::kSymbol) continue;
-    const std::string_view name = ExprName(node, s.text);
-    for (std::size_t j = 0; j < outputs_.size(); ++j) {
-      if (file_->outputs[j].name != name || (*dynamics)[j]) continue;
-      (*dynamics)[j] = true;
-      MarkDynamics(outputs_[j], dynamics);
-    }
+    const int j = OutputIndex(ExprName(node, s.text));
+    if (j < 0 || (*dynamics)[static_cast<std::size_t>(j)]) continue;
+    (*dynamics)[static_cast<std::size_t>(j)] = true;
+    MarkDynamics(outputs_[static_cast<std::size_t>(j)], dynamics);
   }
 }
 
@@ -504,11 +504,10 @@ void Loader::StatesOf(const Source& s, std::vector<bool>* states, std::vector<bo
     const std::string_view name = ExprName(node, s.text);
     for (std::size_t i = 0; i < file_->states.size(); ++i)
       if (file_->states[i].name == name) (*states)[i] = true;
-    for (std::size_t j = 0; j < outputs_.size(); ++j) {
-      if (file_->outputs[j].name != name || (*seen)[j]) continue;
-      (*seen)[j] = true;
-      StatesOf(outputs_[j], states, seen);
-    }
+    const int j = OutputIndex(name);
+    if (j < 0 || (*seen)[static_cast<std::size_t>(j)]) continue;
+    (*seen)[static_cast<std::size_t>(j)] = true;
+    StatesOf(outputs_[static_cast<std::size_t>(j)], states, seen);
   }
 }
 
