@@ -214,11 +214,10 @@ void Loader::Name(const toml::key& key, std::string_view what) {
                    "': a name is letters, digits and '_', not starting with a digit");
   if (name == "t" || name == "pi" || FunctionArity(name) > 0)
     Fail(line, std::string(what) + " '" + std::string(name) +
-                   "': the name is reserved (t, pi and the functions)");
+                   "': the name is reserved (t, pi and the functions)");  // a short word
   const auto it = names_.find(name);
   if (it != names_.end())
-    Fail(line,
-         std::string(what) + " '" + std::string(name) + "': the name is already a " + it->second);
+    Fail(line, std::string(what) + " '" + Echo(name) + "': the name is already a " + it->second);
   names_.emplace(std::string(name), std::string(what));
 }
 
