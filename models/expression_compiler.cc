@@ -53,6 +53,11 @@ constexpr UnaryFunction kSmooth[] = {
 
 }  // namespace
 
+bool IsSquareExponent(const ExprTree& tree, int exponent) {
+  const ExprNode& e = tree.nodes[exponent];
+  return e.kind == ExprKind::kNumber && e.value == 2.0;
+}
+
 ExpressionCompiler::ExpressionCompiler(int input_count)
     : input_count_(input_count), slot_count_(input_count) {}
 
@@ -144,6 +149,14 @@ int ExpressionCompiler::Compile(const ExprTree& tree, std::string_view text, std
         break;
       default: {
         const int a = slot[n.arg[0]], b = slot[n.arg[1]];
+        if (n.kind == ExprKind::kPow && IsSquare(tree, n.arg[1], b)) {
+          // a^2 is the product a*a, rounded once (docs/model_files.md, "Expressions"): the
+          // exponent's constant, emitted just before, is dropped.
+          plain_.pop_back();
+          --slot_count_;
+          slot[i] = Emit(Opcode::kMul, a, a);
+          break;
+        }
         if (!IsComparison(n.kind)) {
           slot[i] = Emit(BinaryOpcode(n.kind), a, b);
           break;

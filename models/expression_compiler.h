@@ -16,6 +16,9 @@ namespace obsverify {
 // The slot a symbol names, or -1 for a name that is none.
 using SymbolLookup = std::function<int(std::string_view name)>;
 
+// Whether node `exponent` of `tree` is the literal 2 (a^2 compiles to the product a*a).
+bool IsSquareExponent(const ExprTree& tree, int exponent);
+
 class ExpressionCompiler {
  public:
   explicit ExpressionCompiler(int input_count);
@@ -42,6 +45,11 @@ class ExpressionCompiler {
 
   int input_count_;
   int slot_count_;
+  // Whether the exponent node is the literal 2 and its constant the last instruction (slot b).
+  bool IsSquare(const ExprTree& tree, int exponent, int b) const {
+    return IsSquareExponent(tree, exponent) && !plain_.empty() && plain_.back().dst == b &&
+           !overflow_;
+  }
   bool overflow_ = false;
   std::vector<Instruction> plain_, fused_;
   std::vector<SwitchSite> sites_;

@@ -25,8 +25,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 struct FileModel : Model {
   std::shared_ptr<const ModelFile> file;
   std::deque<std::string> text;  // a deque: its strings never move
-  int first_initial_row = 0;     // rows: parameters, then <state>_0, then arithmetic
-  int arithmetic_row = 0;
+  int first_initial_row = 0;     // rows: parameters, then <state>_0, then realisation
+  int realisation_row = 0;
 
   std::string_view Keep(std::string s) { return text.emplace_back(std::move(s)); }
 };
@@ -61,10 +61,10 @@ class FileModelConfig final : public ModelConfig {
     if (IsReal(row)) values_[row] = value;
   }
   std::string GetText(int row) const override {
-    return row == model_->arithmetic_row ? std::string(RealisationName(realisation_)) : "";
+    return row == model_->realisation_row ? std::string(RealisationName(realisation_)) : "";
   }
   bool SetText(int row, std::string_view word) override {
-    return row == model_->arithmetic_row && ParseRealisation(word, &realisation_);
+    return row == model_->realisation_row && ParseRealisation(word, &realisation_);
   }
   std::array<double, 2> GetPair(int /*row*/) const override { return {kNaN, kNaN}; }
   void SetPair(int /*row*/, std::array<double, 2> /*value*/) override {}
@@ -72,7 +72,7 @@ class FileModelConfig final : public ModelConfig {
   void SetKick(const TimedKick& kick) override { kick_ = kick; }
 
   bool IsValid(std::string* error) const override {
-    for (int row = 0; row < model_->arithmetic_row; ++row) {
+    for (int row = 0; row < model_->realisation_row; ++row) {
       *error = CheckRowValue(model_->parameters[row], values_[row]);
       if (!error->empty()) return false;
     }
@@ -131,7 +131,7 @@ class FileModelConfig final : public ModelConfig {
   }
 
  private:
-  bool IsReal(int row) const { return row >= 0 && row < model_->arithmetic_row; }
+  bool IsReal(int row) const { return row >= 0 && row < model_->realisation_row; }
 
   const FileModel* model_;
   std::vector<double> values_;
@@ -139,7 +139,7 @@ class FileModelConfig final : public ModelConfig {
   TimedKick kick_;
 };
 
-// A row name the file's own parameters already use (the initial-value rows and `arithmetic`
+// A row name the file's own parameters already use (the initial-value rows and `realisation`
 // are added beside them), or "".
 std::string RowClash(const ModelFile& f) {
   auto taken = [&](const std::string& name) {
@@ -153,7 +153,7 @@ std::string RowClash(const ModelFile& f) {
       if (taken(name))
         return "parameter '" + name + "' clashes with the initial-value row " + s.name + "_0";
   }
-  if (taken("arithmetic")) return "parameter 'arithmetic' clashes with the realisation row";
+  if (taken("realisation")) return "parameter 'realisation' clashes with the realisation row";
   return "";
 }
 
@@ -212,9 +212,9 @@ std::shared_ptr<const Model> MakeFileModel(std::shared_ptr<const ModelFile> file
         RealRow(m->Keep(s.name + "_0"), m->Keep(ShortestNumber(s.initial)), s.unit, help));
     m->states.push_back({s.name, s.kickable, s.help});
   }
-  m->arithmetic_row = static_cast<int>(m->parameters.size());
+  m->realisation_row = static_cast<int>(m->parameters.size());
   ParameterRow arith;
-  arith.name = arith.key = arith.flag = "arithmetic";
+  arith.name = arith.key = arith.flag = "realisation";
   arith.type = ParameterType::kChoice;
   arith.default_text = "plain";
   arith.choices = "plain,fma";

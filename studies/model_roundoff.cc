@@ -17,10 +17,10 @@ int InitialValueRow(const Model& model, std::string_view state) {
   return -1;
 }
 
-// The "arithmetic" choice row of a model with realisations, or -1.
+// The "realisation" choice row of a model with realisations, or -1.
 int RealisationRow(const Model& model) {
   if (!model.capabilities.realisations) return -1;
-  const int row = model.ParameterIndex("arithmetic");
+  const int row = model.ParameterIndex("realisation");
   return row >= 0 && model.parameters[row].type == ParameterType::kChoice ? row : -1;
 }
 

@@ -3,7 +3,7 @@
 // t = 0 by delta = +-m, m from one unit of round-off (eps max(|value|, scale)) to 1e-12: through
 // the state's initial-value row where the model has one ("x0" or "x_0" for state "x"), else as
 // a kick at t = 0 (ModelConfig::SetKick). A model with arithmetic realisations as a row (a model
-// file's `arithmetic`: capabilities.realisations and a choice row of that name) also gets one
+// file's `realisation`: capabilities.realisations and a choice row of that name) also gets one
 // unkicked member per realisation other than the default; the pendulum's realisations are its
 // own ensemble's (studies/roundoff.h). The list is a fixed function of the model and the options,
 // so results do not depend on the thread count; the figures are classified by AnalyseFigure.
@@ -29,7 +29,7 @@ struct ModelRoundoffMember {
   int state = 0;    // index into Model::states
   double size = 0;  // 0: one unit of round-off
   double sign = 1;  // +1 or -1
-  // Non-empty: an unkicked run in this word of the "arithmetic" row instead ("fma").
+  // Non-empty: an unkicked run in this word of the "realisation" row instead ("fma").
   std::string realisation;
   std::string Label(const Model& model) const;  // "x+1ulp", "x-1e-13", "fma"
   // The configuration of this member: `base` with the state moved at t = 0, or in the

@@ -380,7 +380,7 @@ TEST(FileModel, FmaRealisationDiffersFromPlainButAgrees) {
   const SimulationOptions o = Options("rk4", 1e-3, 10);
   std::unique_ptr<ModelConfig> plain = m->make();
   std::unique_ptr<ModelConfig> fma = m->make();
-  const int row = m->ParameterIndex("arithmetic");
+  const int row = m->ParameterIndex("realisation");
   ASSERT_GE(row, 0);
   EXPECT_EQ(plain->GetText(row), "plain");
   ASSERT_TRUE(fma->SetText(row, "fma"));
@@ -415,8 +415,8 @@ TEST(FileModel, RoundoffEnsembleHasTheFmaMember) {
   EXPECT_EQ(members.size(), 41u);
   const std::unique_ptr<ModelConfig> base = m->make();
   const std::unique_ptr<ModelConfig> c = last.Apply(*base, 1.0);
-  EXPECT_EQ(c->GetText(m->ParameterIndex("arithmetic")), "fma");
-  for (int row = 0; row < m->ParameterIndex("arithmetic"); ++row)
+  EXPECT_EQ(c->GetText(m->ParameterIndex("realisation")), "fma");
+  for (int row = 0; row < m->ParameterIndex("realisation"); ++row)
     EXPECT_EQ(c->GetReal(row), base->GetReal(row)) << m->parameters[row].name;
   // A kicked member moves the initial-value row.
   const std::unique_ptr<ModelConfig> k = members[0].Apply(*base, 1.0);
@@ -474,7 +474,7 @@ TEST(FileModel, ModelDeclaresRowsAndCapabilities) {
   EXPECT_EQ(m->parameters[1].min, 0);
   EXPECT_EQ(m->parameters[m->ParameterIndex("kd")].default_text, "10");
   EXPECT_EQ(m->parameters[m->ParameterIndex("xh1_0")].default_text, "0.05");
-  EXPECT_EQ(m->parameters.back().name, "arithmetic");
+  EXPECT_EQ(m->parameters.back().name, "realisation");
   EXPECT_EQ(m->parameters.back().type, ParameterType::kChoice);
   EXPECT_EQ(m->schemes, std::vector<std::string_view>{"default"});
   ASSERT_EQ(m->states.size(), 4u);

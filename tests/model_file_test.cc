@@ -160,6 +160,23 @@ TEST(ExpressionProgram, FmaRealisationFusesSingleUseProducts) {
   EXPECT_EQ(shared.program.instruction_count(fma), shared.program.instruction_count(plain));
 }
 
+// a^2 is one product, a*a, rounded once; another exponent, and a computed 2, stay pow.
+TEST(ExpressionProgram, ASquareIsOneProduct) {
+  const auto plain = ExpressionRealisation::kPlain;
+  const double x = 0.1 + std::ldexp(1.0, -40);
+  const std::vector<double> in = {0, x, 3, 2, 0};
+  EXPECT_EQ(Eval("x^2", in), x * x);
+  EXPECT_EQ(Eval("(x + y)^2", in), (x + 3) * (x + 3));
+  EXPECT_EQ(CompileAll({"x^2"}).program.instruction_count(plain), 1);
+  EXPECT_EQ(CompileAll({"x^3"}).program.instruction_count(plain), 2);  // the constant, pow
+  EXPECT_EQ(CompileAll({"x^z"}).program.instruction_count(plain), 1);
+  EXPECT_EQ(Eval("x^z", in), std::pow(x, 2.0));
+  EXPECT_EQ(Eval("2^2", in), 4.0);
+  EXPECT_EQ(Eval("x^2^1", in), std::pow(x, 2.0));  // the exponent is 2^1, not the literal 2
+  // Under fma a square is a product like any other.
+  EXPECT_EQ(Eval("x^2 - w", {0, x, 3, 2, 1}, ExpressionRealisation::kFma), std::fma(x, x, -1.0));
+}
+
 // Central differences of the free evaluation, against EvaluateDual.
 void ExpectDerivatives(const std::string& text, std::vector<double> at) {
   Compiled c = CompileAll({text});
