@@ -134,3 +134,6 @@ target_compile_definitions(user_model_test PRIVATE
   OBSVERIFY_USER_MODEL_CLI="$<TARGET_FILE:user_model_cli>"
   OBSVERIFY_WRONG_VERSION_CLI="$<TARGET_FILE:wrong_version_cli>")
 add_dependencies(user_model_test user_model_cli wrong_version_cli)
+if(OBSVERIFY_HAVE_MPI)
+  target_compile_definitions(user_model_test PRIVATE OBSVERIFY_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()

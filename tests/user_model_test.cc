@@ -3,11 +3,13 @@
 // main, registered with OBSVERIFY_REGISTER_MODEL (docs/cli.md, "Your own C++ models").
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "cli_run.h"
 #include "solvers/model_registry.h"
@@ -145,6 +147,96 @@ TEST(ModelFileInAStudy, PathIsRelativeToTheStudyFile) {
         << what;
   }
 }
+
+const std::string kCartFile = OBSVERIFY_SOURCE_DIR "/examples/own_model/cart.toml";
+
+TEST(ModelFileOnTheCommandLine, ItsRowsAreFlagsAndItRuns) {
+  const CliRun models = RunCli({"models", "--model", kCartFile, "--json"});
+  ASSERT_EQ(models.status, 0) << models.err;
+  const nlohmann::json m = nlohmann::json::parse(models.out)["models"].at(0);
+  EXPECT_EQ(m["name"], "cart");
+  std::vector<std::string> params;
+  for (const auto& row : m["parameters"]) params.push_back(row["name"]);
+  for (const char* name : {"Fc", "kp", "x1_0", "xh2_0"})
+    EXPECT_NE(std::find(params.begin(), params.end(), name), params.end()) << name;
+  const auto run = [](const std::string& fc) {
+    return RunCli({"simulate", "--model", kCartFile, "--Fc", fc, "--solver", "euler", "--dt",
+                   "1e-3", "--T", "2", "--json"});
+  };
+  const CliRun a = run("0.3"), b = run("0.6");
+  ASSERT_EQ(a.status, 0) << a.err;
+  ASSERT_EQ(b.status, 0) << b.err;
+  const nlohmann::json ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
+  EXPECT_EQ(ja["model"], "cart");
+  EXPECT_EQ(jb["parameters"]["Fc"], 0.6);
+  const double ise_a = ja["metrics"]["ise"].get<double>(), ise_b = jb["metrics"]["ise"];
+  EXPECT_TRUE(std::isfinite(ise_a) && ise_a > 0) << a.out;
+  EXPECT_NE(ise_a, ise_b);  // --Fc reached the file's parameter
+  // Another model's flag is refused for the file's model, naming it.
+  const CliRun k = RunCli({"simulate", "--model", kCartFile, "--d-amp", "1", "--dt", "1e-3"});
+  EXPECT_EQ(k.status, 2);
+  EXPECT_EQ(k.err,
+            "obsverify: error: --d-amp is not a parameter of model 'cart' (see `obsverify "
+            "models`)\n");
+}
+
+// A study beside its model file, run from another working directory.
+std::filesystem::path CartStudy() {
+  const std::filesystem::path dir = test_support::TempDir("cart_study");
+  std::filesystem::copy_file(kCartFile, dir / "cart.toml");
+  std::ofstream(dir / "cart_study.toml") << R"([study]
+id = "cart"
+
+[defaults]
+model = "cart.toml"
+solver = "euler"
+T = 1
+
+[[run]]
+id = "r"
+dt = 1e-3
+Fc = 0.4
+roundoff = true
+
+[[convergence]]
+id = "h"
+dts = [4e-3, 2e-3, 1e-3]
+
+[[map]]
+id = "gains"
+x = { key = "kp", values = [20, 25] }
+y = { key = "kd", values = [8, 10] }
+metric = "ise"
+dt = 2e-3
+)";
+  return dir / "cart_study.toml";
+}
+
+TEST(ModelFileInAStudy, RunsEveryEntryKindOnTheFile) {
+  const CliRun r = RunCli({"study", CartStudy().string(), "--json", "--no-progress"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  const std::string text = j.dump();
+  EXPECT_NE(text.find("\"model\":\"cart\""), std::string::npos) << text.substr(0, 2000);
+  EXPECT_EQ(text.find("\"status\":\"failed\""), std::string::npos) << text.substr(0, 2000);
+  EXPECT_NE(text.find("\"status\":\"ok\""), std::string::npos);
+}
+
+#ifdef OBSVERIFY_MPIEXEC
+// Under mpirun every rank reads the same study file, so loads the model file by the same path;
+// the ranks' output is the threaded run's, byte for byte.
+TEST(ModelFileInAStudy, MpiRanksLoadTheSameFileAndAgreeWithThreads) {
+  const std::string study = CartStudy().string();
+  const CliRun threads = RunCli({"study", study, "--json", "--no-progress", "--threads", "2"});
+  ASSERT_EQ(threads.status, 0) << threads.err;
+  const CliRun mpi =
+      RunProgram({OBSVERIFY_MPIEXEC, "--oversubscribe", "--allow-run-as-root", "-n", "2",
+                  OBSVERIFY_BINARY, "study", study, "--json", "--no-progress", "--threads", "1"},
+                 "mpi");
+  ASSERT_EQ(mpi.status, 0) << mpi.err;
+  EXPECT_EQ(mpi.out, threads.out);
+}
+#endif
 
 TEST(UserModelCli, ARegisteredCppModelRunsOnTheWholeCommandLine) {
   const CliRun list = RunProgram({OBSVERIFY_USER_MODEL_CLI, "models"}, "list");

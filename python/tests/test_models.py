@@ -1,6 +1,7 @@
 """obsverify.models() and simulate(model=...): the registry from Python, against the CLI."""
 
 import math
+import os
 
 import pytest
 
@@ -71,3 +72,24 @@ def test_the_pendulum_is_still_the_default(cli):
     r = obsverify.simulate("sta-bl", 1600, 1100, dt=1e-3, L=15, T=1)
     assert dict(r) == cli.json("simulate", "--scheme", "sta-bl", "--kp", "1600", "--kv", "1100",
                                "--dt", "1e-3", "--L", "15", "--T", "1")
+
+
+_CART = os.path.join(os.path.dirname(__file__), "..", "..", "examples", "own_model", "cart.toml")
+
+
+def test_a_model_file_by_path_is_the_cli_json(cli):
+    params = {p["name"] for p in obsverify.parameters(_CART)}
+    assert {"Fc", "kp", "x1_0", "xh2_0"} <= params
+    assert any(m["name"] == "cart" for m in obsverify.models())  # loaded, so listed
+    r = obsverify.simulate(model=_CART, Fc=0.4, solver="euler", dt=1e-3, T=1)
+    j = cli.json("simulate", "--model", _CART, "--Fc", "0.4", "--solver", "euler", "--dt",
+                 "1e-3", "--T", "1")
+    assert dict(r) == j
+    assert math.isfinite(r.metrics["ise"])
+
+
+def test_a_model_file_that_does_not_load_is_one_line_naming_it():
+    with pytest.raises(ValueError, match=r"^model: absent_model\.toml"):
+        obsverify.simulate(model="absent_model.toml", dt=1e-3)
+    with pytest.raises(Exception, match=r"^absent_model\.toml"):
+        obsverify.parameters("absent_model.toml")
