@@ -58,4 +58,8 @@ check(0 "\"status\": \"ok\";\"ise\": [0-9]"
       simulate --model cart_cpp --solver euler --dt 1e-3 --T 2 --json)
 check(2 "^obsverify: error: model 'cart_cpp' has no jacobian \\(needed by solver rosenbrock4\\)\n$"
       simulate --model cart_cpp --solver rosenbrock4)
+# The model file beside the C++ model, in one process: cart and cart_cpp.
+check(0 "\"status\": \"ok\";\"model\": \"cart\""
+      simulate --model ${SOURCE_DIR}/examples/own_model/cart.toml --solver euler --dt 1e-3 --T 2
+      --json)
 file(REMOVE_RECURSE ${work})
