@@ -15,8 +15,9 @@ function(step)
 endfunction()
 
 step(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${work}/prefix)
-# The private headers stay private (docs/extending.md §1).
-foreach(private cli reports solvers/simulate_loop.h solvers/system_step.h)
+# The private headers stay private (docs/extending.md §1): the command line's libraries are
+# installed for obsverify_add_executable, their headers are not.
+foreach(private api cli reports solvers/simulate_loop.h solvers/system_step.h)
   if(EXISTS ${work}/prefix/include/obsverify/${private})
     message(FATAL_ERROR "installed a private header: include/obsverify/${private}")
   endif()
