@@ -180,6 +180,43 @@ TEST(ModelFileOnTheCommandLine, ItsRowsAreFlagsAndItRuns) {
             "models`)\n");
 }
 
+// A file parameter named like a solver option would take that option's value unnoticed.
+TEST(ModelFileOnTheCommandLine, AParameterNamedLikeASolverOptionIsRefused) {
+  const std::filesystem::path dir = test_support::TempDir("dt_param");
+  std::ofstream(dir / "dt.toml") << R"([model]
+name = "dt_param"
+
+[parameters]
+dt = { value = 2.0 }
+
+[states]
+x = { initial = 1.0 }
+
+[equations]
+x = "-dt*x"
+
+[metrics]
+ise = { integrand = "x^2" }
+)";
+  const std::string path = (dir / "dt.toml").string();
+  const CliRun r = RunCli({"simulate", "--model", path, "--solver", "euler", "--dt", "1e-3"});
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_EQ(r.err, "obsverify: error: " + path +
+                       ": model 'dt_param': parameter 'dt' has the flag --dt of a solver "
+                       "option; rename it in the file\n");
+  std::ofstream(dir / "s.toml") << "[study]\nid = \"s\"\n\n[[run]]\nid = \"r\"\nmodel = "
+                                   "\"dt.toml\"\n";
+  try {
+    LoadStudy((dir / "s.toml").string());
+    FAIL() << "loaded";
+  } catch (const DataFileError& e) {
+    EXPECT_NE(std::string(e.what()).find(":6: [[run]]: model 'dt_param': parameter 'dt' has the "
+                                         "key of a solver option"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 // A study beside its model file, run from another working directory.
 std::filesystem::path CartStudy() {
   const std::filesystem::path dir = test_support::TempDir("cart_study");
