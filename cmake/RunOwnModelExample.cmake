@@ -15,8 +15,9 @@ function(step)
 endfunction()
 
 step(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${work}/prefix)
-# The private headers stay private (docs/extending.md §1).
-foreach(private cli reports solvers/simulate_loop.h solvers/system_step.h)
+# The private headers stay private (docs/extending.md §1): the command line's libraries are
+# installed for obsverify_add_executable, their headers are not.
+foreach(private api cli reports solvers/simulate_loop.h solvers/system_step.h)
   if(EXISTS ${work}/prefix/include/obsverify/${private})
     message(FATAL_ERROR "installed a private header: include/obsverify/${private}")
   endif()
@@ -58,4 +59,8 @@ check(0 "\"status\": \"ok\";\"ise\": [0-9]"
       simulate --model cart_cpp --solver euler --dt 1e-3 --T 2 --json)
 check(2 "^obsverify: error: model 'cart_cpp' has no jacobian \\(needed by solver rosenbrock4\\)\n$"
       simulate --model cart_cpp --solver rosenbrock4)
+# The model file beside the C++ model, in one process: cart and cart_cpp.
+check(0 "\"status\": \"ok\";\"model\": \"cart\""
+      simulate --model ${SOURCE_DIR}/examples/own_model/cart.toml --solver euler --dt 1e-3 --T 2
+      --json)
 file(REMOVE_RECURSE ${work})
