@@ -63,4 +63,28 @@ check(2 "^obsverify: error: model 'cart_cpp' has no jacobian \\(needed by solver
 check(0 "\"status\": \"ok\";\"model\": \"cart\""
       simulate --model ${SOURCE_DIR}/examples/own_model/cart.toml --solver euler --dt 1e-3 --T 2
       --json)
+# The cart project's study and claims on the C++ model: the same files with the study's model
+# named cart_cpp instead of the model file, so that both routes are judged by one claims file.
+set(cpp ${work}/cpp_project)
+file(MAKE_DIRECTORY ${cpp}/studies)
+file(READ ${SOURCE_DIR}/examples/own_model/studies/cart.toml study)
+string(REPLACE "model = \"../cart.toml\"" "model = \"cart_cpp\"" cpp_study "${study}")
+if(cpp_study STREQUAL study)
+  message(FATAL_ERROR "examples/own_model/studies/cart.toml does not name model ../cart.toml")
+endif()
+file(WRITE ${cpp}/studies/cart.toml "${cpp_study}")
+file(COPY ${SOURCE_DIR}/examples/own_model/claims.toml DESTINATION ${cpp})
+set(verdicts
+    "reproduced +cart.reference_ise " "reproduced +cart.reference_ise_e2 "
+    "reproduced +cart.euler_ise " "differs +cart.euler_isc " "realisation +cart.euler_ise_e2 "
+    "reproduced +cart.ladder_finest " "reproduced +cart.gains_min "
+    "7 claims: 5 reproduced, 0 reproduced-generic, 1 realisation, 1 differ, 0 not checkable; 0 not as expected")
+check(0 "${verdicts}" verify --claims ${cpp}/claims.toml --strict --no-progress)
+check(0 "7 claims: 5 reproduced, 1 differ"
+      reproduce --data ${cpp} --out ${cpp}/report --no-progress)
+foreach(out report.html report.md plots/map_cart_gains.svg tables/map_cart_gains.csv)
+  if(NOT EXISTS ${cpp}/report/${out})
+    message(FATAL_ERROR "cart_verify reproduce wrote no ${out}")
+  endif()
+endforeach()
 file(REMOVE_RECURSE ${work})

@@ -12,6 +12,7 @@
 #include "models/field_message.h"
 #include "solvers/file_model_runs.h"
 #include "solvers/file_system.h"
+#include "solvers/option_parameters.h"
 #include "solvers/solver_registry.h"
 #include "solvers/table_model_config.h"
 
@@ -154,6 +155,15 @@ std::string RowClash(const ModelFile& f) {
         return "parameter '" + name + "' clashes with the initial-value row " + s.name + "_0";
   }
   if (taken("realisation")) return "parameter 'realisation' clashes with the realisation row";
+  // A parameter named like a solver option could not be told from it on the command line, in
+  // a study file or in Python.
+  for (const Parameter<SimulationOptions>& o : OptionParameters()) {
+    for (std::string_view name : {o.row.name, o.row.key, o.row.flag}) {
+      if (!name.empty() && taken(std::string(name)))
+        return "parameter '" + std::string(name) + "' clashes with the solver option " +
+               std::string(o.row.name) + "; rename it in the file";
+    }
+  }
   return "";
 }
 

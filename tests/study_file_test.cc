@@ -124,6 +124,16 @@ TEST(StudyFile, UserStudyLoadsWithDefaultsAndOverrides) {
   EXPECT_EQ(s.rig_runs[0].published.at("ise").text, "0.00246");
 }
 
+// An integer past 2^53 (no exact double) is read as the nearest double.
+TEST(StudyFile, AnIntegerPastTwoToThe53IsTheNearestDouble) {
+  const Study s = LoadStudy(Write("big_int.toml",
+                                  "[study]\nid = \"big\"\n\n[[run]]\nid = "
+                                  "\"r\"\nscheme = \"ii\"\nkp = "
+                                  "9007199254740993\n"));
+  ASSERT_EQ(s.runs.size(), 1u);
+  EXPECT_EQ(s.runs[0].config.gains.kp, 9007199254740992.0);
+}
+
 struct Malformed {
   const char* name;
   std::string text;

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -180,7 +182,8 @@ TEST(ModelFileOnTheCommandLine, ItsRowsAreFlagsAndItRuns) {
             "models`)\n");
 }
 
-// A file parameter named like a solver option would take that option's value unnoticed.
+// A file parameter named like a solver option would take that option's value unnoticed: the
+// loader refuses it.
 TEST(ModelFileOnTheCommandLine, AParameterNamedLikeASolverOptionIsRefused) {
   const std::filesystem::path dir = test_support::TempDir("dt_param");
   std::ofstream(dir / "dt.toml") << R"([model]
@@ -202,16 +205,16 @@ ise = { integrand = "x^2" }
   const CliRun r = RunCli({"simulate", "--model", path, "--solver", "euler", "--dt", "1e-3"});
   EXPECT_EQ(r.status, 2) << r.out;
   EXPECT_EQ(r.err, "obsverify: error: " + path +
-                       ": model 'dt_param': parameter 'dt' has the flag --dt of a solver "
-                       "option; rename it in the file\n");
+                       ": parameter 'dt' clashes with the solver option dt; rename it in the "
+                       "file\n");
   std::ofstream(dir / "s.toml") << "[study]\nid = \"s\"\n\n[[run]]\nid = \"r\"\nmodel = "
                                    "\"dt.toml\"\n";
   try {
     LoadStudy((dir / "s.toml").string());
     FAIL() << "loaded";
   } catch (const DataFileError& e) {
-    EXPECT_NE(std::string(e.what()).find(":6: [[run]]: model 'dt_param': parameter 'dt' has the "
-                                         "key of a solver option"),
+    EXPECT_NE(std::string(e.what()).find(":6: [[run]]: model: " + path +
+                                         ": parameter 'dt' clashes with the solver option dt"),
               std::string::npos)
         << e.what();
   }
@@ -310,6 +313,38 @@ TEST(UserModelCli, AWrongVersionRegistrationStopsEveryCommand) {
                          std::to_string(kModelApiVersion + 1) + ", this obsverify has " +
                          std::to_string(kModelApiVersion) + ": rebuild it against this package\n");
   }
+}
+
+// The cart project of examples/own_model by the model-file route, straight from the tree: its
+// claims get the verdicts its claims file expects (one misprint differs, one round-off artefact
+// is a realisation), and `reproduce` on its folder writes its own report.
+TEST(CartProject, ModelFileRouteGetsTheExpectedVerdicts) {
+  const std::string project = std::string(OBSVERIFY_SOURCE_DIR) + "/examples/own_model";
+  const CliRun r = RunCli(
+      {"verify", "--claims", project + "/claims.toml", "--json", "--strict", "--no-progress"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  std::map<std::string, std::string> verdicts;
+  for (const auto& c : j["claims"]) verdicts[c["id"]] = c["verdict"];
+  const std::map<std::string, std::string> expected = {
+      {"cart.reference_ise", "reproduced"}, {"cart.reference_ise_e2", "reproduced"},
+      {"cart.euler_ise", "reproduced"},     {"cart.euler_isc", "differs"},
+      {"cart.euler_ise_e2", "realisation"}, {"cart.ladder_finest", "reproduced"},
+      {"cart.gains_min", "reproduced"}};
+  EXPECT_EQ(verdicts, expected);
+  EXPECT_EQ(j["summary"]["unexpected"], 0);
+
+  const std::filesystem::path out = test_support::TempDir("cart_report") / "report";
+  const CliRun rep =
+      RunCli({"reproduce", "--data", project, "--out", out.string(), "--no-progress"});
+  ASSERT_EQ(rep.status, 0) << rep.err;
+  for (const char* f : {"report.html", "report.md", "plots/map_cart_gains.svg",
+                        "tables/map_cart_gains.csv", "tables/claims.csv"})
+    EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
+  std::ifstream md(out / "report.md");
+  const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("## Cart with Coulomb friction"), std::string::npos);
+  EXPECT_NE(text.find("cart.euler_ise_e2"), std::string::npos);
 }
 
 }  // namespace

@@ -103,7 +103,10 @@ std::optional<double> TomlReader::Number(const toml::table& t, std::string_view 
   }
   if (!(n->is_floating_point() || n->is_integer()))
     Fail(n, std::string(ctx) + ": '" + std::string(key) + "' must be a number");
-  const double v = *n->value<double>();
+  // An integer past 2^53 has no exact double, so toml++'s value<double>() is empty for it: it
+  // is read as the nearest double instead.
+  const double v =
+      n->is_integer() ? static_cast<double>(*n->value<int64_t>()) : *n->value<double>();
   if (!std::isfinite(v)) Fail(n, std::string(ctx) + ": '" + std::string(key) + "' must be finite");
   return v;
 }
