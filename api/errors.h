@@ -30,7 +30,7 @@ inline constexpr int kExitFailure = 1;
 // functions that build a run append to the caller's Notes, and the front end shows them once
 // the call has returned (the command line on stderr, Python as warnings), so that an error is
 // exactly one line. Nothing is shared between calls (the Python module runs several at once,
-// docs/extending.md §3).
+// docs/extending.md §7).
 using Notes = std::vector<std::string>;
 
 }  // namespace obsverify::api

@@ -1,4 +1,4 @@
-# `cmake --install build --prefix P` (docs/extending.md §1): the libraries, the public headers
+# `cmake --install build --prefix P` (docs/extending.md §6.4): the libraries, the public headers
 # under P/include/obsverify/<layer>/ (so a user includes "solvers/simulate_system.h" as the
 # project does), and the CMake package P/lib/cmake/obsverify/.
 include(GNUInstallDirs)

@@ -1,4 +1,4 @@
-# The Python module (python/, docs/extending.md §3): on when pybind11, the Python headers and
+# The Python module (python/, docs/extending.md §7): on when pybind11, the Python headers and
 # NumPy are there. The system's python3 is the Debian one (/usr/bin/python3) unless
 # -DPython3_EXECUTABLE says otherwise: an interpreter earlier on PATH (pyenv, a venv) would
 # not see Debian's python3-numpy.

@@ -15,7 +15,7 @@ function(step)
 endfunction()
 
 step(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${work}/prefix)
-# The private headers stay private (docs/extending.md §1): the command line's libraries are
+# The private headers stay private (docs/extending.md §6.4): the command line's libraries are
 # installed for obsverify_add_executable, their headers are not.
 foreach(private api cli reports solvers/simulate_loop.h solvers/system_step.h)
   if(EXISTS ${work}/prefix/include/obsverify/${private})
@@ -77,10 +77,11 @@ file(COPY ${SOURCE_DIR}/examples/own_model/claims.toml DESTINATION ${cpp})
 set(verdicts
     "reproduced +cart.reference_ise " "reproduced +cart.reference_ise_e2 "
     "reproduced +cart.euler_ise " "differs +cart.euler_isc " "realisation +cart.euler_ise_e2 "
-    "reproduced +cart.ladder_finest " "reproduced +cart.gains_min "
-    "7 claims: 5 reproduced, 0 reproduced-generic, 1 realisation, 1 differ, 0 not checkable; 0 not as expected")
+    "reproduced +cart.ladder_finest " "reproduced +cart.ladder_order "
+    "reproduced +cart.gains_min "
+    "8 claims: 6 reproduced, 0 reproduced-generic, 1 realisation, 1 differ, 0 not checkable; 0 not as expected")
 check(0 "${verdicts}" verify --claims ${cpp}/claims.toml --strict --no-progress)
-check(0 "7 claims: 5 reproduced, 1 differ"
+check(0 "8 claims: 6 reproduced, 1 differ"
       reproduce --data ${cpp} --out ${cpp}/report --no-progress)
 foreach(out report.html report.md plots/map_cart_gains.svg tables/map_cart_gains.csv)
   if(NOT EXISTS ${cpp}/report/${out})

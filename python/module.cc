@@ -1,4 +1,4 @@
-// obsverify._core: the Python binding (docs/extending.md §3). Every function takes the
+// obsverify._core: the Python binding (docs/extending.md §7). Every function takes the
 // parameters as the command line's text by row, builds the run through the path the command
 // line shares (api/loop_run.h BuildLoop), runs with the GIL released and returns the JSON of
 // reports/ as Python objects, so a result is the `--json` output of the same command, bit for

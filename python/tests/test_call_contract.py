@@ -170,7 +170,7 @@ def test_lists_and_tuples_are_the_cli_lists(cli):
 
 
 def test_every_argument_the_docs_name_exists():
-    # docs/extending.md §3 lists each function with its keyword arguments.
+    # docs/extending.md §7 lists each function with its keyword arguments.
     path = os.path.join(os.environ["OBSVERIFY_SOURCE_DIR"], "docs/extending.md")
     with open(path, encoding="utf-8") as f:
         section = f.read().split("## 3. Python", 1)[1]

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "studies/convergence.h"
+
 namespace obsverify {
 namespace {
 
@@ -56,6 +58,33 @@ std::optional<double> ModelLadderOutcome::Order(const ModelLadderSpec& spec, int
   return std::log(a / b) / std::log(spec.dts[i] / spec.dts[i + 1]);
 }
 
+// The three-grid estimates of the finest three steps (studies/convergence.h,
+// ThreeGridConvergence): the observed order p = log(|f3 - f2| / |f2 - f1|) / log r for a
+// constant ratio r, or the Richardson extrapolate f1 + (f1 - f2) / (r^p - 1).
+std::optional<double> ModelLadderOutcome::ThreeGrid(const ModelLadderSpec& spec, int metric,
+                                                    bool richardson, std::string* why) const {
+  const std::size_t n = runs.size();
+  if (n < 3) {
+    if (why) *why = "a three-grid estimate needs a ladder of three steps or more";
+    return std::nullopt;
+  }
+  for (std::size_t i = n - 3; i < n; ++i) {
+    if (!runs[i].ok()) {
+      if (why) *why = "a step of the ladder failed";
+      return std::nullopt;
+    }
+  }
+  const double f1 = runs[n - 1].metrics[metric], f2 = runs[n - 2].metrics[metric],
+               f3 = runs[n - 3].metrics[metric];
+  const MetricConvergence c = ThreeGridConvergence(
+      f1, f2, f3, spec.dts[n - 2] / spec.dts[n - 1], spec.dts[n - 3] / spec.dts[n - 2]);
+  const std::optional<double> v = richardson ? c.richardson : c.order.p;
+  if (!v && why)
+    *why = "no three-grid estimate: " + (c.order.note.empty() ? std::string("undefined")
+                                                               : c.order.note);
+  return v;
+}
+
 std::optional<double> ModelLadderOutcome::Metric(const ModelLadderSpec& spec, std::string_view name,
                                                  std::string* why) const {
   const Model& model = spec.config->model();
@@ -63,12 +92,16 @@ std::optional<double> ModelLadderOutcome::Metric(const ModelLadderSpec& spec, st
   const int k = dot == std::string_view::npos ? -1 : model.MetricIndex(name.substr(0, dot));
   const std::string_view what = dot == std::string_view::npos ? "" : name.substr(dot + 1);
   const std::size_t n = runs.size();
-  if (k < 0 || (what != "order" && what != "ratio" && what != "finest") || n < 2) {
+  const bool three_grid = what == "observed_order" || what == "richardson";
+  if (k < 0 ||
+      (what != "order" && what != "ratio" && what != "finest" && !three_grid) || n < 2) {
     if (why)
-      *why = "a ladder gives '<metric>.order', '<metric>.ratio' or '<metric>.finest', not '" +
+      *why = "a ladder gives '<metric>.order', '.ratio', '.finest', '.observed_order' or "
+             "'.richardson', not '" +
              std::string(name) + "'";
     return std::nullopt;
   }
+  if (three_grid) return ThreeGrid(spec, k, what == "richardson", why);
   if (!runs[n - 1].ok() || !runs[n - 2].ok()) {
     if (why) *why = "a step of the ladder failed";
     return std::nullopt;

@@ -36,9 +36,12 @@ struct ModelLadderOutcome {
   // h_{i+1}); nullopt when either value is not positive.
   std::optional<double> Order(const ModelLadderSpec& spec, int metric, std::size_t i) const;
   // "<metric>.order" (the last pair), "<metric>.ratio" (m at the second finest step over m at
-  // the finest), "<metric>.finest".
+  // the finest), "<metric>.finest", and from the three finest steps "<metric>.observed_order"
+  // (the order of the changes, as `obsverify converge` reports it) and "<metric>.richardson".
   std::optional<double> Metric(const ModelLadderSpec& spec, std::string_view name,
                                std::string* why) const;
+  std::optional<double> ThreeGrid(const ModelLadderSpec& spec, int metric, bool richardson,
+                                  std::string* why) const;
 };
 
 // "<id>.min", "<id>.max" of a map: the least and largest value over its points; nullopt when
