@@ -43,6 +43,20 @@ struct ParameterRow {
   bool positive = false;
 };
 
+// A kReal row whose name, study-file key and flag are one word, usable as a map axis: the
+// common case of a model's own parameter.
+inline ParameterRow RealRow(std::string_view name, std::string_view default_text,
+                            std::string_view unit, std::string_view help) {
+  ParameterRow row;
+  row.name = row.key = row.flag = name;
+  row.type = ParameterType::kReal;
+  row.default_text = default_text;
+  row.unit = unit;
+  row.help = help;
+  row.axis = true;
+  return row;
+}
+
 // A row with its accessors on the configuration struct it describes (capture-less lambdas).
 // Exactly the accessors of the row's type are set: get/set for kReal, kInteger and kBool,
 // get_text/set_text for kChoice (set_text returns false for a word outside `choices`),

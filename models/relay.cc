@@ -9,18 +9,6 @@ using P = Parameter<RelayConfig>;
 
 constexpr std::array<std::string_view, 3> kSchemeNames{"sign", "bl", "implicit"};
 
-ParameterRow RealRow(std::string_view name, std::string_view default_text, std::string_view unit,
-                     std::string_view help) {
-  ParameterRow row;
-  row.name = row.key = row.flag = name;
-  row.type = ParameterType::kReal;
-  row.default_text = default_text;
-  row.unit = unit;
-  row.help = help;
-  row.axis = true;
-  return row;
-}
-
 std::array<P, 6> MakeTable() {
   P scheme;
   scheme.row.name = scheme.row.key = scheme.row.flag = "scheme";

@@ -32,18 +32,6 @@ struct FileModel : Model {
   std::string_view Keep(std::string s) { return text.emplace_back(std::move(s)); }
 };
 
-ParameterRow RealRow(std::string_view name, std::string_view default_text, std::string_view unit,
-                     std::string_view help) {
-  ParameterRow r;
-  r.name = r.key = r.flag = name;
-  r.type = ParameterType::kReal;
-  r.default_text = default_text;
-  r.unit = unit;
-  r.help = help;
-  r.axis = true;
-  return r;
-}
-
 // A configuration of a file model: one value per real row, and the realisation.
 class FileModelConfig final : public ModelConfig {
  public:

@@ -14,6 +14,7 @@
 #include "solvers/odeint_fixed_step.h"
 #include "solvers/simulate_system.h"
 #include "solvers/solver_registry.h"
+#include "solvers/table_model_config.h"
 
 namespace obsverify {
 
@@ -44,12 +45,7 @@ ModelRunResult RunFileModel(const FileRunInput& in, const SimulationOptions& o,
       break;
     }
   }
-  ModelRunResult r;
-  r.status = run.status;
-  r.message = run.message;
-  r.t_end = run.t_end;
-  r.diverged_at = run.diverged_at;
-  r.stats = run.stats;
+  ModelRunResult r = ModelOutcome(run);
   tap.Fill(&r);
   const std::size_t m = in.file->metrics.size();
   r.metrics.assign(m, std::numeric_limits<double>::quiet_NaN());

@@ -211,13 +211,8 @@ ModelRunResult SimulateRelay(const RelayConfig& c, const TimedKick& kick,
   const RelaySystem sys(c, implicit_map ? RelayScheme::kImplicit : realised, phi);
   RelayTap tap(o, recording);
   const IntegrationResult<1> run = Run(sys, implicit_map, o, kick, &tap);
-  ModelRunResult r;
-  r.status = run.status;
-  r.message = run.message;
+  ModelRunResult r = ModelOutcome(run);
   r.note = note;
-  r.t_end = run.t_end;
-  r.diverged_at = run.diverged_at;
-  r.stats = run.stats;
   tap.Fill(Info(id).kind == SolverKind::kFixedStep, &r);
   r.metrics[kRelayIse] = run.integrals[0];
   if (!run.ok()) {

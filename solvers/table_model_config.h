@@ -11,6 +11,7 @@
 
 #include "models/parameter_table.h"
 #include "solvers/model_registry.h"
+#include "solvers/run_outcome.h"
 
 namespace obsverify {
 
@@ -104,6 +105,19 @@ class TableModelConfig final : public ModelConfig {
   Config config_;
   TimedKick kick_;
 };
+
+// How a solver run ended, as a model's result: status, message, end time, divergence and
+// statistics. The metrics (and the invariant) are the model's to fill from run.integrals.
+template <int kSize>
+ModelRunResult ModelOutcome(const IntegrationResult<kSize>& run) {
+  ModelRunResult r;
+  r.status = run.status;
+  r.message = run.message;
+  r.t_end = run.t_end;
+  r.diverged_at = run.diverged_at;
+  r.stats = run.stats;
+  return r;
+}
 
 // The descriptive rows of a typed table (Model::parameters).
 template <class Config>

@@ -165,10 +165,10 @@ obsverify::IntegrationResult<CartMetrics::kSize> Run(const CartLoop& cart,
 
 ModelRunResult SimulateCart(const CartConfig& c, const TimedKick& kick, const SimulationOptions& o,
                             const ModelRecording* recording) {
-  ModelRunResult r;
-  r.metrics.assign(CartMetrics::kSize, kNaN);
   std::string error;
   if (!CartFits(c, kick, o, &error)) {
+    ModelRunResult r;
+    r.metrics.assign(CartMetrics::kSize, kNaN);
     r.status = obsverify::SimulationStatus::kFailed;
     r.message = error;
     return r;
@@ -176,11 +176,8 @@ ModelRunResult SimulateCart(const CartConfig& c, const TimedKick& kick, const Si
   const CartLoop cart = CartLoop(c.p).WithInitialState({c.x1_0, c.x2_0, c.p.xh1_0, c.p.xh2_0});
   CartTap tap(c.p, recording);
   const auto run = Run(cart, o, kick, &tap);
-  r.status = run.status;
-  r.message = run.message;
-  r.t_end = run.t_end;
-  r.diverged_at = run.diverged_at;
-  r.stats = run.stats;
+  ModelRunResult r = obsverify::ModelOutcome(run);  // status, message, statistics
+  r.metrics.assign(CartMetrics::kSize, kNaN);
   if (run.ok()) r.metrics.assign(run.integrals.begin(), run.integrals.end());
   return r;
 }
