@@ -484,23 +484,17 @@ void AddPlot(ReportContext& ctx, const Plot& plot, const std::string& caption) {
   }
 }
 
-void IntroSection(ReportContext& ctx) {
-  const VerificationSummary sum = ctx.verification->Summary();
-  ctx.doc.Paragraph(
-      "Re-computation of every table of \"A Fair Comparison of Sliding-Mode and "
-      "Immersion-and-Invariance Observers\" with obsverify: the published value beside ours, "
-      "the deviation, and a verdict by the tolerance rule of one unit in the last printed digit "
-      "(a looser tolerance only where a claim names why). Explicit Euler throughout unless a "
-      "section says otherwise. Verdicts are "
-      "measured on every run; nothing is hard-coded.");
-  ctx.doc.Heading(2, "Summary");
-  ctx.doc.Paragraph(fmt::format(
-      "{} claims: {} reproduced, {} reproduced-generic (the exact run sits on an invariant; the "
-      "value that survives round-off matches), {} realisation (one mode of a round-off "
-      "ensemble, or inside a chaotic spread), {} differ, {} not checkable here. {} claims do "
-      "not give the verdict we expected (marked in the claims table).",
-      sum.total, sum.reproduced, sum.reproduced_generic, sum.realisation, sum.differs,
-      sum.not_checkable, sum.unexpected));
+namespace {
+
+// The tolerance rule and where the verdicts come from: the part of the intro every project
+// shares.
+constexpr std::string_view kToleranceRule =
+    "a verdict by the tolerance rule of one unit in the last printed digit (a looser tolerance "
+    "only where a claim names why).";
+constexpr std::string_view kMeasured = "Verdicts are measured on every run; nothing is hard-coded.";
+
+// The paragraphs about the paper's own observers, after the summary.
+void PaperNotes(ReportContext& ctx) {
   ctx.doc.Paragraph(
       "Why the I&I figures differ: the paper's I&I observer is built from Proposition 1 of "
       "Cervantes-Perez et al., which is not published. Ours realises the paper's error equation "
@@ -515,6 +509,42 @@ void IntroSection(ReportContext& ctx) {
       "robust, singular, multimodal or chaotic; see the section on invariants and "
       "realisations.",
       LargestEnsemble(ctx)));
+}
+
+}  // namespace
+
+bool IsPaperReport(const Verification& v) { return v.header().title.empty(); }
+
+std::string ReportTitle(const Verification& v) {
+  return IsPaperReport(v) ? "obsverify: the paper's tables recomputed"
+                          : "obsverify: " + v.header().title;
+}
+
+void IntroSection(ReportContext& ctx) {
+  const VerificationSummary sum = ctx.verification->Summary();
+  const bool paper = IsPaperReport(*ctx.verification);
+  if (paper) {
+    ctx.doc.Paragraph(fmt::format(
+        "Re-computation of every table of \"A Fair Comparison of Sliding-Mode and "
+        "Immersion-and-Invariance Observers\" with obsverify: the published value beside ours, "
+        "the deviation, and {} Explicit Euler throughout unless a section says otherwise. {}",
+        kToleranceRule, kMeasured));
+  } else {
+    const std::string& description = ctx.verification->header().description;
+    if (!description.empty()) ctx.doc.Paragraph(description);
+    ctx.doc.Paragraph(
+        fmt::format("Every claim's published value beside ours, the deviation, and {} {}",
+                    kToleranceRule, kMeasured));
+  }
+  ctx.doc.Heading(2, "Summary");
+  ctx.doc.Paragraph(fmt::format(
+      "{} claims: {} reproduced, {} reproduced-generic (the exact run sits on an invariant; the "
+      "value that survives round-off matches), {} realisation (one mode of a round-off "
+      "ensemble, or inside a chaotic spread), {} differ, {} not checkable here. {} claims do "
+      "not give the verdict we expected (marked in the claims table).",
+      sum.total, sum.reproduced, sum.reproduced_generic, sum.realisation, sum.differs,
+      sum.not_checkable, sum.unexpected));
+  if (paper) PaperNotes(ctx);
 }
 
 void StudySections(ReportContext& ctx) {
@@ -767,6 +797,7 @@ void SpectrumSections(ReportContext& ctx) {
 }
 
 void HardwareSection(ReportContext& ctx) {
+  if (!IsPaperReport(*ctx.verification)) return;  // the paper's rig, not a project's
   ctx.doc.Heading(2, "Hardware (Section 9): what can and cannot be checked");
   ctx.doc.Paragraph(
       "The measured hardware figures (Tables 7 and 8, the spectrum figure) need the authors' rig "
@@ -778,7 +809,11 @@ void HardwareSection(ReportContext& ctx) {
 
 void ClaimsSection(ReportContext& ctx) {
   ReportTable t;
-  t.caption = "Every claim with its verdict (data/claims.toml)";
+  // The paper's claims are always data/claims.toml; a project's file is named by its own name.
+  t.caption = IsPaperReport(*ctx.verification)
+                  ? "Every claim with its verdict (data/claims.toml)"
+                  : "Every claim with its verdict (" +
+                        fs::path(ctx.verification->claims_path()).filename().string() + ")";
   t.header = {"id",        "where",   "quantity", "paper", "ours",
               "deviation", "verdict", "expected", "note"};
   t.verdict_column = 6;

@@ -33,6 +33,13 @@ void CheckSpectrumClaims(const Verification& v);
 // Renders `plot` and adds it as a figure, or says in a paragraph why it is not rendered.
 void AddPlot(ReportContext& ctx, const Plot& plot, const std::string& caption);
 
+// True when the claims file sets no title: the report is the paper's, with its title, its
+// notes on the I&I and STA figures and its hardware section. A titled claims file is a
+// project of its own, reported under its title and description without them.
+bool IsPaperReport(const Verification& v);
+// "obsverify: the paper's tables recomputed", or "obsverify: <title>" for a titled project.
+std::string ReportTitle(const Verification& v);
+
 void IntroSection(ReportContext& ctx);
 void StudySections(ReportContext& ctx);
 void RoundoffSection(ReportContext& ctx);

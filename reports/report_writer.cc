@@ -47,7 +47,7 @@ void WriteReport(const ReportContext& ctx, const fs::path& stage, double seconds
       WriteFile(stage / "tables" / b.table.csv, Csv(b.table));
   ReportDocument doc = ctx.doc;
   doc.Paragraph(fmt::format("Computed in {:.2f} s on {} threads.", seconds, threads));
-  const std::string title = "obsverify: the paper's tables recomputed";
+  const std::string title = ReportTitle(*ctx.verification);
   WriteFile(stage / "report.md", doc.Markdown(title));
   WriteFile(stage / "report.html", doc.Html(title));
 }

@@ -1,5 +1,6 @@
 // reports/: escaping of HTML, Markdown and CSV, the exact text of a small rendered document,
-// the report's section order, and the typed output error of `reproduce`.
+// the report's section order, the typed output error of `reproduce`, and the report of a
+// project of its own (a claims file with a title) beside the paper's.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -438,6 +439,128 @@ TEST(Reproduce, DepartureSectionPlotsTheSweepsAndExplainsTheGroups) {
     EXPECT_NE(md.find("](plots/departure_mine_dp_ise.svg)"), std::string::npos) << md;
   }
   fs::remove_all(dir);
+}
+
+constexpr const char* kSmallStudy = R"([study]
+id = "mine"
+[defaults]
+scheme = "sta-bl"
+T = 0.1
+dt = 1e-3
+roundoff = false
+[[run]]
+id = "a"
+)";
+
+constexpr const char* kOneClaim =
+    "[[claim]]\nid = \"c\"\nwhere = \"here\"\nquantity = \"q\"\npublished = \"1\"\n"
+    "expect = \"not-checkable\"\nreason = \"none\"\n";
+
+// Writes a data folder of one small study and a claims file beginning with `header`, and
+// reproduces it into dir/out.
+void ReproduceSmallProject(const fs::path& dir, const std::string& header) {
+  fs::create_directories(dir / "data" / "studies");
+  std::ofstream(dir / "data" / "studies" / "mine.toml") << kSmallStudy;
+  std::ofstream(dir / "data" / "claims.toml") << header << kOneClaim;
+  ReproduceOptions o;
+  o.data_dir = (dir / "data").string();
+  o.out_dir = (dir / "out").string();
+  o.threads = 1;
+  Reproduce(o);
+}
+
+// What only the paper's report says: its title, its name, its notes on the I&I and STA
+// figures, its hardware section and the path of its claims file.
+constexpr const char* kPaperProse[] = {"the paper's tables recomputed",
+                                       "A Fair Comparison of Sliding-Mode",
+                                       "Why the I&amp;I figures differ",
+                                       "Why the I&I figures differ",
+                                       "Why the exact start",
+                                       "Hardware (Section 9)",
+                                       "data/claims.toml",
+                                       "Explicit Euler throughout"};
+
+// A claims file with a title is a project of its own: its report carries that title, the
+// description and the tolerance rule, and none of the paper's prose.
+TEST(Reproduce, AProjectWithATitleGetsItsOwnReportWithoutThePapersProse) {
+  const fs::path dir = TempDir();
+  ReproduceSmallProject(dir,
+                        "title = \"A cart & its observer\"\n"
+                        "description = \"Figures of the cart, measured here.\"\n");
+  const std::string md = ReadText(dir / "out" / "report.md");
+  const std::string html = ReadText(dir / "out" / "report.html");
+  EXPECT_EQ(md.rfind("# obsverify: A cart & its observer\n\nFigures of the cart, measured here.\n\n"
+                     "Every claim's published value beside ours, the deviation, and a verdict by "
+                     "the tolerance rule of one unit in the last printed digit",
+                     0),
+            0U)
+      << md;
+  EXPECT_NE(html.find("<title>obsverify: A cart &amp; its observer</title>"), std::string::npos)
+      << html;
+  EXPECT_NE(html.find("<p>Figures of the cart, measured here.</p>"), std::string::npos);
+  for (const std::string* text : {&md, &html}) {
+    EXPECT_NE(text->find("Verdicts are measured on every run; nothing is hard-coded."),
+              std::string::npos);
+    EXPECT_NE(text->find("Every claim with its verdict (claims.toml)"), std::string::npos) << *text;
+    for (const char* paper : kPaperProse) EXPECT_EQ(text->find(paper), std::string::npos) << paper;
+  }
+  fs::remove_all(dir);
+}
+
+// The description is optional; the generic intro stays.
+TEST(Reproduce, AProjectWithATitleAndNoDescriptionStartsWithTheToleranceRule) {
+  const fs::path dir = TempDir();
+  ReproduceSmallProject(dir, "title = \"Cart\"\n");
+  const std::string md = ReadText(dir / "out" / "report.md");
+  EXPECT_EQ(md.rfind("# obsverify: Cart\n\nEvery claim's published value beside ours", 0), 0U)
+      << md;
+  fs::remove_all(dir);
+}
+
+// Without a title the report is the paper's, prose and all.
+TEST(Reproduce, AClaimsFileWithoutATitleKeepsThePapersReport) {
+  const fs::path dir = TempDir();
+  ReproduceSmallProject(dir, "");
+  const std::string md = ReadText(dir / "out" / "report.md");
+  EXPECT_EQ(md.rfind("# obsverify: the paper's tables recomputed\n\nRe-computation of every table "
+                     "of \"A Fair Comparison of Sliding-Mode and Immersion-and-Invariance "
+                     "Observers\" with obsverify",
+                     0),
+            0U)
+      << md;
+  for (const char* paper :
+       {"Why the I&I figures differ", "Why the exact start", "Explicit Euler throughout",
+        "## Hardware (Section 9)", "Every claim with its verdict (data/claims.toml)"})
+    EXPECT_NE(md.find(paper), std::string::npos) << paper;
+  fs::remove_all(dir);
+}
+
+// The two header keys are strict like every key of a data file: the error names the file and
+// the line, and nothing is written.
+TEST(Reproduce, RefusesABadTitleOrDescriptionNamingTheLine) {
+  const std::pair<std::string, std::string> cases[] = {
+      {"title = 3\n", "claims.toml:1: top level: 'title' must be a string"},
+      {"title = [\"a\"]\n", "claims.toml:1: top level: 'title' must be a string"},
+      {"title = \"T\"\ndescription = 1.5\n",
+       "claims.toml:2: top level: 'description' must be a string"},
+      {"title = \"a\\u0007b\"\n",
+       "claims.toml:1: top level: 'title' holds the control character U+0007"},
+      {"title = \"T\"\ndescription = \"a\\nb\"\n",
+       "claims.toml:2: top level: 'description' holds the control character U+000A"},
+      {"title = \"\"\n", "claims.toml:1: top level: 'title' is empty"},
+      {"\ndescription = \"D\"\n", "claims.toml:2: top level: 'description' without a 'title'"},
+  };
+  for (const auto& [header, expected] : cases) {
+    const fs::path dir = TempDir();
+    try {
+      ReproduceSmallProject(dir, header);
+      ADD_FAILURE() << "accepted: " << header;
+    } catch (const DataFileError& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(fs::exists(dir / "out" / "report.md")) << header;
+    fs::remove_all(dir);
+  }
 }
 
 }  // namespace

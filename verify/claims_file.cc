@@ -76,7 +76,7 @@ Tolerance ReadTolerance(const TomlReader& r, const toml::table& t, const std::st
 
 std::vector<Claim> LoadClaims(const std::string& path) {
   const TomlReader r(path);
-  r.AllowOnly(r.root(), {"claim", "studies"}, "top level");
+  r.AllowOnly(r.root(), {"claim", "studies", "title", "description"}, "top level");
   std::vector<Claim> claims;
   std::set<std::string> ids;
   for (const toml::table* t : r.Tables(r.root(), "claim")) {
@@ -138,6 +138,20 @@ std::vector<Claim> LoadClaims(const std::string& path) {
   }
   if (claims.empty()) r.Fail(&r.root(), "no [[claim]] entries");
   return claims;
+}
+
+ClaimsHeader LoadClaimsHeader(const std::string& path) {
+  const TomlReader r(path);
+  ClaimsHeader h;
+  const std::optional<std::string> title = r.String(r.root(), "title", "top level");
+  const std::optional<std::string> description = r.String(r.root(), "description", "top level");
+  if (title && title->empty()) r.Fail(r.root().get("title"), "top level: 'title' is empty");
+  // A description alone would be silently left out of the report.
+  if (description && !title)
+    r.Fail(r.root().get("description"), "top level: 'description' without a 'title'");
+  h.title = title.value_or("");
+  h.description = description.value_or("");
+  return h;
 }
 
 std::vector<std::string> ClaimStudyFiles(const std::string& path) {

@@ -303,6 +303,8 @@ std::unique_ptr<Verification> Verification::Run(const std::string& data_dir,
     }
   }
   v->claims_ = LoadClaims(claims);
+  v->claims_path_ = claims;
+  v->header_ = LoadClaimsHeader(claims);
   CheckPublishedAgree(v->claims_, v->studies_, claims);
   v->set_ = StudySet::Run(v->studies_, options);
   v->groups_ = ExplainGroups(v->claims_, v->studies_, VerifyExplainOptions(options.threads));

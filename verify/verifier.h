@@ -10,6 +10,7 @@
 #include "studies/runner/study_runner.h"
 #include "studies/spec/study.h"
 #include "verify/claim.h"
+#include "verify/claims_file.h"
 #include "verify/departure_groups.h"
 #include "verify/verdict.h"
 
@@ -46,6 +47,9 @@ class Verification {
   const std::vector<Study>& studies() const { return studies_; }
   const StudySet& study_set() const { return set_; }
   const std::vector<Claim>& claims() const { return claims_; }
+  // The claims file read, and its title and description (LoadClaimsHeader).
+  const std::string& claims_path() const { return claims_path_; }
+  const ClaimsHeader& header() const { return header_; }
   const std::vector<ClaimResult>& results() const { return results_; }
   const std::vector<ExplainGroup>& groups() const { return groups_; }
   VerificationSummary Summary() const;
@@ -55,6 +59,8 @@ class Verification {
   std::vector<Study> studies_;
   StudySet set_;
   std::vector<Claim> claims_;
+  std::string claims_path_;
+  ClaimsHeader header_;
   std::vector<ExplainGroup> groups_;
   std::vector<ClaimResult> results_;
 };
