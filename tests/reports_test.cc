@@ -507,6 +507,24 @@ TEST(Reproduce, AProjectWithATitleGetsItsOwnReportWithoutThePapersProse) {
   fs::remove_all(dir);
 }
 
+// The cart project of examples/own_model names itself in its claims file.
+TEST(Reproduce, TheCartExampleIsReportedUnderItsOwnTitle) {
+  const fs::path dir = TempDir();
+  ReproduceOptions o;
+  o.data_dir = OBSVERIFY_SOURCE_DIR "/examples/own_model";
+  o.out_dir = (dir / "out").string();
+  o.threads = 1;
+  Reproduce(o);
+  const std::string md = ReadText(dir / "out" / "report.md");
+  EXPECT_EQ(md.rfind("# obsverify: Sliding-mode velocity observer of a cart with Coulomb "
+                     "friction\n\n",
+                     0),
+            0U)
+      << md;
+  for (const char* paper : kPaperProse) EXPECT_EQ(md.find(paper), std::string::npos) << paper;
+  fs::remove_all(dir);
+}
+
 // The description is optional; the generic intro stays.
 TEST(Reproduce, AProjectWithATitleAndNoDescriptionStartsWithTheToleranceRule) {
   const fs::path dir = TempDir();
