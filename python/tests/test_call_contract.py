@@ -173,7 +173,7 @@ def test_every_argument_the_docs_name_exists():
     # docs/extending.md §7 lists each function with its keyword arguments.
     path = os.path.join(os.environ["OBSVERIFY_SOURCE_DIR"], "docs/extending.md")
     with open(path, encoding="utf-8") as f:
-        section = f.read().split("## 3. Python", 1)[1]
+        section = f.read().split("## 7. Python", 1)[1]
     named = 0
     for name, args in re.findall(r"`(\w+)\(([^`]*)\)`", section):
         fn = getattr(obsverify, name, None)
