@@ -329,8 +329,8 @@ TEST(CartProject, ModelFileRouteGetsTheExpectedVerdicts) {
   const std::map<std::string, std::string> expected = {
       {"cart.reference_ise", "reproduced"}, {"cart.reference_ise_e2", "reproduced"},
       {"cart.euler_ise", "reproduced"},     {"cart.euler_isc", "differs"},
-      {"cart.euler_ise_e2", "realisation"}, {"cart.ladder_finest", "reproduced"}, {"cart.ladder_order", "reproduced"},
-      {"cart.gains_min", "reproduced"}};
+      {"cart.euler_ise_e2", "realisation"}, {"cart.ladder_finest", "reproduced"},
+      {"cart.ladder_order", "reproduced"},  {"cart.gains_min", "reproduced"}};
   EXPECT_EQ(verdicts, expected);
   EXPECT_EQ(j["summary"]["unexpected"], 0);
 

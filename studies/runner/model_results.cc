@@ -76,12 +76,12 @@ std::optional<double> ModelLadderOutcome::ThreeGrid(const ModelLadderSpec& spec,
   }
   const double f1 = runs[n - 1].metrics[metric], f2 = runs[n - 2].metrics[metric],
                f3 = runs[n - 3].metrics[metric];
-  const MetricConvergence c = ThreeGridConvergence(
-      f1, f2, f3, spec.dts[n - 2] / spec.dts[n - 1], spec.dts[n - 3] / spec.dts[n - 2]);
+  const MetricConvergence c = ThreeGridConvergence(f1, f2, f3, spec.dts[n - 2] / spec.dts[n - 1],
+                                                   spec.dts[n - 3] / spec.dts[n - 2]);
   const std::optional<double> v = richardson ? c.richardson : c.order.p;
   if (!v && why)
-    *why = "no three-grid estimate: " + (c.order.note.empty() ? std::string("undefined")
-                                                               : c.order.note);
+    *why = "no three-grid estimate: " +
+           (c.order.note.empty() ? std::string("undefined") : c.order.note);
   return v;
 }
 
@@ -93,12 +93,12 @@ std::optional<double> ModelLadderOutcome::Metric(const ModelLadderSpec& spec, st
   const std::string_view what = dot == std::string_view::npos ? "" : name.substr(dot + 1);
   const std::size_t n = runs.size();
   const bool three_grid = what == "observed_order" || what == "richardson";
-  if (k < 0 ||
-      (what != "order" && what != "ratio" && what != "finest" && !three_grid) || n < 2) {
+  if (k < 0 || (what != "order" && what != "ratio" && what != "finest" && !three_grid) || n < 2) {
     if (why)
-      *why = "a ladder gives '<metric>.order', '.ratio', '.finest', '.observed_order' or "
-             "'.richardson', not '" +
-             std::string(name) + "'";
+      *why =
+          "a ladder gives '<metric>.order', '.ratio', '.finest', '.observed_order' or "
+          "'.richardson', not '" +
+          std::string(name) + "'";
     return std::nullopt;
   }
   if (three_grid) return ThreeGrid(spec, k, what == "richardson", why);
