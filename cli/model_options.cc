@@ -174,8 +174,14 @@ ModelRun BuildModelRun(const CLI::App& sub, const ModelArgs& args,
         IsRowOf(model, name))
       continue;
     if (name == "--arith") {
-      throw UsageError(MissingCapability(model, "arithmetic realisations",
-                                         model.capabilities.realisations, "--arith"));
+      // --arith is the pendulum's realisation option; a model with realisations of its own
+      // chooses them with its row (a model file's --realisation).
+      if (!model.capabilities.realisations || model.ParameterIndex("realisation") < 0)
+        throw UsageError(MissingCapability(model, "arithmetic realisations", false, "--arith"));
+      const ParameterRow& row = model.parameters[model.ParameterIndex("realisation")];
+      throw UsageError("--arith is the pendulum's; model '" + std::string(model.name) +
+                       "' chooses its realisation with --" + std::string(row.flag) + " (" +
+                       std::string(row.choices) + ")");
     }
     throw UsageError(name + " is not a parameter of model '" + std::string(model.name) +
                      "' (see `obsverify models`)");

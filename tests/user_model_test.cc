@@ -182,6 +182,20 @@ TEST(ModelFileOnTheCommandLine, ItsRowsAreFlagsAndItRuns) {
             "models`)\n");
 }
 
+// --arith belongs to the pendulum; a model file names its realisation row instead.
+TEST(ModelFileOnTheCommandLine, ArithPointsToTheRealisationRow) {
+  const CliRun r = RunCli({"simulate", "--model", kCartFile, "--solver", "euler", "--dt", "1e-3",
+                           "--T", "0.1", "--arith", "fused"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err,
+            "obsverify: error: --arith is the pendulum's; model 'cart' chooses its realisation "
+            "with --realisation (plain,fma)\n");
+  const CliRun fma = RunCli({"simulate", "--model", kCartFile, "--solver", "euler", "--dt", "1e-3",
+                             "--T", "0.1", "--realisation", "fma", "--json"});
+  EXPECT_EQ(fma.status, 0) << fma.err;
+  EXPECT_NE(fma.out.find("\"realisation\": \"fma\""), std::string::npos) << fma.out;
+}
+
 // A file parameter named like a solver option would take that option's value unnoticed: the
 // loader refuses it.
 TEST(ModelFileOnTheCommandLine, AParameterNamedLikeASolverOptionIsRefused) {
