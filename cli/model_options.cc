@@ -130,13 +130,8 @@ void LoadCommandLineModels(std::span<const std::string_view> args) {
     if (!IsModelFilePath(word)) continue;
     std::string error;
     const Model* m = ResolveModel(word, "", &error);
+    // The loader refuses a row named like a solver option or like `model` (solvers/file_model.cc).
     if (m == nullptr) throw UsageError(error);
-    // A row flagged like a solver option would silently take the solver option's value.
-    for (const ParameterRow& row : m->parameters)
-      if (Contains(kSolverFlags, Dashed(row.flag)))
-        throw UsageError(std::string(word) + ": model '" + std::string(m->name) + "': parameter '" +
-                         std::string(row.name) + "' has the flag " + Dashed(row.flag) +
-                         " of a solver option; rename it in the file");
   }
 }
 

@@ -65,12 +65,7 @@ class FileModelConfig final : public ModelConfig {
       *error = CheckRowValue(model_->parameters[row], values_[row]);
       if (!error->empty()) return false;
     }
-    if (kick_.active() &&
-        (kick_.state < 0 || kick_.state >= static_cast<int>(model_->states.size()) ||
-         !model_->states[kick_.state].kickable)) {
-      *error = "kick: state " + std::to_string(kick_.state) + " is not a kickable state";
-      return false;
-    }
+    if (!KickIsValid(*model_, kick_, error)) return false;
     error->clear();
     return true;
   }
@@ -143,6 +138,8 @@ std::string RowClash(const ModelFile& f) {
         return "parameter '" + name + "' clashes with the initial-value row " + s.name + "_0";
   }
   if (taken("realisation")) return "parameter 'realisation' clashes with the realisation row";
+  if (taken("model"))
+    return "parameter 'model' clashes with the key that names the model; rename it in the file";
   // A parameter named like a solver option could not be told from it on the command line, in
   // a study file or in Python.
   for (const Parameter<SimulationOptions>& o : OptionParameters()) {

@@ -152,10 +152,14 @@ double FileSystemCore::SigmaOf(const FileMode& mode, double t, const double* x) 
   return (sl.plus + sl.minus) / (sl.minus - sl.plus);
 }
 
-FileOutputs FileSystemCore::Eval(const FileMode* mode, double t, const double* x,
-                                 double* dxdt) const {
+void FileSystemCore::RunSettled(const FileMode* mode, double t, const double* x) const {
   const double sigma = mode != nullptr && mode->sliding ? SigmaOf(*mode, t, x) : 0.0;
   Run(mode, t, x, sigma, true);
+}
+
+FileOutputs FileSystemCore::Eval(const FileMode* mode, double t, const double* x,
+                                 double* dxdt) const {
+  RunSettled(mode, t, x);
   FileOutputs out;
   if (mode != nullptr) {
     out.held = true;
@@ -173,9 +177,7 @@ FileOutputs FileSystemCore::Eval(const FileMode* mode, double t, const double* x
 
 void FileSystemCore::OutputsAt(const FileOutputs& y, double t, const double* x,
                                double* outputs) const {
-  const FileMode* mode = y.held ? &y.mode : nullptr;
-  const double sigma = mode != nullptr && mode->sliding ? SigmaOf(*mode, t, x) : 0.0;
-  Run(mode, t, x, sigma, true);
+  RunSettled(y.held ? &y.mode : nullptr, t, x);
   for (std::size_t i = 0; i < file_->outputs.size(); ++i)
     outputs[i] = slots_[file_->outputs[i].slot];
 }

@@ -97,6 +97,8 @@ class FileSystemCore {
   void Run(const FileMode* mode, double t, const double* x, double override_value,
            bool settle) const;
   double SigmaOf(const FileMode& mode, double t, const double* x) const;
+  // Run(settle) in `mode`, with sigma_eq as the override when it slides.
+  void RunSettled(const FileMode* mode, double t, const double* x) const;
   FileMode FreeSides(double t, const double* x) const;
   void RunDual(const SwitchHold* hold, double t, const double* x) const;
   // Re-runs a held evaluation until every non-dynamics site is on its free side.

@@ -116,15 +116,10 @@ LoopConfig& LoopOf(ModelConfig& config) {
 }
 
 ModelRunResult PendulumRunResult(const SimulationResult& r) {
-  ModelRunResult m;
-  m.status = r.status;
-  m.message = r.message;
+  ModelRunResult m = ModelOutcome(r);
   m.note = r.note;
-  m.t_end = r.t_end;
-  m.diverged_at = r.diverged_at;
   m.metrics = {r.metrics.ise, r.metrics.itae, r.metrics.isc,
                r.path.eo_sup, r.path.e2_sup,  r.path.u_tv};
-  m.stats = r.stats;
   m.on_invariant = r.path.on_invariant;
   m.departed_at = r.path.departed_at;
   return m;

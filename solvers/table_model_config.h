@@ -30,6 +30,16 @@ struct ModelFunctions {
 // value; empty when valid, else "<key> = <value>: must be ...".
 std::string CheckRowValue(const ParameterRow& row, double value);
 
+// A kick (ModelConfig::SetKick) names a kickable state of `model`; an inactive kick is valid.
+inline bool KickIsValid(const Model& model, const TimedKick& kick, std::string* error) {
+  if (!kick.active()) return true;
+  if (kick.state >= 0 && kick.state < static_cast<int>(model.states.size()) &&
+      model.states[kick.state].kickable)
+    return true;
+  *error = "kick: state " + std::to_string(kick.state) + " is not a kickable state";
+  return false;
+}
+
 template <class Config>
 class TableModelConfig final : public ModelConfig {
  public:
@@ -68,13 +78,7 @@ class TableModelConfig final : public ModelConfig {
       }
       if (!error->empty()) return false;
     }
-    if (kick_.active()) {
-      if (kick_.state < 0 || kick_.state >= static_cast<int>(model_->states.size()) ||
-          !model_->states[kick_.state].kickable) {
-        *error = "kick: state " + std::to_string(kick_.state) + " is not a kickable state";
-        return false;
-      }
-    }
+    if (!KickIsValid(*model_, kick_, error)) return false;
     return functions_.valid == nullptr || functions_.valid(config_, error);
   }
 
@@ -107,9 +111,10 @@ class TableModelConfig final : public ModelConfig {
 };
 
 // How a solver run ended, as a model's result: status, message, end time, divergence and
-// statistics. The metrics (and the invariant) are the model's to fill from run.integrals.
-template <int kSize>
-ModelRunResult ModelOutcome(const IntegrationResult<kSize>& run) {
+// statistics, from an IntegrationResult or a SimulationResult. The metrics (and the invariant)
+// are the model's to fill.
+template <class Run>
+ModelRunResult ModelOutcome(const Run& run) {
   ModelRunResult r;
   r.status = run.status;
   r.message = run.message;

@@ -232,6 +232,28 @@ ise = { integrand = "x^2" }
               std::string::npos)
         << e.what();
   }
+  // `model` is the key and flag that name the model: a row of that name is refused too.
+  std::ofstream(dir / "model.toml") << R"([model]
+name = "model_param"
+
+[parameters]
+model = 1.0
+
+[states]
+x = 1.0
+
+[equations]
+x = "-model*x"
+
+[metrics]
+ise = "x^2"
+)";
+  const std::string model_path = (dir / "model.toml").string();
+  const CliRun m = RunCli({"simulate", "--model", model_path, "--solver", "euler", "--dt", "1e-3"});
+  EXPECT_EQ(m.status, 2) << m.out;
+  EXPECT_EQ(m.err, "obsverify: error: " + model_path +
+                       ": parameter 'model' clashes with the key that names the model; rename it "
+                       "in the file\n");
 }
 
 // A study beside its model file, run from another working directory.

@@ -196,13 +196,8 @@ const Model* EntryModel(const TomlReader& r, const toml::table& t, const ModelDe
     std::string error;
     const std::string dir = std::filesystem::path(r.path()).parent_path().string();
     const Model* file_model = ResolveModel(*name, dir, &error);
+    // The loader refuses a row named like a solver option or like `model` (solvers/file_model.cc).
     if (file_model == nullptr) r.Fail(t.get("model"), std::string(ctx) + ": model: " + error);
-    // A row keyed like a solver option could not be told from it.
-    for (const ParameterRow& row : file_model->parameters)
-      if (std::find(kSolverKeys.begin(), kSolverKeys.end(), row.key) != kSolverKeys.end())
-        r.Fail(t.get("model"), std::string(ctx) + ": model '" + std::string(file_model->name) +
-                                   "': parameter '" + std::string(row.key) +
-                                   "' has the key of a solver option; rename it in the file");
     return file_model;
   }
   const Model* m = FindModel(*name);
