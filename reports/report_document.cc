@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cctype>
+
 #include "reports/xml_escape.h"
 
 namespace obsverify::reports {
@@ -31,17 +34,58 @@ std::string VerdictClass(const std::string& v) {
 
 }  // namespace
 
-void ReportDocument::Heading(int level, std::string text) {
-  blocks_.push_back({ReportBlock::Kind::kHeading, level, std::move(text), "", {}});
+std::string Slug(const std::string& text) {
+  std::string out;
+  bool dash = false;
+  for (char c : text) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (std::isalnum(u) || c == '.' || c == '_' || c == '-') {
+      if (dash && !out.empty()) out += '-';
+      dash = false;
+      out += static_cast<char>(std::tolower(u));
+    } else {
+      dash = true;
+    }
+  }
+  return out.empty() ? "section" : out;
+}
+
+std::string ReportDocument::UniqueId(std::string id) {
+  const std::string base = id;
+  for (int n = 2; std::find(ids_.begin(), ids_.end(), id) != ids_.end(); ++n)
+    id = base + "-" + std::to_string(n);
+  ids_.push_back(id);
+  return id;
+}
+
+std::string ReportDocument::Heading(int level, std::string text, std::string id) {
+  ReportBlock b{ReportBlock::Kind::kHeading, level, std::move(text), "", {}, "", {}};
+  b.id = UniqueId(id.empty() ? Slug(b.text) : std::move(id));
+  blocks_.push_back(std::move(b));
+  return blocks_.back().id;
 }
 void ReportDocument::Paragraph(std::string text) {
-  blocks_.push_back({ReportBlock::Kind::kParagraph, 0, std::move(text), "", {}});
+  blocks_.push_back({ReportBlock::Kind::kParagraph, 0, std::move(text), "", {}, "", {}});
 }
-void ReportDocument::Table(ReportTable table) {
-  blocks_.push_back({ReportBlock::Kind::kTable, 0, "", "", std::move(table)});
+std::string ReportDocument::Table(ReportTable table) {
+  if (table.id.empty()) {
+    const std::string stem = table.csv.substr(0, table.csv.rfind('.'));
+    table.id = "tbl-" + Slug(stem.empty() ? table.caption : stem);
+  }
+  table.id = UniqueId(table.id);
+  std::string id = table.id;
+  blocks_.push_back({ReportBlock::Kind::kTable, 0, "", "", std::move(table), id, {}});
+  return id;
 }
 void ReportDocument::Figure(std::string path, std::string caption) {
-  blocks_.push_back({ReportBlock::Kind::kFigure, 0, std::move(caption), std::move(path), {}});
+  ReportBlock b{ReportBlock::Kind::kFigure, 0, std::move(caption), std::move(path), {}, "", {}};
+  const std::string file = b.path.substr(b.path.rfind('/') + 1);
+  b.id = UniqueId("fig-" + Slug(file.substr(0, file.rfind('.'))));
+  blocks_.push_back(std::move(b));
+}
+void ReportDocument::Dashboard(ReportDashboard dashboard) {
+  blocks_.push_back(
+      {ReportBlock::Kind::kDashboard, 0, "", "", {}, UniqueId("dashboard"), std::move(dashboard)});
 }
 
 int ReportDocument::tables() const {
@@ -67,6 +111,8 @@ std::string ReportDocument::Markdown(const std::string& title) const {
         break;
       case ReportBlock::Kind::kFigure:
         md += fmt::format("![{}]({})\n\n*{}*\n\n", EscapeMd(b.text), b.path, b.text);
+        break;
+      case ReportBlock::Kind::kDashboard:
         break;
       case ReportBlock::Kind::kTable: {
         const ReportTable& t = b.table;
@@ -115,6 +161,8 @@ std::string ReportDocument::Html(const std::string& title) const {
         h +=
             fmt::format("<figure><img src=\"{}\" alt=\"{}\"><figcaption>{}</figcaption></figure>\n",
                         b.path, EscapeHtml(b.text), EscapeHtml(b.text));
+        break;
+      case ReportBlock::Kind::kDashboard:
         break;
       case ReportBlock::Kind::kTable: {
         const ReportTable& t = b.table;
