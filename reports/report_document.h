@@ -109,7 +109,7 @@ class ReportDocument {
  private:
   std::string UniqueId(std::string id);
   std::vector<ReportBlock> blocks_;
-  std::vector<std::string> ids_;
+  std::vector<std::string> ids_{"toc"};  // "toc": the contents of the HTML page
 };
 
 std::string Csv(const ReportTable& t);

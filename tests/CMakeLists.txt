@@ -137,3 +137,27 @@ add_dependencies(user_model_test user_model_cli wrong_version_cli)
 if(OBSVERIFY_HAVE_MPI)
   target_compile_definitions(user_model_test PRIVATE OBSVERIFY_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()
+
+# The paper's report as a reader opens it: built once (fixture paper_report), then checked with
+# a parser (ids, links, contents, collapsed tables, no URL) and, where chromium is installed, in
+# a headless browser (the filter of a URL query, a screenshot); docs/report.md.
+if(NOT Python3_Interpreter_FOUND)
+  find_package(Python3 COMPONENTS Interpreter QUIET)
+endif()
+if(Python3_Interpreter_FOUND)
+  add_test(NAME report_paper_build
+           COMMAND obsverify reproduce --no-progress --data ${PROJECT_SOURCE_DIR}/data
+                   --out ${CMAKE_BINARY_DIR}/report_check)
+  set_tests_properties(report_paper_build PROPERTIES FIXTURES_SETUP paper_report TIMEOUT 600)
+  add_test(NAME report_dom_check
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/report_dom_check.py
+                   ${CMAKE_BINARY_DIR}/report_check/report.html)
+  set_tests_properties(report_dom_check PROPERTIES FIXTURES_REQUIRED paper_report)
+  add_test(NAME report_dom_check_cases
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/report_dom_check_test.py)
+  add_test(NAME report_browser_check
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/report_browser_check.py
+                   ${CMAKE_BINARY_DIR}/report_check ${CMAKE_BINARY_DIR}/report_screenshot.png)
+  set_tests_properties(report_browser_check PROPERTIES FIXTURES_REQUIRED paper_report
+                       SKIP_RETURN_CODE 77 TIMEOUT 600)
+endif()

@@ -10,6 +10,7 @@
 #include <iterator>
 #include <regex>
 #include <string>
+#include <vector>
 
 #include "reports/gnuplot.h"
 #include "reports/process.h"
@@ -61,7 +62,8 @@ TEST(ReportDocument, MarkdownEscapesPipesAndNewlinesInCells) {
   t.header = {"x|y"};
   t.rows = {{"one\ntwo"}};
   doc.Table(t);
-  EXPECT_EQ(doc.Markdown("T"), "# T\n\n| x\\|y |\n| --- |\n| one two |\n\n");
+  EXPECT_EQ(doc.Markdown("T"),
+            "# T\n\n<a id=\"tbl-section\"></a>\n\n| x\\|y |\n| --- |\n| one two |\n\n");
 }
 
 TEST(ReportDocument, CsvQuotesCommasQuotesAndNewlines) {
@@ -73,16 +75,20 @@ TEST(ReportDocument, CsvQuotesCommasQuotesAndNewlines) {
 
 TEST(ReportDocument, RendersASmallDocumentToMarkdownExactly) {
   ReportDocument doc;
+  doc.Paragraph("Intro.");
   doc.Heading(2, "Section");
   doc.Paragraph("Text.");
   doc.Table(SmallTable());
   doc.Figure("plots/p.svg", "A | plot");
   EXPECT_EQ(doc.tables(), 1);
   EXPECT_EQ(doc.figures(), 1);
-  EXPECT_EQ(doc.Markdown("Title"),
-            "# Title\n\n## Section\n\nText.\n\n**Runs**\n\n| run | verdict |\n| --- | --- |\n"
-            "| a\\|b | reproduced |\n| c, \"d\" | differs (x2) |\n\n(CSV: "
-            "[tables/runs.csv](tables/runs.csv))\n\n![A \\| plot](plots/p.svg)\n\n*A | plot*\n\n");
+  EXPECT_EQ(
+      doc.Markdown("Title"),
+      "# Title\n\nIntro.\n\n**Contents**\n\n- [Section](#section)\n\n<a id=\"section\"></a>\n"
+      "## Section\n\nText.\n\n<a id=\"tbl-runs\"></a>\n**Runs**\n\n| run | verdict |\n"
+      "| --- | --- |\n| a\\|b | reproduced |\n| c, \"d\" | differs (x2) |\n\n(CSV: "
+      "[tables/runs.csv](tables/runs.csv))\n\n<a id=\"fig-p\"></a>\n![A \\| plot](plots/p.svg)"
+      "\n\n*A | plot*\n\n");
 }
 
 TEST(ReportDocument, RendersASmallDocumentToHtmlWithVerdictClasses) {
@@ -91,11 +97,274 @@ TEST(ReportDocument, RendersASmallDocumentToHtmlWithVerdictClasses) {
   const std::string html = doc.Html("Title");
   const std::string body = html.substr(html.find("<h1>"));
   EXPECT_EQ(body,
-            "<h1>Title</h1>\n<table><caption>Runs</caption>\n<tr><th>run</th><th>verdict</th>"
-            "</tr>\n<tr><td>a|b</td><td class=\"ok\">reproduced</td></tr>\n<tr><td>c, "
-            "&quot;d&quot;</td><td class=\"bad\">differs (x2)</td></tr>\n</table>\n<p "
-            "class=\"csv\">CSV: <a href=\"tables/runs.csv\">tables/runs.csv</a></p>\n"
-            "</body></html>\n");
+            "<h1>Title</h1>\n<table id=\"tbl-runs\"><caption>Runs</caption>\n<thead><tr><th>run"
+            "</th><th>verdict</th></tr></thead>\n<tbody>\n<tr><td>a|b</td><td class=\"ok\">"
+            "reproduced</td></tr>\n<tr><td>c, &quot;d&quot;</td><td class=\"bad\">differs (x2)"
+            "</td></tr>\n</tbody></table>\n<p class=\"csv\">CSV: <a href=\"tables/runs.csv\">"
+            "tables/runs.csv</a></p>\n</body></html>\n");
+}
+
+TEST(ReportDocument, NewVerdictsGetTheirOwnClasses) {
+  ReportDocument doc;
+  ReportTable t;
+  t.header = {"verdict"};
+  t.rows = {{"reproduced-generic"}, {"realisation"}, {"not-checkable"}};
+  t.verdict_column = 0;
+  doc.Table(t);
+  const std::string html = doc.Html("T");
+  EXPECT_NE(html.find("<td class=\"gen\">reproduced-generic</td>"), std::string::npos) << html;
+  EXPECT_NE(html.find("<td class=\"real\">realisation</td>"), std::string::npos) << html;
+  EXPECT_NE(html.find("<td class=\"na\">not-checkable</td>"), std::string::npos) << html;
+}
+
+// Every id="..." of a page, in order.
+std::vector<std::string> Ids(const std::string& html) {
+  std::vector<std::string> ids;
+  const std::regex id(" id=\"([^\"]*)\"");
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), id); it != std::sregex_iterator();
+       ++it)
+    ids.push_back((*it)[1]);
+  return ids;
+}
+
+TEST(ReportDocument, HeadingTableAndFigureIdsAreUniqueAndDeduplicated) {
+  ReportDocument doc;
+  EXPECT_EQ(doc.Heading(2, "Table 6: runs"), "table-6-runs");
+  EXPECT_EQ(doc.Heading(3, "Table 6: runs"), "table-6-runs-2");
+  EXPECT_EQ(doc.Heading(2, "Own", "table6"), "table6");
+  EXPECT_EQ(doc.Heading(2, "Contents", "toc"), "toc-2");  // the page's contents own "toc"
+  EXPECT_EQ(doc.Table(SmallTable()), "tbl-runs");
+  EXPECT_EQ(doc.Table(SmallTable()), "tbl-runs-2");
+  doc.Figure("plots/p.svg", "P");
+  doc.Figure("plots/p.svg", "P again");
+  const std::string html = doc.Html("T");
+  EXPECT_NE(html.find("<h2 id=\"table-6-runs\">Table 6: runs</h2>"), std::string::npos) << html;
+  EXPECT_NE(html.find("<h3 id=\"table-6-runs-2\">Table 6: runs</h3>"), std::string::npos);
+  EXPECT_NE(html.find("<h2 id=\"table6\">Own</h2>"), std::string::npos);
+  EXPECT_NE(html.find("<table id=\"tbl-runs-2\">"), std::string::npos);
+  EXPECT_NE(html.find("<figure id=\"fig-p-2\"><img src=\"plots/p.svg\""), std::string::npos);
+  std::vector<std::string> ids = Ids(html);
+  EXPECT_EQ(ids, (std::vector<std::string>{"toc", "table-6-runs", "table-6-runs-2", "table6",
+                                           "toc-2", "tbl-runs", "tbl-runs-2", "fig-p", "fig-p-2"}));
+}
+
+TEST(ReportDocument, TheContentsListEveryLevel2And3HeadingInOrder) {
+  ReportDocument doc;
+  doc.Paragraph("Intro.");
+  doc.Heading(2, "A");
+  doc.Heading(3, "A.1");
+  doc.Heading(3, "A.2");
+  doc.Heading(4, "A.2.x");
+  doc.Heading(2, "B");
+  doc.Heading(2, "C & D");
+  doc.Heading(3, "C.1");
+  const std::string html = doc.Html("T");
+  const std::size_t toc = html.find("<nav id=\"toc\">");
+  ASSERT_NE(toc, std::string::npos) << html;
+  // After the title, before the first block.
+  EXPECT_LT(html.find("<h1>T</h1>"), toc);
+  EXPECT_LT(toc, html.find("<p>Intro.</p>"));
+  EXPECT_EQ(html.substr(toc, html.find("</nav>") + 6 - toc),
+            "<nav id=\"toc\"><p class=\"toc-title\">Contents</p>\n<ol>\n<li><a href=\"#a\">A</a>\n"
+            "<ol><li><a href=\"#a.1\">A.1</a></li><li><a href=\"#a.2\">A.2</a></li></ol></li>\n"
+            "<li><a href=\"#b\">B</a></li>\n<li><a href=\"#c-d\">C &amp; D</a>\n<ol><li><a "
+            "href=\"#c.1\">C.1</a></li></ol></li>\n</ol></nav>");
+  EXPECT_EQ(html.find("A.2.x</a>"), std::string::npos);
+  // A document without headings has no contents.
+  ReportDocument plain;
+  plain.Paragraph("x");
+  EXPECT_EQ(plain.Html("T").find("<nav"), std::string::npos);
+}
+
+ReportTable MetaTable() {
+  ReportTable t;
+  t.id = "claims";
+  t.header = {"claim", "where", "verdict", "strip"};
+  t.rows = {{"t6.a", "Table 6", "differs", "0.5"}, {"t2.b", "Table 2", "reproduced", "1"}};
+  t.verdict_column = 2;
+  ReportRowMeta a;
+  a.id = "claim-t6.a";
+  a.data = {{"verdict", "differs"}, {"section", "Table 6"}};
+  a.links = {{1, "#table-6"}};
+  a.classes = {{2, "key"}, {3, "m"}};
+  a.styles = {{3, "background:#f4a582"}};
+  a.svgs = {{3, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"4\"><rect/></svg>"}};
+  ReportRowMeta b;
+  b.id = "claim-t2.b";
+  b.data = {{"verdict", "reproduced"}, {"section", "Table 2"}};
+  t.meta = {a, b};
+  return t;
+}
+
+TEST(ReportDocument, ARowWithMetaGetsItsIdDataLinksClassesStylesAndSvg) {
+  ReportDocument doc;
+  doc.Table(MetaTable());
+  const std::string html = doc.Html("T");
+  EXPECT_NE(html.find("<tr id=\"claim-t6.a\" data-verdict=\"differs\" data-section=\"Table 6\">"
+                      "<td>t6.a</td><td><a href=\"#table-6\">Table 6</a></td><td class=\"bad key\">"
+                      "differs</td><td class=\"m\" style=\"background:#f4a582\">0.5<svg "
+                      "width=\"4\"><rect/></svg></td></tr>"),
+            std::string::npos)
+      << html;
+  EXPECT_NE(html.find("<tr id=\"claim-t2.b\" data-verdict=\"reproduced\" data-section=\"Table "
+                      "2\"><td>t2.b</td><td>Table 2</td><td class=\"ok\">reproduced</td><td>1</td>"
+                      "</tr>"),
+            std::string::npos)
+      << html;
+  // The inline SVG's namespace is dropped: the page holds no URL.
+  EXPECT_EQ(html.find("http"), std::string::npos);
+  // Not filterable: no form, and no script is needed.
+  EXPECT_EQ(html.find("<form"), std::string::npos);
+  EXPECT_EQ(html.find("<script"), std::string::npos);
+}
+
+TEST(ReportDocument, AHostileIdOrDataValueIsEscapedInAttributes) {
+  ReportDocument doc;
+  ReportTable t = MetaTable();
+  t.id = "x\"><script>alert(1)</script>";
+  t.meta[0].id = "claim-\"><script>";
+  t.meta[0].data = {{"verdict", "\"><script>alert(1)</script>"}, {"bad\"key><", "v"}};
+  t.meta[0].links = {{0, "#\"><script>"}};
+  t.meta[0].styles = {{3, "\"><script>"}};
+  t.meta[0].classes = {{3, "a\"b"}};
+  t.filterable = true;
+  doc.Table(t);
+  const std::string html = doc.Html("T");
+  const std::string tags = html.substr(0, html.rfind("<script>"));  // the page's own script aside
+  EXPECT_EQ(tags.find("<script"), std::string::npos) << tags;
+  EXPECT_NE(html.find("<tr id=\"claim-&quot;&gt;&lt;script&gt;\" data-verdict=\"&quot;&gt;&lt;"
+                      "script&gt;alert(1)&lt;/script&gt;\" data-badkey=\"v\">"),
+            std::string::npos)
+      << html;
+  EXPECT_NE(html.find("<table id=\"x&quot;&gt;&lt;script&gt;alert(1)&lt;/script&gt;\">"),
+            std::string::npos);
+  EXPECT_NE(html.find("<a href=\"#&quot;&gt;&lt;script&gt;\">"), std::string::npos);
+  EXPECT_NE(html.find(" style=\"&quot;&gt;&lt;script&gt;\""), std::string::npos);
+  EXPECT_NE(html.find(" class=\"a&quot;b\""), std::string::npos);
+  EXPECT_NE(html.find("<option value=\"&quot;&gt;&lt;script&gt;alert(1)&lt;/script&gt;\">"),
+            std::string::npos);
+}
+
+ReportTable RowsTable(int n) {
+  ReportTable t;
+  t.caption = "Long";
+  t.header = {"i"};
+  for (int i = 0; i < n; ++i) t.rows.push_back({std::to_string(i)});
+  t.csv = "long.csv";
+  return t;
+}
+
+TEST(ReportDocument, ATableOfMoreThanCollapseRowsIsCollapsedWithItsCsvLink) {
+  ReportDocument doc;
+  doc.Table(RowsTable(kCollapseRows + 1));
+  const std::string html = doc.Html("T");
+  EXPECT_NE(html.find("<details><summary>Long (41 rows; <span class=\"csv\">CSV: <a "
+                      "href=\"tables/long.csv\">tables/long.csv</a></span>)</summary>\n<table "
+                      "id=\"tbl-long\">\n<thead>"),
+            std::string::npos)
+      << html;
+  EXPECT_NE(html.find("<tr><td>40</td></tr>\n</tbody></table>\n</details>\n"), std::string::npos);
+  EXPECT_NE(html.find("<script>"), std::string::npos);  // opens it for a link into it
+  // Markdown shows every row.
+  EXPECT_NE(doc.Markdown("T").find("| 40 |"), std::string::npos);
+  ReportDocument short_doc;
+  short_doc.Table(RowsTable(kCollapseRows));
+  const std::string open = short_doc.Html("T");
+  EXPECT_EQ(open.find("<details"), std::string::npos);
+  EXPECT_NE(open.find("<table id=\"tbl-long\"><caption>Long</caption>"), std::string::npos);
+  EXPECT_EQ(open.find("<script"), std::string::npos);
+}
+
+TEST(ReportDocument, AFilterableTableGetsAHiddenFormAndTheScript) {
+  ReportDocument doc;
+  ReportTable t = MetaTable();
+  t.meta[1].data.push_back({"expected", "unexpected"});
+  t.meta.push_back(t.meta[0]);
+  t.meta[2].id = "claim-c";
+  t.rows.push_back(t.rows[0]);
+  t.filterable = true;
+  doc.Table(t);
+  const std::string html = doc.Html("T");
+  const std::size_t form = html.find("<form class=\"filters\" hidden data-table=\"claims\">\n");
+  ASSERT_NE(form, std::string::npos) << html;
+  EXPECT_LT(form, html.find("<table id=\"claims\">"));
+  EXPECT_NE(html.find("<label>verdict <select name=\"verdict\"><option value=\"\">all</option>"
+                      "<option value=\"differs\">differs</option><option value=\"reproduced\">"
+                      "reproduced</option></select></label>\n<label>section <select "
+                      "name=\"section\"><option value=\"\">all</option><option value=\"Table 6\">"
+                      "Table 6</option><option value=\"Table 2\">Table 2</option></select>"
+                      "</label>\n<label>expected <select name=\"expected\"><option value=\"\">all"
+                      "</option><option value=\"unexpected\">unexpected</option></select></label>\n"
+                      "<label>search <input type=\"search\" name=\"q\"></label>\n<output>showing 3 "
+                      "of 3</output>\n</form>\n"),
+            std::string::npos)
+      << html;
+  const std::size_t script = html.find("<script>");
+  ASSERT_NE(script, std::string::npos);
+  EXPECT_LT(html.find("</table>"), script);
+  for (const char* part : {"location.search", "history.replaceState", "beforeprint", "hashchange",
+                           "tr.hidden = !match"})
+    EXPECT_NE(html.find(part, script), std::string::npos) << part;
+  EXPECT_EQ(html.find("http"), std::string::npos);
+}
+
+TEST(ReportDocument, TheDashboardIsABarOfLinkedSegmentsAndANumberedListOfFindings) {
+  ReportDocument doc;
+  doc.Dashboard({{{"reproduced", 3, "ok", "?verdict=reproduced#claims"},
+                  {"differs", 1, "bad", "?verdict=differs#claims"},
+                  {"realisation", 0, "real", "?verdict=realisation#claims"}},
+                 {{"Table 6 & signs",
+                   "Why <it> differs.",
+                   {{"t6.a", "#claim-t6.a"}, {"t6.b", "#claim-t6.b"}}},
+                  {"Round-off", "Text.", {}}}});
+  const std::string html = doc.Html("T");
+  EXPECT_NE(
+      html.find("<section class=\"dashboard\" id=\"dashboard\">\n<div class=\"bar\"><a "
+                "class=\"ok\" href=\"?verdict=reproduced#claims\" style=\"width:75.000%\" "
+                "title=\"reproduced: 3\">3</a><a class=\"bad\" href=\"?verdict=differs#claims\" "
+                "style=\"width:25.000%\" title=\"differs: 1\">1</a></div>\n"),
+      std::string::npos)
+      << html;
+  EXPECT_NE(html.find("<li><a href=\"?verdict=realisation#claims\"><span class=\"sw real\"></span>"
+                      "realisation 0</a></li>"),
+            std::string::npos);
+  EXPECT_NE(
+      html.find("<ol class=\"findings\">\n<li><b>Table 6 &amp; signs</b> Why &lt;it&gt; "
+                "differs. <span class=\"evidence\">Evidence: <a href=\"#claim-t6.a\">t6.a</a>, "
+                "<a href=\"#claim-t6.b\">t6.b</a></span></li>\n<li><b>Round-off</b> Text."
+                "</li>\n</ol>\n</section>\n"),
+      std::string::npos);
+  EXPECT_EQ(doc.Markdown("T"),
+            "# T\n\n<a id=\"dashboard\"></a>\n**4 claims:** reproduced 3, differs 1, realisation 0."
+            "\n\n1. **Table 6 & signs** Why <it> differs. Evidence: [t6.a](#claim-t6.a), "
+            "[t6.b](#claim-t6.b)\n2. **Round-off** Text.\n\n");
+}
+
+TEST(ReportDocument, MarkdownHasTheContentsAndTheSameAnchorsAsTheHtml) {
+  ReportDocument doc;
+  doc.Heading(2, "All claims");
+  doc.Heading(3, "Sub (x)");
+  ReportTable t = MetaTable();
+  doc.Table(t);
+  const std::string md = doc.Markdown("T");
+  EXPECT_EQ(md.rfind("# T\n\n**Contents**\n\n- [All claims](#all-claims)\n  - [Sub (x)](#sub-x)\n\n"
+                     "<a id=\"all-claims\"></a>\n## All claims\n\n<a id=\"sub-x\"></a>\n### Sub (x)"
+                     "\n\n<a id=\"claims\"></a>\n\n| claim |",
+                     0),
+            0U)
+      << md;
+  EXPECT_NE(md.find("| <a id=\"claim-t6.a\"></a>t6.a | [Table 6](#table-6) | differs | 0.5 |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| <a id=\"claim-t2.b\"></a>t2.b | Table 2 |"), std::string::npos);
+  // Every anchor of the Markdown is an id of the page.
+  const std::string html = doc.Html("T");
+  const std::regex anchor("<a id=\"([^\"]*)\"></a>");
+  int n = 0;
+  for (auto it = std::sregex_iterator(md.begin(), md.end(), anchor); it != std::sregex_iterator();
+       ++it, ++n)
+    EXPECT_NE(html.find(" id=\"" + (*it)[1].str() + "\""), std::string::npos) << (*it)[1];
+  EXPECT_EQ(n, 5);
 }
 
 TEST(Reproduce, RefusesAFolderThatIsNotAReportWithAnOutputError) {
