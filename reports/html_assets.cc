@@ -37,6 +37,8 @@ summary{cursor:pointer;font-weight:bold;padding:4px 0}
 summary .csv{font-weight:normal}
 form.filters{margin:0.5em 0;font-size:0.9em}
 form.filters label{margin-right:1em}
+form.filters select{max-width:14em}
+form.filters output{white-space:nowrap}
 @media print{
 body{margin:0;max-width:none;font-size:10pt}
 nav#toc,form.filters{display:none}

@@ -19,6 +19,7 @@ import sys
 import tempfile
 
 SKIPPED = 77
+MAX_LINES = 20  # problems printed; the rest are counted
 
 
 class ClaimRows(html.parser.HTMLParser):
@@ -32,7 +33,7 @@ class ClaimRows(html.parser.HTMLParser):
         if tag == "details":
             self.details.append("open" in a)
         if tag == "tr" and a.get("id", "").startswith("claim-"):
-            opened = bool(self.details) and all(self.details)
+            opened = all(self.details)  # no <details> around it: open too
             self.rows.append((a["id"], a.get("data-verdict"), "hidden" in a, opened))
 
     def handle_endtag(self, tag):
@@ -96,8 +97,10 @@ def main(argv):
     with tempfile.TemporaryDirectory() as profile:
         found = check_filtered(browser, profile, page, expected)
         found += check_screenshot(browser, profile, page, argv[2])
-    for p in found:
+    for p in found[:MAX_LINES]:
         print(f"report_browser_check: {p}")
+    if len(found) > MAX_LINES:
+        print(f"report_browser_check: ... and {len(found) - MAX_LINES} more problems")
     return 1 if found else 0
 
 

@@ -87,14 +87,17 @@ def link_problems(page, folder):
 def toc_problems(page):
     out = []
     linked = [urllib.parse.unquote(h[1:]) if h.startswith("#") else h for h in page.toc]
-    for h in dict.fromkeys(page.headings):
-        n, k = linked.count(h), page.headings.count(h)
+    headings = [h for h in page.headings if h is not None]
+    if len(headings) < len(page.headings):
+        out.append(f"{len(page.headings) - len(headings)} h2/h3 headings without an id")
+    for h in dict.fromkeys(headings):
+        n, k = linked.count(h), headings.count(h)
         if n != k:
             out.append(f"contents link heading {h} {n} times, not {k}" if n else
                        f"contents miss heading {h}")
-    for h in sorted(set(linked) - set(page.headings)):
+    for h in sorted(set(linked) - set(headings)):
         out.append(f"contents link {h}, not an h2 or h3")
-    if not out and linked != page.headings:
+    if not out and linked != headings:
         out.append("contents are not in the order of the headings")
     return out
 
