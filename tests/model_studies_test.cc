@@ -457,12 +457,12 @@ TEST(ModelStudies, ReportShowsTheRelayStudyOnceWithItsHeatmap) {
       RunCli({"reproduce", "--data", data.string(), "--out", out.string(), "--no-progress"}, "rep");
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string md = ReadText(out / "report.md");
-  EXPECT_EQ(Count(md, "Relay model: Chattering"), 1u) << md;
+  EXPECT_EQ(Count(md, "## Relay model: Chattering"), 1u) << md;
   EXPECT_EQ(Count(md, "Studies on other models"), 0u);
   // The section holds its runs, its ladder, its map and then its derived rows.
-  const std::size_t heading = md.find("Relay model: Chattering"), runs = md.find("Runs of model"),
-                    ladder = md.find("Ladder boundary layer"), map = md.find("Map explicit"),
-                    derived = md.find("x_sup(h) / x_sup(h / 2)");
+  const std::size_t heading = md.find("## Relay model: Chattering"),
+                    runs = md.find("Runs of model"), ladder = md.find("Ladder boundary layer"),
+                    map = md.find("Map explicit"), derived = md.find("x_sup(h) / x_sup(h / 2)");
   EXPECT_LT(heading, runs);
   EXPECT_LT(runs, ladder);
   EXPECT_LT(ladder, map);
