@@ -8,8 +8,10 @@
 
 #include "reports/claims_json.h"
 #include "reports/convergence_json.h"
+#include "reports/matrix_section.h"
 #include "reports/model_sections.h"
 #include "reports/study_json.h"
+#include "reports/svg_strip.h"
 #include "studies/spec/toml_reader.h"
 
 namespace obsverify::reports {
@@ -149,11 +151,41 @@ void StudySection(ReportContext& ctx, const StudyResults& s) {
   if (!s.runs.empty()) ctx.doc.Table(RunsTable(s));
   if (!s.rig_runs.empty()) ctx.doc.Table(RigRunsTable(s));
   ModelStudyEntries(ctx, s);  // entries on other models, before the rows derived from them
+  MatrixEntries(ctx, s);
   if (!s.derived.empty()) ctx.doc.Table(DerivedTable(s));
   ctx.json_files.push_back({st.id + ".json", StudyResultsJson(s).dump(2)});
 }
 
-void AddEnsembleRows(const StudyResults& s, ReportTable* t) {
+std::string ModeList(const FigureAnalysis& a) {
+  std::string out;
+  for (const Mode& m : a.modes)
+    out += (out.empty() ? "" : "; ") +
+           fmt::format("{}..{} ({:.0f}%)", Num(m.lo), Num(m.hi), 100 * m.fraction);
+  return out;
+}
+
+// Metric k over run i's ensemble, for its strip (reports/svg_strip.h).
+Strip EnsembleStrip(const StudyRun& run, const RunOutcome& o, const FigureAnalysis& a, int k) {
+  Strip st;
+  for (const SimulationResult& m : o.member_results)
+    if (m.ok()) st.members.push_back(MetricValue(m.metrics, k));
+  if (o.result.ok()) st.exact = a.exact;
+  if (const auto it = run.published.find(kMetricNames[k]); it != run.published.end()) {
+    st.paper_text = it->second.text;
+    if (it->second.kind == PublishedValue::Kind::kValue) st.paper = it->second.value;
+  }
+  return st;
+}
+
+std::string MemberRange(const Strip& st) {
+  if (st.members.empty()) return "";
+  const auto [lo, hi] = std::minmax_element(st.members.begin(), st.members.end());
+  return Num(*lo) + ".." + Num(*hi);
+}
+
+// One row per figure of every ensemble: with its modes in `full` (tables/roundoff.csv), with
+// its strip instead in `page` (the page's table).
+void AddEnsembleRows(const StudyResults& s, ReportTable* full, ReportTable* page) {
   for (std::size_t i = 0; i < s.runs.size(); ++i) {
     const RunOutcome& o = s.runs[i];
     if (!o.ensemble) continue;
@@ -162,15 +194,17 @@ void AddEnsembleRows(const StudyResults& s, ReportTable* t) {
     for (int k = 0; k < kMetricCount; ++k) {
       const FigureAnalysis& a = MetricField(modes, k);
       const auto it = run.published.find(kMetricNames[k]);
-      std::string mode_list;
-      for (const Mode& m : a.modes)
-        mode_list += (mode_list.empty() ? "" : "; ") +
-                     fmt::format("{}..{} ({:.0f}%)", Num(m.lo), Num(m.hi), 100 * m.fraction);
-      t->rows.push_back({s.study->id + "/" + run.id, kMetricNames[k],
-                         o.on_invariant ? Num(a.exact) + " (on eo = 0)" : Num(a.exact),
-                         std::string(RoundoffClassName(a.cls)), mode_list,
-                         a.Generic() ? Num(*a.Generic()) : "",
-                         it == run.published.end() ? "" : it->second.text});
+      const std::string id = s.study->id + "/" + run.id;
+      const std::string exact = o.on_invariant ? Num(a.exact) + " (on eo = 0)" : Num(a.exact);
+      const std::string cls(RoundoffClassName(a.cls));
+      const std::string generic = a.Generic() ? Num(*a.Generic()) : "";
+      const std::string paper = it == run.published.end() ? "" : it->second.text;
+      full->rows.push_back({id, kMetricNames[k], exact, cls, ModeList(a), generic, paper});
+      const Strip strip = EnsembleStrip(run, o, a, k);
+      page->rows.push_back({id, kMetricNames[k], exact, cls, generic, paper, MemberRange(strip)});
+      ReportRowMeta meta;
+      meta.svgs.push_back({6, StripSvg(strip)});
+      page->meta.push_back(std::move(meta));
     }
   }
 }
@@ -651,13 +685,15 @@ void RoundoffFigures(ReportContext& ctx) {
 }  // namespace
 
 void RoundoffSection(ReportContext& ctx) {
-  ReportTable t;
+  ReportTable full, t;
   t.caption =
       "Invariants and realisations: every STA run's figures over its round-off ensemble "
       "(docs/model.md §4)";
-  t.header = {"run", "metric", "exact run", "class", "modes (fraction)", "generic", "paper"};
+  full.header = {"run", "metric", "exact run", "class", "modes (fraction)", "generic", "paper"};
+  t.header = {"run", "metric", "exact run", "class", "generic", "paper", "strip"};
   t.csv = "roundoff.csv";
-  for (const StudyResults* s : ctx.studies) AddEnsembleRows(*s, &t);
+  t.legend = kStripLegend;
+  for (const StudyResults* s : ctx.studies) AddEnsembleRows(*s, &full, &t);
   if (t.rows.empty()) return;
   ctx.doc.Heading(2, "Invariants and realisations");
   ctx.doc.Paragraph(fmt::format(
@@ -669,6 +705,9 @@ void RoundoffSection(ReportContext& ctx) {
       RoundoffClassMeaning(RoundoffClass::kMultimodal),
       RoundoffClassMeaning(RoundoffClass::kChaotic), kModeGap, kTightSpread));
   ctx.doc.Table(std::move(t));
+  // The CSV keeps every figure's modes (written after the tables' CSVs, so it replaces the
+  // page table's).
+  ctx.json_files.push_back({"roundoff.csv", Csv(full)});
   RoundoffFigures(ctx);
 }
 

@@ -20,7 +20,8 @@ struct ReportContext {
   ReportDocument doc;
   int plots_failed = 0;
   std::string section;  // the last section heading of the figure entries
-  // JSON files for tables/: name -> text.
+  // Files for tables/, name -> text: the JSON files, and a CSV that keeps more columns than its
+  // table on the page (written after the tables' CSVs, so it replaces that table's).
   std::vector<std::pair<std::string, std::string>> json_files;
 };
 

@@ -40,11 +40,11 @@ void BuildDocument(ReportContext& ctx) {
 }
 
 void WriteReport(const ReportContext& ctx, const fs::path& stage, double seconds, int threads) {
-  for (const auto& [name, text] : ctx.json_files) WriteFile(stage / "tables" / name, text);
-  // CSV of every table that names one.
+  // CSV of every table that names one; then the files of ctx.json_files, which may replace one.
   for (const ReportBlock& b : ctx.doc.blocks())
     if (b.kind == ReportBlock::Kind::kTable && !b.table.csv.empty())
       WriteFile(stage / "tables" / b.table.csv, Csv(b.table));
+  for (const auto& [name, text] : ctx.json_files) WriteFile(stage / "tables" / name, text);
   ReportDocument doc = ctx.doc;
   doc.Paragraph(fmt::format("Computed in {:.2f} s on {} threads.", seconds, threads));
   const std::string title = ReportTitle(*ctx.verification);

@@ -12,9 +12,12 @@
 #include <string>
 
 #include "reports/gnuplot.h"
+#include "reports/matrix_section.h"
 #include "reports/process.h"
 #include "reports/report_document.h"
+#include "reports/report_sections.h"
 #include "reports/report_writer.h"
+#include "reports/svg_strip.h"
 #include "solvers/simulate.h"
 #include "studies/runner/study_runner.h"
 #include "studies/spec/study_file.h"
@@ -579,6 +582,366 @@ TEST(Reproduce, RefusesABadTitleOrDescriptionNamingTheLine) {
     EXPECT_FALSE(fs::exists(dir / "out" / "report.md")) << header;
     fs::remove_all(dir);
   }
+}
+
+// Runs of two schemes and two solvers at two steps, a run identical to the reference (a
+// relative error of exactly 0), an I&I run that diverges (no value) and, for every run and
+// metric, the derived row the matrix must agree with.
+std::string MatrixStudy() {
+  std::string text = R"([study]
+id = "mine"
+[defaults]
+T = 1
+kp = 1600
+kv = 1100
+L = 15
+xh2_0 = 2
+roundoff = false
+[[run]]
+id = "ref"
+scheme = "sta-sign"
+dt = 1e-4
+[[run]]
+id = "sign_1"
+scheme = "sta-sign"
+dt = 1e-3
+[[run]]
+id = "sign_05"
+scheme = "sta-sign"
+dt = 5e-4
+[[run]]
+id = "sign_01"
+scheme = "sta-sign"
+dt = 1e-4
+[[run]]
+id = "bl_1"
+scheme = "sta-bl"
+dt = 1e-3
+[[run]]
+id = "bl_s05"
+scheme = "sta-bl"
+solver = "sampled"
+dt = 5e-4
+[[run]]
+id = "ii_1"
+scheme = "ii"
+k1 = 1e4
+dt = 1e-3
+[[matrix]]
+id = "m"
+section = "Errors"
+title = "Against the fine step"
+reference = "ref"
+runs = ["sign_1", "bl_1", "sign_05", "bl_s05", "ii_1", "sign_01"]
+metrics = ["ise", "isc"]
+[[matrix]]
+id = "m2"
+section = "Errors"
+reference = "sign_01"
+runs = ["bl_1"]
+metrics = ["u_tv"]
+)";
+  for (const char* run : {"sign_1", "sign_05", "sign_01", "bl_1", "bl_s05", "ii_1"})
+    for (const char* m : {"ise", "isc"})
+      text += fmt::format(
+          "[[derived]]\nid = \"{0}_{1}\"\nexpr = \"[mine/{0}.{1}] / [mine/ref.{1}] - 1\"\n", run,
+          m);
+  return text;
+}
+
+const DerivedOutcome* DerivedOf(const StudyResults& r, const std::string& id) {
+  for (std::size_t i = 0; i < r.study->derived.size(); ++i)
+    if (r.study->derived[i].id == id) return &r.derived[i];
+  return nullptr;
+}
+
+TEST(MatrixSection, CellsAreTheRelativeErrorsOfTheDerivedRows) {
+  const fs::path dir = TempDir();
+  std::ofstream(dir / "mine.toml") << MatrixStudy();
+  const std::vector<Study> studies{LoadStudy((dir / "mine.toml").string())};
+  const StudySet set = StudySet::Run(studies, RunnerOptions{1, false});
+  const StudyResults& r = set.results()[0];
+  const MatrixSpec& spec = studies[0].matrices[0];
+  const RelativeErrorMatrix x = ComputeMatrix(r, spec);
+  EXPECT_EQ(x.rows, (std::vector<std::string>{"STA + sign, euler", "STA + b.l., euler",
+                                              "STA + b.l., sampled", "I&I, euler"}));
+  const ReportTable t = MatrixTable(r, spec);
+  EXPECT_EQ(t.caption, "Against the fine step");
+  EXPECT_EQ(t.csv, "m.csv");
+  EXPECT_EQ(t.legend, kMatrixLegend);
+  EXPECT_EQ(t.header, (std::vector<std::string>{
+                          "scheme, solver", "ISE, h = 0.001", "ISE, h = 0.0005", "ISE, h = 0.0001",
+                          "ISC, h = 0.001", "ISC, h = 0.0005", "ISC, h = 0.0001"}));
+  ASSERT_EQ(t.rows.size(), 4u);
+  ASSERT_EQ(t.meta.size(), 4u);
+  int compared = 0;
+  for (std::size_t row = 0; row < t.rows.size(); ++row) {
+    ASSERT_EQ(t.rows[row].size(), 7u);
+    EXPECT_EQ(t.rows[row][0], x.rows[row]);
+    ASSERT_EQ(t.meta[row].styles.size(), 6u);  // one per cell
+    for (std::size_t c = 0; c < 6; ++c) {
+      const std::size_t cell = row * 6 + c;
+      EXPECT_EQ(t.meta[row].styles[c].first, static_cast<int>(c + 1));
+      EXPECT_EQ(t.meta[row].styles[c].second, MatrixCellStyle(x.values[cell]));
+      EXPECT_EQ(t.rows[row][c + 1], MatrixCellText(x.values[cell]));
+      if (x.runs[cell].empty()) {
+        EXPECT_EQ(t.rows[row][c + 1], "-") << row << "," << c;
+        continue;
+      }
+      const DerivedOutcome* d = DerivedOf(r, x.runs[cell] + "_" + x.columns[c].metric);
+      ASSERT_NE(d, nullptr) << x.runs[cell];
+      ASSERT_EQ(x.values[cell].has_value(), d->value.has_value()) << x.runs[cell];
+      if (d->value) {
+        EXPECT_EQ(*x.values[cell], *d->value) << x.runs[cell];
+      }
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 12);  // six runs, two metrics
+  // The pair (b.l., euler, 0.0005) has no run; the diverged I&I has no value; sign at 1e-4 is
+  // the reference's configuration.
+  EXPECT_EQ(t.rows[1][2], "-");
+  EXPECT_EQ(t.rows[3][1], "-");
+  EXPECT_EQ(t.meta[3].styles[0].second, "background:#cccccc");
+  EXPECT_EQ(t.rows[0][3], "0");
+  EXPECT_EQ(t.rows[0][6], "0");
+  EXPECT_EQ(t.meta[0].styles[2].second, "background:#ffffff");
+  EXPECT_TRUE(std::regex_match(t.rows[0][1], std::regex(R"([+-]\d\.\de[+-]\d\d)"))) << t.rows[0][1];
+
+  // Both matrices share their section's one level-3 heading.
+  ReportContext ctx;
+  MatrixEntries(ctx, r);
+  ASSERT_EQ(ctx.doc.blocks().size(), 3u);
+  EXPECT_EQ(ctx.doc.blocks()[0].kind, ReportBlock::Kind::kHeading);
+  EXPECT_EQ(ctx.doc.blocks()[0].level, 3);
+  EXPECT_EQ(ctx.doc.blocks()[0].text, "Errors");
+  EXPECT_EQ(ctx.doc.blocks()[2].table.csv, "m2.csv");
+  EXPECT_EQ(ctx.doc.blocks()[2].table.caption, "Relative error against sign_01");
+  fs::remove_all(dir);
+}
+
+double Lightness(const Rgb& c) { return 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b; }
+
+TEST(MatrixColour, ZeroIsWhiteTheSignIsTheHueAndTheDepthGrowsWithTheMagnitude) {
+  const Rgb white{255, 255, 255};
+  const auto same = [](const Rgb& a, const Rgb& b) {
+    return a.r == b.r && a.g == b.g && a.b == b.b;
+  };
+  EXPECT_TRUE(same(DivergingColour(0), white));
+  EXPECT_TRUE(same(DivergingColour(1e-6), white));
+  EXPECT_TRUE(same(DivergingColour(-1e-9), white));
+  EXPECT_TRUE(same(DivergingColour(5), DivergingColour(1)));
+  for (double m : {1e-5, 1e-3, 0.1, 1.0}) {
+    const Rgb pos = DivergingColour(m), neg = DivergingColour(-m);
+    EXPECT_GT(pos.r, pos.b) << m;
+    EXPECT_GT(neg.b, neg.r) << m;
+  }
+  for (double sign : {1.0, -1.0}) {
+    double last = Lightness(white);
+    for (double e = -7; e <= 1; e += 0.125) {
+      const double l = Lightness(DivergingColour(sign * std::pow(10, e)));
+      EXPECT_LE(l, last) << sign << " 1e" << e;
+      if (e > -6 && e <= 0) {
+        EXPECT_LT(l, last) << sign << " 1e" << e;
+      }
+      last = l;
+    }
+  }
+  EXPECT_EQ(MatrixCellText(std::nullopt), "-");
+  EXPECT_EQ(MatrixCellText(0.0), "0");
+  EXPECT_EQ(MatrixCellText(1.234e-3), "+1.2e-03");
+  EXPECT_EQ(MatrixCellText(-0.05), "-5.0e-02");
+  EXPECT_EQ(MatrixCellStyle(std::nullopt), "background:#cccccc");
+  // Dark text on the light cells, white on the darkest.
+  EXPECT_EQ(MatrixCellStyle(1e-4).find("color:#fff"), std::string::npos);
+  EXPECT_NE(MatrixCellStyle(0.5).find(";color:#fff"), std::string::npos);
+  EXPECT_NE(MatrixCellStyle(-0.5).find(";color:#fff"), std::string::npos);
+}
+
+// A small check that `svg` is well-formed: every tag closed in order, no stray '<' or '&'.
+bool WellFormed(const std::string& svg) {
+  std::vector<std::string> open;
+  for (std::size_t i = 0; i < svg.size(); ++i) {
+    if (svg[i] == '&') {
+      const std::size_t semi = svg.find(';', i);
+      if (semi == std::string::npos || semi - i > 6) return false;
+    }
+    if (svg[i] != '<') continue;
+    const std::size_t end = svg.find('>', i);
+    if (end == std::string::npos) return false;
+    std::string tag = svg.substr(i + 1, end - i - 1);
+    if (tag.find('<') != std::string::npos) return false;
+    i = end;
+    if (tag.starts_with("/")) {
+      if (open.empty() || open.back() != tag.substr(1)) return false;
+      open.pop_back();
+    } else if (!tag.ends_with("/")) {
+      open.push_back(tag.substr(0, tag.find(' ')));
+    }
+  }
+  return open.empty();
+}
+
+// The 'M' commands of the path of class `cls`: one per tick.
+int Ticks(const std::string& svg, const std::string& cls) {
+  const std::size_t at = svg.find("class=\"" + cls + "\"");
+  if (at == std::string::npos) return 0;
+  const std::size_t d = svg.find(" d=\"", at) + 4;
+  const std::string path = svg.substr(d, svg.find('"', d) - d);
+  return static_cast<int>(std::count(path.begin(), path.end(), 'M'));
+}
+
+TEST(RoundoffStrip, OneTickPerMemberTheExactRunAndThePaperInRange) {
+  Strip s;
+  s.members = {1.0, 4.0, 2.0, 3.0};
+  s.exact = 2.5;
+  s.paper = 3.5;
+  s.paper_text = "3.5";
+  const std::string svg = StripSvg(s);
+  EXPECT_TRUE(WellFormed(svg)) << svg;
+  EXPECT_TRUE(svg.starts_with("<svg class=\"strip\" width=\"160\" height=\"18\"")) << svg;
+  EXPECT_EQ(Ticks(svg, "members"), 4) << svg;
+  EXPECT_NE(svg.find("<title>4 members: 1 .. 4; exact run 2.5; paper 3.5</title>"),
+            std::string::npos)
+      << svg;
+  EXPECT_NE(svg.find("class=\"exact\""), std::string::npos);
+  EXPECT_NE(svg.find("class=\"paper\""), std::string::npos);
+  EXPECT_EQ(svg.find("paper-arrow"), std::string::npos);
+  // The ends of the axis are the extreme members: x = 6 and x = 154.
+  EXPECT_NE(svg.find("M6 13v4"), std::string::npos) << svg;
+  EXPECT_NE(svg.find("M154 13v4"), std::string::npos) << svg;
+  // Members on one half pixel share a tick, taller than a single member's.
+  s.members = {1.0, 1.0, 1.0, 4.0};
+  const std::string merged = StripSvg(s);
+  EXPECT_EQ(Ticks(merged, "members"), 2) << merged;
+  EXPECT_NE(merged.find("M154 13v4"), std::string::npos) << merged;
+  EXPECT_EQ(merged.find("M6 13v4"), std::string::npos) << merged;
+  // Nothing to draw: no SVG.
+  EXPECT_EQ(StripSvg(Strip{}), "");
+}
+
+TEST(RoundoffStrip, APaperValueFarOutsideIsAnArrowAtThatEdge) {
+  Strip s;
+  s.members = {1.0, 2.0, 3.0};
+  s.exact = 2.0;
+  s.paper = 100;
+  s.paper_text = "100";
+  EXPECT_EQ(StripRange(s).paper_side, 1);
+  EXPECT_EQ(StripRange(s).hi, 3.0);
+  std::string svg = StripSvg(s);
+  EXPECT_TRUE(WellFormed(svg)) << svg;
+  EXPECT_NE(svg.find("class=\"paper-arrow\" fill=\"#e66101\" d=\"M160 9l-6-4v8z\""),
+            std::string::npos)
+      << svg;
+  EXPECT_EQ(svg.find("class=\"paper\""), std::string::npos);
+  s.paper = -100;
+  EXPECT_EQ(StripRange(s).paper_side, -1);
+  EXPECT_NE(StripSvg(s).find("d=\"M0 9l6-4v8z\""), std::string::npos);
+  // Within one spread of the members the paper widens the axis instead.
+  s.paper = 4.5;
+  const StripAxis a = StripRange(s);
+  EXPECT_EQ(a.paper_side, 0);
+  EXPECT_EQ(a.hi, 4.5);
+  EXPECT_NE(StripSvg(s).find("d=\"M154 0v18\""), std::string::npos) << StripSvg(s);
+  // The paper's printed text is the one piece of data-file text: escaped.
+  s.paper.reset();
+  s.paper_text = "<0.5 & \"x\"";
+  svg = StripSvg(s);
+  EXPECT_TRUE(WellFormed(svg)) << svg;
+  EXPECT_NE(svg.find("paper &lt;0.5 &amp; &quot;x&quot;</title>"), std::string::npos) << svg;
+}
+
+constexpr const char* kEnsembleStudy = R"([study]
+id = "mine"
+[defaults]
+T = 1
+kp = 1600
+kv = 1100
+L = 15
+[[run]]
+id = "r"
+scheme = "sta-sign"
+dt = 1e-3
+published = { ise = "0.0300", isc = "1e9" }
+)";
+
+// The page's round-off table is short (no modes) with a strip per figure; the CSV keeps the
+// modes.
+TEST(RoundoffStrip, TheRoundoffTableIsShortWithAStripPerFigure) {
+  const fs::path dir = TempDir();
+  std::ofstream(dir / "mine.toml") << kEnsembleStudy;
+  const std::vector<Study> studies{LoadStudy((dir / "mine.toml").string())};
+  const StudySet set = StudySet::Run(studies, RunnerOptions{1, false});
+  const RunOutcome& o = set.results()[0].runs[0];
+  ASSERT_TRUE(o.ensemble.has_value());
+  int completed = 0;
+  for (const SimulationResult& m : o.member_results) completed += m.ok() ? 1 : 0;
+  ASSERT_GT(completed, 10);
+  ReportContext ctx;
+  ctx.studies = {&set.results()[0]};
+  RoundoffSection(ctx);
+  const ReportTable* t = nullptr;
+  for (const ReportBlock& b : ctx.doc.blocks())
+    if (b.kind == ReportBlock::Kind::kTable) t = &b.table;
+  ASSERT_NE(t, nullptr);
+  EXPECT_EQ(t->header, (std::vector<std::string>{"run", "metric", "exact run", "class", "generic",
+                                                 "paper", "strip"}));
+  EXPECT_EQ(t->csv, "roundoff.csv");
+  EXPECT_EQ(t->legend, kStripLegend);
+  ASSERT_EQ(t->rows.size(), 3u);  // ise, itae, isc
+  ASSERT_EQ(t->meta.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    ASSERT_EQ(t->meta[i].svgs.size(), 1u);
+    EXPECT_EQ(t->meta[i].svgs[0].first, 6);
+    const std::string& svg = t->meta[i].svgs[0].second;
+    EXPECT_TRUE(WellFormed(svg)) << svg;
+    EXPECT_NE(svg.find("<title>" + std::to_string(completed) + " members: "), std::string::npos);
+    const int ticks = Ticks(svg, "members");
+    EXPECT_GE(ticks, 1);
+    EXPECT_LE(ticks, completed);
+    EXPECT_NE(svg.find("class=\"exact\""), std::string::npos);
+  }
+  EXPECT_EQ(t->rows[0][5], "0.0300");
+  EXPECT_EQ(t->rows[1][5], "");  // no published ITAE: no paper mark
+  EXPECT_EQ(t->meta[1].svgs[0].second.find("paper"), std::string::npos);
+  EXPECT_NE(t->meta[2].svgs[0].second.find("paper-arrow"), std::string::npos);  // 1e9: far out
+  ASSERT_EQ(ctx.json_files.size(), 1u);
+  EXPECT_EQ(ctx.json_files[0].first, "roundoff.csv");
+  const std::string& csv = ctx.json_files[0].second;
+  EXPECT_TRUE(csv.starts_with("run,metric,exact run,class,modes (fraction),generic,paper\n"))
+      << csv;
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4);
+  fs::remove_all(dir);
+}
+
+// Through `reproduce`: the matrix gets its CSV, and tables/roundoff.csv is the one with the
+// modes, not the page table's.
+TEST(RoundoffStrip, ReproduceWritesTheMatrixAndTheFullRoundoffCsv) {
+  const fs::path dir = TempDir();
+  fs::create_directories(dir / "data" / "studies");
+  std::ofstream(dir / "data" / "studies" / "mine.toml")
+      << kEnsembleStudy
+      << "[[run]]\nid = \"r2\"\nscheme = \"sta-bl\"\ndt = 5e-4\nroundoff = false\n"
+         "[[matrix]]\nid = \"mine_m\"\nreference = \"r2\"\nruns = [\"r\"]\nmetrics = [\"ise\"]\n";
+  std::ofstream(dir / "data" / "claims.toml")
+      << "[[claim]]\nid = \"c\"\nwhere = \"here\"\nquantity = \"q\"\npublished = \"1\"\n"
+         "expect = \"not-checkable\"\nreason = \"none\"\n";
+  ReproduceOptions o;
+  o.data_dir = (dir / "data").string();
+  o.out_dir = (dir / "out").string();
+  o.threads = 1;
+  Reproduce(o);
+  const std::string csv = ReadText(dir / "out" / "tables" / "roundoff.csv");
+  EXPECT_TRUE(csv.starts_with("run,metric,exact run,class,modes (fraction),generic,paper\n"))
+      << csv;
+  const std::string matrix = ReadText(dir / "out" / "tables" / "mine_m.csv");
+  EXPECT_TRUE(matrix.starts_with("\"scheme, solver\",\"ISE, h = 0.001\"\n\"STA + sign, euler\","))
+      << matrix;
+  const std::string md = ReadText(dir / "out" / "report.md");
+  EXPECT_NE(md.find("| run | metric | exact run | class | generic | paper | strip |"),
+            std::string::npos)
+      << md;
+  fs::remove_all(dir);
 }
 
 }  // namespace

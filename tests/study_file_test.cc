@@ -218,6 +218,85 @@ INSTANTIATE_TEST_SUITE_P(
                   "plant_solver"}),
     [](const auto& param_info) { return std::string(param_info.param.name); });
 
+// Three runs and the head of a [[matrix]]; line 15 is the matrix's first key after its id.
+const std::string kMatrixRuns = kHead +
+                                "[[run]]\nid = \"a\"\nscheme = \"sta-bl\"\n"
+                                "[[run]]\nid = \"b\"\nscheme = \"sta-bl\"\ndt = 5e-4\n"
+                                "[[run]]\nid = \"ref\"\nsolver = \"cvode-bdf\"\n"
+                                "[[matrix]]\nid = \"m\"\n";
+
+INSTANTIATE_TEST_SUITE_P(
+    MatrixCases, MalformedStudy,
+    ::testing::Values(
+        Malformed{
+            "matrix_unknown_run",
+            kMatrixRuns + "reference = \"ref\"\nruns = [\"a\", \"zz\"]\nmetrics = [\"ise\"]\n",
+            "matrix_unknown_run.toml:16: matrix 'm': 'runs': no [[run]] 'zz' in this study"},
+        Malformed{"matrix_unknown_reference",
+                  kMatrixRuns + "reference = \"zz\"\nruns = [\"a\"]\nmetrics = [\"ise\"]\n",
+                  "matrix_unknown_reference.toml:15: matrix 'm': 'reference': no [[run]] 'zz'"},
+        Malformed{
+            "matrix_reference_among_runs",
+            kMatrixRuns + "reference = \"ref\"\nruns = [\"a\", \"ref\"]\nmetrics = [\"ise\"]\n",
+            "matrix_reference_among_runs.toml:16: matrix 'm': 'runs': 'ref' is the reference"},
+        Malformed{"matrix_unknown_metric",
+                  kMatrixRuns + "reference = \"ref\"\nruns = [\"a\"]\nmetrics = [\"isx\"]\n",
+                  "matrix_unknown_metric.toml:17: matrix 'm': 'metrics': unknown metric 'isx'"},
+        Malformed{"matrix_ensemble_metric",
+                  kMatrixRuns + "reference = \"ref\"\nruns = [\"a\"]\nmetrics = [\"ise.median\"]\n",
+                  "matrix 'm': 'metrics': unknown metric 'ise.median'"},
+        Malformed{"matrix_empty_runs",
+                  kMatrixRuns + "reference = \"ref\"\nruns = []\nmetrics = [\"ise\"]\n",
+                  "matrix_empty_runs.toml:16: matrix 'm': 'runs' must be a non-empty array"},
+        Malformed{"matrix_empty_metrics",
+                  kMatrixRuns + "reference = \"ref\"\nruns = [\"a\"]\nmetrics = []\n",
+                  "matrix_empty_metrics.toml:17: matrix 'm': 'metrics' must be a non-empty array"},
+        Malformed{"matrix_missing_runs", kMatrixRuns + "reference = \"ref\"\nmetrics = [\"ise\"]\n",
+                  "matrix 'm': missing key 'runs'"},
+        Malformed{"matrix_missing_reference", kMatrixRuns + "runs = [\"a\"]\nmetrics = [\"ise\"]\n",
+                  "reference"},
+        Malformed{"matrix_duplicate_run",
+                  kMatrixRuns +
+                      "reference = \"ref\"\nruns = [\"a\", \"b\", \"a\"]\nmetrics = [\"ise\"]\n",
+                  "matrix_duplicate_run.toml:16: matrix 'm': 'runs': 'a' is listed twice"},
+        Malformed{
+            "matrix_duplicate_metric",
+            kMatrixRuns +
+                "reference = \"ref\"\nruns = [\"a\"]\nmetrics = [\"ise\", \"isc\", \"ise\"]\n",
+            "matrix_duplicate_metric.toml:17: matrix 'm': 'metrics': 'ise' is listed twice"},
+        Malformed{"matrix_adaptive_run",
+                  kMatrixRuns + "reference = \"a\"\nruns = [\"ref\"]\nmetrics = [\"ise\"]\n",
+                  "matrix 'm': 'runs': run 'ref' has the adaptive solver 'cvode-bdf'"},
+        Malformed{"matrix_one_cell_twice",
+                  kHead + "[[run]]\nid = \"a\"\n[[run]]\nid = \"a2\"\nkp = 2000\n[[run]]\nid = "
+                          "\"ref\"\ndt = 1e-4\n[[matrix]]\nid = \"m\"\nreference = \"ref\"\n"
+                          "runs = [\"a\", \"a2\"]\nmetrics = [\"ise\"]\n",
+                  "matrix 'm': 'runs': 'a' and 'a2' have the same scheme, solver and step h"},
+        Malformed{
+            "matrix_unknown_key",
+            kMatrixRuns + "reference = \"ref\"\nruns = [\"a\"]\nmetrics = [\"ise\"]\ncolour = 1\n",
+            "matrix 'm': unknown key 'colour'"},
+        Malformed{"matrix_duplicate_id",
+                  kMatrixRuns + "reference = \"ref\"\nruns = [\"a\"]\nmetrics = [\"ise\"]\n"
+                                "[[matrix]]\nid = \"a\"\n",
+                  "matrix 'a': duplicate id"}),
+    [](const auto& param_info) { return std::string(param_info.param.name); });
+
+TEST(StudyFile, AMatrixEntryLoads) {
+  const Study s = LoadStudy(Write(
+      "matrix.toml", kMatrixRuns +
+                         "section = \"Errors\"\ntitle = \"Against ref\"\nreference = "
+                         "\"ref\"\nruns = [\"b\", \"a\"]\nmetrics = [\"isc\", \"eo_sup\"]\n"));
+  ASSERT_EQ(s.matrices.size(), 1u);
+  const MatrixSpec& m = s.matrices[0];
+  EXPECT_EQ(m.id, "m");
+  EXPECT_EQ(m.section, "Errors");
+  EXPECT_EQ(m.title, "Against ref");
+  EXPECT_EQ(m.reference, "ref");
+  EXPECT_EQ(m.runs, (std::vector<std::string>{"b", "a"}));
+  EXPECT_EQ(m.metrics, (std::vector<std::string>{"isc", "eo_sup"}));
+}
+
 TEST(StudyFile, MissingFileIsOneLine) {
   const test_support::CliRun r = test_support::RunCli({"study", "/nonexistent/x.toml"});
   EXPECT_EQ(r.status, 2);

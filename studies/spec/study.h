@@ -162,6 +162,17 @@ struct SweepPlotSpec {
   std::string section, description, title, xlabel, ylabel, caption;
 };
 
+// A matrix of relative errors against a reference run (reports/matrix_section.h): one row per
+// distinct (scheme, solver) of `runs`, one column per (metric, step h), each cell
+// run.metric / reference.metric - 1.
+struct MatrixSpec {
+  std::string id;  // the table's id and its CSV, tables/<id>.csv
+  std::string section, title;
+  std::string reference;          // a [[run]] of the study, not among `runs`
+  std::vector<std::string> runs;  // [[run]] ids of the study, each with a fixed step
+  std::vector<std::string> metrics;
+};
+
 // A work-precision sweep of one configuration (studies/work_precision.h).
 struct WorkPrecisionSpec {
   std::string id;
@@ -188,6 +199,7 @@ struct Study {
   std::vector<SpectrumSpec> spectra;
   std::vector<FigureSpec> figures;
   std::vector<SweepPlotSpec> sweep_plots;
+  std::vector<MatrixSpec> matrices;
   std::vector<MapSpec> maps;
   std::vector<WorkPrecisionSpec> work_precision;
   std::vector<DepartureSweepSpec> departure_sweeps;

@@ -515,6 +515,57 @@ SweepPlotSpec ReadSweepPlot(const TomlReader& r, const toml::table& t, const Stu
   return p;
 }
 
+// The runs of a [[matrix]]: distinct [[run]]s of the study other than the reference, each on a
+// step grid (a column is a step h), no two in the same cell (scheme, solver, h).
+void CheckMatrixRuns(const TomlReader& r, const toml::table& t, const Study& s, const MatrixSpec& m,
+                     const std::string& ctx) {
+  const toml::array& a = *t.get("runs")->as_array();  // Strings: a non-empty array of strings
+  for (std::size_t i = 0; i < m.runs.size(); ++i) {
+    const std::string& id = m.runs[i];
+    const std::string what = ctx + ": 'runs': ";
+    const StudyRun* run = s.FindRun(id);
+    if (run == nullptr) r.Fail(a.get(i), what + "no [[run]] '" + EchoText(id) + "' in this study");
+    if (id == m.reference) r.Fail(a.get(i), what + "'" + EchoText(id) + "' is the reference");
+    if (Info(*ParseSolver(run->options.solver)).kind == SolverKind::kAdaptive)
+      r.Fail(a.get(i), what + "run '" + EchoText(id) + "' has the adaptive solver '" +
+                           run->options.solver + "' (a column is a step h)");
+    for (std::size_t j = 0; j < i; ++j) {
+      const StudyRun& other = *s.FindRun(m.runs[j]);
+      if (m.runs[j] == id) r.Fail(a.get(i), what + "'" + EchoText(id) + "' is listed twice");
+      if (other.config.scheme == run->config.scheme &&
+          other.options.solver == run->options.solver && other.options.dt == run->options.dt)
+        r.Fail(a.get(i), what + "'" + EchoText(m.runs[j]) + "' and '" + EchoText(id) +
+                             "' have the same scheme, solver and step h (one cell)");
+    }
+  }
+}
+
+MatrixSpec ReadMatrix(const TomlReader& r, const toml::table& t, const Study& s,
+                      std::set<std::string>* ids) {
+  MatrixSpec m;
+  m.id = EntryId(r, t, "matrix", ids);
+  const std::string ctx = "matrix '" + EchoText(m.id) + "'";
+  r.AllowOnly(t, {"id", "section", "title", "reference", "runs", "metrics"}, ctx);
+  m.section = Text(r, t, "section", ctx);
+  m.title = Text(r, t, "title", ctx);
+  m.reference = *r.String(t, "reference", ctx, true);
+  if (s.FindRun(m.reference) == nullptr)
+    r.Fail(t.get("reference"),
+           ctx + ": 'reference': no [[run]] '" + EchoText(m.reference) + "' in this study");
+  m.runs = Strings(r, t, "runs", ctx, true);
+  CheckMatrixRuns(r, t, s, m, ctx);
+  m.metrics = Strings(r, t, "metrics", ctx, true);
+  const toml::array& a = *t.get("metrics")->as_array();
+  for (std::size_t i = 0; i < m.metrics.size(); ++i) {
+    if (!IsRunMetric(m.metrics[i], false))
+      r.Fail(a.get(i), ctx + ": 'metrics': unknown metric '" + EchoText(m.metrics[i]) +
+                           "' (ise, itae, isc, eo_sup, e2_sup, u_tv, saturated_samples, steps)");
+    if (std::find(m.metrics.begin(), m.metrics.begin() + i, m.metrics[i]) != m.metrics.begin() + i)
+      r.Fail(a.get(i), ctx + ": 'metrics': '" + EchoText(m.metrics[i]) + "' is listed twice");
+  }
+  return m;
+}
+
 WorkPrecisionSpec ReadWorkPrecision(const TomlReader& r, const toml::table& t,
                                     const LoopConfig& base, std::set<std::string>* ids) {
   WorkPrecisionSpec w;
@@ -560,6 +611,8 @@ void ReadFigureEntries(const TomlReader& r, const toml::table& root, const LoopC
     s->figures.push_back(ReadFigure(r, *t, *s, ids));
   for (const toml::table* t : r.Tables(root, "sweep_plot"))
     s->sweep_plots.push_back(ReadSweepPlot(r, *t, *s, ids));
+  for (const toml::table* t : r.Tables(root, "matrix"))
+    s->matrices.push_back(ReadMatrix(r, *t, *s, ids));
   for (const toml::table* t : r.Tables(root, "work_precision"))
     s->work_precision.push_back(ReadWorkPrecision(r, *t, base, ids));
   for (const toml::table* t : r.Tables(root, "departure_sweep"))
@@ -607,7 +660,7 @@ Study LoadStudy(const std::string& path) {
   const toml::table& root = r.root();
   r.AllowOnly(root,
               {"study", "defaults", "run", "derived", "convergence", "rig_run", "trace", "spectrum",
-               "figure", "sweep_plot", "work_precision", "map", "departure_sweep"},
+               "figure", "sweep_plot", "matrix", "work_precision", "map", "departure_sweep"},
               "top level");
   const toml::table* head = r.Table(root, "study", "top level", true);
   r.AllowOnly(*head, {"id", "title", "where", "description", "order"}, "[study]");
