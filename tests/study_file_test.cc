@@ -254,7 +254,7 @@ INSTANTIATE_TEST_SUITE_P(
         Malformed{"matrix_missing_runs", kMatrixRuns + "reference = \"ref\"\nmetrics = [\"ise\"]\n",
                   "matrix 'm': missing key 'runs'"},
         Malformed{"matrix_missing_reference", kMatrixRuns + "runs = [\"a\"]\nmetrics = [\"ise\"]\n",
-                  "reference"},
+                  "matrix_missing_reference.toml:13: matrix 'm': missing key 'reference'"},
         Malformed{"matrix_duplicate_run",
                   kMatrixRuns +
                       "reference = \"ref\"\nruns = [\"a\", \"b\", \"a\"]\nmetrics = [\"ise\"]\n",
