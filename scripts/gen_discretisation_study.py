@@ -33,6 +33,9 @@ w('''# What a proper discretisation changes: the step-size sensitivity of the th
 # for a sup that is exactly 0 at every h: the implicit STA (inside the band of (M18) it
 # stores eo = 0 exactly) and Panel A's sign and b.l. runs under euler (exact start: the exact
 # invariant eo = 0 of §1.4; the 1 ms sign ensemble shows the generic value).
+# Matrices: one table per panel of every run's ISE, ITAE and ISC relative to the panel's
+# reference, rows (scheme, solver), columns h; the derived rows *_d* are the same ratios at the
+# ends of each ladder.
 # The claims about these results are ours, not the paper's (data/claims.toml, "obsverify:").
 [study]
 id = "discretisation"
@@ -133,4 +136,14 @@ for pn in PAN:
         w(f'ylabel = "{yl}"')
         cap="Panel A: (1600, 1100), L = 15, exact prior and start." if pn=="A" else "Panel B: (6400, 160), L = 40, xh2(0) = 2, prior (0.01, 0.01)."
         w(f'caption = "{cap} Dashed: the sign STA under cvode-bdf (rtol 1e-10), h -> 0."\n')
+# One matrix per panel: the relative errors of every run against the panel's h -> 0 reference.
+for pn in PAN:
+    ids=[f"{pn}_{sk}_{sv}_{hk}" for sv,ladder in SOLV for sk,sch,sl in SCH for hk,h in ladder
+         if not (sv=="sampled" and hk=="05" and sk!="imp")]
+    w("[[matrix]]")
+    w(f'id = "discretisation_{pn}"')
+    w(f'title = "Panel {pn}: ISE, ITAE and ISC relative to the h -> 0 reference (the sign STA under cvode-bdf)"')
+    w(f'reference = "{pn}_ref"')
+    w("runs = [\n  "+",\n  ".join(", ".join(f'"{i}"' for i in ids[k:k+4]) for k in range(0,len(ids),4))+"]")
+    w('metrics = ["ise", "itae", "isc"]\n')
 open("data/studies/discretisation.toml","w").write("\n".join(out))
