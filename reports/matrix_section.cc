@@ -141,7 +141,9 @@ std::string MatrixCellStyle(const std::optional<double>& x) {
   // White text where it contrasts more than black (WCAG contrast ratios).
   const double l = Luminance(c);
   const bool white = (1.05 / (l + 0.05)) > ((l + 0.05) / 0.05);
-  return fmt::format("background:#{:02x}{:02x}{:02x}{}", c.r, c.g, c.b, white ? ";color:#fff" : "");
+  // A number is not broken at its exponent's '-'.
+  return fmt::format("background:#{:02x}{:02x}{:02x};white-space:nowrap{}", c.r, c.g, c.b,
+                     white ? ";color:#fff" : "");
 }
 
 ReportTable MatrixTable(const StudyResults& s, const MatrixSpec& m) {

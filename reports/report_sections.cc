@@ -180,7 +180,7 @@ Strip EnsembleStrip(const StudyRun& run, const RunOutcome& o, const FigureAnalys
 std::string MemberRange(const Strip& st) {
   if (st.members.empty()) return "";
   const auto [lo, hi] = std::minmax_element(st.members.begin(), st.members.end());
-  return Num(*lo) + ".." + Num(*hi);
+  return Num(*lo) == Num(*hi) ? Num(*lo) : Num(*lo) + ".." + Num(*hi);
 }
 
 // One row per figure of every ensemble: with its modes in `full` (tables/roundoff.csv), with

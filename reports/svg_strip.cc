@@ -7,6 +7,7 @@
 #include <map>
 
 #include "reports/xml_escape.h"
+#include "studies/roundoff.h"
 
 namespace obsverify::reports {
 namespace {
@@ -51,6 +52,14 @@ StripAxis StripRange(const Strip& s) {
   const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
   a.lo = *lo;
   a.hi = *hi;
+  // No narrower than a tight mode of the classification, so that a robust ensemble is a
+  // clump in the middle rather than its last digits spread over the strip.
+  const double least = kTightSpread * std::max(std::abs(a.lo), std::abs(a.hi));
+  if (a.hi - a.lo < least) {
+    const double mid = a.lo / 2 + a.hi / 2;
+    a.lo = mid - least / 2;
+    a.hi = mid + least / 2;
+  }
   if (!s.paper || !std::isfinite(*s.paper)) return a;
   const double p = *s.paper, span = a.hi - a.lo;
   if (p < a.lo - span) {

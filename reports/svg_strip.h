@@ -21,9 +21,10 @@ struct Strip {
   std::string paper_text;       // as printed ("0.02985", "<0.0005"); empty: the paper has none
 };
 
-// The axis spans the members and the exact run. The paper's value widens it when it lies
-// within one such span of it; further out it is an arrow at that edge, so that a far-off value
-// does not squash the members into one pixel.
+// The axis spans the members and the exact run, and at least kTightSpread (studies/roundoff.h)
+// of their magnitude, centred on them. The paper's value widens it when it lies within one
+// such span of it; further out it is an arrow at that edge, so that a far-off value does not
+// squash the members into one pixel.
 struct StripAxis {
   double lo = 0, hi = 0;
   int paper_side = 0;  // -1: arrow at the left edge, +1: at the right, 0: drawn on the axis
@@ -34,7 +35,8 @@ StripAxis StripRange(const Strip& s);
 inline constexpr const char* kStripLegend =
     "Strip: a grey tick per member of the round-off ensemble at its value (members on the same "
     "half pixel share a tick, taller the more it holds), on a linear axis over the members and "
-    "the exact run; black triangle: the exact run; orange line: the paper's value, or an orange "
+    "the exact run (at least 1e-4 of their value wide); black triangle: the exact run; orange "
+    "line: the paper's value, or an orange "
     "arrow at the edge where it lies further out than the members' spread. Hover a strip for "
     "its numbers; the modes of every figure are in the CSV.";
 

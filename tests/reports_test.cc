@@ -705,7 +705,7 @@ TEST(MatrixSection, CellsAreTheRelativeErrorsOfTheDerivedRows) {
   EXPECT_EQ(t.meta[3].styles[0].second, "background:#cccccc");
   EXPECT_EQ(t.rows[0][3], "0");
   EXPECT_EQ(t.rows[0][6], "0");
-  EXPECT_EQ(t.meta[0].styles[2].second, "background:#ffffff");
+  EXPECT_EQ(t.meta[0].styles[2].second, "background:#ffffff;white-space:nowrap");
   EXPECT_TRUE(std::regex_match(t.rows[0][1], std::regex(R"([+-]\d\.\de[+-]\d\d)"))) << t.rows[0][1];
 
   // Both matrices share their section's one level-3 heading.
@@ -816,6 +816,20 @@ TEST(RoundoffStrip, OneTickPerMemberTheExactRunAndThePaperInRange) {
   EXPECT_EQ(Ticks(merged, "members"), 2) << merged;
   EXPECT_NE(merged.find("M154 13v4"), std::string::npos) << merged;
   EXPECT_EQ(merged.find("M6 13v4"), std::string::npos) << merged;
+  // A tight ensemble is a clump in the middle: the axis is at least 1e-4 of the value wide.
+  s.members = {1.0, 1.0 + 1e-9, 1.0 + 2e-9};
+  s.exact = 1.0;
+  s.paper = 1.00003;
+  s.paper_text = "1.00003";
+  const StripAxis tight = StripRange(s);
+  EXPECT_NEAR(tight.hi - tight.lo, 1e-4, 1e-12);
+  EXPECT_EQ(tight.paper_side, 0);
+  const std::string clump = StripSvg(s);
+  EXPECT_EQ(Ticks(clump, "members"), 1) << clump;
+  EXPECT_NE(clump.find("d=\"M80 5v12\""), std::string::npos) << clump;  // all three, full height
+  EXPECT_NE(clump.find("class=\"paper\" stroke=\"#e66101\" stroke-width=\"1.5\" d=\"M124.5 0v18\""),
+            std::string::npos)
+      << clump;
   // Nothing to draw: no SVG.
   EXPECT_EQ(StripSvg(Strip{}), "");
 }
