@@ -137,3 +137,11 @@ add_dependencies(user_model_test user_model_cli wrong_version_cli)
 if(OBSVERIFY_HAVE_MPI)
   target_compile_definitions(user_model_test PRIVATE OBSVERIFY_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()
+
+# The relative links of README.md, CONTRIBUTING.md and docs/*.md: files, anchors, none outside
+# the repository.
+if(Python3_EXECUTABLE)
+  add_test(NAME docs_links
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs_links_check.py
+                   ${CMAKE_SOURCE_DIR})
+endif()
