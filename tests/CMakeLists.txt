@@ -139,9 +139,12 @@ if(OBSVERIFY_HAVE_MPI)
 endif()
 
 # The relative links of README.md, CONTRIBUTING.md and docs/*.md: files, anchors, none outside
-# the repository.
+# the repository; and the checker itself on a tree of known broken links.
 if(Python3_EXECUTABLE)
   add_test(NAME docs_links
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs_links_check.py
                    ${CMAKE_SOURCE_DIR})
+  add_test(NAME docs_links_self_test
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs_links_check.py
+                   --self-test)
 endif()

@@ -2,6 +2,7 @@
 """Check the relative links of the repository's Markdown documents.
 
 Usage: docs_links_check.py ROOT
+       docs_links_check.py --self-test
 
 Reads ROOT/README.md, ROOT/CONTRIBUTING.md and ROOT/docs/*.md. For every Markdown link
 [text](target), image ![alt](target) and reference definition [label]: target that is not an
@@ -9,7 +10,8 @@ http, https or mailto address, it checks that the target lies inside ROOT, that 
 (relative to the linking file), and that a #anchor names a heading of the target Markdown file
 (GitHub's slug of it) or an explicit <a id="..."> / <a name="...">. Code blocks and code spans
 are not Markdown, so links inside them are not checked. Prints one line per problem,
-"file:line: message", and exits 1 if there is any, 0 otherwise.
+"file:line: message", and exits 1 if there is any, 0 otherwise. --self-test runs it on a small
+tree of known good and broken links and exits 0 when it reports exactly the broken ones.
 """
 
 import os
@@ -230,21 +232,102 @@ def documents(root):
     return names
 
 
-def main(argv):
-    if len(argv) != 2:
-        print("usage: docs_links_check.py ROOT", file=sys.stderr)
-        return 2
-    checker = Checker(argv[1])
+def check(root):
+    """The problems of the documents under root, and the number of relative links checked."""
+    checker = Checker(root)
     for path in documents(checker.root):
         if not os.path.isfile(path):
             checker.problems.append(f"{os.path.relpath(path, checker.root)}:0: missing")
             continue
         checker.check_file(path)
-    for problem in checker.problems:
+    return checker.problems, checker.links
+
+
+# The self-test's tree: every kind of link once, each good one beside a broken one.
+SELF_TEST_FILES = {
+    "README.md": """# Top
+
+## Same
+## Same
+## 6.4b `models` and `--model`
+Setext heading
+--------------
+<a id="custom"></a>
+
+[a](#same) [b](#same-1) [c](docs/a.md#64b-models-and---model) [d](#setext-heading)
+[e](#custom) [f](docs/a.md) [g](docs/) [h](<docs/a.md>) [i](docs/a.md "title") [j
+wrapped](docs/a.md#nope)
+[k](docs/gone.md) [l](/etc/passwd) [m](../shared/x.md) [n](#same-2) [o](file:///etc/passwd)
+[p](https://example.org/x) [q](mailto:a@example.org)
+
+[ref]: docs/gone2.md
+
+    [indented code](gone3.md)
+
+```
+[fenced](gone4.md)
+```
+and `[a code span](gone5.md)`
+
+- item
+
+      [code in a list](gone6.md)
+
+  [paragraph in a list](#top)
+""",
+    "CONTRIBUTING.md": "[readme](README.md#top)\n",
+    "docs/a.md": """# A
+
+## 6.4b `models` and `--model`
+
+[up](../README.md#same-1) [out](../../x.md) [self](#a)
+""",
+}
+SELF_TEST_EXPECTED = [
+    "README.md:11: link 'docs/a.md#nope': no heading or <a id> with anchor '#nope' in docs/a.md",
+    "README.md:13: link 'docs/gone.md': no such file docs/gone.md",
+    "README.md:13: link '/etc/passwd' is an absolute path: it points outside the repository",
+    "README.md:13: link '../shared/x.md' leaves the repository",
+    "README.md:13: link '#same-2': no heading or <a id> with anchor '#same-2' in README.md",
+    "README.md:13: link 'file:///etc/passwd': only http, https and mailto addresses may leave "
+    "the repository",
+    "README.md:16: link 'docs/gone2.md': no such file docs/gone2.md",
+    "docs/a.md:5: link '../../x.md' leaves the repository",
+]
+
+
+def self_test():
+    """Runs the checker on a tree with known links; 0 when it finds exactly the broken ones."""
+    import tempfile
+    with tempfile.TemporaryDirectory() as tmp:
+        root = os.path.join(tmp, "repo")
+        for name, text in SELF_TEST_FILES.items():
+            os.makedirs(os.path.dirname(os.path.join(root, name)), exist_ok=True)
+            with open(os.path.join(root, name), "w", encoding="utf-8") as f:
+                f.write(text)
+        problems, _ = check(root)
+    if problems == SELF_TEST_EXPECTED:
+        print(f"docs links self-test: the {len(problems)} broken links found, no other")
+        return 0
+    print("docs links self-test: expected")
+    print("\n".join(SELF_TEST_EXPECTED))
+    print("got")
+    print("\n".join(problems))
+    return 1
+
+
+def main(argv):
+    if len(argv) == 2 and argv[1] == "--self-test":
+        return self_test()
+    if len(argv) != 2:
+        print("usage: docs_links_check.py ROOT | --self-test", file=sys.stderr)
+        return 2
+    problems, links = check(argv[1])
+    for problem in problems:
         print(problem)
-    if checker.problems:
+    if problems:
         return 1
-    print(f"docs links: {checker.links} relative links checked, all resolve")
+    print(f"docs links: {links} relative links checked, all resolve")
     return 0
 
 
