@@ -27,7 +27,10 @@ test: build
 install: build
 	@cmake --install $(BUILD) $(if $(PREFIX),--prefix $(PREFIX))
 
-reproduce: build
+# The main job builds only the command line and what it links: not the tests, benchmarks or
+# Python module (`make test` builds those).
+reproduce: configure
+	@cmake --build $(BUILD) -j $(JOBS) --target obsverify
 	@$(BUILD)/obsverify reproduce --out reports/out
 
 bench: build
