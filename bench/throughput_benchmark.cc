@@ -1,19 +1,16 @@
-// Throughput of the bit-identical exact path (docs/model.md §2) against main's loop path, in one
-// run. "Main's path" is rebuilt from the same sources: the reference evaluated at every step
-// without the skip of exp(-2t^3) = +0 (Reference(kind, nullptr, false)), no shared table, and
-// every sample sent through a std::function to the path metrics, as Simulate() did before
-// solvers/run_sample_tap.h. The new path is Simulate() itself, with the process's table cache
-// warm (the situation of an ensemble's or a sweep's second and later runs).
+// Throughput of the bit-identical exact path (docs/model.md §2), in one run.
 //
 //   build/obsverify-bench --benchmark_filter='Throughput|ReferenceTable'
 //
-// Throughput/<scheme>: each iteration runs the same sweep of kSweep configurations three ways,
-// interleaved, timing each with the thread's CPU clock: main's path, Simulate() one run at a
-// time, and the batches a map or a sweep runs in (studies/member_batches.h: BatchJobs and
+// Throughput/<scheme>: each iteration runs the same sweep of kSweep configurations two ways,
+// interleaved, timing each with the thread's CPU clock: Simulate() one run at a time (the
+// process's reference-table cache warm, as for an ensemble's or a sweep's second and later
+// runs), and the batches a map or a sweep runs in (studies/member_batches.h: BatchJobs and
 // RunJobBatch, 8 lanes where the lane kernel applies, else one by one). The counter `ratio` is
-// main's CPU time over Simulate()'s, `ratio_batched` over the batches' (per core, since all run
-// on this thread); `runs_per_s_*` are the rates. Every figure must agree bit for bit.
-// ReferenceTable/h: the memory one table takes against the time it saves per run.
+// the one-by-one CPU time over the batches' (per core, since both run on this thread);
+// `runs_per_s_*` are the rates. Every figure must agree bit for bit.
+// ReferenceTable/h: the memory one table takes against the time it saves per run, beside the
+// formula evaluated with and without the skip of exp(-2t^3) = +0 (models/reference.h).
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 
@@ -21,17 +18,13 @@
 #include <bit>
 #include <ctime>
 #include <string>
-#include <type_traits>
 #include <vector>
 
 #include "bench/keep.h"
 #include "models/loop_config.h"
 #include "models/reference_samples.h"
-#include "solvers/discrete_observer_euler.h"
-#include "solvers/path_metrics.h"
 #include "solvers/reference_sample_cache.h"
 #include "solvers/simulate.h"
-#include "solvers/simulate_system.h"
 #include "studies/member_batches.h"
 
 namespace obsverify {
@@ -57,28 +50,6 @@ std::vector<LoopConfig> Sweep(Scheme scheme) {
   return cs;
 }
 
-// Main's Simulate() path: VisitClosedLoop -> SimulateSystem with a std::function recording
-// of every sample feeding the path metrics; the reference recomputed without the skip.
-SimulationResult MainPath(const LoopConfig& config, const SimulationOptions& o) {
-  const LoopConfig c = ResolveConfig(config, o);
-  PathMetricsAccumulator path(o.t_from, o.t_from, o.T, IsSta(c.scheme));
-  Recording all;
-  all.every = 0;
-  all.sink = [&](const TrajectorySample& s) { path.Add(s); };
-  SimulationResult r = VisitClosedLoop(c, [&](const auto& loop) -> SimulationResult {
-    auto l = loop;
-    l.set_reference(Reference(c.reference, nullptr, /*skip_exp_zero=*/false));
-    if constexpr (std::is_same_v<decltype(l), StaImplicitLoop>) {
-      return ToSimulationResult(
-          SimulateFixedStep<DiscreteObserverEulerIntegrator>(l, o, LoopMetricIntegrand{}, &all));
-    } else {
-      return SimulateSystem(l, o, &all);
-    }
-  });
-  if (r.ok()) r.path = path.Result();
-  return r;
-}
-
 void BM_Throughput(benchmark::State& state, Scheme scheme, double h) {
   const std::vector<LoopConfig> sweep = Sweep(scheme);
   SimulationOptions o;
@@ -87,7 +58,7 @@ void BM_Throughput(benchmark::State& state, Scheme scheme, double h) {
   std::vector<SimulationJob> jobs;
   for (const LoopConfig& c : sweep) jobs.push_back({c, o});
   const std::vector<MemberBatch> batches = BatchJobs(jobs);
-  double main_cpu = 0, new_cpu = 0, batched_cpu = 0;
+  double single_cpu = 0, batched_cpu = 0;
   long runs = 0;
   bool identical = true;
   const auto same = [](const SimulationResult& a, const SimulationResult& b) {
@@ -99,15 +70,11 @@ void BM_Throughput(benchmark::State& state, Scheme scheme, double h) {
            std::bit_cast<std::uint64_t>(a.path.u_tv) == std::bit_cast<std::uint64_t>(b.path.u_tv);
   };
   for (auto _ : state) {
-    std::vector<SimulationResult> a, b;
+    std::vector<SimulationResult> b;
     for (const LoopConfig& c : sweep) {
-      const double t0 = ThreadCpuSeconds();
-      a.push_back(MainPath(c, o));
       const double t1 = ThreadCpuSeconds();
       b.push_back(Simulate(c, o));
-      const double t2 = ThreadCpuSeconds();
-      main_cpu += t1 - t0;
-      new_cpu += t2 - t1;
+      single_cpu += ThreadCpuSeconds() - t1;
       ++runs;
     }
     const double t3 = ThreadCpuSeconds();
@@ -117,24 +84,25 @@ void BM_Throughput(benchmark::State& state, Scheme scheme, double h) {
       for (std::size_t i = 0; i < r.size(); ++i) c[batch.members[i]] = std::move(r[i]);
     }
     batched_cpu += ThreadCpuSeconds() - t3;
-    for (std::size_t i = 0; i < jobs.size(); ++i)
-      identical = identical && same(a[i], b[i]) && same(a[i], c[i]);
+    for (std::size_t i = 0; i < jobs.size(); ++i) identical = identical && same(b[i], c[i]);
   }
   if (!identical) state.SkipWithError("the paths differ in a figure");
-  state.counters["ratio"] = main_cpu / new_cpu;
-  state.counters["ratio_batched"] = main_cpu / batched_cpu;
-  state.counters["runs_per_s_main"] = runs / main_cpu;
-  state.counters["runs_per_s_new"] = runs / new_cpu;
+  state.counters["ratio"] = single_cpu / batched_cpu;
+  state.counters["runs_per_s_single"] = runs / single_cpu;
   state.counters["runs_per_s_batched"] = runs / batched_cpu;
-  state.counters["ns_per_step_main"] = 1e9 * main_cpu / (runs * (o.T / h));
-  state.counters["ns_per_step_new"] = 1e9 * new_cpu / (runs * (o.T / h));
+  state.counters["ns_per_step_single"] = 1e9 * single_cpu / (runs * (o.T / h));
+}
+
+// The formula without the skip of exp(-2t^3) = +0 (the multisine has none).
+ReferenceSample Unskipped(ReferenceKind kind, double t) {
+  return kind == ReferenceKind::kPaper ? reference_internal::PaperReference<false>(t)
+                                       : reference_internal::MultisineReference(t);
 }
 
 // One table: its bytes (and those of the same samples stored in full), the time to build it
-// and the time main's evaluation takes for the same points (what one run recomputes).
+// and the time the formula takes for the same points (what one run recomputes).
 void BM_ReferenceTable(benchmark::State& state, ReferenceKind kind, double h) {
   const long n = GridSteps(60.0, h);
-  const Reference ref(kind, nullptr, false);
   double build_cpu = 0, eval_cpu = 0, skip_cpu = 0, lookup_cpu = 0;
   std::size_t bytes = 0;
   long head = 0;
@@ -143,7 +111,7 @@ void BM_ReferenceTable(benchmark::State& state, ReferenceKind kind, double h) {
     const auto table = ReferenceSamples::Build(Reference(kind), h, n);
     const double t1 = ThreadCpuSeconds();
     double sum = 0;
-    for (long k = 0; k <= n; ++k) sum += ref.Evaluate(static_cast<double>(k) * h).xd_dot;
+    for (long k = 0; k <= n; ++k) sum += Unskipped(kind, static_cast<double>(k) * h).xd_dot;
     const double t2 = ThreadCpuSeconds();
     const Reference skipping(kind);
     for (long k = 0; k <= n; ++k) sum += skipping.Evaluate(static_cast<double>(k) * h).xd_dot;
@@ -164,7 +132,7 @@ void BM_ReferenceTable(benchmark::State& state, ReferenceKind kind, double h) {
   state.counters["full_MB"] = static_cast<double>(n + 1) * sizeof(ReferenceSample) / 1e6;
   state.counters["head_points"] = static_cast<double>(head);
   state.counters["build_ms"] = 1e3 * build_cpu / it;
-  state.counters["main_eval_ms"] = 1e3 * eval_cpu / it;
+  state.counters["unskipped_eval_ms"] = 1e3 * eval_cpu / it;
   state.counters["skip_eval_ms"] = 1e3 * skip_cpu / it;
   state.counters["lookup_ms"] = 1e3 * lookup_cpu / it;
 }

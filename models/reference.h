@@ -11,8 +11,8 @@
 // The fused realisation (solvers/simulate_fused.cc) compiles this header with FMA contraction.
 // Inlined into its loop, the reference's products would contract with the loop's sums
 // (x1 - 0.3 w into one fma) and change that realisation's bits; it defines
-// OBSVERIFY_REFERENCE_NOINLINE so that At() stays a call there, as it was when the reference
-// lived in reference.cc.
+// OBSVERIFY_REFERENCE_NOINLINE so that At() stays an out-of-line call there, whose body is
+// contracted on its own.
 #ifdef OBSVERIFY_REFERENCE_NOINLINE
 #define OBSVERIFY_REFERENCE_AT [[gnu::noinline]]
 #else
@@ -38,17 +38,17 @@ namespace reference_internal {
 // exp(-746.49) ~ 2^-1077.0 is less than a quarter of the smallest subnormal 2^-1074, so any
 // exp with an error below 0.87 ulp returns +0 (a positive result rounds to +0, never -0); glibc
 // does (for arguments below -1024, t > 8, by its explicit __math_uflow(0) branch, between by
-// rounding its subnormal result), and tests/reference_test.cc checks every grid point of the
-// studies' grids bit for bit. The skip only replaces the value exp would have returned, the
-// same operands then flow through the same expressions, so no algebra on signed zeros is
-// involved (for the signs see models/reference_samples.h).
+// rounding its subnormal result), and tests/reference_samples_test.cc checks every grid point
+// of the studies' grids bit for bit against the evaluation without the skip. The skip only replaces
+// the value exp would have returned, the same operands then flow through the same expressions, so
+// no algebra on signed zeros is involved (for the signs see models/reference_samples.h).
 inline constexpr double kPaperExpZero = 7.2;
 
 // Paper eq. (ref). With E = exp(-2t^3), S = sin 7t, C = cos 7t:
 //   E' = -6t^2 E,  (ES)'  = E (7C - 6t^2 S),
 //   (ES)'' = E [(36t^4 - 12t - 49) S - 84 t^2 C],
 // so xd' = -0.3 (ES)' and xd'' = -0.3 (ES)''; xd(0) = 0.3, xd'(0) = -2.1, xd''(0) = 0.
-// kSkip = false is the evaluation before the skip (kept for the test and the benchmark).
+// kSkip = false calls exp everywhere: the test of the skip compares the two.
 template <bool kSkip>
 inline ReferenceSample PaperReference(double t) {
   const double t2 = t * t;
@@ -60,6 +60,20 @@ inline ReferenceSample PaperReference(double t) {
   r.xd_dot = -0.3 * e * (7.0 * c - 6.0 * t2 * s);
   r.xd_ddot = -0.3 * e * ((36.0 * t2 * t2 - 12.0 * t - 49.0) * s - 84.0 * t2 * c);
   return r;
+}
+
+// Third derivative, continuing the expansion above:
+//   (ES)''' = E [(-216t^6 + 216t^3 + 882t^2 - 12) S + (756t^4 - 252t - 343) C],
+// xd''' = -0.3 (ES)'''; at t = 0, xd'''(0) = -0.3 * -343 = 102.9.
+template <bool kSkip>
+inline double PaperJerk(double t) {
+  const double t2 = t * t, t3 = t2 * t;
+  const double e = kSkip && t >= kPaperExpZero ? 0.0 : std::exp(-2.0 * t3);
+  const double s = std::sin(7.0 * t);
+  const double c = std::cos(7.0 * t);
+  return -0.3 * e *
+         ((-216.0 * t3 * t3 + 216.0 * t3 + 882.0 * t2 - 12.0) * s +
+          (756.0 * t2 * t2 - 252.0 * t - 343.0) * c);
 }
 
 // Hardware protocol: xd = sin t + sin(3t)/3 + sin(5t)/5,
@@ -81,11 +95,9 @@ inline ReferenceSample MultisineReference(double t) {
 // and outliving it; At() then reads the grid points from the table.
 class Reference {
  public:
-  // skip_exp_zero = false evaluates exp(-2t^3) even where it underflows to zero
-  // (bit-identical, slower; for the benchmark of the unskipped path).
   constexpr explicit Reference(ReferenceKind kind = ReferenceKind::kPaper,
-                               const ReferenceSamples* samples = nullptr, bool skip_exp_zero = true)
-      : kind_(kind), samples_(samples), skip_exp_zero_(skip_exp_zero) {}
+                               const ReferenceSamples* samples = nullptr)
+      : kind_(kind), samples_(samples) {}
   ReferenceKind kind() const { return kind_; }
   const ReferenceSamples* samples() const { return samples_; }
 
@@ -99,27 +111,15 @@ class Reference {
   // The formula, without the table.
   ReferenceSample Evaluate(double t) const {
     if (kind_ == ReferenceKind::kMultisine) return reference_internal::MultisineReference(t);
-    return skip_exp_zero_ ? reference_internal::PaperReference<true>(t)
-                          : reference_internal::PaperReference<false>(t);
-  }
-  // The formula as it was before the skip of kPaperExpZero: bit-identical to Evaluate()
-  // (tests/reference_test.cc), kept so that the test and the benchmark can compare.
-  ReferenceSample EvaluateWithoutSkip(double t) const {
-    if (kind_ == ReferenceKind::kMultisine) return reference_internal::MultisineReference(t);
-    return reference_internal::PaperReference<false>(t);
+    return reference_internal::PaperReference<true>(t);
   }
   // xd''', needed only by the Jacobian's df/dt (rosenbrock4); kept out of At() so the Euler hot
   // loop does not pay for it.
-  double Jerk(double t) const { return skip_exp_zero_ ? JerkImpl<true>(t) : JerkImpl<false>(t); }
-  double JerkWithoutSkip(double t) const { return JerkImpl<false>(t); }
+  double Jerk(double t) const;
 
  private:
-  template <bool kSkip>
-  double JerkImpl(double t) const;
-
   ReferenceKind kind_;
   const ReferenceSamples* samples_;
-  bool skip_exp_zero_;
 };
 
 }  // namespace obsverify

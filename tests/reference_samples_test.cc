@@ -40,8 +40,8 @@ TEST(ReferenceSkipTest, BitIdenticalOnEveryGridPoint) {
     for (long k = 0; k <= n; ++k) {
       const double t = static_cast<double>(k) * h;
       skipped += t >= reference_internal::kPaperExpZero;
-      mismatches += !SameBits(ref.Evaluate(t), ref.EvaluateWithoutSkip(t));
-      mismatches += Bits(ref.Jerk(t)) != Bits(ref.JerkWithoutSkip(t));
+      mismatches += !SameBits(ref.Evaluate(t), reference_internal::PaperReference<false>(t));
+      mismatches += Bits(ref.Jerk(t)) != Bits(reference_internal::PaperJerk<false>(t));
     }
     EXPECT_EQ(mismatches, 0) << "h = " << h;
     EXPECT_GT(skipped, n / 2) << "h = " << h;  // the skip is taken, not vacuous
@@ -65,8 +65,9 @@ TEST(ReferenceSkipTest, BitIdenticalAroundTheThresholdAndBeyond) {
     ts.push_back(7.0 + 1e4 * static_cast<double>(state >> 11) * 0x1p-53);
   }
   for (double t : ts) {
-    ASSERT_TRUE(SameBits(ref.Evaluate(t), ref.EvaluateWithoutSkip(t))) << "t = " << t;
-    ASSERT_EQ(Bits(ref.Jerk(t)), Bits(ref.JerkWithoutSkip(t))) << "t = " << t;
+    ASSERT_TRUE(SameBits(ref.Evaluate(t), reference_internal::PaperReference<false>(t)))
+        << "t = " << t;
+    ASSERT_EQ(Bits(ref.Jerk(t)), Bits(reference_internal::PaperJerk<false>(t))) << "t = " << t;
     if (t >= reference_internal::kPaperExpZero) {
       // What the skip stands for: exp returns exactly +0 (not -0, not a subnormal).
       ASSERT_EQ(Bits(std::exp(-2.0 * (t * t) * t)), Bits(0.0)) << "t = " << t;
