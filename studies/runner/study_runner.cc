@@ -23,9 +23,14 @@
 namespace obsverify {
 namespace {
 
+// What a job of StudySet::Run simulates for its run: the run as specified, one point of its
+// kick sweep, or one member of its round-off ensemble.
+enum class JobKind { kRun, kKick, kMember };
+
 struct Job {
   std::size_t study, run;
-  int member;  // -1: the run as specified; >= 0 a round-off member; <= -2 kick sweep point -2-k
+  JobKind kind;
+  int index;  // the kick sweep point or the member; 0 for the run itself
   LoopConfig config;
   SimulationOptions options;
   // Round-off members run in batches (studies/member_batches.h), a unit of work each.
@@ -392,6 +397,24 @@ void SortLongestFirst(const std::vector<Job>& jobs, std::vector<Unit>* units) {
   *units = std::move(sorted);
 }
 
+// Mean and sample standard deviation of a synthesised run's metrics over its seeds.
+void AverageSeeds(RigRunOutcome* g) {
+  const double seeds = static_cast<double>(g->per_seed.size());
+  for (const Metrics& m : g->per_seed) {
+    g->mean.ise += m.ise / seeds;
+    g->mean.itae += m.itae / seeds;
+    g->mean.isc += m.isc / seeds;
+  }
+  for (const Metrics& m : g->per_seed) {
+    g->stddev.ise += (m.ise - g->mean.ise) * (m.ise - g->mean.ise);
+    g->stddev.itae += (m.itae - g->mean.itae) * (m.itae - g->mean.itae);
+    g->stddev.isc += (m.isc - g->mean.isc) * (m.isc - g->mean.isc);
+  }
+  const double d = seeds > 1 ? seeds - 1 : 1;
+  g->stddev = {std::sqrt(g->stddev.ise / d), std::sqrt(g->stddev.itae / d),
+               std::sqrt(g->stddev.isc / d)};
+}
+
 // same_as[i] = the first job with job i's exact run (RunKey) and role, or -1. The runs as
 // specified and their kicks are matched one by one (a run as specified only with another, as
 // only it carries a saturation count); an ensemble's members only as a whole, with an earlier
@@ -402,7 +425,7 @@ void FindRepeatedJobs(const std::vector<Job>& jobs, std::vector<long>* same_as) 
   for (std::size_t i = 0; i < jobs.size();) {
     if (!jobs[i].in_batch) {
       std::string key = RunKey(jobs[i].config, jobs[i].options);
-      key += jobs[i].member == -1 ? 'w' : 'k';
+      key += jobs[i].kind == JobKind::kRun ? 'w' : 'k';
       const auto [it, fresh] = first_run.try_emplace(std::move(key), static_cast<long>(i));
       if (!fresh) (*same_as)[i] = it->second;
       ++i;
@@ -421,134 +444,166 @@ void FindRepeatedJobs(const std::vector<Job>& jobs, std::vector<long>* same_as) 
 
 }  // namespace
 
-StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& options) {
-  CheckStudyWork(studies, options);  // before anything is planned or run
+namespace {
+
+// Every job of the studies, laid out run by run: the run as specified, then its kick sweep,
+// then its round-off members; `pending` gets each run's members, `batches` each ensemble's
+// member batches (stable once all are planned: units point into them).
+struct RunPlan {
   std::vector<Job> jobs;
-  std::vector<std::vector<RunOutcome>> pending(studies.size());
-  std::vector<std::vector<MemberBatch>> batches;  // per ensemble; stable once all are planned
-  for (std::size_t s = 0; s < studies.size(); ++s) pending[s].resize(studies[s].runs.size());
-  for (std::size_t s = 0; s < studies.size(); ++s) {
-    for (std::size_t r = 0; r < studies[s].runs.size(); ++r) {
-      const StudyRun& run = studies[s].runs[r];
-      jobs.push_back({s, r, -1, run.config, run.options});
-      for (std::size_t k = 0; k < run.kick_sweep.size(); ++k) {
-        RoundoffMember kick{Arithmetic::kPlain, run.kick_sweep_target, run.kick_sweep[k]};
-        jobs.push_back({s, r, -2 - static_cast<int>(k), kick.Apply(run.config), run.options});
-      }
-      if (!run.roundoff.Enabled(run.config, run.options)) continue;
-      const RoundoffOptions ro = run.roundoff.Options();
-      RunOutcome& o = pending[s][r];
-      o.members = RoundoffMembers(run.config, run.options, ro, &o.skipped);
-      const long member0 = static_cast<long>(jobs.size());
-      for (int m = 0; m < static_cast<int>(o.members.size()); ++m)
-        jobs.push_back({s, r, m, o.members[m].Apply(run.config), o.members[m].Apply(run.options)});
-      if (o.members.empty()) continue;
-      batches.push_back(BatchMembers(run.config, run.options, o.members));
-      for (int m = 0; m < static_cast<int>(o.members.size()); ++m) {
-        jobs[member0 + m].member0 = member0;
-        jobs[member0 + m].in_batch = true;
-      }
-    }
+  std::vector<std::vector<RunOutcome>> pending;
+  std::vector<std::vector<MemberBatch>> batches;
+};
+
+void PlanRun(std::size_t s, std::size_t r, const StudyRun& run, RunPlan* plan) {
+  std::vector<Job>& jobs = plan->jobs;
+  jobs.push_back({s, r, JobKind::kRun, 0, run.config, run.options});
+  for (std::size_t k = 0; k < run.kick_sweep.size(); ++k) {
+    RoundoffMember kick{Arithmetic::kPlain, run.kick_sweep_target, run.kick_sweep[k]};
+    jobs.push_back(
+        {s, r, JobKind::kKick, static_cast<int>(k), kick.Apply(run.config), run.options});
   }
-  // The units of work (what a thread or an MPI rank runs, studies/distributed_for.h; its results
-  // are scattered back into the jobs' slots): the runs as specified and their kicks, batched
-  // like a map's runs (BatchJobs: lanes for the runs that the kernel reproduces and that share
-  // a scheme, a reference and their options), then the batches of each ensemble's members.
-  struct Unit {
-    std::vector<long> jobs;
-    const MemberBatch* members = nullptr;  // a batch of round-off members, or else
-    const MemberBatch* runs = nullptr;     // a batch of the runs' jobs (indices into run_jobs)
-  };
-  // A job equal to an earlier one in every byte of its run (RunKey) takes that job's result
-  // (same_as) instead of running again; an ensemble equal member by member to an earlier one
-  // takes all its members' results.
-  std::vector<long> same_as(jobs.size(), -1);
-  if (options.memo) FindRepeatedJobs(jobs, &same_as);
+  if (!run.roundoff.Enabled(run.config, run.options)) return;
+  const RoundoffOptions ro = run.roundoff.Options();
+  RunOutcome& o = plan->pending[s][r];
+  o.members = RoundoffMembers(run.config, run.options, ro, &o.skipped);
+  const long member0 = static_cast<long>(jobs.size());
+  for (int m = 0; m < static_cast<int>(o.members.size()); ++m)
+    jobs.push_back({s, r, JobKind::kMember, m, o.members[m].Apply(run.config),
+                    o.members[m].Apply(run.options)});
+  if (o.members.empty()) return;
+  plan->batches.push_back(BatchMembers(run.config, run.options, o.members));
+  for (int m = 0; m < static_cast<int>(o.members.size()); ++m) {
+    jobs[member0 + m].member0 = member0;
+    jobs[member0 + m].in_batch = true;
+  }
+}
+
+RunPlan PlanJobs(std::span<const Study> studies) {
+  RunPlan plan;
+  plan.pending.resize(studies.size());
+  for (std::size_t s = 0; s < studies.size(); ++s) plan.pending[s].resize(studies[s].runs.size());
+  for (std::size_t s = 0; s < studies.size(); ++s)
+    for (std::size_t r = 0; r < studies[s].runs.size(); ++r)
+      PlanRun(s, r, studies[s].runs[r], &plan);
+  return plan;
+}
+
+// The units of work (what a thread or an MPI rank runs, studies/distributed_for.h; its results
+// are scattered back into the jobs' slots): the runs as specified and their kicks, batched like
+// a map's runs (BatchJobs: lanes for the runs that the kernel reproduces and that share a
+// scheme, a reference and their options), then the batches of each ensemble's members.
+struct Unit {
+  std::vector<long> jobs;
+  const MemberBatch* members = nullptr;  // a batch of round-off members, or else
+  const MemberBatch* runs = nullptr;     // a batch of the runs' jobs (indices into run_jobs)
+};
+
+struct UnitPlan {
   std::vector<long> run_index;  // the jobs that are not round-off members
   std::vector<SimulationJob> run_jobs;
   std::vector<bool> watched;  // the run as specified (not a kick): its saturation count is taken
+  std::vector<MemberBatch> run_batches;
+  std::vector<Unit> units;
+};
+
+// A job with same_as >= 0 repeats an earlier one and gets no unit.
+void PlanUnits(const RunPlan& plan, const std::vector<long>& same_as, UnitPlan* u) {
+  const std::vector<Job>& jobs = plan.jobs;
   for (std::size_t i = 0; i < jobs.size(); ++i) {
     if (jobs[i].in_batch || same_as[i] >= 0) continue;
-    run_index.push_back(static_cast<long>(i));
-    run_jobs.push_back({jobs[i].config, jobs[i].options});
-    watched.push_back(jobs[i].member == -1);
+    u->run_index.push_back(static_cast<long>(i));
+    u->run_jobs.push_back({jobs[i].config, jobs[i].options});
+    u->watched.push_back(jobs[i].kind == JobKind::kRun);
   }
-  const std::vector<MemberBatch> run_batches = BatchJobs(run_jobs);
-  std::vector<Unit> units;
-  for (const MemberBatch& b : run_batches) {
+  u->run_batches = BatchJobs(u->run_jobs);
+  for (const MemberBatch& b : u->run_batches) {
     Unit unit;
-    for (int k : b.members) unit.jobs.push_back(run_index[k]);
+    for (int k : b.members) unit.jobs.push_back(u->run_index[k]);
     unit.runs = &b;
-    units.push_back(std::move(unit));
+    u->units.push_back(std::move(unit));
   }
   for (std::size_t i = 0, e = 0; i < jobs.size(); ++i) {
-    if (!jobs[i].in_batch || jobs[i].member != 0) continue;
-    for (const MemberBatch& b : batches[e]) {
+    if (!jobs[i].in_batch || jobs[i].index != 0) continue;
+    for (const MemberBatch& b : plan.batches[e]) {
       if (same_as[jobs[i].member0] >= 0) break;  // the whole ensemble is a repeat
       Unit unit;
       for (int m : b.members) unit.jobs.push_back(jobs[i].member0 + m);
       unit.members = &b;
-      units.push_back(std::move(unit));
+      u->units.push_back(std::move(unit));
     }
     ++e;
   }
-  SortLongestFirst(jobs, &units);
+  SortLongestFirst(jobs, &u->units);
+}
+
+std::vector<JobResult> RunUnit(std::span<const Study> studies, const RunPlan& plan,
+                               const UnitPlan& u, const Unit& unit) {
+  std::vector<JobResult> r(unit.jobs.size());
+  if (unit.runs != nullptr) {
+    const std::vector<WatchedRun> w = SimulateWatchedBatch(u.run_jobs, u.watched, *unit.runs);
+    for (std::size_t k = 0; k < w.size(); ++k)
+      r[k] = {w[k].result, w[k].saturated_samples, w[k].on_invariant};
+    return r;
+  }
+  const Job& first = plan.jobs[unit.jobs.front()];
+  const RunOutcome& o = plan.pending[first.study][first.run];
+  const StudyRun& run = studies[first.study].runs[first.run];
+  std::vector<SimulationResult> sims =
+      RunMemberBatch(run.config, run.options, o.members, *unit.members);
+  for (std::size_t k = 0; k < sims.size(); ++k) {
+    r[k].result = std::move(sims[k]);
+    r[k].on_invariant = r[k].result.ok() && r[k].result.path.on_invariant;
+  }
+  return r;
+}
+
+// Runs every unit over the threads or ranks and returns one result per job, repeats copied
+// from the job they repeat; *simulated counts the jobs that ran.
+std::vector<JobResult> ExecuteJobs(std::span<const Study> studies, const RunPlan& plan,
+                                   const RunnerOptions& options, long* simulated) {
+  // A job equal to an earlier one in every byte of its run (RunKey) takes that job's result
+  // (same_as) instead of running again; an ensemble equal member by member to an earlier one
+  // takes all its members' results.
+  std::vector<long> same_as(plan.jobs.size(), -1);
+  if (options.memo) FindRepeatedJobs(plan.jobs, &same_as);
+  UnitPlan u;
+  PlanUnits(plan, same_as, &u);
   std::vector<std::vector<JobResult>> unit_out;
   {
     ProgressLine progress =
-        ProgressLine::OnStderr("simulations", static_cast<long>(units.size()), options.progress);
+        ProgressLine::OnStderr("simulations", static_cast<long>(u.units.size()), options.progress);
     DistributedFor(
-        static_cast<long>(units.size()), options.threads, unit_out,
-        [&](long u) {
-          const Unit& unit = units[u];
-          std::vector<JobResult> r(unit.jobs.size());
-          if (unit.runs != nullptr) {
-            const std::vector<WatchedRun> w = SimulateWatchedBatch(run_jobs, watched, *unit.runs);
-            for (std::size_t k = 0; k < w.size(); ++k)
-              r[k] = {w[k].result, w[k].saturated_samples, w[k].on_invariant};
-            return r;
-          }
-          const Job& first = jobs[unit.jobs.front()];
-          const RunOutcome& o = pending[first.study][first.run];
-          const StudyRun& run = studies[first.study].runs[first.run];
-          std::vector<SimulationResult> sims =
-              RunMemberBatch(run.config, run.options, o.members, *unit.members);
-          for (std::size_t k = 0; k < sims.size(); ++k) {
-            r[k].result = std::move(sims[k]);
-            r[k].on_invariant = r[k].result.ok() && r[k].result.path.on_invariant;
-          }
-          return r;
-        },
-        progress.Callback(), options.stop);
+        static_cast<long>(u.units.size()), options.threads, unit_out,
+        [&](long i) { return RunUnit(studies, plan, u, u.units[i]); }, progress.Callback(),
+        options.stop);
   }
-  std::vector<JobResult> out(jobs.size());
-  for (std::size_t u = 0; u < units.size(); ++u)
-    for (std::size_t k = 0; k < units[u].jobs.size(); ++k)
-      out[units[u].jobs[k]] = std::move(unit_out[u][k]);
-  long simulated = 0;
-  for (const Unit& u : units) simulated += static_cast<long>(u.jobs.size());
-  for (std::size_t i = 0; i < jobs.size(); ++i)
+  std::vector<JobResult> out(plan.jobs.size());
+  *simulated = 0;
+  for (std::size_t i = 0; i < u.units.size(); ++i) {
+    for (std::size_t k = 0; k < u.units[i].jobs.size(); ++k)
+      out[u.units[i].jobs[k]] = std::move(unit_out[i][k]);
+    *simulated += static_cast<long>(u.units[i].jobs.size());
+  }
+  for (std::size_t i = 0; i < plan.jobs.size(); ++i)
     if (same_as[i] >= 0) out[i] = out[same_as[i]];  // same_as[i] < i, itself never a repeat
+  return out;
+}
 
-  StudySet set;
-  set.simulations_ = simulated;
-  set.results_.resize(studies.size());
-  for (std::size_t s = 0; s < studies.size(); ++s) {
-    set.results_[s].study = &studies[s];
-    set.results_[s].runs = std::move(pending[s]);
-    set.results_[s].derived.resize(studies[s].derived.size());
-  }
-  set.IndexRows();
-  // Jobs are laid out run by run, the run itself first and then its members.
+// The jobs' results into each run's outcome: the run, its kick sweep, its members and their
+// ensemble summary. Jobs are laid out run by run, the run itself first.
+void CollectRuns(const std::vector<Job>& jobs, std::vector<JobResult>& out,
+                 std::vector<StudyResults>* results) {
   for (std::size_t i = 0; i < jobs.size();) {
     const Job& j = jobs[i];
-    RunOutcome& o = set.results_[j.study].runs[j.run];
+    RunOutcome& o = (*results)[j.study].runs[j.run];
     o.result = out[i].result;
     o.saturated_samples = out[i].saturated;
     o.on_invariant = out[i].on_invariant;
     std::size_t k = i + 1;
-    for (; k < jobs.size() && jobs[k].member <= -2; ++k) o.kick_sweep.push_back(out[k].result);
-    for (; k < jobs.size() && jobs[k].member >= 0; ++k) {
+    for (; k < jobs.size() && jobs[k].kind == JobKind::kKick; ++k)
+      o.kick_sweep.push_back(out[k].result);
+    for (; k < jobs.size() && jobs[k].kind == JobKind::kMember; ++k) {
       o.member_results.push_back(out[k].result);
       o.member_on_invariant.push_back(out[k].on_invariant);
     }
@@ -556,15 +611,20 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
       o.ensemble = SummariseEnsemble(o.result, o.member_results, o.member_on_invariant);
     i = k;
   }
-  // Synthesised hardware runs: one job per (run, seed).
+}
+
+// Synthesised hardware runs: one job per (run, seed), then each run's mean and standard
+// deviation over its seeds.
+void RunRigRuns(std::span<const Study> studies, const RunnerOptions& options,
+                std::vector<StudyResults>* results) {
   struct RigJob {
     std::size_t study, run, seed;
   };
   std::vector<RigJob> rig_jobs;
   for (std::size_t s = 0; s < studies.size(); ++s) {
-    set.results_[s].rig_runs.resize(studies[s].rig_runs.size());
+    (*results)[s].rig_runs.resize(studies[s].rig_runs.size());
     for (std::size_t r = 0; r < studies[s].rig_runs.size(); ++r) {
-      set.results_[s].rig_runs[r].per_seed.resize(studies[s].rig_runs[r].seeds.size());
+      (*results)[s].rig_runs[r].per_seed.resize(studies[s].rig_runs[r].seeds.size());
       for (std::size_t k = 0; k < studies[s].rig_runs[r].seeds.size(); ++k)
         rig_jobs.push_back({s, r, k});
     }
@@ -586,43 +646,52 @@ StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& opti
       {}, options.stop);
   for (std::size_t i = 0; i < rig_jobs.size(); ++i) {
     const RigJob& j = rig_jobs[i];
-    set.results_[j.study].rig_runs[j.run].per_seed[j.seed] = rig_metrics[i];
+    (*results)[j.study].rig_runs[j.run].per_seed[j.seed] = rig_metrics[i];
   }
-  for (StudyResults& s : set.results_) {
-    for (RigRunOutcome& g : s.rig_runs) {
-      const double seeds = static_cast<double>(g.per_seed.size());
-      for (const Metrics& m : g.per_seed) {
-        g.mean.ise += m.ise / seeds;
-        g.mean.itae += m.itae / seeds;
-        g.mean.isc += m.isc / seeds;
-      }
-      for (const Metrics& m : g.per_seed) {
-        g.stddev.ise += (m.ise - g.mean.ise) * (m.ise - g.mean.ise);
-        g.stddev.itae += (m.itae - g.mean.itae) * (m.itae - g.mean.itae);
-        g.stddev.isc += (m.isc - g.mean.isc) * (m.isc - g.mean.isc);
-      }
-      const double d = seeds > 1 ? seeds - 1 : 1;
-      g.stddev = {std::sqrt(g.stddev.ise / d), std::sqrt(g.stddev.itae / d),
-                  std::sqrt(g.stddev.isc / d)};
-    }
+  for (StudyResults& s : *results)
+    for (RigRunOutcome& g : s.rig_runs) AverageSeeds(&g);
+}
+
+}  // namespace
+
+StudySet StudySet::Run(std::span<const Study> studies, const RunnerOptions& options) {
+  CheckStudyWork(studies, options);  // before anything is planned or run
+  RunPlan plan = PlanJobs(studies);
+  long simulated = 0;
+  std::vector<JobResult> out = ExecuteJobs(studies, plan, options, &simulated);
+
+  StudySet set;
+  set.simulations_ = simulated;
+  set.results_.resize(studies.size());
+  for (std::size_t s = 0; s < studies.size(); ++s) {
+    set.results_[s].study = &studies[s];
+    set.results_[s].runs = std::move(plan.pending[s]);
+    set.results_[s].derived.resize(studies[s].derived.size());
   }
+  set.IndexRows();
+  CollectRuns(plan.jobs, out, &set.results_);
+  RunRigRuns(studies, options, &set.results_);
   set.simulations_ += RunModelEntries(set.results_, options);
   if (options.figures) {
     set.RunFigures(options);
   } else if (options.departures) {
     RunDepartureSweeps(set.results_, options);
   }
-  // One request for every row, in file order: a row meets the rows before it evaluated.
+  set.EvaluateAllDerived();
+  return set;
+}
+
+// One request for every row, in file order: a row meets the rows before it evaluated.
+void StudySet::EvaluateAllDerived() {
   DerivedRequest request;
-  for (StudyResults& s : set.results_) {
+  for (StudyResults& s : results_) {
     for (std::size_t d = 0; d < s.derived.size(); ++d) {
       std::string why;
-      s.derived[d].value = set.EvaluateDerived(s, d, &why, &request, nullptr);
+      s.derived[d].value = EvaluateDerived(s, d, &why, &request, nullptr);
       if (!s.derived[d].value) s.derived[d].error = why;
     }
   }
-  set.derived_done_ = true;
-  return set;
+  derived_done_ = true;
 }
 
 const StudyResults* StudySet::Find(std::string_view study_id) const {

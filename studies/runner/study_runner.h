@@ -185,6 +185,8 @@ class StudySet {
  private:
   struct DerivedRequest;
   void RunFigures(const RunnerOptions& options);
+  // Every derived row's value, in file order (Run's last step).
+  void EvaluateAllDerived();
   void RunMaps(const RunnerOptions& options);
   void IndexRows();
   std::optional<std::size_t> DerivedIndex(const StudyResults& s, std::string_view id) const;
