@@ -4,7 +4,8 @@ add_library(obsverify_reports result_json.cc study_json.cc convergence_json.cc c
                               report_document.cc report_sections.cc report_folder.cc xml_escape.cc
                               report_writer.cc map_report.cc map_sections.cc svg_heatmap.cc
                               gnuplot.cc process.cc departure_section.cc model_sections.cc
-                              parameter_json.cc parameter_document.cc model_run_json.cc)
+                              parameter_json.cc parameter_document.cc model_run_json.cc
+                              claim_links.cc dashboard.cc)
 obsverify_layer(obsverify_reports reports)
 target_link_libraries(obsverify_reports PUBLIC obsverify_verify fmt::fmt
                                                nlohmann_json::nlohmann_json)

@@ -8,6 +8,7 @@
 
 #include "reports/claims_json.h"
 #include "reports/convergence_json.h"
+#include "reports/dashboard.h"
 #include "reports/model_sections.h"
 #include "reports/study_json.h"
 #include "studies/spec/toml_reader.h"
@@ -66,15 +67,30 @@ std::string EnsembleText(const EnsembleSummary& e, const std::string& metric) {
   return a == nullptr ? "" : "round-off: " + a->Describe();
 }
 
-void AddRunRows(const StudyRun& run, const RunOutcome& o, ReportTable* t) {
+// Appends `cells` with the "claim" cell of `reference` inserted at `column`, linked to the
+// first claim's row.
+void AddRow(ReportTable* t, std::vector<std::string> cells, int column,
+            const ClaimsByReference& claims, const std::string& reference) {
+  ClaimCell claim = ClaimCellOf(claims, reference);
+  cells.insert(cells.begin() + column, std::move(claim.text));
+  ReportRowMeta meta;
+  if (!claim.href.empty()) meta.links.push_back({column, std::move(claim.href)});
+  t->rows.push_back(std::move(cells));
+  t->meta.push_back(std::move(meta));
+}
+
+void AddRunRows(const std::string& study, const StudyRun& run, const RunOutcome& o,
+                const ClaimsByReference& claims, ReportTable* t) {
+  const std::string ref = study + "/" + run.id + ".";
   if (!o.result.ok()) {
-    t->rows.push_back(
-        {run.label, "", "", "", "", std::string(StatusName(o.result.status)), o.result.message});
+    AddRow(t,
+           {run.label, "", "", "", "", std::string(StatusName(o.result.status)), o.result.message},
+           2, {}, "");
     return;
   }
   if (run.published.empty()) {
     for (const char* m : {"ise", "itae", "isc"})
-      t->rows.push_back({run.label, m, "", Num(o.Metric(m, nullptr)), "", "", ""});
+      AddRow(t, {run.label, m, "", Num(o.Metric(m, nullptr)), "", "", ""}, 2, claims, ref + m);
     return;
   }
   for (const auto& [metric, pub] : InPaperOrder(run.published)) {
@@ -84,45 +100,51 @@ void AddRunRows(const StudyRun& run, const RunOutcome& o, ReportTable* t) {
     const std::string base = metric.substr(0, metric.find('.'));
     if (o.ensemble && (base == "ise" || base == "itae" || base == "isc"))
       note = EnsembleText(*o.ensemble, base);
-    t->rows.push_back({run.label, metric, pub->text, Num(m), Dev(j, *pub), VerdictCell(j),
-                       note.empty() ? run.note : note});
+    AddRow(t,
+           {run.label, metric, pub->text, Num(m), Dev(j, *pub), VerdictCell(j),
+            note.empty() ? run.note : note},
+           2, claims, ref + metric);
   }
 }
 
-ReportTable RunsTable(const StudyResults& s) {
+// The "claim" column names the claims measured by exactly a row's run.metric (IndexClaims).
+ReportTable RunsTable(const StudyResults& s, const ClaimsByReference& claims) {
   ReportTable t;
   t.caption = "Runs (" + FileName(*s.study) + ")";
-  t.header = {"run", "metric", "paper", "ours", "deviation", "verdict", "note"};
-  t.verdict_column = 5;
+  t.header = {"run", "metric", "claim", "paper", "ours", "deviation", "verdict", "note"};
+  t.verdict_column = 6;
   t.csv = s.study->id + "_runs.csv";
-  for (std::size_t i = 0; i < s.runs.size(); ++i) AddRunRows(s.study->runs[i], s.runs[i], &t);
+  for (std::size_t i = 0; i < s.runs.size(); ++i)
+    AddRunRows(s.study->id, s.study->runs[i], s.runs[i], claims, &t);
   return t;
 }
 
-ReportTable RigRunsTable(const StudyResults& s) {
+ReportTable RigRunsTable(const StudyResults& s, const ClaimsByReference& claims) {
   ReportTable t;
   t.caption = "Synthesised rig runs (" + FileName(*s.study) + "): NOT the authors' hardware";
-  t.header = {"run",   "metric", "paper (hardware)", "synthesised mean", "std over seeds",
+  t.header = {"run",   "metric", "claim", "paper (hardware)", "synthesised mean", "std over seeds",
               "seeds", "verdict"};
-  t.verdict_column = 6;
+  t.verdict_column = 7;
   t.csv = s.study->id + "_rig_runs.csv";
   for (std::size_t i = 0; i < s.rig_runs.size(); ++i) {
     const RigRunSpec& g = s.study->rig_runs[i];
     const RigRunOutcome& o = s.rig_runs[i];
     for (const auto& [metric, pub] : InPaperOrder(g.published)) {
-      t.rows.push_back({g.label, metric, pub->text, Num(o.Metric(metric, nullptr)),
-                        Num(o.Metric(metric + ".stddev", nullptr)), std::to_string(g.seeds.size()),
-                        "not-checkable (synthesised, not the rig's logs)"});
+      AddRow(&t,
+             {g.label, metric, pub->text, Num(o.Metric(metric, nullptr)),
+              Num(o.Metric(metric + ".stddev", nullptr)), std::to_string(g.seeds.size()),
+              "not-checkable (synthesised, not the rig's logs)"},
+             2, claims, s.study->id + "/" + g.id + "." + metric);
     }
   }
   return t;
 }
 
-ReportTable DerivedTable(const StudyResults& s) {
+ReportTable DerivedTable(const StudyResults& s, const ClaimsByReference& claims) {
   ReportTable t;
   t.caption = "Derived quantities";
-  t.header = {"quantity", "how measured", "paper", "ours", "deviation", "verdict", "note"};
-  t.verdict_column = 5;
+  t.header = {"quantity", "claim", "how measured", "paper", "ours", "deviation", "verdict", "note"};
+  t.verdict_column = 6;
   t.csv = s.study->id + "_derived.csv";
   for (std::size_t i = 0; i < s.derived.size(); ++i) {
     const DerivedRow& d = s.study->derived[i];
@@ -136,20 +158,24 @@ ReportTable DerivedTable(const StudyResults& s) {
     }
     std::string measure = d.measure.Describe();
     if (measure.size() > 70) measure = measure.substr(0, 67) + "...";
-    t.rows.push_back(
-        {d.label, measure, pub, Num(o.value), dev, verdict, o.error.empty() ? d.note : o.error});
+    AddRow(&t,
+           {d.label, measure, pub, Num(o.value), dev, verdict, o.error.empty() ? d.note : o.error},
+           1, claims, s.study->id + "/" + d.id);
   }
   return t;
 }
 
 void StudySection(ReportContext& ctx, const StudyResults& s) {
   const Study& st = *s.study;
-  ctx.doc.Heading(2, (st.where.empty() ? st.id : st.where) + ": " + st.title);
+  const std::string anchor =
+      ctx.doc.Heading(2, (st.where.empty() ? st.id : st.where) + ": " + st.title, st.id);
+  ctx.study_anchors.push_back({st.id, st.where, anchor});
+  const ClaimsByReference claims = IndexClaims(ctx.verification->claims());
   if (!st.description.empty()) ctx.doc.Paragraph(st.description);
-  if (!s.runs.empty()) ctx.doc.Table(RunsTable(s));
-  if (!s.rig_runs.empty()) ctx.doc.Table(RigRunsTable(s));
+  if (!s.runs.empty()) ctx.doc.Table(RunsTable(s, claims));
+  if (!s.rig_runs.empty()) ctx.doc.Table(RigRunsTable(s, claims));
   ModelStudyEntries(ctx, s);  // entries on other models, before the rows derived from them
-  if (!s.derived.empty()) ctx.doc.Table(DerivedTable(s));
+  if (!s.derived.empty()) ctx.doc.Table(DerivedTable(s, claims));
   ctx.json_files.push_back({st.id + ".json", StudyResultsJson(s).dump(2)});
 }
 
@@ -536,7 +562,9 @@ void IntroSection(ReportContext& ctx) {
         fmt::format("Every claim's published value beside ours, the deviation, and {} {}",
                     kToleranceRule, kMeasured));
   }
-  ctx.doc.Heading(2, "Summary");
+  ctx.doc.Heading(2, "Summary", "summary");
+  ctx.doc.Dashboard(MakeDashboard(*ctx.verification));
+  // The counts in words: what report.md and a screen reader give.
   ctx.doc.Paragraph(fmt::format(
       "{} claims: {} reproduced, {} reproduced-generic (the exact run sits on an invariant; the "
       "value that survives round-off matches), {} realisation (one mode of a round-off "
@@ -807,6 +835,24 @@ void HardwareSection(ReportContext& ctx) {
       "protocol on synthesised rig runs, labelled as such, for orientation only.");
 }
 
+namespace {
+
+// A claim row's anchor, its filter values and the link from its `where` back to its section.
+ReportRowMeta ClaimRowMeta(const ClaimResult& r, const std::vector<StudyAnchor>& sections,
+                           bool paper) {
+  const Claim& c = *r.claim;
+  ReportRowMeta meta;
+  meta.id = "claim-" + c.id;
+  meta.data = {{"verdict", std::string(VerdictName(r.judgement.verdict))},
+               {"section", ClaimSection(c.where, paper)},
+               {"expected", r.unexpected() ? "unexpected" : "expected"}};
+  if (std::string back = ClaimBackLink(c, sections, paper); !back.empty())
+    meta.links.push_back({1, std::move(back)});
+  return meta;
+}
+
+}  // namespace
+
 void ClaimsSection(ReportContext& ctx) {
   ReportTable t;
   // The paper's claims are always data/claims.toml; a project's file is named by its own name.
@@ -818,14 +864,17 @@ void ClaimsSection(ReportContext& ctx) {
               "deviation", "verdict", "expected", "note"};
   t.verdict_column = 6;
   t.csv = "claims.csv";
+  t.filterable = true;
+  const bool paper = IsPaperReport(*ctx.verification);
   for (const ClaimResult& r : ctx.verification->results()) {
     const Claim& c = *r.claim;
     t.rows.push_back(
         {c.id, c.where, c.quantity, c.published.text, Num(r.judgement.measured),
          Dev(r.judgement, c.published), VerdictCell(r.judgement),
          std::string(ExpectationName(c.expect)) + (r.unexpected() ? " (does not)" : ""), r.note});
+    t.meta.push_back(ClaimRowMeta(r, ctx.study_anchors, paper));
   }
-  ctx.doc.Heading(2, "All claims");
+  ctx.doc.Heading(2, "All claims", "claims");
   ctx.doc.Table(std::move(t));
   ctx.json_files.push_back({"claims.json", ClaimsJson(*ctx.verification).dump(2)});
 }

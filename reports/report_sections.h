@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "reports/claim_links.h"
 #include "reports/gnuplot.h"
 #include "reports/report_document.h"
 #include "verify/verifier.h"
@@ -20,6 +21,8 @@ struct ReportContext {
   ReportDocument doc;
   int plots_failed = 0;
   std::string section;  // the last section heading of the figure entries
+  // The studies given a section, with their headings' anchors (the claims' links back).
+  std::vector<StudyAnchor> study_anchors;
   // JSON files for tables/: name -> text.
   std::vector<std::pair<std::string, std::string>> json_files;
 };

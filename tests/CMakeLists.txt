@@ -54,6 +54,9 @@ obsverify_add_test(roundoff_test roundoff_test.cc)
 obsverify_add_test(parser_limits_test parser_limits_test.cc)
 obsverify_add_test(cli_studies_test cli_studies_test.cc)
 obsverify_add_test(reports_test reports_test.cc)
+# The report's navigation: claim sections and links, the study tables' claim column, the
+# verdict dashboard and its findings.
+obsverify_add_test(dashboard_test dashboard_test.cc)
 # Study strings on their way to gnuplot: quoted, never run; control characters refused.
 obsverify_add_test(plot_injection_test plot_injection_test.cc)
 # What the tool writes and what it may replace (docs/cli.md §6.17).
