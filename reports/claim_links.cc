@@ -99,6 +99,17 @@ std::string FirstStudyOf(const Measure& m) {
   return "";
 }
 
+std::string FirstClaimOf(const Measure& m) {
+  if (m.kind != Measure::Kind::kExpression) return "";
+  for (std::size_t i = m.text.find('{'); i != std::string::npos; i = m.text.find('{', i + 1)) {
+    const std::size_t j = m.text.find('}', i + 1);
+    if (j == std::string::npos) break;
+    const std::string name = m.text.substr(i + 1, j - i - 1);
+    if (!ParseStudyReference(name)) return name;
+  }
+  return "";
+}
+
 std::string ClaimBackLink(const Claim& claim, const std::vector<StudyAnchor>& sections,
                           bool paper) {
   const std::string study = FirstStudyOf(claim.measure);

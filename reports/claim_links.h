@@ -32,6 +32,10 @@ struct StudyAnchor {
 // for a formula, no measure, or an expression over claims only.
 std::string FirstStudyOf(const Measure& m);
 
+// The claim whose published value an expression reads first ("t7.ii.ise" of
+// "{t7.ii.ise} / {t7.sta.ise}"); empty when it reads none.
+std::string FirstClaimOf(const Measure& m);
+
 // The link ("#table6") to the section that computes `claim`: the section of the study its measure
 // reads first (FirstStudyOf), else of the first study whose first location (WhereSections) is the
 // claim's section, else of the first whose `where` names it; empty when none does.

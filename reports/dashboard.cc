@@ -16,6 +16,9 @@ namespace {
 
 using Claims = std::vector<const ClaimResult*>;
 
+// A first sentence shorter than this is continued by the next.
+constexpr std::size_t kShortSentence = 40;
+
 // The bar's parts in order, with their colours.
 struct PartSpec {
   Verdict verdict;
@@ -90,7 +93,9 @@ DashboardLink FilterLink(const std::vector<ClaimResult>& results, const Filter& 
   return {fmt::format("all {} ({})", n, what), query + "#claims"};
 }
 
-std::string Sections(const Claims& claims, bool paper) {
+// The claims' sections in file order: "Table 2, Table 3, Table 6 and 2 more".
+std::string Sections(Claims claims, bool paper) {
+  std::sort(claims.begin(), claims.end(), std::less<const ClaimResult*>());
   std::vector<std::string> names;
   for (const ClaimResult* r : claims) {
     std::string s = ClaimSection(r->claim->where, paper);
@@ -112,8 +117,10 @@ std::string Detail(const ClaimResult& r) {
   const std::string ours =
       r.judgement.measured ? fmt::format("ours {:.5g}", *r.judgement.measured) : "not measured";
   std::string text = fmt::format("{}: {}, paper {}, {}.", c.id, c.quantity, c.published.text, ours);
-  const std::string why = FirstSentence(Why(r));
-  return why.empty() ? text : text + " " + why;
+  std::string why = FirstSentence(Why(r));
+  if (why.empty()) return text;
+  why[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(why[0])));
+  return text + " " + why;
 }
 
 // The first claim's id and why, for a finding whose claims share no one reason.
@@ -177,8 +184,11 @@ void AddUnexpected(const std::vector<ClaimResult>& results, bool paper, std::vec
   std::stable_sort(buckets.begin(), buckets.end(), [](const auto& a, const auto& b) {
     return Badness(*a.second.front()) > Badness(*b.second.front());
   });
-  for (auto& [section, claims] : buckets)
-    g->push_back({Rule::kUnexpected, section, std::move(claims), g->empty()});
+  bool first = true;
+  for (auto& [section, claims] : buckets) {
+    g->push_back({Rule::kUnexpected, section, std::move(claims), first});
+    first = false;
+  }
   g->push_back({Rule::kUnexpectedRest, "", {}, true});
 }
 
@@ -278,15 +288,22 @@ std::vector<DashboardLink> Evidence(const std::vector<ClaimResult>& results, con
   return links;
 }
 
-std::string UnexpectedTitle(const Group& g) {
-  const std::size_t n = g.claims.size();
-  const bool differ = std::all_of(g.claims.begin(), g.claims.end(), [](const ClaimResult* r) {
+// "5 published numbers differ although they should reproduce", or "... do not give the
+// verdict we expected" when some were expected to be a round-off verdict or did not differ.
+std::string NotAsExpected(const Claims& claims, const std::string& numbers) {
+  const std::size_t n = claims.size();
+  const bool differ = std::all_of(claims.begin(), claims.end(), [](const ClaimResult* r) {
     return r->judgement.verdict == Verdict::kDiffers && r->claim->expect == Expectation::kReproduce;
   });
-  std::string title = differ ? fmt::format("{} {} although {} should reproduce", Numbers(n),
-                                           n == 1 ? "differs" : "differ", n == 1 ? "it" : "they")
-                             : fmt::format("{} {} not give the verdict we expected", Numbers(n),
-                                           n == 1 ? "does" : "do");
+  return differ ? fmt::format("{} {} although {} should reproduce", numbers,
+                              n == 1 ? "differs" : "differ", n == 1 ? "it" : "they")
+                : fmt::format("{} {} not give the verdict we expected", numbers,
+                              n == 1 ? "does" : "do");
+}
+
+std::string UnexpectedTitle(const Group& g) {
+  const std::size_t n = g.claims.size();
+  std::string title = NotAsExpected(g.claims, Numbers(n));
   const ClaimResult& worst = *g.claims.front();
   if (Badness(worst) >= 0)
     title += fmt::format(" (worst x{:.3g}, {})", *worst.judgement.ratio, worst.claim->id);
@@ -305,8 +322,8 @@ std::string SharedRestTitle(const Group& g, bool after_shared) {
                               ? (n == 1 ? "for a reason of its own" : "for one reason")
                           : reasons.size() == n ? "each for its own reason"
                                                 : fmt::format("for {} reasons", reasons.size());
-  return fmt::format("{}{} {}, as expected, {}", after_shared ? "other " : "", Numbers(n),
-                     n == 1 ? "differs" : "differ", how);
+  return fmt::format("{} {}published number{} {}, as expected, {}", n, after_shared ? "other " : "",
+                     n == 1 ? "" : "s", n == 1 ? "differs" : "differ", how);
 }
 
 std::string GroupTitle(const Group& g) {
@@ -327,10 +344,11 @@ Finding MakeFinding(const std::vector<ClaimResult>& results, const Group& g, boo
       return {g.key + ": " + UnexpectedTitle(g), Detail(*g.claims.front()),
               Evidence(results, g.claims, Filter{"", g.key, "unexpected"}, paper)};
     case Rule::kUnexpectedRest:
-      return {fmt::format("{} more published number{} {} not give the verdict we expected ({})", n,
-                          n == 1 ? "" : "s", n == 1 ? "does" : "do", Sections(g.claims, paper)),
-              Detail(*g.claims.front()),
-              Evidence(results, g.claims, Filter{"", "", "unexpected"}, paper)};
+      return {
+          NotAsExpected(g.claims, fmt::format("{} more published number{}", n, n == 1 ? "" : "s")) +
+              " (" + Sections(g.claims, paper) + ")",
+          Detail(*g.claims.front()),
+          Evidence(results, g.claims, Filter{"", "", "unexpected"}, paper)};
     case Rule::kShared:
       return {fmt::format("{} differ, as expected, for one reason ({})", Numbers(n),
                           Sections(g.claims, paper)),
@@ -370,7 +388,10 @@ Finding MakeFinding(const std::vector<ClaimResult>& results, const Group& g, boo
 std::string FirstSentence(const std::string& text, std::size_t max_chars) {
   std::string s = text.substr(0, text.find(" | "));
   std::replace(s.begin(), s.end(), '\n', ' ');
-  if (const std::size_t end = s.find(". "); end != std::string::npos) s.resize(end + 1);
+  // A sentence too short to say much ("Uses our figure.") takes the next one along.
+  std::size_t end = s.find(". ");
+  while (end != std::string::npos && end + 1 < kShortSentence) end = s.find(". ", end + 2);
+  if (end != std::string::npos) s.resize(end + 1);
   if (s.size() <= max_chars) return s;
   std::size_t cut = s.rfind(' ', max_chars - 3);
   if (cut == std::string::npos || cut == 0) cut = max_chars - 3;

@@ -837,8 +837,38 @@ void HardwareSection(ReportContext& ctx) {
 
 namespace {
 
+// The claims a [[spectrum]] names -> the link to the spectrum's section, where their figures
+// are shown beside the bands.
+std::map<std::string, std::string> SpectrumClaimLinks(const ReportContext& ctx) {
+  std::map<std::string, std::string> out;
+  for (const Study& s : ctx.verification->studies())
+    for (const SpectrumSpec& sp : s.spectra) {
+      const auto& blocks = ctx.doc.blocks();
+      const auto h = std::find_if(blocks.begin(), blocks.end(), [&](const ReportBlock& b) {
+        return b.kind == ReportBlock::Kind::kHeading && !sp.section.empty() && b.text == sp.section;
+      });
+      if (h == blocks.end()) continue;
+      for (const auto& [trace, bands] : sp.claims)
+        for (const auto& [band, id] : bands) out.emplace(id, "#" + h->id);
+    }
+  return out;
+}
+
+// Each claim's link back to the section that shows or computes it (ClaimBackLink), a claim of
+// a spectrum to the spectrum's; else the link of the claim its expression reads first.
+std::map<std::string, std::string> BackLinks(const ReportContext& ctx, bool paper) {
+  std::map<std::string, std::string> out = SpectrumClaimLinks(ctx);
+  for (const Claim& c : ctx.verification->claims())
+    if (std::string link = ClaimBackLink(c, ctx.study_anchors, paper); !link.empty())
+      out.emplace(c.id, std::move(link));
+  for (const Claim& c : ctx.verification->claims())
+    if (const auto it = out.find(FirstClaimOf(c.measure)); !out.contains(c.id) && it != out.end())
+      out.emplace(c.id, it->second);
+  return out;
+}
+
 // A claim row's anchor, its filter values and the link from its `where` back to its section.
-ReportRowMeta ClaimRowMeta(const ClaimResult& r, const std::vector<StudyAnchor>& sections,
+ReportRowMeta ClaimRowMeta(const ClaimResult& r, const std::map<std::string, std::string>& back,
                            bool paper) {
   const Claim& c = *r.claim;
   ReportRowMeta meta;
@@ -846,8 +876,7 @@ ReportRowMeta ClaimRowMeta(const ClaimResult& r, const std::vector<StudyAnchor>&
   meta.data = {{"verdict", std::string(VerdictName(r.judgement.verdict))},
                {"section", ClaimSection(c.where, paper)},
                {"expected", r.unexpected() ? "unexpected" : "expected"}};
-  if (std::string back = ClaimBackLink(c, sections, paper); !back.empty())
-    meta.links.push_back({1, std::move(back)});
+  if (const auto it = back.find(c.id); it != back.end()) meta.links.push_back({1, it->second});
   return meta;
 }
 
@@ -866,13 +895,14 @@ void ClaimsSection(ReportContext& ctx) {
   t.csv = "claims.csv";
   t.filterable = true;
   const bool paper = IsPaperReport(*ctx.verification);
+  const std::map<std::string, std::string> back = BackLinks(ctx, paper);
   for (const ClaimResult& r : ctx.verification->results()) {
     const Claim& c = *r.claim;
     t.rows.push_back(
         {c.id, c.where, c.quantity, c.published.text, Num(r.judgement.measured),
          Dev(r.judgement, c.published), VerdictCell(r.judgement),
          std::string(ExpectationName(c.expect)) + (r.unexpected() ? " (does not)" : ""), r.note});
-    t.meta.push_back(ClaimRowMeta(r, ctx.study_anchors, paper));
+    t.meta.push_back(ClaimRowMeta(r, back, paper));
   }
   ctx.doc.Heading(2, "All claims", "claims");
   ctx.doc.Table(std::move(t));

@@ -134,7 +134,11 @@ TEST(ClaimCell, JoinsTheIdsOfTheClaimsOnAReferenceAndLinksTheFirst) {
 // --- the dashboard ----------------------------------------------------------------------
 
 TEST(FirstSentence, StopsAtTheFirstSentenceOrNoteAndCutsAtAWord) {
-  EXPECT_EQ(FirstSentence("One 1.5 thing. Two."), "One 1.5 thing.");
+  EXPECT_EQ(FirstSentence("One 1.5 thing that is surely long enough to stand. Two."),
+            "One 1.5 thing that is surely long enough to stand.");
+  // A short first sentence takes the next one along.
+  EXPECT_EQ(FirstSentence("Uses ours. The observer is not published. More."),
+            "Uses ours. The observer is not published.");
   EXPECT_EQ(FirstSentence("first part | second. part"), "first part");
   const std::string long_text(50, 'a');
   EXPECT_EQ(FirstSentence(long_text + " " + long_text, 60), long_text + "...");
@@ -240,8 +244,8 @@ TEST(Dashboard, UnexpectedVerdictsMakeOneFindingPerSectionWorstFirst) {
 
 TEST(Dashboard, ExpectedDifferencesSharingAReasonAreOneFindingTheRestAnother) {
   Results s;
-  s.Differ("small", 3, "Another reason. With detail.", "Section 4");
-  s.Differ("big", 8, "Our observer is not theirs. More text.");
+  s.Differ("small", 3, "Another reason, long enough to stand. With detail.", "Section 4");
+  s.Differ("big", 8, "Our observer is not theirs, as said before. More text.");
   s.Add("own1", "Table 1", Expectation::kDiffer, Verdict::kDiffers, 1.01, "A misprint.");
   s.Add("own2", "Table 1", Expectation::kDiffer, Verdict::kDiffers, 1.5, "Quoted twice.");
   s.Add("pair1", "Table 1", Expectation::kDiffer, Verdict::kDiffers, 1.2, "Pair.");
@@ -250,12 +254,12 @@ TEST(Dashboard, ExpectedDifferencesSharingAReasonAreOneFindingTheRestAnother) {
   const std::vector<std::string> titles = Titles(d);
   ASSERT_GE(titles.size(), 3u);
   EXPECT_EQ(titles[0], "8 published numbers differ, as expected, for one reason (Table 2)");
-  EXPECT_EQ(d.findings[0].text, "Our observer is not theirs.");
+  EXPECT_EQ(d.findings[0].text, "Our observer is not theirs, as said before.");
   EXPECT_EQ(d.findings[0].links.size(), kFindingLinks + 1);
   EXPECT_EQ(d.findings[0].links.back().text, "all 15 (differs, expected)");
   EXPECT_EQ(d.findings[0].links.back().href, "?verdict=differs&expected=expected#claims");
   EXPECT_EQ(titles[1], "3 published numbers differ, as expected, for one reason (Section 4)");
-  EXPECT_EQ(titles[2], "other 4 published numbers differ, as expected, for 3 reasons");
+  EXPECT_EQ(titles[2], "4 other published numbers differ, as expected, for 3 reasons");
   EXPECT_EQ(d.findings[2].text, "own2: Quoted twice.");  // the worst first
   ExpectLinksResolve(d, s.results);
 }
@@ -263,7 +267,7 @@ TEST(Dashboard, ExpectedDifferencesSharingAReasonAreOneFindingTheRestAnother) {
 TEST(Dashboard, RoundoffVerdictsAndEachExplainGroupAreFindings) {
   Results s;
   s.Add("r1", "Table 1", Expectation::kRealisation, Verdict::kRealisation, 1,
-        "The printed value is one mode. Of two.");
+        "The printed value is one mode of the ensemble. Of two.");
   s.Add("r2", "Table 1", Expectation::kRealisation, Verdict::kRealisation, 1);
   s.Add("g1", "Table 3", Expectation::kReproduceGeneric, Verdict::kReproducedGeneric, 1,
         "The exact run sits on the invariant.");
@@ -278,7 +282,7 @@ TEST(Dashboard, RoundoffVerdictsAndEachExplainGroupAreFindings) {
   ASSERT_GE(titles.size(), 3u);
   EXPECT_EQ(titles[0],
             "2 published numbers are one realisation of round-off, not the exact run's value");
-  EXPECT_EQ(d.findings[0].text, "r1: The printed value is one mode.");
+  EXPECT_EQ(d.findings[0].text, "r1: The printed value is one mode of the ensemble.");
   EXPECT_EQ(d.findings[0].links.back().href, "?verdict=realisation#claims");
   EXPECT_EQ(titles[1],
             "1 published number matches the value that survives round-off, not the exact run's");
@@ -298,11 +302,11 @@ TEST(Dashboard, TheLargestGroupOfUncheckableClaimsIsAFinding) {
   for (int i = 0; i < 4; ++i)
     s.Add(fmt::format("hw{}", i), i < 2 ? "Table 7" : "Figure 1 caption",
           Expectation::kNotCheckable, Verdict::kNotCheckable, 0,
-          "A hardware measurement. Needs logs.");
+          "A hardware measurement on their own rig, not ours. Needs logs.");
   const ReportDashboard d = MakeDashboard(s.results, true);
   ASSERT_FALSE(d.findings.empty());
   EXPECT_EQ(d.findings[0].title, "4 published numbers cannot be checked here (Table 7, Figure 1)");
-  EXPECT_EQ(d.findings[0].text, "A hardware measurement.");
+  EXPECT_EQ(d.findings[0].text, "A hardware measurement on their own rig, not ours.");
   EXPECT_EQ(d.findings[0].links.back().text, "all 6 (not-checkable)");
   ExpectLinksResolve(d, s.results);
 }
@@ -328,8 +332,8 @@ TEST(Dashboard, AtMostTenFindingsTheSmallestSectionsMerged) {
   EXPECT_EQ(titles[1].rfind("Table 11: ", 0), 0u) << titles[1];
   EXPECT_EQ(titles[2].rfind("Table 10: ", 0), 0u) << titles[2];
   EXPECT_EQ(titles[3],
-            "9 more published numbers do not give the verdict we expected (Table 9, Table 8, "
-            "Table 7 and 6 more)");
+            "9 more published numbers differ although they should reproduce (Table 1, Table 2, "
+            "Table 3 and 6 more)");
   EXPECT_EQ(d.findings[3].links.back().text, "all 12 (unexpected)");
   EXPECT_EQ(titles[4], "9 published numbers differ, as expected, for one reason (Table 2)");
   EXPECT_EQ(titles[5], "4 published numbers differ, as expected, for one reason (Table 2)");
@@ -364,7 +368,7 @@ TEST(Dashboard, AtMostTenFindingsTheSmallestReasonsMerged) {
   ASSERT_EQ(titles.size(), kMaxFindings) << ::testing::PrintToString(titles);
   EXPECT_EQ(titles[4].rfind("Table 10: 5 published numbers differ", 0), 0u) << titles[4];
   EXPECT_EQ(titles[5], "9 published numbers differ, as expected, for one reason (Table 2)");
-  EXPECT_EQ(titles[6], "other 7 published numbers differ, as expected, for 2 reasons");
+  EXPECT_EQ(titles[6], "7 other published numbers differ, as expected, for 2 reasons");
   EXPECT_EQ(d.findings[6].text, "b0: Reason B.");
   for (const std::string& t : titles) EXPECT_EQ(t.find("group small"), std::string::npos) << t;
   ExpectLinksResolve(d, s.results);
@@ -377,6 +381,7 @@ TEST(Dashboard, AProjectWithFewFindingsAlsoHearsWhatReproduced) {
   s.Add("cart.c", "Cart, Table 1", Expectation::kDiffer, Verdict::kDiffers, 1.001,
         "Misprinted on purpose: six units off.");
   const ReportDashboard d = MakeDashboard(s.results, false);
+  ASSERT_EQ(d.findings.size(), 2u);
   EXPECT_EQ(Titles(d), (std::vector<std::string>{
                            "1 published number differs, as expected, for a reason of its own",
                            "2 of 3 published numbers reproduce (Cart, Table 1; Cart, Figure 2)"}));
@@ -403,8 +408,9 @@ fs::path TempDir() {
   return dir;
 }
 
-// Two small studies, one named like the Summary heading's anchor, and claims on a run's metric
-// (twice), a derived row, a formula, an expression and nothing.
+// Two small studies, one named like the Summary heading's anchor and with a spectrum, and claims
+// on a run's metric (twice), a derived row, a formula, an expression, a spectrum band and
+// another claim's published value.
 constexpr const char* kMiniStudy = R"([study]
 id = "mini"
 where = "Table 3"
@@ -434,11 +440,21 @@ where = "Section 5"
 title = "Another"
 [defaults]
 scheme = "ii"
-T = 0.1
+T = 1
 dt = 1e-3
 roundoff = false
 [[run]]
 id = "c"
+[[trace]]
+id = "trace_c"
+run = "c"
+[[spectrum]]
+id = "spec"
+traces = ["trace_c"]
+from = 0.5
+bands = [{ name = "low", lo_hz = 0, hi_hz = 5 }]
+section = "Figure 9 spectrum"
+claims = { trace_c = { low = "c.none" } }
 )";
 constexpr const char* kMiniClaims = R"toml([[claim]]
 id = "c.run"
@@ -482,6 +498,12 @@ quantity = "a logged figure"
 published = "3"
 expect = "not-checkable"
 reason = "No logs."
+[[claim]]
+id = "c.ratio"
+where = "Figure 8 (internal)"
+quantity = "half the ISE of a as printed"
+published = "0.5"
+expr = "{c.run} / 2"
 )toml";
 
 struct MiniReport {
@@ -497,12 +519,14 @@ void BuildMiniReport(MiniReport* m) {
   std::ofstream(m->dir / "claims.toml") << kMiniClaims;
   RunnerOptions o;
   o.threads = 1;
+  o.figures = true;
   m->v = Verification::Run(m->dir.string(), o);
   m->ctx.verification = m->v.get();
   m->ctx.studies = ReportOrder(m->v->study_set());
   m->ctx.plots_dir = m->dir;
   IntroSection(m->ctx);
   StudySections(m->ctx);
+  SpectrumSections(m->ctx);
   ClaimsSection(m->ctx);
 }
 
@@ -552,11 +576,11 @@ TEST(ReportNavigation, TheDashboardSitsUnderTheSummaryBeforeItsParagraph) {
   ASSERT_LT(summary + 2, blocks.end());
   ASSERT_EQ(summary[1].kind, ReportBlock::Kind::kDashboard);
   EXPECT_EQ(summary[2].kind, ReportBlock::Kind::kParagraph);
-  EXPECT_EQ(summary[2].text.rfind("6 claims: ", 0), 0u) << summary[2].text;
+  EXPECT_EQ(summary[2].text.rfind("7 claims: ", 0), 0u) << summary[2].text;
   const ReportDashboard& d = summary[1].dashboard;
   int total = 0;
   for (const DashboardPart& p : d.parts) total += p.count;
-  EXPECT_EQ(total, 6);
+  EXPECT_EQ(total, 7);
   EXPECT_FALSE(d.findings.empty());
   ExpectLinksResolve(d, m.v->results());
   fs::remove_all(m.dir);
@@ -602,8 +626,8 @@ TEST(ReportNavigation, ClaimRowsCarryTheirAnchorFiltersAndTheLinkBack) {
   ASSERT_NE(claims, nullptr);
   const ReportTable& t = claims->table;
   EXPECT_TRUE(t.filterable);
-  ASSERT_EQ(t.rows.size(), 6u);
-  ASSERT_EQ(t.meta.size(), 6u);
+  ASSERT_EQ(t.rows.size(), 7u);
+  ASSERT_EQ(t.meta.size(), 7u);
   const std::map<std::string, std::vector<std::string>> want = {
       // id -> verdict, section, expected, back link
       {"c.run", {"differs", "Table 3", "unexpected", "#mini"}},
@@ -611,7 +635,10 @@ TEST(ReportNavigation, ClaimRowsCarryTheirAnchorFiltersAndTheLinkBack) {
       {"c.derived", {"differs", "Table 3", "expected", "#mini"}},
       {"c.formula", {"reproduced", "Table 3", "expected", "#mini"}},
       {"c.other", {"differs", "Section 5", "expected", "#summary-2"}},
-      {"c.none", {"not-checkable", "Figure 9", "expected", ""}}};
+      // Named by the spectrum: its section; the claim's own section has no study.
+      {"c.none", {"not-checkable", "Figure 9", "expected", "#figure-9-spectrum"}},
+      // The published value of another claim: that claim's section.
+      {"c.ratio", {"reproduced", "Figure 8", "expected", "#mini"}}};
   for (std::size_t i = 0; i < t.rows.size(); ++i) {
     const std::string& id = t.rows[i][0];
     ASSERT_TRUE(want.contains(id)) << id;
