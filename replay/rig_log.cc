@@ -163,6 +163,84 @@ class MetaParser {
   const RigLogMetaEntry& e_;
 };
 
+// Sets the field of a known key from its entry (an unknown key is kept as written only).
+void ParseKnownEntry(std::string_view name, const RigLogMetaEntry& e, RigLogMetadata& m) {
+  const MetaParser p(name, e);
+  const std::string& k = e.key;
+  if (k == "sample_period") {
+    m.sample_period = p.Positive();
+  } else if (k == "counts_per_rev") {
+    m.counts_per_rev = p.Positive();
+  } else if (k == "latency") {
+    m.latency = p.NonNegative();
+  } else if (k == "experiment") {
+    if (e.value != "identification" && e.value != "tracking") p.Unknown("identification, tracking");
+    m.experiment = e.value;
+  } else if (k == "phase_b_start") {
+    m.phase_b_start = p.Number();
+  } else if (k == "J") {
+    m.J = p.Positive();
+  } else if (k == "b") {
+    m.b = p.NonNegative();
+  } else if (k == "c") {
+    m.c = p.NonNegative();
+  } else if (k == "vt") {
+    m.vt = p.Positive();
+  } else if (k == "scheme") {
+    m.scheme = ParseScheme(e.value);
+    if (!m.scheme) p.Unknown("ii, sta-sign, sta-bl");
+  } else if (k == "reference") {
+    m.reference = ParseReferenceKind(e.value);
+    if (!m.reference) p.Unknown("paper, multisine");
+  } else if (k == "kp") {
+    m.kp = p.Number();
+  } else if (k == "kv") {
+    m.kv = p.Number();
+  } else if (k == "L") {
+    m.L = p.Positive();
+  } else if (k == "nu") {
+    m.nu = p.Positive();
+  } else if (k == "k1") {
+    m.k1 = p.Positive();
+  } else if (k == "gamma") {
+    m.gamma = p.Pair();
+  } else if (k == "thh_0") {
+    m.thh_0 = p.Pair();
+  } else if (k == "prior") {
+    m.prior = p.Pair();
+  }
+}
+
+// The checks that need every entry: the required keys, and a latency that a sample grid of
+// sample_period can hold. A key's own line is named when it has one, else the header's.
+void CheckSampling(std::string_view name, const std::vector<RigLogMetaEntry>& entries,
+                   long header_line, const RigLogMetadata& m) {
+  auto line_of = [&](std::string_view key) {
+    for (const RigLogMetaEntry& e : entries)
+      if (e.key == key) return e.line;
+    return header_line;
+  };
+  if (m.sample_period == 0)
+    Fail(name, header_line, "no '# sample_period: <s>' metadata line before the header");
+  if (m.counts_per_rev == 0)
+    Fail(name, header_line, "no '# counts_per_rev: <n>' metadata line before the header");
+  if (m.sample_period < kMinSamplePeriod)
+    Fail(name, line_of("sample_period"),
+         fmt::format("metadata sample_period {} s is below {} s (a 1 MHz rig)", m.sample_period,
+                     kMinSamplePeriod));
+  const double samples = m.latency / m.sample_period;
+  // latency_samples() rounds to a long: a held input delayed by more than kMaxLatencySamples is
+  // no latency a rig has, and beyond it the count would not be representable.
+  if (!(samples <= kMaxLatencySamples))
+    Fail(name, line_of("latency"),
+         fmt::format("metadata latency {} s is more than {} sample periods", m.latency,
+                     kMaxLatencySamples));
+  if (std::abs(samples - std::round(samples)) > 1e-6 * std::max(1.0, samples))
+    Fail(name, line_of("latency"),
+         fmt::format("metadata latency {} is not a whole number of sample periods {}", m.latency,
+                     m.sample_period));
+}
+
 enum class Kind : unsigned char { kTime, kCounts, kExtra };
 
 // Sizes a column of n values. A large one is first offered transparent huge pages, before it
@@ -271,80 +349,9 @@ RigLogMetadata RigLogMetadata::FromEntries(std::vector<RigLogMetaEntry> entries,
         Fail(name, e.line,
              fmt::format("metadata {} given twice (first on line {})", e.key, entries[j].line));
     if (e.value.empty()) Fail(name, e.line, fmt::format("metadata {} has no value", e.key));
-    const MetaParser p(name, e);
-    const std::string& k = e.key;
-    if (k == "sample_period") {
-      m.sample_period = p.Positive();
-    } else if (k == "counts_per_rev") {
-      m.counts_per_rev = p.Positive();
-    } else if (k == "latency") {
-      m.latency = p.NonNegative();
-    } else if (k == "experiment") {
-      if (e.value != "identification" && e.value != "tracking")
-        p.Unknown("identification, tracking");
-      m.experiment = e.value;
-    } else if (k == "phase_b_start") {
-      m.phase_b_start = p.Number();
-    } else if (k == "J") {
-      m.J = p.Positive();
-    } else if (k == "b") {
-      m.b = p.NonNegative();
-    } else if (k == "c") {
-      m.c = p.NonNegative();
-    } else if (k == "vt") {
-      m.vt = p.Positive();
-    } else if (k == "scheme") {
-      m.scheme = ParseScheme(e.value);
-      if (!m.scheme) p.Unknown("ii, sta-sign, sta-bl");
-    } else if (k == "reference") {
-      m.reference = ParseReferenceKind(e.value);
-      if (!m.reference) p.Unknown("paper, multisine");
-    } else if (k == "kp") {
-      m.kp = p.Number();
-    } else if (k == "kv") {
-      m.kv = p.Number();
-    } else if (k == "L") {
-      m.L = p.Positive();
-    } else if (k == "nu") {
-      m.nu = p.Positive();
-    } else if (k == "k1") {
-      m.k1 = p.Positive();
-    } else if (k == "gamma") {
-      m.gamma = p.Pair();
-    } else if (k == "thh_0") {
-      m.thh_0 = p.Pair();
-    } else if (k == "prior") {
-      m.prior = p.Pair();
-    }
+    ParseKnownEntry(name, e, m);
   }
-  auto line_of = [&](std::string_view key) {
-    for (const RigLogMetaEntry& e : entries)
-      if (e.key == key) return e.line;
-    return header_line;
-  };
-  if (m.sample_period == 0)
-    Fail(name, header_line, "no '# sample_period: <s>' metadata line before the header");
-  if (m.counts_per_rev == 0)
-    Fail(name, header_line, "no '# counts_per_rev: <n>' metadata line before the header");
-  if (m.sample_period < kMinSamplePeriod)
-    Fail(name, line_of("sample_period"),
-         fmt::format("metadata sample_period {} s is below {} s (a 1 MHz rig)", m.sample_period,
-                     kMinSamplePeriod));
-  const double samples = m.latency / m.sample_period;
-  // latency_samples() rounds to a long: a held input delayed by more than kMaxLatencySamples is
-  // no latency a rig has, and beyond it the count would not be representable.
-  if (!(samples <= kMaxLatencySamples))
-    Fail(name, line_of("latency"),
-         fmt::format("metadata latency {} s is more than {} sample periods", m.latency,
-                     kMaxLatencySamples));
-  if (std::abs(samples - std::round(samples)) > 1e-6 * std::max(1.0, samples)) {
-    long line = header_line;
-    for (const RigLogMetaEntry& e : entries)
-      if (e.key == "latency") line = e.line;
-    Fail(name, line,
-         fmt::format("metadata latency {} is not a whole number of sample periods {}", m.latency,
-                     m.sample_period));
-  }
+  CheckSampling(name, entries, header_line, m);
   m.entries = std::move(entries);
   return m;
 }
