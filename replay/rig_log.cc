@@ -329,6 +329,232 @@ std::size_t SplitRow(std::string_view line, std::string_view* cells, std::size_t
   Fail(name, line_no, "malformed row");
 }
 
+// The physical lines of a text without their terminators (LF or CRLF), numbered from 1.
+class LineReader {
+ public:
+  explicit LineReader(std::string_view text) : text_(text) {}
+
+  // The next line; false at the end of the text.
+  bool Next(std::string_view* line) {
+    if (pos_ >= text_.size()) return false;
+    const char* start = text_.data() + pos_;
+    const void* nl = std::memchr(start, '\n', text_.size() - pos_);
+    const std::size_t len = nl ? static_cast<const char*>(nl) - start : text_.size() - pos_;
+    *line = std::string_view(start, len);
+    if (!line->empty() && line->back() == '\r') line->remove_suffix(1);
+    pos_ += len + 1;
+    ++line_no_;
+    return true;
+  }
+  long line_no() const { return line_no_; }  // of the last line read, 0 before the first
+  bool AtEnd() const { return pos_ >= text_.size(); }
+  std::string_view Rest() const { return text_.substr(std::min(pos_, text_.size())); }
+
+ private:
+  std::string_view text_;
+  std::size_t pos_ = 0;
+  long line_no_ = 0;
+};
+
+// Reads the metadata and comment lines before the header row, which it leaves in *header.
+std::vector<RigLogMetaEntry> ReadMetadata(LineReader& lines, std::string_view name,
+                                          std::string_view* header) {
+  std::vector<RigLogMetaEntry> entries;
+  std::string_view line;
+  while (lines.Next(&line)) {
+    if (!line.empty() && line.front() == '#') {
+      std::string_view key, value;
+      CheckLineLength(name, lines.line_no(), line);
+      if (SplitMetadata(line, &key, &value)) {
+        if (entries.size() == kMaxRigLogMetadata)
+          Fail(name, lines.line_no(),
+               fmt::format("more than {} metadata lines before the header", kMaxRigLogMetadata));
+        entries.push_back({std::string(key), std::string(value), lines.line_no()});
+      }
+      continue;
+    }
+    if (Trim(line).empty()) Fail(name, lines.line_no(), "empty line before the header row");
+    *header = line;
+    return entries;
+  }
+  Fail(name, lines.line_no(), "no header row (expected t,counts,duty[,ref])");
+}
+
+// The header row: the column names, and the index among them of t, counts, duty and ref (-1
+// when the optional ref is absent).
+struct Header {
+  std::vector<std::string> columns;
+  int t = -1, counts = -1, duty = -1, ref = -1;
+  int IndexOf(std::string_view col) const {
+    for (std::size_t i = 0; i < columns.size(); ++i)
+      if (columns[i] == col) return static_cast<int>(i);
+    return -1;
+  }
+};
+
+// The column names of the header row: bounded in length and number, none empty or repeated.
+std::vector<std::string> SplitHeader(std::string_view line, std::string_view name,
+                                     long header_line) {
+  CheckLineLength(name, header_line, line);
+  if (const auto n = std::count(line.begin(), line.end(), ',') + 1;
+      n > static_cast<long>(kMaxRigLogColumns))
+    Fail(name, header_line,
+         fmt::format("header has {} columns, more than the limit of {}", n, kMaxRigLogColumns));
+  std::vector<std::string> columns;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = line.find(',', start);
+    const std::string_view cell = Trim(line.substr(
+        start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
+    if (cell.empty()) Fail(name, header_line, "header has an empty column name");
+    for (const std::string& c : columns)
+      if (c == cell) Fail(name, header_line, fmt::format("header names column '{}' twice", c));
+    columns.emplace_back(cell);
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  return columns;
+}
+
+// Header: column names; t, counts, duty required, ref optional, others kept.
+Header ParseHeader(std::string_view line, std::string_view name, long header_line) {
+  Header h;
+  h.columns = SplitHeader(line, name, header_line);
+  h.t = h.IndexOf("t");
+  h.counts = h.IndexOf("counts");
+  h.duty = h.IndexOf("duty");
+  h.ref = h.IndexOf("ref");
+  for (const char* required : {"t", "counts", "duty"}) {
+    if (h.IndexOf(required) < 0) {
+      std::string have;
+      for (const std::string& c : h.columns) have += (have.empty() ? "" : ", ") + c;
+      Fail(name, header_line,
+           fmt::format("header has no column '{}' (columns: {}; need t, counts, duty)", required,
+                       have));
+    }
+  }
+  return h;
+}
+
+// Adds a column to log.extra for each header column that is not t, counts, duty or ref, in
+// order; returns each header column's index in log.extra (-1 for the named ones).
+std::vector<int> AddExtraColumns(const Header& h, RigLog& log) {
+  std::vector<int> extra_of_column(h.columns.size(), -1);
+  for (std::size_t i = 0; i < h.columns.size(); ++i) {
+    const int ii = static_cast<int>(i);
+    if (ii != h.t && ii != h.counts && ii != h.duty && ii != h.ref) {
+      extra_of_column[i] = static_cast<int>(log.extra.size());
+      log.extra.push_back({h.columns[i], {}});
+    }
+  }
+  return extra_of_column;
+}
+
+// The most rows the rest of the text can hold. One memchr pass counts its lines, so every
+// column is sized once; and a row of ncol cells takes at least 2 ncol bytes (a digit and a comma
+// or newline each), so at most rest / (2 ncol) + 1 rows fit: the columns never take more than
+// ~4 bytes per byte of the file, however many empty lines follow a wide header.
+std::size_t MaxRows(std::string_view rest, std::size_t ncol) {
+  const char* end = rest.data() + rest.size();
+  std::size_t max_rows = 1;
+  for (const char* p = rest.data(); p < end; ++max_rows) {
+    p = static_cast<const char*>(std::memchr(p, '\n', end - p));
+    if (p == nullptr) break;
+    ++p;
+  }
+  return std::min(max_rows, rest.size() / (2 * ncol) + 1);
+}
+
+// Where the fast path puts each cell of a row: the counts column, or a column of doubles.
+struct RowLayout {
+  std::vector<Kind> kind;
+  std::vector<double*> dest;
+};
+
+// Sizes every column of the log for max_rows rows and lays out where each cell goes.
+RowLayout SizeColumns(const Header& h, const std::vector<int>& extra_of_column,
+                      std::size_t max_rows, RigLog& log) {
+  const std::size_t ncol = h.columns.size();
+  RowLayout layout{std::vector<Kind>(ncol, Kind::kExtra), std::vector<double*>(ncol, nullptr)};
+  SizeColumn(log.t, max_rows);
+  SizeColumn(log.counts, max_rows);
+  SizeColumn(log.duty, max_rows);
+  if (h.ref >= 0) SizeColumn(log.ref, max_rows);
+  for (RigLogColumn& c : log.extra) SizeColumn(c.values, max_rows);
+  for (std::size_t c = 0; c < ncol; ++c) {
+    const int ci = static_cast<int>(c);
+    if (ci == h.t) {
+      layout.kind[c] = Kind::kTime;
+      layout.dest[c] = log.t.data();
+    } else if (ci == h.counts) {
+      layout.kind[c] = Kind::kCounts;
+    } else if (ci == h.duty) {
+      layout.dest[c] = log.duty.data();
+    } else if (ci == h.ref) {
+      layout.dest[c] = log.ref.data();
+    } else {
+      layout.dest[c] = log.extra[extra_of_column[c]].values.data();
+    }
+  }
+  return layout;
+}
+
+// The fast path of a row: its cells parsed in place (from_chars stops at the comma) into index
+// row of each column, *count for the counts. False when a cell fails; RowError then splits the
+// row again to say exactly what is wrong with it.
+bool ParseRowInPlace(std::string_view line, const RowLayout& layout, std::size_t row,
+                     std::int64_t* count) {
+  const std::size_t ncol = layout.kind.size();
+  const char* p = line.data();
+  const char* end = line.data() + line.size();
+  for (std::size_t c = 0; c < ncol; ++c) {
+    while (p < end && (*p == ' ' || *p == '\t')) ++p;
+    const char* q = layout.kind[c] == Kind::kCounts ? IntPrefix(p, end, count)
+                                                    : FinitePrefix(p, end, &layout.dest[c][row]);
+    if (q == nullptr) return false;
+    while (q < end && (*q == ' ' || *q == '\t')) ++q;
+    if (!(c + 1 < ncol ? (q < end && *q == ',') : q == end)) return false;
+    p = q + 1;
+  }
+  return true;
+}
+
+// Time must increase by sample_period from one row to the next (within kTimeStepTolerance).
+void CheckTimeStep(std::string_view name, long line_no, double prev, double x, double dt) {
+  if (!(x > prev))
+    Fail(name, line_no, fmt::format("time does not increase: t = {} after {}", x, prev));
+  const double step = x - prev;
+  if (std::abs(step - dt) > kTimeStepTolerance * dt)
+    Fail(name, line_no,
+         fmt::format("irregular time: step {} s after t = {}, sample_period is {} s", step, prev,
+                     dt));
+}
+
+// Reads the data rows into the columns SizeColumns made; returns how many there were.
+std::size_t ReadRows(LineReader& lines, std::string_view name, const Header& h,
+                     const RowLayout& layout, std::size_t max_rows, RigLog& log) {
+  const double dt = log.meta.sample_period;
+  std::size_t row = 0;
+  std::string_view line;
+  while (lines.Next(&line)) {
+    if (line.empty() || Trim(line).empty()) {
+      // Only a final newline may end the data; an empty line inside it is an error.
+      if (lines.AtEnd() && Trim(line).empty()) break;
+      Fail(name, lines.line_no(), "empty line in the data");
+    }
+    if (line.front() == '#')
+      Fail(name, lines.line_no(), "comment or metadata line after the header");
+    CheckLineLength(name, lines.line_no(), line);
+    // Cannot be reached by a well-formed row (MaxRows); a malformed one fails below.
+    if (row == max_rows) RowError(name, lines.line_no(), line, h.columns, h.counts);
+    if (!ParseRowInPlace(line, layout, row, &log.counts[row]))
+      RowError(name, lines.line_no(), line, h.columns, h.counts);
+    if (row > 0) CheckTimeStep(name, lines.line_no(), log.t[row - 1], log.t[row], dt);
+    ++row;
+  }
+  return row;
+}
+
 }  // namespace
 
 const std::string* RigLogMetadata::Find(std::string_view key) const {
@@ -366,188 +592,27 @@ std::vector<double> RigLog::PositionRad() const {
 }
 
 RigLog ParseRigLog(std::string_view text, std::string_view name) {
-  long line_no = 0;
-  std::size_t pos = 0;
-  // Next physical line without its terminator; false at the end of the text.
-  auto next_line = [&](std::string_view* line) {
-    if (pos >= text.size()) return false;
-    const char* start = text.data() + pos;
-    const void* nl = std::memchr(start, '\n', text.size() - pos);
-    const std::size_t len = nl ? static_cast<const char*>(nl) - start : text.size() - pos;
-    *line = std::string_view(start, len);
-    if (!line->empty() && line->back() == '\r') line->remove_suffix(1);
-    pos += len + 1;
-    ++line_no;
-    return true;
-  };
-
   if (text.find_first_not_of(" \t\r\n") == std::string_view::npos) Fail(name, 1, "empty file");
-
-  // Metadata and comments, then the header.
-  std::vector<RigLogMetaEntry> entries;
-  std::string_view line;
-  bool have_header = false;
-  while (next_line(&line)) {
-    if (!line.empty() && line.front() == '#') {
-      std::string_view key, value;
-      CheckLineLength(name, line_no, line);
-      if (SplitMetadata(line, &key, &value)) {
-        if (entries.size() == kMaxRigLogMetadata)
-          Fail(name, line_no,
-               fmt::format("more than {} metadata lines before the header", kMaxRigLogMetadata));
-        entries.push_back({std::string(key), std::string(value), line_no});
-      }
-      continue;
-    }
-    if (Trim(line).empty()) Fail(name, line_no, "empty line before the header row");
-    have_header = true;
-    break;
-  }
-  if (!have_header) Fail(name, line_no, "no header row (expected t,counts,duty[,ref])");
-  const long header_line = line_no;
+  LineReader lines(text);
+  std::string_view header_text;
+  std::vector<RigLogMetaEntry> entries = ReadMetadata(lines, name, &header_text);
+  const long header_line = lines.line_no();
 
   RigLog log;
   log.meta = RigLogMetadata::FromEntries(std::move(entries), name, header_line);
-  const double dt = log.meta.sample_period;
-
-  // Header: column names; t, counts, duty required, ref optional, others kept.
-  CheckLineLength(name, header_line, line);
-  if (const auto n = std::count(line.begin(), line.end(), ',') + 1;
-      n > static_cast<long>(kMaxRigLogColumns))
-    Fail(name, header_line,
-         fmt::format("header has {} columns, more than the limit of {}", n, kMaxRigLogColumns));
-  std::vector<std::string> columns;
-  {
-    std::size_t start = 0;
-    while (true) {
-      const std::size_t comma = line.find(',', start);
-      const std::string_view cell = Trim(line.substr(
-          start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
-      if (cell.empty()) Fail(name, header_line, "header has an empty column name");
-      for (const std::string& c : columns)
-        if (c == cell) Fail(name, header_line, fmt::format("header names column '{}' twice", c));
-      columns.emplace_back(cell);
-      if (comma == std::string_view::npos) break;
-      start = comma + 1;
-    }
-  }
-  auto index_of = [&](std::string_view col) -> int {
-    for (std::size_t i = 0; i < columns.size(); ++i)
-      if (columns[i] == col) return static_cast<int>(i);
-    return -1;
-  };
-  const int i_t = index_of("t"), i_counts = index_of("counts"), i_duty = index_of("duty"),
-            i_ref = index_of("ref");
-  for (const char* required : {"t", "counts", "duty"}) {
-    if (index_of(required) < 0) {
-      std::string have;
-      for (const std::string& c : columns) have += (have.empty() ? "" : ", ") + c;
-      Fail(name, header_line,
-           fmt::format("header has no column '{}' (columns: {}; need t, counts, duty)", required,
-                       have));
-    }
-  }
-  std::vector<int> extra_index;  // column index of each extra column
-  for (std::size_t i = 0; i < columns.size(); ++i) {
-    const int ii = static_cast<int>(i);
-    if (ii != i_t && ii != i_counts && ii != i_duty && ii != i_ref) {
-      extra_index.push_back(ii);
-      log.extra.push_back({columns[i], {}});
-    }
-  }
-  std::vector<int> extra_of_column(columns.size(), -1);
-  for (std::size_t e = 0; e < extra_index.size(); ++e)
-    extra_of_column[extra_index[e]] = static_cast<int>(e);
-
-  // Rows. One memchr pass counts them, so every column is sized once; the cells are then
-  // parsed in place (from_chars stops at the comma) and only a row that fails the fast path is
-  // split again, by RowError, to say exactly what is wrong with it. A row of ncol cells takes
-  // at least 2 ncol bytes (a digit and a comma or newline each), so at most rest / (2 ncol) + 1
-  // rows fit in the rest of the text: the columns never take more than ~4 bytes per byte of the
-  // file, however many empty lines follow a wide header.
-  const std::size_t ncol = columns.size();
-  const std::size_t rest = text.size() - std::min(pos, text.size());
-  std::size_t max_rows = 1;
-  for (const char* p = text.data() + std::min(pos, text.size()); p < text.data() + text.size();
-       ++max_rows) {
-    p = static_cast<const char*>(std::memchr(p, '\n', text.data() + text.size() - p));
-    if (p == nullptr) break;
-    ++p;
-  }
-  max_rows = std::min(max_rows, rest / (2 * ncol) + 1);
-  std::vector<Kind> kind(ncol, Kind::kExtra);
-  std::vector<double*> dest(ncol, nullptr);
-  SizeColumn(log.t, max_rows);
-  SizeColumn(log.counts, max_rows);
-  SizeColumn(log.duty, max_rows);
-  if (i_ref >= 0) SizeColumn(log.ref, max_rows);
-  for (RigLogColumn& c : log.extra) SizeColumn(c.values, max_rows);
-  for (std::size_t c = 0; c < ncol; ++c) {
-    const int ci = static_cast<int>(c);
-    if (ci == i_t) {
-      kind[c] = Kind::kTime;
-      dest[c] = log.t.data();
-    } else if (ci == i_counts) {
-      kind[c] = Kind::kCounts;
-    } else if (ci == i_duty) {
-      dest[c] = log.duty.data();
-    } else if (ci == i_ref) {
-      dest[c] = log.ref.data();
-    } else {
-      dest[c] = log.extra[extra_of_column[c]].values.data();
-    }
-  }
-
-  std::size_t row = 0;
-  while (next_line(&line)) {
-    if (line.empty() || Trim(line).empty()) {
-      // Only a final newline may end the data; an empty line inside it is an error.
-      if (pos >= text.size() && Trim(line).empty()) break;
-      Fail(name, line_no, "empty line in the data");
-    }
-    if (line.front() == '#') Fail(name, line_no, "comment or metadata line after the header");
-    CheckLineLength(name, line_no, line);
-    // Cannot be reached by a well-formed row (the bound above); a malformed one fails below.
-    if (row == max_rows) RowError(name, line_no, line, columns, i_counts);
-    const char* p = line.data();
-    const char* end = line.data() + line.size();
-    for (std::size_t c = 0; c < ncol; ++c) {
-      while (p < end && (*p == ' ' || *p == '\t')) ++p;
-      const char* q = nullptr;
-      if (kind[c] == Kind::kCounts) {
-        q = IntPrefix(p, end, &log.counts[row]);
-      } else {
-        q = FinitePrefix(p, end, &dest[c][row]);
-      }
-      if (q != nullptr) {
-        while (q < end && (*q == ' ' || *q == '\t')) ++q;
-        if (c + 1 < ncol ? (q < end && *q == ',') : q == end) {
-          p = q + 1;
-          continue;
-        }
-      }
-      RowError(name, line_no, line, columns, i_counts);
-    }
-    if (row > 0) {
-      const double x = log.t[row], prev = log.t[row - 1];
-      if (!(x > prev))
-        Fail(name, line_no, fmt::format("time does not increase: t = {} after {}", x, prev));
-      const double step = x - prev;
-      if (std::abs(step - dt) > kTimeStepTolerance * dt)
-        Fail(name, line_no,
-             fmt::format("irregular time: step {} s after t = {}, sample_period is {} s", step,
-                         prev, dt));
-    }
-    ++row;
-  }
-  if (row < 2)
-    Fail(name, line_no,
-         fmt::format("{} sample rows after the header; a log needs at least 2", row));
-  log.t.resize(row);
-  log.counts.resize(row);
-  log.duty.resize(row);
-  if (i_ref >= 0) log.ref.resize(row);
-  for (RigLogColumn& c : log.extra) c.values.resize(row);
+  const Header header = ParseHeader(header_text, name, header_line);
+  const std::vector<int> extra_of_column = AddExtraColumns(header, log);
+  const std::size_t max_rows = MaxRows(lines.Rest(), header.columns.size());
+  const RowLayout layout = SizeColumns(header, extra_of_column, max_rows, log);
+  const std::size_t rows = ReadRows(lines, name, header, layout, max_rows, log);
+  if (rows < 2)
+    Fail(name, lines.line_no(),
+         fmt::format("{} sample rows after the header; a log needs at least 2", rows));
+  log.t.resize(rows);
+  log.counts.resize(rows);
+  log.duty.resize(rows);
+  if (header.ref >= 0) log.ref.resize(rows);
+  for (RigLogColumn& c : log.extra) c.values.resize(rows);
   return log;
 }
 
