@@ -210,61 +210,77 @@ void RunTracking(const RigSynthOptions& o, const LoopConfig& c, const Observer& 
   }
 }
 
-}  // namespace
+// The checks of RigSynthOptions::IsValid: each is true when it holds, else false with the
+// message in *error (when error is not null).
+class OptionCheck {
+ public:
+  explicit OptionCheck(std::string* error) : error_(error) {}
+  bool That(bool ok, std::string_view field, double value, std::string_view problem) const {
+    return ok || Fail(error_, FieldMessage(field, value, problem));
+  }
+  bool Positive(std::string_view field, double x) const {
+    return That(Finite(x) && x > 0, field, x, "must be > 0");
+  }
+  bool NonNegative(std::string_view field, double x) const {
+    return That(Finite(x) && x >= 0, field, x, "must be >= 0");
+  }
+  bool Refuse(std::string message) const { return Fail(error_, std::move(message)); }
 
-PlantParams RigSynthOptions::Model() const {
-  return {plant.J, plant.b, plant.c, 0.0, vt, kPaperRig.u_max};
-}
+ private:
+  std::string* error_;
+};
 
-bool RigSynthOptions::IsValid(std::string* error) const {
-  const RigPlantParams& p = plant;
-  auto check = [&](bool ok, std::string_view field, double value, std::string_view problem) {
-    return ok || Fail(error, FieldMessage(field, value, problem));
-  };
-  auto positive = [&](std::string_view field, double x) {
-    return check(Finite(x) && x > 0, field, x, "must be > 0");
-  };
-  auto non_negative = [&](std::string_view field, double x) {
-    return check(Finite(x) && x >= 0, field, x, "must be >= 0");
-  };
-  if (!positive("RigSynthOptions::plant.J", p.J) || !positive("RigSynthOptions::plant.b", p.b) ||
-      !non_negative("RigSynthOptions::plant.c", p.c) || !positive("RigSynthOptions::vt", vt))
+// The plant's parameters, each in its range, and backlash only with a load to play against.
+bool ValidPlant(const RigPlantParams& p, double vt, const OptionCheck& check) {
+  if (!check.Positive("RigSynthOptions::plant.J", p.J) ||
+      !check.Positive("RigSynthOptions::plant.b", p.b) ||
+      !check.NonNegative("RigSynthOptions::plant.c", p.c) ||
+      !check.Positive("RigSynthOptions::vt", vt))
     return false;
-  if (!check(Finite(p.coulomb_asymmetry) && p.coulomb_asymmetry >= 0 && p.coulomb_asymmetry < 2,
-             "RigSynthOptions::plant.coulomb_asymmetry", p.coulomb_asymmetry,
-             "must be in [0, 2)") ||
-      !check(Finite(p.stribeck_ratio) && p.stribeck_ratio >= 1,
-             "RigSynthOptions::plant.stribeck_ratio", p.stribeck_ratio, "must be >= 1") ||
-      !positive("RigSynthOptions::plant.stribeck_velocity", p.stribeck_velocity) ||
-      !positive("RigSynthOptions::plant.friction_velocity", p.friction_velocity) ||
-      !non_negative("RigSynthOptions::plant.backlash", p.backlash))
+  if (!check.That(
+          Finite(p.coulomb_asymmetry) && p.coulomb_asymmetry >= 0 && p.coulomb_asymmetry < 2,
+          "RigSynthOptions::plant.coulomb_asymmetry", p.coulomb_asymmetry, "must be in [0, 2)") ||
+      !check.That(Finite(p.stribeck_ratio) && p.stribeck_ratio >= 1,
+                  "RigSynthOptions::plant.stribeck_ratio", p.stribeck_ratio, "must be >= 1") ||
+      !check.Positive("RigSynthOptions::plant.stribeck_velocity", p.stribeck_velocity) ||
+      !check.Positive("RigSynthOptions::plant.friction_velocity", p.friction_velocity) ||
+      !check.NonNegative("RigSynthOptions::plant.backlash", p.backlash))
     return false;
-  if (!check(Finite(p.load_inertia_fraction) && p.load_inertia_fraction >= 0 &&
-                 p.load_inertia_fraction < 1,
-             "RigSynthOptions::plant.load_inertia_fraction", p.load_inertia_fraction,
-             "must be in [0, 1)") ||
-      !check(Finite(p.load_viscous_fraction) && p.load_viscous_fraction >= 0 &&
-                 p.load_viscous_fraction <= 1,
-             "RigSynthOptions::plant.load_viscous_fraction", p.load_viscous_fraction,
-             "must be in [0, 1]"))
+  if (!check.That(Finite(p.load_inertia_fraction) && p.load_inertia_fraction >= 0 &&
+                      p.load_inertia_fraction < 1,
+                  "RigSynthOptions::plant.load_inertia_fraction", p.load_inertia_fraction,
+                  "must be in [0, 1)") ||
+      !check.That(Finite(p.load_viscous_fraction) && p.load_viscous_fraction >= 0 &&
+                      p.load_viscous_fraction <= 1,
+                  "RigSynthOptions::plant.load_viscous_fraction", p.load_viscous_fraction,
+                  "must be in [0, 1]"))
     return false;
   if (p.backlash > 0 && p.rigid())
-    return Fail(error, FieldMessage("RigSynthOptions::plant.backlash", p.backlash,
-                                    "needs a load inertia (plant.load_inertia_fraction > 0)"));
-  if (!positive("RigSynthOptions::sample_period", sample_period) ||
-      !check(Finite(counts_per_rev) && counts_per_rev > 0 && counts_per_rev <= 1e15,
-             "RigSynthOptions::counts_per_rev", counts_per_rev, "must be in (0, 1e15]") ||
-      !check(latency_samples >= 0 && latency_samples <= 1000, "RigSynthOptions::latency_samples",
-             latency_samples, "must be in [0, 1000]") ||
-      !non_negative("RigSynthOptions::disturbance_std", disturbance_std) ||
-      !check(Finite(duty_noise_std) && duty_noise_std >= 0 && duty_noise_std <= 1,
-             "RigSynthOptions::duty_noise_std", duty_noise_std, "must be in [0, 1]") ||
-      !check(substeps >= 1 && substeps <= 10000, "RigSynthOptions::substeps", substeps,
-             "must be in [1, 10000]"))
-    return false;
-  // RK4 substeps must resolve the fastest plant modes: the gear resonance and the friction
-  // slope c s / (vf Jm) (explicit RK4 is stable to |h lambda| ~ 2.8; ask for margin).
-  const double h = sample_period / substeps;
+    return check.Refuse(FieldMessage("RigSynthOptions::plant.backlash", p.backlash,
+                                     "needs a load inertia (plant.load_inertia_fraction > 0)"));
+  return true;
+}
+
+// The sampling, the encoder, the actuation noise and the number of RK4 substeps.
+bool ValidSampling(const RigSynthOptions& o, const OptionCheck& check) {
+  return check.Positive("RigSynthOptions::sample_period", o.sample_period) &&
+         check.That(Finite(o.counts_per_rev) && o.counts_per_rev > 0 && o.counts_per_rev <= 1e15,
+                    "RigSynthOptions::counts_per_rev", o.counts_per_rev, "must be in (0, 1e15]") &&
+         check.That(o.latency_samples >= 0 && o.latency_samples <= 1000,
+                    "RigSynthOptions::latency_samples", o.latency_samples,
+                    "must be in [0, 1000]") &&
+         check.NonNegative("RigSynthOptions::disturbance_std", o.disturbance_std) &&
+         check.That(Finite(o.duty_noise_std) && o.duty_noise_std >= 0 && o.duty_noise_std <= 1,
+                    "RigSynthOptions::duty_noise_std", o.duty_noise_std, "must be in [0, 1]") &&
+         check.That(o.substeps >= 1 && o.substeps <= 10000, "RigSynthOptions::substeps", o.substeps,
+                    "must be in [1, 10000]");
+}
+
+// RK4 substeps must resolve the fastest plant modes: the gear resonance and the friction
+// slope c s / (vf Jm) (explicit RK4 is stable to |h lambda| ~ 2.8; ask for margin).
+bool ValidStepSize(const RigSynthOptions& o, const OptionCheck& check) {
+  const RigPlantParams& p = o.plant;
+  const double h = o.sample_period / o.substeps;
   const double jm = p.J * (1.0 - p.load_inertia_fraction);
   const double friction_rate =
       p.c * (1 + 0.5 * p.coulomb_asymmetry) * p.stribeck_ratio / (p.friction_velocity * jm);
@@ -275,61 +291,84 @@ bool RigSynthOptions::IsValid(std::string* error) const {
       p.rigid() ? p.b / p.J
                 : std::max(p.b * (1.0 - p.load_viscous_fraction) / jm,
                            p.b * p.load_viscous_fraction / (p.J * p.load_inertia_fraction));
-  if (!positive("RigSynthOptions::plant.gear_resonance_hz", p.gear_resonance_hz) ||
-      !non_negative("RigSynthOptions::plant.gear_damping_ratio", p.gear_damping_ratio))
+  if (!check.Positive("RigSynthOptions::plant.gear_resonance_hz", p.gear_resonance_hz) ||
+      !check.NonNegative("RigSynthOptions::plant.gear_damping_ratio", p.gear_damping_ratio))
     return false;
   const double fastest = std::max({friction_rate, gear_rate, viscous_rate});
   if (!(h * fastest <= 1.0))
-    return Fail(error, FieldMessage("RigSynthOptions::substeps", substeps,
-                                    fmt::format("too few for the plant's fastest mode "
-                                                "({:.0f} 1/s): need h * rate <= 1",
-                                                fastest)));
-  if (experiment == RigExperiment::kTracking) {
-    if (!positive("RigSynthOptions::T", T)) return false;
-    if (GridSteps(T, sample_period) < 1)
-      return Fail(error,
-                  FieldMessage("RigSynthOptions::T", T, "must be a whole number of samples"));
-    if (T / sample_period > kMaxSynthSamples)
-      return Fail(error, FieldMessage("RigSynthOptions::T", T,
-                                      fmt::format("is more than {:g} samples", kMaxSynthSamples)));
-    std::string loop_error;
-    if (!ControllerConfig(*this).IsValid(&loop_error)) return Fail(error, loop_error);
-  } else {
-    if (!check(levels >= 2 && levels <= 100, "RigSynthOptions::levels", levels,
-               "must be in [2, 100]") ||
-        !non_negative("RigSynthOptions::hold", hold) ||
-        !check(lead_in >= 0 && lead_in <= kMaxPaddingSamples, "RigSynthOptions::lead_in", lead_in,
-               "must be in [0, 1e6]") ||
-        !check(tail >= 0 && tail <= kMaxPaddingSamples, "RigSynthOptions::tail", tail,
-               "must be in [0, 1e6]"))
-      return false;
-    if (LowestLevel(*this) >= 0.9)
-      return Fail(error, FieldMessage("RigSynthOptions::plant.c", p.c,
-                                      fmt::format("friction too large for the staircase: the "
-                                                  "lowest duty level 1.5 c_static = {:.3g} is "
-                                                  "not below 0.9",
-                                                  LowestLevel(*this))));
-    if (!check(Finite(phase_b_amplitude) && phase_b_amplitude > 0 && phase_b_amplitude <= 1,
-               "RigSynthOptions::phase_b_amplitude", phase_b_amplitude, "must be in (0, 1]") ||
-        !positive("RigSynthOptions::phase_b_duration", phase_b_duration))
-      return false;
-    for (double f : phase_b_hz)
-      if (!check(Finite(f) && f > 0 && f < 0.25 / sample_period, "RigSynthOptions::phase_b_hz", f,
-                 "must be in (0, f_Nyquist / 2)"))
-        return false;
-    // IdentificationSchedule(): each level held in both directions, then the Phase B sinusoids.
-    const double samples =
-        2.0 * levels * std::max(1.0, HoldTime(*this) / sample_period) +
-        static_cast<double>(phase_b_hz.size()) * (phase_b_duration / sample_period) + 1 + lead_in +
-        tail;
-    if (!(samples <= kMaxSynthSamples))
-      return Fail(error, FieldMessage("RigSynthOptions::hold", HoldTime(*this),
-                                      fmt::format("the experiment would be {:.3g} samples, more "
-                                                  "than {:g} (--levels, --hold, "
-                                                  "--phase-b-duration)",
-                                                  samples, kMaxSynthSamples)));
-  }
+    return check.Refuse(FieldMessage("RigSynthOptions::substeps", o.substeps,
+                                     fmt::format("too few for the plant's fastest mode "
+                                                 "({:.0f} 1/s): need h * rate <= 1",
+                                                 fastest)));
   return true;
+}
+
+// A tracking run: a duration of whole samples, bounded, and a controller the loop accepts.
+bool ValidTracking(const RigSynthOptions& o, const OptionCheck& check) {
+  if (!check.Positive("RigSynthOptions::T", o.T)) return false;
+  if (GridSteps(o.T, o.sample_period) < 1)
+    return check.Refuse(
+        FieldMessage("RigSynthOptions::T", o.T, "must be a whole number of samples"));
+  if (o.T / o.sample_period > kMaxSynthSamples)
+    return check.Refuse(FieldMessage("RigSynthOptions::T", o.T,
+                                     fmt::format("is more than {:g} samples", kMaxSynthSamples)));
+  std::string loop_error;
+  if (!ControllerConfig(o).IsValid(&loop_error)) return check.Refuse(loop_error);
+  return true;
+}
+
+// An identification run: a staircase below full duty, Phase B sinusoids well below Nyquist,
+// and a protocol of at most kMaxSynthSamples samples.
+bool ValidIdentification(const RigSynthOptions& o, const OptionCheck& check) {
+  if (!check.That(o.levels >= 2 && o.levels <= 100, "RigSynthOptions::levels", o.levels,
+                  "must be in [2, 100]") ||
+      !check.NonNegative("RigSynthOptions::hold", o.hold) ||
+      !check.That(o.lead_in >= 0 && o.lead_in <= kMaxPaddingSamples, "RigSynthOptions::lead_in",
+                  o.lead_in, "must be in [0, 1e6]") ||
+      !check.That(o.tail >= 0 && o.tail <= kMaxPaddingSamples, "RigSynthOptions::tail", o.tail,
+                  "must be in [0, 1e6]"))
+    return false;
+  if (LowestLevel(o) >= 0.9)
+    return check.Refuse(FieldMessage("RigSynthOptions::plant.c", o.plant.c,
+                                     fmt::format("friction too large for the staircase: the "
+                                                 "lowest duty level 1.5 c_static = {:.3g} is "
+                                                 "not below 0.9",
+                                                 LowestLevel(o))));
+  if (!check.That(
+          Finite(o.phase_b_amplitude) && o.phase_b_amplitude > 0 && o.phase_b_amplitude <= 1,
+          "RigSynthOptions::phase_b_amplitude", o.phase_b_amplitude, "must be in (0, 1]") ||
+      !check.Positive("RigSynthOptions::phase_b_duration", o.phase_b_duration))
+    return false;
+  for (double f : o.phase_b_hz)
+    if (!check.That(Finite(f) && f > 0 && f < 0.25 / o.sample_period, "RigSynthOptions::phase_b_hz",
+                    f, "must be in (0, f_Nyquist / 2)"))
+      return false;
+  // IdentificationSchedule(): each level held in both directions, then the Phase B sinusoids.
+  const double samples =
+      2.0 * o.levels * std::max(1.0, HoldTime(o) / o.sample_period) +
+      static_cast<double>(o.phase_b_hz.size()) * (o.phase_b_duration / o.sample_period) + 1 +
+      o.lead_in + o.tail;
+  if (!(samples <= kMaxSynthSamples))
+    return check.Refuse(FieldMessage("RigSynthOptions::hold", HoldTime(o),
+                                     fmt::format("the experiment would be {:.3g} samples, more "
+                                                 "than {:g} (--levels, --hold, "
+                                                 "--phase-b-duration)",
+                                                 samples, kMaxSynthSamples)));
+  return true;
+}
+
+}  // namespace
+
+PlantParams RigSynthOptions::Model() const {
+  return {plant.J, plant.b, plant.c, 0.0, vt, kPaperRig.u_max};
+}
+
+bool RigSynthOptions::IsValid(std::string* error) const {
+  const OptionCheck check(error);
+  if (!ValidPlant(plant, vt, check) || !ValidSampling(*this, check) || !ValidStepSize(*this, check))
+    return false;
+  return experiment == RigExperiment::kTracking ? ValidTracking(*this, check)
+                                                : ValidIdentification(*this, check);
 }
 
 RigLog SynthesiseRigLog(const RigSynthOptions& o) {
