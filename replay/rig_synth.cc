@@ -357,6 +357,110 @@ bool ValidIdentification(const RigSynthOptions& o, const OptionCheck& check) {
   return true;
 }
 
+// The metadata entries of a synthesised log, in the order they are written.
+struct SynthMetadata {
+  std::vector<RigLogMetaEntry> entries;
+  void Add(std::string key, std::string value) {
+    entries.push_back({std::move(key), std::move(value), 0});
+  }
+};
+
+std::string PairText(const std::array<double, 2>& a) { return fmt::format("{},{}", a[0], a[1]); }
+
+// What every synthesised log records: that it is synthesised, its sampling and its plant.
+void AddCommonMetadata(const RigSynthOptions& o, SynthMetadata& m) {
+  const RigPlantParams& p = o.plant;
+  m.Add("generator", "obsverify rig-synth (synthesised, not measured)");
+  m.Add("experiment", o.experiment == RigExperiment::kTracking ? "tracking" : "identification");
+  m.Add("seed", fmt::format("{}", o.seed));
+  m.Add("sample_period", Num(o.sample_period));
+  m.Add("counts_per_rev", Num(o.counts_per_rev));
+  m.Add("latency", Num(o.latency_samples * o.sample_period));
+  m.Add("J", Num(p.J));
+  m.Add("b", Num(p.b));
+  m.Add("c", Num(p.c));
+  m.Add("vt", Num(o.vt));
+  m.Add("coulomb_asymmetry", Num(p.coulomb_asymmetry));
+  m.Add("stribeck_ratio", Num(p.stribeck_ratio));
+  m.Add("stribeck_velocity", Num(p.stribeck_velocity));
+  m.Add("friction_velocity", Num(p.friction_velocity));
+  m.Add("backlash", Num(p.backlash));
+  m.Add("load_inertia_fraction", Num(p.load_inertia_fraction));
+  m.Add("load_viscous_fraction", Num(p.load_viscous_fraction));
+  m.Add("gear_resonance_hz", Num(p.gear_resonance_hz));
+  m.Add("gear_damping_ratio", Num(p.gear_damping_ratio));
+  m.Add("disturbance_std", Num(o.disturbance_std));
+  if (o.duty_noise_std > 0) m.Add("duty_noise_std", Num(o.duty_noise_std));
+  m.Add("substeps", fmt::format("{}", o.substeps));
+}
+
+// A tracking log: its controller's metadata, then the closed loop with o.scheme's observer.
+RigLog SynthesiseTracking(const RigSynthOptions& o, SynthMetadata m, SampledRig& rig) {
+  const LoopConfig c = ControllerConfig(o);
+  m.Add("scheme", std::string(SchemeName(o.scheme)));
+  m.Add("reference", "multisine");
+  m.Add("kp", Num(o.gains.kp));
+  m.Add("kv", Num(o.gains.kv));
+  if (IsSta(o.scheme)) {
+    m.Add("L", Num(o.L));
+    if (o.scheme == Scheme::kStaBoundaryLayer) m.Add("nu", Num(o.nu));
+    m.Add("prior", PairText(c.EffectivePrior()));
+  } else {
+    m.Add("k1", Num(o.k1));
+    m.Add("gamma", PairText(o.gamma));
+    m.Add("thh_0", PairText(o.thh_0));
+  }
+  m.Add("T", Num(o.T));
+  RigLog log;
+  log.meta = RigLogMetadata::FromEntries(std::move(m.entries), "rig-synth");
+  const long n = std::lround(o.T / o.sample_period) + 1;
+  log.t.reserve(n);
+  log.counts.reserve(n);
+  log.duty.reserve(n);
+  log.ref.reserve(n);
+  if (IsSta(o.scheme)) {
+    const StaObserver obs = MakeStaObserver(c);
+    const double y0 = rig.Radians(rig.Counts());
+    const auto z0 = obs.InitialState(y0, 0.0);
+    RunTracking(o, c, obs, {z0[0], z0[1]}, rig, log);
+  } else {
+    const IiObserver obs = MakeIiObserver(c);
+    const double y0 = rig.Radians(rig.Counts());
+    const auto z0 = obs.InitialState(y0, 0.0, c.thh_0);
+    RunTracking(o, c, obs, z0, rig, log);
+  }
+  return log;
+}
+
+// An identification log: the protocol's metadata, then the rig driven open-loop by its
+// schedule.
+RigLog SynthesiseIdentification(const RigSynthOptions& o, SynthMetadata m, SampledRig& rig) {
+  const double dt = o.sample_period;
+  const Schedule s = IdentificationSchedule(o);
+  m.Add("phase_b_start", Num(SampleTime(s.phase_b_start, dt)));
+  m.Add("levels", fmt::format("{}", o.levels));
+  m.Add("hold", Num(HoldTime(o)));
+  m.Add("phase_b_hz", fmt::format("{},{},{}", o.phase_b_hz[0], o.phase_b_hz[1], o.phase_b_hz[2]));
+  m.Add("phase_b_amplitude", Num(o.phase_b_amplitude));
+  if (o.lead_in > 0) m.Add("lead_in_samples", fmt::format("{}", o.lead_in));
+  if (o.tail > 0) m.Add("tail_samples", fmt::format("{}", o.tail));
+  RigLog log;
+  log.meta = RigLogMetadata::FromEntries(std::move(m.entries), "rig-synth");
+  const long n = static_cast<long>(s.duty.size());
+  log.t.reserve(n);
+  log.counts.reserve(n);
+  log.duty.reserve(n);
+  MeasuredDuty measured(o);
+  for (long k = 0; k < n; ++k) {
+    const double t = SampleTime(k, dt);
+    log.t.push_back(t);
+    log.counts.push_back(rig.Counts());
+    log.duty.push_back(measured(s.duty[k]));
+    if (k + 1 < n) rig.Advance(t, s.duty[k]);
+  }
+  return log;
+}
+
 }  // namespace
 
 PlantParams RigSynthOptions::Model() const {
@@ -374,97 +478,10 @@ bool RigSynthOptions::IsValid(std::string* error) const {
 RigLog SynthesiseRigLog(const RigSynthOptions& o) {
   Random random(o.seed);
   SampledRig rig(o, random);
-  RigLog log;
-  const double dt = o.sample_period;
-  const bool tracking = o.experiment == RigExperiment::kTracking;
-  const RigPlantParams& p = o.plant;
-
-  std::vector<RigLogMetaEntry> m;
-  auto add = [&](std::string key, std::string value) {
-    m.push_back({std::move(key), std::move(value), 0});
-  };
-  auto pair = [](const std::array<double, 2>& a) { return fmt::format("{},{}", a[0], a[1]); };
-  add("generator", "obsverify rig-synth (synthesised, not measured)");
-  add("experiment", tracking ? "tracking" : "identification");
-  add("seed", fmt::format("{}", o.seed));
-  add("sample_period", Num(dt));
-  add("counts_per_rev", Num(o.counts_per_rev));
-  add("latency", Num(o.latency_samples * dt));
-  add("J", Num(p.J));
-  add("b", Num(p.b));
-  add("c", Num(p.c));
-  add("vt", Num(o.vt));
-  add("coulomb_asymmetry", Num(p.coulomb_asymmetry));
-  add("stribeck_ratio", Num(p.stribeck_ratio));
-  add("stribeck_velocity", Num(p.stribeck_velocity));
-  add("friction_velocity", Num(p.friction_velocity));
-  add("backlash", Num(p.backlash));
-  add("load_inertia_fraction", Num(p.load_inertia_fraction));
-  add("load_viscous_fraction", Num(p.load_viscous_fraction));
-  add("gear_resonance_hz", Num(p.gear_resonance_hz));
-  add("gear_damping_ratio", Num(p.gear_damping_ratio));
-  add("disturbance_std", Num(o.disturbance_std));
-  if (o.duty_noise_std > 0) add("duty_noise_std", Num(o.duty_noise_std));
-  add("substeps", fmt::format("{}", o.substeps));
-
-  if (tracking) {
-    const LoopConfig c = ControllerConfig(o);
-    add("scheme", std::string(SchemeName(o.scheme)));
-    add("reference", "multisine");
-    add("kp", Num(o.gains.kp));
-    add("kv", Num(o.gains.kv));
-    if (IsSta(o.scheme)) {
-      add("L", Num(o.L));
-      if (o.scheme == Scheme::kStaBoundaryLayer) add("nu", Num(o.nu));
-      add("prior", pair(c.EffectivePrior()));
-    } else {
-      add("k1", Num(o.k1));
-      add("gamma", pair(o.gamma));
-      add("thh_0", pair(o.thh_0));
-    }
-    add("T", Num(o.T));
-    log.meta = RigLogMetadata::FromEntries(std::move(m), "rig-synth");
-    const long n = std::lround(o.T / dt) + 1;
-    log.t.reserve(n);
-    log.counts.reserve(n);
-    log.duty.reserve(n);
-    log.ref.reserve(n);
-    if (IsSta(o.scheme)) {
-      const StaObserver obs = MakeStaObserver(c);
-      const double y0 = rig.Radians(rig.Counts());
-      const auto z0 = obs.InitialState(y0, 0.0);
-      RunTracking(o, c, obs, {z0[0], z0[1]}, rig, log);
-    } else {
-      const IiObserver obs = MakeIiObserver(c);
-      const double y0 = rig.Radians(rig.Counts());
-      const auto z0 = obs.InitialState(y0, 0.0, c.thh_0);
-      RunTracking(o, c, obs, z0, rig, log);
-    }
-    return log;
-  }
-
-  const Schedule s = IdentificationSchedule(o);
-  add("phase_b_start", Num(SampleTime(s.phase_b_start, dt)));
-  add("levels", fmt::format("{}", o.levels));
-  add("hold", Num(HoldTime(o)));
-  add("phase_b_hz", fmt::format("{},{},{}", o.phase_b_hz[0], o.phase_b_hz[1], o.phase_b_hz[2]));
-  add("phase_b_amplitude", Num(o.phase_b_amplitude));
-  if (o.lead_in > 0) add("lead_in_samples", fmt::format("{}", o.lead_in));
-  if (o.tail > 0) add("tail_samples", fmt::format("{}", o.tail));
-  log.meta = RigLogMetadata::FromEntries(std::move(m), "rig-synth");
-  const long n = static_cast<long>(s.duty.size());
-  log.t.reserve(n);
-  log.counts.reserve(n);
-  log.duty.reserve(n);
-  MeasuredDuty measured(o);
-  for (long k = 0; k < n; ++k) {
-    const double t = SampleTime(k, dt);
-    log.t.push_back(t);
-    log.counts.push_back(rig.Counts());
-    log.duty.push_back(measured(s.duty[k]));
-    if (k + 1 < n) rig.Advance(t, s.duty[k]);
-  }
-  return log;
+  SynthMetadata m;
+  AddCommonMetadata(o, m);
+  return o.experiment == RigExperiment::kTracking ? SynthesiseTracking(o, std::move(m), rig)
+                                                  : SynthesiseIdentification(o, std::move(m), rig);
 }
 
 SynthesisedTrackingRun SynthesiseTrackingRun(const RigSynthOptions& options) {
