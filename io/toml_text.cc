@@ -57,197 +57,244 @@ bool IsKeyStart(char c) {
          c == '-' || c == '"' || c == '\'';
 }
 
-}  // namespace
-
-bool CheckTomlText(std::string_view text, long* line, std::string* why) {
+// Every byte of the text is part of a valid UTF-8 sequence; else false with the line.
+bool CheckUtf8(std::string_view text, long* line, std::string* why) {
   long ln = 1;
-  auto fail = [&](const char* what) {
-    *line = ln;
-    *why = what;
-    return false;
-  };
   for (std::size_t i = 0; i < text.size();) {
     const std::size_t n = Utf8Length(text, i);
-    if (n == 0) return fail("not valid UTF-8");
+    if (n == 0) {
+      *line = ln;
+      *why = "not valid UTF-8";
+      return false;
+    }
     if (text[i] == '\n') ++ln;
     i += n;
   }
+  return true;
+}
 
+bool IsAscii(char c) { return static_cast<unsigned char>(c) < 0x80; }
+
+constexpr const char* kScanned =
+    "a non-ASCII character in a string glued to a bare value (toml++ scans it as the value)";
+
+// One pass over the text, tracking whether it is in code, a comment or one of the four kinds
+// of string, and within code the depth of the key or value being read.
+class TomlTextScanner {
+ public:
+  TomlTextScanner(std::string_view text, long* line, std::string* why)
+      : text_(text), line_(line), why_(why) {}
+
+  bool Run() {
+    if (text_.substr(0, 3) == "\xEF\xBB\xBF") i_ = 3;  // a byte order mark is allowed
+    while (i_ < text_.size()) {
+      const char c = text_[i_];
+      const Step step = c == '\n' ? NewLine() : InState(c);
+      if (step == Step::kRefused) return false;
+      if (step == Step::kNext) ++i_;
+    }
+    return true;
+  }
+
+ private:
   enum class State { kCode, kComment, kBasic, kLiteral, kMultiBasic, kMultiLiteral };
-  State state = State::kCode;
-  ln = 1;
-  std::string open;        // the '[' and '{' open in the current value, innermost last
-  bool in_value = false;   // after the '=' of a key/value pair, until its line ends
-  bool line_start = true;  // only whitespace so far on this line (outside a value)
+  // After a step: go on to the next character, go on where the step has moved i_, or stop with
+  // the text refused (*line_ and *why_ set).
+  enum class Step { kNext, kMoved, kRefused };
+
+  Step Refuse(const char* what) {
+    *line_ = ln_;
+    *why_ = what;
+    return Step::kRefused;
+  }
+  Step TooDeep() {
+    *line_ = ln_;
+    *why_ = "keys, tables and arrays nested deeper than " + std::to_string(kMaxTomlDepth) +
+            " levels (each part of a dotted key is a level)";
+    return Step::kRefused;
+  }
+  bool At(std::string_view s) const { return text_.substr(i_, s.size()) == s; }
+  bool InlineKey() const { return !open_.empty() && open_.back() == '{' && key_pos_; }
+  bool ScannedOk(char c) const { return !(scanned_ && !IsAscii(c)); }
+
+  Step NewLine() {
+    ++ln_;
+    if (state_ == State::kComment || state_ == State::kBasic || state_ == State::kLiteral)
+      state_ = State::kCode;  // (an open single-line string is toml++'s error to report)
+    if (state_ == State::kCode) bare_ = false;
+    if (state_ == State::kCode && open_.empty()) {
+      in_value_ = false;
+      line_start_ = true;
+    }
+    return Step::kNext;
+  }
+
+  Step InState(char c) {
+    switch (state_) {
+      case State::kComment:
+        return Step::kNext;
+      case State::kBasic:
+        if (!ScannedOk(c)) return Refuse(kScanned);
+        if (c == '\\') {
+          if (i_ + 1 < text_.size() && text_[i_ + 1] != '\n') ++i_;
+        } else if (c == '"') {
+          state_ = State::kCode;
+        }
+        return Step::kNext;
+      case State::kLiteral:
+        if (!ScannedOk(c)) return Refuse(kScanned);
+        if (c == '\'') state_ = State::kCode;
+        return Step::kNext;
+      case State::kMultiBasic:
+        return InMultiBasic(c);
+      case State::kMultiLiteral:
+        if (!ScannedOk(c)) return Refuse(kScanned);
+        return At("'''") ? CloseMultiLine('\'') : Step::kNext;
+      case State::kCode:
+        return InCode(c);
+    }
+    return Step::kNext;
+  }
+
+  // Past the closing three quotes of a multi-line string; up to two more quotes belong to the
+  // content: """a""""" is a"".
+  Step CloseMultiLine(char quote) {
+    i_ += 3;
+    for (int k = 0; k < 2 && i_ < text_.size() && text_[i_] == quote; ++k) ++i_;
+    state_ = State::kCode;
+    return Step::kMoved;
+  }
+
+  Step InMultiBasic(char c) {
+    if (!ScannedOk(c)) return Refuse(kScanned);
+    if (c == '\\') return AfterBackslash();
+    return At("\"\"\"") ? CloseMultiLine('"') : Step::kNext;
+  }
+
+  // toml++ asks its whitespace test about the character after a backslash and, after a
+  // line-ending backslash, about each one up to the first that is not whitespace: a non-ASCII
+  // character there reaches the test's holes (undefined behaviour, found by the claims
+  // fuzzer). After a backslash it is a bad escape anyway.
+  Step AfterBackslash() {
+    auto is_space = [&](std::size_t j) {
+      return text_[j] == ' ' || text_[j] == '\t' || text_[j] == '\r' || text_[j] == '\n';
+    };
+    std::size_t j = i_ + 1;
+    if (j < text_.size() && !IsAscii(text_[j]))
+      return Refuse("a non-ASCII character after a backslash in a multi-line string");
+    if (j < text_.size() && is_space(j)) {
+      for (; j < text_.size() && is_space(j); ++j)
+        if (text_[j] == '\n') ++ln_;
+      if (j < text_.size() && !IsAscii(text_[j]))
+        return Refuse(
+            "a non-ASCII character first after a line-ending backslash in a multi-line string");
+      i_ = j;
+      return Step::kMoved;
+    }
+    if (j < text_.size()) ++i_;
+    return Step::kNext;
+  }
+
+  Step InCode(char c) {
+    if (!IsAscii(c)) return Refuse("a non-ASCII character outside a string or comment");
+    const bool first = line_start_ && c != ' ' && c != '\t' && c != '\r';
+    if (first) line_start_ = false;
+    if (first && c == '[' && !in_value_) return TableHeader();
+    if (first && !in_value_ && c != '#') depth_.key = depth_.header + 1;  // a key/value pair
+    if (c == '.' && (depth_.in_header || (!in_value_ && open_.empty()) || InlineKey())) {
+      if (++depth_.key > kMaxTomlDepth) return TooDeep();
+    } else if (c == ']' && depth_.in_header) {
+      depth_.in_header = false;
+      depth_.header = depth_.key + (depth_.array_header ? 1 : 0);
+      if (depth_.header > kMaxTomlDepth) return TooDeep();
+    }
+    if (c == '"' || c == '\'') scanned_ = in_value_ && bare_ && !InlineKey();
+    if (c == ' ' || c == '\t' || c == '\r' || c == '#' || c == ',' || c == ']' || c == '}')
+      bare_ = false;
+    return Token(c);
+  }
+
+  // A table header, [key] or [[key]]: a key must follow.
+  Step TableHeader() {
+    std::size_t j = i_ + 1;
+    while (j < text_.size() && (text_[j] == ' ' || text_[j] == '\t')) ++j;
+    if (j == i_ + 1 && j < text_.size() && text_[j] == '[') {
+      ++j;
+      while (j < text_.size() && (text_[j] == ' ' || text_[j] == '\t')) ++j;
+    }
+    if (j < text_.size() && !IsKeyStart(text_[j]) && text_[j] != ']')
+      return Refuse("a table header must start with a key");
+    depth_.in_header = true;
+    depth_.array_header = j > i_ + 1 && text_[i_ + 1] == '[';
+    depth_.key = 1;
+    i_ = j;
+    return Step::kMoved;
+  }
+
+  // What a character of code starts or ends: a comment, a string, a value, an array or inline
+  // table, an element; anything else is part of a bare value.
+  Step Token(char c) {
+    if (c == '#') {
+      state_ = State::kComment;
+    } else if (c == '"') {
+      state_ = At("\"\"\"") ? State::kMultiBasic : State::kBasic;
+      if (state_ == State::kMultiBasic) i_ += 2;
+    } else if (c == '\'') {
+      state_ = At("'''") ? State::kMultiLiteral : State::kLiteral;
+      if (state_ == State::kMultiLiteral) i_ += 2;
+    } else if (c == '=') {
+      if (!in_value_ && open_.empty()) {
+        in_value_ = true;
+        bare_ = false;
+        depth_.element = depth_.key;
+      } else if (InlineKey()) {
+        key_pos_ = false;
+        bare_ = false;
+        depth_.element = depth_.key;
+      }
+      // (otherwise it is part of a bare value, and so are '[' and '{' below)
+    } else if (in_value_ && !bare_ && (c == '[' || c == '{')) {
+      open_.push_back(c);
+      key_pos_ = c == '{';
+      depth_.at.push_back(depth_.element);
+      (c == '{' ? depth_.key : depth_.element) = depth_.element + 1;
+      if (depth_.Over()) return TooDeep();
+    } else if (in_value_ && (c == ']' || c == '}') && !open_.empty()) {
+      open_.pop_back();
+      depth_.at.pop_back();
+      key_pos_ = false;
+    } else if (c == ',') {
+      key_pos_ = !open_.empty() && open_.back() == '{';
+      if (!depth_.at.empty()) (key_pos_ ? depth_.key : depth_.element) = depth_.at.back() + 1;
+    } else if (c != ' ' && c != '\t' && c != '\r' && c != '[' && c != '{' && c != ']' && c != '}') {
+      bare_ = true;
+    }
+    return Step::kNext;
+  }
+
+  std::string_view text_;
+  long* line_;
+  std::string* why_;
+  std::size_t i_ = 0;
+  long ln_ = 1;
+  State state_ = State::kCode;
+  std::string open_;        // the '[' and '{' open in the current value, innermost last
+  bool in_value_ = false;   // after the '=' of a key/value pair, until its line ends
+  bool line_start_ = true;  // only whitespace so far on this line (outside a value)
   // toml++ reads a value that does not start with a quote, '[' or '{' by scanning ahead to the
   // next value terminator (whitespace, ']', '}', ',', '#') and asks its whitespace test about
   // every character it passes, also inside a string glued to that value (a = 1"..."; the claims
-  // fuzzer found a = -id("""\xc3\xa9"""). bare: in such a run; scanned: the open string is.
-  bool bare = false;
-  bool scanned = false;
-  bool key_pos = false;  // in an inline table, before the '=' of a pair
-  auto inline_key = [&] { return !open.empty() && open.back() == '{' && key_pos; };
-  auto check_scanned = [&](char ch) {
-    return !(scanned && static_cast<unsigned char>(ch) >= 0x80);
-  };
-  constexpr const char* kScanned =
-      "a non-ASCII character in a string glued to a bare value (toml++ scans it as the value)";
-  std::size_t i = 0;
-  if (text.substr(0, 3) == "\xEF\xBB\xBF") i = 3;  // a byte order mark is allowed
-  auto at = [&](std::string_view s) { return text.substr(i, s.size()) == s; };
-  DepthCount depth;
-  const std::string deep = "keys, tables and arrays nested deeper than " +
-                           std::to_string(kMaxTomlDepth) +
-                           " levels (each part of a dotted key is a level)";
-  auto too_deep = [&] {
-    *line = ln;
-    *why = deep;
-    return false;
-  };
-  while (i < text.size()) {
-    const char c = text[i];
-    if (c == '\n') {
-      ++ln;
-      if (state == State::kComment || state == State::kBasic || state == State::kLiteral)
-        state = State::kCode;  // (an open single-line string is toml++'s error to report)
-      if (state == State::kCode) bare = false;
-      if (state == State::kCode && open.empty()) {
-        in_value = false;
-        line_start = true;
-      }
-      ++i;
-      continue;
-    }
-    switch (state) {
-      case State::kComment:
-        break;
-      case State::kBasic:
-        if (!check_scanned(c)) return fail(kScanned);
-        if (c == '\\') {
-          if (i + 1 < text.size() && text[i + 1] != '\n') ++i;
-        } else if (c == '"') {
-          state = State::kCode;
-        }
-        break;
-      case State::kLiteral:
-        if (!check_scanned(c)) return fail(kScanned);
-        if (c == '\'') state = State::kCode;
-        break;
-      case State::kMultiBasic:
-        if (!check_scanned(c)) return fail(kScanned);
-        if (c == '\\') {
-          // toml++ asks its whitespace test about the character after a backslash and, after
-          // a line-ending backslash, about each one up to the first that is not whitespace: a
-          // non-ASCII character there reaches the test's holes (undefined behaviour, found by
-          // the claims fuzzer). After a backslash it is a bad escape anyway.
-          auto is_space = [&](std::size_t j) {
-            return text[j] == ' ' || text[j] == '\t' || text[j] == '\r' || text[j] == '\n';
-          };
-          std::size_t j = i + 1;
-          if (j < text.size() && static_cast<unsigned char>(text[j]) >= 0x80)
-            return fail("a non-ASCII character after a backslash in a multi-line string");
-          if (j < text.size() && is_space(j)) {
-            for (; j < text.size() && is_space(j); ++j)
-              if (text[j] == '\n') ++ln;
-            if (j < text.size() && static_cast<unsigned char>(text[j]) >= 0x80)
-              return fail(
-                  "a non-ASCII character first after a line-ending backslash in a multi-line "
-                  "string");
-            i = j;
-            continue;
-          }
-          if (j < text.size()) ++i;
-        } else if (at("\"\"\"")) {
-          // Up to two more quotes belong to the content: """a""""" is a"".
-          i += 3;
-          for (int k = 0; k < 2 && i < text.size() && text[i] == '"'; ++k) ++i;
-          state = State::kCode;
-          continue;
-        }
-        break;
-      case State::kMultiLiteral:
-        if (!check_scanned(c)) return fail(kScanned);
-        if (at("'''")) {
-          i += 3;
-          for (int k = 0; k < 2 && i < text.size() && text[i] == '\''; ++k) ++i;
-          state = State::kCode;
-          continue;
-        }
-        break;
-      case State::kCode: {
-        if (static_cast<unsigned char>(c) >= 0x80)
-          return fail("a non-ASCII character outside a string or comment");
-        const bool first = line_start && c != ' ' && c != '\t' && c != '\r';
-        if (first) line_start = false;
-        if (first && c == '[' && !in_value) {
-          // A table header, [key] or [[key]]: a key must follow.
-          std::size_t j = i + 1;
-          while (j < text.size() && (text[j] == ' ' || text[j] == '\t')) ++j;
-          if (j == i + 1 && j < text.size() && text[j] == '[') {
-            ++j;
-            while (j < text.size() && (text[j] == ' ' || text[j] == '\t')) ++j;
-          }
-          if (j < text.size() && !IsKeyStart(text[j]) && text[j] != ']')
-            return fail("a table header must start with a key");
-          depth.in_header = true;
-          depth.array_header = j > i + 1 && text[i + 1] == '[';
-          depth.key = 1;
-          i = j;
-          continue;
-        }
-        if (first && !in_value && c != '#') depth.key = depth.header + 1;  // a key/value pair
-        if (c == '.' && (depth.in_header || (!in_value && open.empty()) || inline_key())) {
-          if (++depth.key > kMaxTomlDepth) return too_deep();
-        } else if (c == ']' && depth.in_header) {
-          depth.in_header = false;
-          depth.header = depth.key + (depth.array_header ? 1 : 0);
-          if (depth.header > kMaxTomlDepth) return too_deep();
-        }
-        if (c == '"' || c == '\'') scanned = in_value && bare && !inline_key();
-        if (c == ' ' || c == '\t' || c == '\r' || c == '#' || c == ',' || c == ']' || c == '}')
-          bare = false;
-        if (c == '#') {
-          state = State::kComment;
-        } else if (c == '"') {
-          state = at("\"\"\"") ? State::kMultiBasic : State::kBasic;
-          if (state == State::kMultiBasic) i += 2;
-        } else if (c == '\'') {
-          state = at("'''") ? State::kMultiLiteral : State::kLiteral;
-          if (state == State::kMultiLiteral) i += 2;
-        } else if (c == '=') {
-          if (!in_value && open.empty()) {
-            in_value = true;
-            bare = false;
-            depth.element = depth.key;
-          } else if (inline_key()) {
-            key_pos = false;
-            bare = false;
-            depth.element = depth.key;
-          }
-          // (otherwise it is part of a bare value, and so are '[' and '{' below)
-        } else if (in_value && !bare && (c == '[' || c == '{')) {
-          open.push_back(c);
-          key_pos = c == '{';
-          depth.at.push_back(depth.element);
-          (c == '{' ? depth.key : depth.element) = depth.element + 1;
-          if (depth.Over()) return too_deep();
-        } else if (in_value && (c == ']' || c == '}') && !open.empty()) {
-          open.pop_back();
-          depth.at.pop_back();
-          key_pos = false;
-        } else if (c == ',') {
-          key_pos = !open.empty() && open.back() == '{';
-          if (!depth.at.empty()) (key_pos ? depth.key : depth.element) = depth.at.back() + 1;
-        } else if (c != ' ' && c != '\t' && c != '\r' && c != '[' && c != '{' && c != ']' &&
-                   c != '}') {
-          bare = true;
-        }
-        break;
-      }
-    }
-    ++i;
-  }
-  return true;
+  // fuzzer found a = -id("""\xc3\xa9"""). bare_: in such a run; scanned_: the open string is.
+  bool bare_ = false;
+  bool scanned_ = false;
+  bool key_pos_ = false;  // in an inline table, before the '=' of a pair
+  DepthCount depth_;
+};
+
+}  // namespace
+
+bool CheckTomlText(std::string_view text, long* line, std::string* why) {
+  return CheckUtf8(text, line, why) && TomlTextScanner(text, line, why).Run();
 }
 
 }  // namespace obsverify
