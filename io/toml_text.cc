@@ -85,6 +85,7 @@ class TomlTextScanner {
   TomlTextScanner(std::string_view text, long* line, std::string* why)
       : text_(text), line_(line), why_(why) {}
 
+  // True when the text passes every check; else false with *line_ and *why_ set.
   bool Run() {
     if (text_.substr(0, 3) == "\xEF\xBB\xBF") i_ = 3;  // a byte order mark is allowed
     while (i_ < text_.size()) {
@@ -117,6 +118,8 @@ class TomlTextScanner {
   bool InlineKey() const { return !open_.empty() && open_.back() == '{' && key_pos_; }
   bool ScannedOk(char c) const { return !(scanned_ && !IsAscii(c)); }
 
+  // A line ends a comment and (as an error toml++ reports) a single-line string, and outside
+  // brackets it ends the value.
   Step NewLine() {
     ++ln_;
     if (state_ == State::kComment || state_ == State::kBasic || state_ == State::kLiteral)
@@ -129,6 +132,7 @@ class TomlTextScanner {
     return Step::kNext;
   }
 
+  // One character in the state the scanner is in.
   Step InState(char c) {
     switch (state_) {
       case State::kComment:
@@ -165,6 +169,7 @@ class TomlTextScanner {
     return Step::kMoved;
   }
 
+  // Inside """...""": an escape, the closing quotes, or content.
   Step InMultiBasic(char c) {
     if (!ScannedOk(c)) return Refuse(kScanned);
     if (c == '\\') return AfterBackslash();
@@ -195,6 +200,7 @@ class TomlTextScanner {
     return Step::kNext;
   }
 
+  // Outside strings and comments: ASCII only, and the depth of the key or value being read.
   Step InCode(char c) {
     if (!IsAscii(c)) return Refuse("a non-ASCII character outside a string or comment");
     const bool first = line_start_ && c != ' ' && c != '\t' && c != '\r';

@@ -125,6 +125,8 @@ struct PhaseBWindows {
   std::vector<double> dw, rhs_u, dq, tanh_int;
 };
 
+// The windows from kb that fit before the last sample; int u is exact for the held input, the
+// tanh term is integrated by the trapezoidal rule.
 PhaseBWindows IntegrateWindows(const std::vector<double>& q, const std::vector<double>& w,
                                const std::vector<double>& u, double dt, std::size_t kb,
                                std::size_t n, std::size_t win, double vt) {

@@ -365,6 +365,7 @@ struct SynthMetadata {
   }
 };
 
+// A pair as the reader parses it back: "a,b".
 std::string PairText(const std::array<double, 2>& a) { return fmt::format("{},{}", a[0], a[1]); }
 
 // What every synthesised log records: that it is synthesised, its sampling and its plant.
