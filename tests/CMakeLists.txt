@@ -144,6 +144,7 @@ endif()
 # The paper's report as a reader opens it: built once (fixture paper_report), then checked with
 # a parser (ids, links, contents, collapsed tables, no URL) and, where chromium is installed, in
 # a headless browser (the filter of a URL query, a screenshot); docs/report.md.
+# The build takes about 45 s in Release and 200 s under the sanitizers on 2 idle cores.
 if(NOT Python3_Interpreter_FOUND)
   find_package(Python3 COMPONENTS Interpreter QUIET)
 endif()
@@ -151,7 +152,7 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME report_paper_build
            COMMAND obsverify reproduce --no-progress --data ${PROJECT_SOURCE_DIR}/data
                    --out ${CMAKE_BINARY_DIR}/report_check)
-  set_tests_properties(report_paper_build PROPERTIES FIXTURES_SETUP paper_report TIMEOUT 600)
+  set_tests_properties(report_paper_build PROPERTIES FIXTURES_SETUP paper_report TIMEOUT 1800)
   add_test(NAME report_dom_check
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/report_dom_check.py
                    ${CMAKE_BINARY_DIR}/report_check/report.html)
