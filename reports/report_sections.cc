@@ -167,12 +167,11 @@ ReportTable DerivedTable(const StudyResults& s, const ClaimsByReference& claims)
   return t;
 }
 
-void StudySection(ReportContext& ctx, const StudyResults& s) {
+void StudySection(ReportContext& ctx, const StudyResults& s, const ClaimsByReference& claims) {
   const Study& st = *s.study;
   const std::string anchor =
       ctx.doc.Heading(2, (st.where.empty() ? st.id : st.where) + ": " + st.title, st.id);
   ctx.study_anchors.push_back({st.id, st.where, anchor});
-  const ClaimsByReference claims = IndexClaims(ctx.verification->claims());
   if (!st.description.empty()) ctx.doc.Paragraph(st.description);
   if (!s.runs.empty()) ctx.doc.Table(RunsTable(s, claims));
   if (!s.rig_runs.empty()) ctx.doc.Table(RigRunsTable(s, claims));
@@ -610,10 +609,11 @@ void IntroSection(ReportContext& ctx) {
 }
 
 void StudySections(ReportContext& ctx) {
+  const ClaimsByReference claims = IndexClaims(ctx.verification->claims());  // once, for all
   for (const StudyResults* s : ctx.studies)
     if (!s->runs.empty() || !s->derived.empty() || !s->rig_runs.empty() ||
         HasModelEntries(*s->study))
-      StudySection(ctx, *s);
+      StudySection(ctx, *s, claims);
 }
 
 namespace {
