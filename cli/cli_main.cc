@@ -1,7 +1,10 @@
 #include "cli/cli_main.h"
 
+#include <cstdio>
 #include <exception>
+#include <ios>
 #include <iostream>
+#include <locale>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -21,6 +24,32 @@ std::string OneLine(std::string s) {
   while (!s.empty() && s.back() == ' ') s.pop_back();
   return s;
 }
+
+// A standard stream as a fresh process has it (no error flag, the default format) while it
+// lives; the caller's format comes back when it goes.
+class StreamState {
+ public:
+  explicit StreamState(std::ostream& s) : stream_(s), saved_(nullptr) {
+    saved_.copyfmt(s);
+    stream_.flags(std::ios_base::skipws | std::ios_base::dec);
+    stream_.precision(6);
+    stream_.width(0);
+    stream_.fill(' ');
+    stream_.imbue(std::locale::classic());
+    stream_.clear();
+  }
+  ~StreamState() {
+    stream_.flush();
+    stream_.copyfmt(saved_);
+    stream_.clear();
+  }
+  StreamState(const StreamState&) = delete;
+  StreamState& operator=(const StreamState&) = delete;
+
+ private:
+  std::ostream& stream_;
+  std::ios saved_;
+};
 
 int Fail(const std::string& what) {
   std::cerr << "obsverify: error: " << OneLine(what) << '\n';
@@ -51,7 +80,8 @@ int LoadModels(int argc, char** argv) {
   return 0;
 }
 
-int Run(int argc, char** argv, obsverify::cli::MpiSession& mpi) {
+// `mpi` is null in process (MainInProcess): one rank, which runs every command.
+int Run(int argc, char** argv, obsverify::cli::MpiSession* mpi) {
   using namespace obsverify::cli;
   if (const int status = LoadModels(argc, argv); status != 0) return status;
   CLI::App app{"obsverify: numerical verification of observer-based control studies"};
@@ -87,7 +117,8 @@ int Run(int argc, char** argv, obsverify::cli::MpiSession& mpi) {
     // Under mpirun (docs/mpi.md): the distributed commands run on every rank, the others on
     // rank 0 alone.
     const auto subcommands = app.get_subcommands();
-    if (!mpi.Begin(!subcommands.empty() && DistributesCommand(subcommands.front()->get_name())))
+    if (mpi != nullptr &&
+        !mpi->Begin(!subcommands.empty() && DistributesCommand(subcommands.front()->get_name())))
       return 0;
     if (!action) return Fail("no subcommand given");
     // An action prints its notes when it has run (cli/cli_util.h WithNotes); what it printed
@@ -115,5 +146,15 @@ int obsverify::cli::Main(int argc, char** argv) {
   obsverify::cli::MpiSession mpi(&argc, &argv);
   // A signal removes the temporary file of a write in progress and the progress line.
   obsverify::InstallSignalCleanup();
-  return mpi.Finish(Run(argc, argv, mpi));
+  return mpi.Finish(Run(argc, argv, &mpi));
+}
+
+int obsverify::cli::MainInProcess(int argc, char** argv) {
+  // What an earlier call may have left: a failed write's error flags, a changed format.
+  std::fflush(stdout);
+  std::fflush(stderr);
+  std::clearerr(stdout);
+  std::clearerr(stderr);
+  const StreamState out(std::cout), err(std::cerr);
+  return Run(argc, argv, nullptr);
 }

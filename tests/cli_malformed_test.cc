@@ -1,18 +1,23 @@
-// Malformed command lines over every subcommand (docs/cli.md §6.1, §6.2): the built
-// binary must answer each with exit 2, exactly one stderr line "obsverify: error: ..." and an
-// empty stdout, or with a valid result (exit 0, or exit 1 for a run that failed numerically,
-// stdout a JSON object under --json, stderr notes only). The lines are generated
-// deterministically: every option with every value of its kind's pool, each option left without
-// its value, given twice and in the --opt=value form, unknown flags, and fixed-seed mixtures of
-// several malformed values. The commands run cheap (short horizons, one solver, a short log);
-// `map` a 2 x 2 map of short exact runs; `verify` and `reproduce` get a data folder that does not
-// exist, so that no line starts a full run whatever its option says.
+// Malformed command lines over every subcommand (docs/cli.md §6.1, §6.2): obsverify must answer
+// each with exit 2, exactly one stderr line "obsverify: error: ..." and an empty stdout, or with
+// a valid result (exit 0, or exit 1 for a run that failed numerically, stdout a JSON object under
+// --json, stderr notes only). The lines are generated deterministically: every option with every
+// value of its kind's pool, each option left without its value, given twice and in the
+// --opt=value form, unknown flags, and fixed-seed mixtures of several malformed values. The
+// commands run cheap (short horizons, one solver, a short log); `map` a 2 x 2 map of short exact
+// runs; `verify` and `reproduce` get a data folder that does not exist, so that no line starts a
+// full run whatever its option says. Every line runs in this process (cli::MainInProcess, in
+// shards); a deterministic sample also runs through the built binary, and a smaller one is
+// compared byte for byte between the two.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -25,6 +30,7 @@
 
 #include "api/loop_run.h"
 #include "models/parameter_table.h"
+#include "tests/cli_in_process.h"
 #include "tests/cli_run.h"
 
 namespace obsverify {
@@ -32,6 +38,7 @@ namespace {
 
 using test_support::CliRun;
 using test_support::RunCli;
+using test_support::RunCliInProcess;
 using test_support::TempPath;
 
 enum class Kind { kNumber, kInteger, kPair, kLadder, kText, kPath };
@@ -350,6 +357,9 @@ std::vector<Command> Commands(const std::string& synth_out, const std::string& s
 struct Generated {
   std::vector<std::string> args;
   bool must_refuse = false;
+  int command = -1;   // the index in Commands(); -1 for the whole lines
+  int kind = -1;      // the Kind of the option a pool value was given to; -1 for other lines
+  bool base = false;  // the command's cheap valid configuration itself
 };
 
 // The values of a kind's pool that are malformed in its syntax (docs/cli.md §6.1): refused
@@ -434,10 +444,12 @@ std::vector<Generated> Generate(const std::vector<Command>& commands) {
   std::mt19937_64 random(13);  // fixed seed: the same lines on every run and platform
   auto pick = [&random](std::size_t n) { return static_cast<std::size_t>(random() % n); };
   for (const Command& c : commands) {
+    const std::size_t first = lines.size();
     // Every option with every value of its pool, and in the --opt=value form.
     for (const Option& o : c.options) {
       for (const std::string& v : Pool(o.kind))
-        lines.push_back({Line(c, {{o.name, v}}), Malformed(o.kind, v)});
+        lines.push_back(
+            {Line(c, {{o.name, v}}), Malformed(o.kind, v), -1, static_cast<int>(o.kind)});
       std::vector<std::string> eq = Base(c);
       std::string assign = o.name;
       assign += '=';
@@ -466,7 +478,7 @@ std::vector<Generated> Generate(const std::vector<Command>& commands) {
       l.insert(l.end() - 1, u);
       lines.push_back({l, true});
     }
-    lines.push_back({Base(c), false});  // the base itself: a valid result
+    lines.push_back({Base(c), false, -1, -1, true});  // the base itself: a valid result
     // Mixtures: two or three options with syntactically bad values at once.
     if (c.options.size() >= 2) {
       for (int k = 0; k < 12; ++k) {
@@ -485,6 +497,8 @@ std::vector<Generated> Generate(const std::vector<Command>& commands) {
         lines.push_back({Line(c, set), malformed});
       }
     }
+    for (std::size_t i = first; i < lines.size(); ++i)
+      lines[i].command = static_cast<int>(&c - commands.data());
   }
   return lines;
 }
@@ -594,7 +608,7 @@ TEST(CliMalformed, TablesCoverEveryValueOptionOfEveryCommand) {
   int checked = 0;
   for (const Command& c : commands) {
     const std::string& sub = c.prefix.front();
-    const CliRun help = RunCli({sub, "--help"});
+    const CliRun help = RunCliInProcess({sub, "--help"});
     ASSERT_EQ(help.status, 0) << sub << ": " << help.err;
     std::istringstream lines(help.out);
     for (std::string line; std::getline(lines, line);) {
@@ -621,10 +635,9 @@ constexpr bool kSanitized = false;
 #endif
 
 // The children's environment. Under the sanitizers they skip LeakSanitizer's scan at exit,
-// which with the start-up is most of a child's time there (0.12 s against 0.08 s): these lines
-// check the command-line contract and, under ASan and UBSan, memory errors and undefined
-// behaviour, which stay on; leaks on these paths are for the other CLI tests, which run with
-// the leak check, and for the fuzzers.
+// which with the start-up is most of a child's time there (0.12 s against 0.08 s): the process
+// sample checks the process boundary and, under ASan and UBSan, memory errors and undefined
+// behaviour, which stay on; the in-process shards end with one leak scan over all their lines.
 std::vector<std::pair<std::string, std::string>> ChildEnvironment() {
   if (!kSanitized) return {};
   const char* set = std::getenv("ASAN_OPTIONS");
@@ -632,31 +645,30 @@ std::vector<std::pair<std::string, std::string>> ChildEnvironment() {
   return {{"ASAN_OPTIONS", before + (before.empty() ? "" : ":") + "detect_leaks=0"}};
 }
 
-TEST(CliMalformed, EveryLineKeepsTheContract) {
-  const std::string short_log = ShortLog();
-  const std::string synth_out = TempPath("synth.csv");
-  const std::string tiny_map = TinyMap();
-  const std::vector<Generated> all = Generate(Commands(synth_out, short_log, tiny_map));
-  EXPECT_GE(all.size(), 2000u);
-  // Under the sanitizers every third line runs (in generation order, which interleaves the
-  // commands, options and kinds of value): all 3949 took more than the test's 300 s there on a
-  // 2-core machine. The release build runs every line.
-  std::vector<Generated> lines;
-  for (std::size_t i = 0; i < all.size(); ++i)
-    if (!kSanitized || i % 3 == 0) lines.push_back(all[i]);
-  std::vector<CliRun> runs(lines.size());
-  std::atomic<std::size_t> next{0};
-  const auto env = ChildEnvironment();
-  // Three workers: the runs are mostly process start-up, so a little overlap pays on 2 cores.
-  std::vector<std::thread> workers;
-  for (const char* tag : {"w0", "w1", "w2"}) {
-    workers.emplace_back([&, tag] {
-      const std::string t = tag;
-      for (std::size_t i = next++; i < lines.size(); i = next++)
-        runs[i] = RunCli(lines[i].args, t, /*timeout_seconds=*/30, env);
-    });
+// The generated lines and the files they name, removed at the end of the test.
+class GeneratedLines {
+ public:
+  GeneratedLines()
+      : short_log_(ShortLog()),
+        synth_out_(TempPath("synth.csv")),
+        tiny_map_(TinyMap()),
+        lines_(Generate(Commands(synth_out_, short_log_, tiny_map_))) {}
+  ~GeneratedLines() {
+    for (const std::string* f : {&short_log_, &synth_out_, &tiny_map_}) std::filesystem::remove(*f);
   }
-  for (std::thread& t : workers) t.join();
+  GeneratedLines(const GeneratedLines&) = delete;
+  GeneratedLines& operator=(const GeneratedLines&) = delete;
+  const std::vector<Generated>& all() const { return lines_; }
+
+ private:
+  std::string short_log_, synth_out_, tiny_map_;
+  std::vector<Generated> lines_;
+};
+
+// Checks every run against the contract: a failure per violation (the first 25 in full), and a
+// summary line.
+void ExpectContract(const std::vector<Generated>& lines, const std::vector<CliRun>& runs,
+                    const std::string& where) {
   long violations = 0, exit2 = 0, results = 0, must_refuse = 0;
   for (std::size_t i = 0; i < lines.size(); ++i) {
     must_refuse += lines[i].must_refuse ? 1 : 0;
@@ -670,20 +682,166 @@ TEST(CliMalformed, EveryLineKeepsTheContract) {
       std::cout << "  also: " << v << ": " << Quoted(lines[i].args) << "\n";
       continue;
     }
-
-    ADD_FAILURE() << v << ": " << Quoted(lines[i].args) << "\n  exit " << runs[i].status
-                  << "\n  stderr: " << runs[i].err.substr(0, 300)
+    ADD_FAILURE() << where << ": " << v << ": " << Quoted(lines[i].args) << "\n  exit "
+                  << runs[i].status << "\n  stderr: " << runs[i].err.substr(0, 300)
                   << "\n  stdout: " << runs[i].out.substr(0, 200);
   }
-  std::cout << "malformed command lines: " << lines.size() << " run (" << must_refuse
-            << " that must be refused), " << exit2 << " refused (exit 2), " << results
-            << " valid results, " << violations << " contract violations\n";
-  RecordProperty("lines", static_cast<int>(lines.size()));
-  RecordProperty("violations", static_cast<int>(violations));
+  std::cout << "malformed command lines " << where << ": " << lines.size() << " run ("
+            << must_refuse << " that must be refused), " << exit2 << " refused (exit 2), "
+            << results << " valid results, " << violations << " contract violations\n";
+  ::testing::Test::RecordProperty("lines", static_cast<int>(lines.size()));
+  ::testing::Test::RecordProperty("violations", static_cast<int>(violations));
   EXPECT_EQ(violations, 0);
-  std::filesystem::remove(short_log);
-  std::filesystem::remove(synth_out);
-  std::filesystem::remove(tiny_map);
+}
+
+// The in-process lines are dealt over this many test cases, which ctest runs in parallel.
+constexpr int kShards = 4;
+
+class CliMalformedShard : public ::testing::TestWithParam<int> {};
+
+// Every generated line, in this process through cli::MainInProcess, one after another (the
+// standard streams are the process's): shard k takes the lines i with i % kShards == k.
+TEST_P(CliMalformedShard, EveryLineKeepsTheContractInProcess) {
+  const GeneratedLines generated;
+  EXPECT_GE(generated.all().size(), 2000u);
+  std::vector<Generated> lines;
+  for (std::size_t i = static_cast<std::size_t>(GetParam()); i < generated.all().size();
+       i += kShards)
+    lines.push_back(generated.all()[i]);
+  std::vector<CliRun> runs;
+  for (const Generated& l : lines) runs.push_back(RunCliInProcess(l.args));
+  ExpectContract(lines, runs, "in process, shard " + std::to_string(GetParam()));
+}
+
+INSTANTIATE_TEST_SUITE_P(CliMalformed, CliMalformedShard, ::testing::Range(0, kShards));
+
+// The lines that also go through the binary: every 40th (generation order interleaves the
+// commands, options and kinds of value), and for each command its first line and its valid
+// base, and for each kind of value the first line given a malformed and a well-formed one.
+std::vector<Generated> ProcessSample(const std::vector<Generated>& all) {
+  std::vector<bool> take(all.size(), false);
+  std::vector<int> seen_command;
+  std::vector<std::pair<int, bool>> seen_kind;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const Generated& g = all[i];
+    take[i] = i % 40 == 0 || g.base;
+    if (g.command >= 0 &&
+        std::find(seen_command.begin(), seen_command.end(), g.command) == seen_command.end()) {
+      seen_command.push_back(g.command);
+      take[i] = true;
+    }
+    const std::pair<int, bool> kind{g.kind, g.must_refuse};
+    if (g.kind >= 0 && std::find(seen_kind.begin(), seen_kind.end(), kind) == seen_kind.end()) {
+      seen_kind.push_back(kind);
+      take[i] = true;
+    }
+  }
+  std::vector<Generated> sample;
+  for (std::size_t i = 0; i < all.size(); ++i)
+    if (take[i]) sample.push_back(all[i]);
+  return sample;
+}
+
+// The sample through the real process boundary: exit status, both streams, nothing written at
+// exit.
+TEST(CliMalformed, SampleKeepsTheContractThroughTheBinary) {
+  const GeneratedLines generated;
+  const std::vector<Generated> lines = ProcessSample(generated.all());
+  EXPECT_GE(lines.size(), 100u);
+  std::vector<CliRun> runs(lines.size());
+  std::atomic<std::size_t> next{0};
+  const auto env = ChildEnvironment();
+  // Three workers: the runs are mostly process start-up, so a little overlap pays on 2 cores.
+  std::vector<std::thread> workers;
+  for (const char* tag : {"w0", "w1", "w2"}) {
+    workers.emplace_back([&, tag] {
+      const std::string t = tag;
+      for (std::size_t i = next++; i < lines.size(); i = next++)
+        runs[i] = RunCli(lines[i].args, t, /*timeout_seconds=*/30, env);
+    });
+  }
+  for (std::thread& t : workers) t.join();
+  ExpectContract(lines, runs, "through the binary");
+}
+
+// A workprecision result carries measured times (`median_seconds`), which no two runs share:
+// the byte comparison below masks their values, and only theirs.
+CliRun WithoutTimings(const Generated& g, CliRun r) {
+  if (g.args.empty() || g.args.front() != "workprecision") return r;
+  static const std::regex kTime(R"(("[a-z_]*seconds": )[^,\n]*)");
+  r.out = std::regex_replace(r.out, kTime, "$1(a time)");
+  return r;
+}
+
+std::string Difference(const char* what, const CliRun& a, const CliRun& b) {
+  if (a.status != b.status)
+    return std::string(what) + ": exit " + std::to_string(a.status) + " against " +
+           std::to_string(b.status);
+  if (a.out != b.out) return std::string(what) + ": stdout differs:\n" + a.out + "\n---\n" + b.out;
+  if (a.err != b.err) return std::string(what) + ": stderr differs:\n" + a.err + "\n---\n" + b.err;
+  return {};
+}
+
+// An in-process call depends on its line alone: each line of a sample (every command's first
+// line, a refusal, and its valid base with --json, every 97th line and the whole lines) runs in
+// process, then the whole sample again, so that each second call follows other commands, and
+// once through the binary; exit status, stdout and stderr must match byte for byte.
+TEST(CliMalformed, InProcessCallsMatchTheBinary) {
+  const GeneratedLines generated;
+  std::vector<Generated> sample;
+  std::vector<int> seen_command;
+  for (std::size_t i = 0; i < generated.all().size(); ++i) {
+    const Generated& g = generated.all()[i];
+    bool first = false;
+    if (g.command >= 0 &&
+        std::find(seen_command.begin(), seen_command.end(), g.command) == seen_command.end()) {
+      seen_command.push_back(g.command);
+      first = true;
+    }
+    if (first || g.command < 0 || g.base || i % 97 == 0) sample.push_back(g);
+  }
+  std::vector<CliRun> once, twice;
+  for (const Generated& g : sample) once.push_back(WithoutTimings(g, RunCliInProcess(g.args)));
+  for (const Generated& g : sample) twice.push_back(WithoutTimings(g, RunCliInProcess(g.args)));
+  long refused = 0, results = 0;
+  for (std::size_t i = 0; i < sample.size(); ++i) {
+    const CliRun binary = WithoutTimings(
+        sample[i], RunCli(sample[i].args, "binary", /*timeout_seconds=*/30, ChildEnvironment()));
+    (binary.status == 2 ? refused : results) += 1;
+    const std::string d = Difference("in process against the binary", once[i], binary);
+    const std::string d2 = Difference("a second call in process", twice[i], once[i]);
+    EXPECT_TRUE(d.empty()) << Quoted(sample[i].args) << "\n" << d;
+    EXPECT_TRUE(d2.empty()) << Quoted(sample[i].args) << "\n" << d2;
+  }
+  std::cout << "compared " << sample.size() << " lines: " << refused << " refused, " << results
+            << " results\n";
+  EXPECT_GE(refused, 20);
+  EXPECT_GE(results, 15);
+}
+
+// An in-process call starts from clean standard streams whatever the caller left in them: an
+// error flag (which would drop the output and end in an I/O error) and a changed format.
+TEST(CliMalformed, InProcessCallStartsFromCleanStreams) {
+  const std::vector<std::string> line = {"poles", "--kp", "1600", "--kv", "1100", "--json"};
+  const CliRun clean = RunCliInProcess(line);
+  ASSERT_EQ(clean.status, 0) << clean.err;
+  std::cout << std::hex << std::setprecision(2) << std::showpos;
+  std::cout.setstate(std::ios_base::failbit);
+  std::cerr.setstate(std::ios_base::failbit);
+  const CliRun after = RunCliInProcess(line);
+  const CliRun refused = RunCliInProcess({"poles", "--kp", "nan", "--json"});
+  const bool out_failed = std::cout.fail(), err_failed = std::cerr.fail();
+  const bool hex_kept = (std::cout.flags() & std::ios_base::hex) != 0;
+  std::cout.clear();
+  std::cerr.clear();
+  std::cout << std::dec << std::setprecision(6) << std::noshowpos;
+  EXPECT_EQ(Difference("after a failed, reformatted std::cout", after, clean), "");
+  EXPECT_EQ(refused.status, 2);
+  EXPECT_EQ(test_support::Lines(refused.err), 1) << refused.err;
+  // The caller's streams come back as they were, error flags aside.
+  EXPECT_FALSE(out_failed);
+  EXPECT_FALSE(err_failed);
+  EXPECT_TRUE(hex_kept);
 }
 
 }  // namespace
