@@ -1,8 +1,9 @@
 # The obsverify binary: argument parsing and printing only.
 add_library(obsverify_cli_lib cli_util.cc loop_options.cc simulate_command.cc poles_command.cc
   gains_command.cc study_command.cc converge_command.cc roundoff_command.cc model_roundoff.cc
-  verify_command.cc reproduce_command.cc workprecision_command.cc map_command.cc rig_commands.cc
-  parameter_options.cc model_options.cc models_command.cc)
+  verify_command.cc reproduce_command.cc workprecision_command.cc map_command.cc rig_synth_command.cc
+  identify_command.cc replay_command.cc rig_common.cc parameter_options.cc model_options.cc
+  models_command.cc)
 obsverify_layer(obsverify_cli_lib cli)
 target_link_libraries(obsverify_cli_lib PUBLIC obsverify_api fmt::fmt CLI11::CLI11
                                                nlohmann_json::nlohmann_json)

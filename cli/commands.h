@@ -24,7 +24,7 @@ void RegisterMap(CLI::App& app, Action* action);
 // prints, the tables of docs/parameters.md.
 void RegisterModels(CLI::App& app, Action* action);
 std::string ModelsMarkdown();
-// Rig logs (cli/rig_commands.cc).
+// Rig logs (cli/rig_synth_command.cc, cli/identify_command.cc, cli/replay_command.cc).
 void RegisterRigSynth(CLI::App& app, Action* action);
 void RegisterIdentify(CLI::App& app, Action* action);
 void RegisterReplay(CLI::App& app, Action* action);

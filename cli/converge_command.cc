@@ -115,17 +115,62 @@ void RefuseSolverAsReference(const std::string& reference) {
         "solver is --reference-solver");
 }
 
+struct ConvergeArgs : LoopArgs {
+  std::string dts = "1e-3,5e-4,2.5e-4,1.25e-4";
+  std::string reference_solver = "cvode-bdf";
+  ModelArgs model;
+  int threads = 0;
+  bool json = false;
+};
+
+// The ladder of either kind (ConvergenceOptions, ModelConvergenceOptions) from the flags.
+template <typename LadderOptions>
+LadderOptions LadderFromArgs(const ConvergeArgs& a) {
+  LadderOptions o;
+  o.dts = ParseNumbers("--dts", a.dts);
+  o.reference_solver = a.reference_solver == "none" ? "" : a.reference_solver;
+  o.threads = a.threads;
+  return o;
+}
+
+int RunModelConverge(const CLI::App& sub, const ConvergeArgs& a, Notes* notes) {
+  static constexpr std::string_view kFlags[] = {"--dts", "--reference", "--reference-solver",
+                                                "--threads", "--json"};
+  const ModelRun run = BuildModelRun(sub, a.model, kFlags, notes, false);
+  const auto mo = LadderFromArgs<ModelConvergenceOptions>(a);
+  std::string error;
+  if (!ValidateModelConvergence(*run.config, run.options, mo, &error))
+    throw UsageError(InLoopFlagWords(InModelFlagWords(run.config->model(), error), true));
+  const ModelConvergenceReport r = RunModelConvergence(*run.config, run.options, mo);
+  if (a.json) {
+    PrintJson(ModelConvergenceJson(r));
+  } else {
+    fmt::print("{}", ModelConvergenceText(r));
+  }
+  return 0;
+}
+
+int RunPendulumConverge(const CLI::App& sub, const ConvergeArgs& a, Notes* notes) {
+  RequirePendulumOptions(sub, a.model);
+  LoopArgs loop = a;
+  auto [config, options] = BuildLoop(loop, notes, /*require_step=*/false);
+  const auto co = LadderFromArgs<ConvergenceOptions>(a);
+  std::string error;
+  if (!ValidateConvergence(config, options, co, &error))
+    throw UsageError(InLoopFlagWords(error, /*ladder=*/true));
+  const ConvergenceReport r = RunConvergence(config, options, co);
+  if (a.json) {
+    PrintJson(ConvergenceJson(r));
+  } else {
+    fmt::print("{}", ConvergenceText(r));
+  }
+  return 0;
+}
+
 }  // namespace
 
 void RegisterConverge(CLI::App& app, Action* action) {
-  struct Args : LoopArgs {
-    std::string dts = "1e-3,5e-4,2.5e-4,1.25e-4";
-    std::string reference_solver = "cvode-bdf";
-    ModelArgs model;
-    int threads = 0;
-    bool json = false;
-  };
-  auto args = std::make_shared<Args>();
+  auto args = std::make_shared<ConvergeArgs>();
   CLI::App* sub = app.add_subcommand(
       "converge", "Step convergence of one configuration: order, Richardson, GCI, reference");
   AddLoopOptions(sub, args.get(), /*with_dt=*/false);
@@ -141,42 +186,8 @@ void RegisterConverge(CLI::App& app, Action* action) {
           it != args->parameters.by_flag.end() && it->second)
         RefuseSolverAsReference(*it->second);
       if (args->threads < 0) throw UsageError("--threads must be >= 0");
-      if (!IsPendulumRun(args->model)) {
-        static constexpr std::string_view kFlags[] = {"--dts", "--reference", "--reference-solver",
-                                                      "--threads", "--json"};
-        const ModelRun run = BuildModelRun(*sub, args->model, kFlags, notes, false);
-        ModelConvergenceOptions mo;
-        mo.dts = ParseNumbers("--dts", args->dts);
-        mo.reference_solver = args->reference_solver == "none" ? "" : args->reference_solver;
-        mo.threads = args->threads;
-        std::string error;
-        if (!ValidateModelConvergence(*run.config, run.options, mo, &error))
-          throw UsageError(InLoopFlagWords(InModelFlagWords(run.config->model(), error), true));
-        const ModelConvergenceReport r = RunModelConvergence(*run.config, run.options, mo);
-        if (args->json) {
-          PrintJson(ModelConvergenceJson(r));
-        } else {
-          fmt::print("{}", ModelConvergenceText(r));
-        }
-        return 0;
-      }
-      RequirePendulumOptions(*sub, args->model);
-      LoopArgs loop = *args;
-      auto [config, options] = BuildLoop(loop, notes, /*require_step=*/false);
-      ConvergenceOptions co;
-      co.dts = ParseNumbers("--dts", args->dts);
-      co.reference_solver = args->reference_solver == "none" ? "" : args->reference_solver;
-      co.threads = args->threads;
-      std::string error;
-      if (!ValidateConvergence(config, options, co, &error))
-        throw UsageError(InLoopFlagWords(error, /*ladder=*/true));
-      const ConvergenceReport r = RunConvergence(config, options, co);
-      if (args->json) {
-        PrintJson(ConvergenceJson(r));
-      } else {
-        fmt::print("{}", ConvergenceText(r));
-      }
-      return 0;
+      if (!IsPendulumRun(args->model)) return RunModelConverge(*sub, *args, notes);
+      return RunPendulumConverge(*sub, *args, notes);
     });
   });
 }

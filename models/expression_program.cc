@@ -1,8 +1,10 @@
 #include "models/expression_program.h"
 
 #include <cmath>
+#include <optional>
 
 #include "models/expression_opcode.h"
+#include "models/model_enum_names.h"
 
 namespace obsverify {
 namespace {
@@ -207,20 +209,13 @@ void Derivative(const Instruction& in, const double* s, const SwitchHold* hold, 
 
 }  // namespace
 
-std::string_view RealisationName(ExpressionRealisation r) {
-  return r == ExpressionRealisation::kFma ? "fma" : "plain";
-}
+std::string_view RealisationName(ExpressionRealisation r) { return NameOf(kRealisationNames, r); }
 
 bool ParseRealisation(std::string_view word, ExpressionRealisation* r) {
   if (r == nullptr) return false;
-  if (word == "plain") {
-    *r = ExpressionRealisation::kPlain;
-  } else if (word == "fma") {
-    *r = ExpressionRealisation::kFma;
-  } else {
-    return false;
-  }
-  return true;
+  const std::optional<ExpressionRealisation> parsed = FromName(kRealisationNames, word);
+  if (parsed) *r = *parsed;
+  return parsed.has_value();
 }
 
 int ExpressionProgram::instruction_count(ExpressionRealisation r) const {

@@ -2,6 +2,8 @@
 
 #include <string_view>
 
+#include "models/model_enum_names.h"
+
 namespace obsverify {
 namespace {
 
@@ -24,21 +26,7 @@ std::string Code(std::string_view text, std::string_view prefix = "") {
 
 }  // namespace
 
-std::string_view ParameterTypeName(ParameterType type) {
-  switch (type) {
-    case ParameterType::kReal:
-      return "real";
-    case ParameterType::kInteger:
-      return "integer";
-    case ParameterType::kBool:
-      return "bool";
-    case ParameterType::kChoice:
-      return "choice";
-    case ParameterType::kPair:
-      return "pair";
-  }
-  return "";
-}
+std::string_view ParameterTypeName(ParameterType type) { return NameOf(kParameterTypeNames, type); }
 
 std::string ParameterTableMarkdown(std::span<const ParameterRow> rows) {
   std::string out =

@@ -509,42 +509,6 @@ int LargestEnsemble(const ReportContext& ctx) {
   return static_cast<int>(n);
 }
 
-}  // namespace
-
-std::vector<const StudyResults*> ReportOrder(const StudySet& set) {
-  std::vector<const StudyResults*> out;
-  for (const StudyResults& s : set.results()) out.push_back(&s);
-  std::stable_sort(out.begin(), out.end(), [](const StudyResults* a, const StudyResults* b) {
-    const auto key = [](const StudyResults* s) {
-      return s->study->order ? std::pair{0, *s->study->order} : std::pair{1, 0};
-    };
-    return key(a) < key(b);
-  });
-  return out;
-}
-
-void CheckSpectrumClaims(const Verification& v) {
-  for (const Study& s : v.studies())
-    for (const SpectrumSpec& sp : s.spectra)
-      for (const auto& [trace, bands] : sp.claims)
-        for (const auto& [band, id] : bands)
-          if (FindClaim(v, id) == nullptr)
-            throw DataFileError(s.path + ": spectrum '" + sp.id + "': claims." + trace + "." +
-                                band + ": no claim '" + id + "' in claims.toml");
-}
-
-void AddPlot(ReportContext& ctx, const Plot& plot, const std::string& caption) {
-  const std::string err = RenderPlot(plot, ctx.plots_dir.string());
-  if (err.empty()) {
-    ctx.doc.Figure("plots/" + plot.file + ".svg", caption);
-  } else {
-    ++ctx.plots_failed;
-    ctx.doc.Paragraph("Plot " + plot.file + " not rendered: " + err);
-  }
-}
-
-namespace {
-
 // The tolerance rule and where the verdicts come from: the part of the intro every project
 // shares.
 constexpr std::string_view kToleranceRule =
@@ -569,54 +533,6 @@ void PaperNotes(ReportContext& ctx) {
       "realisations.",
       LargestEnsemble(ctx)));
 }
-
-}  // namespace
-
-bool IsPaperReport(const Verification& v) { return v.header().title.empty(); }
-
-std::string ReportTitle(const Verification& v) {
-  return IsPaperReport(v) ? "obsverify: the paper's tables recomputed"
-                          : "obsverify: " + v.header().title;
-}
-
-void IntroSection(ReportContext& ctx) {
-  const VerificationSummary sum = ctx.verification->Summary();
-  const bool paper = IsPaperReport(*ctx.verification);
-  if (paper) {
-    ctx.doc.Paragraph(fmt::format(
-        "Re-computation of every table of \"A Fair Comparison of Sliding-Mode and "
-        "Immersion-and-Invariance Observers\" with obsverify: the published value beside ours, "
-        "the deviation, and {} Explicit Euler throughout unless a section says otherwise. {}",
-        kToleranceRule, kMeasured));
-  } else {
-    const std::string& description = ctx.verification->header().description;
-    if (!description.empty()) ctx.doc.Paragraph(description);
-    ctx.doc.Paragraph(
-        fmt::format("Every claim's published value beside ours, the deviation, and {} {}",
-                    kToleranceRule, kMeasured));
-  }
-  ctx.doc.Heading(2, "Summary", "summary");
-  ctx.doc.Dashboard(MakeDashboard(*ctx.verification));
-  // The counts in words: what report.md and a screen reader give.
-  ctx.doc.Paragraph(fmt::format(
-      "{} claims: {} reproduced, {} reproduced-generic (the exact run sits on an invariant; the "
-      "value that survives round-off matches), {} realisation (one mode of a round-off "
-      "ensemble, or inside a chaotic spread), {} differ, {} not checkable here. {} claims do "
-      "not give the verdict we expected (marked in the claims table).",
-      sum.total, sum.reproduced, sum.reproduced_generic, sum.realisation, sum.differs,
-      sum.not_checkable, sum.unexpected));
-  if (paper) PaperNotes(ctx);
-}
-
-void StudySections(ReportContext& ctx) {
-  const ClaimsByReference claims = IndexClaims(ctx.verification->claims());  // once, for all
-  for (const StudyResults* s : ctx.studies)
-    if (!s->runs.empty() || !s->derived.empty() || !s->rig_runs.empty() ||
-        HasModelEntries(*s->study))
-      StudySection(ctx, *s, claims);
-}
-
-namespace {
 
 // The singular point against the generic plateau: a figure of the run with one initial value
 // kicked by each size of its kick_sweep, the exact run and the paper as lines.
@@ -710,7 +626,191 @@ void RoundoffFigures(ReportContext& ctx) {
   }
 }
 
+double SweepParameter(const StudyRun& run, const std::string& x) {
+  if (x == "dt") return run.options.dt;
+  if (x == "kp") return run.config.gains.kp;
+  if (x == "kv") return run.config.gains.kv;
+  if (x == "L") return run.config.L;
+  return run.config.nu;  // "nu": the parser admits no other name
+}
+
+std::optional<double> SweepMetric(const StudyResults& s, const std::string& id,
+                                  const std::string& y) {
+  for (std::size_t i = 0; i < s.study->runs.size(); ++i)
+    if (s.study->runs[i].id == id) return s.runs[i].Metric(y, nullptr);
+  return std::nullopt;
+}
+
+// A value a log axis cannot show (a sup that is exactly 0, for instance) is left out, and the
+// caption says how many were.
+void SweepPlotSection(ReportContext& ctx, const StudyResults& s, const SweepPlotSpec& sp) {
+  SectionHeading(ctx, sp.section);
+  if (!sp.description.empty()) ctx.doc.Paragraph(sp.description);
+  Plot p;
+  p.file = sp.id;
+  p.title = sp.title;
+  p.xlabel = sp.xlabel.empty() ? sp.x : sp.xlabel;
+  p.ylabel = sp.ylabel.empty() ? sp.y : sp.ylabel;
+  p.logx = sp.logx;
+  p.logy = sp.logy;
+  int left_out = 0;
+  double lo = 0, hi = 0;
+  for (std::size_t i = 0; i < sp.series.size(); ++i) {
+    PlotSeries ps;
+    ps.title = sp.labels.empty() ? s.study->FindRun(sp.series[i].front())->label : sp.labels[i];
+    ps.style = "linespoints";
+    for (const std::string& id : sp.series[i]) {
+      const double x = SweepParameter(*s.study->FindRun(id), sp.x);
+      const std::optional<double> y = SweepMetric(s, id, sp.y);
+      if (!y || !std::isfinite(*y) || (sp.logy && !(*y > 0)) || (sp.logx && !(x > 0))) {
+        ++left_out;
+        continue;
+      }
+      lo = (lo == 0 && hi == 0) ? x : std::min(lo, x);
+      hi = std::max(hi, x);
+      ps.x.push_back(x);
+      ps.y.push_back(*y);
+    }
+    if (!ps.x.empty()) p.series.push_back(std::move(ps));  // gnuplot refuses an empty series
+  }
+  if (!sp.reference.empty()) {
+    const std::optional<double> y = SweepMetric(s, sp.reference, sp.y);
+    if (y && std::isfinite(*y) && (!sp.logy || *y > 0) && hi > 0) {
+      PlotSeries ref;
+      ref.title = s.study->FindRun(sp.reference)->label;
+      ref.x = {lo, hi};
+      ref.y = {*y, *y};
+      ref.style = "lines dashtype 2 linecolor rgb 'black'";
+      p.series.push_back(std::move(ref));
+    }
+  }
+  std::string caption = sp.caption;
+  if (left_out > 0)
+    caption += (caption.empty() ? "" : " ") + std::to_string(left_out) +
+               " point(s) not shown: no value, or not positive on a log axis.";
+  AddPlot(ctx, p, caption);
+}
+
+// The claims a [[spectrum]] names -> the link to the spectrum's section, where their figures
+// are shown beside the bands.
+std::map<std::string, std::string> SpectrumClaimLinks(const ReportContext& ctx) {
+  std::map<std::string, std::string> out;
+  for (const Study& s : ctx.verification->studies())
+    for (const SpectrumSpec& sp : s.spectra) {
+      const auto& blocks = ctx.doc.blocks();
+      const auto h = std::find_if(blocks.begin(), blocks.end(), [&](const ReportBlock& b) {
+        return b.kind == ReportBlock::Kind::kHeading && !sp.section.empty() && b.text == sp.section;
+      });
+      if (h == blocks.end()) continue;
+      for (const auto& [trace, bands] : sp.claims)
+        for (const auto& [band, id] : bands) out.emplace(id, "#" + h->id);
+    }
+  return out;
+}
+
+// Each claim's link back to the section that shows or computes it (ClaimBackLink), a claim of
+// a spectrum to the spectrum's; else the link of the claim its expression reads first.
+std::map<std::string, std::string> BackLinks(const ReportContext& ctx, bool paper) {
+  std::map<std::string, std::string> out = SpectrumClaimLinks(ctx);
+  for (const Claim& c : ctx.verification->claims())
+    if (std::string link = ClaimBackLink(c, ctx.study_anchors, paper); !link.empty())
+      out.emplace(c.id, std::move(link));
+  for (const Claim& c : ctx.verification->claims())
+    if (const auto it = out.find(FirstClaimOf(c.measure)); !out.contains(c.id) && it != out.end())
+      out.emplace(c.id, it->second);
+  return out;
+}
+
+// A claim row's anchor, its filter values and the link from its `where` back to its section.
+ReportRowMeta ClaimRowMeta(const ClaimResult& r, const std::map<std::string, std::string>& back,
+                           bool paper) {
+  const Claim& c = *r.claim;
+  ReportRowMeta meta;
+  meta.id = "claim-" + c.id;
+  meta.data = {{"verdict", std::string(VerdictName(r.judgement.verdict))},
+               {"section", ClaimSection(c.where, paper)},
+               {"expected", r.unexpected() ? "unexpected" : "expected"}};
+  if (const auto it = back.find(c.id); it != back.end()) meta.links.push_back({1, it->second});
+  return meta;
+}
+
 }  // namespace
+
+std::vector<const StudyResults*> ReportOrder(const StudySet& set) {
+  std::vector<const StudyResults*> out;
+  for (const StudyResults& s : set.results()) out.push_back(&s);
+  std::stable_sort(out.begin(), out.end(), [](const StudyResults* a, const StudyResults* b) {
+    const auto key = [](const StudyResults* s) {
+      return s->study->order ? std::pair{0, *s->study->order} : std::pair{1, 0};
+    };
+    return key(a) < key(b);
+  });
+  return out;
+}
+
+void CheckSpectrumClaims(const Verification& v) {
+  for (const Study& s : v.studies())
+    for (const SpectrumSpec& sp : s.spectra)
+      for (const auto& [trace, bands] : sp.claims)
+        for (const auto& [band, id] : bands)
+          if (FindClaim(v, id) == nullptr)
+            throw DataFileError(s.path + ": spectrum '" + sp.id + "': claims." + trace + "." +
+                                band + ": no claim '" + id + "' in claims.toml");
+}
+
+void AddPlot(ReportContext& ctx, const Plot& plot, const std::string& caption) {
+  const std::string err = RenderPlot(plot, ctx.plots_dir.string());
+  if (err.empty()) {
+    ctx.doc.Figure("plots/" + plot.file + ".svg", caption);
+  } else {
+    ++ctx.plots_failed;
+    ctx.doc.Paragraph("Plot " + plot.file + " not rendered: " + err);
+  }
+}
+
+bool IsPaperReport(const Verification& v) { return v.header().title.empty(); }
+
+std::string ReportTitle(const Verification& v) {
+  return IsPaperReport(v) ? "obsverify: the paper's tables recomputed"
+                          : "obsverify: " + v.header().title;
+}
+
+void IntroSection(ReportContext& ctx) {
+  const VerificationSummary sum = ctx.verification->Summary();
+  const bool paper = IsPaperReport(*ctx.verification);
+  if (paper) {
+    ctx.doc.Paragraph(fmt::format(
+        "Re-computation of every table of \"A Fair Comparison of Sliding-Mode and "
+        "Immersion-and-Invariance Observers\" with obsverify: the published value beside ours, "
+        "the deviation, and {} Explicit Euler throughout unless a section says otherwise. {}",
+        kToleranceRule, kMeasured));
+  } else {
+    const std::string& description = ctx.verification->header().description;
+    if (!description.empty()) ctx.doc.Paragraph(description);
+    ctx.doc.Paragraph(
+        fmt::format("Every claim's published value beside ours, the deviation, and {} {}",
+                    kToleranceRule, kMeasured));
+  }
+  ctx.doc.Heading(2, "Summary", "summary");
+  ctx.doc.Dashboard(MakeDashboard(*ctx.verification));
+  // The counts in words: what report.md and a screen reader give.
+  ctx.doc.Paragraph(fmt::format(
+      "{} claims: {} reproduced, {} reproduced-generic (the exact run sits on an invariant; the "
+      "value that survives round-off matches), {} realisation (one mode of a round-off "
+      "ensemble, or inside a chaotic spread), {} differ, {} not checkable here. {} claims do "
+      "not give the verdict we expected (marked in the claims table).",
+      sum.total, sum.reproduced, sum.reproduced_generic, sum.realisation, sum.differs,
+      sum.not_checkable, sum.unexpected));
+  if (paper) PaperNotes(ctx);
+}
+
+void StudySections(ReportContext& ctx) {
+  const ClaimsByReference claims = IndexClaims(ctx.verification->claims());  // once, for all
+  for (const StudyResults* s : ctx.studies)
+    if (!s->runs.empty() || !s->derived.empty() || !s->rig_runs.empty() ||
+        HasModelEntries(*s->study))
+      StudySection(ctx, *s, claims);
+}
 
 void RoundoffSection(ReportContext& ctx) {
   ReportTable full, t;
@@ -783,75 +883,6 @@ void FigureSections(ReportContext& ctx) {
     for (const FigureSpec& f : s->study->figures) FigureSection(ctx, *s, f);
 }
 
-namespace {
-
-double SweepParameter(const StudyRun& run, const std::string& x) {
-  if (x == "dt") return run.options.dt;
-  if (x == "kp") return run.config.gains.kp;
-  if (x == "kv") return run.config.gains.kv;
-  if (x == "L") return run.config.L;
-  return run.config.nu;  // "nu": the parser admits no other name
-}
-
-std::optional<double> SweepMetric(const StudyResults& s, const std::string& id,
-                                  const std::string& y) {
-  for (std::size_t i = 0; i < s.study->runs.size(); ++i)
-    if (s.study->runs[i].id == id) return s.runs[i].Metric(y, nullptr);
-  return std::nullopt;
-}
-
-// A value a log axis cannot show (a sup that is exactly 0, for instance) is left out, and the
-// caption says how many were.
-void SweepPlotSection(ReportContext& ctx, const StudyResults& s, const SweepPlotSpec& sp) {
-  SectionHeading(ctx, sp.section);
-  if (!sp.description.empty()) ctx.doc.Paragraph(sp.description);
-  Plot p;
-  p.file = sp.id;
-  p.title = sp.title;
-  p.xlabel = sp.xlabel.empty() ? sp.x : sp.xlabel;
-  p.ylabel = sp.ylabel.empty() ? sp.y : sp.ylabel;
-  p.logx = sp.logx;
-  p.logy = sp.logy;
-  int left_out = 0;
-  double lo = 0, hi = 0;
-  for (std::size_t i = 0; i < sp.series.size(); ++i) {
-    PlotSeries ps;
-    ps.title = sp.labels.empty() ? s.study->FindRun(sp.series[i].front())->label : sp.labels[i];
-    ps.style = "linespoints";
-    for (const std::string& id : sp.series[i]) {
-      const double x = SweepParameter(*s.study->FindRun(id), sp.x);
-      const std::optional<double> y = SweepMetric(s, id, sp.y);
-      if (!y || !std::isfinite(*y) || (sp.logy && !(*y > 0)) || (sp.logx && !(x > 0))) {
-        ++left_out;
-        continue;
-      }
-      lo = (lo == 0 && hi == 0) ? x : std::min(lo, x);
-      hi = std::max(hi, x);
-      ps.x.push_back(x);
-      ps.y.push_back(*y);
-    }
-    if (!ps.x.empty()) p.series.push_back(std::move(ps));  // gnuplot refuses an empty series
-  }
-  if (!sp.reference.empty()) {
-    const std::optional<double> y = SweepMetric(s, sp.reference, sp.y);
-    if (y && std::isfinite(*y) && (!sp.logy || *y > 0) && hi > 0) {
-      PlotSeries ref;
-      ref.title = s.study->FindRun(sp.reference)->label;
-      ref.x = {lo, hi};
-      ref.y = {*y, *y};
-      ref.style = "lines dashtype 2 linecolor rgb 'black'";
-      p.series.push_back(std::move(ref));
-    }
-  }
-  std::string caption = sp.caption;
-  if (left_out > 0)
-    caption += (caption.empty() ? "" : " ") + std::to_string(left_out) +
-               " point(s) not shown: no value, or not positive on a log axis.";
-  AddPlot(ctx, p, caption);
-}
-
-}  // namespace
-
 void SweepPlotSections(ReportContext& ctx) {
   for (const StudyResults* s : ctx.studies)
     for (const SweepPlotSpec& sp : s->study->sweep_plots) SweepPlotSection(ctx, *s, sp);
@@ -873,53 +904,6 @@ void HardwareSection(ReportContext& ctx) {
       "in the hardware arithmetic table, and the 'Tables 7 and 8' section shows the same "
       "protocol on synthesised rig runs, labelled as such, for orientation only.");
 }
-
-namespace {
-
-// The claims a [[spectrum]] names -> the link to the spectrum's section, where their figures
-// are shown beside the bands.
-std::map<std::string, std::string> SpectrumClaimLinks(const ReportContext& ctx) {
-  std::map<std::string, std::string> out;
-  for (const Study& s : ctx.verification->studies())
-    for (const SpectrumSpec& sp : s.spectra) {
-      const auto& blocks = ctx.doc.blocks();
-      const auto h = std::find_if(blocks.begin(), blocks.end(), [&](const ReportBlock& b) {
-        return b.kind == ReportBlock::Kind::kHeading && !sp.section.empty() && b.text == sp.section;
-      });
-      if (h == blocks.end()) continue;
-      for (const auto& [trace, bands] : sp.claims)
-        for (const auto& [band, id] : bands) out.emplace(id, "#" + h->id);
-    }
-  return out;
-}
-
-// Each claim's link back to the section that shows or computes it (ClaimBackLink), a claim of
-// a spectrum to the spectrum's; else the link of the claim its expression reads first.
-std::map<std::string, std::string> BackLinks(const ReportContext& ctx, bool paper) {
-  std::map<std::string, std::string> out = SpectrumClaimLinks(ctx);
-  for (const Claim& c : ctx.verification->claims())
-    if (std::string link = ClaimBackLink(c, ctx.study_anchors, paper); !link.empty())
-      out.emplace(c.id, std::move(link));
-  for (const Claim& c : ctx.verification->claims())
-    if (const auto it = out.find(FirstClaimOf(c.measure)); !out.contains(c.id) && it != out.end())
-      out.emplace(c.id, it->second);
-  return out;
-}
-
-// A claim row's anchor, its filter values and the link from its `where` back to its section.
-ReportRowMeta ClaimRowMeta(const ClaimResult& r, const std::map<std::string, std::string>& back,
-                           bool paper) {
-  const Claim& c = *r.claim;
-  ReportRowMeta meta;
-  meta.id = "claim-" + c.id;
-  meta.data = {{"verdict", std::string(VerdictName(r.judgement.verdict))},
-               {"section", ClaimSection(c.where, paper)},
-               {"expected", r.unexpected() ? "unexpected" : "expected"}};
-  if (const auto it = back.find(c.id); it != back.end()) meta.links.push_back({1, it->second});
-  return meta;
-}
-
-}  // namespace
 
 void ClaimsSection(ReportContext& ctx) {
   ReportTable t;

@@ -99,22 +99,18 @@ bool ValidateConvergence(const LoopConfig& config, const SimulationOptions& base
   return true;
 }
 
-ConvergenceReport RunConvergence(const LoopConfig& config, const SimulationOptions& base,
-                                 const ConvergenceOptions& options) {
-  ConvergenceReport rep;
-  rep.config = config;
-  rep.options = base;
-  std::vector<double> dts = options.dts;
-  std::sort(dts.begin(), dts.end(), std::greater<>());
-  rep.rows.resize(dts.size());
-  for (std::size_t i = 0; i < dts.size(); ++i) rep.rows[i].h = dts[i];
+namespace {
 
-  rep.reference.solver = options.reference_solver;
+// Runs every ladder step and, when the reference solver is built, the reference.
+void RunLadder(const LoopConfig& config, const SimulationOptions& base,
+               const ConvergenceOptions& options, const std::vector<double>& dts,
+               ConvergenceReport* rep) {
+  rep->reference.solver = options.reference_solver;
   const bool want_reference = !options.reference_solver.empty();
   if (want_reference && FindSolver(options.reference_solver) == nullptr) {
-    rep.reference.note = "reference solver '" + options.reference_solver +
-                         "' not available in this build; no distance to a continuous-time "
-                         "reference";
+    rep->reference.note = "reference solver '" + options.reference_solver +
+                          "' not available in this build; no distance to a continuous-time "
+                          "reference";
   }
   const bool run_reference = want_reference && FindSolver(options.reference_solver) != nullptr;
   const long n = static_cast<long>(dts.size()) + (run_reference ? 1 : 0);
@@ -122,7 +118,7 @@ ConvergenceReport RunConvergence(const LoopConfig& config, const SimulationOptio
     SimulationOptions o = base;
     if (i < static_cast<long>(dts.size())) {
       o.dt = dts[i];
-      rep.rows[i].result = Simulate(config, o);
+      rep->rows[i].result = Simulate(config, o);
     } else {
       o.solver = options.reference_solver;
       // The reference is the continuous-time solution in the pinned arithmetic; a realisation
@@ -135,51 +131,74 @@ ConvergenceReport RunConvergence(const LoopConfig& config, const SimulationOptio
       // layer, so it integrates the same right-hand side the ladder converges to.
       LoopConfig c = config;
       if (std::isnan(c.layer_h)) c.layer_h = dts.back();
-      rep.reference.result = Simulate(c, o);
+      rep->reference.result = Simulate(c, o);
     }
   };
   ParallelFor(n, options.threads, job, {}, options.stop);
   if (run_reference) {
-    rep.reference.available = rep.reference.result.ok();
-    rep.reference.note = rep.reference.result.message;
+    rep->reference.available = rep->reference.result.ok();
+    rep->reference.note = rep->reference.result.message;
   }
+}
 
-  for (std::size_t i = 0; i < rep.rows.size(); ++i) {
-    ConvergenceRow& row = rep.rows[i];
+// Each row's change from the coarser row, its observed order and its distance to the reference.
+void CompareRows(ConvergenceReport* rep) {
+  for (std::size_t i = 0; i < rep->rows.size(); ++i) {
+    ConvergenceRow& row = rep->rows[i];
     if (!row.result.ok()) continue;
     for (int m = 0; m < 3; ++m) {
       const double f = MetricValue(row.result.metrics, m);
-      if (i >= 1 && rep.rows[i - 1].result.ok())
-        row.change[m] = f - MetricValue(rep.rows[i - 1].result.metrics, m);
-      if (i >= 2 && rep.rows[i - 1].result.ok() && rep.rows[i - 2].result.ok()) {
+      if (i >= 1 && rep->rows[i - 1].result.ok())
+        row.change[m] = f - MetricValue(rep->rows[i - 1].result.metrics, m);
+      if (i >= 2 && rep->rows[i - 1].result.ok() && rep->rows[i - 2].result.ok()) {
         const OrderEstimate o =
-            ObservedOrder(f, MetricValue(rep.rows[i - 1].result.metrics, m),
-                          MetricValue(rep.rows[i - 2].result.metrics, m), rep.rows[i - 1].h / row.h,
-                          rep.rows[i - 2].h / rep.rows[i - 1].h);
+            ObservedOrder(f, MetricValue(rep->rows[i - 1].result.metrics, m),
+                          MetricValue(rep->rows[i - 2].result.metrics, m),
+                          rep->rows[i - 1].h / row.h, rep->rows[i - 2].h / rep->rows[i - 1].h);
         row.order[m] = o.p;
       }
-      if (rep.reference.available) {
-        const double ref = MetricValue(rep.reference.result.metrics, m);
+      if (rep->reference.available) {
+        const double ref = MetricValue(rep->reference.result.metrics, m);
         row.reference_distance[m] = (f - ref) / std::abs(ref);
       }
     }
   }
-  const std::size_t k = rep.rows.size();
+}
+
+// Each metric's three-grid estimate from the three finest steps.
+void EstimateMetrics(double safety_factor, ConvergenceReport* rep) {
+  const std::size_t k = rep->rows.size();
   for (int m = 0; m < 3; ++m) {
-    MetricConvergence& mc = rep.metrics[m];
+    MetricConvergence& mc = rep->metrics[m];
     if (k < 3) {
       mc.order.note = "needs three or more steps";
       continue;
     }
-    const ConvergenceRow &r1 = rep.rows[k - 1], &r2 = rep.rows[k - 2], &r3 = rep.rows[k - 3];
+    const ConvergenceRow &r1 = rep->rows[k - 1], &r2 = rep->rows[k - 2], &r3 = rep->rows[k - 3];
     if (!(r1.result.ok() && r2.result.ok() && r3.result.ok())) {
       mc.order.note = "a run of the three finest steps did not complete";
       continue;
     }
     const double f1 = MetricValue(r1.result.metrics, m), f2 = MetricValue(r2.result.metrics, m),
                  f3 = MetricValue(r3.result.metrics, m);
-    mc = ThreeGridConvergence(f1, f2, f3, r2.h / r1.h, r3.h / r2.h, options.safety_factor);
+    mc = ThreeGridConvergence(f1, f2, f3, r2.h / r1.h, r3.h / r2.h, safety_factor);
   }
+}
+
+}  // namespace
+
+ConvergenceReport RunConvergence(const LoopConfig& config, const SimulationOptions& base,
+                                 const ConvergenceOptions& options) {
+  ConvergenceReport rep;
+  rep.config = config;
+  rep.options = base;
+  std::vector<double> dts = options.dts;
+  std::sort(dts.begin(), dts.end(), std::greater<>());
+  rep.rows.resize(dts.size());
+  for (std::size_t i = 0; i < dts.size(); ++i) rep.rows[i].h = dts[i];
+  RunLadder(config, base, options, dts, &rep);
+  CompareRows(&rep);
+  EstimateMetrics(options.safety_factor, &rep);
   return rep;
 }
 

@@ -155,27 +155,13 @@ std::vector<double> Logspace(double lo, double hi, int n) {
   return v;
 }
 
-std::optional<MapPoints> ParseMapPoints(std::string_view s) {
-  if (s == "exact") return MapPoints::kExact;
-  if (s == "ensemble") return MapPoints::kEnsemble;
-  if (s == "both") return MapPoints::kBoth;
-  return std::nullopt;
-}
+std::optional<MapPoints> ParseMapPoints(std::string_view s) { return FromName(kMapPointsNames, s); }
 
-std::optional<MapValue> ParseMapValue(std::string_view s) {
-  if (s == "metric") return MapValue::kMetric;
-  if (s == "ratio") return MapValue::kRatio;
-  if (s == "class") return MapValue::kClass;
-  return std::nullopt;
-}
+std::optional<MapValue> ParseMapValue(std::string_view s) { return FromName(kMapValueNames, s); }
 
-std::string_view MapPointsName(MapPoints p) {
-  return p == MapPoints::kExact ? "exact" : p == MapPoints::kEnsemble ? "ensemble" : "both";
-}
+std::string_view MapPointsName(MapPoints p) { return NameOf(kMapPointsNames, p); }
 
-std::string_view MapValueName(MapValue v) {
-  return v == MapValue::kMetric ? "metric" : v == MapValue::kRatio ? "ratio" : "class";
-}
+std::string_view MapValueName(MapValue v) { return NameOf(kMapValueNames, v); }
 
 MapSide MapPointSide(const MapOptions& o, int side, std::size_t ix, std::size_t iy) {
   MapSide s = side == 0 ? o.run : *o.over;

@@ -17,6 +17,7 @@
 #include <string_view>
 #include <vector>
 
+#include "models/enum_names.h"
 #include "models/loop_config.h"
 #include "solvers/simulation_options.h"
 #include "solvers/simulation_result.h"
@@ -48,8 +49,19 @@ struct MapAxis {
 std::vector<double> Linspace(double lo, double hi, int n);
 std::vector<double> Logspace(double lo, double hi, int n);
 
-enum class MapPoints { kExact, kEnsemble, kBoth };  // "exact", "ensemble", "both"
-enum class MapValue { kMetric, kRatio, kClass };    // "metric", "ratio", "class"
+enum class MapPoints { kExact, kEnsemble, kBoth };
+enum class MapValue { kMetric, kRatio, kClass };
+inline constexpr EnumNames<MapPoints, 3> kMapPointsNames{{
+    {MapPoints::kExact, "exact"},
+    {MapPoints::kEnsemble, "ensemble"},
+    {MapPoints::kBoth, "both"},
+}};
+inline constexpr EnumNames<MapValue, 3> kMapValueNames{{
+    {MapValue::kMetric, "metric"},
+    {MapValue::kRatio, "ratio"},
+    {MapValue::kClass, "class"},
+}};
+static_assert(NamesAreUnique(kMapPointsNames) && NamesAreUnique(kMapValueNames));
 std::optional<MapPoints> ParseMapPoints(std::string_view s);
 std::optional<MapValue> ParseMapValue(std::string_view s);
 std::string_view MapPointsName(MapPoints p);

@@ -9,25 +9,10 @@
 namespace obsverify {
 
 std::optional<KickTarget> ParseKickTarget(std::string_view name) {
-  if (name == "eo") return KickTarget::kEo;
-  if (name == "x2") return KickTarget::kX2;
-  if (name == "xh2") return KickTarget::kXh2;
-  return std::nullopt;
+  return FromName(kKickTargetNames, name);
 }
 
-std::string_view KickTargetName(KickTarget t) {
-  switch (t) {
-    case KickTarget::kEo:
-      return "eo";
-    case KickTarget::kX2:
-      return "x2";
-    case KickTarget::kXh2:
-      return "xh2";
-    case KickTarget::kNone:
-      break;
-  }
-  return "none";
-}
+std::string_view KickTargetName(KickTarget t) { return NameOf(kKickTargetNames, t, "none"); }
 
 bool RoundoffOptions::IsValid(std::string* error) const {
   const auto fail = [error](std::string e) {
@@ -180,19 +165,7 @@ double RoundoffMemberCount(const LoopConfig& base, const SimulationOptions& base
 }
 
 std::string_view RoundoffClassName(RoundoffClass c) {
-  switch (c) {
-    case RoundoffClass::kRobust:
-      return "robust";
-    case RoundoffClass::kSingular:
-      return "singular";
-    case RoundoffClass::kMultimodal:
-      return "multimodal";
-    case RoundoffClass::kChaotic:
-      return "chaotic";
-    case RoundoffClass::kNone:
-      break;
-  }
-  return "none";
+  return NameOf(kRoundoffClassNames, c, "none");
 }
 
 std::string_view RoundoffClassMeaning(RoundoffClass c) {

@@ -20,6 +20,7 @@
 #include <string_view>
 #include <vector>
 
+#include "models/enum_names.h"
 #include "models/loop_config.h"
 #include "solvers/arithmetic.h"
 #include "solvers/simulation_options.h"
@@ -28,7 +29,14 @@
 
 namespace obsverify {
 
-enum class KickTarget { kNone, kEo, kX2, kXh2 };  // "eo", "x2", "xh2"
+enum class KickTarget { kNone, kEo, kX2, kXh2 };
+// kNone is left out: it is no kick_sweep_target and reads back as "none".
+inline constexpr EnumNames<KickTarget, 3> kKickTargetNames{{
+    {KickTarget::kEo, "eo"},
+    {KickTarget::kX2, "x2"},
+    {KickTarget::kXh2, "xh2"},
+}};
+static_assert(NamesAreUnique(kKickTargetNames));
 std::optional<KickTarget> ParseKickTarget(std::string_view name);
 std::string_view KickTargetName(KickTarget t);
 
@@ -95,7 +103,15 @@ struct Mode {
 };
 
 enum class RoundoffClass { kNone, kRobust, kSingular, kMultimodal, kChaotic };
-std::string_view RoundoffClassName(RoundoffClass c);  // "robust", ...
+// kNone is left out: no ensemble, read back as "none".
+inline constexpr EnumNames<RoundoffClass, 4> kRoundoffClassNames{{
+    {RoundoffClass::kRobust, "robust"},
+    {RoundoffClass::kSingular, "singular"},
+    {RoundoffClass::kMultimodal, "multimodal"},
+    {RoundoffClass::kChaotic, "chaotic"},
+}};
+static_assert(NamesAreUnique(kRoundoffClassNames));
+std::string_view RoundoffClassName(RoundoffClass c);
 std::string_view RoundoffClassMeaning(RoundoffClass c);
 
 // Thresholds of the classification, documented in docs/model.md §4.

@@ -14,6 +14,7 @@ function(obsverify_add_test name)
 endfunction()
 
 obsverify_add_test(models_test models_test.cc)
+obsverify_add_test(enum_names_test enum_names_test.cc)
 obsverify_add_test(euler_test euler_test.cc)
 obsverify_add_test(studies_test studies_test.cc)
 obsverify_add_test(published_sta_test published_sta_test.cc)

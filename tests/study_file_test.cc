@@ -602,5 +602,29 @@ TEST(SpectrumWindow, AWindowAfterTheRunsEndIsRefusedAtLoad) {
       << LoadError(rig_only);
 }
 
+// A [[work_precision]] entry is the sweep the runner runs: its own values, and the library's
+// defaults for a ladder it leaves out.
+TEST(WorkPrecisionEntry, OptionsAreTheEntrysSweep) {
+  const Study s = LoadStudy(Write("wp.toml", kHead + "[[work_precision]]\nid = \"w\"\nscheme = "
+                                                     "\"sta-bl\"\nkp = 900\nT = 2\nsolvers = "
+                                                     "[\"euler\", \"rk4\"]\ndts = [1e-3, 5e-4]\n"
+                                                     "repeats = 2\n"));
+  ASSERT_EQ(s.work_precision.size(), 1u);
+  const WorkPrecisionOptions o = s.work_precision[0].Options();
+  const WorkPrecisionOptions defaults;
+  EXPECT_EQ(o.config.scheme, Scheme::kStaBoundaryLayer);
+  EXPECT_EQ(o.config.gains.kp, 900);
+  EXPECT_EQ(o.T, 2);
+  EXPECT_EQ(o.solvers, (std::vector<std::string>{"euler", "rk4"}));
+  EXPECT_EQ(o.dts, (std::vector<double>{1e-3, 5e-4}));
+  EXPECT_EQ(o.rtols, defaults.rtols);
+  EXPECT_EQ(o.repeats, 2);
+  EXPECT_EQ(o.repeat_budget_seconds, defaults.repeat_budget_seconds);
+  // The loader checks the same options: a step that does not divide T is refused at load.
+  EXPECT_NE(LoadError(kHead + "[[work_precision]]\nid = \"w\"\nT = 2\ndts = [3e-1]\n")
+                .find("every WorkPrecisionOptions::dts step must divide WorkPrecisionOptions::T"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace obsverify

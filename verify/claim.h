@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "models/enum_names.h"
 #include "studies/spec/measure.h"
 #include "studies/spec/published_value.h"
 #include "verify/verdict.h"
@@ -14,6 +15,14 @@ namespace obsverify {
 // us to; the others carry the reason we expect them not to reproduce (or cannot check them).
 // kReproduceGeneric and kRealisation are held to their own verdict (docs/model.md §4).
 enum class Expectation { kReproduce, kReproduceGeneric, kRealisation, kDiffer, kNotCheckable };
+inline constexpr EnumNames<Expectation, 5> kExpectationNames{{
+    {Expectation::kReproduce, "reproduce"},
+    {Expectation::kReproduceGeneric, "reproduce-generic"},
+    {Expectation::kRealisation, "realisation"},
+    {Expectation::kDiffer, "differ"},
+    {Expectation::kNotCheckable, "not-checkable"},
+}};
+static_assert(NamesAreUnique(kExpectationNames));
 std::string_view ExpectationName(Expectation e);
 
 struct Claim {

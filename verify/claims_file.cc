@@ -11,21 +11,7 @@
 
 namespace obsverify {
 
-std::string_view ExpectationName(Expectation e) {
-  switch (e) {
-    case Expectation::kReproduce:
-      return "reproduce";
-    case Expectation::kReproduceGeneric:
-      return "reproduce-generic";
-    case Expectation::kRealisation:
-      return "realisation";
-    case Expectation::kDiffer:
-      return "differ";
-    case Expectation::kNotCheckable:
-      break;
-  }
-  return "not-checkable";
-}
+std::string_view ExpectationName(Expectation e) { return NameOf(kExpectationNames, e); }
 
 namespace {
 
@@ -34,8 +20,6 @@ bool ValidGroupId(const std::string& id) {
     return std::isalnum(ch) || ch == '_' || ch == '-';
   });
 }
-
-constexpr std::string_view kCategories = "'seed-average', 'read-off-plot', 'hardware' or 'wording'";
 
 // A tolerance other than the default is only for a number less precise than its printed digits:
 // it must say which kind of number it is (tolerance_kind) and why (tolerance_reason).
@@ -60,11 +44,12 @@ Tolerance ReadTolerance(const TomlReader& r, const toml::table& t, const std::st
   const std::optional<std::string> kind = r.String(t, "tolerance_kind", ctx);
   if (!kind)
     r.Fail(tol, ctx + ": a tolerance other than the default needs a 'tolerance_kind' (" +
-                    std::string(kCategories) + ")");
+                    AlternativesText(kToleranceCategoryNames) + ")");
   const std::optional<Tolerance::Category> category = ParseToleranceCategory(*kind);
   if (!category)
-    r.Fail(t.get("tolerance_kind"), ctx + ": tolerance_kind must be " + std::string(kCategories) +
-                                        ", not '" + EchoText(*kind) + "'");
+    r.Fail(t.get("tolerance_kind"), ctx + ": tolerance_kind must be " +
+                                        AlternativesText(kToleranceCategoryNames) + ", not '" +
+                                        EchoText(*kind) + "'");
   out.category = *category;
   out.reason = r.String(t, "tolerance_reason", ctx).value_or("");
   if (out.reason.empty())
@@ -99,22 +84,11 @@ std::vector<Claim> LoadClaims(const std::string& path) {
     c.tolerance = ReadTolerance(r, *t, ctx);
     c.measure = ReadMeasureFromToml(r, *t, ctx, false);
     const std::string expect = r.String(*t, "expect", ctx).value_or("reproduce");
-    if (expect == "reproduce") {
-      c.expect = Expectation::kReproduce;
-    } else if (expect == "reproduce-generic") {
-      c.expect = Expectation::kReproduceGeneric;
-    } else if (expect == "realisation") {
-      c.expect = Expectation::kRealisation;
-    } else if (expect == "differ") {
-      c.expect = Expectation::kDiffer;
-    } else if (expect == "not-checkable") {
-      c.expect = Expectation::kNotCheckable;
+    if (const std::optional<Expectation> e = FromName(kExpectationNames, expect)) {
+      c.expect = *e;
     } else {
-      r.Fail(t->get("expect"),
-             ctx +
-                 ": expect must be 'reproduce', 'reproduce-generic', 'realisation', 'differ' or "
-                 "'not-checkable', not '" +
-                 EchoText(expect) + "'");
+      r.Fail(t->get("expect"), ctx + ": expect must be " + AlternativesText(kExpectationNames) +
+                                   ", not '" + EchoText(expect) + "'");
     }
     c.reason = r.String(*t, "reason", ctx).value_or("");
     c.note = r.String(*t, "note", ctx).value_or("");

@@ -11,27 +11,11 @@
 namespace obsverify {
 
 std::optional<Tolerance::Category> ParseToleranceCategory(std::string_view name) {
-  for (Tolerance::Category c :
-       {Tolerance::Category::kSeedAverage, Tolerance::Category::kReadOffPlot,
-        Tolerance::Category::kHardware, Tolerance::Category::kWording})
-    if (ToleranceCategoryName(c) == name) return c;
-  return std::nullopt;
+  return FromName(kToleranceCategoryNames, name);
 }
 
 std::string_view ToleranceCategoryName(Tolerance::Category c) {
-  switch (c) {
-    case Tolerance::Category::kSeedAverage:
-      return "seed-average";
-    case Tolerance::Category::kReadOffPlot:
-      return "read-off-plot";
-    case Tolerance::Category::kHardware:
-      return "hardware";
-    case Tolerance::Category::kWording:
-      return "wording";
-    case Tolerance::Category::kNone:
-      break;
-  }
-  return "none";
+  return NameOf(kToleranceCategoryNames, c, "none");
 }
 
 std::string Tolerance::Describe() const {
@@ -79,28 +63,9 @@ double AllowedDeviation(const PublishedValue& p, const Tolerance& t) {
   return p.last_digit_unit;
 }
 
-std::string_view VerdictName(Verdict v) {
-  switch (v) {
-    case Verdict::kReproduced:
-      return "reproduced";
-    case Verdict::kReproducedGeneric:
-      return "reproduced-generic";
-    case Verdict::kRealisation:
-      return "realisation";
-    case Verdict::kDiffers:
-      return "differs";
-    case Verdict::kNotCheckable:
-      break;
-  }
-  return "not-checkable";
-}
+std::string_view VerdictName(Verdict v) { return NameOf(kVerdictNames, v); }
 
-std::optional<Verdict> ParseVerdict(std::string_view name) {
-  for (Verdict v : {Verdict::kReproduced, Verdict::kReproducedGeneric, Verdict::kRealisation,
-                    Verdict::kDiffers, Verdict::kNotCheckable})
-    if (VerdictName(v) == name) return v;
-  return std::nullopt;
-}
+std::optional<Verdict> ParseVerdict(std::string_view name) { return FromName(kVerdictNames, name); }
 
 Judgement Judge(const PublishedValue& p, const Tolerance& t, std::optional<double> measured) {
   Judgement j;

@@ -11,6 +11,7 @@
 #include <string>
 #include <string_view>
 
+#include "models/enum_names.h"
 #include "studies/roundoff.h"
 #include "studies/spec/published_value.h"
 
@@ -27,7 +28,15 @@ struct Tolerance {
   std::string Describe() const;  // "last digit", "5% (wording)"
 };
 
-// "seed-average", "read-off-plot", "hardware", "wording"; nullopt for anything else.
+// kNone is left out: it names no claim's tolerance_kind and reads back as "none".
+inline constexpr EnumNames<Tolerance::Category, 4> kToleranceCategoryNames{{
+    {Tolerance::Category::kSeedAverage, "seed-average"},
+    {Tolerance::Category::kReadOffPlot, "read-off-plot"},
+    {Tolerance::Category::kHardware, "hardware"},
+    {Tolerance::Category::kWording, "wording"},
+}};
+static_assert(NamesAreUnique(kToleranceCategoryNames));
+// A name of kToleranceCategoryNames; nullopt for anything else.
 std::optional<Tolerance::Category> ParseToleranceCategory(std::string_view name);
 std::string_view ToleranceCategoryName(Tolerance::Category c);
 
@@ -51,7 +60,15 @@ enum class Verdict {
   kDiffers,
   kNotCheckable,
 };
-std::string_view VerdictName(Verdict v);  // "reproduced", "reproduced-generic", ...
+inline constexpr EnumNames<Verdict, 5> kVerdictNames{{
+    {Verdict::kReproduced, "reproduced"},
+    {Verdict::kReproducedGeneric, "reproduced-generic"},
+    {Verdict::kRealisation, "realisation"},
+    {Verdict::kDiffers, "differs"},
+    {Verdict::kNotCheckable, "not-checkable"},
+}};
+static_assert(NamesAreUnique(kVerdictNames));
+std::string_view VerdictName(Verdict v);
 std::optional<Verdict> ParseVerdict(std::string_view name);
 
 struct Judgement {

@@ -153,17 +153,6 @@ SpectrumOutcome Analyse(const SpectrumSpec& spec, const StudyResults& s) {
   return out;
 }
 
-WorkPrecisionResult Sweep(const WorkPrecisionSpec& w) {
-  WorkPrecisionOptions o;
-  o.config = w.config;
-  o.T = w.T;
-  o.repeats = w.repeats;
-  if (!w.dts.empty()) o.dts = w.dts;
-  if (!w.rtols.empty()) o.rtols = w.rtols;
-  o.solvers = w.solvers;
-  return RunWorkPrecision(o);
-}
-
 }  // namespace
 
 const TraceOutcome* StudyResults::FindTrace(std::string_view id) const {
@@ -247,7 +236,8 @@ void StudySet::RunFigures(const RunnerOptions& options) {
     for (const SpectrumSpec& sp : s.study->spectra) s.spectra.push_back(Analyse(sp, s));
   // Last and one at a time: the sweeps time their runs (studies/work_precision.h).
   for (StudyResults& s : results_)
-    for (const WorkPrecisionSpec& w : s.study->work_precision) s.work_precision.push_back(Sweep(w));
+    for (const WorkPrecisionSpec& w : s.study->work_precision)
+      s.work_precision.push_back(RunWorkPrecision(w.Options()));
 }
 
 // Each map's simulations are independent jobs (studies/map.h). Only reproduce runs the figures,

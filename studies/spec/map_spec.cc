@@ -172,7 +172,7 @@ void ReadValueAndPoints(const TomlReader& r, const toml::table& t, const std::st
            ctx + ": '" + EchoText(o->metric) + "' is not a map metric (" + Join(metrics) + ")");
   if (auto s = r.String(t, "value", ctx)) {
     const auto v = ParseMapValue(*s);
-    if (!v) r.Fail(t.get("value"), ctx + ": value must be 'metric', 'ratio' or 'class'");
+    if (!v) r.Fail(t.get("value"), ctx + ": value must be " + AlternativesText(kMapValueNames));
     o->value = *v;
   } else if (t.get("over") != nullptr) {
     o->value = MapValue::kRatio;
@@ -180,7 +180,7 @@ void ReadValueAndPoints(const TomlReader& r, const toml::table& t, const std::st
   o->points = o->value == MapValue::kClass ? MapPoints::kEnsemble : MapPoints::kExact;
   if (auto s = r.String(t, "points", ctx)) {
     const auto p = ParseMapPoints(*s);
-    if (!p) r.Fail(t.get("points"), ctx + ": points must be 'exact', 'ensemble' or 'both'");
+    if (!p) r.Fail(t.get("points"), ctx + ": points must be " + AlternativesText(kMapPointsNames));
     o->points = *p;
   }
   if (o->value == MapValue::kRatio && t.get("over") == nullptr)

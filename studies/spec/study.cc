@@ -37,4 +37,15 @@ bool IsRunMetric(std::string_view name, bool has_ensemble) {
   return std::find(kStat.begin(), kStat.end(), name.substr(dot + 1)) != kStat.end();
 }
 
+WorkPrecisionOptions WorkPrecisionSpec::Options() const {
+  WorkPrecisionOptions o;
+  o.config = config;
+  o.T = T;
+  o.solvers = solvers;
+  if (!dts.empty()) o.dts = dts;
+  if (!rtols.empty()) o.rtols = rtols;
+  o.repeats = repeats;
+  return o;
+}
+
 }  // namespace obsverify

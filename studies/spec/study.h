@@ -17,6 +17,7 @@
 #include "studies/spec/measure.h"
 #include "studies/spec/model_study.h"
 #include "studies/spec/published_value.h"
+#include "studies/work_precision.h"
 
 namespace obsverify {
 
@@ -180,8 +181,10 @@ struct WorkPrecisionSpec {
   LoopConfig config;
   double T = 60;
   std::vector<std::string> solvers;
-  std::vector<double> dts, rtols;
+  std::vector<double> dts, rtols;  // empty: WorkPrecisionOptions' own
   int repeats = 3;
+  // The sweep this entry asks for: what the loader validates and the runner runs.
+  WorkPrecisionOptions Options() const;
 };
 
 struct Study {

@@ -589,15 +589,8 @@ WorkPrecisionSpec ReadWorkPrecision(const TomlReader& r, const toml::table& t,
   w.dts = PositiveNumbers(r, t, "dts", ctx);
   w.rtols = PositiveNumbers(r, t, "rtols", ctx);
   w.repeats = r.Integer(t, "repeats", ctx).value_or(w.repeats);
-  WorkPrecisionOptions check;
-  check.config = w.config;
-  check.T = w.T;
-  check.solvers = w.solvers;
-  if (!w.dts.empty()) check.dts = w.dts;
-  if (!w.rtols.empty()) check.rtols = w.rtols;
-  check.repeats = w.repeats;
   std::string error;
-  if (!check.IsValid(&error)) r.Fail(&t, ctx + ": " + error);
+  if (!w.Options().IsValid(&error)) r.Fail(&t, ctx + ": " + error);
   return w;
 }
 
@@ -617,6 +610,222 @@ void ReadFigureEntries(const TomlReader& r, const toml::table& root, const LoopC
     s->work_precision.push_back(ReadWorkPrecision(r, *t, base, ids));
   for (const toml::table* t : r.Tables(root, "departure_sweep"))
     s->departure_sweeps.push_back(ReadDepartureSweep(r, *t, *s, ids));
+}
+
+// The [study] table and the top-level keys.
+Study ReadStudyHead(const TomlReader& r, const std::string& path) {
+  const toml::table& root = r.root();
+  r.AllowOnly(root,
+              {"study", "defaults", "run", "derived", "convergence", "rig_run", "trace", "spectrum",
+               "figure", "sweep_plot", "matrix", "work_precision", "map", "departure_sweep"},
+              "top level");
+  const toml::table* head = r.Table(root, "study", "top level", true);
+  r.AllowOnly(*head, {"id", "title", "where", "description", "order"}, "[study]");
+  Study s;
+  s.path = path;
+  s.id = *r.String(*head, "id", "[study]", true);
+  if (!ValidId(s.id)) r.Fail(head->get("id"), "[study]: id must be letters, digits, '_' or '-'");
+  s.title = r.String(*head, "title", "[study]").value_or(s.id);
+  s.where = r.String(*head, "where", "[study]").value_or("");
+  s.description = r.String(*head, "description", "[study]").value_or("");
+  s.order = r.Integer(*head, "order", "[study]");
+  return s;
+}
+
+// What every pendulum entry starts from: the paper's step, then [defaults].
+struct StudyBase {
+  LoopConfig config;
+  SimulationOptions options;
+  RoundoffSpec roundoff;
+  ModelDefaults model_defaults;
+};
+
+StudyBase ReadStudyBase(const TomlReader& r, const toml::table& root) {
+  StudyBase base;
+  base.options.dt = 1e-3;  // the paper's step
+  // [defaults] naming another model are that model's (studies/spec/model_entries.h).
+  base.model_defaults = ReadModelDefaults(r, root);
+  if (const toml::table* d = r.Table(root, "defaults", "top level", false);
+      d != nullptr && base.model_defaults.model == nullptr) {
+    std::vector<std::string_view> keys(ConfigKeys().begin(), ConfigKeys().end());
+    keys.push_back("model");
+    r.AllowOnly(*d, keys, "[defaults]");
+    ApplyConfig(r, *d, "[defaults]", &base.config, &base.options, &base.roundoff);
+  }
+  return base;
+}
+
+void ReadKickSweepTarget(const TomlReader& r, const toml::table& t, const std::string& ctx,
+                         StudyRun* run) {
+  if (auto target = r.String(t, "kick_sweep_target", ctx)) {
+    const auto k = ParseKickTarget(*target);
+    if (!k)
+      r.Fail(t.get("kick_sweep_target"), ctx + ": kick_sweep_target must be " +
+                                             AlternativesText(kKickTargetNames) + ", not '" +
+                                             EchoText(*target) + "'");
+    run->kick_sweep_target = *k;
+  }
+}
+
+StudyRun ReadRun(const TomlReader& r, const toml::table& t, const StudyBase& base,
+                 std::set<std::string>* ids) {
+  StudyRun run;
+  run.id = EntryId(r, t, "run", ids);
+  const std::string ctx = "run '" + EchoText(run.id) + "'";
+  std::vector<std::string_view> keys(ConfigKeys().begin(), ConfigKeys().end());
+  for (std::string_view k : {"id", "label", "published", "note", "kick_sweep", "kick_sweep_target",
+                             "roundoff_plot", "model"})
+    keys.push_back(k);
+  for (auto&& [k, v] : t) {
+    if (std::find(keys.begin(), keys.end(), k.str()) == keys.end())
+      r.Fail(k.source(),
+             ctx + ": unknown key '" + EchoText(k.str()) + "' (see docs/study_format.md)");
+  }
+  run.config = base.config;
+  run.options = base.options;
+  run.roundoff = base.roundoff;
+  ApplyConfig(r, t, ctx, &run.config, &run.options, &run.roundoff);
+  run.label = r.String(t, "label", ctx).value_or(run.id);
+  run.note = r.String(t, "note", ctx).value_or("");
+  run.kick_sweep = PositiveNumbers(r, t, "kick_sweep", ctx);
+  ReadKickSweepTarget(r, t, ctx, &run);
+  run.roundoff_plot = r.Bool(t, "roundoff_plot", ctx).value_or(false);
+  if (run.roundoff_plot && !run.roundoff.Enabled(run.config, run.options))
+    r.Fail(t.get("roundoff_plot"), ctx + ": roundoff_plot needs the run's round-off ensemble");
+  if (!(run.roundoff.scale > 0)) r.Fail(&t, ctx + ": roundoff_scale must be > 0");
+  if (const toml::table* pub = r.Table(t, "published", ctx, false))
+    ReadPublishedTable(r, *pub, "", ctx, run.roundoff.Enabled(run.config, run.options),
+                       &run.published);
+  // Validate the configuration as the simulator will see it, so a bad file fails at load.
+  std::string error;
+  if (!run.options.IsValid(&error)) FailValidation(r, t, ctx, error);
+  if (!ResolveConfig(run.config, run.options).IsValid(&error)) FailValidation(r, t, ctx, error);
+  return run;
+}
+
+DerivedRow ReadDerived(const TomlReader& r, const toml::table& t, std::set<std::string>* ids) {
+  DerivedRow d;
+  d.id = EntryId(r, t, "derived", ids);
+  const std::string ctx = "derived '" + EchoText(d.id) + "'";
+  r.AllowOnly(t, {"id", "label", "ref", "formula", "args", "expr", "published", "note"}, ctx);
+  d.label = r.String(t, "label", ctx).value_or(d.id);
+  d.note = r.String(t, "note", ctx).value_or("");
+  d.measure = ReadMeasure(r, t, ctx, true);
+  if (const toml::node* p = t.get("published")) d.published = ReadPublished(r, *p, ctx);
+  return d;
+}
+
+ConvergenceSpec ReadConvergence(const TomlReader& r, const toml::table& t, const StudyBase& base,
+                                std::set<std::string>* ids) {
+  ConvergenceSpec c;
+  c.id = EntryId(r, t, "convergence", ids);
+  const std::string ctx = "convergence '" + EchoText(c.id) + "'";
+  std::vector<std::string_view> keys(ConfigKeys().begin(), ConfigKeys().end());
+  for (std::string_view k : {"id", "label", "dts", "reference_solver", "note", "model"})
+    keys.push_back(k);
+  r.AllowOnly(t, keys, ctx);
+  c.config = base.config;
+  c.options = base.options;
+  RoundoffSpec unused;
+  ApplyConfig(r, t, ctx, &c.config, &c.options, &unused);
+  if (t.get("roundoff") != nullptr)
+    r.Fail(t.get("roundoff"), ctx + ": a ladder has no round-off ensemble");
+  c.label = r.String(t, "label", ctx).value_or(c.id);
+  c.note = r.String(t, "note", ctx).value_or("");
+  c.reference_solver = r.String(t, "reference_solver", ctx).value_or(c.reference_solver);
+  const toml::array* dts = t.get("dts") ? t.get("dts")->as_array() : nullptr;
+  if (dts == nullptr || dts->size() < 1)
+    r.Fail(&t, ctx + ": 'dts' must be an array of steps, e.g. [1e-3, 5e-4, 2.5e-4]");
+  for (const toml::node& n : *dts) {
+    const auto h = n.value<double>();
+    if (!h || !std::isfinite(*h) || !(*h > 0)) r.Fail(&n, ctx + ": every step must be > 0");
+    c.dts.push_back(*h);
+  }
+  for (double h : c.dts) {
+    SimulationOptions o = c.options;
+    o.dt = h;
+    std::string error;
+    if (!o.IsValid(&error) || !ResolveConfig(c.config, o).IsValid(&error))
+      FailValidation(r, t, ctx + ": step " + ShortestNumber(h), error);
+  }
+  return c;
+}
+
+// A rig run's seeds and its published ISE, ITAE, ISC.
+void ReadRigRunResults(const TomlReader& r, const toml::table& t, const std::string& ctx,
+                       RigRunSpec* g) {
+  if (const toml::node* n = t.get("seeds")) {
+    const toml::array* a = n->as_array();
+    if (a == nullptr || a->empty()) r.Fail(n, ctx + ": 'seeds' must be a non-empty array");
+    g->seeds.clear();
+    for (const toml::node& e : *a) {
+      const auto v = e.value<int64_t>();
+      if (!e.is_integer() || !v || *v < 0) r.Fail(&e, ctx + ": seeds are integers >= 0");
+      g->seeds.push_back(static_cast<std::uint64_t>(*v));
+    }
+  }
+  if (const toml::table* pub = r.Table(t, "published", ctx, false)) {
+    for (auto&& [k, v] : *pub) {
+      const std::string name(k.str());
+      if (!MetricIndex(name))
+        r.Fail(k.source(), ctx + ": unknown metric '" + EchoText(name) + "' (ise, itae, isc)");
+      g->published[name] = ReadPublished(r, v, ctx);
+    }
+  }
+}
+
+RigRunSpec ReadRigRun(const TomlReader& r, const toml::table& t, std::set<std::string>* ids) {
+  RigRunSpec g;
+  g.id = EntryId(r, t, "rig_run", ids);
+  const std::string ctx = "rig_run '" + EchoText(g.id) + "'";
+  r.AllowOnly(t, {"id", "label", "scheme", "kp", "kv", "L", "seeds", "published", "note"}, ctx);
+  g.label = r.String(t, "label", ctx).value_or(g.id);
+  g.note = r.String(t, "note", ctx).value_or("");
+  if (auto sch = r.String(t, "scheme", ctx)) {
+    const auto scheme = ParseScheme(*sch);
+    if (!scheme) r.Fail(t.get("scheme"), ctx + ": unknown scheme '" + EchoText(*sch) + "'");
+    // A rig run is synthesised by rig-synth, whose observers are the explicit ones.
+    if (*scheme == Scheme::kStaImplicit)
+      r.Fail(t.get("scheme"), ctx + ": sta-implicit is not available for a synthesised rig run");
+    g.scheme = *scheme;
+  }
+  if (auto v = r.Number(t, "kp", ctx)) g.gains.kp = *v;
+  if (auto v = r.Number(t, "kv", ctx)) g.gains.kv = *v;
+  if (auto v = r.Number(t, "L", ctx)) g.L = *v;
+  if (!(g.gains.kp > 0 && g.gains.kv > 0 && g.L > 0))
+    r.Fail(&t, ctx + ": kp, kv and L must be > 0");
+  ReadRigRunResults(r, t, ctx, &g);
+  return g;
+}
+
+// The entries a study is made of, in file order per kind; model entries go to their readers.
+void ReadStudyEntries(const TomlReader& r, const StudyBase& base, Study* s) {
+  const toml::table& root = r.root();
+  const ModelDefaults& md = base.model_defaults;
+  std::set<std::string> ids;
+  for (const toml::table* t : r.Tables(root, "run")) {
+    if (const Model* m = EntryModel(r, *t, md, "[[run]]"))
+      ReadModelRun(r, *t, md, *m, &ids, s);
+    else
+      s->runs.push_back(ReadRun(r, *t, base, &ids));
+  }
+  for (const toml::table* t : r.Tables(root, "derived"))
+    s->derived.push_back(ReadDerived(r, *t, &ids));
+  for (const toml::table* t : r.Tables(root, "convergence")) {
+    if (const Model* m = EntryModel(r, *t, md, "[[convergence]]"))
+      ReadModelLadder(r, *t, md, *m, &ids, s);
+    else
+      s->convergence.push_back(ReadConvergence(r, *t, base, &ids));
+  }
+  for (const toml::table* t : r.Tables(root, "rig_run"))
+    s->rig_runs.push_back(ReadRigRun(r, *t, &ids));
+  ReadFigureEntries(r, root, base.config, &ids, s);
+  const auto model_map = [&](const toml::table& t) {
+    return EntryModel(r, t, md, "[[map]]") != nullptr;
+  };
+  ReadMapSpecs(r, root, base.config, base.options, base.roundoff, &ids, &s->maps, model_map);
+  for (const toml::table* t : r.Tables(root, "map"))
+    if (const Model* m = EntryModel(r, *t, md, "[[map]]")) ReadModelMap(r, *t, md, *m, &ids, s);
 }
 
 }  // namespace
@@ -657,192 +866,12 @@ PublishedValue ReadPublishedFromToml(const TomlReader& r, const toml::node& n,
 
 Study LoadStudy(const std::string& path) {
   const TomlReader r(path);
-  const toml::table& root = r.root();
-  r.AllowOnly(root,
-              {"study", "defaults", "run", "derived", "convergence", "rig_run", "trace", "spectrum",
-               "figure", "sweep_plot", "matrix", "work_precision", "map", "departure_sweep"},
-              "top level");
-  const toml::table* head = r.Table(root, "study", "top level", true);
-  r.AllowOnly(*head, {"id", "title", "where", "description", "order"}, "[study]");
-  Study s;
-  s.path = path;
-  s.id = *r.String(*head, "id", "[study]", true);
-  if (!ValidId(s.id)) r.Fail(head->get("id"), "[study]: id must be letters, digits, '_' or '-'");
-  s.title = r.String(*head, "title", "[study]").value_or(s.id);
-  s.where = r.String(*head, "where", "[study]").value_or("");
-  s.description = r.String(*head, "description", "[study]").value_or("");
-  s.order = r.Integer(*head, "order", "[study]");
-
-  LoopConfig base_config;
-  SimulationOptions base_options;
-  base_options.dt = 1e-3;  // the paper's step
-  RoundoffSpec base_roundoff;
-  // [defaults] naming another model are that model's (studies/spec/model_entries.h).
-  const ModelDefaults model_defaults = ReadModelDefaults(r, root);
-  if (const toml::table* d = r.Table(root, "defaults", "top level", false);
-      d != nullptr && model_defaults.model == nullptr) {
-    std::vector<std::string_view> keys(ConfigKeys().begin(), ConfigKeys().end());
-    keys.push_back("model");
-    r.AllowOnly(*d, keys, "[defaults]");
-    ApplyConfig(r, *d, "[defaults]", &base_config, &base_options, &base_roundoff);
-  }
-
-  std::set<std::string> ids;
-  for (const toml::table* t : r.Tables(root, "run")) {
-    if (const Model* m = EntryModel(r, *t, model_defaults, "[[run]]")) {
-      ReadModelRun(r, *t, model_defaults, *m, &ids, &s);
-      continue;
-    }
-    StudyRun run;
-    const std::string ctx0 = "[[run]]";
-    run.id = *r.String(*t, "id", ctx0, true);
-    const std::string ctx = "run '" + EchoText(run.id) + "'";
-    if (!ValidId(run.id)) r.Fail(t->get("id"), ctx + ": id must be letters, digits, '_' or '-'");
-    if (!ids.insert(run.id).second) r.Fail(t->get("id"), ctx + ": duplicate id");
-    std::vector<std::string_view> keys(ConfigKeys().begin(), ConfigKeys().end());
-    for (std::string_view k : {"id", "label", "published", "note", "kick_sweep",
-                               "kick_sweep_target", "roundoff_plot", "model"})
-      keys.push_back(k);
-    for (auto&& [k, v] : *t) {
-      if (std::find(keys.begin(), keys.end(), k.str()) == keys.end())
-        r.Fail(k.source(),
-               ctx + ": unknown key '" + EchoText(k.str()) + "' (see docs/study_format.md)");
-    }
-    run.config = base_config;
-    run.options = base_options;
-    run.roundoff = base_roundoff;
-    ApplyConfig(r, *t, ctx, &run.config, &run.options, &run.roundoff);
-    run.label = r.String(*t, "label", ctx).value_or(run.id);
-    run.note = r.String(*t, "note", ctx).value_or("");
-    run.kick_sweep = PositiveNumbers(r, *t, "kick_sweep", ctx);
-    if (auto target = r.String(*t, "kick_sweep_target", ctx)) {
-      const auto k = ParseKickTarget(*target);
-      if (!k)
-        r.Fail(t->get("kick_sweep_target"),
-               ctx + ": kick_sweep_target must be 'eo', 'x2' or 'xh2', not '" + EchoText(*target) +
-                   "'");
-      run.kick_sweep_target = *k;
-    }
-    run.roundoff_plot = r.Bool(*t, "roundoff_plot", ctx).value_or(false);
-    if (run.roundoff_plot && !run.roundoff.Enabled(run.config, run.options))
-      r.Fail(t->get("roundoff_plot"), ctx + ": roundoff_plot needs the run's round-off ensemble");
-    if (!(run.roundoff.scale > 0)) r.Fail(t, ctx + ": roundoff_scale must be > 0");
-    if (const toml::table* pub = r.Table(*t, "published", ctx, false))
-      ReadPublishedTable(r, *pub, "", ctx, run.roundoff.Enabled(run.config, run.options),
-                         &run.published);
-    // Validate the configuration as the simulator will see it, so a bad file fails at load.
-    std::string error;
-    if (!run.options.IsValid(&error)) FailValidation(r, *t, ctx, error);
-    if (!ResolveConfig(run.config, run.options).IsValid(&error)) FailValidation(r, *t, ctx, error);
-    s.runs.push_back(std::move(run));
-  }
-  for (const toml::table* t : r.Tables(root, "derived")) {
-    DerivedRow d;
-    d.id = *r.String(*t, "id", "[[derived]]", true);
-    const std::string ctx = "derived '" + EchoText(d.id) + "'";
-    if (!ValidId(d.id)) r.Fail(t->get("id"), ctx + ": id must be letters, digits, '_' or '-'");
-    if (!ids.insert(d.id).second) r.Fail(t->get("id"), ctx + ": duplicate id");
-    r.AllowOnly(*t, {"id", "label", "ref", "formula", "args", "expr", "published", "note"}, ctx);
-    d.label = r.String(*t, "label", ctx).value_or(d.id);
-    d.note = r.String(*t, "note", ctx).value_or("");
-    d.measure = ReadMeasure(r, *t, ctx, true);
-    if (const toml::node* p = t->get("published")) d.published = ReadPublished(r, *p, ctx);
-    s.derived.push_back(std::move(d));
-  }
-  for (const toml::table* t : r.Tables(root, "convergence")) {
-    if (const Model* m = EntryModel(r, *t, model_defaults, "[[convergence]]")) {
-      ReadModelLadder(r, *t, model_defaults, *m, &ids, &s);
-      continue;
-    }
-    ConvergenceSpec c;
-    c.id = *r.String(*t, "id", "[[convergence]]", true);
-    const std::string ctx = "convergence '" + EchoText(c.id) + "'";
-    if (!ValidId(c.id)) r.Fail(t->get("id"), ctx + ": id must be letters, digits, '_' or '-'");
-    if (!ids.insert(c.id).second) r.Fail(t->get("id"), ctx + ": duplicate id");
-    std::vector<std::string_view> keys(ConfigKeys().begin(), ConfigKeys().end());
-    for (std::string_view k : {"id", "label", "dts", "reference_solver", "note", "model"})
-      keys.push_back(k);
-    r.AllowOnly(*t, keys, ctx);
-    c.config = base_config;
-    c.options = base_options;
-    RoundoffSpec unused;
-    ApplyConfig(r, *t, ctx, &c.config, &c.options, &unused);
-    if (t->get("roundoff") != nullptr)
-      r.Fail(t->get("roundoff"), ctx + ": a ladder has no round-off ensemble");
-    c.label = r.String(*t, "label", ctx).value_or(c.id);
-    c.note = r.String(*t, "note", ctx).value_or("");
-    c.reference_solver = r.String(*t, "reference_solver", ctx).value_or(c.reference_solver);
-    const toml::array* dts = t->get("dts") ? t->get("dts")->as_array() : nullptr;
-    if (dts == nullptr || dts->size() < 1)
-      r.Fail(t, ctx + ": 'dts' must be an array of steps, e.g. [1e-3, 5e-4, 2.5e-4]");
-    for (const toml::node& n : *dts) {
-      const auto h = n.value<double>();
-      if (!h || !std::isfinite(*h) || !(*h > 0)) r.Fail(&n, ctx + ": every step must be > 0");
-      c.dts.push_back(*h);
-    }
-    for (double h : c.dts) {
-      SimulationOptions o = c.options;
-      o.dt = h;
-      std::string error;
-      if (!o.IsValid(&error) || !ResolveConfig(c.config, o).IsValid(&error))
-        FailValidation(r, *t, ctx + ": step " + ShortestNumber(h), error);
-    }
-    s.convergence.push_back(std::move(c));
-  }
-  for (const toml::table* t : r.Tables(root, "rig_run")) {
-    RigRunSpec g;
-    g.id = *r.String(*t, "id", "[[rig_run]]", true);
-    const std::string ctx = "rig_run '" + EchoText(g.id) + "'";
-    if (!ValidId(g.id)) r.Fail(t->get("id"), ctx + ": id must be letters, digits, '_' or '-'");
-    if (!ids.insert(g.id).second) r.Fail(t->get("id"), ctx + ": duplicate id");
-    r.AllowOnly(*t, {"id", "label", "scheme", "kp", "kv", "L", "seeds", "published", "note"}, ctx);
-    g.label = r.String(*t, "label", ctx).value_or(g.id);
-    g.note = r.String(*t, "note", ctx).value_or("");
-    if (auto sch = r.String(*t, "scheme", ctx)) {
-      const auto scheme = ParseScheme(*sch);
-      if (!scheme) r.Fail(t->get("scheme"), ctx + ": unknown scheme '" + EchoText(*sch) + "'");
-      // A rig run is synthesised by rig-synth, whose observers are the explicit ones.
-      if (*scheme == Scheme::kStaImplicit)
-        r.Fail(t->get("scheme"), ctx + ": sta-implicit is not available for a synthesised rig run");
-      g.scheme = *scheme;
-    }
-    if (auto v = r.Number(*t, "kp", ctx)) g.gains.kp = *v;
-    if (auto v = r.Number(*t, "kv", ctx)) g.gains.kv = *v;
-    if (auto v = r.Number(*t, "L", ctx)) g.L = *v;
-    if (!(g.gains.kp > 0 && g.gains.kv > 0 && g.L > 0))
-      r.Fail(t, ctx + ": kp, kv and L must be > 0");
-    if (const toml::node* n = t->get("seeds")) {
-      const toml::array* a = n->as_array();
-      if (a == nullptr || a->empty()) r.Fail(n, ctx + ": 'seeds' must be a non-empty array");
-      g.seeds.clear();
-      for (const toml::node& e : *a) {
-        const auto v = e.value<int64_t>();
-        if (!e.is_integer() || !v || *v < 0) r.Fail(&e, ctx + ": seeds are integers >= 0");
-        g.seeds.push_back(static_cast<std::uint64_t>(*v));
-      }
-    }
-    if (const toml::table* pub = r.Table(*t, "published", ctx, false)) {
-      for (auto&& [k, v] : *pub) {
-        const std::string name(k.str());
-        if (!MetricIndex(name))
-          r.Fail(k.source(), ctx + ": unknown metric '" + EchoText(name) + "' (ise, itae, isc)");
-        g.published[name] = ReadPublished(r, v, ctx);
-      }
-    }
-    s.rig_runs.push_back(std::move(g));
-  }
-  ReadFigureEntries(r, root, base_config, &ids, &s);
-  const auto model_map = [&](const toml::table& t) {
-    return EntryModel(r, t, model_defaults, "[[map]]") != nullptr;
-  };
-  ReadMapSpecs(r, root, base_config, base_options, base_roundoff, &ids, &s.maps, model_map);
-  for (const toml::table* t : r.Tables(root, "map"))
-    if (const Model* m = EntryModel(r, *t, model_defaults, "[[map]]"))
-      ReadModelMap(r, *t, model_defaults, *m, &ids, &s);
+  Study s = ReadStudyHead(r, path);
+  ReadStudyEntries(r, ReadStudyBase(r, r.root()), &s);
   if (s.runs.empty() && s.derived.empty() && s.convergence.empty() && s.rig_runs.empty() &&
       s.work_precision.empty() && s.maps.empty() && s.model_runs.empty() &&
       s.model_ladders.empty() && s.model_maps.empty())
-    r.Fail(&root,
+    r.Fail(&r.root(),
            "the study has no [[run]], [[derived]], [[convergence]], [[rig_run]], "
            "[[work_precision]] or [[map]] entries");
   return s;

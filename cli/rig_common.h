@@ -1,0 +1,23 @@
+// Helpers shared by the rig-log commands (rig-synth, identify, replay).
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "replay/rig_log.h"
+#include "solvers/simulation_result.h"
+
+namespace obsverify::cli {
+
+// A finite number, or null.
+nlohmann::json Number(double x);
+nlohmann::json Optional(const std::optional<double>& x);
+
+// The log at `path`; a malformed log is bad input (UsageError).
+RigLog ReadLogOrThrow(const std::string& path);
+
+// The log's ISE, ITAE, ISC, or nulls when it has no reference.
+void PutLogMetrics(const std::optional<Metrics>& m, nlohmann::json* j);
+
+}  // namespace obsverify::cli
