@@ -1,7 +1,8 @@
 # The report library: renders finished results (JSON, tables, HTML/Markdown/CSV documents,
 # gnuplot figures).
 add_library(obsverify_reports result_json.cc study_json.cc convergence_json.cc claims_json.cc
-                              report_document.cc html_assets.cc report_sections.cc report_folder.cc xml_escape.cc
+                              report_document.cc html_assets.cc report_sections.cc
+                              ladder_sections.cc figure_sections.cc report_folder.cc xml_escape.cc
                               report_writer.cc map_report.cc map_sections.cc svg_heatmap.cc
                               gnuplot.cc process.cc departure_section.cc model_sections.cc
                               parameter_json.cc parameter_document.cc model_run_json.cc

@@ -11,6 +11,7 @@
 #include "reports/dashboard.h"
 #include "reports/matrix_section.h"
 #include "reports/model_sections.h"
+#include "reports/section_cells.h"
 #include "reports/study_json.h"
 #include "reports/svg_strip.h"
 #include "studies/spec/toml_reader.h"
@@ -20,19 +21,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Num(double x) {
-  if (!std::isfinite(x)) return "-";
-  return fmt::format("{:.5g}", x);
-}
-std::string Num(const std::optional<double>& x) { return x ? Num(*x) : "-"; }
 std::string Dev(const Judgement& j, const PublishedValue& p) {
   if (!j.measured || p.kind != PublishedValue::Kind::kValue || p.value == 0) return "";
   return fmt::format("{:+.2f}%", 100.0 * (*j.measured - p.value) / std::abs(p.value));
-}
-std::string VerdictCell(const Judgement& j) {
-  std::string v(VerdictName(j.verdict));
-  if (j.verdict == Verdict::kDiffers && j.ratio) v += fmt::format(" (x{:.3g})", *j.ratio);
-  return v;
 }
 
 // Published metrics in the paper's column order (ISE, ITAE, ISC), then the rest.
@@ -50,13 +41,6 @@ std::vector<std::pair<std::string, const PublishedValue*>> InPaperOrder(
   std::stable_sort(out.begin(), out.end(),
                    [&](const auto& a, const auto& b) { return rank(a.first) < rank(b.first); });
   return out;
-}
-
-// Figure entries with the same `section` share one heading.
-void SectionHeading(ReportContext& ctx, const std::string& section) {
-  if (section.empty() || section == ctx.section) return;
-  ctx.doc.Heading(2, section);
-  ctx.section = section;
 }
 
 std::string FileName(const Study& st) { return fs::path(st.path).filename().string(); }
@@ -234,273 +218,6 @@ void AddEnsembleRows(const StudyResults& s, ReportTable* full, ReportTable* page
   }
 }
 
-// --- convergence ------------------------------------------------------------------------
-
-struct Ladder {
-  const ConvergenceSpec* spec;
-  const ConvergenceReport* report;
-};
-
-ReportTable LadderTable(const Ladder& l) {
-  ReportTable t;
-  t.caption = "Ladder " + l.spec->label;
-  t.header = {"h (s)", "status", "ISE", "change", "p", "ITAE", "change", "p", "ISC", "change", "p"};
-  t.csv = "convergence_" + l.spec->id + ".csv";
-  for (const ConvergenceRow& row : l.report->rows) {
-    std::vector<std::string> cells{fmt::format("{:g}", row.h),
-                                   std::string(StatusName(row.result.status))};
-    for (int m = 0; m < 3; ++m) {
-      cells.push_back(row.result.ok() ? fmt::format("{:.7g}", MetricValue(row.result.metrics, m))
-                                      : "-");
-      cells.push_back(row.change[m] ? fmt::format("{:+.3e}", *row.change[m]) : "");
-      cells.push_back(row.order[m] ? fmt::format("{:.2f}", *row.order[m]) : "");
-    }
-    t.rows.push_back(cells);
-  }
-  return t;
-}
-
-void AddSummaryRows(const Ladder& l, ReportTable* summary) {
-  const ConvergenceReport& r = *l.report;
-  for (int m = 0; m < 3; ++m) {
-    const MetricConvergence& mc = r.metrics[m];
-    summary->rows.push_back(
-        {l.spec->label, kMetricNames[m],
-         r.rows.back().result.ok()
-             ? fmt::format("{:.7g}", MetricValue(r.rows.back().result.metrics, m))
-             : "-",
-         mc.order.p ? fmt::format("{:.3f}", *mc.order.p) : "-",
-         mc.richardson ? fmt::format("{:.7g}", *mc.richardson) : "-",
-         mc.gci ? fmt::format("{:.2e}", *mc.gci) : "-",
-         r.reference.available ? fmt::format("{:.7g}", MetricValue(r.reference.result.metrics, m))
-                               : "not available",
-         mc.order.note});
-  }
-}
-
-// Relative change of metric m per halving against h, one series per ladder, with a slope-one
-// guide through the middle of the range.
-Plot ConvergencePlot(const std::vector<Ladder>& ladders, int m) {
-  Plot p;
-  p.file = std::string("convergence_") + kMetricNames[m];
-  p.title = fmt::format("Explicit Euler: relative change of {} per halving of h", kMetricNames[m]);
-  p.xlabel = "h (s)";
-  p.ylabel = "|f(h/2) - f(h)| / |f(h/2)|";
-  p.logx = p.logy = true;
-  p.extra = "set key bottom right";
-  double hmin = 1, hmax = 0;
-  for (const Ladder& l : ladders) {
-    PlotSeries s;
-    s.title = l.spec->label;
-    s.style = "linespoints";
-    const std::vector<ConvergenceRow>& rows = l.report->rows;
-    for (std::size_t i = 1; i < rows.size(); ++i) {
-      if (!rows[i].change[m] || !rows[i].result.ok()) continue;
-      s.x.push_back(rows[i - 1].h);
-      s.y.push_back(std::abs(*rows[i].change[m] / MetricValue(rows[i].result.metrics, m)));
-      hmin = std::min(hmin, rows[i - 1].h);
-      hmax = std::max(hmax, rows[i - 1].h);
-    }
-    p.series.push_back(s);
-  }
-  PlotSeries guide;
-  guide.title = "slope 1 (first order)";
-  guide.style = "lines dt 2 lc rgb 'black'";
-  guide.x = {hmin, hmax};
-  guide.y = {1e-3 * hmin / hmax, 1e-3};
-  p.series.push_back(guide);
-  return p;
-}
-
-// --- work-precision ---------------------------------------------------------------------
-
-ReportTable WorkPrecisionTable(const WorkPrecisionSpec& w, const WorkPrecisionResult& r) {
-  ReportTable t;
-  t.caption = "Work-precision points";
-  t.header = {"solver",          "h",     "rtol", "ISE error", "ISC error", "seconds",
-              "RHS evaluations", "status"};
-  t.csv = w.id + ".csv";
-  for (const WorkPrecisionPoint& pt : r.points)
-    t.rows.push_back({pt.solver, pt.dt > 0 ? Num(pt.dt) : "", pt.rtol > 0 ? Num(pt.rtol) : "",
-                      Num(pt.ise_error), Num(pt.isc_error), Num(pt.median_seconds),
-                      std::to_string(pt.stats.rhs_evals), std::string(StatusName(pt.status))});
-  return t;
-}
-
-// ISE error against a cost, one series per solver; a log axis cannot show an exact zero, so
-// such a point is in the table only.
-Plot WorkPrecisionPlot(const WorkPrecisionSpec& w, const WorkPrecisionResult& r, bool by_rhs) {
-  Plot p;
-  p.file = by_rhs ? w.id + "_rhs" : w.id;
-  p.title = "Work-precision, " + w.label;
-  p.xlabel = by_rhs ? "right-hand-side evaluations per run" : "median wall time per run (s)";
-  p.ylabel = "relative ISE error";
-  p.logx = p.logy = true;
-  p.extra = "set key outside right";
-  for (const WorkPrecisionPoint& pt : r.points) {
-    if (p.series.empty() || p.series.back().title != pt.solver) {
-      PlotSeries s;
-      s.title = pt.solver;
-      s.style = "linespoints";
-      p.series.push_back(s);
-    }
-    const double cost = by_rhs ? static_cast<double>(pt.stats.rhs_evals) : pt.median_seconds;
-    if (pt.ise_error > 0 && cost > 0 && pt.status == SimulationStatus::kOk) {
-      p.series.back().x.push_back(cost);
-      p.series.back().y.push_back(pt.ise_error);
-    }
-  }
-  return p;
-}
-
-void WorkPrecisionSection(ReportContext& ctx, const WorkPrecisionSpec& w,
-                          const WorkPrecisionResult& r) {
-  ctx.doc.Heading(2, fmt::format("Work-precision of the solvers ({}, ({:g}, {:g}), T = {:g} s)",
-                                 w.label, w.config.gains.kp, w.config.gains.kv, w.T));
-  ctx.doc.Paragraph("Error of ISE against a tight reference (" + r.reference +
-                    ") over the median wall time of one run, one run per point on a shared "
-                    "machine: compare solvers within this run, not across machines. Reproduce "
-                    "with `obsverify workprecision --T " +
-                    fmt::format("{:g}", w.T) + "`.");
-  ctx.doc.Table(WorkPrecisionTable(w, r));
-  AddPlot(ctx, WorkPrecisionPlot(w, r, false),
-          "Work-precision: ISE error against median wall time per run.");
-  AddPlot(ctx, WorkPrecisionPlot(w, r, true),
-          "Work-precision: ISE error against RHS evaluations per run.");
-}
-
-// --- traces, figures and spectra --------------------------------------------------------
-
-const TraceOutcome& TraceOf(const StudyResults& s, const std::string& id) {
-  return *s.FindTrace(id);  // ids were checked when the study was loaded
-}
-
-std::string TraceLabel(const StudyResults& s, const std::string& id) {
-  return s.study->FindTrace(id)->label;
-}
-
-PlotSeries Series(const std::string& title, const TraceOutcome& tr, const std::string& signal,
-                  double until) {
-  PlotSeries s;
-  s.title = title;
-  const auto it = tr.signals.find(signal);
-  if (it == tr.signals.end()) return s;
-  for (std::size_t i = 0; i < tr.t.size() && (until <= 0 || tr.t[i] <= until); ++i) {
-    s.x.push_back(tr.t[i]);
-    s.y.push_back(it->second[i]);
-  }
-  return s;
-}
-
-void FigureSection(ReportContext& ctx, const StudyResults& s, const FigureSpec& f) {
-  SectionHeading(ctx, f.section);
-  Plot p;
-  p.file = f.id;
-  p.title = f.title;
-  p.xlabel = "t (s)";
-  p.ylabel = f.ylabel;
-  for (std::size_t i = 0; i < f.traces.size(); ++i) {
-    const std::string title = f.labels.empty() ? TraceLabel(s, f.traces[i]) : f.labels[i];
-    p.series.push_back(Series(title, TraceOf(s, f.traces[i]), f.signal, f.until));
-  }
-  AddPlot(ctx, p, f.caption);
-}
-
-// One row per trace, one column per band.
-ReportTable BandsTable(const StudyResults& s, const SpectrumSpec& sp, const SpectrumOutcome& o) {
-  ReportTable t;
-  t.caption = sp.caption;
-  t.csv = sp.id + ".csv";
-  t.header = {"run"};
-  for (const BandSpec& b : sp.bands) t.header.push_back(b.name);
-  for (std::size_t i = 0; i < sp.traces.size(); ++i) {
-    if (!o.bands[i]) continue;
-    std::vector<std::string> row{TraceLabel(s, sp.traces[i])};
-    for (const BandEnergy& e : o.bands[i]->bands)
-      row.push_back(fmt::format("{:.{}f}%", 100 * e.fraction, sp.decimals));
-    t.rows.push_back(row);
-  }
-  return t;
-}
-
-const ClaimResult* FindClaim(const Verification& v, const std::string& id) {
-  for (const ClaimResult& r : v.results())
-    if (r.claim->id == id) return &r;
-  return nullptr;
-}
-
-// A synthesised trace is never judged; a simulated one by the claim's own tolerance.
-std::vector<std::string> BandCells(const ReportContext& ctx, const SpectrumSpec& sp,
-                                   const TraceOutcome& tr, const std::string& claim_id,
-                                   double percent) {
-  std::string paper, verdict = tr.synthesised ? "not-checkable (synthesised)" : "";
-  if (!claim_id.empty()) {
-    const Claim& c = *FindClaim(*ctx.verification, claim_id)->claim;  // CheckSpectrumClaims
-    paper = c.published.text;
-    if (!tr.synthesised) verdict = VerdictCell(Judge(c.published, c.tolerance, percent));
-  }
-  return {paper, fmt::format("{:.{}f}", percent, sp.decimals), verdict};
-}
-
-// One row per (trace, band), beside the paper's figures named by the spectrum's claims.
-ReportTable ClaimsBandsTable(const ReportContext& ctx, const StudyResults& s,
-                             const SpectrumSpec& sp, const SpectrumOutcome& o) {
-  const bool synthesised = std::any_of(sp.traces.begin(), sp.traces.end(),
-                                       [&](const auto& id) { return TraceOf(s, id).synthesised; });
-  ReportTable t;
-  t.caption = sp.caption;
-  t.header = {"run", "band", synthesised ? "paper (hardware)" : "paper",
-              synthesised ? "synthesised" : "ours", "verdict"};
-  t.verdict_column = 4;
-  t.csv = sp.id + ".csv";
-  for (std::size_t i = 0; i < sp.traces.size(); ++i) {
-    if (!o.bands[i]) continue;
-    const auto claims = sp.claims.find(sp.traces[i]);
-    for (const BandEnergy& e : o.bands[i]->bands) {
-      std::string claim;
-      if (claims != sp.claims.end() && claims->second.contains(e.band.name))
-        claim = claims->second.at(e.band.name);
-      std::vector<std::string> row{TraceLabel(s, sp.traces[i]), e.band.name};
-      for (std::string& c : BandCells(ctx, sp, TraceOf(s, sp.traces[i]), claim, 100 * e.fraction))
-        row.push_back(std::move(c));
-      t.rows.push_back(std::move(row));
-    }
-  }
-  return t;
-}
-
-// Energy density (fraction per Hz) at each narrow band's geometric centre.
-Plot CombPlot(const StudyResults& s, const SpectrumSpec& sp, const SpectrumOutcome& o) {
-  Plot p;
-  p.file = sp.plot;
-  p.title = sp.title;
-  p.xlabel = "f (Hz)";
-  p.ylabel = "fraction of energy per Hz";
-  p.logx = p.logy = true;
-  p.extra = "set key bottom left";
-  for (std::size_t i = 0; i < sp.traces.size(); ++i) {
-    if (!o.comb[i]) continue;
-    PlotSeries ps;
-    ps.title = TraceLabel(s, sp.traces[i]);
-    ps.style = "linespoints pt 7 ps 0.4";
-    for (const BandEnergy& e : o.comb[i]->bands) {
-      if (e.fraction <= 0) continue;
-      ps.x.push_back(std::sqrt(e.band.lo_hz * e.band.hi_hz));
-      ps.y.push_back(e.fraction / (e.band.hi_hz - e.band.lo_hz));
-    }
-    p.series.push_back(ps);
-  }
-  return p;
-}
-
-void SpectrumSection(ReportContext& ctx, const StudyResults& s, const SpectrumSpec& sp,
-                     const SpectrumOutcome& o) {
-  SectionHeading(ctx, sp.section);
-  if (!sp.description.empty()) ctx.doc.Paragraph(sp.description);
-  ctx.doc.Table(sp.claims.empty() ? BandsTable(s, sp, o) : ClaimsBandsTable(ctx, s, sp, o));
-  if (sp.comb > 0) AddPlot(ctx, CombPlot(s, sp, o), sp.plot_caption);
-}
-
 // The size of the largest round-off ensemble (docs/study_format.md, "Round-off ensembles").
 int LargestEnsemble(const ReportContext& ctx) {
   std::size_t n = 0;
@@ -626,71 +343,6 @@ void RoundoffFigures(ReportContext& ctx) {
   }
 }
 
-double SweepParameter(const StudyRun& run, const std::string& x) {
-  if (x == "dt") return run.options.dt;
-  if (x == "kp") return run.config.gains.kp;
-  if (x == "kv") return run.config.gains.kv;
-  if (x == "L") return run.config.L;
-  return run.config.nu;  // "nu": the parser admits no other name
-}
-
-std::optional<double> SweepMetric(const StudyResults& s, const std::string& id,
-                                  const std::string& y) {
-  for (std::size_t i = 0; i < s.study->runs.size(); ++i)
-    if (s.study->runs[i].id == id) return s.runs[i].Metric(y, nullptr);
-  return std::nullopt;
-}
-
-// A value a log axis cannot show (a sup that is exactly 0, for instance) is left out, and the
-// caption says how many were.
-void SweepPlotSection(ReportContext& ctx, const StudyResults& s, const SweepPlotSpec& sp) {
-  SectionHeading(ctx, sp.section);
-  if (!sp.description.empty()) ctx.doc.Paragraph(sp.description);
-  Plot p;
-  p.file = sp.id;
-  p.title = sp.title;
-  p.xlabel = sp.xlabel.empty() ? sp.x : sp.xlabel;
-  p.ylabel = sp.ylabel.empty() ? sp.y : sp.ylabel;
-  p.logx = sp.logx;
-  p.logy = sp.logy;
-  int left_out = 0;
-  double lo = 0, hi = 0;
-  for (std::size_t i = 0; i < sp.series.size(); ++i) {
-    PlotSeries ps;
-    ps.title = sp.labels.empty() ? s.study->FindRun(sp.series[i].front())->label : sp.labels[i];
-    ps.style = "linespoints";
-    for (const std::string& id : sp.series[i]) {
-      const double x = SweepParameter(*s.study->FindRun(id), sp.x);
-      const std::optional<double> y = SweepMetric(s, id, sp.y);
-      if (!y || !std::isfinite(*y) || (sp.logy && !(*y > 0)) || (sp.logx && !(x > 0))) {
-        ++left_out;
-        continue;
-      }
-      lo = (lo == 0 && hi == 0) ? x : std::min(lo, x);
-      hi = std::max(hi, x);
-      ps.x.push_back(x);
-      ps.y.push_back(*y);
-    }
-    if (!ps.x.empty()) p.series.push_back(std::move(ps));  // gnuplot refuses an empty series
-  }
-  if (!sp.reference.empty()) {
-    const std::optional<double> y = SweepMetric(s, sp.reference, sp.y);
-    if (y && std::isfinite(*y) && (!sp.logy || *y > 0) && hi > 0) {
-      PlotSeries ref;
-      ref.title = s.study->FindRun(sp.reference)->label;
-      ref.x = {lo, hi};
-      ref.y = {*y, *y};
-      ref.style = "lines dashtype 2 linecolor rgb 'black'";
-      p.series.push_back(std::move(ref));
-    }
-  }
-  std::string caption = sp.caption;
-  if (left_out > 0)
-    caption += (caption.empty() ? "" : " ") + std::to_string(left_out) +
-               " point(s) not shown: no value, or not positive on a log axis.";
-  AddPlot(ctx, p, caption);
-}
-
 // The claims a [[spectrum]] names -> the link to the spectrum's section, where their figures
 // are shown beside the bands.
 std::map<std::string, std::string> SpectrumClaimLinks(const ReportContext& ctx) {
@@ -746,16 +398,6 @@ std::vector<const StudyResults*> ReportOrder(const StudySet& set) {
     return key(a) < key(b);
   });
   return out;
-}
-
-void CheckSpectrumClaims(const Verification& v) {
-  for (const Study& s : v.studies())
-    for (const SpectrumSpec& sp : s.spectra)
-      for (const auto& [trace, bands] : sp.claims)
-        for (const auto& [band, id] : bands)
-          if (FindClaim(v, id) == nullptr)
-            throw DataFileError(s.path + ": spectrum '" + sp.id + "': claims." + trace + "." +
-                                band + ": no claim '" + id + "' in claims.toml");
 }
 
 void AddPlot(ReportContext& ctx, const Plot& plot, const std::string& caption) {
@@ -837,61 +479,6 @@ void RoundoffSection(ReportContext& ctx) {
   // page table's).
   ctx.json_files.push_back({"roundoff.csv", Csv(full)});
   RoundoffFigures(ctx);
-}
-
-void ConvergenceSection(ReportContext& ctx) {
-  std::vector<Ladder> ladders;
-  for (const StudyResults* s : ctx.studies)
-    for (std::size_t i = 0; i < s->convergence.size(); ++i)
-      ladders.push_back({&s->study->convergence[i], &s->convergence[i]});
-  if (ladders.empty()) return;
-  ctx.doc.Heading(2, "Step convergence of explicit Euler");
-  ctx.doc.Paragraph(
-      "Each configuration at a ladder of steps h (halving). Observed order p from the three "
-      "finest steps (Celik et al. 2008), Richardson extrapolate f1 + (f1 - f2)/(r^p - 1), and "
-      "the fine-grid GCI = 1.25 |e21/f1| / (r^p - 1) (Roache). The plots show the relative "
-      "change of a metric per halving against h: a straight line of slope p is order p.");
-  ReportTable summary;
-  summary.caption = "Observed order, Richardson extrapolate and GCI per ladder";
-  summary.header = {"ladder",     "metric", "value at finest h", "p",
-                    "Richardson", "GCI",    "reference",         "note"};
-  summary.csv = "convergence_summary.csv";
-  for (const Ladder& l : ladders) {
-    ctx.doc.Table(LadderTable(l));
-    ctx.json_files.push_back(
-        {"convergence_" + l.spec->id + ".json", ConvergenceJson(*l.report).dump(2)});
-    AddSummaryRows(l, &summary);
-  }
-  ctx.doc.Table(std::move(summary));
-  if (!ladders.front().report->reference.available)
-    ctx.doc.Paragraph("Reference: " + ladders.front().report->reference.note + ".");
-  for (int m : {0, 2})
-    AddPlot(ctx, ConvergencePlot(ladders, m),
-            fmt::format("Explicit Euler: relative change of {} per halving of h, per scheme "
-                        "(log-log).",
-                        kMetricNames[m]));
-}
-
-void WorkPrecisionSections(ReportContext& ctx) {
-  for (const StudyResults* s : ctx.studies)
-    for (std::size_t i = 0; i < s->work_precision.size(); ++i)
-      WorkPrecisionSection(ctx, s->study->work_precision[i], s->work_precision[i]);
-}
-
-void FigureSections(ReportContext& ctx) {
-  for (const StudyResults* s : ctx.studies)
-    for (const FigureSpec& f : s->study->figures) FigureSection(ctx, *s, f);
-}
-
-void SweepPlotSections(ReportContext& ctx) {
-  for (const StudyResults* s : ctx.studies)
-    for (const SweepPlotSpec& sp : s->study->sweep_plots) SweepPlotSection(ctx, *s, sp);
-}
-
-void SpectrumSections(ReportContext& ctx) {
-  for (const StudyResults* s : ctx.studies)
-    for (std::size_t i = 0; i < s->spectra.size(); ++i)
-      SpectrumSection(ctx, *s, s->study->spectra[i], s->spectra[i]);
 }
 
 void HardwareSection(ReportContext& ctx) {
