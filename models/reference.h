@@ -10,7 +10,7 @@
 
 // The fused realisation (solvers/simulate_fused.cc) compiles this header with FMA contraction.
 // Inlined into its loop, the reference's products would contract with the loop's sums
-// (x1 - 0.3 w into one fma) and change that realisation's bits; it defines
+// (x1 - 0.3 w into one fma) and change that realisation's bits; its build defines
 // OBSVERIFY_REFERENCE_NOINLINE so that At() stays an out-of-line call there, whose body is
 // contracted on its own.
 #ifdef OBSVERIFY_REFERENCE_NOINLINE

@@ -5,32 +5,43 @@ set_target_properties(obsverify_rosenbrock4 PROPERTIES CXX_STANDARD 17 CXX_STAND
                                                        POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(obsverify_rosenbrock4 PRIVATE $<BUILD_INTERFACE:obsverify_warnings> Boost::boost)
 
+# The fused realisation (docs/model.md §4): the Euler loop and the two model sources it needs,
+# compiled a second time with FMA contraction. Every translation unit of this library is built
+# with obsverify renamed to obsverify_fused, so none of its inline or template code can stand in
+# for the pinned copy at link time (tests/arithmetic_symbols.sh); solvers/fused_forwarders.cc
+# gives it the pinned functions it calls, and it runs only where CpuHasFma(). x86-64 needs -mfma
+# for the instruction; AArch64 has FMA in its base set; elsewhere CpuHasFma() is false and
+# --arith fused is refused. GCC forms FMAs in its widening-multiply pass, gated on
+# -fexpensive-optimizations (on from -O2): given here so that at -O1 (the sanitizer build)
+# `fused` is contracted too. The flags come from an interface library linked after
+# obsverify_warnings, so they follow its -ffp-contract=off on the command line and win.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  set(OBSVERIFY_FUSED_FLAGS -fexpensive-optimizations -mfma -ffp-contract=fast)
+else()
+  set(OBSVERIFY_FUSED_FLAGS -fexpensive-optimizations -ffp-contract=fast)
+endif()
+add_library(obsverify_fused_flags INTERFACE)
+target_compile_options(obsverify_fused_flags INTERFACE ${OBSVERIFY_FUSED_FLAGS})
+add_library(obsverify_fused OBJECT simulate_fused.cc ../models/loop_config.cc
+                                   ../models/reference.cc)
+# The reference stays an out-of-line call in the loop (models/reference.h).
+target_compile_definitions(obsverify_fused PRIVATE obsverify=obsverify_fused
+                           OBSVERIFY_REFERENCE_NOINLINE)
+target_include_directories(obsverify_fused PRIVATE ${CMAKE_BINARY_DIR}/layers/obsverify_solvers)
+target_link_libraries(obsverify_fused PRIVATE obsverify_warnings fmt::fmt Boost::boost
+                      obsverify_fused_flags)
+
 add_library(obsverify_solvers simulate.cc simulate_ii.cc simulate_sta.cc simulate_sta_implicit.cc
                               simulation_options.cc
                               solver_registry.cc cvode_session.cc arithmetic.cc simulate_arith.cc
-                              simulate_fused.cc lane_euler_sta.cc departure_runs.cc vector_math.cc
+                              fused_forwarders.cc $<TARGET_OBJECTS:obsverify_fused>
+                              lane_euler_sta.cc departure_runs.cc vector_math.cc
                               reference_sample_cache.cc model_registry.cc
                               option_parameters.cc pendulum_model.cc relay_model.cc
                               file_model.cc file_system.cc file_model_tap.cc
                               file_model_run_1.cc file_model_run_2.cc file_model_run_3.cc
                               file_model_run_4.cc file_model_run_5.cc file_model_run_6.cc
                               file_model_run_7.cc file_model_run_8.cc)
-# The fused realisation (docs/model.md §4): this one translation unit contracts a*b + c into
-# FMA; it renames the project's namespace (see the file) so it shares no symbol with the pinned
-# build, and runs only where CpuHasFma(). x86-64 needs -mfma for the instruction; AArch64 has
-# FMA in its base set, so contraction alone suffices; elsewhere the unit is built the same way
-# but CpuHasFma() is false and --arith fused is refused. The source property comes after the
-# target's -ffp-contract=off on the command line, so it wins. GCC forms FMAs in its widening-
-# multiply pass, gated on -fexpensive-optimizations (on from -O2): the flag is given here so that
-# at -O1 (the sanitizer build) `fused` is contracted too instead of silently plain's bits; at
-# -O2 and -O3 it changes nothing.
-if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
-  set(OBSVERIFY_FUSED_FLAGS -fexpensive-optimizations -mfma -ffp-contract=fast)
-else()
-  set(OBSVERIFY_FUSED_FLAGS -fexpensive-optimizations -ffp-contract=fast)
-endif()
-set_source_files_properties(simulate_fused.cc PROPERTIES COMPILE_OPTIONS
-                            "${OBSVERIFY_FUSED_FLAGS}")
 # The vector realisation (solvers/vector_math.h): glibc's libmvec on x86-64; vector_math.cc alone
 # is built with -mavx2 (for the __m256d argument of its calls) and includes no project header.
 include(CheckLibraryExists)

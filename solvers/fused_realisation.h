@@ -1,15 +1,15 @@
 // The boundary of the fused realisation (docs/model.md §4): the closed loop compiled a second
-// time, with FMA contraction, in solvers/simulate_fused.cc. Only builtin and standard types
-// cross it, never a type or function of the project: the fused translation unit holds its own
-// copy of the whole model and Euler loop in a namespace of its own (see the comment there), so
-// a project type would be two distinct types on the two sides. Used by solvers/simulate_arith.cc
-// only.
+// time, with FMA contraction, in the object library obsverify_fused (solvers/CMakeLists.txt).
+// Only builtin and standard types cross it, never a type or function of the project: the fused
+// objects hold their own copy of the model and the Euler loop in obsverify_fused::, so a project
+// type would be two distinct types on the two sides. The namespace's name is not the token that
+// the fused build renames, so both sides see this one. Used by solvers/simulate_arith.cc only.
 #pragma once
 
 #include <cstddef>
 #include <string>
 
-namespace obsverify::fused_abi {
+namespace obsverify_fused_abi {
 
 // Trajectory samples out of the fused loop: outputs are (e1, u, u_raw, v) as in LoopOutputs,
 // x the closed-loop state of length n.
@@ -53,4 +53,4 @@ struct Output {
 // CpuHasFma() (solvers/arithmetic.h); the caller checks it.
 Output RunFusedEuler(const Input& in);
 
-}  // namespace obsverify::fused_abi
+}  // namespace obsverify_fused_abi

@@ -69,7 +69,7 @@ SimulationResult RunFused(const LoopConfig& c, const SimulationOptions& o, const
     r.message = "--arith fused needs a CPU with FMA instructions; this one has none";
     return r;
   }
-  fused_abi::Input in;
+  obsverify_fused_abi::Input in;
   in.config = reinterpret_cast<const std::byte*>(&c);
   in.config_size = sizeof c;
   in.dt = o.dt;
@@ -77,14 +77,14 @@ SimulationResult RunFused(const LoopConfig& c, const SimulationOptions& o, const
   in.t_from = o.t_from;
   in.divergence_bound = o.divergence_bound;
   in.sup_from = std::isnan(o.sup_from) ? o.t_from : o.sup_from;
-  fused_abi::Sink sink;
+  obsverify_fused_abi::Sink sink;
   if (rec != nullptr && rec->sink) {
     sink.every = rec->every;
     sink.context = const_cast<Recording*>(rec);
     sink.fn = &ForwardSample;
     in.sink = &sink;
   }
-  const fused_abi::Output out = fused_abi::RunFusedEuler(in);
+  const obsverify_fused_abi::Output out = obsverify_fused_abi::RunFusedEuler(in);
   r.status = static_cast<SimulationStatus>(out.status);
   r.message = out.message;
   r.t_end = out.t_end;

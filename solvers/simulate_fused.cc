@@ -1,82 +1,34 @@
 // The fused realisation (docs/model.md §4): the closed loop and its Euler run, compiled from the
-// same source as the pinned build but with FMA contraction (-ffp-contract=fast, and -mfma on
-// x86-64; solvers/CMakeLists.txt). Dispatched by solvers/simulate_arith.cc only where
-// CpuHasFma().
+// pinned sources with FMA contraction as the object library obsverify_fused
+// (solvers/CMakeLists.txt). Dispatched by solvers/simulate_arith.cc only where CpuHasFma().
 //
-// One definition rule, by construction. The headers below are all inline functions and
-// templates (Acceleration(), the observers, ClosedLoop, EulerIntegrator, RunFixedStep,
-// TrapezoidMetrics, ...). Compiled here with other flags under their usual names, each would be
-// a second, different definition of the same weak symbol, and the linker would keep one copy
-// for the whole program: the pinned path could run contracted code, or FMA instructions on a
-// CPU without them. So this file renames the project's namespace with the preprocessor before
-// it includes any project header: every project symbol compiled here is
-// obsverify_fused::..., which no other translation unit defines. The non-inline model sources
-// it needs (the reference, the configuration) are compiled here too, in the same namespace.
-// Nothing of the project crosses the boundary except through builtin and standard types
-// (solvers/fused_realisation.h, included before the renaming). The test
-// tests/arithmetic_symbols.sh checks with nm that no weak symbol of this object is defined by
-// any other object of the libraries.
-//
-// Invariants of this file: no project header may be included above the #define (it would
-// compile into the pinned namespace with the fused flags), and the renaming must stay active
-// over every project include.
+// The build defines obsverify=obsverify_fused for this library's every translation unit, so each
+// inline function and template compiled here with the fused flags is obsverify_fused::..., a
+// symbol no pinned object defines: the linker cannot swap it for the pinned copy (one
+// definition rule). The few pinned functions these objects call are forwarded by
+// solvers/fused_forwarders.cc; tests/arithmetic_symbols.sh checks with nm that nothing else is
+// shared.
 #include <cstring>
 #include <type_traits>
 
-#include "solvers/fused_realisation.h"
-
-namespace obsverify {
-long GridSteps(double t, double h);           // solvers/simulation_options.cc, pinned
-long KickStep(double t, double h);            // the same
-std::string DivergenceMessage(double bound);  // the same
-}  // namespace obsverify
-#include "models/field_message.h"  // pinned; the renamed unit forwards to it below
-namespace obsverify_pinned = obsverify;
-
-#define obsverify obsverify_fused
-// The reference stays a call here, its contraction confined to it (models/reference.h).
-#define OBSVERIFY_REFERENCE_NOINLINE
-namespace obsverify {
-// Validation messages are text, not arithmetic: the pinned ones, so that the string code they
-// instantiate is not compiled a second time with the fused unit's instruction set.
-std::string FieldMessage(std::string_view f, double v, std::string_view p) {
-  return obsverify_pinned::FieldMessage(f, v, p);
-}
-std::string FieldMessage(std::string_view f, const std::array<double, 2>& v, std::string_view p) {
-  return obsverify_pinned::FieldMessage(f, v, p);
-}
-std::string FieldMessage(std::string_view f, std::string_view v, std::string_view p) {
-  return obsverify_pinned::FieldMessage(f, v, p);
-}
-std::string FieldMessage(std::string_view f, std::string_view p) {
-  return obsverify_pinned::FieldMessage(f, p);
-}
-}  // namespace obsverify
-#include "../models/loop_config.cc"  // NOLINT(build/include): compiled here, renamed
-#include "../models/reference.cc"    // NOLINT(build/include)
 #include "models/loop_config.h"
 #include "solvers/discrete_observer_euler.h"
 #include "solvers/fixed_step_integrator.h"
 #include "solvers/fixed_step_simulator.h"
+#include "solvers/fused_realisation.h"
 #include "solvers/integrand.h"
 #include "solvers/path_metrics.h"
 #include "solvers/run_outcome.h"
 #include "solvers/run_sample_tap.h"
 
-namespace obsverify {
-// The grid t_k = k h is not part of the realisation: the pinned count, so both runs take the
-// same steps.
-long GridSteps(double t, double h) { return obsverify_pinned::GridSteps(t, h); }
-long KickStep(double t, double h) { return obsverify_pinned::KickStep(t, h); }
-// Text, not arithmetic: the pinned message (its string code is not compiled a second time).
-std::string DivergenceMessage(double bound) { return obsverify_pinned::DivergenceMessage(bound); }
-}  // namespace obsverify
-#undef obsverify
+#ifndef obsverify
+#error "the fused sources are built by the obsverify_fused object library only"
+#endif
 
 static_assert(std::is_trivially_copyable_v<obsverify_fused::LoopConfig>,
               "the fused realisation receives LoopConfig as its object representation");
 
-namespace obsverify::fused_abi {
+namespace obsverify_fused_abi {
 
 Output RunFusedEuler(const Input& in) {
   namespace f = obsverify_fused;
@@ -150,4 +102,4 @@ Output RunFusedEuler(const Input& in) {
   return out;
 }
 
-}  // namespace obsverify::fused_abi
+}  // namespace obsverify_fused_abi

@@ -102,6 +102,7 @@ obsverify_add_test(exact_tails_test exact_tails_test.cc)
 if(NOT OBSVERIFY_SANITIZE)
 add_test(NAME arithmetic_symbols
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/arithmetic_symbols.sh ${CMAKE_NM}
+                 "$<JOIN:$<TARGET_OBJECTS:obsverify_fused>,:>"
                  $<TARGET_FILE:obsverify_solvers> $<TARGET_FILE:obsverify_models>
                  $<TARGET_FILE:obsverify_rosenbrock4> $<TARGET_FILE:obsverify_studies>
                  $<TARGET_FILE:obsverify_replay> $<TARGET_FILE:obsverify_spec>
