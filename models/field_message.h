@@ -5,9 +5,11 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 
 namespace obsverify {
 
@@ -20,6 +22,15 @@ std::string FieldMessage(std::string_view field, const std::array<double, 2>& va
 std::string FieldMessage(std::string_view field, std::string_view value, std::string_view problem);
 // "<field>: <problem>" when the value says nothing (a missing one, a relation of two fields).
 std::string FieldMessage(std::string_view field, std::string_view problem);
+
+// The end of a failed check in an IsValid(std::string* error): the message goes to *error when
+// the caller asked for it, and the check is false (`return FailValidation(error, ...);`).
+inline bool FailValidation(std::string* error, std::string message) {
+  if (error != nullptr) *error = std::move(message);
+  return false;
+}
+// The first check of every numeric field: not NaN and not infinite.
+inline bool IsFinite(double x) { return std::isfinite(x); }
 
 // A field and the name a front end gives it (a flag, a file's key).
 struct FieldName {

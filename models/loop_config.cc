@@ -8,29 +8,26 @@
 namespace obsverify {
 namespace {
 
-bool Fail(std::string* error, std::string message) {
-  if (error != nullptr) *error = std::move(message);
-  return false;
-}
-
-bool Finite(double x) { return std::isfinite(x); }
-
 // The kick's own checks; the solver and the horizon are Simulate()'s (solvers/simulate.cc).
 bool KickIsValid(const TimedKick& kick, int state_size, std::string* error) {
   if (!kick.active()) return true;
-  if (!(Finite(kick.t) && kick.t >= 0))
-    return Fail(error, FieldMessage("LoopConfig::kick.t", kick.t, "must be finite and >= 0"));
+  if (!(IsFinite(kick.t) && kick.t >= 0))
+    return FailValidation(error,
+                          FieldMessage("LoopConfig::kick.t", kick.t, "must be finite and >= 0"));
   if (!(kick.state >= 0 && kick.state < state_size))
-    return Fail(error, FieldMessage("LoopConfig::kick.state", static_cast<double>(kick.state),
-                                    state_size == 4 ? "must be a state of the STA loop, 0 to 3"
-                                                    : "must be a state of the I&I loop, 0 to 4"));
-  if (!(Finite(kick.size) && kick.size >= 0 && kick.size <= 1e-3))
-    return Fail(error, FieldMessage("LoopConfig::kick.size", kick.size,
-                                    "must be >= 0 and <= 1e-3 (0: one unit of round-off)"));
+    return FailValidation(
+        error, FieldMessage("LoopConfig::kick.state", static_cast<double>(kick.state),
+                            state_size == 4 ? "must be a state of the STA loop, 0 to 3"
+                                            : "must be a state of the I&I loop, 0 to 4"));
+  if (!(IsFinite(kick.size) && kick.size >= 0 && kick.size <= 1e-3))
+    return FailValidation(error,
+                          FieldMessage("LoopConfig::kick.size", kick.size,
+                                       "must be >= 0 and <= 1e-3 (0: one unit of round-off)"));
   if (!(kick.sign == 1 || kick.sign == -1))
-    return Fail(error, FieldMessage("LoopConfig::kick.sign", kick.sign, "must be +1 or -1"));
-  if (!(Finite(kick.scale) && kick.scale > 0))
-    return Fail(error, FieldMessage("LoopConfig::kick.scale", kick.scale, "must be > 0"));
+    return FailValidation(error,
+                          FieldMessage("LoopConfig::kick.sign", kick.sign, "must be +1 or -1"));
+  if (!(IsFinite(kick.scale) && kick.scale > 0))
+    return FailValidation(error, FieldMessage("LoopConfig::kick.scale", kick.scale, "must be > 0"));
   return true;
 }
 
@@ -61,14 +58,14 @@ std::string_view SchemeName(Scheme scheme) {
 bool LoopConfig::IsValid(std::string* error) const {
   const PlantParams& p = plant;
   auto finite = [&](std::string_view field, double x) {
-    return Finite(x) || Fail(error, FieldMessage(field, x, "must be finite"));
+    return IsFinite(x) || FailValidation(error, FieldMessage(field, x, "must be finite"));
   };
   auto positive = [&](std::string_view field, double x) {
-    return (Finite(x) && x > 0) || Fail(error, FieldMessage(field, x, "must be > 0"));
+    return (IsFinite(x) && x > 0) || FailValidation(error, FieldMessage(field, x, "must be > 0"));
   };
   auto finite_pair = [&](std::string_view field, const std::array<double, 2>& x) {
-    return (Finite(x[0]) && Finite(x[1])) ||
-           Fail(error, FieldMessage(field, x, "must be two finite numbers"));
+    return (IsFinite(x[0]) && IsFinite(x[1])) ||
+           FailValidation(error, FieldMessage(field, x, "must be two finite numbers"));
   };
   if (!positive("LoopConfig::plant.J", p.J) || !positive("LoopConfig::plant.u_max", p.u_max) ||
       !finite("LoopConfig::plant.th1", p.th1) || !finite("LoopConfig::plant.th2", p.th2) ||
@@ -87,19 +84,20 @@ bool LoopConfig::IsValid(std::string* error) const {
     if (scheme == Scheme::kStaBoundaryLayer) {
       if (!positive("LoopConfig::nu", nu)) return false;
       if (std::isnan(layer_h))
-        return Fail(error, FieldMessage("LoopConfig::layer_h",
-                                        "the boundary layer needs a sampling step h > 0"));
+        return FailValidation(
+            error,
+            FieldMessage("LoopConfig::layer_h", "the boundary layer needs a sampling step h > 0"));
       if (!positive("LoopConfig::layer_h", layer_h)) return false;
     }
   } else {
     if (!positive("LoopConfig::k1", k1)) return false;
-    if (!(Finite(gamma[0]) && Finite(gamma[1]) && gamma[0] >= 0 && gamma[1] >= 0))
-      return Fail(error,
-                  FieldMessage("LoopConfig::gamma", gamma, "must be two finite numbers >= 0"));
+    if (!(IsFinite(gamma[0]) && IsFinite(gamma[1]) && gamma[0] >= 0 && gamma[1] >= 0))
+      return FailValidation(
+          error, FieldMessage("LoopConfig::gamma", gamma, "must be two finite numbers >= 0"));
     if (!finite_pair("LoopConfig::thh_0", thh_0)) return false;
     if (!(p.vt != 0))
-      return Fail(error,
-                  FieldMessage("LoopConfig::plant.vt", p.vt, "the I&I observer needs vt != 0"));
+      return FailValidation(
+          error, FieldMessage("LoopConfig::plant.vt", p.vt, "the I&I observer needs vt != 0"));
   }
   return true;
 }

@@ -16,13 +16,6 @@
 namespace obsverify {
 namespace {
 
-bool Fail(std::string* error, std::string message) {
-  if (error != nullptr) *error = std::move(message);
-  return false;
-}
-
-bool Finite(double x) { return std::isfinite(x); }
-
 // Uniform in [0, 1) from the top 53 bits, and a standard normal by Box–Muller: both written
 // out (not std::*_distribution, whose algorithms are implementation-defined) for bytes that do
 // not depend on the standard library.
@@ -216,15 +209,15 @@ class OptionCheck {
  public:
   explicit OptionCheck(std::string* error) : error_(error) {}
   bool That(bool ok, std::string_view field, double value, std::string_view problem) const {
-    return ok || Fail(error_, FieldMessage(field, value, problem));
+    return ok || FailValidation(error_, FieldMessage(field, value, problem));
   }
   bool Positive(std::string_view field, double x) const {
-    return That(Finite(x) && x > 0, field, x, "must be > 0");
+    return That(IsFinite(x) && x > 0, field, x, "must be > 0");
   }
   bool NonNegative(std::string_view field, double x) const {
-    return That(Finite(x) && x >= 0, field, x, "must be >= 0");
+    return That(IsFinite(x) && x >= 0, field, x, "must be >= 0");
   }
-  bool Refuse(std::string message) const { return Fail(error_, std::move(message)); }
+  bool Refuse(std::string message) const { return FailValidation(error_, std::move(message)); }
 
  private:
   std::string* error_;
@@ -238,19 +231,19 @@ bool ValidPlant(const RigPlantParams& p, double vt, const OptionCheck& check) {
       !check.Positive("RigSynthOptions::vt", vt))
     return false;
   if (!check.That(
-          Finite(p.coulomb_asymmetry) && p.coulomb_asymmetry >= 0 && p.coulomb_asymmetry < 2,
+          IsFinite(p.coulomb_asymmetry) && p.coulomb_asymmetry >= 0 && p.coulomb_asymmetry < 2,
           "RigSynthOptions::plant.coulomb_asymmetry", p.coulomb_asymmetry, "must be in [0, 2)") ||
-      !check.That(Finite(p.stribeck_ratio) && p.stribeck_ratio >= 1,
+      !check.That(IsFinite(p.stribeck_ratio) && p.stribeck_ratio >= 1,
                   "RigSynthOptions::plant.stribeck_ratio", p.stribeck_ratio, "must be >= 1") ||
       !check.Positive("RigSynthOptions::plant.stribeck_velocity", p.stribeck_velocity) ||
       !check.Positive("RigSynthOptions::plant.friction_velocity", p.friction_velocity) ||
       !check.NonNegative("RigSynthOptions::plant.backlash", p.backlash))
     return false;
-  if (!check.That(Finite(p.load_inertia_fraction) && p.load_inertia_fraction >= 0 &&
+  if (!check.That(IsFinite(p.load_inertia_fraction) && p.load_inertia_fraction >= 0 &&
                       p.load_inertia_fraction < 1,
                   "RigSynthOptions::plant.load_inertia_fraction", p.load_inertia_fraction,
                   "must be in [0, 1)") ||
-      !check.That(Finite(p.load_viscous_fraction) && p.load_viscous_fraction >= 0 &&
+      !check.That(IsFinite(p.load_viscous_fraction) && p.load_viscous_fraction >= 0 &&
                       p.load_viscous_fraction <= 1,
                   "RigSynthOptions::plant.load_viscous_fraction", p.load_viscous_fraction,
                   "must be in [0, 1]"))
@@ -264,13 +257,13 @@ bool ValidPlant(const RigPlantParams& p, double vt, const OptionCheck& check) {
 // The sampling, the encoder, the actuation noise and the number of RK4 substeps.
 bool ValidSampling(const RigSynthOptions& o, const OptionCheck& check) {
   return check.Positive("RigSynthOptions::sample_period", o.sample_period) &&
-         check.That(Finite(o.counts_per_rev) && o.counts_per_rev > 0 && o.counts_per_rev <= 1e15,
+         check.That(IsFinite(o.counts_per_rev) && o.counts_per_rev > 0 && o.counts_per_rev <= 1e15,
                     "RigSynthOptions::counts_per_rev", o.counts_per_rev, "must be in (0, 1e15]") &&
          check.That(o.latency_samples >= 0 && o.latency_samples <= 1000,
                     "RigSynthOptions::latency_samples", o.latency_samples,
                     "must be in [0, 1000]") &&
          check.NonNegative("RigSynthOptions::disturbance_std", o.disturbance_std) &&
-         check.That(Finite(o.duty_noise_std) && o.duty_noise_std >= 0 && o.duty_noise_std <= 1,
+         check.That(IsFinite(o.duty_noise_std) && o.duty_noise_std >= 0 && o.duty_noise_std <= 1,
                     "RigSynthOptions::duty_noise_std", o.duty_noise_std, "must be in [0, 1]") &&
          check.That(o.substeps >= 1 && o.substeps <= 10000, "RigSynthOptions::substeps", o.substeps,
                     "must be in [1, 10000]");
@@ -335,13 +328,13 @@ bool ValidIdentification(const RigSynthOptions& o, const OptionCheck& check) {
                                                  "not below 0.9",
                                                  LowestLevel(o))));
   if (!check.That(
-          Finite(o.phase_b_amplitude) && o.phase_b_amplitude > 0 && o.phase_b_amplitude <= 1,
+          IsFinite(o.phase_b_amplitude) && o.phase_b_amplitude > 0 && o.phase_b_amplitude <= 1,
           "RigSynthOptions::phase_b_amplitude", o.phase_b_amplitude, "must be in (0, 1]") ||
       !check.Positive("RigSynthOptions::phase_b_duration", o.phase_b_duration))
     return false;
   for (double f : o.phase_b_hz)
-    if (!check.That(Finite(f) && f > 0 && f < 0.25 / o.sample_period, "RigSynthOptions::phase_b_hz",
-                    f, "must be in (0, f_Nyquist / 2)"))
+    if (!check.That(IsFinite(f) && f > 0 && f < 0.25 / o.sample_period,
+                    "RigSynthOptions::phase_b_hz", f, "must be in (0, f_Nyquist / 2)"))
       return false;
   // IdentificationSchedule(): each level held in both directions, then the Phase B sinusoids.
   const double samples =
