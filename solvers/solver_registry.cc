@@ -8,27 +8,69 @@ namespace {
 
 using K = SolverKind;
 
-// Registry order is the listing order (CLI help, reports, the solver test suite).
+// Registry order is the listing order (CLI help, reports, the solver test suite). A row names
+// the capabilities it has; the others are false.
 constexpr std::array kSolvers{
-    SolverInfo{"euler", SolverId::kEuler, K::kFixedStep, true, false, false, true,
-               "explicit Euler on the whole loop, the paper's scheme (docs/model.md §2)"},
-    SolverInfo{"odeint-euler", SolverId::kOdeintEuler, K::kFixedStep, true, false, false, false,
-               "Boost.Odeint euler stepper, same grid and metrics"},
-    SolverInfo{"rk4", SolverId::kRk4, K::kFixedStep, true, false, false, true,
-               "Boost.Odeint classical Runge-Kutta 4, same grid and metrics"},
-    SolverInfo{"dopri5", SolverId::kDopri5, K::kAdaptive, false, true, true, false,
-               "Boost.Odeint Dormand-Prince 5(4), adaptive; metrics as quadrature states"},
-    SolverInfo{"cash-karp54", SolverId::kCashKarp54, K::kAdaptive, false, true, true, false,
-               "Boost.Odeint Cash-Karp 5(4), adaptive; metrics as quadrature states"},
-    SolverInfo{"rosenbrock4", SolverId::kRosenbrock4, K::kAdaptive, false, true, false, false,
-               "Boost.Odeint Rosenbrock 4(3), adaptive, analytic Jacobian of the loop"},
-    SolverInfo{"cvode-bdf", SolverId::kCvodeBdf, K::kAdaptive, false, true, true, false,
-               "SUNDIALS CVODES BDF reference: quadrature metrics, event location, sliding"},
-    SolverInfo{"cvode-adams", SolverId::kCvodeAdams, K::kAdaptive, false, true, true, false,
-               "SUNDIALS CVODES Adams reference: quadrature metrics, event location, sliding"},
-    SolverInfo{"sampled", SolverId::kSampled, K::kSampled, true, true, false, false,
-               "sampled-data: observer and controller by Euler at --dt with u held, plant by "
-               "--plant-solver"},
+    SolverInfo{
+        .name = "euler",
+        .id = SolverId::kEuler,
+        .kind = K::kFixedStep,
+        .fixed_step = true,
+        .one_step_per_interval = true,
+        .description = "explicit Euler on the whole loop, the paper's scheme (docs/model.md §2)"},
+    SolverInfo{.name = "odeint-euler",
+               .id = SolverId::kOdeintEuler,
+               .kind = K::kFixedStep,
+               .fixed_step = true,
+               .description = "Boost.Odeint euler stepper, same grid and metrics"},
+    SolverInfo{.name = "rk4",
+               .id = SolverId::kRk4,
+               .kind = K::kFixedStep,
+               .fixed_step = true,
+               .one_step_per_interval = true,
+               .description = "Boost.Odeint classical Runge-Kutta 4, same grid and metrics"},
+    SolverInfo{
+        .name = "dopri5",
+        .id = SolverId::kDopri5,
+        .kind = K::kAdaptive,
+        .uses_tolerances = true,
+        .advances_intervals = true,
+        .description = "Boost.Odeint Dormand-Prince 5(4), adaptive; metrics as quadrature states"},
+    SolverInfo{
+        .name = "cash-karp54",
+        .id = SolverId::kCashKarp54,
+        .kind = K::kAdaptive,
+        .uses_tolerances = true,
+        .advances_intervals = true,
+        .description = "Boost.Odeint Cash-Karp 5(4), adaptive; metrics as quadrature states"},
+    SolverInfo{
+        .name = "rosenbrock4",
+        .id = SolverId::kRosenbrock4,
+        .kind = K::kAdaptive,
+        .uses_tolerances = true,
+        .description = "Boost.Odeint Rosenbrock 4(3), adaptive, analytic Jacobian of the loop"},
+    SolverInfo{.name = "cvode-bdf",
+               .id = SolverId::kCvodeBdf,
+               .kind = K::kAdaptive,
+               .uses_tolerances = true,
+               .advances_intervals = true,
+               .description =
+                   "SUNDIALS CVODES BDF reference: quadrature metrics, event location, sliding"},
+    SolverInfo{.name = "cvode-adams",
+               .id = SolverId::kCvodeAdams,
+               .kind = K::kAdaptive,
+               .uses_tolerances = true,
+               .advances_intervals = true,
+               .description =
+                   "SUNDIALS CVODES Adams reference: quadrature metrics, event location, sliding"},
+    SolverInfo{.name = "sampled",
+               .id = SolverId::kSampled,
+               .kind = K::kSampled,
+               .fixed_step = true,
+               .uses_tolerances = true,
+               .description =
+                   "sampled-data: observer and controller by Euler at --dt with u held, plant by "
+                   "--plant-solver"},
 };
 
 // Info(id) indexes the table by id.

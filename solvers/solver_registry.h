@@ -33,13 +33,13 @@ struct SolverInfo {
   std::string_view name;
   SolverId id;
   SolverKind kind;
-  bool fixed_step;       // needs --dt
-  bool uses_tolerances;  // reads --rtol/--atol
+  bool fixed_step = false;       // needs --dt
+  bool uses_tolerances = false;  // reads --rtol/--atol
   // Integrates an arbitrary odeint-signature system over an interval (SystemAdvancer): a
   // plant solver of `sampled` and a replay solver.
-  bool advances_intervals;
+  bool advances_intervals = false;
   // One fixed step per interval, whatever its length (replay's "the rig's update").
-  bool one_step_per_interval;
+  bool one_step_per_interval = false;
   std::string_view description;
 };
 
