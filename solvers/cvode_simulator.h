@@ -45,6 +45,7 @@
 #include <type_traits>
 
 #include "models/switching_mode.h"
+#include "solvers/cvode_callbacks.h"
 #include "solvers/cvode_session.h"
 #include "solvers/integrand.h"
 #include "solvers/run_outcome.h"
@@ -145,7 +146,7 @@ class CvodeSimulator {
     s.rtol = opt_.rtol;
     s.atol = opt_.atol;
     s.max_steps_per_call = std::max(500L, opt_.max_steps);
-    s.rhs = &CvodeSimulator::Rhs;
+    s.rhs = &internal::CvodeRhs<&CvodeSimulator::Derivatives>;
     s.quad_rhs = &CvodeSimulator::Quad;
     if constexpr (kRoots > 0) s.roots = &CvodeSimulator::Roots;
     if constexpr (LinearizableSystem<System>) {
@@ -266,25 +267,12 @@ class CvodeSimulator {
     }
   }
 
-  static State Load(N_Vector y) {
-    State x;
-    const double* p = N_VGetArrayPointer(y);
-    std::copy(p, p + kN, x.begin());
-    return x;
-  }
+  static State Load(N_Vector y) { return internal::LoadCvodeState<State>(y); }
 
-  static int Rhs(double t, N_Vector y, N_Vector ydot, void* data) {
-    auto* self = static_cast<CvodeSimulator*>(data);
-    State d;
-    self->Eval(t, Load(y), &d);
-    ++self->rhs_;
-    double* out = N_VGetArrayPointer(ydot);
-    bool finite = true;
-    for (int i = 0; i < kN; ++i) {
-      out[i] = d[i];
-      finite &= std::isfinite(d[i]);
-    }
-    return finite ? 0 : 1;  // > 0: recoverable, CVODE retries with a smaller step
+  // The right-hand side CVODE calls (through internal::CvodeRhs), counted.
+  void Derivatives(double t, const State& x, State* d) {
+    Eval(t, x, d);
+    ++rhs_;
   }
 
   static int Quad(double t, N_Vector y, N_Vector qdot, void* data) {

@@ -43,6 +43,7 @@
 #include <tuple>
 #include <variant>
 
+#include "solvers/cvode_callbacks.h"
 #include "solvers/cvode_session.h"
 #include "solvers/odeint_steppers.h"
 #include "solvers/run_outcome.h"
@@ -202,7 +203,7 @@ class SystemAdvancer {
       s.rtol = opt_.rtol;
       s.atol = opt_.atol;
       s.max_steps_per_call = std::max(500L, opt_.max_steps);
-      s.rhs = &SystemAdvancer::Rhs;
+      s.rhs = &internal::CvodeRhs<&SystemAdvancer::Derivatives>;
       s.user_data = this;
       st.session.emplace(s, t0, x, std::span<const double>());
     } else {
@@ -234,20 +235,10 @@ class SystemAdvancer {
     }
   }
 
-  static int Rhs(double t, N_Vector y, N_Vector ydot, void* data) {
-    auto* self = static_cast<SystemAdvancer*>(data);
-    State x, d;
-    const double* p = N_VGetArrayPointer(y);
-    std::copy(p, p + kN, x.begin());
-    self->sys_(x, d, t);
-    ++self->rhs_;
-    double* out = N_VGetArrayPointer(ydot);
-    bool finite = true;
-    for (int i = 0; i < kN; ++i) {
-      out[i] = d[i];
-      finite &= std::isfinite(d[i]);
-    }
-    return finite ? 0 : 1;
+  // The right-hand side CVODE calls (through internal::CvodeRhs), counted.
+  void Derivatives(double t, const State& x, State* d) {
+    sys_(x, *d, t);
+    ++rhs_;
   }
 
   const System& sys_;
