@@ -18,7 +18,7 @@
 #include <memory>
 
 #include "models/observer_order.h"
-#include "solvers/invariant_departure.h"
+#include "solvers/path_metrics.h"
 #include "solvers/reference_sample_cache.h"
 #include "solvers/simulate.h"
 #include "solvers/solver_registry.h"
@@ -66,60 +66,6 @@ struct LaneParams {
   ControlGains Gains(int l) const { return {kp[l], kv[l]}; }
 };
 
-// PathMetricsAccumulator (solvers/path_metrics.h) for W lanes at once, field for field: every
-// sample goes through Add(); the windows depend on t only and are taken once for all lanes.
-template <int W>
-class LanePathMetrics {
- public:
-  LanePathMetrics(double t_from, double sup_from, double T)
-      : t_from_(t_from), sup_from_(sup_from), T_(T) {
-    for (int l = 0; l < W; ++l) {
-      eo_zero_[l] = 1;
-      eo_sup_[l] = e2_sup_[l] = tv_[l] = u_prev_[l] = 0;
-    }
-  }
-
-  void Add(double t, const double* x1, const double* x2, const double* xh1, const double* v,
-           const double* u) {
-    for (int l = 0; l < W; ++l) eo_zero_[l] &= static_cast<int>(xh1[l] == x1[l]);
-    for (int l = 0; l < W; ++l) departure_[l].Add(t, x1[l], x2[l], xh1[l], v[l]);  // v = xh2
-    if (InWindow(t, sup_from_)) {
-      for (int l = 0; l < W; ++l) {
-        eo_sup_[l] = std::max(eo_sup_[l], std::abs(xh1[l] - x1[l]));
-        e2_sup_[l] = std::max(e2_sup_[l], std::abs(v[l] - x2[l]));
-      }
-      ++sup_count_;
-    }
-    if (!InWindow(t, t_from_)) return;
-    if (count_ > 0)
-      for (int l = 0; l < W; ++l) tv_[l] += std::abs(u[l] - u_prev_[l]);
-    for (int l = 0; l < W; ++l) u_prev_[l] = u[l];
-    ++count_;
-  }
-
-  PathMetrics Result(int l) const {
-    PathMetrics m;
-    departure_[l].Fill(&m);
-    if (count_ == 0) return m;
-    if (sup_count_ > 0) m.eo_sup = eo_sup_[l];
-    m.on_invariant = eo_zero_[l] != 0;
-    if (sup_count_ > 0) m.e2_sup = e2_sup_[l];
-    m.u_tv = tv_[l] / (T_ - t_from_);
-    return m;
-  }
-
- private:
-  static bool InWindow(double t, double from) {
-    return !(t < from) || from - t <= 1e-12 * std::max(1.0, from);
-  }
-
-  double t_from_, sup_from_, T_;
-  alignas(64) int eo_zero_[W];
-  alignas(64) double eo_sup_[W], e2_sup_[W], tv_[W], u_prev_[W];
-  std::array<InvariantDeparture, W> departure_;
-  long count_ = 0, sup_count_ = 0;
-};
-
 // Where a lane stands: running, or finished with its result.
 struct LaneEnd {
   bool done = false;
@@ -133,13 +79,13 @@ struct LaneEnd {
 template <int W, class Order, class Math, LaneScheme kScheme>
 class LaneRun {
   struct Hot {
-    Hot(double t_from, double sup_from, double T) : path(t_from, sup_from, T) {}
+    Hot(double t_from, double sup_from, double T) : path(t_from, sup_from, T, true) {}
     alignas(64) double x1[W], x2[W], xh1[W], xh2[W];
     alignas(64) double q0[W], q1[W], q2[W];
     // Scratch of one step.
     alignas(64) double s1[W], a2[W], ah2[W], th2[W], thh2[W], eo[W], arg[W], sigma[W];
     alignas(64) double e1[W], u[W], u_raw[W], d1[W], dz0[W], dz1[W];
-    LanePathMetrics<W> path;
+    PathMetricsLanes<W> path;
   };
 
  public:
@@ -299,7 +245,7 @@ class LaneRun {
         a.q2[l] += w * (a.u[l] * a.u[l]);
       }
     }
-    a.path.Add(t, a.x1, a.x2, a.xh1, a.xh2, a.u);  // v = xh2
+    a.path.Add(t, a.x1, a.x2, a.xh1, a.xh2, a.xh2, a.u);  // v = xh2
     if (!recording_) return;
     for (int l = 0; l < active_; ++l) {
       if (stride_[l] == 0 || k != next_[l]) continue;

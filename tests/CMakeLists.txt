@@ -93,6 +93,8 @@ obsverify_add_test(jacobian_visibility_test jacobian_visibility_test.cc)
 obsverify_add_test(arithmetic_test arithmetic_test.cc)
 # Batched members in lanes against the scalar loop, and the vector realisation.
 obsverify_add_test(lanes_test lanes_test.cc)
+# The solvers' shared pieces: registry rows, path metrics, the CVODE adapter.
+obsverify_add_test(solvers_structure_test solvers_structure_test.cc)
 # Kicks at a time, and departure runs that share the nominal run up to their kick.
 obsverify_add_test(departure_runs_test departure_runs_test.cc)
 # The tails of tanh and log cosh answered without libm, against the full evaluation.
