@@ -97,6 +97,8 @@ obsverify_add_test(jacobian_visibility_test jacobian_visibility_test.cc)
 obsverify_add_test(arithmetic_test arithmetic_test.cc)
 # Batched members in lanes against the scalar loop, and the vector realisation.
 obsverify_add_test(lanes_test lanes_test.cc)
+# The solvers' shared pieces: registry rows, path metrics, the CVODE adapter.
+obsverify_add_test(solvers_structure_test solvers_structure_test.cc)
 # Kicks at a time, and departure runs that share the nominal run up to their kick.
 obsverify_add_test(departure_runs_test departure_runs_test.cc)
 # The tails of tanh and log cosh answered without libm, against the full evaluation.
@@ -106,6 +108,7 @@ obsverify_add_test(exact_tails_test exact_tails_test.cc)
 if(NOT OBSVERIFY_SANITIZE)
 add_test(NAME arithmetic_symbols
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/arithmetic_symbols.sh ${CMAKE_NM}
+                 "$<JOIN:$<TARGET_OBJECTS:obsverify_fused>,:>"
                  $<TARGET_FILE:obsverify_solvers> $<TARGET_FILE:obsverify_models>
                  $<TARGET_FILE:obsverify_rosenbrock4> $<TARGET_FILE:obsverify_studies>
                  $<TARGET_FILE:obsverify_replay> $<TARGET_FILE:obsverify_spec>
