@@ -97,7 +97,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 include(cmake/ObsverifyPython.cmake)
 
-# The binary lives at build/obsverify (docs/cli.md §6); scripts depend on that path.
+# The binary lives at build/obsverify (docs/cli.md); scripts depend on that path.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # The folders are the pipeline, one library each, with one-way dependencies:

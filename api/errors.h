@@ -16,7 +16,7 @@ class UsageError : public std::runtime_error {
 };
 
 // A file the call was asked to write could not be written: the command line prints
-// "obsverify: I/O error: <what>" and exits 1 (docs/cli.md §6.2). Unreadable input files are bad
+// "obsverify: I/O error: <what>" and exits 1 (docs/cli.md §2). Unreadable input files are bad
 // input (UsageError).
 class IoError : public std::runtime_error {
  public:

@@ -1,4 +1,4 @@
-// The one number syntax of the front ends (docs/cli.md §6.1): a finite decimal number as
+// The one number syntax of the front ends (docs/cli.md §1): a finite decimal number as
 // std::from_chars reads it, an optional leading '+', nothing else (no spaces, no hex, no inf or
 // nan, no empty value); lists are comma-separated.
 #pragma once

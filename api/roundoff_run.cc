@@ -46,7 +46,7 @@ std::string NoEnsembleReason(const std::vector<SimulationResult>& results) {
 }
 
 // Every comma-separated entry, empty ones included ("ulp," has two, the second refused), as
-// the number lists are split (docs/cli.md §6.1).
+// the number lists are split (docs/cli.md §1).
 std::vector<std::string> Split(const std::string& text) {
   std::vector<std::string> out;
   std::size_t start = 0;

@@ -1,4 +1,4 @@
-// simulate --trajectory FILE.csv (docs/cli.md §6.5): a run's samples streamed to CSV, one row
+// simulate --trajectory FILE.csv (docs/cli.md §7): a run's samples streamed to CSV, one row
 // per sample as the solver produces it (never all held in memory), through the atomic writer
 // (io/atomic_file.h): a temporary file in FILE's directory that is renamed over FILE only
 // when the run and every write succeeded. A half-written file is never left behind, a replaced
@@ -21,7 +21,7 @@
 
 namespace obsverify::api {
 
-// A write, flush or rename that failed: exit 1 with this message (docs/cli.md §6.2).
+// A write, flush or rename that failed: exit 1 with this message (docs/cli.md §2).
 class TrajectoryIoError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;

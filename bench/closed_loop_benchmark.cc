@@ -106,7 +106,7 @@ LoopConfig PanelB(Scheme scheme) {
   return c;
 }
 
-// The implicit STA's step (docs/model.md §1.4b) against the explicit sign step, same loop,
+// The implicit STA's step (docs/model.md §1.5) against the explicit sign step, same loop,
 // same Euler plant, same grid: the cost ratio per step is read off one benchmark run.
 void BM_StaStep(benchmark::State& state, LoopConfig c, double h) {
   SimulationOptions o;

@@ -102,7 +102,7 @@ int Run(int argc, char** argv, obsverify::cli::MpiSession* mpi) {
   RegisterRigSynth(app, &action);
   RegisterIdentify(app, &action);
   RegisterReplay(app, &action);
-  MakeStrict(&app);  // one number syntax, no swallowed flags (docs/cli.md §6.1)
+  MakeStrict(&app);  // one number syntax, no swallowed flags (docs/cli.md §1)
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -5,7 +5,7 @@
 
 namespace obsverify::cli {
 
-// Runs one command; the exit status (docs/cli.md §6.2).
+// Runs one command; the exit status (docs/cli.md §2).
 int Main(int argc, char** argv);
 
 // The same command line inside a process that goes on afterwards (the tests): the result of a

@@ -47,7 +47,7 @@ std::vector<const MapSpec*> Selected(const Study& s, const MapArgs& a) {
   return out;
 }
 
-// Through the atomic writer (docs/cli.md §6.17): the old file stays whole until the new one is.
+// Through the atomic writer (docs/cli.md §20): the old file stays whole until the new one is.
 void WriteCsv(const std::string& path, const std::string& text) {
   try {
     WriteFileAtomically(path, text);

@@ -133,7 +133,7 @@ MpiSession::MpiSession(int* argc, char*** argv) {
   MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
   MPI_Comm_size(MPI_COMM_WORLD, &size_);
   if (const char* t = std::getenv("OBSVERIFY_MPI_TIMEOUT"); t != nullptr) {
-    // The command line's number syntax (docs/cli.md §6.1): no spaces, no hex, no inf.
+    // The command line's number syntax (docs/cli.md §1): no spaces, no hex, no inf.
     const bool number = NumberSyntaxError(t).empty();
     timeout_ = number ? ParseNumber("OBSVERIFY_MPI_TIMEOUT", t) : 0;
     if (!number || !(timeout_ > 0) || timeout_ > 1e9) {

@@ -113,7 +113,7 @@ void ApplySynthController(const SynthArgs& a, RigSynthOptions* o) {
   if (a.scheme) {
     const auto s = ParseScheme(*a.scheme);
     if (!s) throw UsageError("--scheme: unknown scheme '" + *a.scheme + "' (ii, sta-sign, sta-bl)");
-    // The synthesised rig's 500 Hz loop steps its observer by explicit Euler (docs/model.md §1.6).
+    // The synthesised rig's 500 Hz loop steps its observer by explicit Euler (docs/model.md §1.7).
     if (*s == Scheme::kStaImplicit)
       throw UsageError(
           "--scheme: sta-implicit is not available in rig-synth (ii, sta-sign, sta-bl)");

@@ -17,7 +17,7 @@ using api::RoundoffArgs;
 using api::RoundoffJson;
 using api::RoundoffRun;
 
-// The options --max-runs and --max-total-steps (roundoff, study, map: docs/cli.md §6.1).
+// The options --max-runs and --max-total-steps (roundoff, study, map: docs/cli.md §1).
 void AddWorkLimitOptions(CLI::App* sub, WorkLimits* limits);
 
 }  // namespace obsverify::cli

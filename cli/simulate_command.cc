@@ -1,4 +1,4 @@
-// obsverify simulate: one closed loop, one solver, its metrics (docs/cli.md §6).
+// obsverify simulate: one closed loop, one solver, its metrics (docs/cli.md).
 #include <fmt/format.h>
 
 #include <cmath>
@@ -197,7 +197,7 @@ void RegisterSimulate(CLI::App& app, Action* action) {
           r = Simulate(config, options);
         }
       } catch (const TrajectoryIoError& e) {
-        // An I/O failure, not bad input: its own message, exit 1 (docs/cli.md §6.2). The first
+        // An I/O failure, not bad input: its own message, exit 1 (docs/cli.md §2). The first
         // failed write ends the run.
         notes->clear();
         fmt::print(stderr, "obsverify: I/O error: --trajectory: {}\n", e.what());

@@ -1,4 +1,4 @@
-// A file the tool writes is replaced in one step or not at all (docs/cli.md §6.2, "Output"):
+// A file the tool writes is replaced in one step or not at all (docs/cli.md §2, "Output"):
 // the contents go to a fresh temporary file in the target's own directory (mkstemp, so no other
 // file is ever opened, truncated or removed), are flushed, and the temporary file is renamed
 // over the target, which is atomic within one file system. A symbolic link is followed to the

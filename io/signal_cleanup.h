@@ -1,4 +1,4 @@
-// What the command-line tool undoes when SIGINT, SIGTERM or SIGHUP ends it (docs/cli.md §6.17):
+// What the command-line tool undoes when SIGINT, SIGTERM or SIGHUP ends it (docs/cli.md §20):
 // the temporary file of a single-file write is removed and a progress line on the terminal is
 // erased; then the process dies of the signal as it would have without the handler. Only the
 // program installs the handler (Python keeps its own); the registrations are inert without it.

@@ -1,4 +1,4 @@
-// The plant alone, driven by a held input (zero-order hold): docs/model.md §1.1 (or the rig, §1.6)
+// The plant alone, driven by a held input (zero-order hold): docs/model.md §1.1 (or the rig, §1.7)
 //   x1' = x2,  x2' = (u_held - th1 x2 - th2 tanh(vt x2) - mlg sin x1) / J,
 // through the same Acceleration() as the closed loop, so no second copy of the equations.
 // The sampled-data mode integrates it between controller samples; rig replay integrates a rig

@@ -1,4 +1,4 @@
-// Immersion-and-invariance adaptive observer, docs/model.md §1.5.
+// Immersion-and-invariance adaptive observer, docs/model.md §1.6.
 //
 // Structure from the paper: xh2 = x2I + (k1/J) x1 (eq. iiobs). The realisation below gives the
 // error equation of the paper (eq. iierr) exactly,

@@ -16,7 +16,7 @@
 
 namespace obsverify {
 
-// kStaImplicit: the sign STA with the injection taken implicitly (docs/model.md §1.4b).
+// kStaImplicit: the sign STA with the injection taken implicitly (docs/model.md §1.5).
 enum class Scheme { kIi, kStaSign, kStaBoundaryLayer, kStaImplicit };
 
 // "ii", "sta-sign", "sta-bl", "sta-implicit"
@@ -42,7 +42,7 @@ struct LoopConfig {
   // exact invariance of the sign STA the way round-off does in an implementation whose plant
   // and observer are not evaluated identically (the round-off study uses it).
   double eo_0 = 0;
-  // I&I (docs/model.md §1.5).
+  // I&I (docs/model.md §1.6).
   std::array<double, 2> thh_0{0.0, 0.0};
   double k1 = 1;
   std::array<double, 2> gamma{0.03, 1.0};
@@ -61,7 +61,7 @@ StaObserver MakeStaObserver(const LoopConfig& c);
 IiObserver MakeIiObserver(const LoopConfig& c);
 ClosedLoop<StaObserver> MakeStaLoop(const LoopConfig& c);
 ClosedLoop<IiObserver> MakeIiLoop(const LoopConfig& c);
-// The sign-STA loop with the discrete implicit observer update (docs/model.md §1.4b).
+// The sign-STA loop with the discrete implicit observer update (docs/model.md §1.5).
 StaImplicitLoop MakeStaImplicitLoop(const LoopConfig& c);
 
 // Calls f(loop) with the concrete closed loop of the configured scheme: the scheme is chosen

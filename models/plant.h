@@ -1,4 +1,4 @@
-// Plant models of docs/model.md §1.1 (pendulum, paper eq. plant) and §1.6 (hardware rig, paper eq.
+// Plant models of docs/model.md §1.1 (pendulum, paper eq. plant) and §1.7 (hardware rig, paper eq.
 // hw_plant). Both are the same second-order structure
 //   J q'' + a1 q' + a2 tanh(vt q') + mlg sin(q) = u,   |u| <= u_max,
 // so one parameter struct serves both; the rig has mlg = 0 and a duty limit of 1.

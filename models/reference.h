@@ -1,4 +1,4 @@
-// Reference trajectories with analytic derivatives (docs/model.md §1.2 and §1.6).
+// Reference trajectories with analytic derivatives (docs/model.md §1.2 and §1.7).
 #pragma once
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// The paper's rig (docs/model.md §1.6, §5): the identified tanh model of the Pololu 37D drive
+// The paper's rig (docs/model.md §1.7, §5): the identified tanh model of the Pololu 37D drive
 // and the tracking law and observer gains of its experiments. Every default that means "the
 // paper's rig" (PlantParams::Rig, RigPlantParams, the rig-log synthesiser, replay, and the help
 // texts that quote them) reads it from here, so the numbers are written once.

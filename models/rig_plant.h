@@ -1,4 +1,4 @@
-// The rig as it is, not as the tanh model of docs/model.md §1.6 says: the "truth" the rig-log
+// The rig as it is, not as the tanh model of docs/model.md §1.7 says: the "truth" the rig-log
 // synthesiser integrates. The paper attributes the 34% Phase B discrepancy to effects the model
 //   J q'' + b q' + c tanh(vt q') = u
 // does not hold (paper section "Identification"); this plant has them:

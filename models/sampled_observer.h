@@ -1,6 +1,6 @@
 // An observer as the rig runs it: a system in its own states z, driven by the measured position
 // y and the applied input u, both held over one sample interval. One explicit Euler step of
-// this system per sample is exactly the rig's 500 Hz update (docs/model.md §1.6); integrating it
+// this system per sample is exactly the rig's 500 Hz update (docs/model.md §1.7); integrating it
 // with an accurate solver instead shows what the Euler discretisation of the observer costs.
 //
 // The controller of the rig is the certainty-equivalent law of docs/model.md §1.3 on the observer's

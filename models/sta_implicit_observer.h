@@ -1,4 +1,4 @@
-// The implicit STA of docs/model.md §1.4b: the sign STA with its set-valued injection taken at
+// The implicit STA of docs/model.md §1.5: the sign STA with its set-valued injection taken at
 // the new step (backward Euler in Sign(eo)), solved in closed form per step (M17)-(M18).
 //
 // The continuous-time system is the sign STA itself, so StaImplicitLoop IS the sign-STA closed

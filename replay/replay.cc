@@ -200,7 +200,7 @@ const char* NonFiniteFigure(const ReplayRun& r) {
 }
 
 // Marks a run ok, unless one of its figures is not finite: then it failed, naming the figure,
-// and keeps none of them (a failed run has no figures, as docs/cli.md §6.16 says).
+// and keeps none of them (a failed run has no figures, as docs/cli.md §19 says).
 void Complete(ReplayRun* run) {
   if (const char* figure = NonFiniteFigure(*run)) {
     run->status = SimulationStatus::kFailed;
@@ -260,7 +260,7 @@ ReplayRun RunObserver(const Context& ctx, const std::string& name, const Observe
   return run;
 }
 
-// The implicit STA (docs/model.md §1.4b) as the rig would run it: a discrete map, not an ODE,
+// The implicit STA (docs/model.md §1.5) as the rig would run it: a discrete map, not an ODE,
 // so it has no solver. Each sample's update takes the next logged position as x1+ and the duty
 // held over the interval, exactly the sampled-data step (M16)-(M18).
 ReplayRun RunImplicitSta(const Context& ctx, const StaObserver& obs) {

@@ -1,5 +1,5 @@
 // The folder `reproduce` writes its report into, and the rules by which it may replace one
-// (docs/cli.md §6.17). The tool owns only what it wrote:
+// (docs/cli.md §20). The tool owns only what it wrote:
 //   - A report folder carries a marker, obsverify-report.json, naming the generator and its
 //     version and listing every file and subfolder the run wrote (the manifest).
 //   - An existing --out is replaced only when it is empty or carries that marker and holds

@@ -238,7 +238,7 @@ void PaperNotes(ReportContext& ctx) {
   ctx.doc.Paragraph(
       "Why the I&I figures differ: the paper's I&I observer is built from Proposition 1 of "
       "Cervantes-Perez et al., which is not published. Ours realises the paper's error equation "
-      "(iierr) exactly (docs/model.md §1.5) with thh(0) = (0, 0); it is not necessarily the "
+      "(iierr) exactly (docs/model.md §1.6) with thh(0) = (0, 0); it is not necessarily the "
       "authors' observer, so its figures are measured and shown but not expected to match.");
   ctx.doc.Paragraph(fmt::format(
       "Why the exact start is not the whole story: with an exact prior and start both STA "

@@ -9,7 +9,7 @@ SOLV=[("euler",H),("sampled",H[:3])]
 out=[]
 w=out.append
 w('''# What a proper discretisation changes: the step-size sensitivity of the three STA
-# discretisations (docs/model.md §1.4, §1.4b) on Panel A (1600, 1100, L = 15, exact prior and
+# discretisations (docs/model.md §1.4, §1.5) on Panel A (1600, 1100, L = 15, exact prior and
 # start) and Panel B (6400, 160, L = 40, xh2(0) = 2, prior (0.01, 0.01)), in both settings:
 #   euler   - plant and observer one explicit Euler step each (the paper's semantics, (M30));
 #   sampled - the plant integrated accurately under the held input, the observer a discrete

@@ -2,7 +2,7 @@
 """scipy.integrate.solve_ivp on the I&I closed loop against obsverify's cvode-bdf, at matched error.
 
 Not run by the tests (python3-scipy is not a dependency). The loop is written here from the
-equations of docs/model.md §1.1-1.5 (as tests/independent/plain_closed_loop.h states them), with
+equations of docs/model.md §1.1-1.6 (as tests/independent/plain_closed_loop.h states them), with
 ISE and ISC appended as two quadrature states. The error of each run is |ISE - ISE_ref| / ISE_ref,
 ISE_ref from `obsverify simulate --solver cvode-bdf --rtol 1e-12` (started without a shell). For
 each method the loosest rtol of the ladder that reaches the target error is reported, with its

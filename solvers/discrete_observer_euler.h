@@ -1,5 +1,5 @@
 // A closed loop whose observer is a discrete-time update rather than an ODE (the implicit STA,
-// docs/model.md §1.4b): ObserverStep(h, x, u, x1_next, z_next) advances the observer states
+// docs/model.md §1.5): ObserverStep(h, x, u, x1_next, z_next) advances the observer states
 // from t_k to t_k + h given the state at t_k, the input held over the step and the measured
 // x1 at t_k + h.
 //

@@ -104,7 +104,7 @@ IntegrationResult<Integrand::kSize> SimulateSampled(const System& loop,
     if (!advancer.Advance(xp, t, static_cast<double>(k + 1) * h)) {
       return internal::EndFailed<kQ>(t, "plant solver: " + advancer.error(), stats());
     }
-    // A discrete-time observer (the implicit STA, docs/model.md §1.4b) needs x1 at the next
+    // A discrete-time observer (the implicit STA, docs/model.md §1.5) needs x1 at the next
     // sample: the accurately integrated one, which is what the rig would measure there.
     if constexpr (DiscreteObserverLoop<System>) loop.ObserverStep(h, x, out.u, xp[0], x.data() + 2);
     x[0] = xp[0];

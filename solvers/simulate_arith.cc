@@ -35,7 +35,7 @@ StaImplicitLoopT<Order> WithOrder(const StaImplicitLoop& loop) {
 }
 
 // Euler at h for the loop: the explicit step, or for sta-implicit the discrete observer step
-// (docs/model.md §1.4b, solvers/simulate_sta_implicit.cc).
+// (docs/model.md §1.5, solvers/simulate_sta_implicit.cc).
 template <class Loop>
 SimulationResult RunEuler(const Loop& loop, const SimulationOptions& o, const Recording* rec,
                           const TimedKick& kick) {

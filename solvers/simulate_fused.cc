@@ -57,7 +57,7 @@ Output RunFusedEuler(const Input& in) {
     rec = &recording;
   }
   // Euler at h as Simulate() runs it: sta-implicit with its discrete observer step
-  // (docs/model.md §1.4b), every other scheme with the explicit step. Without a sink, every
+  // (docs/model.md §1.5), every other scheme with the explicit step. Without a sink, every
   // sample goes inline to the path facts (as SimulateContinuousLoop does for plain).
   f::PathMetricsAccumulator path(o.t_from, in.sup_from, o.T, f::IsSta(config.scheme));
   f::RunSampleTap tap(&path, nullptr);

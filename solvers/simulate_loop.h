@@ -22,7 +22,7 @@ SimulationResult SimulateLoop(const ClosedLoop<IiObserver>& loop, const Simulati
                               RunSampleTap* tap, const TimedKick& kick = {});
 SimulationResult SimulateLoop(const ClosedLoop<StaObserver>& loop, const SimulationOptions& o,
                               RunSampleTap* tap, const TimedKick& kick = {});
-// sta-implicit (docs/model.md §1.4b): its discrete observer step under euler and sampled; every
+// sta-implicit (docs/model.md §1.5): its discrete observer step under euler and sampled; every
 // other solver integrates its continuous-time system, the sign STA, and says so in the note.
 SimulationResult SimulateLoop(const StaImplicitLoop& loop, const SimulationOptions& o,
                               RunSampleTap* tap, const TimedKick& kick = {});

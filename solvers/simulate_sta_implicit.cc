@@ -1,4 +1,4 @@
-// sta-implicit (docs/model.md §1.4b) on its solvers: the discrete implicit observer under
+// sta-implicit (docs/model.md §1.5) on its solvers: the discrete implicit observer under
 // euler and sampled, and the sign STA, its continuous-time system, under every other solver.
 #include <string>
 
@@ -28,7 +28,7 @@ SimulationResult SimulateLoop(const StaImplicitLoop& loop, const SimulationOptio
   SimulationResult r = SimulateLoop(static_cast<const StaImplicitLoop::Base&>(loop), o, tap, kick);
   r.note = "solver " + o.solver +
            " integrates the continuous-time system, which for sta-implicit is the sign STA "
-           "(docs/model.md §1.4b)";
+           "(docs/model.md §1.5)";
   return r;
 }
 

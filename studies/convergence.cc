@@ -67,7 +67,7 @@ bool ValidateLadder(const std::vector<double>& dts, const std::string& solver,
     for (std::size_t j = i + 1; j < dts.size(); ++j)
       if (dts[i] == dts[j])
         return fail(FieldMessage("ConvergenceOptions::dts", dts[i], "listed twice"));
-  // A ladder is written coarsest first, h_1 > h_2 > ... (docs/cli.md §6.8): one in another
+  // A ladder is written coarsest first, h_1 > h_2 > ... (docs/cli.md §10): one in another
   // order is refused, not sorted silently, so the rows are the ladder as typed.
   for (std::size_t i = 1; i < dts.size(); ++i)
     if (!(dts[i] < dts[i - 1]))

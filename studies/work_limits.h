@@ -1,4 +1,4 @@
-// Limits on the size of one command's work (docs/cli.md §6.1, docs/study_format.md "Limits"):
+// Limits on the size of one command's work (docs/cli.md §1, docs/study_format.md "Limits"):
 // the number of simulations (an ensemble's members, a map's points times their members) and the
 // total number of grid steps over them (T / dt summed over every run). Both are counted from the
 // options before anything is allocated or run, so that a typo (a thousand kick sizes on a

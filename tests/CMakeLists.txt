@@ -63,10 +63,10 @@ obsverify_add_test(reports_test reports_test.cc)
 obsverify_add_test(dashboard_test dashboard_test.cc)
 # Study strings on their way to gnuplot: quoted, never run; control characters refused.
 obsverify_add_test(plot_injection_test plot_injection_test.cc)
-# What the tool writes and what it may replace (docs/cli.md §6.17).
+# What the tool writes and what it may replace (docs/cli.md §20).
 obsverify_add_test(safe_output_test safe_output_test.cc)
 obsverify_add_test(report_folder_test report_folder_test.cc)
-# The single-file writers, stdout, trajectory limits and signals (docs/cli.md §6.2, §6.17).
+# The single-file writers, stdout, trajectory limits and signals (docs/cli.md §2, §20).
 obsverify_add_test(write_safety_test write_safety_test.cc)
 obsverify_add_test(map_test map_test.cc)
 obsverify_add_test(progress_test progress_test.cc)

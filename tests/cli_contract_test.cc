@@ -1,4 +1,4 @@
-// The command-line contract (docs/cli.md §6.1, §6.2) and the results that must not be garbage:
+// The command-line contract (docs/cli.md §1, §2) and the results that must not be garbage:
 // one regression test per defect found in it, each run on the built binary.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Malformed command lines over every subcommand (docs/cli.md §6.1, §6.2): obsverify must answer
+// Malformed command lines over every subcommand (docs/cli.md §1, §2): obsverify must answer
 // each with exit 2, exactly one stderr line "obsverify: error: ..." and an empty stdout, or with
 // a valid result (exit 0, or exit 1 for a run that failed numerically, stdout a JSON object under
 // --json, stderr notes only). The lines are generated deterministically: every option with every
@@ -362,7 +362,7 @@ struct Generated {
   bool base = false;  // the command's cheap valid configuration itself
 };
 
-// The values of a kind's pool that are malformed in its syntax (docs/cli.md §6.1): refused
+// The values of a kind's pool that are malformed in its syntax (docs/cli.md §1): refused
 // whatever the option. A text option must refuse only a missing value.
 bool Malformed(Kind k, const std::string& v) {
   if (v.rfind("--", 0) == 0) return true;

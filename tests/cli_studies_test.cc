@@ -442,7 +442,7 @@ TEST(ReproduceCommand, WritesTheReport) {
   const std::string markdown((std::istreambuf_iterator<char>(md)), {});
   EXPECT_NE(markdown.find("| B_ii | below_5hz | 0.00118 | "), std::string::npos) << markdown;
   // The report was built beside --out and moved into place: nothing else is left there
-  // (whatever process id the partial folder was named after) but the lock file (§6.17).
+  // (whatever process id the partial folder was named after) but the lock file (§20).
   std::set<std::string> left;
   for (const auto& e : fs::directory_iterator(out.parent_path()))
     left.insert(e.path().filename().string());

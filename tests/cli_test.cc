@@ -1,4 +1,4 @@
-// The command-line contract (docs/cli.md §6): JSON keys, and bad input -> one line on stderr,
+// The command-line contract (docs/cli.md): JSON keys, and bad input -> one line on stderr,
 // nothing on stdout, exit status 2.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -133,7 +133,7 @@ INSTANTIATE_TEST_SUITE_P(
                               "--dts = 0.001: listed twice"},
                       Message{"rig-synth --experiment tracking --out never.csv --substeps 0",
                               "--substeps = 0: must be in [1, 10000]"},
-                      // nan is refused by the number syntax itself (docs/cli.md §6.1).
+                      // nan is refused by the number syntax itself (docs/cli.md §1).
                       Message{"rig-synth --experiment tracking --out never.csv --kv nan",
                               "--kv: 'nan' is not a finite number"}));
 

@@ -1,5 +1,5 @@
 // Right-hand sides of docs/model.md §1 against values derived by hand, the reference's analytic
-// derivatives against finite differences, and the I&I derivation of §1.5.
+// derivatives against finite differences, and the I&I derivation of §1.6.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -95,7 +95,7 @@ TEST(IiObserverTest, LogCoshIsStable) {
   EXPECT_DOUBLE_EQ(LogCosh(1000.0), 1000.0 - std::log(2.0));
 }
 
-// The I&I observer implements docs/model.md §1.5 as derived: along the closed-loop vector field f,
+// The I&I observer implements docs/model.md §1.6 as derived: along the closed-loop vector field f,
 // the velocity estimate and the parameter estimate evolve as
 //   xt2' = -(th1 + k1)/J xt2 - phi(xh2)' tht / J - th2/J (tanh(vt xh2) - tanh(vt x2))  (iierr)
 //   thh' = Gamma phi(xh2) xt2.

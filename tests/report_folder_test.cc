@@ -1,4 +1,4 @@
-// The report folder's replacement under hostile or unusual conditions (docs/cli.md §6.17): a
+// The report folder's replacement under hostile or unusual conditions (docs/cli.md §20): a
 // symbolic link swapped in for a subfolder between the check and the removal, a second run
 // replacing the folder at the same moment, a folder that is a mount point, a name of NAME_MAX
 // bytes. The nondeterministic versions (real races) are scripts/stress/report_races.sh.

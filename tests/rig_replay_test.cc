@@ -87,7 +87,7 @@ TEST(ReplayTest, EveryObserverOverEverySolver) {
     EXPECT_TRUE(run->position_rms_error.has_value());
   }
   EXPECT_NE(Find(r, "fd", "none"), nullptr);
-  // The implicit STA is a discrete map (docs/model.md §1.4b): one run, no solver.
+  // The implicit STA is a discrete map (docs/model.md §1.5): one run, no solver.
   const ReplayRun* implicit = Find(r, "sta-implicit", "none");
   ASSERT_NE(implicit, nullptr);
   EXPECT_EQ(implicit->status, SimulationStatus::kOk) << implicit->message;
@@ -168,7 +168,7 @@ TEST(ReplayTest, IdentificationLogHasNoReference) {
 // A figure is a result only if it is a number the doubles hold: a gain at the overflow scale
 // (L = 1e308) drives the explicit STA's errors to ~1e305, whose squares overflow, and each such
 // run fails naming the figure, with no figures of its own. The implicit STA stays bounded under
-// any gain (docs/model.md §1.4b); ii, fd and the model do not use L.
+// any gain (docs/model.md §1.5); ii, fd and the model do not use L.
 TEST(ReplayTest, OverflowedRunFailsNamingTheFigure) {
   const RigLog log = SynthesiseRigLog(Tracking(Scheme::kStaSign, 7));
   ReplayOptions o;

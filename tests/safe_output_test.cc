@@ -1,4 +1,4 @@
-// The tool owns only what it wrote (docs/cli.md §6.17): `reproduce` replaces
+// The tool owns only what it wrote (docs/cli.md §20): `reproduce` replaces
 // a folder only when it is one of its own reports and then removes only the files its manifest
 // lists; `--out DIR/`, `--out ./DIR/` and `--out .` are the normalised folder (or refused before
 // anything is deleted); a killed run's staging folder is cleaned by the next run; `rig-synth`
@@ -37,7 +37,7 @@ CliRun Reproduce(const std::string& out, const fs::path& data) {
   return RunCli({"reproduce", "--out", out, "--data", data.string()}, "reproduce");
 }
 
-// A refusal: exit 1 (an output it may not write, docs/cli.md §6.2), one line, nothing on stdout.
+// A refusal: exit 1 (an output it may not write, docs/cli.md §2), one line, nothing on stdout.
 void ExpectRefused(const CliRun& r, const std::string& why) {
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_TRUE(r.out.empty()) << r.out;

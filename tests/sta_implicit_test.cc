@@ -1,4 +1,4 @@
-// The implicit STA of docs/model.md §1.4b and the sup/variation metrics of §2:
+// The implicit STA of docs/model.md §1.5 and the sup/variation metrics of §2:
 //  - the closed form (M18) solves eo+ + h kps sqrt|eo+| sign(eo+) + h^2 kis s = w with
 //    s in Sign(eo+), to round-off, at random w; s lies in [-1, 1]; z = 0 exactly in the band;
 //  - the loop's observer step satisfies the implicit equations (M16) at random states;

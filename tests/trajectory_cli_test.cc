@@ -1,4 +1,4 @@
-// simulate --trajectory FILE [--every S] (docs/cli.md §6.5): the CSV it writes (header, rows
+// simulate --trajectory FILE [--every S] (docs/cli.md §7): the CSV it writes (header, rows
 // decimated by --every, full precision), and its refusals of bad paths: exit 2 with one line,
 // nothing on stdout, no file written, nothing replaced, and no temporary file left behind.
 #include <gtest/gtest.h>

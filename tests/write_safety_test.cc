@@ -1,5 +1,5 @@
 // What the tool writes, tried as a full disk, a FIFO, a long name, a signal and a restrictive
-// mode would try it (docs/cli.md §6.2, §6.5, §6.17): single files are replaced in one step or
+// mode would try it (docs/cli.md §2, §7, §20): single files are replaced in one step or
 // not at all and keep their mode, a failed write to stdout is an I/O error, a trajectory is
 // bounded in size and stops at its first failed write, and a signal leaves no temporary file
 // and no progress line behind.
@@ -383,12 +383,12 @@ TEST(WriteSafety, ASignalErasesTheProgressLine) {
 
 // docs/cli.md -----------------------------------------------------------------------------
 
-// The keys of `verify --json`'s summary are the ones docs/cli.md §6.11 lists.
+// The keys of `verify --json`'s summary are the ones docs/cli.md §13 lists.
 TEST(WriteSafety, VerifySummaryKeysAreTheDocumentedOnes) {
   const std::string doc = Slurp(std::string(OBSVERIFY_SOURCE_DIR) + "/docs/cli.md");
-  const std::size_t at = doc.find("### 6.11 `verify`");
+  const std::size_t at = doc.find("## 13. `verify`");
   ASSERT_NE(at, std::string::npos);
-  const std::string section = doc.substr(at, doc.find("### 6.12", at) - at);
+  const std::string section = doc.substr(at, doc.find("## 14.", at) - at);
   std::smatch m;
   ASSERT_TRUE(std::regex_search(section, m, std::regex(R"(`summary` \(`([^)]*)`\))"))) << section;
   std::set<std::string> documented;

@@ -8,7 +8,7 @@ wrong type (a string or a bool for a number, a float for an integer, None for a 
 raises TypeError. The CLI's notes (an option that has no effect) are issued as ``Note`` warnings,
 and simulate() also returns them as ``Result.notes``. The runs release the GIL, so Python threads
 can run several at once; Ctrl-C stops a study(), verify(), roundoff() or converge() between its
-jobs. study(), verify() and roundoff() refuse work beyond the CLI's limits (docs/cli.md §6.1)
+jobs. study(), verify() and roundoff() refuse work beyond the CLI's limits (docs/cli.md §1)
 before anything runs; max_runs and max_total_steps raise them, as --max-runs and
 --max-total-steps do.
 """

@@ -1,4 +1,4 @@
-"""trajectory=True is bounded like simulate --trajectory (docs/cli.md §6.5): a recording whose
+"""trajectory=True is bounded like simulate --trajectory (docs/cli.md §7): a recording whose
 arrays would exceed the limit (2 GiB unless max_trajectory_bytes says otherwise) is refused
 before the run, and one that grows past it (an adaptive solver, whose rows are unknown in
 advance) stops there."""

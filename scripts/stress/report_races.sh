@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Races against the report folder `obsverify reproduce --out DIR` replaces (docs/cli.md §6.17),
+# Races against the report folder `obsverify reproduce --out DIR` replaces (docs/cli.md §20),
 # on a small study so that each run takes a fraction of a second:
 #   swap   - while a report is replaced, DIR/plots is swapped again and again (renameat2
 #            RENAME_EXCHANGE) with a symbolic link to a folder outside DIR: no file outside DIR

@@ -6,7 +6,7 @@
 // plain for-loop per scheme, no virtual functions, no std::function, no
 // allocation anywhere.
 //
-// Closed loop (docs/model.md §1.1-1.5):
+// Closed loop (docs/model.md §1.1-1.6):
 //   plant     x1' = x2
 //             x2' = (u - th1*x2 - th2*tanh(vt*x2) - mlg*sin(x1)) / J
 //   reference xd(t) = 0.3*(1 - exp(-2 t^3) sin(7 t))
@@ -236,7 +236,7 @@ PlainResult RunSta(const PlainConfig& c) {
 }
 
 // ---------------------------------------------------------------------------
-// I&I adaptive observer (docs/model.md §1.5). States x2I, thI = (thI1, thI2).
+// I&I adaptive observer (docs/model.md §1.6). States x2I, thI = (thI1, thI2).
 //   xh2   = x2I + (k1/J)*x1
 //   beta1 = -g1 * (x2I*x1 + k1*x1^2/(2J))
 //   beta2 = -g2 * J/(k1*vt) * (lncosh(vt*xh2) - lncosh(vt*x2I))
