@@ -5,10 +5,10 @@
 
 #include "models/loop_parameters.h"
 #include "models/parameter_fields.h"
+#include "solvers/loop/simulate.h"
 #include "solvers/option_parameters.h"
-#include "solvers/pendulum_model.h"
-#include "solvers/simulate.h"
 #include "solvers/solver_registry.h"
+#include "solvers/systems/pendulum_model.h"
 
 namespace obsverify::api {
 namespace {
@@ -44,7 +44,7 @@ void CheckAcrossRows(const ParameterArgs& args, const LoopConfig& c, const Simul
     if (args.Given("rtol") || args.Given("atol"))
       notes->push_back("--rtol/--atol are used by the adaptive solvers and sampled only");
   }
-  // The vector realisation is the STA lane kernel's (solvers/lane_euler_sta.h).
+  // The vector realisation is the STA lane kernel's (solvers/loop/lane_euler_sta.h).
   if (o.arithmetic == Arithmetic::kVector && !IsSta(c.scheme))
     throw UsageError(
         "--arith vector is defined for the STA schemes (sta-sign, sta-bl, "

@@ -8,7 +8,7 @@
 #include "api/number_syntax.h"
 #include "models/field_message.h"
 #include "models/parameter_docs.h"
-#include "solvers/table_model_config.h"
+#include "solvers/systems/table_model_config.h"
 
 namespace obsverify::api {
 namespace {

@@ -1,5 +1,5 @@
 // A run's parameters as text by flag, as the command line and the Python module both take them,
-// applied to any model's configuration (solvers/model_registry.h) by the rows' types and
+// applied to any model's configuration (solvers/systems/model_registry.h) by the rows' types and
 // validation (models/parameter_table.h).
 #pragma once
 
@@ -11,7 +11,7 @@
 #include <string_view>
 
 #include "api/errors.h"
-#include "solvers/model_registry.h"
+#include "solvers/systems/model_registry.h"
 
 namespace obsverify::api {
 

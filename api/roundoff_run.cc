@@ -13,8 +13,8 @@
 #include "models/field_message.h"
 #include "reports/result_json.h"
 #include "reports/study_json.h"
+#include "solvers/loop/simulate.h"
 #include "solvers/metric_names.h"
-#include "solvers/simulate.h"
 #include "studies/distributed_for.h"
 #include "studies/member_batches.h"
 #include "studies/result_codec.h"
@@ -231,7 +231,7 @@ RoundoffRun ComputeRoundoff(const RoundoffArgs& args) {
   // The exact run, then the members batch by batch (studies/member_batches.h: lanes where they
   // are bit-identical to the scalar loop), over the ranks of an MPI run too
   // (studies/distributed_for.h). The invariant is a path fact of every run
-  // (solvers/path_metrics.h): no recording needed.
+  // (solvers/integrators/path_metrics.h): no recording needed.
   const std::vector<MemberBatch> batches = BatchMembers(run.config, run.options, run.members);
   std::vector<std::vector<SimulationResult>> unit_out;
   DistributedFor(

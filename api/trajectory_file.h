@@ -15,9 +15,9 @@
 
 #include "io/atomic_file.h"
 #include "models/loop_config.h"
-#include "solvers/model_registry.h"
-#include "solvers/simulate.h"
-#include "solvers/trajectory.h"
+#include "solvers/integrators/trajectory.h"
+#include "solvers/loop/simulate.h"
+#include "solvers/systems/model_registry.h"
 
 namespace obsverify::api {
 

@@ -17,7 +17,7 @@
 
 #include "bench/keep.h"
 #include "reports/process.h"
-#include "solvers/simulate.h"
+#include "solvers/loop/simulate.h"
 #include "solvers/solver_registry.h"
 #include "tests/independent/plain_closed_loop.h"
 

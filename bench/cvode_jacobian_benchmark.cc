@@ -14,7 +14,7 @@
 
 #include "bench/keep.h"
 #include "models/loop_config.h"
-#include "solvers/simulate.h"
+#include "solvers/loop/simulate.h"
 #include "tests/solver_test_configs.h"
 
 namespace obsverify {

@@ -1,5 +1,5 @@
-// Departure sweeps (solvers/departure_runs.h, docs/model.md §4): the sign STA (1600, 1100),
-// L = 20, h = 1 ms, T = 60 s, with a kick of xh2 by +1e-15 at t_d = 0, 0.1, ..., 59.9 s (600
+// Departure sweeps (solvers/realisations/departure_runs.h, docs/model.md §4): the sign STA (1600,
+// 1100), L = 20, h = 1 ms, T = 60 s, with a kick of xh2 by +1e-15 at t_d = 0, 0.1, ..., 59.9 s (600
 // members), all in one benchmark run, single-threaded, so that the ratios are taken within
 // the run:
 //
@@ -15,9 +15,9 @@
 
 #include <vector>
 
-#include "solvers/departure_runs.h"
-#include "solvers/lane_euler_sta.h"
-#include "solvers/simulate.h"
+#include "solvers/loop/lane_euler_sta.h"
+#include "solvers/loop/simulate.h"
+#include "solvers/realisations/departure_runs.h"
 
 namespace obsverify {
 namespace {

@@ -1,7 +1,8 @@
-// Batched members against the scalar loop (solvers/lane_euler_sta.h, studies/member_batches.h):
-// the plain members of one default round-off ensemble, h = 1 ms, T = 60 s, run one by one
-// through Simulate() and in lanes of 8 and 16, all in one benchmark run, single-threaded, so
-// items_per_second is runs per second per core and the ratios are taken within the run:
+// Batched members against the scalar loop (solvers/loop/lane_euler_sta.h,
+// studies/member_batches.h): the plain members of one default round-off ensemble, h = 1 ms, T = 60
+// s, run one by one through Simulate() and in lanes of 8 and 16, all in one benchmark run,
+// single-threaded, so items_per_second is runs per second per core and the ratios are taken within
+// the run:
 //
 //   build/obsverify-bench --benchmark_filter='Members'
 //
@@ -16,9 +17,9 @@
 #include <string>
 #include <vector>
 
-#include "solvers/lane_euler_sta.h"
-#include "solvers/simulate.h"
-#include "solvers/vector_math.h"
+#include "solvers/loop/lane_euler_sta.h"
+#include "solvers/loop/simulate.h"
+#include "solvers/realisations/vector_math.h"
 #include "studies/member_batches.h"
 #include "studies/roundoff.h"
 

@@ -16,7 +16,7 @@
 #include "bench/keep.h"
 #include "examples/own_model/cart_loop.h"
 #include "models/model_file.h"
-#include "solvers/file_system.h"
+#include "solvers/systems/file_system.h"
 
 namespace obsverify {
 namespace {

@@ -23,8 +23,8 @@
 #include "bench/keep.h"
 #include "models/loop_config.h"
 #include "models/reference_samples.h"
-#include "solvers/reference_sample_cache.h"
-#include "solvers/simulate.h"
+#include "solvers/loop/reference_sample_cache.h"
+#include "solvers/loop/simulate.h"
 #include "studies/member_batches.h"
 
 namespace obsverify {

@@ -13,7 +13,7 @@ int Main(int argc, char** argv);
 // (one rank), installs no signal handler, and starts from clear stdout and stderr states (error
 // flags, std::cout and std::cerr formatting, restored on return). It writes through the
 // process's stdout and stderr like Main; a caller that captures them redirects fds 1 and 2.
-// Model files that --model loads stay registered for the process (solvers/file_model.cc).
+// Model files that --model loads stay registered for the process (solvers/systems/file_model.cc).
 int MainInProcess(int argc, char** argv);
 
 }  // namespace obsverify::cli

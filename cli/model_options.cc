@@ -130,7 +130,8 @@ void LoadCommandLineModels(std::span<const std::string_view> args) {
     if (!IsModelFilePath(word)) continue;
     std::string error;
     const Model* m = ResolveModel(word, "", &error);
-    // The loader refuses a row named like a solver option or like `model` (solvers/file_model.cc).
+    // The loader refuses a row named like a solver option or like `model`
+    // (solvers/systems/file_model.cc).
     if (m == nullptr) throw UsageError(error);
   }
 }

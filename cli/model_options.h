@@ -1,7 +1,7 @@
 // --model NAME on the commands that run one configuration (simulate, converge): the default
 // "pendulum" keeps its own options and output (cli/loop_options.h), any other registered model
-// (solvers/model_registry.h) is configured from its parameter rows (cli/parameter_options.h)
-// and the solver options, and runs through the registry.
+// (solvers/systems/model_registry.h) is configured from its parameter rows
+// (cli/parameter_options.h) and the solver options, and runs through the registry.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -13,8 +13,8 @@
 #include "cli/cli_util.h"
 #include "cli/parameter_options.h"
 #include "io/atomic_file.h"
-#include "solvers/model_registry.h"
 #include "solvers/simulation_options.h"
+#include "solvers/systems/model_registry.h"
 
 namespace obsverify::cli {
 

@@ -10,7 +10,7 @@
 #include "cli/commands.h"
 #include "models/parameter_docs.h"
 #include "reports/parameter_document.h"
-#include "solvers/model_registry.h"
+#include "solvers/systems/model_registry.h"
 
 namespace obsverify::cli {
 namespace {

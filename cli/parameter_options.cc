@@ -7,7 +7,7 @@
 
 #include "models/field_message.h"
 #include "models/parameter_docs.h"
-#include "solvers/table_model_config.h"
+#include "solvers/systems/table_model_config.h"
 
 namespace obsverify::cli {
 namespace {

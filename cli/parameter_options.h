@@ -14,7 +14,7 @@
 #include "api/parameter_args.h"
 #include "cli/cli_util.h"
 #include "models/parameter_table.h"
-#include "solvers/model_registry.h"
+#include "solvers/systems/model_registry.h"
 
 namespace obsverify::cli {
 

@@ -15,7 +15,7 @@
 #include "reports/model_run_json.h"
 #include "reports/parameter_json.h"
 #include "reports/result_json.h"
-#include "solvers/simulate.h"
+#include "solvers/loop/simulate.h"
 #include "solvers/solver_registry.h"
 
 namespace obsverify::cli {

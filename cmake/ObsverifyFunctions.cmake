@@ -4,7 +4,8 @@
 #
 # builds <name>, obsverify's whole command line (every subcommand, study files, claims files,
 # the report) with the C++ models of <sources...> on it beside the built-in ones. Each model
-# registers from its source with OBSVERIFY_REGISTER_MODEL(Function) (solvers/model_registry.h).
+# registers from its source with OBSVERIFY_REGISTER_MODEL(Function)
+# (solvers/systems/model_registry.h).
 # The sources are compiled into the executable itself, so every registration is linked in, with
 # the user's compiler and flags, against the same installed headers the libraries were built
 # with; a registration from another model interface version is refused at start-up with both

@@ -1,6 +1,6 @@
 # `cmake --install build --prefix P` (docs/extending.md §6.4): the libraries, the public headers
-# under P/include/obsverify/<layer>/ (so a user includes "solvers/simulate_system.h" as the
-# project does), and the CMake package P/lib/cmake/obsverify/.
+# under P/include/obsverify/<layer>/ (so a user includes "solvers/integrators/simulate_system.h"
+# as the project does), and the CMake package P/lib/cmake/obsverify/.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
@@ -32,12 +32,17 @@ install(EXPORT obsverifyTargets NAMESPACE obsverify:: DESTINATION ${OBSVERIFY_IN
 # Public headers: every header of the installed layers (the templates a user instantiates pull
 # in most of them) except those only the libraries' own sources include.
 set(OBSVERIFY_PRIVATE_HEADERS
-    solvers/simulate_loop.h  # the per-observer instantiations behind Simulate(LoopConfig)
-    solvers/system_step.h)   # the replay's stepping of a rig plant
+    solvers/loop/simulate_loop.h        # the per-observer instantiations behind Simulate()
+    solvers/integrators/system_step.h)  # the replay's stepping of a rig plant
 foreach(dir io models solvers studies studies/spec studies/runner replay verify)
-  file(GLOB headers RELATIVE ${PROJECT_SOURCE_DIR} CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${dir}/*.h)
-  list(REMOVE_ITEM headers ${OBSVERIFY_PRIVATE_HEADERS})
-  install(FILES ${headers} DESTINATION ${OBSVERIFY_INSTALL_INCLUDEDIR}/${dir})
+  obsverify_layer_headers(${dir} headers)  # relative to ${dir}, subfolders included
+  foreach(rel IN LISTS headers)
+    if(NOT "${dir}/${rel}" IN_LIST OBSVERIFY_PRIVATE_HEADERS)
+      get_filename_component(sub ${rel} DIRECTORY)
+      install(FILES ${PROJECT_SOURCE_DIR}/${dir}/${rel}
+              DESTINATION ${OBSVERIFY_INSTALL_INCLUDEDIR}/${dir}/${sub})
+    endif()
+  endforeach()
 endforeach()
 
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/obsverifyConfig.cmake.in

@@ -17,12 +17,12 @@ endfunction()
 step(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${work}/prefix)
 # The private headers stay private (docs/extending.md §6.4): the command line's libraries are
 # installed for obsverify_add_executable, their headers are not.
-foreach(private api cli reports solvers/simulate_loop.h solvers/system_step.h)
+foreach(private api cli reports solvers/loop/simulate_loop.h solvers/integrators/system_step.h)
   if(EXISTS ${work}/prefix/include/obsverify/${private})
     message(FATAL_ERROR "installed a private header: include/obsverify/${private}")
   endif()
 endforeach()
-foreach(public io/input_file.h solvers/simulate_system.h studies/convergence.h
+foreach(public io/input_file.h solvers/integrators/simulate_system.h studies/convergence.h
                models/switching_mode.h verify/verifier.h)
   if(NOT EXISTS ${work}/prefix/include/obsverify/${public})
     message(FATAL_ERROR "public header not installed: include/obsverify/${public}")

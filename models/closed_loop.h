@@ -255,7 +255,7 @@ class ClosedLoop {
 }  // namespace obsverify
 
 // The loop's analytic Jacobian goes with the loop. The solvers find Linearize() by
-// argument-dependent lookup and use it where it is declared (solvers/system_concepts.h,
+// argument-dependent lookup and use it where it is declared (solvers/integrators/system_concepts.h,
 // LinearizableSystem), so a solver template instantiated for a ClosedLoop must see it in every
 // translation unit: otherwise two instantiations of the same function differ, and the linker
 // keeps one of them, arbitrarily (obsverify-bench's CVODE ran difference quotients under

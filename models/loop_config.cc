@@ -3,12 +3,13 @@
 #include <cmath>
 #include <string>
 
+#include "models/enum_names.h"
 #include "models/field_message.h"
 
 namespace obsverify {
 namespace {
 
-// The kick's own checks; the solver and the horizon are Simulate()'s (solvers/simulate.cc).
+// The kick's own checks; the solver and the horizon are Simulate()'s (solvers/loop/simulate.cc).
 bool KickIsValid(const TimedKick& kick, int state_size, std::string* error) {
   if (!kick.active()) return true;
   if (!(IsFinite(kick.t) && kick.t >= 0))
@@ -33,27 +34,16 @@ bool KickIsValid(const TimedKick& kick, int state_size, std::string* error) {
 
 }  // namespace
 
-std::optional<Scheme> ParseScheme(std::string_view name) {
-  if (name == "ii") return Scheme::kIi;
-  if (name == "sta-sign") return Scheme::kStaSign;
-  if (name == "sta-bl") return Scheme::kStaBoundaryLayer;
-  if (name == "sta-implicit") return Scheme::kStaImplicit;
-  return std::nullopt;
-}
+// The schemes' names, each written once (the parse and the name read the same table).
+constexpr EnumNames<Scheme, 4> kSchemeNames{{{Scheme::kIi, "ii"},
+                                             {Scheme::kStaSign, "sta-sign"},
+                                             {Scheme::kStaBoundaryLayer, "sta-bl"},
+                                             {Scheme::kStaImplicit, "sta-implicit"}}};
+static_assert(NamesAreUnique(kSchemeNames));
 
-std::string_view SchemeName(Scheme scheme) {
-  switch (scheme) {
-    case Scheme::kIi:
-      return "ii";
-    case Scheme::kStaSign:
-      return "sta-sign";
-    case Scheme::kStaBoundaryLayer:
-      return "sta-bl";
-    case Scheme::kStaImplicit:
-      return "sta-implicit";
-  }
-  return "?";
-}
+std::optional<Scheme> ParseScheme(std::string_view name) { return FromName(kSchemeNames, name); }
+
+std::string_view SchemeName(Scheme scheme) { return NameOf(kSchemeNames, scheme, "?"); }
 
 bool LoopConfig::IsValid(std::string* error) const {
   const PlantParams& p = plant;

@@ -2,7 +2,7 @@
 // parameters with defaults and units, equations x' = expression, named outputs, metrics as
 // integrands, optionally the states a round-off ensemble may kick, an invariant and a sliding
 // surface), loaded and compiled once into an ExpressionProgram (models/expression_program.h).
-// solvers/file_model.h makes it a Model of the registry, runnable on every solver.
+// solvers/systems/file_model.h makes it a Model of the registry, runnable on every solver.
 #pragma once
 
 #include <cstddef>

@@ -8,8 +8,8 @@
 #include "models/reference_sample.h"
 #include "models/reference_samples.h"
 
-// The fused realisation (solvers/simulate_fused.cc) compiles this header with FMA contraction.
-// Inlined into its loop, the reference's products would contract with the loop's sums
+// The fused realisation (solvers/realisations/simulate_fused.cc) compiles this header with FMA
+// contraction. Inlined into its loop, the reference's products would contract with the loop's sums
 // (x1 - 0.3 w into one fma) and change that realisation's bits; its build defines
 // OBSVERIFY_REFERENCE_NOINLINE so that At() stays an out-of-line call there, whose body is
 // contracted on its own.

@@ -1,7 +1,7 @@
 // A reference evaluated once on a fixed-step grid t_k = k h, k = 0..n, and shared (read-only)
 // by every run on that grid: the reference depends on t alone, so the members of an ensemble,
 // the points of a sweep and the repeated runs of a study need it only once
-// (solvers/reference_sample_cache.h hands the tables out).
+// (solvers/loop/reference_sample_cache.h hands the tables out).
 //
 // Lossless and compact. Every entry is exactly the sample Reference::At() returned at t_k. Where
 // a sample is (0.3, +-0, +-0) (the paper's reference once exp(-2t^3) is +0, models/reference.h)
@@ -10,8 +10,8 @@
 // every sample is stored in full.
 //
 // Find(t) answers only for t bit-identical to the grid's own t_k = double(k) * h (the way every
-// fixed-step solver forms its times, solvers/fixed_step_simulator.h); any other t (a stage of a
-// Runge–Kutta step, an adaptive solver's time) is not found and the caller evaluates.
+// fixed-step solver forms its times, solvers/integrators/fixed_step_simulator.h); any other t (a
+// stage of a Runge–Kutta step, an adaptive solver's time) is not found and the caller evaluates.
 #pragma once
 
 #include <bit>

@@ -4,7 +4,7 @@
 // The continuous-time system is the sign STA itself, so StaImplicitLoop IS the sign-STA closed
 // loop for every solver that integrates an ODE; it adds only the discrete observer update that
 // the Euler and the sampled-data solvers use instead of an explicit Euler step of the observer
-// (solvers/discrete_observer_euler.h).
+// (solvers/integrators/discrete_observer_euler.h).
 #pragma once
 
 #include <cmath>

@@ -1,6 +1,7 @@
 // A perturbation of one state during a fixed-step run (docs/model.md §4, "Kicks at a time"):
 // a plain value, so that LoopConfig stays trivially copyable, and a header of its own, so that
-// the fixed-step loop (solvers/fixed_step_simulator.h) applies it without the whole model.
+// the fixed-step loop (solvers/integrators/fixed_step_simulator.h) applies it without the whole
+// model.
 #pragma once
 
 #include <algorithm>

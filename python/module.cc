@@ -41,11 +41,11 @@
 #include "reports/model_run_json.h"
 #include "reports/result_json.h"
 #include "reports/study_json.h"
-#include "solvers/model_registry.h"
+#include "solvers/loop/simulate.h"
 #include "solvers/option_parameters.h"
-#include "solvers/simulate.h"
 #include "solvers/solver_registry.h"
-#include "solvers/table_model_config.h"
+#include "solvers/systems/model_registry.h"
+#include "solvers/systems/table_model_config.h"
 #include "studies/convergence.h"
 #include "studies/parallel_for.h"
 #include "studies/roundoff.h"
@@ -450,7 +450,7 @@ PYBIND11_MODULE(_core, m) {
   AddModelBindings(m);
 }
 
-// ----- The model registry (solvers/model_registry.h): simulate_model() -----
+// ----- The model registry (solvers/systems/model_registry.h): simulate_model() -----
 // Built on the registry and the parameter rows alone, not on the command line's code.
 
 namespace obsverify::python {

@@ -9,7 +9,7 @@
 #include "models/held_input_plant.h"
 #include "models/rig_parameters.h"
 #include "replay/level_segments.h"
-#include "solvers/system_step.h"
+#include "solvers/integrators/system_step.h"
 
 namespace obsverify {
 namespace {

@@ -17,9 +17,9 @@
 #include "models/sta_implicit_observer.h"
 #include "models/sta_observer.h"
 #include "replay/rig_metrics.h"
+#include "solvers/integrators/system_advancer.h"
+#include "solvers/integrators/system_step.h"
 #include "solvers/solver_registry.h"
-#include "solvers/system_advancer.h"
-#include "solvers/system_step.h"
 
 namespace obsverify {
 namespace {

@@ -10,8 +10,8 @@
 #include "models/field_message.h"
 #include "models/sampled_observer.h"
 #include "replay/rig_metrics.h"
+#include "solvers/integrators/system_step.h"
 #include "solvers/simulation_options.h"
-#include "solvers/system_step.h"
 
 namespace obsverify {
 namespace {

@@ -4,7 +4,7 @@
 
 #include "reports/result_json.h"
 #include "reports/study_json.h"
-#include "solvers/simulate.h"
+#include "solvers/loop/simulate.h"
 
 namespace obsverify::reports {
 namespace {

@@ -1,4 +1,4 @@
-// The JSON of a run of any registered model (solvers/model_registry.h), shared by simulate
+// The JSON of a run of any registered model (solvers/systems/model_registry.h), shared by simulate
 // --model and the Python module: the model, its parameters (the rows that apply to its scheme),
 // the solver options, the named metrics, the invariant's fields and the statistics
 // (docs/cli.md, "models and --model").
@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "solvers/model_registry.h"
+#include "solvers/systems/model_registry.h"
 
 namespace obsverify::reports {
 

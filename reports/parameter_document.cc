@@ -3,8 +3,8 @@
 #include <cctype>
 
 #include "models/parameter_docs.h"
-#include "solvers/model_registry.h"
 #include "solvers/option_parameters.h"
+#include "solvers/systems/model_registry.h"
 #include "studies/spec/roundoff_parameters.h"
 
 namespace obsverify::reports {

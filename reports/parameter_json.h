@@ -3,7 +3,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "solvers/model_registry.h"
+#include "solvers/systems/model_registry.h"
 
 namespace obsverify::reports {
 

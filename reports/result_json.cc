@@ -6,8 +6,8 @@
 
 #include "reports/parameter_json.h"
 #include "solvers/option_parameters.h"
-#include "solvers/pendulum_model.h"
 #include "solvers/solver_registry.h"
+#include "solvers/systems/pendulum_model.h"
 
 namespace obsverify::reports {
 namespace {

@@ -5,8 +5,8 @@
 #include <cmath>
 
 #include "reports/result_json.h"
+#include "solvers/loop/simulate.h"
 #include "solvers/metric_names.h"
-#include "solvers/simulate.h"
 
 namespace obsverify::reports {
 

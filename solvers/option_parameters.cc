@@ -3,7 +3,7 @@
 #include <string>
 
 #include "solvers/solver_registry.h"
-#include "solvers/table_model_config.h"
+#include "solvers/systems/table_model_config.h"
 
 namespace obsverify {
 namespace {

@@ -7,8 +7,8 @@
 
 #include "models/parameter_fields.h"
 #include "models/parameter_table.h"
-#include "solvers/model_registry.h"
 #include "solvers/simulation_options.h"
+#include "solvers/systems/model_registry.h"
 
 namespace obsverify {
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "models/enum_names.h"
 #include "models/field_message.h"
 #include "solvers/solver_registry.h"
 
@@ -51,14 +52,16 @@ bool KickFitsOptions(const TimedKick& kick, const SimulationOptions& options, st
   return true;
 }
 
+constexpr EnumNames<JacobianSource, 2> kJacobianSourceNames{
+    {{JacobianSource::kAnalytic, "analytic"}, {JacobianSource::kDifferenceQuotient, "dq"}}};
+static_assert(NamesAreUnique(kJacobianSourceNames));
+
 std::optional<JacobianSource> ParseJacobianSource(std::string_view name) {
-  if (name == "analytic") return JacobianSource::kAnalytic;
-  if (name == "dq") return JacobianSource::kDifferenceQuotient;
-  return std::nullopt;
+  return FromName(kJacobianSourceNames, name);
 }
 
 std::string_view JacobianSourceName(JacobianSource source) {
-  return source == JacobianSource::kDifferenceQuotient ? "dq" : "analytic";
+  return NameOf(kJacobianSourceNames, source, "analytic");
 }
 
 bool SimulationOptions::IsValid(std::string* error) const {

@@ -8,7 +8,7 @@
 #include <string_view>
 
 #include "models/timed_kick.h"
-#include "solvers/arithmetic.h"
+#include "solvers/realisations/arithmetic.h"
 
 namespace obsverify {
 
@@ -32,16 +32,16 @@ struct SimulationOptions {
   double sup_from = std::numeric_limits<double>::quiet_NaN();
   double rtol = 1e-8;  // adaptive solvers, plant solver
   double atol = 1e-10;
-  // The plant solver of `sampled` (solvers/system_advancer.h): cvode-bdf, cvode-adams, dopri5,
-  // cash-karp54.
+  // The plant solver of `sampled` (solvers/integrators/system_advancer.h): cvode-bdf, cvode-adams,
+  // dopri5, cash-karp54.
   std::string plant_solver = "cvode-bdf";
   // Adaptive solvers end with status "failed" (and the time) after this many step attempts
   // instead of grinding on; `sampled` applies it to each plant interval.
   long max_steps = 5'000'000;
   // A state whose magnitude exceeds this (or is not finite) ends the run as "diverged".
   double divergence_bound = 1e6;
-  // The floating-point realisation of the loop (solvers/arithmetic.h); kPlain is the default
-  // and the exact run of every study.
+  // The floating-point realisation of the loop (solvers/realisations/arithmetic.h); kPlain is the
+  // default and the exact run of every study.
   Arithmetic arithmetic = Arithmetic::kPlain;
   JacobianSource jacobian = JacobianSource::kAnalytic;
 
@@ -67,7 +67,8 @@ bool KickFitsOptions(const TimedKick& kick, const SimulationOptions& options, st
 
 // The message of a fixed-step run whose state left |x| <= bound: "a state left the bound
 // |x| <= <bound> or became non-finite". Out of line, so that the fused unit
-// (solvers/simulate_fused.cc) calls this pinned copy instead of compiling string code again.
+// (solvers/realisations/simulate_fused.cc) calls this pinned copy instead of compiling string code
+// again.
 std::string DivergenceMessage(double bound);
 
 }  // namespace obsverify

@@ -5,7 +5,7 @@
 #include <functional>
 
 #include "models/field_message.h"
-#include "solvers/simulate.h"
+#include "solvers/loop/simulate.h"
 #include "solvers/solver_registry.h"
 #include "studies/parallel_for.h"
 

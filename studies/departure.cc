@@ -8,8 +8,8 @@
 #include <memory>
 #include <stdexcept>
 
-#include "solvers/departure_runs.h"
 #include "solvers/metric_names.h"
+#include "solvers/realisations/departure_runs.h"
 #include "studies/parallel_for.h"
 
 namespace obsverify {

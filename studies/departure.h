@@ -6,7 +6,7 @@
 // moment t_d it leaves decides which figures it ends with, so a published figure of such a run
 // is explained by the departure times that reproduce it. Here a departure is a kick of one
 // state component at t_d (TimedKick, models/loop_config.h); members of one run share the run up
-// to their kick (solvers/departure_runs.h).
+// to their kick (solvers/realisations/departure_runs.h).
 //
 //   - DepartureSweep: every figure at a grid of t_d, for a set of kick shapes;
 //   - ChatteringFit: the ISC accumulated per second off the invariant, the slope of ISC against

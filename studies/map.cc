@@ -8,9 +8,9 @@
 
 #include "models/field_message.h"
 #include "models/loop_parameters.h"
+#include "solvers/loop/simulate.h"
 #include "solvers/metric_names.h"
 #include "solvers/option_parameters.h"
-#include "solvers/simulate.h"
 #include "studies/distributed_for.h"
 #include "studies/result_codec.h"
 

@@ -5,9 +5,9 @@
 #include <string>
 #include <unordered_map>
 
-#include "solvers/departure_runs.h"
-#include "solvers/lane_euler_sta.h"
-#include "solvers/simulate.h"
+#include "solvers/loop/lane_euler_sta.h"
+#include "solvers/loop/simulate.h"
+#include "solvers/realisations/departure_runs.h"
 #include "studies/result_codec.h"
 
 namespace obsverify {

@@ -1,6 +1,6 @@
 // Units of work of one round-off ensemble (studies/roundoff.h): the members that the lane kernel
-// runs bit for bit like the scalar loop (solvers/lane_euler_sta.h: plain, order-b, order-c on the
-// STA schemes under Euler) are grouped, realisation by realisation and in member order, into
+// runs bit for bit like the scalar loop (solvers/loop/lane_euler_sta.h: plain, order-b, order-c on
+// the STA schemes under Euler) are grouped, realisation by realisation and in member order, into
 // batches of up to `lanes` members that advance together; every other member (fused, the I&I,
 // other solvers) is a batch of its own and runs through Simulate(). The results are therefore
 // those of the members run one by one, whatever the batching or the thread count.
@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "models/loop_config.h"
+#include "solvers/integrators/trajectory.h"
 #include "solvers/simulation_options.h"
 #include "solvers/simulation_result.h"
-#include "solvers/trajectory.h"
 #include "studies/byte_codec.h"
 #include "studies/roundoff.h"
 
@@ -26,7 +26,7 @@ struct MemberBatch {
   std::vector<int> members;  // indices into the member list, ascending
   bool lanes = false;        // run in lanes; otherwise one member through Simulate()
   // Members kicked during the run (RoundoffMember::kick), all of one realisation: they share
-  // the run up to their kicks (solvers/departure_runs.h), so they form one batch.
+  // the run up to their kicks (solvers/realisations/departure_runs.h), so they form one batch.
   bool departure = false;
 };
 

@@ -3,7 +3,7 @@
 // computed one bit for bit.
 #pragma once
 
-#include "solvers/model_registry.h"
+#include "solvers/systems/model_registry.h"
 #include "studies/byte_codec.h"
 
 namespace obsverify {

@@ -1,4 +1,4 @@
-// Step convergence of one configuration of any registered model (solvers/model_registry.h):
+// Step convergence of one configuration of any registered model (solvers/systems/model_registry.h):
 // the ladder of studies/convergence.h applied to every named metric of the model, with the
 // observed order, Richardson extrapolate and GCI from the three finest steps, and the
 // difference of each metric to a run of a reference solver. The pendulum's own ladder
@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "solvers/model_registry.h"
+#include "solvers/systems/model_registry.h"
 #include "studies/convergence.h"
 
 namespace obsverify {

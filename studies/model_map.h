@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "solvers/model_registry.h"
+#include "solvers/systems/model_registry.h"
 #include "studies/map.h"
 #include "studies/work_limits.h"
 

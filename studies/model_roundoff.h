@@ -1,4 +1,4 @@
-// Round-off ensembles of any registered model (solvers/model_registry.h; docs/model.md,
+// Round-off ensembles of any registered model (solvers/systems/model_registry.h; docs/model.md,
 // "Round-off ensembles of a model"). Each member is the run with one kickable state moved at
 // t = 0 by delta = +-m, m from one unit of round-off (eps max(|value|, scale)) to 1e-12: through
 // the state's initial-value row where the model has one ("x0" or "x_0" for state "x"), else as
@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "solvers/model_registry.h"
+#include "solvers/systems/model_registry.h"
 #include "studies/roundoff.h"
 
 namespace obsverify {

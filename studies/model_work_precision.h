@@ -1,4 +1,4 @@
-// Work-precision of one configuration of any registered model (solvers/model_registry.h): a
+// Work-precision of one configuration of any registered model (solvers/systems/model_registry.h): a
 // list of setups (a solver with its step or tolerance), each run up to `repeats` times for its
 // median wall time, with its solver statistics and the absolute error of every named metric
 // against a reference run. The pendulum's own sweep (studies/work_precision.h) is unchanged.
@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "solvers/model_registry.h"
 #include "solvers/simulation_options.h"
+#include "solvers/systems/model_registry.h"
 
 namespace obsverify {
 

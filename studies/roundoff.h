@@ -8,7 +8,7 @@
 // ensemble of members, each an equally valid realisation of the same run:
 //   - a kick of one initial value, eo(0), x2(0) or xh2(0), by delta = +-m, with m from one
 //     unit of round-off (eps max(|value|, scale)) to 1e-12;
-//   - an arithmetic realisation (solvers/arithmetic.h): plain, fused (FMA), or another
+//   - an arithmetic realisation (solvers/realisations/arithmetic.h): plain, fused (FMA), or another
 //     operation order of the observer's model, unkicked and kicked.
 // The member list is a fixed function of the options, so results are deterministic and do not
 // depend on the thread count. The figure is then classified from the members' modes.
@@ -22,7 +22,7 @@
 
 #include "models/enum_names.h"
 #include "models/loop_config.h"
-#include "solvers/arithmetic.h"
+#include "solvers/realisations/arithmetic.h"
 #include "solvers/simulation_options.h"
 #include "solvers/simulation_result.h"
 #include "studies/departure.h"

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "solvers/simulate.h"
+#include "solvers/loop/simulate.h"
 
 namespace obsverify {
 

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "solvers/simulate.h"
+#include "solvers/loop/simulate.h"
 #include "solvers/solver_registry.h"
 
 namespace obsverify {

@@ -2,7 +2,7 @@
 # The fused realisation shares no symbol with the pinned build (solvers/CMakeLists.txt): every
 # global or weak symbol the fused objects define lives in obsverify_fused:: (or is the ABI entry
 # obsverify_fused_abi::RunFusedEuler), none of them is defined by another object of the
-# project's libraries, and outside the fused objects only solvers/fused_forwarders.cc defines
+# project's libraries, and outside the fused objects only solvers/realisations/fused_forwarders.cc defines
 # obsverify_fused:: symbols, none of them weak.
 # Usage: arithmetic_symbols.sh NM FUSED_OBJECTS LIB... with FUSED_OBJECTS the fused object
 # files joined by ':', and the first LIB the library that holds them.
@@ -75,7 +75,7 @@ if [ -n "$stray" ]; then
   echo "$stray" >&2
   status=1
 fi
-# The vector realisation's object (solvers/vector_math.cc, built with -mavx2) defines no weak
+# The vector realisation's object (solvers/realisations/vector_math.cc, built with -mavx2) defines no weak
 # symbol at all: no inline or template code compiled with AVX2 can reach the pinned build.
 if ! grep -q 'vector_math\.cc\.o:' "$tmp/all"; then
   echo "vector_math.cc.o not found in $first" >&2

@@ -6,7 +6,7 @@
 // are compared to the last bit: a change of compiler, flags or operation order that moves a
 // figure of the default build fails here, in CI, before it moves a verdict. If such a change
 // is intended, regenerate them the same way and say why in the commit.
-#include "solvers/arithmetic.h"
+#include "solvers/realisations/arithmetic.h"
 
 #include <gtest/gtest.h>
 
@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "solvers/simulate.h"
+#include "solvers/loop/simulate.h"
 
 namespace obsverify {
 namespace {
@@ -165,9 +165,10 @@ TEST(Realisations, FusedIsCloseToPlainOnASmoothLoopAndRecords) {
   EXPECT_NEAR(r.metrics.isc, ii.metrics.isc, 1e-3 * ii.metrics.isc);
 }
 
-// Without a recording the fused unit takes the path facts itself (solvers/fused_realisation.h);
-// with one, Simulate() takes them from the recorded samples. Both are the same bits, windows
-// and schemes alike, and the other fields do not depend on the route.
+// Without a recording the fused unit takes the path facts itself
+// (solvers/realisations/fused_realisation.h); with one, Simulate() takes them from the recorded
+// samples. Both are the same bits, windows and schemes alike, and the other fields do not depend on
+// the route.
 TEST(Realisations, FusedPathFactsTakenInsideAreTheRecordedOnes) {
   if (!CpuHasFma()) GTEST_SKIP() << "no FMA on this CPU: --arith fused is refused";
   const auto bits = [](double v) { return std::bit_cast<std::uint64_t>(v); };

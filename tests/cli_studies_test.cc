@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "solvers/arithmetic.h"
+#include "solvers/realisations/arithmetic.h"
 #include "tests/cli_run.h"
 
 namespace obsverify {

@@ -109,6 +109,8 @@ struct Message {
   const char* args;
   const char* line;
 };
+// The test's name in ctest (otherwise gtest prints the object's bytes, pointers included).
+void PrintTo(const Message& m, std::ostream* os) { *os << m.args; }
 
 class FlagWordsTest : public ::testing::TestWithParam<Message> {};
 

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "models/loop_config.h"
-#include "solvers/simulate.h"
+#include "solvers/loop/simulate.h"
 #include "tests/solver_test_configs.h"
 
 namespace obsverify {

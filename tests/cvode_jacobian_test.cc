@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "models/loop_config.h"
-#include "solvers/simulate.h"
+#include "solvers/loop/simulate.h"
 
 namespace obsverify {
 namespace {

@@ -1,7 +1,8 @@
 // Kicks at a time (models/timed_kick.h, docs/model.md §4): their semantics in every fixed-step
 // path (the solvers, the realisations, the lanes), their validation, and runs that share the
-// nominal run up to the kick (solvers/departure_runs.h) against Simulate() of each member.
-#include "solvers/departure_runs.h"
+// nominal run up to the kick (solvers/realisations/departure_runs.h) against Simulate() of each
+// member.
+#include "solvers/realisations/departure_runs.h"
 
 #include <gtest/gtest.h>
 
@@ -14,10 +15,10 @@
 #include <thread>
 #include <vector>
 
-#include "solvers/arithmetic.h"
-#include "solvers/lane_euler_sta.h"
-#include "solvers/simulate.h"
-#include "solvers/vector_math.h"
+#include "solvers/loop/lane_euler_sta.h"
+#include "solvers/loop/simulate.h"
+#include "solvers/realisations/arithmetic.h"
+#include "solvers/realisations/vector_math.h"
 
 namespace obsverify {
 namespace {

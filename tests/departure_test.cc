@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "solvers/simulate.h"
+#include "solvers/loop/simulate.h"
 #include "studies/member_batches.h"
 #include "studies/roundoff.h"
 #include "studies/spec/study_file.h"

@@ -7,8 +7,10 @@
 #include <string>
 
 #include "models/expression_program.h"
+#include "models/loop_config.h"
 #include "models/model_enum_names.h"
 #include "models/parameter_docs.h"
+#include "solvers/simulation_options.h"
 #include "studies/map.h"
 #include "studies/roundoff.h"
 #include "verify/claim.h"
@@ -94,6 +96,19 @@ TEST(EnumNames, AlternativesKeepTheirWording) {
   EXPECT_EQ(AlternativesText(kKickTargetNames), "'eo', 'x2' or 'xh2'");
   EXPECT_EQ(AlternativesText(kMapValueNames), "'metric', 'ratio' or 'class'");
   EXPECT_EQ(AlternativesText(kMapPointsNames), "'exact', 'ensemble' or 'both'");
+}
+
+// The pairs whose tables stay inside their source file, over every enumerator.
+TEST(EnumNames, SchemeAndJacobianSourceRoundTrip) {
+  for (Scheme s : {Scheme::kIi, Scheme::kStaSign, Scheme::kStaBoundaryLayer, Scheme::kStaImplicit})
+    EXPECT_EQ(ParseScheme(SchemeName(s)), s) << SchemeName(s);
+  EXPECT_EQ(SchemeName(Scheme::kStaBoundaryLayer), "sta-bl");
+  EXPECT_FALSE(ParseScheme("sta"));
+  EXPECT_FALSE(ParseScheme(""));
+  for (JacobianSource j : {JacobianSource::kAnalytic, JacobianSource::kDifferenceQuotient})
+    EXPECT_EQ(ParseJacobianSource(JacobianSourceName(j)), j) << JacobianSourceName(j);
+  EXPECT_EQ(JacobianSourceName(JacobianSource::kDifferenceQuotient), "dq");
+  EXPECT_FALSE(ParseJacobianSource("numeric"));
 }
 
 }  // namespace

@@ -4,9 +4,9 @@
 
 #include <vector>
 
-#include "solvers/integrand.h"
-#include "solvers/simulate.h"
-#include "solvers/trapezoid_metrics.h"
+#include "solvers/integrators/integrand.h"
+#include "solvers/integrators/trapezoid_metrics.h"
+#include "solvers/loop/simulate.h"
 
 namespace obsverify {
 namespace {

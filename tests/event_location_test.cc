@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "models/loop_config.h"
-#include "solvers/simulate.h"
-#include "solvers/simulate_system.h"
+#include "solvers/integrators/simulate_system.h"
+#include "solvers/loop/simulate.h"
 #include "tests/solver_test_models.h"
 
 namespace obsverify {

@@ -1,8 +1,8 @@
-// A model file as a Model on every solver (solvers/file_model.h, docs/model_files.md "Running a
-// model file"): the relay and the cart as files against their C++ versions, the forward-mode
-// Jacobian, rosenbrock4 on a smooth file, the fma realisation, the refusals, the per-path cache
-// and the realisation members of a round-off ensemble.
-#include "solvers/file_model.h"
+// A model file as a Model on every solver (solvers/systems/file_model.h, docs/model_files.md
+// "Running a model file"): the relay and the cart as files against their C++ versions, the
+// forward-mode Jacobian, rosenbrock4 on a smooth file, the fma realisation, the refusals, the
+// per-path cache and the realisation members of a round-off ensemble.
+#include "solvers/systems/file_model.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "examples/own_model/cart_loop.h"
-#include "solvers/file_system.h"
-#include "solvers/simulate_system.h"
+#include "solvers/integrators/simulate_system.h"
+#include "solvers/systems/file_system.h"
 #include "studies/model_roundoff.h"
 
 namespace obsverify {

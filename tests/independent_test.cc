@@ -3,7 +3,7 @@
 // solvers/), on configurations that are not in the paper.
 #include <gtest/gtest.h>
 
-#include "solvers/simulate.h"
+#include "solvers/loop/simulate.h"
 #include "tests/independent/plain_closed_loop.h"
 
 namespace obsverify {
@@ -19,6 +19,8 @@ struct Case {
   std::array<double, 2> prior, thh_0;
   double t_from;
 };
+// The test's name in ctest (otherwise gtest prints the object's bytes, pointers included).
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
 class IndependentTest : public ::testing::TestWithParam<Case> {};
 

@@ -1,6 +1,6 @@
 // Every registered solver on a system that is not the paper's loop: its outputs are not
-// LoopOutputs and what is integrated along the run is supplied by the test (solvers/integrand.h),
-// so the solver layer is shown to take both from outside.
+// LoopOutputs and what is integrated along the run is supplied by the test
+// (solvers/integrators/integrand.h), so the solver layer is shown to take both from outside.
 //
 // The system, a decaying source feeding an integrator with a time-dependent input:
 //   y' = -a y,          y(0) = 1     =>  y(t) = e^{-a t}
@@ -20,8 +20,8 @@
 #include <string>
 
 #include "models/linearization.h"
-#include "solvers/integrand.h"
-#include "solvers/simulate_system.h"
+#include "solvers/integrators/integrand.h"
+#include "solvers/integrators/simulate_system.h"
 #include "solvers/solver_registry.h"
 #include "tests/solver_test_configs.h"
 

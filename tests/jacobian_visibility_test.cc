@@ -12,7 +12,7 @@
 #include "models/loop_config.h"
 #include "models/sta_implicit_observer.h"
 #include "models/sta_observer.h"
-#include "solvers/system_concepts.h"
+#include "solvers/integrators/system_concepts.h"
 
 namespace obsverify {
 namespace {

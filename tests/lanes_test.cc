@@ -1,4 +1,4 @@
-// Batched members (solvers/lane_euler_sta.h, studies/member_batches.h): every lane is bit for
+// Batched members (solvers/loop/lane_euler_sta.h, studies/member_batches.h): every lane is bit for
 // bit the scalar Simulate() of its configuration, every field of the result (status, message,
 // times, metrics, path facts, statistics), for the realisations plain, order-b and order-c on
 // the schemes that get round-off ensembles (sta-sign, sta-bl, sta-implicit under euler); and the
@@ -14,9 +14,9 @@
 #include <string>
 #include <vector>
 
-#include "solvers/lane_euler_sta.h"
-#include "solvers/simulate.h"
-#include "solvers/vector_math.h"
+#include "solvers/loop/lane_euler_sta.h"
+#include "solvers/loop/simulate.h"
+#include "solvers/realisations/vector_math.h"
 #include "studies/member_batches.h"
 #include "studies/roundoff.h"
 #include "tests/cli_run.h"

@@ -14,7 +14,7 @@
 
 #include "reports/map_report.h"
 #include "reports/svg_heatmap.h"
-#include "solvers/simulate.h"
+#include "solvers/loop/simulate.h"
 #include "studies/spec/study_file.h"
 #include "studies/work_limits.h"
 #include "tests/cli_run.h"

@@ -9,8 +9,8 @@
 #include <limits>
 
 #include "reports/model_sections.h"
-#include "solvers/relay_model.h"
-#include "solvers/table_model_config.h"
+#include "solvers/systems/relay_model.h"
+#include "solvers/systems/table_model_config.h"
 #include "studies/model_map.h"
 #include "studies/model_roundoff.h"
 #include "studies/runner/study_runner.h"

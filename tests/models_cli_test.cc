@@ -134,6 +134,8 @@ struct Refusal {
   const char* args;
   const char* message;
 };
+// The test's name in ctest (otherwise gtest prints the object's bytes, pointers included).
+void PrintTo(const Refusal& r, std::ostream* os) { *os << r.args; }
 
 class SimulateModelRefuses : public ::testing::TestWithParam<Refusal> {};
 

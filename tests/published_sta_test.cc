@@ -18,7 +18,7 @@
 
 #include <vector>
 
-#include "solvers/simulate.h"
+#include "solvers/loop/simulate.h"
 
 namespace obsverify {
 namespace {
@@ -35,6 +35,8 @@ struct Published {
   Metric metric;
   double value;
 };
+// The test's name in ctest (otherwise gtest prints the object's bytes, pointers included).
+void PrintTo(const Published& p, std::ostream* os) { *os << p.where; }
 
 double Get(const Metrics& m, Metric k) {
   return k == Metric::kIse ? m.ise : (k == Metric::kItae ? m.itae : m.isc);

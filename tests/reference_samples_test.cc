@@ -1,7 +1,8 @@
 // The reference's speed-ups are exact: the skip of exp(-2t^3) where it is +0
 // (models/reference.h) and the shared tables of samples (models/reference_samples.h,
-// solvers/reference_sample_cache.h) give the same bits as the evaluation they replace, on every
-// grid point of the studies' grids; and a run with the table gives the same bits as one without.
+// solvers/loop/reference_sample_cache.h) give the same bits as the evaluation they replace, on
+// every grid point of the studies' grids; and a run with the table gives the same bits as one
+// without.
 #include "models/reference_samples.h"
 
 #include <gtest/gtest.h>
@@ -15,8 +16,8 @@
 
 #include "models/loop_config.h"
 #include "models/reference.h"
-#include "solvers/reference_sample_cache.h"
-#include "solvers/simulate.h"
+#include "solvers/loop/reference_sample_cache.h"
+#include "solvers/loop/simulate.h"
 
 namespace obsverify {
 namespace {

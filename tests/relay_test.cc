@@ -11,8 +11,8 @@
 #include <utility>
 #include <vector>
 
-#include "solvers/model_registry.h"
-#include "solvers/relay_model.h"
+#include "solvers/systems/model_registry.h"
+#include "solvers/systems/relay_model.h"
 
 namespace obsverify {
 namespace {

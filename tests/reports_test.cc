@@ -19,7 +19,7 @@
 #include "reports/report_sections.h"
 #include "reports/report_writer.h"
 #include "reports/svg_strip.h"
-#include "solvers/simulate.h"
+#include "solvers/loop/simulate.h"
 #include "studies/runner/study_runner.h"
 #include "studies/spec/study_file.h"
 #include "studies/spec/toml_reader.h"

@@ -21,6 +21,8 @@ struct Truth {
   double J, b, c;
   const char* name = "";
 };
+// The test's name in ctest (otherwise gtest prints the object's bytes, pointers included).
+void PrintTo(const Truth& t, std::ostream* os) { *os << t.name; }
 
 RigLog WithoutParameters(RigLog log) {
   std::vector<RigLogMetaEntry> kept;

@@ -91,6 +91,8 @@ struct Malformed {
   long line;             // expected line number in the message
   const char* contains;  // expected fragment of the message
 };
+// The test's name in ctest (otherwise gtest prints the object's bytes, pointers included).
+void PrintTo(const Malformed& m, std::ostream* os) { *os << m.name; }
 
 std::vector<Malformed> MalformedCases() {
   const std::string header = "t,counts,duty\n";

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "cli/roundoff_command.h"
-#include "solvers/simulate.h"
+#include "solvers/loop/simulate.h"
 #include "studies/convergence.h"
 #include "studies/member_batches.h"
 #include "studies/parallel_for.h"

@@ -16,8 +16,8 @@
 
 #include "models/held_input_plant.h"
 #include "models/loop_config.h"
-#include "solvers/simulate.h"
-#include "solvers/system_advancer.h"
+#include "solvers/integrators/system_advancer.h"
+#include "solvers/loop/simulate.h"
 
 namespace obsverify {
 namespace {

@@ -14,7 +14,7 @@
 #include <string>
 
 #include "models/loop_config.h"
-#include "solvers/simulate.h"
+#include "solvers/loop/simulate.h"
 #include "solvers/solver_registry.h"
 #include "tests/solver_test_configs.h"
 

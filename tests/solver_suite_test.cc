@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "solvers/simulate_system.h"
+#include "solvers/integrators/simulate_system.h"
 #include "solvers/solver_registry.h"
 #include "tests/solver_test_configs.h"
 #include "tests/solver_test_models.h"

@@ -1,6 +1,6 @@
 // Small systems with closed-form solutions for the solver tests. Each implements the
-// SimulableSystem concept (solvers/system_concepts.h) and a Linearize() for rosenbrock4 and
-// CVODE; the outputs e1 and u feed the metrics, whose exact values are derived here.
+// SimulableSystem concept (solvers/integrators/system_concepts.h) and a Linearize() for rosenbrock4
+// and CVODE; the outputs e1 and u feed the metrics, whose exact values are derived here.
 #pragma once
 
 #include <array>

@@ -1,6 +1,6 @@
 // The shared pieces of the solvers: the solver registry's rows, the one path-metrics definition
-// for scalar runs and lanes (solvers/path_metrics.h), the CVODE right-hand-side adapter
-// (solvers/cvode_callbacks.h) and the validation helpers of the configuration structs
+// for scalar runs and lanes (solvers/integrators/path_metrics.h), the CVODE right-hand-side adapter
+// (solvers/integrators/cvode_callbacks.h) and the validation helpers of the configuration structs
 // (models/field_message.h).
 #include <gtest/gtest.h>
 #include <nvector/nvector_serial.h>
@@ -15,9 +15,13 @@
 #include <vector>
 
 #include "models/field_message.h"
-#include "solvers/cvode_callbacks.h"
-#include "solvers/path_metrics.h"
+#include "solvers/integrators.h"
+#include "solvers/integrators/cvode_callbacks.h"
+#include "solvers/integrators/path_metrics.h"
+#include "solvers/loop.h"
+#include "solvers/realisations.h"
 #include "solvers/solver_registry.h"
+#include "solvers/systems.h"
 
 namespace obsverify {
 namespace {

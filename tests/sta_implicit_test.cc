@@ -16,8 +16,8 @@
 
 #include "models/loop_config.h"
 #include "models/sta_implicit_observer.h"
-#include "solvers/arithmetic.h"
-#include "solvers/simulate.h"
+#include "solvers/loop/simulate.h"
+#include "solvers/realisations/arithmetic.h"
 #include "tests/solver_test_configs.h"
 
 namespace obsverify {

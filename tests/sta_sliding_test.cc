@@ -8,8 +8,8 @@
 
 #include "models/closed_loop_jacobian.h"
 #include "models/loop_config.h"
-#include "solvers/simulate.h"
-#include "solvers/simulate_system.h"
+#include "solvers/integrators/simulate_system.h"
+#include "solvers/loop/simulate.h"
 #include "tests/solver_test_configs.h"
 
 namespace obsverify {

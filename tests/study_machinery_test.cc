@@ -12,7 +12,7 @@
 #include <utility>
 #include <vector>
 
-#include "solvers/simulate.h"
+#include "solvers/loop/simulate.h"
 #include "studies/byte_codec.h"
 #include "studies/convergence.h"
 #include "studies/member_batches.h"

@@ -1,5 +1,5 @@
-// Models from outside the tree: the registration functions (solvers/model_registry.h), a model
-// file's path on every front end that names a model, and C++ models linked with obsverify's
+// Models from outside the tree: the registration functions (solvers/systems/model_registry.h), a
+// model file's path on every front end that names a model, and C++ models linked with obsverify's
 // main, registered with OBSVERIFY_REGISTER_MODEL (docs/cli.md, "Your own C++ models").
 #include <gtest/gtest.h>
 
@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "cli_run.h"
-#include "solvers/model_registry.h"
-#include "solvers/relay_model.h"
+#include "solvers/systems/model_registry.h"
+#include "solvers/systems/relay_model.h"
 #include "studies/spec/study_file.h"
 #include "studies/spec/toml_reader.h"
 

@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "solvers/loop/simulate.h"
 #include "solvers/metric_names.h"
-#include "solvers/simulate.h"
 #include "studies/spec/measure.h"
 
 namespace obsverify {

@@ -165,7 +165,7 @@ class CartLoop {
   std::optional<State> x0_;
 };
 
-// What the run integrates (solvers/integrand.h): ISE, ITAE, ISC of the cart, and the
+// What the run integrates (solvers/integrators/integrand.h): ISE, ITAE, ISC of the cart, and the
 // observer's ISE of the velocity error.
 struct CartMetrics {
   static constexpr int kSize = 4;

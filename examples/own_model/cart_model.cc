@@ -8,11 +8,11 @@
 #include <vector>
 
 #include "cart_loop.h"
-#include "solvers/fixed_step_integrator.h"
-#include "solvers/fixed_step_simulator.h"
-#include "solvers/simulate_system.h"
+#include "solvers/integrators/fixed_step_integrator.h"
+#include "solvers/integrators/fixed_step_simulator.h"
+#include "solvers/integrators/simulate_system.h"
 #include "solvers/solver_registry.h"
-#include "solvers/table_model_config.h"
+#include "solvers/systems/table_model_config.h"
 
 namespace own_model {
 namespace {

@@ -3,7 +3,7 @@
 // two routes take the same keys and flags and report the same metrics.
 #pragma once
 
-#include "solvers/model_registry.h"
+#include "solvers/systems/model_registry.h"
 
 namespace own_model {
 

@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "cart_loop.h"
-#include "solvers/simulate_system.h"  // SimulateSystem: any system, any integrand
-#include "studies/convergence.h"      // ThreeGridConvergence: order, Richardson, GCI
+#include "solvers/integrators/simulate_system.h"  // SimulateSystem: any system, any integrand
+#include "studies/convergence.h"                  // ThreeGridConvergence: order, Richardson, GCI
 
 namespace {
 

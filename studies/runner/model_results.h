@@ -9,7 +9,7 @@
 #include <string_view>
 #include <vector>
 
-#include "solvers/model_registry.h"
+#include "solvers/systems/model_registry.h"
 #include "studies/map.h"
 #include "studies/model_roundoff.h"
 #include "studies/spec/study.h"

@@ -9,8 +9,8 @@
 #include <unordered_map>
 
 #include "replay/rig_synth.h"
+#include "solvers/loop/simulate.h"
 #include "solvers/metric_names.h"
-#include "solvers/simulate.h"
 #include "studies/distributed_for.h"
 #include "studies/member_batches.h"
 #include "studies/parallel_for.h"

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "models/field_message.h"
-#include "solvers/simulate.h"
+#include "solvers/loop/simulate.h"
 #include "studies/spec/study_config.h"
 #include "studies/spec/user_text.h"
 

@@ -196,7 +196,8 @@ const Model* EntryModel(const TomlReader& r, const toml::table& t, const ModelDe
     std::string error;
     const std::string dir = std::filesystem::path(r.path()).parent_path().string();
     const Model* file_model = ResolveModel(*name, dir, &error);
-    // The loader refuses a row named like a solver option or like `model` (solvers/file_model.cc).
+    // The loader refuses a row named like a solver option or like `model`
+    // (solvers/systems/file_model.cc).
     if (file_model == nullptr) r.Fail(t.get("model"), std::string(ctx) + ": model: " + error);
     return file_model;
   }

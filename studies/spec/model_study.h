@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "solvers/model_registry.h"
 #include "solvers/simulation_options.h"
+#include "solvers/systems/model_registry.h"
 #include "studies/model_map.h"
 #include "studies/model_roundoff.h"
 #include "studies/spec/published_value.h"

@@ -5,7 +5,7 @@
 
 #include "models/field_message.h"
 #include "models/parameter_docs.h"
-#include "solvers/table_model_config.h"
+#include "solvers/systems/table_model_config.h"
 #include "studies/spec/user_text.h"
 
 namespace obsverify {

@@ -4,7 +4,7 @@
 
 #include <string_view>
 
-#include "solvers/model_registry.h"
+#include "solvers/systems/model_registry.h"
 #include "studies/spec/toml_reader.h"
 
 namespace obsverify {

@@ -1,6 +1,6 @@
 #include "studies/spec/roundoff_parameters.h"
 
-#include "solvers/table_model_config.h"
+#include "solvers/systems/table_model_config.h"
 
 namespace obsverify {
 namespace {

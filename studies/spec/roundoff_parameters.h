@@ -5,7 +5,7 @@
 #include <span>
 
 #include "models/parameter_table.h"
-#include "solvers/model_registry.h"
+#include "solvers/systems/model_registry.h"
 #include "studies/spec/study.h"
 
 namespace obsverify {

@@ -6,8 +6,8 @@
 #include <span>
 #include <string>
 
-#include "solvers/simulate_system.h"
-#include "solvers/table_model_config.h"
+#include "solvers/integrators/simulate_system.h"
+#include "solvers/systems/table_model_config.h"
 
 namespace user_test {
 namespace {

@@ -1,6 +1,6 @@
 // A model compiled against another model interface version (tests/user_model_test.cc): its
 // registration is refused, and the command line it is linked into exits 2 before any command.
-#include "solvers/model_registry.h"
+#include "solvers/systems/model_registry.h"
 
 // As if the model's headers were those of the next interface version.
 #undef OBSVERIFY_MODEL_API_VERSION

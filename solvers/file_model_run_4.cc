@@ -1,7 +1,0 @@
-// RunFileModel for files of 4 state(s): one size per translation unit (solvers/file_model_runs.h).
-#include "solvers/file_model_run.h"
-
-namespace obsverify {
-template ModelRunResult RunFileModel<4>(const FileRunInput&, const SimulationOptions&,
-                                        const ModelRecording*);
-}  // namespace obsverify

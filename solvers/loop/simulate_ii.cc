@@ -1,0 +1,12 @@
+// Every solver on ClosedLoop<IiObserver> (see solvers/loop/simulate_loop.h).
+#include "solvers/loop/simulate_loop.h"
+#include "solvers/loop/simulate_loop_body.h"
+
+namespace obsverify {
+
+SimulationResult SimulateLoop(const ClosedLoop<IiObserver>& loop, const SimulationOptions& o,
+                              RunSampleTap* tap, const TimedKick& kick) {
+  return internal::SimulateContinuousLoop(loop, o, tap, kick);
+}
+
+}  // namespace obsverify
