@@ -19,6 +19,7 @@ packages=(
   pybind11-dev python3-dev python3-numpy  # the Python module (python/)
   python3-pytest     # its tests
   clang libclang-rt-14-dev  # fuzz/ (libFuzzer, ASan, UBSan runtimes): make fuzz
+  chromium           # the report's browser check (tests/report_browser_check.py)
 )
 missing=()
 for p in "${packages[@]}"; do
