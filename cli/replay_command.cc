@@ -32,15 +32,15 @@ std::vector<std::string> SplitNames(const std::string& s) {
 
 nlohmann::json BandsJson(const SpectrumBands& b) {
   nlohmann::json j = nlohmann::json::object();
-  j["total"] = Number(b.total);
-  j["resolution_hz"] = Number(b.resolution_hz);
+  j["total"] = NumberOrNull(b.total);
+  j["resolution_hz"] = NumberOrNull(b.resolution_hz);
   nlohmann::json bands = nlohmann::json::array();
   for (const BandEnergy& e : b.bands)
     bands.push_back({{"name", e.band.name},
                      {"lo_hz", e.band.lo_hz},
                      {"hi_hz", e.band.hi_hz},
-                     {"energy", Number(e.energy)},
-                     {"fraction", Number(e.fraction)}});
+                     {"energy", NumberOrNull(e.energy)},
+                     {"fraction", NumberOrNull(e.fraction)}});
   j["bands"] = bands;
   return j;
 }
@@ -159,8 +159,8 @@ nlohmann::json RunJson(const ReplayResult& res, const ReplayRun& r) {
   j["status"] = std::string(StatusName(r.status));
   j["message"] = r.message;
   PutLogMetrics(res.log_metrics, &j);
-  j["velocity_rms_error"] = Number(r.velocity_rms_error);
-  j["velocity_max_error"] = Number(r.velocity_max_error);
+  j["velocity_rms_error"] = NumberOrNull(r.velocity_rms_error);
+  j["velocity_max_error"] = NumberOrNull(r.velocity_max_error);
   j["position_rms_error"] = Optional(r.position_rms_error);
   j["position_max_error"] = Optional(r.position_max_error);
   j["control_rms_vs_log"] = Optional(r.control_rms_vs_log);

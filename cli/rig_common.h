@@ -6,12 +6,13 @@
 #include <string>
 
 #include "replay/rig_log.h"
+#include "reports/study_json.h"
 #include "solvers/simulation_result.h"
 
 namespace obsverify::cli {
 
-// A finite number, or null.
-nlohmann::json Number(double x);
+using reports::NumberOrNull;
+// A finite number, or null (also when absent).
 nlohmann::json Optional(const std::optional<double>& x);
 
 // The log at `path`; a malformed log is bad input (UsageError).
