@@ -18,5 +18,9 @@ endif()
 # The same command line as a library with main(), installed as obsverify::main: an executable
 # of obsverify_add_executable (cmake/ObsverifyFunctions.cmake) is the user's models linked
 # with it. Built without MPI, so that a user's build never needs it.
-add_library(obsverify_main STATIC main.cc cli_main.cc mpi_session.cc)
+# Its entry point without MPI is compiled once, for it and for the tests that run the command line
+# in process (cli::MainInProcess).
+add_library(obsverify_cli_entry OBJECT cli_main.cc mpi_session.cc)
+target_link_libraries(obsverify_cli_entry PUBLIC obsverify_cli_lib)
+add_library(obsverify_main STATIC main.cc $<TARGET_OBJECTS:obsverify_cli_entry>)
 target_link_libraries(obsverify_main PUBLIC obsverify_cli_lib)

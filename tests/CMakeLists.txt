@@ -22,10 +22,10 @@ obsverify_add_test(independent_test independent_test.cc)
 obsverify_add_test(cli_test cli_test.cc)
 # The command-line contract: its regressions and malformed command lines.
 obsverify_add_test(cli_contract_test cli_contract_test.cc)
-# The malformed lines run in process through cli::MainInProcess (its sources compiled in,
+# The malformed lines run in process through cli::MainInProcess (the entry point's objects,
 # without MPI), a sample through the binary.
-obsverify_add_test(cli_malformed_test cli_malformed_test.cc ${PROJECT_SOURCE_DIR}/cli/cli_main.cc
-                   ${PROJECT_SOURCE_DIR}/cli/mpi_session.cc)
+obsverify_add_test(cli_malformed_test cli_malformed_test.cc
+                   $<TARGET_OBJECTS:obsverify_cli_entry>)
 obsverify_add_test(work_precision_test work_precision_test.cc)
 # Rig logs: format, synthesiser, identification, replay, signal tools.
 obsverify_add_test(rig_log_test rig_log_test.cc)
